@@ -1,0 +1,28 @@
+# The two Quick-start commands. Each installs missing Debian packages,
+# configures and builds in Release, then runs.
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+
+.PHONY: deps build test demo bench format clean
+
+deps:
+	bash scripts/install_deps.sh
+
+build: deps
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	bash scripts/run_tests.sh $(BUILD_DIR)
+
+demo: build
+	bash scripts/demo.sh $(BUILD_DIR)
+
+bench: build
+	bash scripts/bench.sh $(BUILD_DIR)
+
+format:
+	find common services planner sim learner hw_bridge tools tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD_DIR)
