@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Validates docker/compose.yaml without a Docker engine (Debian docker-compose 1.29):
+# the file parses, and the services and profiles are the documented ones.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+compose=(docker-compose -f "$here/compose.yaml")
+command -v docker-compose >/dev/null || { echo "check_compose: docker-compose not installed"; exit 1; }
+"${compose[@]}" config -q
+services="$("${compose[@]}" config --services | sort | tr '\n' ' ')"
+expected="dashboard hw_bridge learner planner recorder sim "
+[ "$services" = "$expected" ] || { echo "check_compose: services '$services', expected '$expected'"; exit 1; }
+out="$("${compose[@]}" config)"
+# hw_bridge and dashboard are opt-in profiles; the four default services have none.
+/usr/bin/python3 - "$out" <<'PY'
+import sys, yaml
+doc = yaml.safe_load(sys.argv[1])
+s = doc["services"]
+assert s["hw_bridge"]["profiles"] == ["hardware"], s["hw_bridge"].get("profiles")
+assert s["dashboard"]["profiles"] == ["dashboard"], s["dashboard"].get("profiles")
+for name in ("sim", "planner", "learner", "recorder"):
+    assert "profiles" not in s[name], name
+    assert s[name]["network_mode"] == "host", name
+    env = s[name]["environment"]
+    assert "ROS_DOMAIN_ID" in env and "PRONK_LOCALHOST_ONLY" in env, name
+assert s["recorder"]["command"][0] == "record"
+assert s["hw_bridge"]["network_mode"] == "host"
+for name in ("sim", "planner", "learner", "recorder", "hw_bridge"):
+    assert s[name]["build"]["dockerfile"] == "docker/Dockerfile", name
+print("check_compose: ok,", len(s), "services")
+PY

@@ -1,0 +1,77 @@
+# pronk: one container per component, talking DDS (ROS 2 wire format) to each other.
+#
+#   docker compose -f docker/compose.yaml up                      # sim + planner + learner + recorder
+#   docker compose -f docker/compose.yaml --profile dashboard up  # ... plus the rclpy dashboard
+#   docker compose -f docker/compose.yaml --profile hardware up hw_bridge planner learner recorder
+#
+# Environment (from the shell or a .env file next to this file):
+#   ROS_DOMAIN_ID         DDS domain of every container (default 0)
+#   PRONK_LOCALHOST_ONLY  1 = loopback-only Fast DDS profile (host network, single machine)
+#   PRONK_DATA            host directory for plans, weights and bags (default ./data)
+#   CAN_IFACES            CAN interfaces of the hw_bridge (default can0)
+#
+# All services use the host network: DDS discovery (multicast/unicast on ports 7400+) then works
+# between containers, with the host and with ROS 2 tools, with no port mapping.
+# The commands follow each component's CLI (`<component> --help`); adjust configs in ../config.
+
+x-pronk: &pronk
+  network_mode: host
+  ipc: host            # Fast DDS shared-memory transport between containers
+  restart: "no"
+  environment:
+    ROS_DOMAIN_ID: "${ROS_DOMAIN_ID:-0}"
+    PRONK_LOCALHOST_ONLY: "${PRONK_LOCALHOST_ONLY:-0}"
+  volumes:
+    - "${PRONK_DATA:-./data}:/data"
+    - "../config:/config:ro"
+
+services:
+  sim:
+    <<: *pronk
+    image: localhost/pronk/sim
+    build: {context: .., dockerfile: docker/Dockerfile, target: sim}
+    command: ["--config", "/config/sim.yaml"]
+
+  planner:
+    <<: *pronk
+    image: localhost/pronk/planner
+    build: {context: .., dockerfile: docker/Dockerfile, target: planner}
+    command: ["--config", "/config/planner.yaml", "--out", "/data/plan.json"]
+
+  learner:
+    <<: *pronk
+    image: localhost/pronk/learner
+    build: {context: .., dockerfile: docker/Dockerfile, target: learner}
+    command: ["--config", "/config/learner.yaml"]
+
+  recorder:
+    <<: *pronk
+    image: localhost/pronk/tools
+    build: {context: .., dockerfile: docker/Dockerfile, target: tools}
+    command: ["record", "-o", "/data/recording"]
+    stop_signal: SIGINT          # pronk record closes the bag cleanly on SIGINT/SIGTERM
+    stop_grace_period: 10s
+
+  # Real robot: replaces the sim (start it instead of `sim`).
+  hw_bridge:
+    <<: *pronk
+    profiles: ["hardware"]
+    image: localhost/pronk/hw_bridge
+    build: {context: .., dockerfile: docker/Dockerfile, target: hw_bridge}
+    command: ["--config", "/config/hw_bridge.yaml"]
+    # SocketCAN interfaces (can0, ...) are network devices: the host network gives access.
+    cap_add: [NET_ADMIN, SYS_NICE]   # bring CAN links up, real-time scheduling
+    environment:
+      ROS_DOMAIN_ID: "${ROS_DOMAIN_ID:-0}"
+      PRONK_LOCALHOST_ONLY: "${PRONK_LOCALHOST_ONLY:-0}"
+      CAN_IFACES: "${CAN_IFACES:-can0}"
+    ulimits:
+      rtprio: 99
+      memlock: -1
+
+  dashboard:
+    <<: *pronk
+    profiles: ["dashboard"]
+    image: localhost/pronk/dashboard
+    build: {context: .., dockerfile: docker/Dockerfile.dashboard}
+    command: ["--source", "rclpy", "--png", "/data/dashboard"]

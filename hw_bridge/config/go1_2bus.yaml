@@ -1,0 +1,47 @@
+# 12 actuators on 2 buses (6 per bus: front legs on bus 0, hind legs on bus 1); 500 Hz realistic.
+buses:
+  bus0: can0
+  bus1: can1
+loop:
+  rate_Hz: 500
+  watchdog_timeout_s: 0.05
+  reply_timeout_s: 0.02
+  enable_timeout_s: 0.5
+  ramp_s: 1.0
+  disable_damping_s: 0.3
+safety:
+  damping_kd_Nms_per_rad: 1.0
+  max_temperature_C: 80
+  enobufs_fault_ticks: 50
+  soft_stop_kp_Nm_per_rad: 100
+  soft_stop_kd_Nms_per_rad: 0.4
+  hard_limit_margin_rad: 0.3
+  max_command_kp_Nm_per_rad: 200
+  max_command_kd_Nms_per_rad: 10
+  max_command_qd_rad_s: 30
+spring_compensation:   # thesis Eq. 30: Kp (q_rest - q) - Kd qd around thigh +pi/4, calf -pi/2
+  enabled: true
+  kp_Nm_per_rad: 60
+  kd_Nms_per_rad: 1.0
+  include_hips: false
+actuator_models:       # adds to / overrides the built-in table (AK10-9, AK80-9, Go1-calf, ...)
+  Go1-calf-geared:     # example of a firmware-specific range set
+    p_max_rad: 12.5
+    v_max_rad_s: 20.06
+    t_max_Nm: 35.55
+    kp_max_Nm_per_rad: 500
+    kd_max_Nms_per_rad: 5
+    reply_format: tmotor
+joints:
+  FR_hip: {bus: 0, motor_id: 1, model: Go1-hip-thigh, zero_offset_rad: 0.0, direction: 1, gear_ratio: 1.0, q_min_rad: -0.863, q_max_rad: 0.863, tau_max_Nm: 23.7}
+  FR_thigh: {bus: 0, motor_id: 2, model: Go1-hip-thigh, zero_offset_rad: 0.0, direction: 1, gear_ratio: 1.0, q_min_rad: -0.686, q_max_rad: 4.501, tau_max_Nm: 23.7}
+  FR_calf: {bus: 0, motor_id: 3, model: Go1-calf, zero_offset_rad: 0.0, direction: 1, gear_ratio: 1.0, q_min_rad: -2.818, q_max_rad: -0.888, tau_max_Nm: 35.55}
+  FL_hip: {bus: 0, motor_id: 4, model: Go1-hip-thigh, zero_offset_rad: 0.0, direction: -1, gear_ratio: 1.0, q_min_rad: -0.863, q_max_rad: 0.863, tau_max_Nm: 23.7}
+  FL_thigh: {bus: 0, motor_id: 5, model: Go1-hip-thigh, zero_offset_rad: 0.0, direction: 1, gear_ratio: 1.0, q_min_rad: -0.686, q_max_rad: 4.501, tau_max_Nm: 23.7}
+  FL_calf: {bus: 0, motor_id: 6, model: Go1-calf, zero_offset_rad: 0.0, direction: 1, gear_ratio: 1.0, q_min_rad: -2.818, q_max_rad: -0.888, tau_max_Nm: 35.55}
+  RR_hip: {bus: 1, motor_id: 1, model: Go1-hip-thigh, zero_offset_rad: 0.0, direction: 1, gear_ratio: 1.0, q_min_rad: -0.863, q_max_rad: 0.863, tau_max_Nm: 23.7}
+  RR_thigh: {bus: 1, motor_id: 2, model: Go1-hip-thigh, zero_offset_rad: 0.0, direction: 1, gear_ratio: 1.0, q_min_rad: -0.686, q_max_rad: 4.501, tau_max_Nm: 23.7}
+  RR_calf: {bus: 1, motor_id: 3, model: Go1-calf, zero_offset_rad: 0.0, direction: 1, gear_ratio: 1.0, q_min_rad: -2.818, q_max_rad: -0.888, tau_max_Nm: 35.55}
+  RL_hip: {bus: 1, motor_id: 4, model: Go1-hip-thigh, zero_offset_rad: 0.0, direction: -1, gear_ratio: 1.0, q_min_rad: -0.863, q_max_rad: 0.863, tau_max_Nm: 23.7}
+  RL_thigh: {bus: 1, motor_id: 5, model: Go1-hip-thigh, zero_offset_rad: 0.0, direction: 1, gear_ratio: 1.0, q_min_rad: -0.686, q_max_rad: 4.501, tau_max_Nm: 23.7}
+  RL_calf: {bus: 1, motor_id: 6, model: Go1-calf, zero_offset_rad: 0.0, direction: 1, gear_ratio: 1.0, q_min_rad: -2.818, q_max_rad: -0.888, tau_max_Nm: 35.55}

@@ -1,0 +1,5 @@
+# Time since the epoch (same layout as ROS 2 builtin_interfaces/msg/Time).
+# The time is sec + nanosec * 1e-9; nanosec is always in [0, 1e9).
+
+int32 sec  # [s]
+uint32 nanosec  # [ns]

@@ -1,0 +1,46 @@
+# pronk::ilc: functional iterative learning control (docs/learner.md).
+# The core library has no plant and no DDS; the sim adapter, the CLI and the
+# benchmark are built when the sim component is part of the build.
+
+add_library(pronk_ilc
+  src/config.cpp
+  src/filc.cpp
+  src/learning.cpp
+  src/plant.cpp)
+add_library(pronk::ilc ALIAS pronk_ilc)
+target_include_directories(pronk_ilc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pronk_ilc PUBLIC pronk::common Eigen3::Eigen Threads::Threads
+                                PRIVATE nlohmann_json::nlohmann_json pronk::warnings)
+
+pronk_add_gtest(test_ilc
+  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp
+  LIBS pronk::ilc
+  TIMEOUT 120)
+target_compile_definitions(test_ilc PRIVATE PRONK_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+if(TARGET pronk::sim)
+  add_library(pronk_ilc_sim src/sim_plant.cpp)
+  add_library(pronk::ilc_sim ALIAS pronk_ilc_sim)
+  target_link_libraries(pronk_ilc_sim PUBLIC pronk::ilc pronk::sim PRIVATE pronk::warnings)
+
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/pronk_learn.cpp)
+    add_executable(pronk-learn app/pronk_learn.cpp)
+    target_link_libraries(pronk-learn PRIVATE pronk::ilc_sim nlohmann_json::nlohmann_json pronk::warnings)
+    target_compile_definitions(pronk-learn PRIVATE
+      PRONK_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_learner.cpp)
+    add_executable(bench_learner bench/bench_learner.cpp)
+    target_link_libraries(bench_learner PRIVATE pronk::ilc_sim pronk::warnings)
+    target_compile_definitions(bench_learner PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endif()
+
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_sim_learning.cpp)
+    pronk_add_gtest(test_ilc_sim
+      SOURCES test/test_sim_learning.cpp
+      LIBS pronk::ilc_sim
+      TIMEOUT 240)
+    target_compile_definitions(test_ilc_sim PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endif()
+endif()

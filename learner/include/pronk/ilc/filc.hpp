@@ -1,0 +1,203 @@
+// Functional iterative learning control (thesis Sec. VI, Eq. 14-29).
+//
+//   u_j(t) = u_nominal(t) + pi(t) alpha_j           (Eq. 16, 26-27)
+//   Y_j    = d + H alpha_j                          (Eq. 19)
+//   L      = (H^T Q H + S)^-1 H^T Q                 (Eq. 25)
+//   alpha_{j+1} = alpha_j + L W (Ybar - Y_j)        (Eq. 20, 28; W = I episodic)
+//   MAE    = sum_i |Ybar_i - Y_j,i| / (m o)         (Eq. 29)
+//
+// Dimensions: m = 6 sagittal outputs [x, z, pitch, xd, zd, pitch_rate],
+// o time instances, n_columns = m o basis columns (H square). Y is stacked
+// instance-major: Y[6 k + s] = state s at instance k.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pronk/common/feedforward.hpp"
+#include "pronk/common/plan.hpp"
+#include "pronk/ilc/plant.hpp"
+
+namespace pronk::ilc {
+
+constexpr int kNumOutputs = kNumSagittalStates;
+
+/// Design parameters of the learning controller. Defaults = thesis episodic
+/// tuning (Sec. VIII-B): Q = S = I, sigma^2 = 0.0004, instances {75, 100, 150}.
+struct FilcConfig {
+  std::vector<int> instance_nodes{75, 100, 150};  ///< plan node indices
+  double variance_s2 = 4e-4;                      ///< Gaussian variance sigma^2
+  double q = 1.0;                                 ///< Q = q I (error weight)
+  double s = 1.0;                                 ///< S = s I (input-change weight)
+  /// Per-state error scaling s of W = diag(s, ..., s) (Eq. 28). Episodic: ones.
+  std::array<double, kNumOutputs> w_scale{1, 1, 1, 1, 1, 1};
+  /// Learned feedforward added on top of the plan torques (true, default) or
+  /// replacing them (false).
+  bool add_nominal = true;
+  /// Excitation amplitude a of H identification, N m s (weight units; a
+  /// normalised Gaussian of weight a has area a N m s, peak a/(sigma sqrt(2 pi))).
+  double excitation_amplitude = 0.05;
+  bool central_differences = false;   ///< identify with +-a (2 mo + 0 episodes) instead of d and +a
+  double weight_bound = 20.0;         ///< |alpha_i| clamp, N m s
+  int divergence_iterations = 8;      ///< stop when the error grew this many iterations in a row
+  bool double_stride = false;         ///< App. B: reference repeated once, instances {50,100,150,225,250,300}
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// The reference and basis derived from a plan and a config. Immutable.
+class FilcProblem {
+ public:
+  FilcProblem(const Plan& plan, const FilcConfig& config);
+
+  const Plan& plan() const { return plan_; }
+  const FilcConfig& config() const { return config_; }
+  int numInstances() const { return static_cast<int>(nodes_.size()); }
+  int numOutputs() const { return kNumOutputs * numInstances(); }
+  int numColumns() const { return numOutputs(); }
+  const std::vector<int>& nodes() const { return nodes_; }
+  const std::vector<double>& outputTimes() const { return times_; }
+  /// Reference super-vector Ybar (m o).
+  const Eigen::VectorXd& reference() const { return ybar_; }
+  /// Reference states at every node of the (possibly doubled) stride, for plots.
+  const std::vector<double>& referenceTimes() const { return ref_t_; }
+  const std::vector<SagittalState>& referenceStates() const { return ref_x_; }
+  /// Episode length (s) and initial state (plan apex).
+  double duration() const { return ref_t_.back(); }
+  const SagittalState& initialState() const { return ref_x_.front(); }
+  /// Diagonal of the error scaling W (m o).
+  Eigen::VectorXd wDiagonal() const;
+
+  /// The feedforward profile for weights alpha (size numColumns()).
+  FeedforwardProfile profile(const Eigen::VectorXd& alpha) const;
+  /// The plan torques alone (open-loop baseline), independent of add_nominal.
+  FeedforwardProfile openLoopProfile() const;
+  /// Stacks outputs at the instances into Y (m o).
+  Eigen::VectorXd stack(const std::vector<SagittalState>& outputs) const;
+
+ private:
+  Plan plan_;
+  FilcConfig config_;
+  std::vector<int> nodes_;
+  std::vector<double> times_;
+  std::vector<double> ref_t_;
+  std::vector<SagittalState> ref_x_;
+  Eigen::VectorXd ybar_;
+  FeedforwardProfile base_;   // basis and nominal, zero weights
+};
+
+/// Mean absolute error of Eq. 29.
+double meanAbsoluteError(const Eigen::VectorXd& error);
+
+/// Lifted trial-domain model Y = d + H alpha with its provenance.
+struct LiftedModel {
+  Eigen::MatrixXd H;
+  Eigen::VectorXd d;
+  double excitation_amplitude = 0.0;
+  double variance_s2 = 0.0;
+  std::vector<int> instance_nodes;
+  std::vector<double> output_times_s;
+  double t_touchdown_s = 0.0;
+  double t_takeoff_s = 0.0;
+  std::string source;      ///< free text, e.g. "pronk-sim excitation, plan elastic"
+  bool add_nominal = true;
+  double identification_wall_s = 0.0;
+  int episodes = 0;
+
+  /// Throws std::invalid_argument if H/d do not fit `problem` (dims, basis).
+  void checkCompatible(const FilcProblem& problem) const;
+};
+
+/// Identifies H by excitation (Eq. 23): free response d (alpha = 0) plus one
+/// episode per column with alpha = a e_i: H[:, i] = (Y_i - d) / a; or central
+/// differences (Y(+a e_i) - Y(-a e_i)) / 2a. All episodes start at the plan's
+/// initial state and are submitted as one batch. Throws std::runtime_error if
+/// an excitation episode fails.
+LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant);
+
+void saveLiftedModel(const LiftedModel& model, const std::string& path);
+LiftedModel loadLiftedModel(const std::string& path);
+
+/// L = (H^T Q H + S)^-1 H^T Q with diagonal Q, S (Eq. 25).
+Eigen::MatrixXd learningGain(const Eigen::MatrixXd& H, const Eigen::VectorXd& q_diag,
+                             const Eigen::VectorXd& s_diag);
+
+/// Convergence certificate of the weight iteration for the model H.
+struct ConvergenceReport {
+  double spectral_radius = 0.0;    ///< rho(I - L W H); < 1 <=> asymptotic convergence (Eq. 21)
+  double max_singular_value = 0.0; ///< ||I - L W H||_2; < 1 => monotonic convergence
+  double h_condition = 0.0;        ///< cond(H) (2-norm)
+  bool converges() const { return spectral_radius < 1.0; }
+};
+/// For the continuous rule alpha += L W E the iteration matrix is I - L W H.
+ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::MatrixXd& H,
+                                    const Eigen::VectorXd& w_diag);
+
+/// Why learning stopped (or kRunning).
+enum class LearnStatus { kRunning, kCompleted, kDiverged, kNaN, kPlantFailed };
+std::string toString(LearnStatus s);
+
+/// The update of Eq. 20/28 with safety: NaN and divergence stop, weight clamp,
+/// best weights kept. Pure algebra, no plant.
+class FilcUpdater {
+ public:
+  FilcUpdater(Eigen::MatrixXd L, Eigen::VectorXd reference, Eigen::VectorXd w_diag,
+              double weight_bound, int divergence_iterations);
+
+  void setWeights(const Eigen::VectorXd& alpha);
+  const Eigen::VectorXd& weights() const { return alpha_; }
+  const Eigen::VectorXd& bestWeights() const { return best_alpha_; }
+  double bestError() const { return best_metric_; }
+  double bestMae() const { return best_mae_; }
+  LearnStatus status() const { return status_; }
+  /// Total number of weight components clamped so far.
+  std::int64_t clampCount() const { return clamp_count_; }
+
+  struct Step {
+    double mae = 0.0;       ///< Eq. 29 on the raw error
+    double metric = 0.0;    ///< mean |W E|, used for divergence and "best"
+    LearnStatus status = LearnStatus::kRunning;
+    int clamped = 0;
+  };
+  /// Observes the outputs Y produced by weights(), then applies the update
+  /// (unless stopped). After a stop, weights() is reset to bestWeights().
+  Step observe(const Eigen::VectorXd& Y);
+  /// Marks a plant failure: stops and restores the best weights.
+  void failPlant();
+
+ private:
+  Eigen::MatrixXd L_;
+  Eigen::VectorXd ybar_;
+  Eigen::VectorXd w_;
+  double bound_;
+  int divergence_k_;
+  Eigen::VectorXd alpha_;
+  Eigen::VectorXd best_alpha_;
+  double best_metric_;
+  double best_mae_;
+  double last_metric_;
+  int grow_count_ = 0;
+  std::int64_t clamp_count_ = 0;
+  LearnStatus status_ = LearnStatus::kRunning;
+};
+
+/// Learned weights with the basis they belong to (JSON "pronk.ilc_weights/1").
+struct WeightsFile {
+  Eigen::VectorXd alpha;
+  double variance_s2 = 0.0;
+  std::vector<int> instance_nodes;
+  double t_touchdown_s = 0.0;
+  double t_takeoff_s = 0.0;
+  bool add_nominal = true;
+  std::string mode;        ///< "episodic" or "continuous"
+  std::string note;
+};
+void saveWeights(const WeightsFile& w, const std::string& path);
+WeightsFile loadWeights(const std::string& path);
+
+}  // namespace pronk::ilc

@@ -1,0 +1,182 @@
+#include "pronk/ilc/learning.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace pronk::ilc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+Eigen::MatrixXd gainFor(const FilcProblem& p, const LiftedModel& model) {
+  model.checkCompatible(p);
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(p.numOutputs(), p.config().q);
+  const Eigen::VectorXd s = Eigen::VectorXd::Constant(p.numColumns(), p.config().s);
+  return learningGain(model.H, q, s);
+}
+
+EpisodeSpec episodeFor(const FilcProblem& p, const FeedforwardProfile& profile, bool record) {
+  EpisodeSpec spec;
+  spec.x0 = p.initialState();
+  spec.profile = profile;
+  spec.output_times_s = p.outputTimes();
+  spec.duration_s = p.duration();
+  spec.record_trajectory = record;
+  return spec;
+}
+
+}  // namespace
+
+PlantResult runOpenLoop(const FilcProblem& problem, EpisodicPlant& plant, bool record_trajectory) {
+  EpisodeSpec spec = episodeFor(problem, problem.openLoopProfile(), record_trajectory);
+  spec.stop_on_fall = false;
+  return plant.run(spec);
+}
+
+EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model, EpisodicPlant& plant,
+                            const EpisodicOptions& options, double wall_offset_s) {
+  if (options.iterations < 1) throw std::invalid_argument("iterations: must be >= 1");
+  const auto t0 = Clock::now();
+  EpisodicOutcome out;
+  const Eigen::MatrixXd L = gainFor(problem, model);
+  out.convergence = convergenceReport(L, model.H, problem.wDiagonal());
+  FilcUpdater upd(L, problem.reference(), problem.wDiagonal(), problem.config().weight_bound,
+                  problem.config().divergence_iterations);
+  if (options.initial_weights) upd.setWeights(*options.initial_weights);
+
+  for (int j = 0; j < options.iterations; ++j) {
+    const bool last = j + 1 == options.iterations;
+    const Eigen::VectorXd alpha = upd.weights();
+    const bool keep = std::find(options.record_iterations.begin(), options.record_iterations.end(), j) !=
+                      options.record_iterations.end();
+    PlantResult r =
+        plant.run(episodeFor(problem, problem.profile(alpha), keep || (last && options.record_final_trajectory)));
+    if (keep) out.recorded.emplace_back(j, r);
+    IterationRecord rec;
+    rec.iteration = j;
+    rec.plant_ok = r.ok;
+    rec.plant_status = r.status;
+    rec.cot = r.cot;
+    rec.energy_J = r.energy_J;
+    rec.distance_m = r.distance_m;
+    rec.stride_time_s = r.duration_s;
+    rec.end_state = r.final_state;
+    if (!r.ok) {
+      upd.failPlant();
+      rec.wall_s = wall_offset_s + since(t0);
+      out.history.push_back(rec);
+      if (options.on_iteration) options.on_iteration(rec);
+      break;
+    }
+    const FilcUpdater::Step st = upd.observe(problem.stack(r.outputs));
+    rec.mae = st.mae;
+    rec.weighted_mae = st.metric;
+    rec.clamped = st.clamped;
+    rec.wall_s = wall_offset_s + since(t0);
+    out.history.push_back(rec);
+    if (options.on_iteration) options.on_iteration(rec);
+    if (last) {
+      out.final_weights = alpha;
+      out.final_run = std::move(r);
+    }
+    if (st.status != LearnStatus::kRunning) break;
+  }
+  out.status = upd.status() == LearnStatus::kRunning ? LearnStatus::kCompleted : upd.status();
+  out.best_weights = upd.bestWeights();
+  out.best_mae = upd.bestMae();
+  out.clamp_count = upd.clampCount();
+  if (out.status != LearnStatus::kCompleted) {
+    // Stopped early: report a run with the best weights.
+    out.final_weights = upd.bestWeights();
+    out.final_run = plant.run(episodeFor(problem, problem.profile(out.final_weights), options.record_final_trajectory));
+  }
+  out.wall_s = wall_offset_s + since(t0);
+  return out;
+}
+
+ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& model, ContinuousPlant& plant,
+                                const ContinuousOptions& options) {
+  if (options.iterations < 1) throw std::invalid_argument("iterations: must be >= 1");
+  const auto t0 = Clock::now();
+  ContinuousOutcome out;
+  const Eigen::MatrixXd L = gainFor(problem, model);
+  out.convergence = convergenceReport(L, model.H, problem.wDiagonal());
+  // Reference x is taken relative to the plan's start, outputs relative to the stride start.
+  Eigen::VectorXd ybar = problem.reference();
+  const double x_ref0 = problem.initialState()[0];
+  for (int k = 0; k < problem.numInstances(); ++k) ybar(kNumOutputs * k) -= x_ref0;
+  FilcUpdater upd(L, ybar, problem.wDiagonal(), problem.config().weight_bound,
+                  problem.config().divergence_iterations);
+  if (options.initial_weights) upd.setWeights(*options.initial_weights);
+
+  if (options.from_standstill) {
+    plant.resetStanding();
+  } else {
+    plant.resetTo(problem.initialState());
+  }
+  const int last_node = problem.nodes().back();
+  const int total_nodes = static_cast<int>(problem.referenceTimes().size()) - 1;
+  double x_start = 0.0;
+  bool have_start = false;
+  for (int j = 0; j < options.iterations; ++j) {
+    StrideSpec spec;
+    spec.profile = problem.profile(upd.weights());
+    spec.output_times_s = problem.outputTimes();
+    spec.min_end_s = problem.config().double_stride ? problem.plan().takeoffTime() + problem.plan().strideTime()
+                                                    : problem.plan().takeoffTime();
+    spec.max_end_s = options.max_stride_factor * problem.duration();
+    spec.end_at_apex = true;
+    spec.record_trajectory = options.record_trajectory;
+    StrideResult r = plant.runStride(spec);
+    if (!have_start) {
+      x_start = r.start_state[0];
+      have_start = true;
+    }
+    if (options.record_trajectory) {
+      out.t_s.insert(out.t_s.end(), r.t_s.begin(), r.t_s.end());
+      out.x.insert(out.x.end(), r.x.begin(), r.x.end());
+    }
+    IterationRecord rec;
+    rec.iteration = j;
+    rec.plant_ok = r.ok;
+    rec.plant_status = r.status;
+    rec.cot = r.cot;
+    rec.energy_J = r.energy_J;
+    rec.stride_time_s = r.duration_s;
+    rec.end_state = r.final_state;
+    rec.distance_m = r.final_state[0] - x_start;
+    out.distance_m = rec.distance_m;
+    if (!r.ok) {
+      ++out.falls;
+      upd.failPlant();
+      rec.wall_s = since(t0);
+      out.history.push_back(rec);
+      if (options.on_iteration) options.on_iteration(rec);
+      break;
+    }
+    std::vector<SagittalState> outputs = r.outputs;
+    for (std::size_t k = 0; k < outputs.size(); ++k) {
+      if (problem.nodes()[k] == last_node && last_node == total_nodes) outputs[k] = r.final_state;
+      outputs[k][0] -= r.start_state[0];
+    }
+    const FilcUpdater::Step st = upd.observe(problem.stack(outputs));
+    rec.mae = st.mae;
+    rec.weighted_mae = st.metric;
+    rec.clamped = st.clamped;
+    rec.wall_s = since(t0);
+    out.history.push_back(rec);
+    if (options.on_iteration) options.on_iteration(rec);
+    if (st.status != LearnStatus::kRunning) break;
+  }
+  out.status = upd.status() == LearnStatus::kRunning ? LearnStatus::kCompleted : upd.status();
+  out.final_weights = upd.weights();
+  out.best_weights = upd.bestWeights();
+  out.clamp_count = upd.clampCount();
+  out.wall_s = since(t0);
+  return out;
+}
+
+}  // namespace pronk::ilc

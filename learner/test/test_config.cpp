@@ -1,0 +1,60 @@
+// Strict loading of learner/config/*.yaml.
+#include <gtest/gtest.h>
+
+#include "pronk/common/config.hpp"
+#include "pronk/ilc/config.hpp"
+
+namespace pronk::ilc {
+namespace {
+
+const std::string kDir = PRONK_LEARNER_SOURCE_DIR "/config/";
+
+TEST(Config, ShippedFilesLoad) {
+  const FilcConfig e = loadFilcConfig(kDir + "episodic.yaml");
+  EXPECT_EQ(e.instance_nodes, (std::vector<int>{75, 100, 150}));
+  EXPECT_DOUBLE_EQ(e.variance_s2, 4e-4);
+  const FilcConfig c = loadFilcConfig(kDir + "continuous.yaml");
+  EXPECT_DOUBLE_EQ(c.q, 0.05);
+  EXPECT_DOUBLE_EQ(c.w_scale[1], 10.0);
+  EXPECT_DOUBLE_EQ(c.w_scale[0], 0.0);
+  const FilcConfig d = loadFilcConfig(kDir + "double_stride.yaml");
+  EXPECT_TRUE(d.double_stride);
+}
+
+std::string valid() {
+  return "filc:\n  instance_nodes: [75, 100, 150]\n  variance_s2: 0.0004\n  q: 1\n  s: 1\n"
+         "  w_scale: [1, 1, 1, 1, 1, 1]\n  add_nominal: true\n  excitation_amplitude_Nms: 0.05\n"
+         "  central_differences: false\n  weight_bound_Nms: 20\n  divergence_iterations: 8\n  double_stride: false\n";
+}
+
+void expectError(const std::string& yaml, const std::string& key) {
+  try {
+    filcConfigFromYaml(yaml);
+    FAIL() << "accepted: " << yaml;
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, RejectsUnknownMissingAndOutOfRange) {
+  EXPECT_NO_THROW(filcConfigFromYaml(valid()));
+  expectError(valid() + "  gain: 3\n", "filc.gain");
+  std::string missing = valid();
+  missing.replace(missing.find("  q: 1\n"), 7, "");
+  expectError(missing, "filc.q");
+  std::string neg = valid();
+  neg.replace(neg.find("variance_s2: 0.0004"), 19, "variance_s2: -1");
+  expectError(neg, "filc.variance_s2");
+  std::string frac = valid();
+  frac.replace(frac.find("[75, 100, 150]"), 14, "[75.5, 100, 150]");
+  expectError(frac, "filc.instance_nodes");
+  std::string order = valid();
+  order.replace(order.find("[75, 100, 150]"), 14, "[100, 75, 150]");
+  expectError(order, "instance_nodes");
+  std::string w = valid();
+  w.replace(w.find("[1, 1, 1, 1, 1, 1]"), 18, "[1, 1, 1]");
+  expectError(w, "filc.w_scale");
+}
+
+}  // namespace
+}  // namespace pronk::ilc

@@ -1,0 +1,27 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+add_library(pronk_planner
+  src/config.cpp
+  src/nlp.cpp
+  src/planner.cpp)
+add_library(pronk::planner ALIAS pronk_planner)
+target_include_directories(pronk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pronk_planner
+  PUBLIC pronk::common Eigen3::Eigen
+  PRIVATE PkgConfig::IPOPT pronk::warnings)
+
+add_executable(pronk-plan src/pronk_plan_main.cpp)
+target_compile_definitions(pronk-plan PRIVATE
+  PRONK_PLANNER_SCRIPT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+target_link_libraries(pronk-plan PRIVATE pronk::planner pronk::warnings)
+
+pronk_add_gtest(test_planner_model
+  SOURCES test/test_model.cpp
+  LIBS pronk::planner
+  TIMEOUT 60)
+
+pronk_add_gtest(test_planner_derivatives
+  SOURCES test/test_nlp_derivatives.cpp
+  LIBS pronk::planner
+  TIMEOUT 120)

@@ -1,0 +1,187 @@
+#include "pronk/planner/planner.hpp"
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
+
+#include <chrono>
+#include <stdexcept>
+#include <vector>
+
+#include "pronk/planner/nlp.hpp"
+
+namespace pronk::planner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& acc) : acc_(acc), t0_(Clock::now()) {}
+  ~ScopedTimer() { acc_ += std::chrono::duration<double>(Clock::now() - t0_).count(); }
+
+ private:
+  double& acc_;
+  Clock::time_point t0_;
+};
+
+class IpoptAdapter : public Ipopt::TNLP {
+ public:
+  IpoptAdapter(const PronkNlp& nlp, std::vector<double> x0, SolveTiming& timing)
+      : nlp_(nlp), x0_(std::move(x0)), timing_(timing) {}
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = nlp_.numVariables();
+    m = nlp_.numConstraints();
+    nnz_jac = static_cast<Ipopt::Index>(nlp_.jacobianRows().size());
+    nnz_h = static_cast<Ipopt::Index>(nlp_.hessianRows().size());
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m,
+                       Ipopt::Number* gl, Ipopt::Number* gu) override {
+    std::vector<double> a, b, c, d;
+    nlp_.bounds(a, b, c, d);
+    std::copy(a.begin(), a.end(), xl);
+    std::copy(b.begin(), b.end(), xu);
+    std::copy(c.begin(), c.end(), gl);
+    std::copy(d.begin(), d.end(), gu);
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool init_lambda,
+                          Ipopt::Number*) override {
+    if (init_z || init_lambda) return false;
+    if (init_x) std::copy(x0_.begin(), x0_.end(), x);
+    return true;
+  }
+
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    ScopedTimer t(timing_.eval_f_s);
+    f = nlp_.objective(x);
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    ScopedTimer t(timing_.eval_f_s);
+    nlp_.gradient(x, g);
+    return true;
+  }
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
+    ScopedTimer t(timing_.eval_g_s);
+    nlp_.constraints(x, g);
+    for (Ipopt::Index j = 0; j < m; ++j) {
+      if (!std::isfinite(g[j])) return false;  // e.g. leg out of reach: Ipopt backtracks
+    }
+    return true;
+  }
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index nele,
+                  Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
+    ScopedTimer t(timing_.eval_jac_s);
+    if (values == nullptr) {
+      std::copy(nlp_.jacobianRows().begin(), nlp_.jacobianRows().end(), iRow);
+      std::copy(nlp_.jacobianCols().begin(), nlp_.jacobianCols().end(), jCol);
+      return true;
+    }
+    nlp_.jacobian(x, values);
+    for (Ipopt::Index k = 0; k < nele; ++k) {
+      if (!std::isfinite(values[k])) return false;
+    }
+    return true;
+  }
+  bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
+              const Ipopt::Number* lambda, bool, Ipopt::Index nele, Ipopt::Index* iRow,
+              Ipopt::Index* jCol, Ipopt::Number* values) override {
+    ScopedTimer t(timing_.eval_hess_s);
+    if (values == nullptr) {
+      std::copy(nlp_.hessianRows().begin(), nlp_.hessianRows().end(), iRow);
+      std::copy(nlp_.hessianCols().begin(), nlp_.hessianCols().end(), jCol);
+      return true;
+    }
+    ++timing_.n_eval_hess;
+    nlp_.hessian(x, obj_factor, lambda, values);
+    for (Ipopt::Index k = 0; k < nele; ++k) {
+      if (!std::isfinite(values[k])) return false;
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    solution_.assign(x, x + n);
+  }
+
+  const std::vector<double>& solution() const { return solution_; }
+
+ private:
+  const PronkNlp& nlp_;
+  std::vector<double> x0_;
+  SolveTiming& timing_;
+  std::vector<double> solution_;
+};
+
+std::string statusName(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "converged";
+    case Ipopt::Solved_To_Acceptable_Level: return "acceptable_only";
+    case Ipopt::Infeasible_Problem_Detected: return "infeasible";
+    case Ipopt::Maximum_Iterations_Exceeded: return "max_iterations";
+    case Ipopt::Restoration_Failed: return "restoration_failed";
+    case Ipopt::Error_In_Step_Computation: return "step_error";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "max_cpu_time";
+    case Ipopt::Diverging_Iterates: return "diverging";
+    case Ipopt::Invalid_Number_Detected: return "invalid_number";
+    default: return "ipopt_error_" + std::to_string(static_cast<int>(s));
+  }
+}
+
+}  // namespace
+
+SolveResult solvePlan(const PlannerConfig& config, const Plan* warm) {
+  const PronkNlp nlp(config);
+  SolveResult result;
+  Ipopt::SmartPtr<IpoptAdapter> adapter = new IpoptAdapter(nlp, nlp.initialGuess(warm), result.timing);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  const SolverConfig& sc = config.solver;
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetIntegerValue("print_level", sc.print_level);
+  app->Options()->SetStringValue("linear_solver", "mumps");
+  app->Options()->SetStringValue("mu_strategy", sc.mu_strategy);
+  app->Options()->SetStringValue("hessian_approximation", sc.hessian);
+  app->Options()->SetNumericValue("tol", sc.tol);
+  app->Options()->SetNumericValue("constr_viol_tol", sc.constr_viol_tol);
+  app->Options()->SetIntegerValue("max_iter", sc.max_iter);
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    throw std::runtime_error("Ipopt initialisation failed");
+  }
+  const auto t0 = Clock::now();
+  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(adapter);
+  result.timing.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  result.ipopt_status = static_cast<int>(status);
+
+  result.plan.solver.status = statusName(status);
+  result.plan.solver.wall_s = result.timing.total_s;
+  if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics(); IsValid(stats)) {
+    result.plan.solver.iterations = stats->IterationCount();
+  }
+  const std::vector<double>& x = adapter->solution();
+  if (static_cast<int>(x.size()) == nlp.numVariables()) {
+    SolverInfo info = result.plan.solver;
+    result.plan = nlp.extractPlan(x.data());
+    info.constraint_violation = nlp.constraintViolation(x.data());
+    result.plan.solver = info;
+    const bool feasible = info.constraint_violation <= sc.feasibility_tol;
+    result.success = status == Ipopt::Solve_Succeeded && feasible;
+    if (status == Ipopt::Solve_Succeeded && !feasible) result.plan.solver.status = "not_feasible";
+  } else {
+    result.plan.case_name = config.case_name;
+    result.plan.solver.constraint_violation = std::numeric_limits<double>::infinity();
+  }
+  return result;
+}
+
+}  // namespace pronk::planner

@@ -1,0 +1,131 @@
+// Exact sparse Jacobian and Hessian of the NLP against central finite
+// differences of the NLP's own functions, at a random point of a small grid.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <vector>
+
+#include "pronk/planner/nlp.hpp"
+
+namespace pronk::planner {
+namespace {
+
+PlannerConfig smallConfig(double k) {
+  PlannerConfig c;
+  c.N = 12;
+  c.n_td = 4;
+  c.n_to = 8;
+  c.model.k_Nm_per_rad = {k, k, k, k};
+  return c;
+}
+
+std::vector<double> randomPoint(const PronkNlp& nlp, unsigned seed) {
+  std::vector<double> v = nlp.initialGuess();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int i = 0; i < nlp.numVariables(); ++i) v[i] += 0.01 * U(rng);
+  for (int n = 0; n < nlp.N(); ++n) {
+    for (int j = 0; j < 4; ++j) v[nlp.iu(n, j)] = 10.0 * U(rng);  // nonzero torques everywhere
+  }
+  v[nlp.ih()] = 0.004;
+  return v;
+}
+
+class NlpDerivatives : public ::testing::TestWithParam<double> {};
+
+TEST_P(NlpDerivatives, JacobianMatchesFiniteDifferences) {
+  const PronkNlp nlp(smallConfig(GetParam()));
+  std::vector<double> v = randomPoint(nlp, 11);
+  const int n = nlp.numVariables(), m = nlp.numConstraints();
+  std::vector<double> vals(nlp.jacobianRows().size());
+  nlp.jacobian(v.data(), vals.data());
+  std::vector<double> dense(static_cast<std::size_t>(n) * m, 0.0);
+  for (std::size_t k = 0; k < vals.size(); ++k) {
+    dense[static_cast<std::size_t>(nlp.jacobianRows()[k]) * n + nlp.jacobianCols()[k]] += vals[k];
+  }
+  std::vector<double> gp(m), gm(m);
+  const double eps = 1e-6;
+  double worst = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double save = v[j];
+    v[j] = save + eps;
+    nlp.constraints(v.data(), gp.data());
+    v[j] = save - eps;
+    nlp.constraints(v.data(), gm.data());
+    v[j] = save;
+    for (int i = 0; i < m; ++i) {
+      const double fd = (gp[i] - gm[i]) / (2 * eps);
+      const double err = std::abs(fd - dense[static_cast<std::size_t>(i) * n + j]);
+      worst = std::max(worst, err / (1.0 + std::abs(fd)));
+    }
+  }
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST_P(NlpDerivatives, GradientAndHessianMatchFiniteDifferences) {
+  const PronkNlp nlp(smallConfig(GetParam()));
+  std::vector<double> v = randomPoint(nlp, 5);
+  const int n = nlp.numVariables(), m = nlp.numConstraints();
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> lambda(m);
+  for (double& l : lambda) l = U(rng);
+  const double sigma = 0.7;
+  // Gradient of the Lagrangian sigma f + lambda^T g from the exact first derivatives.
+  auto lagGrad = [&](const std::vector<double>& x) {
+    std::vector<double> grad(n);
+    nlp.gradient(x.data(), grad.data());
+    for (double& g : grad) g *= sigma;
+    std::vector<double> vals(nlp.jacobianRows().size());
+    nlp.jacobian(x.data(), vals.data());
+    for (std::size_t k = 0; k < vals.size(); ++k) {
+      grad[nlp.jacobianCols()[k]] += lambda[nlp.jacobianRows()[k]] * vals[k];
+    }
+    return grad;
+  };
+  // Gradient vs FD of the objective.
+  {
+    std::vector<double> grad(n);
+    nlp.gradient(v.data(), grad.data());
+    const double eps = 1e-7;
+    for (int j = 0; j < n; ++j) {
+      std::vector<double> a = v, b = v;
+      a[j] += eps;
+      b[j] -= eps;
+      const double fd = (nlp.objective(a.data()) - nlp.objective(b.data())) / (2 * eps);
+      ASSERT_NEAR(grad[j], fd, 1e-6 * (1.0 + std::abs(fd))) << "variable " << j;
+    }
+  }
+  std::vector<double> hv(nlp.hessianRows().size());
+  nlp.hessian(v.data(), sigma, lambda.data(), hv.data());
+  std::map<std::pair<int, int>, double> H;
+  for (std::size_t k = 0; k < hv.size(); ++k) {
+    ASSERT_GE(nlp.hessianRows()[k], nlp.hessianCols()[k]) << "must be lower triangular";
+    H[{nlp.hessianRows()[k], nlp.hessianCols()[k]}] += hv[k];
+  }
+  const double eps = 1e-6;
+  double worst = 0.0;
+  int checked_nonzero = 0;
+  for (int j = 0; j < n; ++j) {
+    std::vector<double> a = v, b = v;
+    a[j] += eps;
+    b[j] -= eps;
+    const std::vector<double> ga = lagGrad(a), gb = lagGrad(b);
+    for (int i = j; i < n; ++i) {
+      const double fd = (ga[i] - gb[i]) / (2 * eps);
+      auto it = H.find({i, j});
+      const double exact = it == H.end() ? 0.0 : it->second;
+      if (std::abs(fd) > 1e-3) ++checked_nonzero;
+      worst = std::max(worst, std::abs(fd - exact) / (1.0 + std::abs(fd)));
+    }
+  }
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_GT(checked_nonzero, 100);
+}
+
+INSTANTIATE_TEST_SUITE_P(StiffAndElastic, NlpDerivatives, ::testing::Values(0.0, 100.0));
+
+}  // namespace
+}  // namespace pronk::planner

@@ -1,0 +1,53 @@
+// DDS graph seen by this participant (remote writers and readers), from the
+// DomainParticipantListener discovery callbacks. Used by `pronk topic list` and the recorder.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "pronk/runtime/qos.hpp"
+
+namespace pronk::rt {
+
+struct EndpointInfo {
+  std::string dds_topic;   //!< "rt/pronk/joint_states"
+  std::string ros_name;    //!< "/pronk/joint_states" ("" if not a ROS entity)
+  std::string dds_type;    //!< "pronk_msgs::msg::dds_::JointState_"
+  std::string ros_type;    //!< "pronk_msgs/msg/JointState"
+  bool is_writer = true;
+  Qos qos;                 //!< reliability and durability as announced (depth is not announced)
+  std::string guid;        //!< endpoint GUID as text
+};
+
+struct TopicInfo {
+  std::string dds_topic;
+  std::string ros_name;
+  std::string dds_type;
+  std::string ros_type;
+  int writers = 0;
+  int readers = 0;
+  std::vector<Qos> writer_qos;
+};
+
+class GraphCache {
+ public:
+  /// Called by the participant listener.
+  void update(const EndpointInfo& e, bool alive);
+  std::vector<EndpointInfo> endpoints() const;
+  /// One entry per (DDS topic, type), sorted by topic.
+  std::vector<TopicInfo> topics() const;
+  /// Waits until at least one remote writer of `dds_topic` is known; returns its info.
+  bool waitForWriter(const std::string& dds_topic, std::chrono::milliseconds timeout,
+                     EndpointInfo* out = nullptr) const;
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+  std::map<std::string, EndpointInfo> by_guid_;
+};
+
+}  // namespace pronk::rt

@@ -1,0 +1,47 @@
+# pronk::sim — full-order plant (Simbody model + SUNDIALS CVODE), CLI, bench, tests.
+find_package(Simbody REQUIRED)
+find_package(SUNDIALS REQUIRED COMPONENTS cvode)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+
+add_library(pronk_sim
+  src/config.cpp
+  src/model.cpp
+  src/simulator.cpp
+  src/terrain.cpp)
+add_library(pronk::sim ALIAS pronk_sim)
+target_include_directories(pronk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${Simbody_INCLUDE_DIR})
+target_compile_definitions(pronk_sim PRIVATE PRONK_SIM_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
+# Simbody's libSimTKmath exports SUNDIALS-2.3 N_V*/dense* symbols that clash with
+# SUNDIALS 6 (docs/sim.md): link the static SUNDIALS archives first, hide their
+# symbols, then SimTK.
+target_link_libraries(pronk_sim
+  PUBLIC pronk::common
+  PRIVATE SUNDIALS::cvode_static SUNDIALS::nvecserial_static SUNDIALS::sunmatrixdense_static
+          SUNDIALS::sunlinsoldense_static
+          ${Simbody_LIBRARIES} PkgConfig::URDFDOM pronk::warnings)
+target_link_options(pronk_sim INTERFACE "LINKER:--exclude-libs,ALL")
+# Debian builds Simbody without NDEBUG and some SimTK class layouts depend on it:
+# compile the Simbody translation units without NDEBUG or State accessors crash.
+target_compile_options(pronk_sim PRIVATE -UNDEBUG -Wno-deprecated-declarations -Wno-pedantic)
+
+add_executable(pronk-sim tools/pronk_sim_cli.cpp)
+target_link_libraries(pronk-sim PRIVATE pronk::sim pronk::warnings)
+install(PROGRAMS tools/plot_sim.py DESTINATION share/pronk/sim)
+
+add_executable(bench_sim bench/bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE pronk::sim pronk::warnings)
+target_compile_definitions(bench_sim PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_executable(sim_convergence bench/sim_convergence.cpp)
+target_link_libraries(sim_convergence PRIVATE pronk::sim pronk::warnings)
+target_compile_definitions(sim_convergence PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+pronk_add_gtest(test_sim
+  SOURCES test/test_sim_model.cpp test/test_sim_physics.cpp test/test_sim_api.cpp
+  LIBS pronk::sim
+  TIMEOUT 300)
+target_compile_definitions(test_sim PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  PRONK_SIM_CLI="$<TARGET_FILE:pronk-sim>")
+add_dependencies(test_sim pronk-sim)

@@ -1,0 +1,87 @@
+// bench_sim: real-time factor (simulated s per wall s, median of 5) of the
+// full-order plant for passive standing and an open-loop pronking stride,
+// with right-hand-side and Jacobian counts and a time split.
+//   bench_sim [--config FILE] [--plan plan.json] [--reps N]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "../bench/synthetic.hpp"
+#include "pronk/sim/episode.hpp"
+
+using namespace pronk;
+using namespace pronk::sim;
+
+namespace {
+struct Run {
+  double wall_s, sim_s;
+  EpisodeResult res;
+};
+
+Run timeOne(Simulator& sim, const EpisodeRequest& r) {
+  const auto t0 = std::chrono::steady_clock::now();
+  EpisodeResult res = sim.run(r);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return {wall, res.t_end_s, std::move(res)};
+}
+
+void report(const char* name, Simulator& sim, const EpisodeRequest& r, int reps) {
+  std::vector<Run> runs;
+  for (int i = 0; i < reps; ++i) runs.push_back(timeOne(sim, r));
+  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.wall_s < b.wall_s; });
+  const Run& m = runs[runs.size() / 2];
+  const int n = sim.numStates() + 3;
+  const double per_rhs_us = 1e6 * m.wall_s / static_cast<double>(m.res.rhs_evals);
+  std::printf("%-22s sim %.3f s  wall %.4f s  RTF %.1f  status %s  steps %ld  rhs %ld (of which %ld for %ld DQ Jacobians of n=%d)  ~%.1f us/rhs  clamped %ld\n",
+              name, m.sim_s, m.wall_s, m.sim_s / m.wall_s, toString(m.res.status), m.res.steps,
+              m.res.rhs_evals, m.res.jacobian_evals * n, m.res.jacobian_evals, n, per_rhs_us,
+              m.res.clamped_torque_evals);
+  if (!m.res.reason.empty()) std::printf("  reason: %s\n", m.res.reason.c_str());
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config_file = std::string(PRONK_SIM_SOURCE_DIR) + "/config/default.yaml";
+  std::string plan_file;
+  int reps = 5;
+  double rtol = -1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--config" && i + 1 < argc) config_file = argv[++i];
+    else if (a == "--plan" && i + 1 < argc) plan_file = argv[++i];
+    else if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--rtol" && i + 1 < argc) rtol = std::atof(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: bench_sim [--config FILE] [--plan plan.json] [--reps N] [--rtol R]\n");
+      return 2;
+    }
+  }
+  try {
+    SimConfig cfg = loadSimConfig(config_file);
+    if (rtol > 0) cfg.integrator.rtol = rtol;
+    Simulator sim(cfg);
+    std::printf("bench_sim: config %s, %d states, median of %d\n", config_file.c_str(), sim.numStates(), reps);
+    EpisodeRequest stand;
+    stand.initial = {0.0, 0.321, 0.0, 0.0, 0.0, 0.0};
+    stand.duration_s = 2.0;
+    stand.kp = cfg.kp_default;
+    stand.kd = cfg.kd_default;
+    report("passive standing 2 s", sim, stand, reps);
+
+    const Plan plan = plan_file.empty() ? syntheticPronkPlan() : readPlanFile(plan_file);
+    EpisodeRequest stride = Simulator::requestFromPlan(plan, {75, 100, plan.N}, plan.strideTime() - plan.t[0]);
+    stride.kp = cfg.kp_default;
+    stride.kd = cfg.kd_default;
+    report("open-loop pronk stride", sim, stride, reps);
+    EpisodeRequest stride_nosample = stride;
+    stride_nosample.sample_rate_hz = 0.0;
+    report("  same, no samples", sim, stride_nosample, reps);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_sim: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

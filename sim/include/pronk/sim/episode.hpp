@@ -1,0 +1,269 @@
+// pronk::sim public API (FROZEN: the learner and the DDS node code against it).
+//
+// Full-order plant of the compliant quadruped (Go1 geometry, 2022 inertial set,
+// 12.013 kg) built in Simbody from a URDF and integrated with SUNDIALS CVODE
+// (BDF, dense direct linear solver, difference-quotient Jacobian, root finding
+// for foot touchdown / take-off). See docs/sim.md.
+//
+// Conventions are those of pronk/common/robot_layout.hpp: world x forward,
+// y left, z up; pitch about +y (positive = nose down); joints in Unitree order
+// FR, FL, RR, RL x (hip, thigh, calf). The sagittal state of the 3D robot is
+//   [x, z, pitch, xd, zd, pitch_rate]
+// of the TRUNK ORIGIN (the point midway between the four hip joints, at hip
+// height), pitch = rotation about world +y extracted from the trunk rotation
+// (asin(-R_zx)), pitch_rate = world y component of the trunk angular velocity.
+//
+// Actuation per joint (continuous in time inside the ODE rhs by default):
+//   tau_motor = clamp(kp (q_ref - q) + kd (qd_ref - qd) + tau_ff(t), +-limit)
+//   tau_ff(t) = sagittalToJointTorques(feedforward.evaluate(t))   (robot_layout.hpp)
+// t is the time since the episode start. Passive joint torques (parallel
+// springs around the rest posture, viscous damping, smooth Coulomb friction,
+// compliant joint stops) are added by the plant and are NOT part of tau_motor.
+//
+// Episodes:
+//  * run(req) with req.continue_from empty resets the robot to req.initial
+//    (sagittal state, y = 0, roll = yaw = 0, joints at the rest posture,
+//    joint velocities 0) and simulates req.duration_s seconds.
+//  * Continuous learning (no reset between strides): pass the previous
+//    result's final_full_state as req.continue_from; req.initial is then
+//    ignored. Time restarts at 0 for every episode (feedforward times and
+//    output times are relative to the episode start), the robot state
+//    (position, x included) continues exactly. continue_from can also be
+//    stored and replayed later (it is the complete plant state).
+//  * A Simulator is not thread-safe; use one Simulator per thread. Results are
+//    bit-identical for identical (config, request) on the same binary.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pronk/common/feedforward.hpp"
+#include "pronk/common/plan.hpp"
+#include "pronk/common/robot_layout.hpp"
+
+namespace pronk::sim {
+
+using JointArray = std::array<double, kNumJoints>;
+
+// ---------------------------------------------------------------------------
+// Configuration (YAML: sim/config/default.yaml documents every key).
+// ---------------------------------------------------------------------------
+
+struct JointConfig {
+  /// Parallel spring stiffness per joint (Unitree order). Default: 0 on hips,
+  /// 50 Nm/rad on thighs and calves (thesis simulation value). Presets for the
+  /// real E-Go: thigh 16, calf 6 (sim/config/ego_real.yaml).
+  JointArray spring_k_Nm_per_rad{0, 50, 50, 0, 50, 50, 0, 50, 50, 0, 50, 50};
+  /// Spring rest angles; default the shared rest posture (0, pi/4, -pi/2).
+  JointArray spring_rest_rad{kRestHipRad, kRestThighRad, kRestCalfRad, kRestHipRad, kRestThighRad,
+                             kRestCalfRad, kRestHipRad, kRestThighRad, kRestCalfRad, kRestHipRad,
+                             kRestThighRad, kRestCalfRad};
+  double damping_Nms_per_rad = 0.01;       ///< viscous, all joints (Go1 URDF 0.01)
+  double friction_Nm = 0.0;                ///< smooth Coulomb friction torque, all joints
+  double friction_vel_rad_per_s = 0.05;    ///< tanh regularisation velocity of the friction
+  double stop_stiffness_Nm_per_rad = 500;  ///< compliant joint stops at the limits below
+  double stop_damping_s = 0.05;            ///< Hunt-Crossley style: f = k d (1 + c d_dot)
+  /// Joint limits (Go1 2022 URDF): hip +-1.0472, thigh -0.663..2.967, calf -2.723..-0.838.
+  std::array<double, 3> q_min_rad{-1.0471975512, -0.663225, -2.722714};  ///< hip, thigh, calf
+  std::array<double, 3> q_max_rad{1.0471975512, 2.967060, -0.837758};
+  /// Motor torque limits: hip, thigh, calf (Nm).
+  std::array<double, 3> torque_limit_Nm{23.7, 23.7, 35.55};
+};
+
+struct ContactConfig {
+  double foot_radius_m = 0.02;
+  /// Smooth Hunt-Crossley normal force fn = k d^1.5 (1 + c d_dot), d = penetration.
+  double stiffness_N_per_m1p5 = 2.0e5;
+  double dissipation_s_per_m = 1.0;
+  double friction_mu = 0.8;                  ///< regularised Coulomb friction
+  double friction_vel_mps = 0.01;            ///< friction transition velocity
+};
+
+struct TerrainConfig {
+  enum class Type { kFlat, kRough };
+  Type type = Type::kFlat;
+  std::uint32_t seed = 1;        ///< rough only: seeded height field
+  double amplitude_m = 0.02;     ///< rough only: heights uniform in [-amplitude, +amplitude]
+  double scale_m = 0.2;          ///< rough only: grid spacing of the height field (bicubic)
+  double extent_m = 20.0;        ///< rough only: field covers [-2, extent] x [-extent/2, extent/2]
+};
+
+struct IntegratorConfig {
+  double rtol = 1e-4;
+  double atol_position_m = 1e-5;      ///< base position and joint angles (rad)
+  double atol_quaternion = 1e-5;
+  double atol_velocity = 1e-3;        ///< m/s, rad/s
+  double atol_energy_J = 1e-3;        ///< energy quadratures
+  double max_step_s = 2e-3;
+  int max_steps = 200000;             ///< per episode
+};
+
+struct ControlConfig {
+  /// 0 = continuous-time PD + feedforward inside the ODE (default, cheapest);
+  /// > 0 = zero-order hold at this rate (the integrator stops at every tick).
+  double rate_hz = 0.0;
+};
+
+struct FallConfig {
+  double min_trunk_height_m = 0.08;   ///< trunk origin below this -> fall
+  double max_abs_pitch_rad = 1.2;
+  double max_abs_roll_rad = 1.2;
+};
+
+struct SimConfig {
+  std::string model_file;             ///< URDF; empty = sim/models/ego.urdf (installed path)
+  double gravity_mps2 = 9.81;
+  JointConfig joints;
+  ContactConfig contact;
+  TerrainConfig terrain;
+  IntegratorConfig integrator;
+  ControlConfig control;
+  FallConfig fall;
+  /// Default episode gains (used by CLI/node when the request gives none).
+  JointArray kp_default{};            ///< thesis simulation: 0 (springs only); E-Go HW: 60
+  JointArray kd_default{};
+};
+
+/// Strict YAML loader (unknown/missing keys, bad ranges -> pronk::ConfigError naming the key).
+SimConfig loadSimConfig(const std::string& yaml_file);
+SimConfig simConfigFromYaml(const std::string& yaml_text);
+/// Throws pronk::ConfigError naming the field on invalid values.
+void validateSimConfig(const SimConfig& cfg);
+/// Path of the model shipped with the sources (sim/models/ego.urdf).
+std::string defaultModelFile();
+
+// ---------------------------------------------------------------------------
+// Episodes
+// ---------------------------------------------------------------------------
+
+enum class Status {
+  kOk,                  ///< ran for duration_s
+  kFell,                ///< trunk too low / |pitch| or |roll| over the limit
+  kNonFinite,           ///< NaN/Inf in the state
+  kIntegratorFailure,   ///< CVODE gave up (error test / convergence failures, too much work)
+  kInvalidRequest       ///< request rejected before simulating (reason names the field)
+};
+const char* toString(Status s);
+
+struct EpisodeRequest {
+  SagittalState initial{0.0, 0.35, 0.0, 0.0, 0.0, 0.0};  ///< used when continue_from is empty
+  std::vector<double> continue_from;   ///< a previous EpisodeResult::final_full_state, or empty
+  FeedforwardProfile feedforward;      ///< times relative to the episode start
+  JointArray kp{};                     ///< Nm/rad (default 0 = passive springs only)
+  JointArray kd{};                     ///< Nms/rad
+  JointArray q_ref{kRestHipRad, kRestThighRad, kRestCalfRad, kRestHipRad, kRestThighRad,
+                   kRestCalfRad, kRestHipRad, kRestThighRad, kRestCalfRad, kRestHipRad,
+                   kRestThighRad, kRestCalfRad};
+  JointArray qd_ref{};
+  double duration_s = 0.0;
+  std::vector<double> output_times_s;  ///< ascending, in [0, duration_s]
+  double sample_rate_hz = 500.0;       ///< trajectory samples; 0 = none
+  bool stop_on_fall = true;            ///< false: keep integrating, only flag the fall
+};
+
+struct TrajectorySample {
+  double t_s = 0.0;
+  SagittalState sagittal{};
+  double y_m = 0.0, roll_rad = 0.0, yaw_rad = 0.0;
+  JointArray q{}, qd{}, tau_motor{};
+  std::array<bool, kNumLegs> contact{};        ///< foot penetrating the terrain
+  std::array<double, kNumLegs> foot_force_z_N{};
+};
+
+struct EpisodeResult {
+  Status status = Status::kOk;
+  std::string reason;                          ///< empty when kOk
+  double t_end_s = 0.0;                        ///< simulated time reached
+  std::vector<SagittalState> outputs;          ///< at request.output_times_s (only those reached)
+  std::vector<double> touchdown_times_s;       ///< first foot making contact after all were off
+  std::vector<double> takeoff_times_s;         ///< last foot leaving contact
+  std::vector<std::array<double, 3>> foot_events;  ///< (t_s, leg, +1 touchdown / -1 take-off)
+  std::vector<TrajectorySample> trajectory;    ///< at sample_rate_hz (+ t = 0 and t_end)
+  double energy_J = 0.0;                       ///< sum_j integral |tau_motor_j qd_j| dt
+  double motor_work_J = 0.0;                   ///< sum_j integral tau_motor_j qd_j dt (signed)
+  double passive_work_J = 0.0;                 ///< work of damping, friction, stops, contact (<= 0 mostly)
+  double distance_m = 0.0;                     ///< x(t_end) - x(0)
+  double cot = 0.0;                            ///< energy / (m g distance); 0 if distance <= 0
+  long rhs_evals = 0, jacobian_evals = 0, steps = 0;
+  long clamped_torque_evals = 0;               ///< rhs evaluations in which >= 1 motor torque saturated
+  SagittalState final_state{};
+  std::vector<double> final_full_state;        ///< pass as continue_from for the next stride
+};
+
+/// Command for the streaming / real-time interface (hardware-bridge semantics).
+struct JointCommand {
+  JointArray q_ref{}, qd_ref{}, kp{}, kd{}, tau_ff{};
+};
+
+struct JointStateOut {
+  double t_s = 0.0;
+  JointArray q{}, qd{}, tau_motor{};
+  std::array<double, 7> base_pose{};   ///< x, y, z, qw, qx, qy, qz (world)
+  std::array<double, 6> base_twist{};  ///< world linear (3), world angular (3)
+  SagittalState sagittal{};
+  std::array<bool, kNumLegs> contact{};
+};
+
+class Simulator {
+ public:
+  /// Loads the model and validates the config; throws pronk::ConfigError naming the field.
+  explicit Simulator(const SimConfig& config);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// Reset + run (or continue, see continue_from). Never throws for physics
+  /// failures (status says why); invalid requests give Status::kInvalidRequest.
+  EpisodeResult run(const EpisodeRequest& request);
+
+  // --- streaming use (DDS real-time mode) ---
+  /// Reset to a sagittal state (joints at rest, velocities zero), t = 0.
+  void reset(const SagittalState& initial);
+  /// Reset to a full state (e.g. EpisodeResult::final_full_state).
+  void resetFull(const std::vector<double>& full_state);
+  /// Advance dt_s holding `cmd` (the feedforward of the last setFeedforward is
+  /// added, with times relative to its setFeedforward call). NaN in cmd ->
+  /// std::invalid_argument; out-of-range gains/refs are clamped and counted.
+  /// Returns false on fall / integrator failure (then reset).
+  bool step(double dt_s, const JointCommand& cmd);
+  void setFeedforward(const FeedforwardProfile& profile);
+  JointStateOut currentState() const;
+  std::vector<double> fullState() const;
+  long clampedCommandCount() const;
+
+  // --- model queries ---
+  double totalMass() const;                         ///< kg, from the URDF
+  int numStates() const;                            ///< length of final_full_state
+  /// Hip joint positions in the world for a given sagittal state, joints at rest (FR, FL, RR, RL).
+  std::array<std::array<double, 3>, kNumLegs> hipPositions(const SagittalState& s) const;
+  /// Foot (sphere centre) positions for the given sagittal state and joint angles.
+  std::array<std::array<double, 3>, kNumLegs> footPositions(const SagittalState& s,
+                                                            const JointArray& q) const;
+  /// Mechanical energy (kinetic + gravity + springs + stops) of a full state.
+  double mechanicalEnergy(const std::vector<double>& full_state) const;
+  /// Terrain height at (x, y) (0 for flat ground).
+  double terrainHeight(double x_m, double y_m) const;
+  const SimConfig& config() const;
+
+  /// Build an EpisodeRequest that reproduces a plan open-loop (thesis "without
+  /// learning"): initial = plan.x[0], nominal torques = plan.u on the plan grid
+  /// (ZOH; the plan's h must be uniform), output times = plan.t at `output_nodes`.
+  static EpisodeRequest requestFromPlan(const Plan& plan, const std::vector<int>& output_nodes,
+                                        double duration_s);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Thesis Eq. 29: mean absolute error over all stacked outputs, i.e.
+/// sum over instances i and the 6 outputs k of |Ybar_ik - Y_ik| divided by
+/// m0 = 6 * number of instances (the length of the stacked output vector).
+/// Throws std::invalid_argument if the sizes differ or are zero.
+double meanAbsoluteError(const std::vector<SagittalState>& reference,
+                         const std::vector<SagittalState>& actual);
+
+}  // namespace pronk::sim

@@ -1,0 +1,88 @@
+// Internal: Simbody model of the robot built from a URDF, with one custom
+// force element carrying all joint forces (springs, damping, friction, stops,
+// motors) and the foot-terrain contact. Not part of the public API.
+#pragma once
+
+#include <Simbody.h>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "pronk/common/feedforward.hpp"
+#include "pronk/sim/episode.hpp"
+#include "terrain.hpp"
+
+namespace pronk::sim::detail {
+
+/// Controller inputs read by the force element (owned by the model, set by the driver).
+struct Controls {
+  JointArray kp{}, kd{}, q_ref{}, qd_ref{}, tau_const{};  ///< tau_const: extra constant torque
+  const FeedforwardProfile* feedforward = nullptr;        ///< may be null
+  double ff_time_origin_s = 0.0;                          ///< ff evaluated at t - origin
+  bool zoh = false;                                       ///< use tau_hold instead of the PD law
+  JointArray tau_hold{};
+};
+
+/// Quantities computed in the last force evaluation (power, torques, contact).
+struct ForceReport {
+  JointArray tau_motor{};
+  double p_motor_W = 0.0;        ///< sum tau qd
+  double p_motor_abs_W = 0.0;    ///< sum |tau qd|
+  double p_passive_W = 0.0;      ///< damping + friction + stop dissipation + contact
+  bool any_clamped = false;
+  std::array<double, kNumLegs> gap_m{};      ///< foot sphere clearance above terrain
+  std::array<double, kNumLegs> force_z_N{};
+};
+
+class Model {
+ public:
+  Model(const SimConfig& cfg);
+
+  const SimConfig& cfg() const { return cfg_; }
+  SimTK::MultibodySystem& system() { return system_; }
+  const SimTK::MultibodySystem& system() const { return system_; }
+  const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+  const SimTK::MobilizedBody& trunk() const { return trunk_; }
+  const SimTK::MobilizedBody& jointBody(int i) const { return joints_[i]; }
+  const SimTK::MobilizedBody& footBody(int leg) const { return joints_[jointIndex(leg, kCalf)]; }
+  const SimTK::Vec3& footStation(int leg) const { return foot_station_[leg]; }
+  const Terrain& terrain() const { return *terrain_; }
+  SimTK::State& state() { return state_; }
+  const SimTK::State& state() const { return state_; }
+  double totalMass() const { return total_mass_; }
+
+  Controls& controls() { return controls_; }
+  const Controls& controls() const { return controls_; }
+  ForceReport& report() const { return report_; }
+
+  /// Joint motor torque law (PD + ff, clamped) for time t; counts saturation in report.
+  void motorTorques(double t, const JointArray& q, const JointArray& qd, JointArray& tau,
+                    bool& clamped) const;
+  /// Sets the state to the sagittal pose (joints at spring rest, zero joint velocity).
+  void setSagittal(SimTK::State& s, const SagittalState& x) const;
+  SagittalState sagittal(const SimTK::State& s) const;     ///< needs Stage::Velocity
+  void jointStates(const SimTK::State& s, JointArray& q, JointArray& qd) const;
+  /// Foot clearance (sphere surface above terrain along the normal); needs Stage::Position.
+  double footGap(const SimTK::State& s, int leg) const;
+
+  int qIndex(int joint) const { return q_index_[joint]; }
+  int uIndex(int joint) const { return u_index_[joint]; }
+
+ private:
+  SimConfig cfg_;
+  SimTK::MultibodySystem system_;
+  SimTK::SimbodyMatterSubsystem matter_;
+  SimTK::GeneralForceSubsystem forces_;
+  SimTK::MobilizedBody trunk_;
+  std::array<SimTK::MobilizedBody, kNumJoints> joints_;
+  std::array<SimTK::Vec3, kNumLegs> foot_station_;   ///< foot sphere centre in calf frame
+  std::array<int, kNumJoints> q_index_{}, u_index_{};
+  std::unique_ptr<Terrain> terrain_;
+  SimTK::State state_;
+  double total_mass_ = 0.0;
+  Controls controls_;
+  mutable ForceReport report_;
+};
+
+}  // namespace pronk::sim::detail

@@ -1,0 +1,701 @@
+// CVODE driver for the Simbody plant (see docs/sim.md).
+//
+// ODE state: y = [Simbody Y = (q: 7 free + 12 pins, u: 6 + 12), E_abs, W_motor, W_passive].
+// rhs: the recipe of Simbody's own integrators (set t and Y, realize to
+// Acceleration, read YDot) plus three power quadratures reported by the force
+// element. Root functions: the four foot clearances (touchdown/take-off).
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "model.hpp"
+#include "pronk/common/config.hpp"
+#include "pronk/sim/episode.hpp"
+
+namespace pronk::sim {
+
+using namespace SimTK;
+using detail::Model;
+
+const char* toString(Status s) {
+  switch (s) {
+    case Status::kOk: return "ok";
+    case Status::kFell: return "fell";
+    case Status::kNonFinite: return "non_finite";
+    case Status::kIntegratorFailure: return "integrator_failure";
+    case Status::kInvalidRequest: return "invalid_request";
+  }
+  return "unknown";
+}
+
+namespace {
+constexpr int kNumQuadratures = 3;
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+}  // namespace
+
+struct Simulator::Impl {
+  explicit Impl(const SimConfig& cfg) : model(cfg) {
+    if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+    ny_mb = model.state().getNY();
+    n = ny_mb + kNumQuadratures;
+  }
+  ~Impl() {
+    closeSession();
+    SUNContext_Free(&ctx);
+  }
+
+  Model model;
+  SUNContext ctx = nullptr;
+  int ny_mb = 0, n = 0;
+
+  // --- one CVODE integration session ---
+  void* cv = nullptr;
+  N_Vector y = nullptr;
+  N_Vector atol = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  double t = 0.0;
+  long clamped_evals = 0;
+  bool saw_nonfinite = false;
+  std::string last_error;
+  std::array<bool, kNumLegs> in_contact{};
+
+  // streaming
+  bool stream_open = false;
+  FeedforwardProfile stream_ff;
+  bool stream_has_ff = false;
+  long clamped_commands = 0;
+
+  void closeSession() {
+    if (cv) CVodeFree(&cv);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (y) N_VDestroy(y);
+    if (atol) N_VDestroy(atol);
+    cv = nullptr;
+    LS = nullptr;
+    A = nullptr;
+    y = nullptr;
+    atol = nullptr;
+  }
+
+  static int rhs(realtype t, N_Vector yv, N_Vector ydot, void* ud) {
+    auto* im = static_cast<Impl*>(ud);
+    const double* yp = N_VGetArrayPointer(yv);
+    double* dp = N_VGetArrayPointer(ydot);
+    for (int i = 0; i < im->n; ++i) {
+      if (!std::isfinite(yp[i])) {
+        im->saw_nonfinite = true;
+        return 1;
+      }
+    }
+    try {
+      State& s = im->model.state();
+      s.updTime() = t;
+      Vector& Y = s.updY();
+      for (int i = 0; i < im->ny_mb; ++i) Y[i] = yp[i];
+      im->model.system().realize(s, Stage::Acceleration);
+      const Vector& yd = s.getYDot();
+      for (int i = 0; i < im->ny_mb; ++i) dp[i] = yd[i];
+      const detail::ForceReport& rep = im->model.report();
+      dp[im->ny_mb] = rep.p_motor_abs_W;
+      dp[im->ny_mb + 1] = rep.p_motor_W;
+      dp[im->ny_mb + 2] = rep.p_passive_W;
+      if (rep.any_clamped) ++im->clamped_evals;
+    } catch (const std::exception& e) {
+      im->last_error = e.what();
+      return 1;
+    }
+    for (int i = 0; i < im->n; ++i) {
+      if (!std::isfinite(dp[i])) {
+        im->saw_nonfinite = true;
+        return 1;
+      }
+    }
+    return 0;
+  }
+
+  static int roots(realtype t, N_Vector yv, realtype* g, void* ud) {
+    auto* im = static_cast<Impl*>(ud);
+    const double* yp = N_VGetArrayPointer(yv);
+    try {
+      State& s = im->model.state();
+      s.updTime() = t;
+      Vector& Y = s.updY();
+      for (int i = 0; i < im->ny_mb; ++i) Y[i] = yp[i];
+      im->model.system().realize(s, Stage::Position);
+      for (int leg = 0; leg < kNumLegs; ++leg) g[leg] = im->model.footGap(s, leg);
+    } catch (const std::exception& e) {
+      im->last_error = e.what();
+      return -1;
+    }
+    return 0;
+  }
+
+  static void errHandler(int code, const char* module, const char* function, char* msg, void* ud) {
+    auto* im = static_cast<Impl*>(ud);
+    im->last_error = std::string(function ? function : "") + ": " + (msg ? msg : "");
+  }
+
+  /// Loads Y (Simbody part) into the model state and realizes `stage`.
+  void loadState(const double* yp, double time, Stage stage) {
+    State& s = model.state();
+    s.updTime() = time;
+    Vector& Y = s.updY();
+    for (int i = 0; i < ny_mb; ++i) Y[i] = yp[i];
+    model.system().realize(s, stage);
+  }
+
+  /// Starts a session from the current model state (its Y) at time t0.
+  void openSession(double t0) {
+    closeSession();
+    const IntegratorConfig& ic = model.cfg().integrator;
+    y = N_VNew_Serial(n, ctx);
+    atol = N_VNew_Serial(n, ctx);
+    double* yp = N_VGetArrayPointer(y);
+    double* ap = N_VGetArrayPointer(atol);
+    const Vector& Y = model.state().getY();
+    for (int i = 0; i < ny_mb; ++i) yp[i] = Y[i];
+    for (int i = ny_mb; i < n; ++i) yp[i] = 0.0;
+    const int nq = model.state().getNQ();
+    for (int i = 0; i < n; ++i) {
+      if (i < 4) ap[i] = ic.atol_quaternion;
+      else if (i < nq) ap[i] = ic.atol_position_m;
+      else if (i < ny_mb) ap[i] = ic.atol_velocity;
+      else ap[i] = ic.atol_energy_J;
+    }
+    cv = CVodeCreate(CV_BDF, ctx);
+    CVodeSetErrHandlerFn(cv, &Impl::errHandler, this);
+    CVodeInit(cv, &Impl::rhs, t0, y);
+    CVodeSVtolerances(cv, ic.rtol, atol);
+    CVodeSetUserData(cv, this);
+    A = SUNDenseMatrix(n, n, ctx);
+    LS = SUNLinSol_Dense(y, A, ctx);
+    if (!A || !LS || CVodeSetLinearSolver(cv, LS, A) != CVLS_SUCCESS)
+      throw std::runtime_error("CVODE dense linear solver setup failed");
+    CVodeSetMaxNumSteps(cv, ic.max_steps);
+    CVodeSetMaxStep(cv, ic.max_step_s);
+    CVodeSetInitStep(cv, 1e-5);   // fixed, so outputs do not depend on the sampling grid
+    CVodeSetMaxHnilWarns(cv, -1);
+    CVodeRootInit(cv, kNumLegs, &Impl::roots);
+    CVodeSetNoInactiveRootWarn(cv);
+    t = t0;
+    clamped_evals = 0;
+    saw_nonfinite = false;
+    last_error.clear();
+    loadState(yp, t0, Stage::Position);
+    for (int leg = 0; leg < kNumLegs; ++leg) in_contact[leg] = model.footGap(model.state(), leg) < 0.0;
+  }
+
+  /// Normalises the quaternion of the Free mobilizer in the model state.
+  void normalizeModelState() {
+    model.system().realize(model.state(), Stage::Model);
+    model.matter().normalizeQuaternions(model.state());
+  }
+
+  /// Returns an empty string if the state at the last loadState is acceptable.
+  std::string checkFall(double time) {
+    const FallConfig& fc = model.cfg().fall;
+    const State& s = model.state();
+    const Transform& X = model.trunk().getBodyTransform(s);
+    const Mat33 R = X.R().asMat33();
+    const double z = X.p()[2];
+    const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+    const double roll = std::atan2(R(2, 1), R(2, 2));
+    if (z < fc.min_trunk_height_m)
+      return "trunk height " + fmt(z) + " m below fall.min_trunk_height_m at t = " + fmt(time) + " s";
+    if (std::abs(pitch) > fc.max_abs_pitch_rad)
+      return "|pitch| " + fmt(std::abs(pitch)) + " rad over fall.max_abs_pitch_rad at t = " + fmt(time) + " s";
+    if (std::abs(roll) > fc.max_abs_roll_rad)
+      return "|roll| " + fmt(std::abs(roll)) + " rad over fall.max_abs_roll_rad at t = " + fmt(time) + " s";
+    return {};
+  }
+
+  TrajectorySample sample(double time) {
+    TrajectorySample ts;
+    ts.t_s = time;
+    const double* yp = N_VGetArrayPointer(y);
+    loadState(yp, time, Stage::Dynamics);
+    const State& s = model.state();
+    ts.sagittal = model.sagittal(s);
+    const Transform& X = model.trunk().getBodyTransform(s);
+    const Mat33 R = X.R().asMat33();
+    ts.y_m = X.p()[1];
+    ts.roll_rad = std::atan2(R(2, 1), R(2, 2));
+    ts.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+    model.jointStates(s, ts.q, ts.qd);
+    const detail::ForceReport& rep = model.report();
+    ts.tau_motor = rep.tau_motor;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      ts.contact[leg] = rep.gap_m[leg] < 0.0;
+      ts.foot_force_z_N[leg] = rep.force_z_N[leg];
+    }
+    return ts;
+  }
+
+  /// ZOH: recompute the held torques from the state in `y` at `time`.
+  void updateHold(double time) {
+    const double* yp = N_VGetArrayPointer(y);
+    loadState(yp, time, Stage::Velocity);
+    JointArray q, qd;
+    model.jointStates(model.state(), q, qd);
+    detail::Controls& c = model.controls();
+    c.zoh = false;
+    bool clamped = false;
+    model.motorTorques(time, q, qd, c.tau_hold, clamped);
+    if (clamped) ++clamped_evals;
+    c.zoh = true;
+  }
+
+  EpisodeResult run(const EpisodeRequest& req);
+};
+
+namespace {
+
+std::string validateRequest(const EpisodeRequest& r, int n_states) {
+  auto finite = [](const auto& arr) {
+    for (double v : arr)
+      if (!std::isfinite(v)) return false;
+    return true;
+  };
+  if (!(r.duration_s > 0.0) || !std::isfinite(r.duration_s) || r.duration_s > 1e4)
+    return "duration_s: must be in (0, 1e4]";
+  if (r.continue_from.empty()) {
+    if (!finite(r.initial)) return "initial: not finite";
+  } else {
+    if (static_cast<int>(r.continue_from.size()) != n_states)
+      return "continue_from: expected " + std::to_string(n_states) + " values, got " +
+             std::to_string(r.continue_from.size());
+    if (!finite(r.continue_from)) return "continue_from: not finite";
+  }
+  if (!finite(r.kp)) return "kp: not finite";
+  if (!finite(r.kd)) return "kd: not finite";
+  if (!finite(r.q_ref)) return "q_ref: not finite";
+  if (!finite(r.qd_ref)) return "qd_ref: not finite";
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (r.kp[i] < 0.0 || r.kp[i] > 1e4) return "kp[" + std::to_string(i) + "]: must be in [0, 1e4]";
+    if (r.kd[i] < 0.0 || r.kd[i] > 1e3) return "kd[" + std::to_string(i) + "]: must be in [0, 1e3]";
+  }
+  double prev = 0.0;
+  for (std::size_t i = 0; i < r.output_times_s.size(); ++i) {
+    const double v = r.output_times_s[i];
+    if (!std::isfinite(v) || v < prev || v > r.duration_s + 1e-12)
+      return "output_times_s[" + std::to_string(i) + "]: must be ascending in [0, duration_s]";
+    prev = v;
+  }
+  if (!(r.sample_rate_hz >= 0.0) || r.sample_rate_hz > 1e5) return "sample_rate_hz: must be in [0, 1e5]";
+  try {
+    r.feedforward.validate();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+}  // namespace
+
+EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
+  EpisodeResult res;
+  const std::string bad = validateRequest(req, ny_mb);
+  if (!bad.empty()) {
+    res.status = Status::kInvalidRequest;
+    res.reason = bad;
+    return res;
+  }
+  stream_open = false;
+  State& s = model.state();
+  if (req.continue_from.empty()) {
+    model.setSagittal(s, req.initial);
+  } else {
+    Vector& Y = s.updY();
+    for (int i = 0; i < ny_mb; ++i) Y[i] = req.continue_from[static_cast<std::size_t>(i)];
+  }
+  normalizeModelState();
+  detail::Controls& c = model.controls();
+  c = detail::Controls{};
+  c.kp = req.kp;
+  c.kd = req.kd;
+  c.q_ref = req.q_ref;
+  c.qd_ref = req.qd_ref;
+  c.feedforward = &req.feedforward;
+  c.ff_time_origin_s = 0.0;
+  const double rate = model.cfg().control.rate_hz;
+  openSession(0.0);
+  if (rate > 0.0) {
+    c.zoh = true;
+    updateHold(0.0);
+  }
+
+  const double T = req.duration_s;
+  const double dt_sample = req.sample_rate_hz > 0.0 ? 1.0 / req.sample_rate_hz : 0.0;
+  const double dt_check = dt_sample > 0.0 ? std::min(dt_sample, 2e-3) : 2e-3;
+  const double dt_tick = rate > 0.0 ? 1.0 / rate : 0.0;
+  long k_sample = 0, k_check = 0, k_tick = 0;
+  std::size_t k_out = 0;
+  int n_contact = 0;
+  for (bool b : in_contact) n_contact += b ? 1 : 0;
+
+  loadState(N_VGetArrayPointer(y), 0.0, Stage::Velocity);
+  const double x0 = model.sagittal(s)[0];
+  if (dt_sample > 0.0) {
+    res.trajectory.reserve(static_cast<std::size_t>(T / dt_sample) + 3);
+    res.trajectory.push_back(sample(0.0));
+    k_sample = 1;
+  }
+  std::string fall_reason;
+  double fall_time = -1.0;
+
+  auto nextOf = [&](double dt, long k) { return dt > 0.0 ? std::min(T, dt * static_cast<double>(k)) : T; };
+  CVodeSetStopTime(cv, rate > 0.0 ? std::min(T, dt_tick) : T);
+  if (rate > 0.0) k_tick = 1;
+  k_check = 1;
+
+  // Outputs exactly at t = 0.
+  while (k_out < req.output_times_s.size() && req.output_times_s[k_out] <= 0.0) {
+    loadState(N_VGetArrayPointer(y), 0.0, Stage::Velocity);
+    res.outputs.push_back(model.sagittal(s));
+    ++k_out;
+  }
+
+  int flag = CV_SUCCESS;
+  while (t < T) {
+    double tout = T;
+    if (dt_sample > 0.0) tout = std::min(tout, nextOf(dt_sample, k_sample));
+    tout = std::min(tout, nextOf(dt_check, k_check));
+    if (k_out < req.output_times_s.size()) tout = std::min(tout, req.output_times_s[k_out]);
+    if (rate > 0.0) tout = std::min(tout, nextOf(dt_tick, k_tick));
+    double tret = t;
+    flag = CVode(cv, tout, y, &tret, CV_NORMAL);
+    if (flag < 0) break;
+    t = tret;
+    if (flag == CV_ROOT_RETURN) {
+      int found[kNumLegs] = {0, 0, 0, 0};
+      CVodeGetRootInfo(cv, found);
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        if (found[leg] == 0) continue;
+        const bool touch = found[leg] < 0;
+        if (touch == in_contact[leg]) continue;
+        in_contact[leg] = touch;
+        res.foot_events.push_back({t, static_cast<double>(leg), touch ? 1.0 : -1.0});
+        const int before = n_contact;
+        n_contact += touch ? 1 : -1;
+        if (before == 0 && n_contact > 0) res.touchdown_times_s.push_back(t);
+        if (before > 0 && n_contact == 0) res.takeoff_times_s.push_back(t);
+      }
+      continue;   // same tout again
+    }
+    // Reached tout (CV_SUCCESS or CV_TSTOP_RETURN).
+    if (t >= tout) t = tout;
+    if (rate > 0.0 && t >= nextOf(dt_tick, k_tick)) {
+      ++k_tick;
+      updateHold(t);
+      CVodeSetStopTime(cv, nextOf(dt_tick, k_tick));
+    }
+    while (k_out < req.output_times_s.size() && req.output_times_s[k_out] <= t) {
+      loadState(N_VGetArrayPointer(y), t, Stage::Velocity);
+      res.outputs.push_back(model.sagittal(s));
+      ++k_out;
+    }
+    if (dt_sample > 0.0 && t >= nextOf(dt_sample, k_sample)) {
+      res.trajectory.push_back(sample(t));
+      ++k_sample;
+      if (k_sample * dt_sample > T + 1e-12 && res.trajectory.back().t_s < T) --k_sample;  // keep t_end
+    }
+    if (t >= nextOf(dt_check, k_check)) ++k_check;
+    loadState(N_VGetArrayPointer(y), t, Stage::Velocity);
+    if (fall_time < 0.0) {
+      fall_reason = checkFall(t);
+      if (!fall_reason.empty()) {
+        fall_time = t;
+        if (req.stop_on_fall) break;
+      }
+    }
+  }
+
+  // Finalise.
+  const double* yp = N_VGetArrayPointer(y);
+  res.t_end_s = t;
+  if (flag < 0) {
+    res.status = saw_nonfinite ? Status::kNonFinite : Status::kIntegratorFailure;
+    res.reason = std::string("CVODE flag ") + std::to_string(flag) + " at t = " + fmt(t) + " s" +
+                 (last_error.empty() ? "" : ": " + last_error);
+  } else if (fall_time >= 0.0) {
+    res.status = Status::kFell;
+    res.reason = fall_reason;
+  }
+  bool finite = true;
+  for (int i = 0; i < n; ++i) finite = finite && std::isfinite(yp[i]);
+  if (!finite) {
+    res.status = Status::kNonFinite;
+    if (res.reason.empty()) res.reason = "non-finite state at t = " + fmt(t) + " s";
+  }
+  if (finite) {
+    loadState(yp, t, Stage::Velocity);
+    res.final_state = model.sagittal(s);
+    res.final_full_state.assign(yp, yp + ny_mb);
+    if (dt_sample > 0.0 && (res.trajectory.empty() || res.trajectory.back().t_s < t)) res.trajectory.push_back(sample(t));
+  }
+  res.energy_J = yp[ny_mb];
+  res.motor_work_J = yp[ny_mb + 1];
+  res.passive_work_J = yp[ny_mb + 2];
+  res.distance_m = res.final_state[0] - x0;
+  const double mgd = model.totalMass() * model.cfg().gravity_mps2 * res.distance_m;
+  res.cot = (res.distance_m > 0.0 && mgd > 0.0) ? res.energy_J / mgd : 0.0;
+  long nfe = 0, nje = 0, nfe_ls = 0, nst = 0;
+  CVodeGetNumRhsEvals(cv, &nfe);
+  CVodeGetNumLinRhsEvals(cv, &nfe_ls);
+  CVodeGetNumJacEvals(cv, &nje);
+  CVodeGetNumSteps(cv, &nst);
+  res.rhs_evals = nfe + nfe_ls;
+  res.jacobian_evals = nje;
+  res.steps = nst;
+  res.clamped_torque_evals = clamped_evals;
+  c.feedforward = nullptr;
+  closeSession();
+  return res;
+}
+
+// ---------------------------------------------------------------------------
+
+Simulator::Simulator(const SimConfig& config) {
+  validateSimConfig(config);
+  impl_ = std::make_unique<Impl>(config);
+}
+Simulator::~Simulator() = default;
+
+EpisodeResult Simulator::run(const EpisodeRequest& request) {
+  try {
+    return impl_->run(request);
+  } catch (const std::exception& e) {   // never crash the caller on a physics failure
+    impl_->closeSession();
+    impl_->model.controls().feedforward = nullptr;
+    EpisodeResult res;
+    res.status = Status::kIntegratorFailure;
+    res.reason = std::string("exception: ") + e.what();
+    return res;
+  }
+}
+
+void Simulator::reset(const SagittalState& initial) {
+  for (double v : initial)
+    if (!std::isfinite(v)) throw std::invalid_argument("initial: not finite");
+  impl_->model.setSagittal(impl_->model.state(), initial);
+  impl_->normalizeModelState();
+  detail::Controls& c = impl_->model.controls();
+  c = detail::Controls{};
+  impl_->stream_has_ff = false;
+  impl_->openSession(0.0);
+  impl_->stream_open = true;
+}
+
+void Simulator::resetFull(const std::vector<double>& full) {
+  if (static_cast<int>(full.size()) != impl_->ny_mb)
+    throw std::invalid_argument("full_state: expected " + std::to_string(impl_->ny_mb) + " values");
+  for (double v : full)
+    if (!std::isfinite(v)) throw std::invalid_argument("full_state: not finite");
+  Vector& Y = impl_->model.state().updY();
+  for (int i = 0; i < impl_->ny_mb; ++i) Y[i] = full[static_cast<std::size_t>(i)];
+  impl_->normalizeModelState();
+  impl_->model.controls() = detail::Controls{};
+  impl_->stream_has_ff = false;
+  impl_->openSession(0.0);
+  impl_->stream_open = true;
+}
+
+void Simulator::setFeedforward(const FeedforwardProfile& profile) {
+  profile.validate();
+  impl_->stream_ff = profile;
+  impl_->stream_has_ff = true;
+  impl_->model.controls().feedforward = &impl_->stream_ff;
+  impl_->model.controls().ff_time_origin_s = impl_->t;
+}
+
+bool Simulator::step(double dt_s, const JointCommand& cmd) {
+  Impl& im = *impl_;
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw std::invalid_argument("dt_s: must be > 0");
+  auto check = [](const JointArray& a, const char* name) {
+    for (int i = 0; i < kNumJoints; ++i)
+      if (!std::isfinite(a[i])) throw std::invalid_argument(std::string(name) + "[" + std::to_string(i) + "]: not finite");
+  };
+  check(cmd.q_ref, "q_ref");
+  check(cmd.qd_ref, "qd_ref");
+  check(cmd.kp, "kp");
+  check(cmd.kd, "kd");
+  check(cmd.tau_ff, "tau_ff");
+  if (!im.stream_open) reset(SagittalState{0.0, 0.35, 0.0, 0.0, 0.0, 0.0});
+  detail::Controls& c = im.model.controls();
+  const JointConfig& jc = im.model.cfg().joints;
+  bool clamped = false;
+  auto clampTo = [&clamped](double v, double lo, double hi) {
+    const double r = std::clamp(v, lo, hi);
+    if (r != v) clamped = true;
+    return r;
+  };
+  for (int i = 0; i < kNumJoints; ++i) {
+    const int type = i % kJointsPerLeg;
+    c.q_ref[i] = clampTo(cmd.q_ref[i], jc.q_min_rad[type], jc.q_max_rad[type]);
+    c.qd_ref[i] = clampTo(cmd.qd_ref[i], -30.1, 30.1);
+    c.kp[i] = clampTo(cmd.kp[i], 0.0, 500.0);
+    c.kd[i] = clampTo(cmd.kd[i], 0.0, 50.0);
+    c.tau_const[i] = clampTo(cmd.tau_ff[i], -jc.torque_limit_Nm[type], jc.torque_limit_Nm[type]);
+  }
+  if (clamped) ++im.clamped_commands;
+  const double t_end = im.t + dt_s;
+  CVodeSetStopTime(im.cv, t_end);
+  while (im.t < t_end) {
+    double tret = im.t;
+    const int flag = CVode(im.cv, t_end, im.y, &tret, CV_NORMAL);
+    if (flag < 0) {
+      im.stream_open = false;
+      return false;
+    }
+    im.t = tret;
+    if (flag == CV_ROOT_RETURN) {
+      int found[kNumLegs] = {0, 0, 0, 0};
+      CVodeGetRootInfo(im.cv, found);
+      for (int leg = 0; leg < kNumLegs; ++leg)
+        if (found[leg] != 0) im.in_contact[leg] = found[leg] < 0;
+    }
+  }
+  im.t = t_end;
+  im.loadState(N_VGetArrayPointer(im.y), im.t, Stage::Velocity);
+  if (!im.checkFall(im.t).empty()) {
+    im.stream_open = false;
+    return false;
+  }
+  return true;
+}
+
+JointStateOut Simulator::currentState() const {
+  Impl& im = *impl_;
+  JointStateOut out;
+  if (!im.stream_open) return out;
+  im.loadState(N_VGetArrayPointer(im.y), im.t, Stage::Dynamics);
+  const State& s = im.model.state();
+  out.t_s = im.t;
+  im.model.jointStates(s, out.q, out.qd);
+  out.tau_motor = im.model.report().tau_motor;
+  const Transform& X = im.model.trunk().getBodyTransform(s);
+  const Quaternion qt = X.R().convertRotationToQuaternion();
+  out.base_pose = {X.p()[0], X.p()[1], X.p()[2], qt[0], qt[1], qt[2], qt[3]};
+  const SpatialVec& V = im.model.trunk().getBodyVelocity(s);
+  out.base_twist = {V[1][0], V[1][1], V[1][2], V[0][0], V[0][1], V[0][2]};
+  out.sagittal = im.model.sagittal(s);
+  for (int leg = 0; leg < kNumLegs; ++leg) out.contact[leg] = im.model.report().gap_m[leg] < 0.0;
+  return out;
+}
+
+std::vector<double> Simulator::fullState() const {
+  if (!impl_->stream_open) {
+    const Vector& Y = impl_->model.state().getY();
+    return std::vector<double>(&Y[0], &Y[0] + impl_->ny_mb);
+  }
+  const double* yp = N_VGetArrayPointer(impl_->y);
+  return std::vector<double>(yp, yp + impl_->ny_mb);
+}
+
+long Simulator::clampedCommandCount() const { return impl_->clamped_commands; }
+double Simulator::totalMass() const { return impl_->model.totalMass(); }
+int Simulator::numStates() const { return impl_->ny_mb; }
+const SimConfig& Simulator::config() const { return impl_->model.cfg(); }
+double Simulator::terrainHeight(double x, double y) const { return impl_->model.terrain().height(x, y); }
+
+std::array<std::array<double, 3>, kNumLegs> Simulator::hipPositions(const SagittalState& x) const {
+  Impl& im = *impl_;
+  im.stream_open = false;
+  State& s = im.model.state();
+  im.model.setSagittal(s, x);
+  im.model.system().realize(s, Stage::Position);
+  std::array<std::array<double, 3>, kNumLegs> out{};
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const Vec3 p = im.model.jointBody(jointIndex(leg, kHip)).getBodyOriginLocation(s);
+    out[leg] = {p[0], p[1], p[2]};
+  }
+  return out;
+}
+
+std::array<std::array<double, 3>, kNumLegs> Simulator::footPositions(const SagittalState& x,
+                                                                     const JointArray& q) const {
+  Impl& im = *impl_;
+  im.stream_open = false;
+  State& s = im.model.state();
+  im.model.setSagittal(s, x);
+  for (int i = 0; i < kNumJoints; ++i) s.updQ()[im.model.qIndex(i)] = q[i];
+  im.model.system().realize(s, Stage::Position);
+  std::array<std::array<double, 3>, kNumLegs> out{};
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const Vec3 p = im.model.footBody(leg).findStationLocationInGround(s, im.model.footStation(leg));
+    out[leg] = {p[0], p[1], p[2]};
+  }
+  return out;
+}
+
+double Simulator::mechanicalEnergy(const std::vector<double>& full) const {
+  Impl& im = *impl_;
+  if (static_cast<int>(full.size()) != im.ny_mb) throw std::invalid_argument("full_state: wrong size");
+  im.stream_open = false;
+  State& s = im.model.state();
+  Vector& Y = s.updY();
+  for (int i = 0; i < im.ny_mb; ++i) Y[i] = full[static_cast<std::size_t>(i)];
+  im.model.system().realize(s, Stage::Dynamics);
+  return im.model.system().calcEnergy(s);
+}
+
+EpisodeRequest Simulator::requestFromPlan(const Plan& plan, const std::vector<int>& output_nodes,
+                                          double duration_s) {
+  plan.validate();
+  EpisodeRequest r;
+  r.initial = plan.x.at(0);
+  r.duration_s = duration_s;
+  FeedforwardProfile& ff = r.feedforward;
+  ff.t_touchdown_s = plan.touchdownTime() - plan.t[0];
+  ff.t_takeoff_s = plan.takeoffTime() - plan.t[0];
+  bool uniform = true;
+  for (std::size_t k = 0; k + 1 < plan.t.size(); ++k)
+    uniform = uniform && std::abs((plan.t[k + 1] - plan.t[k]) - plan.h) < 1e-9;
+  if (uniform && plan.h > 0.0) {
+    ff.nominal_dt_s = plan.h;
+    ff.nominal_Nm = plan.u;
+  } else {
+    // Non-uniform grid: resample the ZOH torques on a 0.25 ms grid.
+    const double dt = 2.5e-4;
+    ff.nominal_dt_s = dt;
+    const double T = plan.t.back() - plan.t[0];
+    std::size_t k = 0;
+    for (double tt = 0.5 * dt; tt < T; tt += dt) {
+      while (k + 1 < plan.u.size() && plan.t[k + 1] - plan.t[0] <= tt) ++k;
+      ff.nominal_Nm.push_back(plan.u[k]);
+    }
+  }
+  for (int node : output_nodes) {
+    if (node < 0 || node >= static_cast<int>(plan.t.size()))
+      throw std::invalid_argument("output node " + std::to_string(node) + " outside the plan");
+    const double tt = plan.t[static_cast<std::size_t>(node)] - plan.t[0];
+    if (tt <= duration_s + 1e-12) r.output_times_s.push_back(std::min(tt, duration_s));
+  }
+  return r;
+}
+
+double meanAbsoluteError(const std::vector<SagittalState>& reference, const std::vector<SagittalState>& actual) {
+  if (reference.size() != actual.size() || reference.empty())
+    throw std::invalid_argument("meanAbsoluteError: sizes differ or are zero");
+  double sum = 0.0;
+  for (std::size_t i = 0; i < reference.size(); ++i)
+    for (int k = 0; k < kNumSagittalStates; ++k) sum += std::abs(reference[i][k] - actual[i][k]);
+  return sum / static_cast<double>(reference.size() * kNumSagittalStates);
+}
+
+}  // namespace pronk::sim

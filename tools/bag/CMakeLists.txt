@@ -1,0 +1,39 @@
+# tools/bag: rosbag2 (sqlite3 storage, schema 3, metadata v5) writer/reader,
+# `pronk-bag info`, and the DDS record/replay nodes.
+find_package(SQLite3 REQUIRED)
+
+add_library(pronk_bag
+  src/qos.cpp
+  src/writer.cpp
+  src/reader.cpp)
+add_library(pronk::bag ALIAS pronk_bag)
+target_include_directories(pronk_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pronk_bag PRIVATE SQLite::SQLite3 yaml-cpp pronk::warnings)
+
+add_executable(pronk-bag app/bag_main.cpp)
+target_link_libraries(pronk-bag PRIVATE pronk::bag pronk::warnings)
+
+# DDS nodes: plain Fast DDS 2.9 with a type-agnostic (raw CDR) TopicDataType.
+find_package(fastrtps QUIET)
+if(fastrtps_FOUND)
+  add_library(pronk_bag_dds src/raw_dds.cpp)
+  add_library(pronk::bag_dds ALIAS pronk_bag_dds)
+  target_include_directories(pronk_bag_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(pronk_bag_dds PUBLIC pronk::bag fastrtps PRIVATE pronk::warnings)
+
+  add_executable(pronk-record app/record_main.cpp)
+  target_link_libraries(pronk-record PRIVATE pronk::bag pronk::bag_dds Threads::Threads pronk::warnings)
+  add_executable(pronk-replay app/replay_main.cpp)
+  target_link_libraries(pronk-replay PRIVATE pronk::bag pronk::bag_dds Threads::Threads pronk::warnings)
+endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/CMakeLists.txt)
+  add_subdirectory(test)
+endif()
+
+# docker/compose.yaml validates without a Docker engine (Debian docker-compose 1.29).
+find_program(PRONK_DOCKER_COMPOSE docker-compose)
+if(PRONK_DOCKER_COMPOSE)
+  add_test(NAME pronk_compose_config COMMAND ${CMAKE_SOURCE_DIR}/docker/check_compose.sh)
+  set_tests_properties(pronk_compose_config PROPERTIES TIMEOUT 60)
+endif()

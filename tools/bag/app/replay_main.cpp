@@ -1,0 +1,156 @@
+// pronk-replay: republishes a rosbag2 bag with its recorded timing and QoS
+// (transient local topics as latched writers) so that dashboards and the learner
+// consume a recording as if it were live.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "pronk/bag/raw_dds.hpp"
+#include "pronk/bag/reader.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+int usage(std::ostream& os, int code) {
+  os << "usage: pronk replay BAG [--rate R] [--loop] [--delay S] [--topics TOPIC...]\n"
+        "  --rate R     playback speed factor (default 1.0)\n"
+        "  --loop       start again at the end\n"
+        "  --delay S    wait S seconds after creating the publishers (discovery), default 0.5\n"
+        "  --topics ... only these topics (all remaining arguments)\n";
+  return code;
+}
+
+bool parsePositive(const char* s, double* v) {
+  char* end = nullptr;
+  *v = std::strtod(s, &end);
+  return *end == '\0' && *v >= 0 && *v < 1e9;
+}
+
+// Sleeps until `t` or a stop request.
+void sleepUntil(std::chrono::steady_clock::time_point t) {
+  while (!g_stop) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= t) return;
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(t - now, std::chrono::milliseconds(50)));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path;
+  double rate = 1.0, delay_s = 0.5;
+  bool loop = false;
+  std::set<std::string> topics;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help") return usage(std::cout, 0);
+    if (a == "--rate" || a == "-r") {
+      if (++i >= argc || !parsePositive(argv[i], &rate) || rate <= 0) {
+        std::cerr << "pronk replay: --rate needs a positive number\n";
+        return 2;
+      }
+    } else if (a == "--delay") {
+      if (++i >= argc || !parsePositive(argv[i], &delay_s)) {
+        std::cerr << "pronk replay: --delay needs a number of seconds >= 0\n";
+        return 2;
+      }
+    } else if (a == "--loop" || a == "-l") {
+      loop = true;
+    } else if (a == "--topics") {
+      for (++i; i < argc; ++i) topics.insert(argv[i][0] == '/' ? argv[i] : "/" + std::string(argv[i]));
+      if (topics.empty()) {
+        std::cerr << "pronk replay: --topics needs at least one topic\n";
+        return 2;
+      }
+    } else if (!a.empty() && a[0] == '-') {
+      std::cerr << "pronk replay: unknown option '" << a << "'\n";
+      return usage(std::cerr, 2);
+    } else if (path.empty()) {
+      path = a;
+    } else {
+      std::cerr << "pronk replay: more than one bag given\n";
+      return usage(std::cerr, 2);
+    }
+  }
+  if (path.empty()) {
+    std::cerr << "pronk replay: no bag given\n";
+    return usage(std::cerr, 2);
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+
+  std::unique_ptr<pronk::bag::Reader> reader;
+  try {
+    reader = std::make_unique<pronk::bag::Reader>(path);
+    reader->setTopicFilter(topics);
+  } catch (const std::exception& e) {
+    std::cerr << "pronk replay: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    pronk::bag::RawParticipant participant("/pronk_replay");
+    std::map<std::string, std::unique_ptr<pronk::bag::RawWriter>> writers;
+    for (const auto& t : reader->topics()) {
+      if (!topics.empty() && !topics.count(t.name)) continue;
+      if (t.serialization_format != "cdr") {
+        std::cerr << "pronk replay: skipping " << t.name << " (serialization " << t.serialization_format << ")\n";
+        continue;
+      }
+      pronk::bag::QosProfile q;
+      q.depth = 0;
+      if (!t.offered_qos.empty()) {
+        q = t.offered_qos.front();
+        // Reliable/transient local only if every recorded publisher offered it.
+        for (const auto& o : t.offered_qos) {
+          if (o.reliability == pronk::bag::QosProfile::kBestEffort) q.reliability = o.reliability;
+          if (o.durability != pronk::bag::QosProfile::kTransientLocal) q.durability = pronk::bag::QosProfile::kVolatile;
+        }
+      }
+      if (q.history == pronk::bag::QosProfile::kHistoryUnknown) q.depth = 0;
+      writers[t.name] = participant.createWriter(pronk::bag::rosTopicToDds(t.name),
+                                                 pronk::bag::rosTypeToDds(t.type), q);
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+    uint64_t published = 0;
+    do {
+      reader->rewind();
+      int64_t t0_bag = 0;
+      auto t0_wall = std::chrono::steady_clock::now();
+      bool first = true;
+      while (!g_stop) {
+        auto m = reader->next();
+        if (!m) break;
+        if (first) {
+          t0_bag = m->timestamp_ns;
+          t0_wall = std::chrono::steady_clock::now();
+          first = false;
+        }
+        const double dt_s = 1e-9 * static_cast<double>(m->timestamp_ns - t0_bag) / rate;
+        sleepUntil(t0_wall + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(dt_s)));
+        if (g_stop) break;
+        auto it = writers.find(m->topic);
+        if (it == writers.end()) continue;
+        if (!it->second->write(m->data.data(), m->data.size())) {
+          std::cerr << "pronk replay: write failed on " << m->topic << "\n";
+        }
+        ++published;
+      }
+    } while (loop && !g_stop);
+    for (auto& [n, w] : writers) w->waitForAcknowledgments(2.0);
+    std::cerr << "pronk replay: published " << published << " messages\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "pronk replay: " << e.what() << "\n";
+    return 1;
+  }
+}

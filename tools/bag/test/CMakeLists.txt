@@ -1,0 +1,18 @@
+pronk_add_gtest(pronk_bag_test
+  SOURCES bag_test.cpp
+  LIBS pronk::bag SQLite::SQLite3 yaml-cpp
+  TIMEOUT 60)
+target_compile_definitions(pronk_bag_test PRIVATE PRONK_BAG_EXE="$<TARGET_FILE:pronk-bag>")
+add_dependencies(pronk_bag_test pronk-bag)
+
+# Live DDS record/replay test: one process tree in its own network namespace.
+if(TARGET pronk-record AND TARGET pronk-replay)
+  add_executable(pronk_bag_dds_test dds_record_replay_test.cpp)
+  target_link_libraries(pronk_bag_dds_test PRIVATE pronk::bag pronk::bag_dds GTest::gtest Threads::Threads
+                        pronk::warnings)
+  target_compile_definitions(pronk_bag_dds_test PRIVATE
+    PRONK_RECORD_EXE="$<TARGET_FILE:pronk-record>" PRONK_REPLAY_EXE="$<TARGET_FILE:pronk-replay>")
+  add_dependencies(pronk_bag_dds_test pronk-record pronk-replay)
+  add_test(NAME pronk_bag_dds_test COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:pronk_bag_dds_test>)
+  set_tests_properties(pronk_bag_dds_test PROPERTIES TIMEOUT 90)
+endif()

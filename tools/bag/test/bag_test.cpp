@@ -1,0 +1,333 @@
+// pronk::bag: rosbag2 sqlite3 writer/reader round trip, Humble schema, crash safety.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "pronk/bag/reader.hpp"
+#include "pronk/bag/writer.hpp"
+
+namespace fs = std::filesystem;
+using namespace pronk::bag;
+
+namespace {
+
+fs::path freshDir(const std::string& name) {
+  const fs::path base = fs::temp_directory_path() / ("pronk_bag_test_" + std::to_string(::getpid()));
+  fs::create_directories(base);
+  const fs::path p = base / name;
+  fs::remove_all(p);
+  return p;
+}
+
+std::vector<uint8_t> payload(uint32_t i, size_t extra = 8) {
+  std::vector<uint8_t> v = {0x00, 0x01, 0x00, 0x00};  // CDR_LE encapsulation header
+  for (int b = 0; b < 4; ++b) v.push_back(static_cast<uint8_t>(i >> (8 * b)));
+  for (size_t k = 0; k < extra; ++k) v.push_back(static_cast<uint8_t>(i * 7 + k));
+  return v;
+}
+
+uint32_t indexOf(const std::vector<uint8_t>& v) {
+  return static_cast<uint32_t>(v[4]) | static_cast<uint32_t>(v[5]) << 8 | static_cast<uint32_t>(v[6]) << 16 |
+         static_cast<uint32_t>(v[7]) << 24;
+}
+
+std::vector<std::string> sqlColumn(const std::string& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  std::vector<std::string> out;
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    const auto* t = sqlite3_column_text(st, 0);
+    out.emplace_back(t ? reinterpret_cast<const char*>(t) : "");
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return out;
+}
+
+TopicInfo topic(const std::string& name, int reliability, int durability) {
+  TopicInfo t;
+  t.name = name;
+  t.type = "pronk_msgs/msg/JointState";
+  QosProfile q;
+  q.reliability = reliability;
+  q.durability = durability;
+  t.offered_qos = {q};
+  return t;
+}
+
+}  // namespace
+
+TEST(BagQos, HumbleStringExact) {
+  // The string rosbag2 Humble stores for a default (reliable, volatile) publisher.
+  const std::string expected =
+      "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n"
+      "    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n"
+      "  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n"
+      "  avoid_ros_namespace_conventions: false";
+  EXPECT_EQ(qosProfilesToYaml({QosProfile{}}), expected);
+  const auto back = qosProfilesFromYaml(expected);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_TRUE(back[0] == QosProfile{});
+  EXPECT_TRUE(qosProfilesFromYaml("").empty());
+}
+
+TEST(BagQos, RoundTripAndJazzyStrings) {
+  QosProfile a;
+  a.history = QosProfile::kKeepLast;
+  a.depth = 7;
+  a.reliability = QosProfile::kBestEffort;
+  a.durability = QosProfile::kTransientLocal;
+  a.deadline = RmwDuration::fromSeconds(0.25);
+  QosProfile b;
+  b.liveliness = QosProfile::kManualByTopic;
+  const auto back = qosProfilesFromYaml(qosProfilesToYaml({a, b}));
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_TRUE(back[0] == a);
+  EXPECT_TRUE(back[1] == b);
+  EXPECT_EQ(back[0].deadline.nsec, 250000000);
+  // Jazzy metadata v9 style (string enums).
+  const auto j = qosProfilesFromYaml(
+      "- history: keep_last\n  depth: 1\n  reliability: best_effort\n  durability: transient_local\n"
+      "  liveliness: automatic\n");
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0].history, QosProfile::kKeepLast);
+  EXPECT_EQ(j[0].reliability, QosProfile::kBestEffort);
+  EXPECT_EQ(j[0].durability, QosProfile::kTransientLocal);
+  EXPECT_THROW(qosProfilesFromYaml("- reliability: sometimes\n"), std::runtime_error);
+  EXPECT_THROW(qosProfilesFromYaml("history: 1\n"), std::runtime_error);
+}
+
+TEST(BagSchema, MatchesRosbag2HumbleExactly) {
+  const fs::path dir = freshDir("schema_bag");
+  { Writer w(dir.string()); }
+  const std::string db = (dir / "schema_bag_0.db3").string();
+  ASSERT_TRUE(fs::exists(db));
+  // sqlite_master keeps the CREATE statements as executed (without the ';'); these are the
+  // statements of rosbag2_storage_default_plugins@humble SqliteStorage::initialize().
+  const std::vector<std::string> expected = {
+      "CREATE TABLE schema(schema_version INTEGER PRIMARY KEY,ros_distro TEXT NOT NULL)",
+      "CREATE TABLE metadata(id INTEGER PRIMARY KEY,metadata_version INTEGER NOT NULL,metadata TEXT NOT NULL)",
+      "CREATE TABLE topics(id INTEGER PRIMARY KEY,name TEXT NOT NULL,type TEXT NOT NULL,"
+      "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL)",
+      "CREATE TABLE messages(id INTEGER PRIMARY KEY,topic_id INTEGER NOT NULL,timestamp INTEGER NOT NULL, "
+      "data BLOB NOT NULL)",
+      "CREATE INDEX timestamp_idx ON messages (timestamp ASC)",
+  };
+  EXPECT_EQ(sqlColumn(db, "SELECT sql FROM sqlite_master ORDER BY rowid;"), expected);
+  EXPECT_EQ(sqlColumn(db, "SELECT schema_version || ',' || ros_distro FROM schema;").size(), 1u);
+  EXPECT_EQ(sqlColumn(db, "SELECT schema_version FROM schema;").at(0), "3");
+  EXPECT_EQ(sqlColumn(db, "PRAGMA journal_mode;").at(0), "delete");  // closed bag = one file
+  EXPECT_FALSE(fs::exists(db + "-wal"));
+  // The Humble reader's query must run on it.
+  EXPECT_TRUE(sqlColumn(db,
+                        "SELECT data, timestamp, topics.name FROM messages JOIN topics ON "
+                        "messages.topic_id = topics.id ORDER BY messages.timestamp;")
+                  .empty());
+}
+
+TEST(BagRoundTrip, WriteReadInfoFilterMetadata) {
+  const fs::path dir = freshDir("rt_bag");
+  std::map<std::string, std::vector<std::pair<int64_t, std::vector<uint8_t>>>> sent;
+  {
+    Writer w(dir.string());
+    EXPECT_EQ(w.addTopic(topic("/joint_states", 1, 2)), 1);
+    EXPECT_EQ(w.addTopic(topic("/plan", 1, 1)), 2);
+    EXPECT_EQ(w.addTopic(topic("/plan", 1, 1)), 2);  // idempotent
+    const int64_t t0 = 1700000000000000000LL;
+    for (uint32_t i = 0; i < 500; ++i) {
+      // out-of-order timestamps on purpose: the reader must sort by timestamp
+      const int64_t ts = t0 + static_cast<int64_t>(i) * 1000000 + ((i % 2) ? -500000 : 0);
+      const std::string name = (i % 5 == 0) ? "/plan" : "/joint_states";
+      const auto data = payload(i, i % 13);
+      w.write(name, ts, data);
+      sent[name].emplace_back(ts, data);
+    }
+    EXPECT_THROW(w.write("/nope", t0, payload(0)), std::invalid_argument);
+    EXPECT_THROW(w.write("/plan", t0, std::vector<uint8_t>{0, 1}), std::invalid_argument);
+    EXPECT_EQ(w.messageCount(), 500u);
+  }
+  Reader r(dir.string());
+  ASSERT_EQ(r.topics().size(), 2u);
+  EXPECT_EQ(r.topics()[0].name, "/joint_states");
+  EXPECT_EQ(r.topic("/plan")->offered_qos.at(0).durability, QosProfile::kTransientLocal);
+  const auto all = r.readAll();
+  ASSERT_EQ(all.size(), 500u);
+  for (size_t i = 1; i < all.size(); ++i) ASSERT_LE(all[i - 1].timestamp_ns, all[i].timestamp_ns);
+  std::map<std::string, size_t> seen;
+  for (const auto& m : all) {
+    const auto& [ts, data] = sent[m.topic].at(seen[m.topic]++);  // per-topic order preserved
+    ASSERT_EQ(m.timestamp_ns, ts);
+    ASSERT_EQ(m.data, data);
+  }
+  r.setTopicFilter({"/plan"});
+  size_t n_plan = 0;
+  while (auto m = r.next()) {
+    ASSERT_EQ(m->topic, "/plan");
+    ++n_plan;
+  }
+  EXPECT_EQ(n_plan, 100u);
+  EXPECT_THROW(r.setTopicFilter({"/missing"}), std::invalid_argument);
+
+  const BagSummary s = r.summary();
+  EXPECT_EQ(s.message_count, 500u);
+  EXPECT_EQ(s.schema_version, 3);
+  EXPECT_TRUE(s.has_metadata_yaml);
+  EXPECT_EQ(s.files, std::vector<std::string>{"rt_bag_0.db3"});
+  EXPECT_EQ(s.starting_time_ns, all.front().timestamp_ns);
+  EXPECT_EQ(s.duration_ns, all.back().timestamp_ns - all.front().timestamp_ns);
+  const std::string text = formatSummary(s);
+  EXPECT_NE(text.find("Messages:          500"), std::string::npos) << text;
+  EXPECT_NE(text.find("Topic: /plan | Type: pronk_msgs/msg/JointState | Count: 100 | Serialization Format: cdr"),
+            std::string::npos)
+      << text;
+
+  // metadata.yaml: version 5, QoS as a YAML string with int enums, counts and files.
+  const YAML::Node info = YAML::LoadFile((dir / "metadata.yaml").string())["rosbag2_bagfile_information"];
+  EXPECT_EQ(info["version"].as<int>(), 5);
+  EXPECT_EQ(info["storage_identifier"].as<std::string>(), "sqlite3");
+  EXPECT_EQ(info["message_count"].as<uint64_t>(), 500u);
+  EXPECT_EQ(info["starting_time"]["nanoseconds_since_epoch"].as<int64_t>(), s.starting_time_ns);
+  EXPECT_EQ(info["duration"]["nanoseconds"].as<int64_t>(), s.duration_ns);
+  EXPECT_EQ(info["relative_file_paths"][0].as<std::string>(), "rt_bag_0.db3");
+  EXPECT_EQ(info["files"][0]["path"].as<std::string>(), "rt_bag_0.db3");
+  EXPECT_EQ(info["files"][0]["message_count"].as<uint64_t>(), 500u);
+  EXPECT_EQ(info["compression_format"].as<std::string>(), "");
+  const YAML::Node t1 = info["topics_with_message_count"][1];
+  EXPECT_EQ(t1["message_count"].as<uint64_t>(), 100u);
+  ASSERT_TRUE(t1["topic_metadata"]["offered_qos_profiles"].IsScalar());
+  const auto qos = qosProfilesFromYaml(t1["topic_metadata"]["offered_qos_profiles"].as<std::string>());
+  ASSERT_EQ(qos.size(), 1u);
+  EXPECT_EQ(qos[0].durability, 1);
+  EXPECT_NE(t1["topic_metadata"]["offered_qos_profiles"].as<std::string>().find("durability: 1"),
+            std::string::npos);
+
+  // A lone .db3 (no metadata.yaml) opens too, as in ros2 bag.
+  const fs::path lone = freshDir("lone");
+  fs::create_directories(lone);
+  fs::copy_file(dir / "rt_bag_0.db3", lone / "x_0.db3");
+  Reader r2((lone / "x_0.db3").string());
+  EXPECT_EQ(r2.readAll().size(), 500u);
+  Reader r3(lone.string());
+  EXPECT_FALSE(r3.summary().has_metadata_yaml);
+  EXPECT_EQ(r3.summary().message_count, 500u);
+}
+
+TEST(BagBadInput, ClearErrors) {
+  const fs::path dir = freshDir("bad");
+  fs::create_directories(dir);
+  { std::ofstream(dir / "junk.txt") << "x"; }
+  EXPECT_THROW(Writer w(dir.string()), std::runtime_error);  // not empty
+  EXPECT_THROW(Reader r((dir / "nothing").string()), std::runtime_error);
+  EXPECT_THROW(Reader r(dir.string()), std::runtime_error);  // no .db3
+  { std::ofstream(dir / "fake.db3") << "this is not sqlite"; }
+  EXPECT_THROW(Reader r((dir / "fake.db3").string()), std::runtime_error);
+  WriterOptions o;
+  o.commit_period_s = 0;
+  EXPECT_THROW(Writer w(freshDir("bad2").string(), o), std::invalid_argument);
+}
+
+// A writer process killed with SIGKILL mid-write leaves a bag that opens, passes
+// integrity_check and holds every message committed up to ~1 s before the kill.
+TEST(BagCrash, KillNineLosesAtMostTheLastSecond) {
+  const fs::path dir = freshDir("crash_bag");
+  auto* shared = static_cast<std::atomic<uint64_t>*>(
+      mmap(nullptr, sizeof(std::atomic<uint64_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0));
+  ASSERT_NE(shared, MAP_FAILED);
+  new (shared) std::atomic<uint64_t>(0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    try {
+      Writer w(dir.string());  // default options: commit every 0.5 s / 1000 messages
+      w.addTopic(topic("/joint_states", 1, 2));
+      for (uint32_t i = 0;; ++i) {
+        w.write("/joint_states", Writer::nowNs(), payload(i, 64));
+        shared->store(i + 1);
+        std::this_thread::sleep_for(std::chrono::microseconds(500));  // ~1-2 kHz
+      }
+    } catch (...) {
+      _exit(3);
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  const uint64_t written_1s_before_kill = shared->load();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  const uint64_t written_at_kill = shared->load();
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  ASSERT_GT(written_1s_before_kill, 100u);
+
+  const std::string db = (dir / "crash_bag_0.db3").string();
+  EXPECT_TRUE(fs::exists(db + "-wal"));  // really crashed in WAL mode
+  EXPECT_TRUE(fs::exists(dir / "metadata.yaml"));
+  EXPECT_NO_THROW(YAML::LoadFile((dir / "metadata.yaml").string()));
+  {
+    Reader r(dir.string());
+    const auto all = r.readAll();
+    EXPECT_GE(all.size(), written_1s_before_kill);
+    EXPECT_LE(all.size(), written_at_kill + 1);
+    for (size_t i = 0; i < all.size(); ++i) {
+      ASSERT_EQ(indexOf(all[i].data), i) << "hole in the recovered bag";
+      ASSERT_EQ(all[i].data, payload(static_cast<uint32_t>(i), 64));
+    }
+    EXPECT_EQ(r.summary().message_count, all.size());
+    std::printf("crash: %llu written at kill, %zu recovered, %llu written 1 s before\n",
+                static_cast<unsigned long long>(written_at_kill), all.size(),
+                static_cast<unsigned long long>(written_1s_before_kill));
+  }
+  EXPECT_EQ(sqlColumn(db, "PRAGMA integrity_check;"), std::vector<std::string>{"ok"});
+  munmap(shared, sizeof(std::atomic<uint64_t>));
+}
+
+#ifdef PRONK_BAG_EXE
+TEST(BagCli, InfoAndBadUsage) {
+  const fs::path dir = freshDir("cli_bag");
+  {
+    Writer w(dir.string());
+    w.addTopic(topic("/base_state", 2, 2));
+    for (uint32_t i = 0; i < 42; ++i) w.write("/base_state", 1000 + i, payload(i));
+  }
+  auto run = [](const std::string& cmd, std::string* out) {
+    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+    char buf[512];
+    while (fgets(buf, sizeof buf, p)) *out += buf;
+    return WEXITSTATUS(pclose(p));
+  };
+  std::string out;
+  EXPECT_EQ(run(std::string(PRONK_BAG_EXE) + " info " + dir.string(), &out), 0);
+  EXPECT_NE(out.find("Messages:          42"), std::string::npos) << out;
+  EXPECT_NE(out.find("Topic: /base_state"), std::string::npos) << out;
+  out.clear();
+  EXPECT_EQ(run(std::string(PRONK_BAG_EXE) + " info /nonexistent/bag", &out), 2);
+  out.clear();
+  EXPECT_EQ(run(std::string(PRONK_BAG_EXE) + " frobnicate", &out), 2);
+}
+#endif
+
+namespace {
+// Removes this process's scratch directory after the run.
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(fs::temp_directory_path() / ("pronk_bag_test_" + std::to_string(::getpid())), ec);
+  }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+}  // namespace

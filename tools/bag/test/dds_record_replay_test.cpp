@@ -1,0 +1,290 @@
+// Live DDS test (run inside its own network namespace): pronk-record records
+// traffic from publishers with different QoS, pronk-replay republishes it, and
+// the replayed messages equal the recorded and the published ones byte for byte
+// and in order. A bag whose recorder was killed with SIGKILL opens and replays.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "pronk/bag/raw_dds.hpp"
+#include "pronk/bag/reader.hpp"
+
+namespace fs = std::filesystem;
+using namespace pronk::bag;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const std::string kJointType = "pronk_msgs::msg::dds_::JointState_";
+const std::string kBaseType = "pronk_msgs::msg::dds_::BaseState_";
+const std::string kPlanType = "pronk_msgs::msg::dds_::Plan_";
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("pronk_dds_bag_" + std::to_string(::getpid())) / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+std::vector<uint8_t> payload(uint32_t tag, uint32_t i, size_t n) {
+  std::vector<uint8_t> v = {0x00, 0x01, 0x00, 0x00};
+  for (int b = 0; b < 4; ++b) v.push_back(static_cast<uint8_t>(tag >> (8 * b)));
+  for (int b = 0; b < 4; ++b) v.push_back(static_cast<uint8_t>(i >> (8 * b)));
+  for (size_t k = 0; k < n; ++k) v.push_back(static_cast<uint8_t>(i + 3 * k));
+  return v;
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int waitExit(pid_t pid, double timeout_s) {
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  int status = 0;
+  while (Clock::now() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1000;
+}
+
+template <class F>
+bool waitFor(F cond, double timeout_s) {
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < end) {
+    if (cond()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return cond();
+}
+
+QosProfile qos(int reliability, int durability, int depth = 10) {
+  QosProfile q;
+  q.history = QosProfile::kKeepLast;
+  q.depth = depth;
+  q.reliability = reliability;
+  q.durability = durability;
+  return q;
+}
+
+// Collects what arrives on a topic, with arrival times.
+struct Sink {
+  std::mutex mutex;
+  std::vector<std::vector<uint8_t>> data;
+  std::vector<Clock::time_point> when;
+  RawParticipant::DataCallback callback() {
+    return [this](const uint8_t* d, size_t n) {
+      std::lock_guard<std::mutex> lock(mutex);
+      data.emplace_back(d, d + n);
+      when.push_back(Clock::now());
+    };
+  }
+  size_t size() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return data.size();
+  }
+};
+
+std::map<std::string, std::vector<std::vector<uint8_t>>> byTopic(const std::vector<BagMessage>& msgs) {
+  std::map<std::string, std::vector<std::vector<uint8_t>>> out;
+  for (const auto& m : msgs) out[m.topic].push_back(m.data);
+  return out;
+}
+
+// "" when equal, else a short description of the first difference (no byte dumps).
+std::string diff(const std::vector<std::vector<uint8_t>>& got, const std::vector<std::vector<uint8_t>>& want) {
+  for (size_t i = 0; i < std::min(got.size(), want.size()); ++i) {
+    if (got[i] != want[i]) {
+      size_t b = 0;
+      while (b < std::min(got[i].size(), want[i].size()) && got[i][b] == want[i][b]) ++b;
+      return "message " + std::to_string(i) + " differs (" + std::to_string(got[i].size()) + " vs " +
+             std::to_string(want[i].size()) + " bytes, first at byte " + std::to_string(b) + ")";
+    }
+  }
+  if (got.size() != want.size()) return std::to_string(got.size()) + " messages, expected " + std::to_string(want.size());
+  return "";
+}
+
+// Fast DDS 2.9 pads a DATA payload to a multiple of 4 bytes (zeros, encapsulation
+// options left 0) and the receiver sees the padded length, as rmw_fastrtps and
+// thus rosbag2 do. CDR readers ignore the trailing bytes.
+std::vector<std::vector<uint8_t>> aligned4(std::vector<std::vector<uint8_t>> v) {
+  for (auto& m : v) m.resize((m.size() + 3) / 4 * 4, 0);
+  return v;
+}
+
+}  // namespace
+
+TEST(BagDds, RecordReplayMessageByMessage) {
+  const fs::path bag = scratch("live_bag");
+  std::vector<std::vector<uint8_t>> sent_joint, sent_base;
+  const auto plan_msg = payload(3, 0, 300);
+  {
+    RawParticipant pub("/test_publisher");
+    auto joint = pub.createWriter("rt/joint_states", kJointType, qos(QosProfile::kReliable, QosProfile::kVolatile));
+    auto base = pub.createWriter("rt/base_state", kBaseType, qos(QosProfile::kBestEffort, QosProfile::kVolatile));
+    auto plan = pub.createWriter("rt/plan", kPlanType, qos(QosProfile::kReliable, QosProfile::kTransientLocal, 1));
+    ASSERT_TRUE(plan->write(plan_msg.data(), plan_msg.size()));  // latched, before the recorder exists
+
+    const pid_t rec = spawn({PRONK_RECORD_EXE, "-o", bag.string()});
+    ASSERT_TRUE(waitFor([&] { return joint->matchedSubscribers() > 0 && base->matchedSubscribers() > 0 &&
+                                     plan->matchedSubscribers() > 0; },
+                        10.0))
+        << "recorder did not subscribe";
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    for (uint32_t i = 0; i < 200; ++i) {
+      sent_joint.push_back(payload(1, i, 100 + i % 50));
+      ASSERT_TRUE(joint->write(sent_joint.back().data(), sent_joint.back().size()));
+      if (i % 2 == 0) {
+        sent_base.push_back(payload(2, i, 60));
+        base->write(sent_base.back().data(), sent_base.back().size());
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    }
+    joint->waitForAcknowledgments(2.0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    kill(rec, SIGINT);
+    ASSERT_EQ(waitExit(rec, 10.0), 0) << "recorder did not exit cleanly on SIGINT";
+  }
+
+  Reader reader(bag.string());
+  const auto recorded = reader.readAll();
+  auto rec = byTopic(recorded);
+  EXPECT_EQ(diff(rec["/joint_states"], aligned4(sent_joint)), "");  // reliable: every message, in order
+  ASSERT_EQ(rec["/plan"].size(), 1u);           // the latched sample, from the writer's history
+  EXPECT_TRUE(rec["/plan"][0] == plan_msg);
+  // Best effort on loopback: in order, nothing invented; allow rare drops.
+  ASSERT_GE(rec["/base_state"].size(), sent_base.size() * 9 / 10);
+  EXPECT_TRUE(std::includes(sent_base.begin(), sent_base.end(), rec["/base_state"].begin(),
+                            rec["/base_state"].end(),
+                            [](const auto& a, const auto& b) { return a[8] + 256 * a[9] < b[8] + 256 * b[9]; }));
+  ASSERT_NE(reader.topic("/plan"), nullptr);
+  EXPECT_EQ(reader.topic("/plan")->type, "pronk_msgs/msg/Plan");
+  EXPECT_EQ(reader.topic("/plan")->offered_qos.at(0).durability, QosProfile::kTransientLocal);
+  EXPECT_EQ(reader.topic("/base_state")->offered_qos.at(0).reliability, QosProfile::kBestEffort);
+  EXPECT_EQ(reader.topic("/joint_states")->offered_qos.at(0).reliability, QosProfile::kReliable);
+
+  // Replay at twice the speed into fresh subscribers.
+  Sink joint_sink, base_sink, plan_sink;
+  RawParticipant sub("/test_subscriber");
+  auto r1 = sub.createReader("rt/joint_states", kJointType, qos(QosProfile::kReliable, QosProfile::kVolatile),
+                             joint_sink.callback());
+  auto r2 = sub.createReader("rt/base_state", kBaseType, qos(QosProfile::kBestEffort, QosProfile::kVolatile),
+                             base_sink.callback());
+  auto r3 = sub.createReader("rt/plan", kPlanType, qos(QosProfile::kReliable, QosProfile::kTransientLocal),
+                             plan_sink.callback());
+  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--rate", "2", "--delay", "1.0"});
+  ASSERT_EQ(waitExit(play, 20.0), 0);
+  waitFor([&] { return joint_sink.size() >= rec["/joint_states"].size(); }, 3.0);
+  {
+    std::lock_guard<std::mutex> lock(joint_sink.mutex);
+    EXPECT_EQ(diff(joint_sink.data, rec["/joint_states"]), "");
+    // Recorded timing, scaled by the rate.
+    const auto& j = reader.readAll();
+    int64_t t_first = 0, t_last = 0;
+    for (const auto& m : j) {
+      if (m.topic != "/joint_states") continue;
+      if (!t_first) t_first = m.timestamp_ns;
+      t_last = m.timestamp_ns;
+    }
+    const double bag_span_s = 1e-9 * static_cast<double>(t_last - t_first);
+    const double play_span_s =
+        std::chrono::duration<double>(joint_sink.when.back() - joint_sink.when.front()).count();
+    EXPECT_GT(bag_span_s, 0.5);
+    EXPECT_NEAR(play_span_s, bag_span_s / 2.0, 0.25 * bag_span_s / 2.0 + 0.05);
+  }
+  {
+    std::lock_guard<std::mutex> lock(plan_sink.mutex);
+    ASSERT_EQ(plan_sink.data.size(), 1u);
+    EXPECT_TRUE(plan_sink.data[0] == plan_msg);
+  }
+  EXPECT_GE(base_sink.size(), rec["/base_state"].size() * 9 / 10);
+
+  // Only the listed topics.
+  Sink only_plan;
+  auto r4 = sub.createReader("rt/plan", kPlanType, qos(QosProfile::kReliable, QosProfile::kVolatile),
+                             only_plan.callback());
+  const size_t joints_before = joint_sink.size();
+  const pid_t play2 = spawn({PRONK_REPLAY_EXE, bag.string(), "--delay", "0.8", "--topics", "/plan"});
+  ASSERT_EQ(waitExit(play2, 20.0), 0);
+  EXPECT_TRUE(waitFor([&] { return only_plan.size() == 1; }, 2.0));
+  EXPECT_EQ(joint_sink.size(), joints_before);
+}
+
+TEST(BagDds, CrashedRecordingOpensAndReplays) {
+  const fs::path bag = scratch("crash_bag");
+  std::atomic<bool> stop{false};
+  std::atomic<uint32_t> count{0};
+  {
+    RawParticipant pub("/test_publisher");
+    auto joint = pub.createWriter("rt/joint_states", kJointType, qos(QosProfile::kReliable, QosProfile::kVolatile));
+    const pid_t rec = spawn({PRONK_RECORD_EXE, "-o", bag.string(), "/joint_states"});
+    ASSERT_TRUE(waitFor([&] { return joint->matchedSubscribers() > 0; }, 10.0));
+    std::thread t([&] {
+      for (uint32_t i = 0; !stop; ++i) {
+        const auto p = payload(1, i, 200);
+        joint->write(p.data(), p.size());
+        count = i + 1;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    const uint32_t sent_1s_before_kill = count;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    kill(rec, SIGKILL);
+    EXPECT_EQ(waitExit(rec, 5.0), -SIGKILL);
+    stop = true;
+    t.join();
+
+    Reader reader(bag.string());
+    const auto msgs = reader.readAll();
+    ASSERT_GE(msgs.size(), sent_1s_before_kill) << "lost more than the last second";
+    for (size_t i = 0; i < msgs.size(); ++i) ASSERT_TRUE(msgs[i].data == payload(1, static_cast<uint32_t>(i), 200)) << i;
+  }
+
+  Reader reader(bag.string());
+  const auto recorded = byTopic(reader.readAll())["/joint_states"];
+  Sink sink;
+  RawParticipant sub("/test_subscriber");
+  auto r = sub.createReader("rt/joint_states", kJointType, qos(QosProfile::kReliable, QosProfile::kVolatile),
+                            sink.callback());
+  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--rate", "4", "--delay", "1.0"});
+  ASSERT_EQ(waitExit(play, 20.0), 0);
+  waitFor([&] { return sink.size() >= recorded.size(); }, 3.0);
+  std::lock_guard<std::mutex> lock(sink.mutex);
+  EXPECT_EQ(diff(sink.data, recorded), "");
+}
+
+TEST(BagDds, BadArgumentsExitWithCode2) {
+  EXPECT_EQ(waitExit(spawn({PRONK_RECORD_EXE, "--bogus"}), 5.0), 2);
+  EXPECT_EQ(waitExit(spawn({PRONK_RECORD_EXE, "--duration", "-1"}), 5.0), 2);
+  EXPECT_EQ(waitExit(spawn({PRONK_REPLAY_EXE}), 5.0), 2);
+  EXPECT_EQ(waitExit(spawn({PRONK_REPLAY_EXE, "/nonexistent/bag"}), 5.0), 2);
+  EXPECT_EQ(waitExit(spawn({PRONK_REPLAY_EXE, "x", "--rate", "0"}), 5.0), 2);
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  const int rc = RUN_ALL_TESTS();
+  std::error_code ec;
+  fs::remove_all(fs::temp_directory_path() / ("pronk_dds_bag_" + std::to_string(::getpid())), ec);
+  return rc;
+}

@@ -1,0 +1,148 @@
+// Test fixture for the dashboard test: publishes synthetic pronk_msgs traffic
+// (joint states, base state, stride results, learning status, a latched plan)
+// with the generated types, so the dashboard can be checked without the sim.
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "pronk/bag/raw_dds.hpp"
+#include "pronk/msgs/all.hpp"
+
+using namespace pronk::bag;
+
+namespace {
+
+template <class PubSub, class Msg>
+std::vector<uint8_t> serialize(Msg& msg) {
+  PubSub type;
+  eprosima::fastrtps::rtps::SerializedPayload_t p(type.getSerializedSizeProvider(&msg)());
+  if (!type.serialize(&msg, &p)) throw std::runtime_error("serialize failed");
+  return std::vector<uint8_t>(p.data, p.data + p.length);
+}
+
+QosProfile qos(int reliability, int durability) {
+  QosProfile q;
+  q.history = QosProfile::kKeepLast;
+  q.depth = 10;
+  q.reliability = reliability;
+  q.durability = durability;
+  return q;
+}
+
+template <class M>
+void stamp(M& m, double t) {
+  m.stamp().sec(static_cast<int32_t>(std::floor(t)));
+  m.stamp().nanosec(static_cast<uint32_t>((t - std::floor(t)) * 1e9));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double duration_s = argc > 1 ? std::atof(argv[1]) : 10.0;
+  RawParticipant p("/dashboard_test_publisher");
+  auto w_joint = p.createWriter("rt/joint_states", "pronk_msgs::msg::dds_::JointState_",
+                                qos(QosProfile::kBestEffort, QosProfile::kVolatile));
+  auto w_base = p.createWriter("rt/base_state", "pronk_msgs::msg::dds_::BaseState_",
+                               qos(QosProfile::kBestEffort, QosProfile::kVolatile));
+  auto w_stride = p.createWriter("rt/stride_result", "pronk_msgs::msg::dds_::StrideResult_",
+                                 qos(QosProfile::kReliable, QosProfile::kVolatile));
+  auto w_status = p.createWriter("rt/learning_status", "pronk_msgs::msg::dds_::LearningStatus_",
+                                 qos(QosProfile::kReliable, QosProfile::kVolatile));
+  auto w_plan = p.createWriter("rt/plan", "pronk_msgs::msg::dds_::Plan_",
+                               qos(QosProfile::kReliable, QosProfile::kTransientLocal));
+
+  // Reference: a hop of 0.4 m at 0.8 m/s with a 5 cm apex rise.
+  const int n = 40;
+  auto ref = [](double t, double* x, double* z) {
+    *x = 0.8 * t;
+    *z = 0.30 + 0.05 * std::sin(M_PI * std::fmod(t, 0.5) / 0.5);
+  };
+  pronk_msgs::msg::Plan plan;
+  plan.format("pronk.plan/1");
+  plan.case_name("elastic");
+  plan.n_nodes(n);
+  plan.h_s(0.5 / n);
+  for (int k = 0; k <= n; ++k) {
+    const double t = 0.5 * k / n;
+    double x, z;
+    ref(t, &x, &z);
+    plan.t_s().push_back(t);
+    for (double v : {x, z, 0.0, 0.8, 0.0, 0.0}) plan.x().push_back(v);
+  }
+  plan.cot(0.42);
+  const auto plan_cdr = serialize<pronk_msgs::msg::PlanPubSubType>(plan);
+  w_plan->write(plan_cdr.data(), plan_cdr.size());
+
+  const auto t0 = std::chrono::steady_clock::now();
+  uint64_t seq = 0;
+  uint32_t iteration = 0;
+  double next_stride = 0.5;
+  for (;;) {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (t > duration_s) break;
+    pronk_msgs::msg::JointState js;
+    stamp(js, t);
+    js.seq(seq);
+    for (int j = 0; j < 12; ++j) {
+      js.position()[j] = 0.8 * std::sin(2 * M_PI * 2 * t + j);
+      js.effort()[j] = 10.0 * std::sin(2 * M_PI * 2 * t + 0.3 * j);
+      js.spring_torque()[j] = -6.0 * std::sin(2 * M_PI * 2 * t + 0.3 * j + 0.5);
+    }
+    const auto js_cdr = serialize<pronk_msgs::msg::JointStatePubSubType>(js);
+    w_joint->write(js_cdr.data(), js_cdr.size());
+
+    pronk_msgs::msg::BaseState bs;
+    stamp(bs, t);
+    double x, z;
+    ref(std::fmod(t, 0.5), &x, &z);
+    bs.sagittal_state()[0] = x + 0.02 * std::sin(7 * t);
+    bs.sagittal_state()[1] = z - 0.01;
+    bs.position()[0] = bs.sagittal_state()[0];
+    bs.position()[2] = bs.sagittal_state()[1];
+    const auto bs_cdr = serialize<pronk_msgs::msg::BaseStatePubSubType>(bs);
+    w_base->write(bs_cdr.data(), bs_cdr.size());
+
+    if (t >= next_stride) {
+      next_stride += 0.5;
+      ++iteration;
+      const double err = 0.05 / iteration;
+      pronk_msgs::msg::StrideResult sr;
+      stamp(sr, t);
+      sr.iteration(iteration);
+      sr.profile_id(iteration);
+      for (int k = 0; k < 10; ++k) {
+        const double tk = 0.05 * k;
+        double rx, rz;
+        ref(tk, &rx, &rz);
+        sr.output_times_s().push_back(tk);
+        for (double v : {rx + err, rz - err, 0.0, 0.8, 0.0, 0.0}) sr.outputs().push_back(v);
+        for (double v : {rx, rz, 0.0, 0.8, 0.0, 0.0}) sr.reference().push_back(v);
+      }
+      sr.mae(err);
+      sr.cot(0.4 + 0.1 / iteration);
+      const auto sr_cdr = serialize<pronk_msgs::msg::StrideResultPubSubType>(sr);
+      w_stride->write(sr_cdr.data(), sr_cdr.size());
+
+      pronk_msgs::msg::LearningStatus ls;
+      stamp(ls, t);
+      ls.mode("episodic");
+      ls.state(pronk_msgs::msg::LearningStatus_Constants::STATE_RUNNING);
+      ls.iteration(iteration);
+      ls.max_iterations(150);
+      ls.mae(err);
+      ls.best_mae(err);
+      ls.cot(sr.cot());
+      ls.message("test publisher");
+      const auto ls_cdr = serialize<pronk_msgs::msg::LearningStatusPubSubType>(ls);
+      w_status->write(ls_cdr.data(), ls_cdr.size());
+    }
+    ++seq;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return 0;
+}
