@@ -41,3 +41,23 @@ add_test(NAME hw_bridge_vmtest
           $<TARGET_FILE:pronk-can-emulator> $<TARGET_FILE:pronk-hw-vmcheck>
           ${CMAKE_CURRENT_SOURCE_DIR}/config/vcan_4bus.yaml)
 set_tests_properties(hw_bridge_vmtest PROPERTIES TIMEOUT 240 LABELS "slow;vm")
+
+# Phase 2: the DDS node (needs the runtime and messages).
+if(TARGET pronk::runtime)
+  add_library(pronk_hw_bridge_node src/hw_bridge_node.cpp)
+  target_link_libraries(pronk_hw_bridge_node PUBLIC pronk::hw_bridge pronk::runtime PRIVATE pronk::warnings)
+  add_executable(pronk-hw-bridge src/hw_bridge_main.cpp)
+  target_link_libraries(pronk-hw-bridge PRIVATE pronk_hw_bridge_node pronk::warnings)
+  add_executable(test_hw_bridge_dds test/test_hw_bridge_dds.cpp)
+  target_link_libraries(test_hw_bridge_dds PRIVATE pronk_hw_bridge_node GTest::gtest GTest::gtest_main pronk::warnings)
+  target_compile_definitions(test_hw_bridge_dds PRIVATE PRONK_HW_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  add_test(NAME hw_bridge_dds COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_hw_bridge_dds>)
+  set_tests_properties(hw_bridge_dds PROPERTIES TIMEOUT 120)
+endif()
+
+# Hardware-in-the-loop against the pronk::sim plant (when the sim component is built).
+if(TARGET pronk::sim)
+  add_library(pronk_hw_bridge_sim src/sim_plant.cpp)
+  target_link_libraries(pronk_hw_bridge_sim PUBLIC pronk::hw_bridge pronk::sim PRIVATE pronk::warnings)
+  pronk_add_gtest(test_hw_bridge_sim SOURCES test/test_hw_bridge_sim.cpp LIBS pronk_hw_bridge_sim TIMEOUT 300)
+endif()

@@ -29,6 +29,8 @@ PACKAGES=(
   qemu-system-x86 busybox-static cpio kmod
   # containers check
   podman runc debootstrap docker-compose
+  # hardware-bridge VM test: decompress .ko.xz modules of newer Debian kernels
+  xz-utils
 )
 
 missing=()

@@ -28,7 +28,7 @@ target_compile_options(pronk_sim PRIVATE -UNDEBUG -Wno-deprecated-declarations -
 
 add_executable(pronk-sim tools/pronk_sim_cli.cpp)
 target_link_libraries(pronk-sim PRIVATE pronk::sim pronk::warnings)
-install(PROGRAMS tools/plot_sim.py DESTINATION share/pronk/sim)
+target_compile_definitions(pronk-sim PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(bench_sim bench/bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE pronk::sim pronk::warnings)
@@ -39,7 +39,7 @@ target_link_libraries(sim_convergence PRIVATE pronk::sim pronk::warnings)
 target_compile_definitions(sim_convergence PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 pronk_add_gtest(test_sim
-  SOURCES test/test_sim_model.cpp test/test_sim_physics.cpp test/test_sim_api.cpp
+  SOURCES test/scratch_tmp.cpp test/test_sim_model.cpp test/test_sim_physics.cpp test/test_sim_api.cpp
   LIBS pronk::sim
   TIMEOUT 300)
 target_compile_definitions(test_sim PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -107,7 +107,9 @@ Bridge::Bridge(const BridgeConfig& config, CanTransport* transport)
 }
 
 bool Bridge::setJointCommand(const JointCommand& cmd, int64_t stamp_ns) {
-  bool ok = finiteAll(cmd.q_rad) && finiteAll(cmd.qd_rad_s) && finiteAll(cmd.kp_Nm_per_rad) &&
+  bool ok = (cmd.mode == CommandMode::kPd || cmd.mode == CommandMode::kDamping ||
+             cmd.mode == CommandMode::kPassive) &&
+            finiteAll(cmd.q_rad) && finiteAll(cmd.qd_rad_s) && finiteAll(cmd.kp_Nm_per_rad) &&
             finiteAll(cmd.kd_Nms_per_rad) && finiteAll(cmd.tau_Nm);
   for (int j = 0; ok && j < kNumJoints; ++j) {
     const JointCalibration& c = config_.joints[j];
@@ -273,7 +275,6 @@ void Bridge::takeInputs() {
       std::swap(active_.ff, mailbox_.ff);
       active_.ff_start_ns = mailbox_.ff_start_ns;
       active_.ff_end_s = mailbox_.ff_end_s;
-      active_.command_stamp_ns = std::max(active_.command_stamp_ns, mailbox_.ff_start_ns);
       ++diag_.feedforward_accepted;
     }
   }
@@ -457,7 +458,12 @@ void Bridge::sendCommands(int64_t now) {
       }
     }
     double q = q_meas, qd = 0.0, kp = 0.0, kd = config_.damping_kd_Nms_per_rad, tau = 0.0;
-    if (mode_ == BridgeMode::kRunning) {
+    const CommandMode cmode = cmd_fresh ? active_.command.mode : CommandMode::kPd;
+    if (mode_ == BridgeMode::kRunning && cmode == CommandMode::kPassive) {
+      kd = 0.0;  // zero torque requested
+    } else if (mode_ == BridgeMode::kRunning && cmode == CommandMode::kDamping) {
+      // damping requested by the caller: same frame as damping mode
+    } else if (mode_ == BridgeMode::kRunning) {
       if (cmd_fresh) {
         q = active_.command.q_rad[j];
         qd = active_.command.qd_rad_s[j];

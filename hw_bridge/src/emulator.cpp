@@ -52,6 +52,21 @@ double ActuatorEmulator::uniform() {
   return double((rng_ * 2685821657736338717ULL) >> 11) * (1.0 / 9007199254740992.0);
 }
 
+void ActuatorEmulator::setMeasured(int i, double p_rad, double v_rad_s, double tau_Nm) {
+  p_true_[i] = p_rad;
+  states_[i].p_rad = p_rad - zero_offset_[i];
+  states_[i].v_rad_s = v_rad_s;
+  states_[i].tau_Nm = tau_Nm;
+}
+
+bool ActuatorEmulator::effectiveCommand(int i, can::MitCommand* cmd) const {
+  const EmulatedMotorState& S = states_[i];
+  const MotorFaults& F = faults_[i];
+  const bool active = S.motor_mode && !S.timed_out && !F.silent && F.error_code == 0;
+  *cmd = active ? S.command : can::MitCommand{};
+  return active;
+}
+
 void ActuatorEmulator::integrate(int i, double dt) {
   const EmulatedMotorParams& P = params_[i];
   EmulatedMotorState& S = states_[i];
@@ -148,7 +163,7 @@ void ActuatorEmulator::step(int64_t now_ns) {
         S.timed_out = true;
         S.command = can::MitCommand{};  // zero_commands(): limp
       }
-      integrate(i, double(h) * 1e-9);
+      if (!params_[i].external_dynamics) integrate(i, double(h) * 1e-9);
     }
   }
   RxFrame rx[64];

@@ -545,3 +545,25 @@ TEST(Bridge, ConfigValidation) {
   VirtualCanNetwork net;
   EXPECT_THROW(Bridge(defaultBridgeConfig(4), net.createEndpoint()), std::invalid_argument);
 }
+
+TEST(Bridge, CommandModesPassiveAndDamping) {
+  BridgeConfig c = quickConfig();
+  c.spring.enabled = true;
+  Rig r(c);
+  r.enable();
+  JointCommand cmd = r.hold(30.0, 1.0);
+  cmd.mode = CommandMode::kPassive;
+  r.run(cmd, 5);
+  EXPECT_EQ(r.bridge->mode(), BridgeMode::kRunning);
+  for (int j = 0; j < kNumJoints; ++j) {
+    EXPECT_DOUBLE_EQ(r.bridge->lastMotorCommand(j).kp_Nm_per_rad, 0.0);
+    EXPECT_DOUBLE_EQ(r.bridge->lastMotorCommand(j).kd_Nms_per_rad, 0.0);
+    EXPECT_DOUBLE_EQ(r.bridge->lastMotorCommand(j).t_ff_Nm, 0.0);
+  }
+  cmd.mode = CommandMode::kDamping;
+  r.run(cmd, 5);
+  EXPECT_DOUBLE_EQ(r.bridge->lastMotorCommand(1).kp_Nm_per_rad, 0.0);
+  EXPECT_NEAR(r.bridge->lastMotorCommand(1).kd_Nms_per_rad, 1.0, 1e-12);
+  cmd.mode = static_cast<CommandMode>(7);
+  EXPECT_FALSE(r.bridge->setJointCommand(cmd, r.t));
+}

@@ -203,9 +203,9 @@ LiftedModel obtainModel(const Args& a, const FilcProblem& problem, const sim::Si
 }
 
 void printConvergence(const ConvergenceReport& c) {
-  std::printf("convergence: rho(I - L W H) = %.6f (%s), ||I - L W H||_2 = %.4f, cond(H) = %.3g\n",
-              c.spectral_radius, c.converges() ? "< 1: converges" : ">= 1: NOT guaranteed", c.max_singular_value,
-              c.h_condition);
+  std::printf("convergence: rho(I - L W H) = %.9f = 1 - %.3g (%s), ||I - L W H||_2 = %.6f, cond(H) = %.3g\n",
+              c.spectral_radius, 1.0 - c.spectral_radius, c.converges() ? "< 1: converges" : ">= 1: NOT guaranteed",
+              c.max_singular_value, c.h_condition);
 }
 
 int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::SimConfig& sim_cfg) {

@@ -25,6 +25,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <condition_variable>
 #include <cstdlib>
@@ -563,11 +564,14 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
   fdds::Topic* topic = nullptr;
   fdds::DataReader* reader = nullptr;
   uint64_t handler_id = 0;
+  std::atomic<bool> enabled{false};
   std::function<void()> on_listener;  // when callbacks run directly on the listener thread
   mutable std::mutex mutex;
   mutable std::condition_variable cv;
   int matched = 0;
   uint64_t data_events = 0;
+
+  std::mutex listener_mutex;  // held while a listener-thread callback runs
 
   void on_data_available(fdds::DataReader*) override {
     {
@@ -575,6 +579,8 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
       ++data_events;
     }
     cv.notify_all();
+    std::lock_guard<std::mutex> guard(listener_mutex);
+    if (!enabled.load()) return;  // enable() dispatches whatever arrived before
     if (on_listener) {
       on_listener();
     } else if (handler_id != 0) {
@@ -612,11 +618,26 @@ ReaderBase::ReaderBase(std::shared_ptr<NodeImpl> node, const std::string& dds_to
     if (impl_->handler_id != 0) impl_->node->removeHandler(impl_->handler_id);
     throw std::runtime_error("cannot create reader on " + dds_topic);
   }
-  // Samples that arrived before the listener saw them (transient local) are picked up here.
-  if (impl_->handler_id != 0) impl_->node->notify(impl_->handler_id);
+}
+
+void ReaderBase::disable() {
+  std::lock_guard<std::mutex> guard(impl_->listener_mutex);
+  impl_->enabled.store(false);
+}
+
+void ReaderBase::enable() {
+  std::lock_guard<std::mutex> guard(impl_->listener_mutex);
+  impl_->enabled.store(true);
+  // Samples that arrived before (e.g. transient local history) are dispatched now.
+  if (impl_->on_listener) {
+    impl_->on_listener();
+  } else if (impl_->handler_id != 0) {
+    impl_->node->notify(impl_->handler_id);
+  }
 }
 
 ReaderBase::~ReaderBase() {
+  disable();
   impl_->reader->set_listener(nullptr);
   if (impl_->handler_id != 0) impl_->node->removeHandler(impl_->handler_id);
   impl_->node->subscriber->delete_datareader(impl_->reader);
@@ -717,9 +738,11 @@ ClientCore::ClientCore(std::shared_ptr<NodeImpl> node, const std::string& fq_nam
   impl_->reader = std::make_unique<ReaderBase>(impl_->node, serviceReplyToDds(fq_name), res_type,
                                                Qos::Services(), false, [raw] { raw->onReply(); },
                                                /*on_listener_thread=*/true);
+  impl_->reader->enable();
 }
 
 ClientCore::~ClientCore() {
+  impl_->reader->disable();  // waits for an in-flight onReply
   impl_->reader.reset();
   impl_->writer.reset();
   std::lock_guard<std::mutex> lock(impl_->mutex);
@@ -849,6 +872,7 @@ GenericSubscription::GenericSubscription(const Node& node, const std::string& to
   if (cb_) on_data = [this] { dispatch(); };
   reader_ = std::make_unique<detail::ReaderBase>(node_, dds_topic, type_.get(), qos, true,
                                                  std::move(on_data));
+  reader_->enable();
 }
 
 GenericSubscription::~GenericSubscription() { reader_.reset(); }

@@ -4,6 +4,7 @@
 //   bench_sim [--config FILE] [--plan plan.json] [--reps N]
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -17,15 +18,17 @@ using namespace pronk::sim;
 
 namespace {
 struct Run {
-  double wall_s, sim_s;
+  double wall_s, cpu_s, sim_s;
   EpisodeResult res;
 };
 
 Run timeOne(Simulator& sim, const EpisodeRequest& r) {
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   EpisodeResult res = sim.run(r);
+  const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return {wall, res.t_end_s, std::move(res)};
+  return {wall, cpu, res.t_end_s, std::move(res)};
 }
 
 void report(const char* name, Simulator& sim, const EpisodeRequest& r, int reps) {
@@ -35,8 +38,8 @@ void report(const char* name, Simulator& sim, const EpisodeRequest& r, int reps)
   const Run& m = runs[runs.size() / 2];
   const int n = sim.numStates() + 3;
   const double per_rhs_us = 1e6 * m.wall_s / static_cast<double>(m.res.rhs_evals);
-  std::printf("%-22s sim %.3f s  wall %.4f s  RTF %.1f  status %s  steps %ld  rhs %ld (of which %ld for %ld DQ Jacobians of n=%d)  ~%.1f us/rhs  clamped %ld\n",
-              name, m.sim_s, m.wall_s, m.sim_s / m.wall_s, toString(m.res.status), m.res.steps,
+  std::printf("%-22s sim %.3f s  wall %.4f s  RTF %.1f (CPU-time RTF %.1f)  status %s  steps %ld  rhs %ld (of which %ld for %ld DQ Jacobians of n=%d)  ~%.1f us/rhs  clamped %ld\n",
+              name, m.sim_s, m.wall_s, m.sim_s / m.wall_s, m.sim_s / std::max(m.cpu_s, 1e-9), toString(m.res.status), m.res.steps,
               m.res.rhs_evals, m.res.jacobian_evals * n, m.res.jacobian_evals, n, per_rhs_us,
               m.res.clamped_torque_evals);
   if (!m.res.reason.empty()) std::printf("  reason: %s\n", m.res.reason.c_str());
@@ -47,21 +50,23 @@ int main(int argc, char** argv) {
   std::string config_file = std::string(PRONK_SIM_SOURCE_DIR) + "/config/default.yaml";
   std::string plan_file;
   int reps = 5;
-  double rtol = -1;
+  double rtol = -1, max_step = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--config" && i + 1 < argc) config_file = argv[++i];
     else if (a == "--plan" && i + 1 < argc) plan_file = argv[++i];
     else if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
     else if (a == "--rtol" && i + 1 < argc) rtol = std::atof(argv[++i]);
+    else if (a == "--max-step" && i + 1 < argc) max_step = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_sim [--config FILE] [--plan plan.json] [--reps N] [--rtol R]\n");
+      std::fprintf(stderr, "usage: bench_sim [--config FILE] [--plan plan.json] [--reps N] [--rtol R] [--max-step S]\n");
       return 2;
     }
   }
   try {
     SimConfig cfg = loadSimConfig(config_file);
     if (rtol > 0) cfg.integrator.rtol = rtol;
+    if (max_step > 0) cfg.integrator.max_step_s = max_step;
     Simulator sim(cfg);
     std::printf("bench_sim: config %s, %d states, median of %d\n", config_file.c_str(), sim.numStates(), reps);
     EpisodeRequest stand;

@@ -21,14 +21,15 @@ inline Plan syntheticPronkPlan(double stride_s = 0.4, double z0_m = 0.36, double
     p.t.push_back(t);
     // A nominal reference: ballistic apex-to-apex shape (only used for MAE).
     const double phase = t / stride_s;
-    p.x.push_back({xd0_mps * t, z0_m - 0.04 * std::sin(M_PI * phase), 0.0, xd0_mps,
-                   -0.04 * M_PI / stride_s * std::cos(M_PI * phase), 0.0});
+    // apex (zd = 0) at both ends, 4 cm lower in mid-stance
+    p.x.push_back({xd0_mps * t, z0_m - 0.02 * (1.0 - std::cos(2.0 * M_PI * phase)), 0.0, xd0_mps,
+                   -0.02 * 2.0 * M_PI / stride_s * std::sin(2.0 * M_PI * phase), 0.0});
     p.joint_angles.emplace_back(std::nullopt);
   }
   for (int k = 0; k < p.N; ++k) {
     const bool stance = k >= p.n_td && k < p.n_to;
     // sagittal [hind_thigh, hind_calf, front_thigh, front_calf]: extend the legs in stance
-    p.u.push_back(stance ? SagittalInput{-6.0, 14.0, -6.0, 14.0} : SagittalInput{0, 0, 0, 0});
+    p.u.push_back(stance ? SagittalInput{-3.0, 10.0, -3.0, 10.0} : SagittalInput{0, 0, 0, 0});
   }
   p.solver.status = "synthetic";
   return p;

@@ -7,7 +7,7 @@ joints:                        # Unitree order FR, FL, RR, RL x (hip, thigh, cal
   spring_k_Nm_per_rad: [0, 50, 50, 0, 50, 50, 0, 50, 50, 0, 50, 50]
   spring_rest_rad: [0, 0.7853981633974483, -1.5707963267948966, 0, 0.7853981633974483, -1.5707963267948966,
                     0, 0.7853981633974483, -1.5707963267948966, 0, 0.7853981633974483, -1.5707963267948966]
-  damping_Nms_per_rad: 0.01
+  damping_Nms_per_rad: 0.1 
   friction_Nm: 0.0
   friction_vel_rad_per_s: 0.05
   stop_stiffness_Nm_per_rad: 500
@@ -18,7 +18,7 @@ joints:                        # Unitree order FR, FL, RR, RL x (hip, thigh, cal
 contact:
   foot_radius_m: 0.02
   stiffness_N_per_m1p5: 2.0e5  # Hunt-Crossley fn = k d^1.5 (1 + c d_dot)
-  dissipation_s_per_m: 1.0
+  dissipation_s_per_m: 2.0
   friction_mu: 0.8
   friction_vel_mps: 0.01
 terrain:

@@ -269,6 +269,9 @@ Model::Model(const SimConfig& cfg)
   for (int i = 0; i < kNumJoints; ++i) {
     q_index_[i] = joints_[i].getFirstQIndex(state_);
     u_index_[i] = joints_[i].getFirstUIndex(state_);
+    // Documented full-state layout (episode.hpp): joint i at q[7 + i], u[6 + i].
+    if (q_index_[i] != 7 + i || u_index_[i] != 6 + i)
+      throw ConfigError("model_file: joints must form a tree of 12 pins below the trunk in Unitree order");
   }
 }
 

@@ -202,7 +202,7 @@ struct Simulator::Impl {
 
   /// Normalises the quaternion of the Free mobilizer in the model state.
   void normalizeModelState() {
-    model.system().realize(model.state(), Stage::Model);
+    model.system().realize(model.state(), Stage::Time);
     model.matter().normalizeQuaternions(model.state());
   }
 
@@ -371,6 +371,7 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
   }
 
   int flag = CV_SUCCESS;
+  const bool reinit_on_contact = getenv("PRONK_REINIT") != nullptr;
   while (t < T) {
     double tout = T;
     if (dt_sample > 0.0) tout = std::min(tout, nextOf(dt_sample, k_sample));
@@ -378,8 +379,13 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
     if (k_out < req.output_times_s.size()) tout = std::min(tout, req.output_times_s[k_out]);
     if (rate > 0.0) tout = std::min(tout, nextOf(dt_tick, k_tick));
     double tret = t;
-    flag = CVode(cv, tout, y, &tret, CV_NORMAL);
-    if (flag < 0) break;
+    if (tout > t) {
+      flag = CVode(cv, tout, y, &tret, CV_NORMAL);
+      if (flag < 0) break;
+    } else {
+      flag = CV_SUCCESS;   // several targets at the same instant
+      tret = tout;
+    }
     t = tret;
     if (flag == CV_ROOT_RETURN) {
       int found[kNumLegs] = {0, 0, 0, 0};
@@ -394,6 +400,10 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
         n_contact += touch ? 1 : -1;
         if (before == 0 && n_contact > 0) res.touchdown_times_s.push_back(t);
         if (before > 0 && n_contact == 0) res.takeoff_times_s.push_back(t);
+      }
+      if (reinit_on_contact) {
+        CVodeReInit(cv, t, y);
+        CVodeSetStopTime(cv, rate > 0.0 ? nextOf(dt_tick, k_tick) : T);
       }
       continue;   // same tout again
     }
@@ -412,7 +422,6 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
     if (dt_sample > 0.0 && t >= nextOf(dt_sample, k_sample)) {
       res.trajectory.push_back(sample(t));
       ++k_sample;
-      if (k_sample * dt_sample > T + 1e-12 && res.trajectory.back().t_s < T) --k_sample;  // keep t_end
     }
     if (t >= nextOf(dt_check, k_check)) ++k_check;
     loadState(N_VGetArrayPointer(y), t, Stage::Velocity);
@@ -446,7 +455,7 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
     loadState(yp, t, Stage::Velocity);
     res.final_state = model.sagittal(s);
     res.final_full_state.assign(yp, yp + ny_mb);
-    if (dt_sample > 0.0 && (res.trajectory.empty() || res.trajectory.back().t_s < t)) res.trajectory.push_back(sample(t));
+    if (dt_sample > 0.0 && (res.trajectory.empty() || res.trajectory.back().t_s < t - 1e-9)) res.trajectory.push_back(sample(t));
   }
   res.energy_J = yp[ny_mb];
   res.motor_work_J = yp[ny_mb + 1];

@@ -1,0 +1,116 @@
+// Episode API boundary checks and the pronk-sim CLI.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "test_util.hpp"
+
+namespace pronk::sim {
+namespace {
+using testing::defaultConfig;
+
+TEST(SimApi, InvalidRequestsNameTheField) {
+  Simulator sim(defaultConfig());
+  EpisodeRequest r;
+  r.duration_s = 0.1;
+  r.kp[3] = std::numeric_limits<double>::quiet_NaN();
+  EpisodeResult res = sim.run(r);
+  EXPECT_EQ(res.status, Status::kInvalidRequest);
+  EXPECT_NE(res.reason.find("kp"), std::string::npos);
+  r = EpisodeRequest{};
+  r.duration_s = -1;
+  EXPECT_NE(sim.run(r).reason.find("duration_s"), std::string::npos);
+  r = EpisodeRequest{};
+  r.duration_s = 0.1;
+  r.continue_from = {1.0, 2.0};
+  EXPECT_NE(sim.run(r).reason.find("continue_from"), std::string::npos);
+  r = EpisodeRequest{};
+  r.duration_s = 0.1;
+  r.output_times_s = {0.05, 0.02};
+  EXPECT_NE(sim.run(r).reason.find("output_times_s"), std::string::npos);
+  r = EpisodeRequest{};
+  r.duration_s = 0.1;
+  r.feedforward.means_s = {0.1};
+  EXPECT_NE(sim.run(r).reason.find("feedforward.weights"), std::string::npos);
+}
+
+TEST(SimApi, StreamingRejectsNanAndClampsOutOfRange) {
+  Simulator sim(defaultConfig());
+  sim.reset({0.0, 0.321, 0.0, 0.0, 0.0, 0.0});
+  JointCommand cmd;
+  cmd.q_ref = testing::restPosture();
+  cmd.kp.fill(60.0);
+  cmd.kd.fill(1.0);
+  for (int k = 0; k < 20; ++k) ASSERT_TRUE(sim.step(0.002, cmd));
+  EXPECT_EQ(sim.clampedCommandCount(), 0);
+  JointCommand bad = cmd;
+  bad.tau_ff[4] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(sim.step(0.002, bad), std::invalid_argument);
+  JointCommand big = cmd;
+  big.tau_ff[2] = 1e6;   // far over the 35.55 Nm calf limit
+  big.q_ref[1] = 10.0;   // outside the thigh range
+  ASSERT_TRUE(sim.step(0.002, big));
+  EXPECT_EQ(sim.clampedCommandCount(), 1);
+  const JointStateOut st = sim.currentState();
+  EXPECT_NEAR(st.t_s, 0.042, 1e-12);
+  EXPECT_LE(std::abs(st.tau_motor[2]), 35.55 + 1e-12);
+  EXPECT_EQ(static_cast<int>(sim.fullState().size()), sim.numStates());
+}
+
+TEST(SimApi, MeanAbsoluteErrorIsThesisEq29) {
+  std::vector<SagittalState> a(2), b(2);
+  b[0][1] = 0.6;
+  b[1][5] = -1.2;
+  EXPECT_NEAR(meanAbsoluteError(a, b), 1.8 / 12.0, 1e-15);
+  EXPECT_THROW(meanAbsoluteError(a, {}), std::invalid_argument);
+}
+
+int runCli(const std::string& args, const std::string& log) {
+  const std::string cmd = std::string(PRONK_SIM_CLI) + " " + args + " > " + log + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string readAll(const std::string& path) {
+  std::ifstream f(path);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+TEST(SimCli, StandAndPlanWriteOutputs) {
+  const std::string dir = ::testing::TempDir() + "/pronk_sim_cli";
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(runCli("--stand --duration 0.3 --no-plot --out " + dir + "/stand", dir + ".log1"), 0) << readAll(dir + ".log1");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/stand/trajectory.csv"));
+  const std::string plan_file = ::testing::TempDir() + "/synthetic_plan.json";
+  writePlanFile(syntheticPronkPlan(), plan_file);
+  ASSERT_EQ(runCli("--plan " + plan_file + " --duration 0.4 --out " + dir + "/plan", dir + ".log2"), 0)
+      << readAll(dir + ".log2");
+  const auto summary = nlohmann::json::parse(readAll(dir + "/plan/summary.json"));
+  EXPECT_EQ(summary["status"], "ok");
+  EXPECT_GT(summary["mae"].get<double>(), 0.0);
+  EXPECT_GT(summary["cot"].get<double>(), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/plan/outputs.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/plan/sim.png"));
+}
+
+TEST(SimCli, BadInputExitsTwoNamingTheField) {
+  const std::string log = ::testing::TempDir() + "/pronk_sim_bad.log";
+  EXPECT_EQ(runCli("--stand --duration -3 --out /tmp/x", log), 2);
+  EXPECT_NE(readAll(log).find("--duration"), std::string::npos);
+  const std::string cfg = ::testing::TempDir() + "/bad_sim.yaml";
+  std::string y = readAll(PRONK_SIM_SOURCE_DIR "/config/default.yaml");
+  y.replace(y.find("friction_mu: 0.8"), 16, "friction_mu: 9.0");
+  std::ofstream(cfg) << y;
+  EXPECT_EQ(runCli("--config " + cfg + " --stand --duration 0.1 --out /tmp/x", log), 2);
+  EXPECT_NE(readAll(log).find("contact.friction_mu"), std::string::npos) << readAll(log);
+  EXPECT_EQ(runCli("--plan /nonexistent.json --duration 0.1 --out /tmp/x", log), 2);
+  EXPECT_EQ(runCli("--stand --bogus --duration 0.1 --out /tmp/x", log), 2);
+}
+
+}  // namespace
+}  // namespace pronk::sim

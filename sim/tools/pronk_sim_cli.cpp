@@ -1,2 +1,209 @@
-// placeholder replaced below
-int main() { return 0; }
+// pronk-sim: run the full-order plant from the command line.
+//   pronk-sim --config FILE.yaml --plan plan.json --duration S --out DIR [--nodes 75,100,150] [--no-plot]
+//       feeds the plan's torques open-loop (FeedforwardProfile nominal part, ZOH on the plan
+//       grid) plus the config's default PD (hips held) into the 3D robot, starting from the
+//       plan's apex state (thesis "without learning" case).
+//   pronk-sim [--config FILE.yaml] --stand --duration S --out DIR [--no-plot]
+//       passive standing from the rest posture (z = 0.321 m: feet just touching).
+// Writes DIR/trajectory.csv, DIR/outputs.csv, DIR/summary.json, DIR/sim.png.
+// Exit codes: 0 ok, 1 simulation failed (fall / integrator), 2 bad input.
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "pronk/common/config.hpp"
+#include "pronk/sim/episode.hpp"
+
+#ifndef PRONK_SIM_SOURCE_DIR
+#define PRONK_SIM_SOURCE_DIR "sim"
+#endif
+
+using namespace pronk;
+using namespace pronk::sim;
+
+namespace {
+
+[[noreturn]] void usage(const std::string& msg) {
+  std::cerr << "pronk-sim: " << msg << "\n"
+            << "usage: pronk-sim [--config FILE.yaml] (--plan plan.json | --stand) --duration S --out DIR\n"
+            << "                 [--nodes 75,100,150] [--no-plot]\n";
+  std::exit(2);
+}
+
+double parseDouble(const std::string& key, const std::string& v) {
+  try {
+    std::size_t pos = 0;
+    const double d = std::stod(v, &pos);
+    if (pos != v.size() || !std::isfinite(d)) throw std::invalid_argument("x");
+    return d;
+  } catch (...) {
+    usage(key + ": not a number: '" + v + "'");
+  }
+}
+
+void writeTrajectory(const std::string& path, const EpisodeResult& r) {
+  std::ofstream f(path);
+  f.precision(10);
+  f << "t_s,x_m,z_m,pitch_rad,xd_mps,zd_mps,pitch_rate_radps,y_m,roll_rad,yaw_rad";
+  for (const auto& n : jointNames()) f << ",q_" << n;
+  for (const auto& n : jointNames()) f << ",qd_" << n;
+  for (const auto& n : jointNames()) f << ",tau_" << n;
+  for (const char* l : {"FR", "FL", "RR", "RL"}) f << ",contact_" << l;
+  for (const char* l : {"FR", "FL", "RR", "RL"}) f << ",fz_" << l << "_N";
+  f << "\n";
+  for (const auto& s : r.trajectory) {
+    f << s.t_s;
+    for (double v : s.sagittal) f << "," << v;
+    f << "," << s.y_m << "," << s.roll_rad << "," << s.yaw_rad;
+    for (double v : s.q) f << "," << v;
+    for (double v : s.qd) f << "," << v;
+    for (double v : s.tau_motor) f << "," << v;
+    for (bool c : s.contact) f << "," << (c ? 1 : 0);
+    for (double v : s.foot_force_z_N) f << "," << v;
+    f << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config_file = std::string(PRONK_SIM_SOURCE_DIR) + "/config/default.yaml";
+  std::string plan_file, out_dir, nodes_arg = "75,100,150";
+  double duration = -1.0;
+  bool stand = false, plot = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const std::string& key) -> std::string {
+      if (i + 1 >= argc) usage(key + ": missing value");
+      return argv[++i];
+    };
+    if (a == "--config") config_file = value(a);
+    else if (a == "--plan") plan_file = value(a);
+    else if (a == "--duration") duration = parseDouble("--duration", value(a));
+    else if (a == "--out") out_dir = value(a);
+    else if (a == "--nodes") nodes_arg = value(a);
+    else if (a == "--stand") stand = true;
+    else if (a == "--no-plot") plot = false;
+    else if (a == "--help" || a == "-h") usage("help");
+    else usage("unknown argument '" + a + "'");
+  }
+  if (stand == !plan_file.empty()) usage("give exactly one of --plan or --stand");
+  if (!(duration > 0.0) || duration > 3600.0) usage("--duration: must be in (0, 3600] s");
+  if (out_dir.empty()) usage("--out: missing");
+
+  SimConfig cfg;
+  Plan plan;
+  try {
+    cfg = loadSimConfig(config_file);
+  } catch (const std::exception& e) {
+    std::cerr << "pronk-sim: --config " << config_file << ": " << e.what() << "\n";
+    return 2;
+  }
+  std::vector<int> nodes;
+  EpisodeRequest req;
+  try {
+    if (stand) {
+      req.initial = {0.0, 0.321, 0.0, 0.0, 0.0, 0.0};
+      req.duration_s = duration;
+    } else {
+      plan = readPlanFile(plan_file);
+      std::stringstream ss(nodes_arg);
+      std::string tok;
+      while (std::getline(ss, tok, ',')) {
+        const double v = parseDouble("--nodes", tok);
+        if (v < 0 || v > plan.N || v != std::floor(v)) usage("--nodes: node " + tok + " outside [0, N]");
+        nodes.push_back(static_cast<int>(v));
+      }
+      req = Simulator::requestFromPlan(plan, nodes, duration);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "pronk-sim: --plan " << plan_file << ": " << e.what() << "\n";
+    return 2;
+  }
+  req.kp = cfg.kp_default;
+  req.kd = cfg.kd_default;
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    std::cerr << "pronk-sim: --out " << out_dir << ": " << ec.message() << "\n";
+    return 2;
+  }
+  EpisodeResult res;
+  double wall = 0.0, mass = 0.0;
+  try {
+    Simulator sim(cfg);
+    mass = sim.totalMass();
+    const auto t0 = std::chrono::steady_clock::now();
+    res = sim.run(req);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } catch (const std::exception& e) {
+    std::cerr << "pronk-sim: " << e.what() << "\n";
+    return 2;
+  }
+  if (res.status == Status::kInvalidRequest) {
+    std::cerr << "pronk-sim: invalid request: " << res.reason << "\n";
+    return 2;
+  }
+  writeTrajectory(out_dir + "/trajectory.csv", res);
+
+  nlohmann::json summary;
+  summary["status"] = toString(res.status);
+  summary["reason"] = res.reason;
+  summary["mode"] = stand ? "stand" : "plan";
+  summary["config"] = config_file;
+  summary["mass_kg"] = mass;
+  summary["t_end_s"] = res.t_end_s;
+  summary["energy_J"] = res.energy_J;
+  summary["motor_work_J"] = res.motor_work_J;
+  summary["passive_work_J"] = res.passive_work_J;
+  summary["distance_m"] = res.distance_m;
+  summary["cot"] = res.cot;
+  summary["touchdown_times_s"] = res.touchdown_times_s;
+  summary["takeoff_times_s"] = res.takeoff_times_s;
+  summary["rhs_evals"] = res.rhs_evals;
+  summary["jacobian_evals"] = res.jacobian_evals;
+  summary["steps"] = res.steps;
+  summary["clamped_torque_evals"] = res.clamped_torque_evals;
+  summary["wall_s"] = wall;
+  summary["real_time_factor"] = wall > 0 ? res.t_end_s / wall : 0.0;
+  {
+    std::ofstream f(out_dir + "/outputs.csv");
+    f.precision(10);
+    f << "node,t_s,x_m,z_m,pitch_rad,xd_mps,zd_mps,pitch_rate_radps,"
+         "plan_x_m,plan_z_m,plan_pitch_rad,plan_xd_mps,plan_zd_mps,plan_pitch_rate_radps\n";
+    std::vector<SagittalState> ref;
+    for (std::size_t i = 0; i < res.outputs.size() && !stand; ++i) {
+      const int node = nodes[i];
+      SagittalState planned = plan.x[static_cast<std::size_t>(node)];
+      ref.push_back(planned);
+      f << node << "," << req.output_times_s[i];
+      for (double v : res.outputs[i]) f << "," << v;
+      for (double v : planned) f << "," << v;
+      f << "\n";
+    }
+    if (!stand) {
+      summary["plan_cot"] = plan.cot;
+      summary["output_nodes"] = nodes;
+      if (!ref.empty() && ref.size() == nodes.size()) summary["mae"] = meanAbsoluteError(ref, res.outputs);
+      else summary["mae"] = nullptr;   // episode ended before all instances
+    }
+  }
+  std::ofstream(out_dir + "/summary.json") << summary.dump(2) << "\n";
+  std::cout << summary.dump(2) << "\n";
+
+  if (plot) {
+    const std::string script = std::string(PRONK_SIM_SOURCE_DIR) + "/tools/plot_sim.py";
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out_dir + "'" +
+                            (stand ? std::string() : " '" + plan_file + "'");
+    if (std::system(cmd.c_str()) != 0) std::cerr << "pronk-sim: warning: plotting failed (" << cmd << ")\n";
+  }
+  return res.status == Status::kOk ? 0 : 1;
+}

@@ -37,3 +37,7 @@ if(PRONK_DOCKER_COMPOSE)
   add_test(NAME pronk_compose_config COMMAND ${CMAKE_SOURCE_DIR}/docker/check_compose.sh)
   set_tests_properties(pronk_compose_config PROPERTIES TIMEOUT 60)
 endif()
+
+# Throughput benchmark (not a test): build/bin/pronk_bag_bench [N] [BYTES]
+add_executable(pronk_bag_bench bench/bag_bench.cpp)
+target_link_libraries(pronk_bag_bench PRIVATE pronk::bag pronk::warnings)

@@ -22,11 +22,11 @@ import sys
 import time
 
 TOPICS = {
-    "joint_states": "/joint_states",
-    "base_state": "/base_state",
-    "stride_result": "/stride_result",
-    "learning_status": "/learning_status",
-    "plan": "/plan",
+    "joint_states": "/pronk/joint_states",
+    "base_state": "/pronk/base_state",
+    "stride_result": "/pronk/stride_result",
+    "learning_status": "/pronk/learning_status",
+    "plan": "/pronk/plan",
 }
 STATE_NAMES = {0: "idle", 1: "running", 2: "converged", 3: "stopped", 4: "failed"}
 # Unitree order FR, FL, RR, RL x (hip, thigh, calf); the sagittal joints shown.

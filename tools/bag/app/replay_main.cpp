@@ -20,10 +20,11 @@ std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
 
 int usage(std::ostream& os, int code) {
-  os << "usage: pronk replay BAG [--rate R] [--loop] [--delay S] [--topics TOPIC...]\n"
+  os << "usage: pronk replay BAG [--rate R] [--loop] [--delay S] [--wait-for-subscribers] [--topics TOPIC...]\n"
         "  --rate R     playback speed factor (default 1.0)\n"
         "  --loop       start again at the end\n"
         "  --delay S    wait S seconds after creating the publishers (discovery), default 0.5\n"
+        "  --wait-for-subscribers  first wait (max 10 s) until every topic has a subscriber\n"
         "  --topics ... only these topics (all remaining arguments)\n";
   return code;
 }
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
   std::string path;
   double rate = 1.0, delay_s = 0.5;
   bool loop = false;
+  bool wait_subscribers = false;
   std::set<std::string> topics;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -63,6 +65,8 @@ int main(int argc, char** argv) {
         std::cerr << "pronk replay: --delay needs a number of seconds >= 0\n";
         return 2;
       }
+    } else if (a == "--wait-for-subscribers") {
+      wait_subscribers = true;
     } else if (a == "--loop" || a == "-l") {
       loop = true;
     } else if (a == "--topics") {
@@ -119,13 +123,26 @@ int main(int argc, char** argv) {
       writers[t.name] = participant.createWriter(pronk::bag::rosTopicToDds(t.name),
                                                  pronk::bag::rosTypeToDds(t.type), q);
     }
+    if (wait_subscribers) {
+      const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      auto all_matched = [&] {
+        for (const auto& [n, w] : writers)
+          if (w->matchedSubscribers() < 1) return false;
+        return true;
+      };
+      while (!g_stop && !all_matched() && std::chrono::steady_clock::now() < end) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      if (!all_matched()) std::cerr << "pronk replay: not every topic has a subscriber; starting anyway\n";
+    }
     std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
     uint64_t published = 0;
     do {
       reader->rewind();
-      int64_t t0_bag = 0;
+      int64_t t0_bag = 0, t_last_bag = 0;
       auto t0_wall = std::chrono::steady_clock::now();
       bool first = true;
+      uint64_t in_pass = 0;
       while (!g_stop) {
         auto m = reader->next();
         if (!m) break;
@@ -134,6 +151,8 @@ int main(int argc, char** argv) {
           t0_wall = std::chrono::steady_clock::now();
           first = false;
         }
+        t_last_bag = m->timestamp_ns;
+        ++in_pass;
         const double dt_s = 1e-9 * static_cast<double>(m->timestamp_ns - t0_bag) / rate;
         sleepUntil(t0_wall + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(dt_s)));
@@ -144,6 +163,16 @@ int main(int argc, char** argv) {
           std::cerr << "pronk replay: write failed on " << m->topic << "\n";
         }
         ++published;
+      }
+      if (loop && in_pass > 0) {
+        // Keep the recorded rhythm across the wrap: one mean message interval (1 s for a
+        // single-message bag) before the first message of the next pass.
+        const double span_s = 1e-9 * static_cast<double>(t_last_bag - t0_bag);
+        const double gap_s = (in_pass > 1 ? span_s / static_cast<double>(in_pass - 1) : 1.0) / rate;
+        sleepUntil(std::chrono::steady_clock::now() +
+                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(gap_s)));
+      } else if (loop) {
+        break;  // nothing to play (empty bag or no message on the selected topics)
       }
     } while (loop && !g_stop);
     for (auto& [n, w] : writers) w->waitForAcknowledgments(2.0);

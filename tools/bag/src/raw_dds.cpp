@@ -12,6 +12,9 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <cstdlib>
 #include <cstring>
@@ -161,6 +164,38 @@ class WriterListener : public fdds::DataWriterListener {
   std::atomic<int> matched{0};
 };
 
+// Same switch and transports as pronk::runtime (services/src/dds.cpp): PRONK_LOCALHOST_ONLY=1
+// or ROS_LOCALHOST_ONLY=1 -> UDPv4 whitelisted to 127.0.0.1, no multicast, initial peer
+// 127.0.0.1 (participant ids 0..31), plus shared memory.
+bool localhostOnlyFromEnv() {
+  for (const char* name : {"PRONK_LOCALHOST_ONLY", "ROS_LOCALHOST_ONLY"}) {
+    const char* env = std::getenv(name);
+    if (env && std::string(env) == "1") return true;
+  }
+  return false;
+}
+
+void applyLocalhostOnly(fdds::DomainParticipantQos& qos) {
+  auto& transport = qos.transport();
+  transport.use_builtin_transports = false;
+  transport.user_transports.clear();
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  udp->maxInitialPeersRange = 32;
+  transport.user_transports.push_back(udp);
+  transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  eprosima::fastrtps::rtps::Locator_t loopback;
+  loopback.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(loopback, 127, 0, 0, 1);
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.push_back(loopback);
+  builtin.initialPeersList.clear();
+  builtin.initialPeersList.push_back(loopback);
+  builtin.avoid_builtin_multicast = true;
+}
+
 }  // namespace
 
 struct RawParticipant::Impl {
@@ -258,6 +293,7 @@ RawParticipant::RawParticipant(const std::string& name, DiscoveryCallback on_wri
   pqos.name(name);
   const std::string enclave = "enclave=/;";
   pqos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
+  if (localhostOnlyFromEnv()) applyLocalhostOnly(pqos);
   impl_->listener = std::make_unique<ParticipantListener>(std::move(on_writer));
   impl_->participant = factory->create_participant(domainIdFromEnv(), pqos, impl_->listener.get(),
                                                    fdds::StatusMask::none());

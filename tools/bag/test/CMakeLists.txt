@@ -16,3 +16,16 @@ if(TARGET pronk-record AND TARGET pronk-replay)
   add_test(NAME pronk_bag_dds_test COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:pronk_bag_dds_test>)
   set_tests_properties(pronk_bag_dds_test PROPERTIES TIMEOUT 90)
 endif()
+
+# Interop with pronk::runtime nodes and the generated types (needs services + idl).
+if(TARGET pronk-record AND TARGET pronk::runtime)
+  add_executable(pronk_bag_runtime_interop_test runtime_interop_test.cpp)
+  target_link_libraries(pronk_bag_runtime_interop_test PRIVATE pronk::bag pronk::runtime GTest::gtest
+                        GTest::gtest_main pronk::warnings)
+  target_compile_definitions(pronk_bag_runtime_interop_test PRIVATE
+    PRONK_RECORD_EXE="$<TARGET_FILE:pronk-record>" PRONK_REPLAY_EXE="$<TARGET_FILE:pronk-replay>")
+  add_dependencies(pronk_bag_runtime_interop_test pronk-record pronk-replay)
+  add_test(NAME pronk_bag_runtime_interop_test
+           COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:pronk_bag_runtime_interop_test>)
+  set_tests_properties(pronk_bag_runtime_interop_test PROPERTIES TIMEOUT 60)
+endif()

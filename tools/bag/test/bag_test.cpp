@@ -226,6 +226,47 @@ TEST(BagRoundTrip, WriteReadInfoFilterMetadata) {
   EXPECT_EQ(r3.summary().message_count, 500u);
 }
 
+// A bag written by rosbag2 Jazzy (sqlite schema 4, QoS as string enums in the db) reads too.
+TEST(BagReaderCompat, JazzySchema4LoneDb) {
+  const fs::path dir = freshDir("jazzy_bag");
+  fs::create_directories(dir);
+  const std::string db = (dir / "jazzy_bag_0.db3").string();
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  const char* sql =
+      "CREATE TABLE schema(schema_version INTEGER PRIMARY KEY,ros_distro TEXT NOT NULL);"
+      "CREATE TABLE metadata(id INTEGER PRIMARY KEY,metadata_version INTEGER NOT NULL,metadata TEXT NOT NULL);"
+      "CREATE TABLE topics(id INTEGER PRIMARY KEY,name TEXT NOT NULL,type TEXT NOT NULL,"
+      "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL,type_description_hash TEXT NOT NULL);"
+      "CREATE TABLE message_definitions(id INTEGER PRIMARY KEY,topic_type TEXT NOT NULL,encoding TEXT NOT NULL,"
+      "encoded_message_definition TEXT NOT NULL,type_description_hash TEXT NOT NULL);"
+      "CREATE TABLE messages(id INTEGER PRIMARY KEY,topic_id INTEGER NOT NULL,timestamp INTEGER NOT NULL, "
+      "data BLOB NOT NULL);"
+      "CREATE INDEX timestamp_idx ON messages (timestamp ASC);"
+      "INSERT INTO schema VALUES(4,'jazzy');"
+      "INSERT INTO topics VALUES(1,'/chatter','std_msgs/msg/String','cdr',"
+      "'- history: keep_last\n  depth: 10\n  reliability: best_effort\n  durability: volatile\n','RIHS01_x');"
+      "INSERT INTO messages(topic_id,timestamp,data) VALUES(1,20,X'000100000600000068656C6C6F0000');"
+      "INSERT INTO messages(topic_id,timestamp,data) VALUES(1,10,X'0001000003000000686900');";
+  char* err = nullptr;
+  ASSERT_EQ(sqlite3_exec(h, sql, nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+  sqlite3_close(h);
+  Reader r(dir.string());
+  ASSERT_EQ(r.topics().size(), 1u);
+  EXPECT_EQ(r.topics()[0].type, "std_msgs/msg/String");
+  ASSERT_EQ(r.topics()[0].offered_qos.size(), 1u);
+  EXPECT_EQ(r.topics()[0].offered_qos[0].reliability, QosProfile::kBestEffort);
+  EXPECT_EQ(r.topics()[0].offered_qos[0].depth, 10);
+  const auto all = r.readAll();
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0].timestamp_ns, 10);
+  EXPECT_EQ(all[0].data.size(), 11u);
+  const BagSummary s = r.summary();
+  EXPECT_EQ(s.schema_version, 4);
+  EXPECT_EQ(s.ros_distro, "jazzy");
+  EXPECT_EQ(s.duration_ns, 10);
+}
+
 TEST(BagBadInput, ClearErrors) {
   const fs::path dir = freshDir("bad");
   fs::create_directories(dir);

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -191,7 +192,7 @@ TEST(BagDds, RecordReplayMessageByMessage) {
                              base_sink.callback());
   auto r3 = sub.createReader("rt/plan", kPlanType, qos(QosProfile::kReliable, QosProfile::kTransientLocal),
                              plan_sink.callback());
-  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--rate", "2", "--delay", "1.0"});
+  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--rate", "2", "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);
   waitFor([&] { return joint_sink.size() >= rec["/joint_states"].size(); }, 3.0);
   {
@@ -227,10 +228,28 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   ASSERT_EQ(waitExit(play2, 20.0), 0);
   EXPECT_TRUE(waitFor([&] { return only_plan.size() == 1; }, 2.0));
   EXPECT_EQ(joint_sink.size(), joints_before);
+
+  // --loop repeats the bag until SIGINT.
+  const pid_t play3 =
+      spawn({PRONK_REPLAY_EXE, bag.string(), "--loop", "--rate", "4", "--delay", "0.5", "--topics", "/joint_states"});
+  const size_t per_pass = rec["/joint_states"].size();
+  EXPECT_TRUE(waitFor([&] { return joint_sink.size() >= joints_before + 2 * per_pass + 10; }, 8.0))
+      << joint_sink.size() - joints_before << " messages, one pass has " << per_pass;
+  kill(play3, SIGINT);
+  EXPECT_EQ(waitExit(play3, 10.0), 0);
+  // A complete pass, byte for byte and in order, must follow the first (possibly
+  // partial, while discovery completes) one.
+  std::lock_guard<std::mutex> lock(joint_sink.mutex);
+  const auto& want = rec["/joint_states"];
+  const auto begin = joint_sink.data.begin() + static_cast<std::ptrdiff_t>(joints_before) + 1;
+  const auto found = std::search(begin, joint_sink.data.end(), want.begin(), want.end());
+  EXPECT_TRUE(found != joint_sink.data.end()) << "no complete pass of the bag among the looped messages";
 }
 
 TEST(BagDds, CrashedRecordingOpensAndReplays) {
   const fs::path bag = scratch("crash_bag");
+  // This test also runs every participant (ours and the children) loopback-only.
+  ::setenv("PRONK_LOCALHOST_ONLY", "1", 1);
   std::atomic<bool> stop{false};
   std::atomic<uint32_t> count{0};
   {
@@ -266,7 +285,7 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
   RawParticipant sub("/test_subscriber");
   auto r = sub.createReader("rt/joint_states", kJointType, qos(QosProfile::kReliable, QosProfile::kVolatile),
                             sink.callback());
-  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--rate", "4", "--delay", "1.0"});
+  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--rate", "4", "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);
   waitFor([&] { return sink.size() >= recorded.size(); }, 3.0);
   std::lock_guard<std::mutex> lock(sink.mutex);

@@ -25,7 +25,7 @@ def main():
     pub = subprocess.Popen([a.publisher, "12"])
     try:
         dash = subprocess.run([a.dashboard, "--source", "pronk_py", "--png", a.out, "--frames", "3",
-                               "--period", "1.0", "--wait", "5"],
+                               "--period", "0.7", "--wait", "5"],
                               capture_output=True, text=True, timeout=60)
     finally:
         pub.kill()
@@ -34,10 +34,11 @@ def main():
     print(dash.stderr, file=sys.stderr)
     assert dash.returncode == 0, f"dashboard exited with {dash.returncode}"
 
-    counts = dict(re.findall(r"(/\w+)=(\d+)", dash.stdout.strip().splitlines()[-1]))
-    for topic in ("/joint_states", "/base_state", "/stride_result", "/learning_status", "/plan"):
+    counts = dict(re.findall(r"(/[\w/]+)=(\d+)", dash.stdout.strip().splitlines()[-1]))
+    for topic in ("/pronk/joint_states", "/pronk/base_state", "/pronk/stride_result", "/pronk/learning_status",
+                  "/pronk/plan"):
         assert int(counts.get(topic, 0)) > 0, f"no messages on {topic}: {counts}"
-    assert int(counts["/joint_states"]) > 100, counts
+    assert int(counts["/pronk/joint_states"]) > 100, counts
 
     frames = sorted(f for f in os.listdir(a.out) if f.endswith(".png"))
     assert len(frames) == 3, frames

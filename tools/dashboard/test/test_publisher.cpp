@@ -45,15 +45,15 @@ void stamp(M& m, double t) {
 int main(int argc, char** argv) {
   const double duration_s = argc > 1 ? std::atof(argv[1]) : 10.0;
   RawParticipant p("/dashboard_test_publisher");
-  auto w_joint = p.createWriter("rt/joint_states", "pronk_msgs::msg::dds_::JointState_",
+  auto w_joint = p.createWriter("rt/pronk/joint_states", "pronk_msgs::msg::dds_::JointState_",
                                 qos(QosProfile::kBestEffort, QosProfile::kVolatile));
-  auto w_base = p.createWriter("rt/base_state", "pronk_msgs::msg::dds_::BaseState_",
+  auto w_base = p.createWriter("rt/pronk/base_state", "pronk_msgs::msg::dds_::BaseState_",
                                qos(QosProfile::kBestEffort, QosProfile::kVolatile));
-  auto w_stride = p.createWriter("rt/stride_result", "pronk_msgs::msg::dds_::StrideResult_",
+  auto w_stride = p.createWriter("rt/pronk/stride_result", "pronk_msgs::msg::dds_::StrideResult_",
                                  qos(QosProfile::kReliable, QosProfile::kVolatile));
-  auto w_status = p.createWriter("rt/learning_status", "pronk_msgs::msg::dds_::LearningStatus_",
+  auto w_status = p.createWriter("rt/pronk/learning_status", "pronk_msgs::msg::dds_::LearningStatus_",
                                  qos(QosProfile::kReliable, QosProfile::kVolatile));
-  auto w_plan = p.createWriter("rt/plan", "pronk_msgs::msg::dds_::Plan_",
+  auto w_plan = p.createWriter("rt/pronk/plan", "pronk_msgs::msg::dds_::Plan_",
                                qos(QosProfile::kReliable, QosProfile::kTransientLocal));
 
   // Reference: a hop of 0.4 m at 0.8 m/s with a 5 cm apex rise.

@@ -75,8 +75,15 @@ struct BridgeConfig {
   int64_t periodNs() const { return int64_t(1e9 / rate_Hz + 0.5); }
 };
 
-/// Joint command (joint frame, SI); same fields as the sim's joint_command.
+/// Joint command (joint frame, SI); same fields as pronk_msgs/JointCommand.
+enum class CommandMode : uint8_t {
+  kPassive = 0,  ///< zero torque (no impedance, no spring compensation, no feedforward)
+  kPd = 1,       ///< impedance law + feedforward + spring compensation
+  kDamping = 2,  ///< kd only (damping mode), safe stop requested by the caller
+};
+
 struct JointCommand {
+  CommandMode mode = CommandMode::kPd;
   std::array<double, kNumJoints> q_rad{};
   std::array<double, kNumJoints> qd_rad_s{};
   std::array<double, kNumJoints> kp_Nm_per_rad{};

@@ -38,6 +38,9 @@ struct EmulatedMotorParams {
   double zero_silence_s = 1.0;       ///< silence after set-zero
   double temperature_C = 30.0;
   double v_bus_V = 24.0;
+  /// true: no internal dynamics; an external plant (e.g. pronk::sim) applies
+  /// effectiveCommand() and feeds back the state with setMeasured().
+  bool external_dynamics = false;
 };
 
 struct MotorFaults {
@@ -73,6 +76,14 @@ class ActuatorEmulator {
   MotorFaults& faults(int i) { return faults_[i]; }
   /// External torque on motor i's load (e.g. from a plant), N m.
   void setExternalTorque(int i, double tau_Nm) { external_[i] = tau_Nm; }
+  /// External-dynamics mode: physical motor-side state for the replies
+  /// (the drive reports p_rad - zeroOffset(i)).
+  void setMeasured(int i, double p_rad, double v_rad_s, double tau_Nm);
+  double zeroOffset(int i) const { return zero_offset_[i]; }
+  /// The command the drive currently applies (positions in the drive's zeroed
+  /// frame: add zeroOffset(i) for the physical frame); false when it produces
+  /// no torque (not in motor mode, timed out, silent, error code set).
+  bool effectiveCommand(int i, can::MitCommand* cmd) const;
   /// Index of the motor with this bus and id, or -1.
   int find(int bus, uint8_t id) const;
   uint64_t unknownFrames() const { return unknown_frames_; }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -25,6 +26,9 @@ struct TypeInfo {
   //! YAML (one `field: value` line per member, nested messages indented by 2).
   //! Throws std::runtime_error on truncated or malformed data.
   std::function<void(const unsigned char* data, std::size_t size, std::ostream& os)> print_yaml;
+  //! Serialized (CDR with header) deterministic test sample: every field set to a distinct
+  //! value derived from `seed`, sequences of length 1..3. For tests and demos.
+  std::function<std::vector<uint8_t>(uint64_t seed)> make_sample;
 };
 
 /// Every generated type (messages, service requests and responses).

@@ -5,6 +5,7 @@
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
 #include <fastcdr/exceptions/Exception.h>
+#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <array>
 #include <charconv>
@@ -91,6 +92,15 @@ TypeInfo makeInfo(const char* ros, const char* dds, const char* definition) {
       throw std::runtime_error("cannot deserialize " + dds_name + ": " + e.what());
     }
     printYaml(os, msg, 0);
+  };
+  info.make_sample = [](uint64_t seed) {
+    T msg;
+    uint64_t k = seed;
+    fillSample(msg, k);
+    PubSub type;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&msg)());
+    if (!type.serialize(&msg, &payload)) throw std::runtime_error("cannot serialize sample");
+    return std::vector<uint8_t>(payload.data, payload.data + payload.length);
   };
   return info;
 }

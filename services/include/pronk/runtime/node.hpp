@@ -85,6 +85,10 @@ class ReaderBase {
              eprosima::fastdds::dds::TopicDataType* type, const Qos& qos, bool generic,
              std::function<void()> on_data, bool on_listener_thread = false);
   ~ReaderBase();
+  /// Starts dispatching to `on_data` (call once the owner is fully constructed).
+  void enable();
+  /// Stops dispatching; waits for a listener-thread callback in progress.
+  void disable();
   /// Takes the next valid sample into `sample`; false if none.
   bool take(void* sample, MessageInfo* info = nullptr, SampleId* id = nullptr,
             SampleId* related = nullptr);
@@ -274,6 +278,7 @@ Subscription<T>::Subscription(const Node& node, const std::string& topic, const 
   if (cb_) on_data = [this] { dispatch(); };
   reader_ = std::make_unique<detail::ReaderBase>(node_, "rt" + topic_, &type_, qos, false,
                                                  std::move(on_data));
+  reader_->enable();
 }
 
 template <typename T>
@@ -296,6 +301,7 @@ Service<Srv>::Service(const Node& node, const std::string& name, Handler handler
                                                  Qos::Services(), false);
   reader_ = std::make_unique<detail::ReaderBase>(node_, "rq" + name_ + "Request", &req_type_,
                                                  Qos::Services(), false, [this] { dispatch(); });
+  reader_->enable();
 }
 
 template <typename Srv>
@@ -315,6 +321,9 @@ void Service<Srv>::dispatch() {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
     while (!writer_->isMatched(related.guid) && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (!writer_->isMatched(related.guid)) {
+      detail::logCallbackError(node_, "service " + name_ + ": client reply reader not matched, replying anyway");
     }
     writer_->write(&res, &id, nullptr);
   }

@@ -61,7 +61,7 @@ struct JointConfig {
   JointArray spring_rest_rad{kRestHipRad, kRestThighRad, kRestCalfRad, kRestHipRad, kRestThighRad,
                              kRestCalfRad, kRestHipRad, kRestThighRad, kRestCalfRad, kRestHipRad,
                              kRestThighRad, kRestCalfRad};
-  double damping_Nms_per_rad = 0.01;       ///< viscous, all joints (Go1 URDF 0.01)
+  double damping_Nms_per_rad = 0.1;        ///< viscous, all joints (URDF 0.01 leaves the stance rocking undamped)
   double friction_Nm = 0.0;                ///< smooth Coulomb friction torque, all joints
   double friction_vel_rad_per_s = 0.05;    ///< tanh regularisation velocity of the friction
   double stop_stiffness_Nm_per_rad = 500;  ///< compliant joint stops at the limits below
@@ -77,7 +77,7 @@ struct ContactConfig {
   double foot_radius_m = 0.02;
   /// Smooth Hunt-Crossley normal force fn = k d^1.5 (1 + c d_dot), d = penetration.
   double stiffness_N_per_m1p5 = 2.0e5;
-  double dissipation_s_per_m = 1.0;
+  double dissipation_s_per_m = 2.0;
   double friction_mu = 0.8;                  ///< regularised Coulomb friction
   double friction_vel_mps = 0.01;            ///< friction transition velocity
 };
@@ -190,7 +190,14 @@ struct EpisodeResult {
   long rhs_evals = 0, jacobian_evals = 0, steps = 0;
   long clamped_torque_evals = 0;               ///< rhs evaluations in which >= 1 motor torque saturated
   SagittalState final_state{};
-  std::vector<double> final_full_state;        ///< pass as continue_from for the next stride
+  /// Pass as continue_from for the next stride. Layout (37 values, Simbody Y):
+  ///   [0..3]  trunk quaternion (w, x, y, z), world
+  ///   [4..6]  trunk origin position (m), world
+  ///   [7..18] joint angles (rad), Unitree order
+  ///   [19..21] trunk angular velocity (rad/s), world
+  ///   [22..24] trunk origin velocity (m/s), world
+  ///   [25..36] joint rates (rad/s), Unitree order
+  std::vector<double> final_full_state;
 };
 
 /// Command for the streaming / real-time interface (hardware-bridge semantics).

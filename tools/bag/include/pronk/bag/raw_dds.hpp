@@ -53,7 +53,8 @@ class RawParticipant {
   using DiscoveryCallback = std::function<void(const DiscoveredWriter&)>;
   using DataCallback = std::function<void(const uint8_t* cdr, size_t size)>;
 
-  /// Domain = $ROS_DOMAIN_ID (default 0). The participant QoS comes from the
+  /// Domain = $ROS_DOMAIN_ID (default 0). PRONK_LOCALHOST_ONLY=1 (or ROS_LOCALHOST_ONLY=1)
+  /// selects the loopback-only transports of pronk::runtime. Otherwise the QoS comes from the
   /// Fast DDS default XML profile when FASTRTPS_DEFAULT_PROFILES_FILE is set.
   /// `on_writer` (may be empty) is called from a DDS thread for every remote
   /// writer discovered/removed; do not create entities inside it.

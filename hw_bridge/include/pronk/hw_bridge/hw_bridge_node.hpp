@@ -1,0 +1,102 @@
+// pronk-hw-bridge as a lifecycle DDS node: the same topics and semantics as
+// the sim's real-time mode, backed by SocketCAN actuators or (for tests) by
+// emulated actuators on the in-process virtual bus.
+//
+//   sub /pronk/joint_command  (Default)    -> Bridge::setJointCommand
+//   sub /pronk/feedforward    (Latched)    -> Bridge::setFeedforward (time origin handled here)
+//   sub /pronk/estop          (Latched)    -> Bridge::setEstop
+//   sub <base_state_input>    (SensorData) -> republished on /pronk/base_state; contacts and
+//                                             sagittal zd give touchdown / apex for the profile
+//   pub /pronk/joint_states   (SensorData) at the loop rate / joint_state_decimation
+//   pub /pronk/diagnostics    (Default)    at diagnostics_rate_Hz
+// Lifecycle: configure = load calibration, open buses, start the loop
+// (motors disabled); activate = enable (zero command, FC, ramp); deactivate =
+// orderly disable (damping, zero command, FD); cleanup = stop loop, close buses.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "pronk/hw_bridge/bridge.hpp"
+#include "pronk/hw_bridge/calibration.hpp"
+#include "pronk/runtime/lifecycle.hpp"
+
+namespace pronk_msgs::msg {
+class JointCommand;
+class FeedforwardProfile;
+class EStop;
+class BaseState;
+class JointState;
+class Diagnostics;
+}  // namespace pronk_msgs::msg
+
+namespace pronk::hw {
+
+class VirtualCanNetwork;
+class ActuatorEmulator;
+
+struct HwBridgeNodeOptions {
+  std::string calibration_file;
+  std::string backend = "socketcan";       ///< "socketcan" or "virtual" (emulated actuators)
+  std::string base_state_input = "/pronk/estimator/base_state";
+  int joint_state_decimation = 1;          ///< publish every n-th loop period
+  double diagnostics_rate_Hz = 10.0;
+  int fifo_priority = 0;                   ///< SCHED_FIFO priority of the loop thread, 0 = none
+  int cpu = -1;                            ///< pin the loop thread, -1 = no
+};
+
+class HwBridgeNode : public rt::LifecycleNode {
+ public:
+  explicit HwBridgeNode(const HwBridgeNodeOptions& options, const std::string& name = "hw_bridge");
+  ~HwBridgeNode() override;
+
+  /// Bridge access for tests (nullptr unless configured).
+  Bridge* bridge() { return bridge_.get(); }
+
+ protected:
+  rt::CallbackReturn onConfigure() override;
+  rt::CallbackReturn onActivate() override;
+  rt::CallbackReturn onDeactivate() override;
+  rt::CallbackReturn onCleanup() override;
+  rt::CallbackReturn onShutdown() override;
+  rt::CallbackReturn onError() override;
+
+ private:
+  void onJointCommand(const pronk_msgs::msg::JointCommand& msg);
+  void onFeedforward(const pronk_msgs::msg::FeedforwardProfile& msg);
+  void onBaseState(const pronk_msgs::msg::BaseState& msg);
+  /// The bridge's clock: CLOCK_MONOTONIC, minus t0 with the virtual backend.
+  int64_t bridgeNow() const;
+  /// A CLOCK_REALTIME stamp (DDS) in the bridge's clock.
+  int64_t bridgeTime(int64_t realtime_ns) const;
+  void loopThread();
+  void publisherThread();
+  void stopThreads();
+  bool waitForMode(BridgeMode wanted, double timeout_s);
+
+  HwBridgeNodeOptions options_;
+  HardwareSetup setup_;
+  std::unique_ptr<CanTransport> socketcan_;
+  std::unique_ptr<VirtualCanNetwork> vnet_;
+  std::unique_ptr<ActuatorEmulator> emulator_;
+  std::unique_ptr<Bridge> bridge_;
+  std::thread loop_thread_, pub_thread_;
+  std::atomic<bool> stop_{false};
+  int64_t t0_ns_ = 0;  // virtual backend: monotonic time of virtual t = 0
+
+  // Feedforward waiting for its time origin (touchdown / apex).
+  std::mutex ff_mu_;
+  std::unique_ptr<FeedforwardProfile> pending_ff_;
+  uint8_t pending_origin_ = 0;
+  bool prev_contact_ = false;
+  double prev_zd_ = 0.0;
+  bool have_prev_base_ = false;
+
+  struct Topics;
+  std::unique_ptr<Topics> topics_;
+};
+
+}  // namespace pronk::hw

@@ -1,0 +1,63 @@
+// pronk-hw-bridge: the lifecycle DDS node of the hardware bridge.
+#include <cstdio>
+#include <exception>
+
+#include "cli_util.hpp"
+#include "pronk/hw_bridge/hw_bridge_node.hpp"
+#include "pronk/runtime/runtime.hpp"
+
+int main(int argc, char** argv) {
+  const char* usage =
+      "usage: pronk-hw-bridge --config CALIB.yaml [--backend socketcan|virtual]\n"
+      "         [--base-state-input TOPIC] [--autostart 1|0] [--fifo PRIO] [--cpu N]\n"
+      "         [--joint-state-decimation N] [--diagnostics-rate-Hz R]\n"
+      "  --autostart 1 configures and activates at start (default); 0 waits for\n"
+      "  hw_bridge/change_state. SIGINT/SIGTERM: orderly disable, then exit.";
+  auto args = pronk::hw::cli::parse(argc, argv,
+                                    {{"config", ""}, {"backend", "socketcan"},
+                                     {"base-state-input", "/pronk/estimator/base_state"},
+                                     {"autostart", "1"}, {"fifo", "0"}, {"cpu", "-1"},
+                                     {"joint-state-decimation", "1"}, {"diagnostics-rate-Hz", "10"}},
+                                    usage);
+  if (args["config"].empty()) {
+    std::fprintf(stderr, "error: --config is required\n%s\n", usage);
+    return 2;
+  }
+  pronk::hw::HwBridgeNodeOptions o;
+  o.calibration_file = args["config"];
+  o.backend = args["backend"];
+  o.base_state_input = args["base-state-input"];
+  o.fifo_priority = int(pronk::hw::cli::number(args, "fifo", 0, 99));
+  o.cpu = int(pronk::hw::cli::number(args, "cpu", -1, 1023));
+  o.joint_state_decimation = int(pronk::hw::cli::number(args, "joint-state-decimation", 1, 1000));
+  o.diagnostics_rate_Hz = pronk::hw::cli::number(args, "diagnostics-rate-Hz", 0.1, 100);
+  const bool autostart = pronk::hw::cli::number(args, "autostart", 0, 1) > 0.5;
+  if (o.backend != "socketcan" && o.backend != "virtual") {
+    std::fprintf(stderr, "error: --backend must be socketcan or virtual\n");
+    return 2;
+  }
+  pronk::rt::installSignalHandlers();
+  try {
+    pronk::hw::HwBridgeNode node(o);
+    if (autostart) {
+      if (!node.configure()) {
+        std::fprintf(stderr, "error: configure failed (see log)\n");
+        return 1;
+      }
+      if (!node.activate()) {
+        std::fprintf(stderr, "error: activate failed (see log)\n");
+        node.shutdown();
+        return 1;
+      }
+    }
+    pronk::rt::waitForShutdown();
+    node.shutdown();  // orderly disable: damping, zero command, exit motor mode
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,390 @@
+#include "pronk/hw_bridge/hw_bridge_node.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "pronk/common/config.hpp"
+#include "pronk/hw_bridge/emulator.hpp"
+#include "pronk/hw_bridge/rt_loop.hpp"
+#include "pronk/hw_bridge/socketcan.hpp"
+#include "pronk/hw_bridge/virtual_bus.hpp"
+#include "pronk/msgs/all.hpp"
+#include "pronk/runtime/runtime.hpp"
+
+namespace pronk::hw {
+
+using pronk_msgs::msg::BaseState;
+using pronk_msgs::msg::EStop;
+using pronk_msgs::msg::JointState;
+using MsgDiagnostics = pronk_msgs::msg::Diagnostics;
+using MsgJointCommand = pronk_msgs::msg::JointCommand;
+using MsgFeedforward = pronk_msgs::msg::FeedforwardProfile;
+
+struct HwBridgeNode::Topics {
+  std::shared_ptr<rt::Publisher<JointState>> joint_states;
+  std::shared_ptr<rt::Publisher<MsgDiagnostics>> diagnostics;
+  std::shared_ptr<rt::Publisher<BaseState>> base_state;
+  std::shared_ptr<rt::Subscription<MsgJointCommand>> joint_command;
+  std::shared_ptr<rt::Subscription<MsgFeedforward>> feedforward;
+  std::shared_ptr<rt::Subscription<EStop>> estop;
+  std::shared_ptr<rt::Subscription<BaseState>> base_state_in;
+};
+
+namespace {
+
+int64_t realtimeToMonotonic(int64_t realtime_ns) {
+  return monotonicNs() + (realtime_ns - rt::nowNs());
+}
+
+pronk_msgs::msg::KeyValue kv(const std::string& k, const std::string& v) {
+  pronk_msgs::msg::KeyValue x;
+  x.key(k);
+  x.value(v);
+  return x;
+}
+
+}  // namespace
+
+HwBridgeNode::HwBridgeNode(const HwBridgeNodeOptions& options, const std::string& name)
+    : rt::LifecycleNode(name), options_(options), topics_(std::make_unique<Topics>()) {
+  if (options_.backend != "socketcan" && options_.backend != "virtual") {
+    throw std::invalid_argument("hw_bridge: backend must be 'socketcan' or 'virtual'");
+  }
+  if (options_.joint_state_decimation < 1) throw std::invalid_argument("hw_bridge: joint_state_decimation < 1");
+  if (!(options_.diagnostics_rate_Hz > 0)) throw std::invalid_argument("hw_bridge: diagnostics_rate_Hz <= 0");
+}
+
+HwBridgeNode::~HwBridgeNode() {
+  stopThreads();
+  topics_.reset();
+}
+
+rt::CallbackReturn HwBridgeNode::onConfigure() {
+  try {
+    setup_ = loadHardwareSetup(options_.calibration_file);
+  } catch (const std::exception& e) {
+    logger().error(e.what());
+    return rt::CallbackReturn::kFailure;
+  }
+  CanTransport* transport = nullptr;
+  try {
+    if (options_.backend == "socketcan") {
+      SocketCanTransport::Options o;
+      o.interfaces = setup_.interfaces;
+      o.filters.push_back({0u, kEffFlag | kRtrFlag | kSffMask});
+      socketcan_ = std::make_unique<SocketCanTransport>(o);
+      transport = socketcan_.get();
+    } else {
+      VirtualCanNetwork::Options o;
+      o.num_buses = int(setup_.interfaces.size());
+      vnet_ = std::make_unique<VirtualCanNetwork>(o);
+      transport = vnet_->createEndpoint();
+      std::vector<EmulatedMotorParams> motors;
+      for (int j = 0; j < kNumJoints; ++j) {
+        const JointCalibration& c = setup_.bridge.joints[j];
+        EmulatedMotorParams p;
+        p.motor_id = uint8_t(c.motor_id);
+        p.bus = c.bus;
+        for (const auto& m : setup_.bridge.models) {
+          if (m.name == c.model) p.model = m;
+        }
+        const int k = j % kJointsPerLeg;
+        const double rest = k == kThigh ? kRestThighRad : k == kCalf ? kRestCalfRad : 0.0;
+        p.initial_p_rad = c.zero_offset_rad + c.direction * c.gear_ratio * rest;
+        motors.push_back(p);
+      }
+      emulator_ = std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), motors, 100000);
+    }
+    bridge_ = std::make_unique<Bridge>(setup_.bridge, transport);
+  } catch (const std::exception& e) {
+    logger().error(std::string("configure: ") + e.what());
+    bridge_.reset();
+    emulator_.reset();
+    vnet_.reset();
+    socketcan_.reset();
+    return rt::CallbackReturn::kFailure;
+  }
+  Topics& t = *topics_;
+  t.joint_states = createPublisher<JointState>("/pronk/joint_states", rt::Qos::SensorData());
+  t.diagnostics = createPublisher<MsgDiagnostics>("/pronk/diagnostics", rt::Qos::Default());
+  t.base_state = createPublisher<BaseState>("/pronk/base_state", rt::Qos::SensorData());
+  t.joint_command = createSubscription<MsgJointCommand>(
+      "/pronk/joint_command", rt::Qos::Default(), [this](const MsgJointCommand& m) { onJointCommand(m); });
+  t.feedforward = createSubscription<MsgFeedforward>(
+      "/pronk/feedforward", rt::Qos::Latched(), [this](const MsgFeedforward& m) { onFeedforward(m); });
+  t.estop = createSubscription<EStop>("/pronk/estop", rt::Qos::Latched(),
+                                      [this](const EStop& m) { bridge_->setEstop(m.engaged()); });
+  if (!options_.base_state_input.empty()) {
+    t.base_state_in = createSubscription<BaseState>(options_.base_state_input, rt::Qos::SensorData(),
+                                                    [this](const BaseState& m) { onBaseState(m); });
+  }
+  stop_ = false;
+  t0_ns_ = monotonicNs();
+  loop_thread_ = std::thread([this] { loopThread(); });
+  pub_thread_ = std::thread([this] { publisherThread(); });
+  logger().info("configured: " + std::to_string(setup_.interfaces.size()) + " bus(es), backend " +
+                options_.backend + ", " + std::to_string(int(setup_.bridge.rate_Hz)) + " Hz");
+  return rt::CallbackReturn::kSuccess;
+}
+
+bool HwBridgeNode::waitForMode(BridgeMode wanted, double timeout_s) {
+  const int64_t end = monotonicNs() + int64_t(timeout_s * 1e9);
+  while (monotonicNs() < end) {
+    pronk::hw::Diagnostics d;
+    bridge_->snapshot(nullptr, &d);
+    if (d.mode == wanted) return true;
+    if (wanted != BridgeMode::kDisabled && d.mode == BridgeMode::kFault) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+rt::CallbackReturn HwBridgeNode::onActivate() {
+  bridge_->requestEnable();
+  if (!waitForMode(BridgeMode::kDamping, setup_.bridge.enable_timeout_s + 0.5)) {
+    pronk::hw::Diagnostics d;
+    bridge_->snapshot(nullptr, &d);
+    logger().error(std::string("activate: enabling failed, mode ") + modeName(d.mode) + ", faults 0x" +
+                   std::to_string(d.faults));
+    bridge_->requestDisable();
+    waitForMode(BridgeMode::kDisabled, setup_.bridge.disable_damping_s + 1.0);
+    return rt::CallbackReturn::kFailure;
+  }
+  logger().info("active: motors enabled (damping until the first command)");
+  return rt::CallbackReturn::kSuccess;
+}
+
+rt::CallbackReturn HwBridgeNode::onDeactivate() {
+  bridge_->requestDisable();
+  if (!waitForMode(BridgeMode::kDisabled, setup_.bridge.disable_damping_s + 1.0)) {
+    logger().error("deactivate: disable did not complete");
+    return rt::CallbackReturn::kError;
+  }
+  logger().info("inactive: motors disabled");
+  return rt::CallbackReturn::kSuccess;
+}
+
+void HwBridgeNode::stopThreads() {
+  stop_ = true;
+  if (loop_thread_.joinable()) loop_thread_.join();
+  if (pub_thread_.joinable()) pub_thread_.join();
+}
+
+rt::CallbackReturn HwBridgeNode::onCleanup() {
+  stopThreads();
+  Topics& t = *topics_;
+  t = Topics{};
+  bridge_.reset();
+  emulator_.reset();
+  vnet_.reset();
+  socketcan_.reset();
+  return rt::CallbackReturn::kSuccess;
+}
+
+rt::CallbackReturn HwBridgeNode::onShutdown() {
+  if (bridge_) {
+    bridge_->requestDisable();
+    waitForMode(BridgeMode::kDisabled, setup_.bridge.disable_damping_s + 1.0);
+  }
+  return onCleanup();
+}
+
+rt::CallbackReturn HwBridgeNode::onError() {
+  if (bridge_) {
+    bridge_->requestDisable();
+    waitForMode(BridgeMode::kDisabled, setup_.bridge.disable_damping_s + 1.0);
+  }
+  onCleanup();
+  return rt::CallbackReturn::kSuccess;
+}
+
+int64_t HwBridgeNode::bridgeNow() const { return monotonicNs() - (vnet_ ? t0_ns_ : 0); }
+
+int64_t HwBridgeNode::bridgeTime(int64_t realtime_ns) const {
+  return realtimeToMonotonic(realtime_ns) - (vnet_ ? t0_ns_ : 0);
+}
+
+void HwBridgeNode::onJointCommand(const MsgJointCommand& m) {
+  if (!bridge_) return;
+  pronk::hw::JointCommand c;
+  c.mode = static_cast<CommandMode>(m.mode());
+  for (int j = 0; j < kNumJoints; ++j) {
+    c.q_rad[j] = m.q_ref()[j];
+    c.qd_rad_s[j] = m.qd_ref()[j];
+    c.kp_Nm_per_rad[j] = m.kp()[j];
+    c.kd_Nms_per_rad[j] = m.kd()[j];
+    c.tau_Nm[j] = m.tau_ff()[j];
+  }
+  if (!bridge_->setJointCommand(c, bridgeNow())) {
+    logger().warn("joint_command " + std::to_string(m.seq()) + " rejected (NaN or out of range)");
+  }
+}
+
+void HwBridgeNode::onFeedforward(const MsgFeedforward& m) {
+  if (!bridge_) return;
+  auto p = std::make_unique<FeedforwardProfile>();
+  p->t_touchdown_s = m.t_touchdown_s();
+  p->t_takeoff_s = m.t_takeoff_s();
+  p->variance_s2 = m.variance_s2();
+  p->means_s = m.means_s();
+  p->weights = m.weights();
+  p->nominal_dt_s = m.nominal_dt_s();
+  const auto& nom = m.nominal_torque();
+  if (nom.size() % kNumSagittalInputs != 0) {
+    logger().warn("feedforward rejected: nominal_torque length not a multiple of 4");
+    return;
+  }
+  for (std::size_t k = 0; k + 3 < nom.size(); k += 4) p->nominal_Nm.push_back({nom[k], nom[k + 1], nom[k + 2], nom[k + 3]});
+  const uint8_t origin = m.time_origin();
+  if (origin == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_STAMP || origin == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START) {
+    // The hardware has no episode service: episode start = the message stamp.
+    if (!bridge_->setFeedforward(*p, bridgeTime(rt::toNs(m.stamp())))) {
+      logger().warn("feedforward " + std::to_string(m.profile_id()) + " rejected");
+    }
+    return;
+  }
+  if (origin != pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN && origin != pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_APEX) {
+    logger().warn("feedforward rejected: unknown time_origin " + std::to_string(origin));
+    return;
+  }
+  try {
+    p->validate();
+  } catch (const std::exception& e) {
+    logger().warn(std::string("feedforward rejected: ") + e.what());
+    return;
+  }
+  std::lock_guard<std::mutex> lk(ff_mu_);
+  pending_ff_ = std::move(p);
+  pending_origin_ = origin;
+}
+
+void HwBridgeNode::onBaseState(const BaseState& m) {
+  if (topics_->base_state) topics_->base_state->publish(m);  // passthrough
+  bool contact = false;
+  for (bool c : m.foot_contact()) contact = contact || c;
+  const double zd = m.sagittal_state()[4];
+  std::lock_guard<std::mutex> lk(ff_mu_);
+  if (pending_ff_ && have_prev_base_) {
+    const bool touchdown = contact && !prev_contact_;
+    const bool apex = !contact && prev_zd_ > 0.0 && zd <= 0.0;
+    if ((pending_origin_ == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN && touchdown) ||
+        (pending_origin_ == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_APEX && apex)) {
+      if (!bridge_->setFeedforward(*pending_ff_, bridgeTime(rt::toNs(m.stamp())))) {
+        logger().warn("feedforward rejected at its time origin");
+      }
+      pending_ff_.reset();
+    }
+  }
+  prev_contact_ = contact;
+  prev_zd_ = zd;
+  have_prev_base_ = true;
+}
+
+void HwBridgeNode::loopThread() {
+  const std::string rt_msg = setupRealtime(options_.fifo_priority, options_.cpu, false);
+  if (options_.fifo_priority > 0 || options_.cpu >= 0) logger().info("loop thread: " + rt_msg);
+  LoopStats stats;  // no recording (capacity 0)
+  runFixedRate(setup_.bridge.periodNs(), [this](int64_t now, bool) {
+    const int64_t c0 = threadCpuNs();
+    if (vnet_) {
+      vnet_->setTime(now - t0_ns_);
+      emulator_->step(now - t0_ns_);
+      bridge_->tick(now - t0_ns_);
+    } else {
+      bridge_->tick(now);
+    }
+    bridge_->setLastTickCpu(threadCpuNs() - c0);
+    return !stop_.load();
+  }, stop_, &stats);
+}
+
+void HwBridgeNode::publisherThread() {
+  const int64_t period = setup_.bridge.periodNs() * options_.joint_state_decimation;
+  const int64_t diag_period = int64_t(1e9 / options_.diagnostics_rate_Hz);
+  int64_t next = monotonicNs(), next_diag = next;
+  JointState js;
+  pronk::hw::JointStates s;
+  pronk::hw::Diagnostics d;
+  uint64_t seq = 0, diag_seq = 0;
+  while (!stop_.load()) {
+    next += period;
+    std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<int64_t>(0, next - monotonicNs())));
+    bridge_->snapshot(&s, &d);
+    if (d.mode == BridgeMode::kDisabled && !s.valid[0]) {
+      // nothing measured yet
+    } else {
+      js.stamp(rt::now());
+      js.seq(++seq);
+      for (int j = 0; j < kNumJoints; ++j) {
+        js.position()[j] = s.q_rad[j];
+        js.velocity()[j] = s.qd_rad_s[j];
+        js.effort()[j] = s.tau_Nm[j];
+        js.spring_torque()[j] = 0.0;  // not measured on hardware
+        js.temperature()[j] = float(s.temperature_C[j]);
+        uint32_t st = 0;
+        const uint8_t ec = d.joints[j].error_code;
+        if (ec == 1 || d.joints[j].temperature_C > setup_.bridge.max_temperature_C) st |= pronk_msgs::msg::JointState_Constants::STATUS_OVER_TEMPERATURE;
+        if (ec == 2) st |= pronk_msgs::msg::JointState_Constants::STATUS_OVER_CURRENT;
+        if (ec == 5) st |= pronk_msgs::msg::JointState_Constants::STATUS_ENCODER_FAULT;
+        if ((d.faults & kFaultReplyTimeout) && (d.fault_joints & (1u << j))) st |= pronk_msgs::msg::JointState_Constants::STATUS_COMM_TIMEOUT;
+        const JointCalibration& c = setup_.bridge.joints[j];
+        if (s.q_rad[j] < c.q_min_rad || s.q_rad[j] > c.q_max_rad) st |= pronk_msgs::msg::JointState_Constants::STATUS_POSITION_LIMIT;
+        if (d.mode == BridgeMode::kDisabled || d.mode == BridgeMode::kEnabling) st |= pronk_msgs::msg::JointState_Constants::STATUS_DISABLED;
+        js.status()[j] = st;
+      }
+      topics_->joint_states->publish(js);
+    }
+    const int64_t now = monotonicNs();
+    if (now >= next_diag) {
+      next_diag += diag_period;
+      MsgDiagnostics msg;
+      msg.stamp(rt::now());
+      msg.component_name("hw_bridge");
+      const bool fault = d.mode == BridgeMode::kFault;
+      msg.level(fault ? pronk_msgs::msg::Diagnostics_Constants::LEVEL_ERROR
+                      : (d.watchdog_tripped || d.mode == BridgeMode::kDisabled) ? pronk_msgs::msg::Diagnostics_Constants::LEVEL_WARN
+                                                                                 : pronk_msgs::msg::Diagnostics_Constants::LEVEL_OK);
+      msg.message(std::string("mode ") + modeName(d.mode) + (fault ? ", faults latched" : ""));
+      auto& v = msg.values();
+      v.push_back(kv("seq", std::to_string(++diag_seq)));
+      v.push_back(kv("mode", modeName(d.mode)));
+      v.push_back(kv("faults", std::to_string(d.faults)));
+      v.push_back(kv("fault_joints", std::to_string(d.fault_joints)));
+      v.push_back(kv("estop", d.estop ? "1" : "0"));
+      v.push_back(kv("watchdog_trips", std::to_string(d.watchdog_trips)));
+      v.push_back(kv("commands_accepted", std::to_string(d.commands_accepted)));
+      v.push_back(kv("commands_rejected", std::to_string(d.commands_rejected)));
+      v.push_back(kv("feedforward_accepted", std::to_string(d.feedforward_accepted)));
+      v.push_back(kv("feedforward_rejected", std::to_string(d.feedforward_rejected)));
+      v.push_back(kv("ticks", std::to_string(d.ticks)));
+      v.push_back(kv("overruns", std::to_string(d.overruns)));
+      v.push_back(kv("last_period_us", std::to_string(d.last_period_ns / 1000)));
+      v.push_back(kv("max_period_us", std::to_string(d.max_period_ns / 1000)));
+      v.push_back(kv("last_tick_cpu_us", std::to_string(d.last_tick_cpu_ns / 1000)));
+      v.push_back(kv("unknown_frames", std::to_string(d.unknown_frames)));
+      for (int j = 0; j < kNumJoints; ++j) {
+        const std::string n = jointNames()[j] + ".";
+        const auto& jd = d.joints[j];
+        v.push_back(kv(n + "temperature_C", std::to_string(jd.temperature_C)));
+        v.push_back(kv(n + "error_code", can::errorCodeName(jd.error_code)));
+        v.push_back(kv(n + "replies", std::to_string(jd.replies)));
+        v.push_back(kv(n + "missed_replies", std::to_string(jd.missed_replies)));
+        v.push_back(kv(n + "torque_clamps", std::to_string(jd.torque_clamps)));
+      }
+      for (int b = 0; b < d.num_buses; ++b) {
+        const std::string n = "bus" + std::to_string(b) + ".";
+        const auto& bc = d.buses[b];
+        v.push_back(kv(n + "tx_frames", std::to_string(bc.tx_frames)));
+        v.push_back(kv(n + "tx_enobufs", std::to_string(bc.tx_no_buffer)));
+        v.push_back(kv(n + "tx_errors", std::to_string(bc.tx_errors)));
+        v.push_back(kv(n + "rx_frames", std::to_string(bc.rx_frames)));
+        v.push_back(kv(n + "rx_error_frames", std::to_string(bc.rx_error_frames)));
+        v.push_back(kv(n + "bus_off", bc.bus_off ? "1" : "0"));
+      }
+      topics_->diagnostics->publish(msg);
+    }
+  }
+}
+
+}  // namespace pronk::hw

@@ -1,0 +1,261 @@
+// Unit tests of the runtime pieces that need no DDS traffic: names, QoS, domain id,
+// parameters, lifecycle state machine, logging, message registry / CDR / YAML printing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "pronk/common/config.hpp"
+#include "pronk/msgs/all.hpp"
+#include "pronk/msgs/cdr.hpp"
+#include "pronk/msgs/type_registry.hpp"
+#include "pronk/runtime/context.hpp"
+#include "pronk/runtime/lifecycle.hpp"
+#include "pronk/runtime/log.hpp"
+#include "pronk/runtime/names.hpp"
+#include "pronk/runtime/params.hpp"
+#include "pronk/runtime/qos.hpp"
+#include "pronk/runtime/time.hpp"
+
+using namespace pronk::rt;
+
+TEST(Names, ResolveAndMangle) {
+  EXPECT_EQ(resolveName("/pronk/joint_states"), "/pronk/joint_states");
+  EXPECT_EQ(resolveName("joint_states", "sim", "/"), "/joint_states");
+  EXPECT_EQ(resolveName("joint_states", "sim", "/robot1"), "/robot1/joint_states");
+  EXPECT_EQ(resolveName("~/change_state", "sim", "/"), "/sim/change_state");
+  EXPECT_EQ(resolveName("~/change_state", "sim", "/ns"), "/ns/sim/change_state");
+  EXPECT_EQ(topicToDds("/pronk/joint_states"), "rt/pronk/joint_states");
+  EXPECT_EQ(serviceRequestToDds("/pronk/plan"), "rq/pronk/planRequest");
+  EXPECT_EQ(serviceReplyToDds("/pronk/plan"), "rr/pronk/planReply");
+  EXPECT_EQ(ddsToRosName("rt/pronk/joint_states"), "/pronk/joint_states");
+  EXPECT_EQ(ddsToRosName("rq/pronk/planRequest"), "/pronk/plan");
+  EXPECT_EQ(ddsToRosName("rr/pronk/planReply"), "/pronk/plan");
+  EXPECT_EQ(ddsToRosName("ros_discovery_info"), "");
+  EXPECT_EQ(ddsTopicKind("rq/pronk/planRequest"), 'q');
+  EXPECT_EQ(ddsTopicKind("rr/pronk/planReply"), 'r');
+  EXPECT_EQ(ddsTopicKind("rt/x"), 't');
+  EXPECT_EQ(ddsTopicKind("rq/x"), 0);
+}
+
+TEST(Names, RejectsInvalidNames) {
+  for (const std::string bad : {"", "/", "/a//b", "/a/", "/1abc", "/a b", "/a-b", "/a/__x", "~x"}) {
+    EXPECT_THROW(resolveName(bad, "sim", "/"), std::invalid_argument) << "'" << bad << "'";
+  }
+  EXPECT_THROW(resolveName("/" + std::string(300, 'a')), std::invalid_argument);
+  EXPECT_EQ(validateNodeName("sim"), "");
+  EXPECT_NE(validateNodeName("sim/x"), "");
+  EXPECT_NE(validateNodeName("9sim"), "");
+  EXPECT_NE(validateNodeName(""), "");
+}
+
+TEST(Qos, PresetsMirrorRmwProfiles) {
+  const Qos s = Qos::SensorData();
+  EXPECT_EQ(s.reliability, Reliability::kBestEffort);
+  EXPECT_EQ(s.durability, Durability::kVolatile);
+  EXPECT_EQ(s.history, History::kKeepLast);
+  EXPECT_EQ(s.depth, 5);
+  const Qos d = Qos::Default();
+  EXPECT_EQ(d.reliability, Reliability::kReliable);
+  EXPECT_EQ(d.durability, Durability::kVolatile);
+  EXPECT_EQ(d.depth, 10);
+  const Qos l = Qos::Latched();
+  EXPECT_EQ(l.reliability, Reliability::kReliable);
+  EXPECT_EQ(l.durability, Durability::kTransientLocal);
+  EXPECT_EQ(l.depth, 1);
+  EXPECT_EQ(l.toString(), "reliable, transient_local, keep_last(1)");
+  // Request/offered compatibility.
+  EXPECT_TRUE(qosCompatible(d, s));
+  EXPECT_FALSE(qosCompatible(s, d));
+  EXPECT_TRUE(qosCompatible(l, d));
+  EXPECT_FALSE(qosCompatible(d, l));
+  Qos bad = Qos::Default();
+  bad.depth = 0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+TEST(DomainId, ValidatesRange) {
+  EXPECT_EQ(parseDomainId("0"), 0);
+  EXPECT_EQ(parseDomainId("42"), 42);
+  EXPECT_EQ(parseDomainId("232"), 232);
+  for (const std::string bad : {"233", "-1", "abc", "", "1.5", " 3", "99999"}) {
+    try {
+      parseDomainId(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("ROS_DOMAIN_ID"), std::string::npos) << e.what();
+    }
+  }
+}
+
+namespace {
+std::string writeTemp(const std::string& text) {
+  char name[] = "/tmp/pronk_params_XXXXXX";
+  const int fd = mkstemp(name);
+  EXPECT_GE(fd, 0);
+  close(fd);
+  std::ofstream(name) << text;
+  return name;
+}
+}  // namespace
+
+TEST(Params, StrictNodeParameters) {
+  const std::string path = writeTemp(
+      "/**:\n  ros__parameters:\n    rate_hz: 500.0\n    use_sim_time: false\n"
+      "sim:\n  ros__parameters:\n    rate_hz: 1000.0\n"
+      "learner:\n  ros__parameters:\n    iterations: 3\n");
+  YAML::Node p = loadNodeParameters(path, "sim");
+  pronk::StrictMap m(p, "sim");
+  EXPECT_DOUBLE_EQ(m.requiredDouble("rate_hz", pronk::Range::Positive()), 1000.0);
+  bool sim_time = true;
+  m.optionalBool("use_sim_time", sim_time);
+  EXPECT_FALSE(sim_time);
+  m.finish();
+
+  YAML::Node q = loadNodeParameters(path, "learner");
+  pronk::StrictMap lm(q, "learner");
+  EXPECT_EQ(lm.requiredInt("iterations"), 3);
+  EXPECT_THROW(lm.finish(), pronk::ConfigError);  // rate_hz, use_sim_time from /** unread
+  std::remove(path.c_str());
+
+  const std::string bad = writeTemp("sim:\n  ros_parameters:\n    x: 1\n");
+  try {
+    loadNodeParameters(bad, "sim");
+    ADD_FAILURE();
+  } catch (const pronk::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sim.ros_parameters"), std::string::npos) << e.what();
+  }
+  std::remove(bad.c_str());
+  const std::string broken = writeTemp("sim: [1, 2\n");
+  EXPECT_THROW(loadNodeParameters(broken, "sim"), pronk::ConfigError);
+  std::remove(broken.c_str());
+  EXPECT_THROW(loadNodeParameters("/nonexistent/params.yaml", "sim"), pronk::ConfigError);
+}
+
+TEST(Lifecycle, TransitionTable) {
+  using S = LifecycleState;
+  using T = Transition;
+  EXPECT_EQ(transitionTarget(S::kUnconfigured, T::kConfigure), S::kInactive);
+  EXPECT_EQ(transitionTarget(S::kInactive, T::kActivate), S::kActive);
+  EXPECT_EQ(transitionTarget(S::kActive, T::kDeactivate), S::kInactive);
+  EXPECT_EQ(transitionTarget(S::kInactive, T::kCleanup), S::kUnconfigured);
+  EXPECT_EQ(transitionTarget(S::kActive, T::kActiveShutdown), S::kFinalized);
+  EXPECT_EQ(transitionTarget(S::kInactive, T::kInactiveShutdown), S::kFinalized);
+  EXPECT_EQ(transitionTarget(S::kUnconfigured, T::kUnconfiguredShutdown), S::kFinalized);
+  EXPECT_FALSE(transitionTarget(S::kUnconfigured, T::kActivate));
+  EXPECT_FALSE(transitionTarget(S::kActive, T::kConfigure));
+  EXPECT_FALSE(transitionTarget(S::kActive, T::kCleanup));
+  EXPECT_FALSE(transitionTarget(S::kInactive, T::kActiveShutdown));
+  for (int t = 1; t <= 7; ++t) {
+    EXPECT_FALSE(transitionTarget(S::kFinalized, static_cast<T>(t)));
+  }
+  EXPECT_EQ(parseTransition("shutdown", S::kActive), T::kActiveShutdown);
+  EXPECT_THROW(parseTransition("explode", S::kActive), std::invalid_argument);
+  // Ids are those of lifecycle_msgs.
+  EXPECT_EQ(static_cast<int>(T::kConfigure), lifecycle_msgs::msg::Transition_Constants::TRANSITION_CONFIGURE);
+  EXPECT_EQ(static_cast<int>(S::kActive), lifecycle_msgs::msg::State_Constants::PRIMARY_STATE_ACTIVE);
+}
+
+TEST(Log, StructuredLine) {
+  const std::string line = formatLogLine(LogLevel::kWarn, "sim", "two\nlines");
+  // [YYYY-MM-DDTHH:MM:SS.uuuuuuZ] [WARN] [sim] two lines
+  ASSERT_GE(line.size(), 30u);
+  EXPECT_EQ(line[0], '[');
+  EXPECT_EQ(line[11], 'T');
+  EXPECT_EQ(line[27], 'Z');
+  EXPECT_NE(line.find("] [WARN] [sim] two lines"), std::string::npos) << line;
+  EXPECT_EQ(parseLogLevel("debug"), LogLevel::kDebug);
+  EXPECT_THROW(parseLogLevel("loud"), std::invalid_argument);
+}
+
+TEST(Time, SplitsNanoseconds) {
+  auto t = toTimeMsg(1'500'000'000LL);
+  EXPECT_EQ(t.sec(), 1);
+  EXPECT_EQ(t.nanosec(), 500'000'000u);
+  auto n = toTimeMsg(-1);
+  EXPECT_EQ(n.sec(), -1);
+  EXPECT_EQ(n.nanosec(), 999'999'999u);
+  EXPECT_EQ(toNs(n), -1);
+  EXPECT_GT(nowNs(), 1'600'000'000'000'000'000LL);
+}
+
+TEST(Messages, RegisteredNamesFollowRos2) {
+  EXPECT_STREQ(pronk::msgs::MsgTraits<pronk_msgs::msg::JointState>::kDdsName,
+               "pronk_msgs::msg::dds_::JointState_");
+  pronk_msgs::msg::JointStatePubSubType ts;
+  EXPECT_STREQ(ts.getName(), "pronk_msgs::msg::dds_::JointState_");
+  pronk_msgs::srv::Episode_RequestPubSubType es;
+  EXPECT_STREQ(es.getName(), "pronk_msgs::srv::dds_::Episode_Request_");
+  lifecycle_msgs::srv::ChangeState_ResponsePubSubType cs;
+  EXPECT_STREQ(cs.getName(), "lifecycle_msgs::srv::dds_::ChangeState_Response_");
+  EXPECT_EQ(pronk::msgs::rosToDdsTypeName("pronk_msgs/msg/Plan"), "pronk_msgs::msg::dds_::Plan_");
+  EXPECT_EQ(pronk::msgs::ddsToRosTypeName("pronk_msgs::msg::dds_::Plan_"), "pronk_msgs/msg/Plan");
+  EXPECT_EQ(pronk::msgs::ddsToRosTypeName("HelloWorld"), "HelloWorld");
+  EXPECT_THROW(pronk::msgs::rosToDdsTypeName("Plan"), std::invalid_argument);
+  for (const auto& t : pronk::msgs::allTypes()) {
+    EXPECT_EQ(pronk::msgs::rosToDdsTypeName(t.ros_name), t.dds_name);
+    EXPECT_EQ(pronk::msgs::findType(t.ros_name), &t);
+    std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type(t.create_type_support());
+    EXPECT_EQ(std::string(type->getName()), t.dds_name);
+  }
+  EXPECT_EQ(pronk::msgs::findType("pronk_msgs/msg/Nope"), nullptr);
+}
+
+TEST(Messages, CdrRoundTripAndYaml) {
+  pronk_msgs::msg::JointState js;
+  js.stamp(toTimeMsg(3'000'000'001LL));
+  js.seq(42);
+  js.position()[0] = 0.5;
+  js.position()[11] = -1.25;
+  js.temperature()[3] = 40.5f;
+  js.status()[2] = pronk_msgs::msg::JointState_Constants::STATUS_OVER_TEMPERATURE;
+  const std::vector<uint8_t> bytes = pronk::msgs::toCdr(js);
+  ASSERT_GE(bytes.size(), 4u);
+  EXPECT_EQ(bytes[0], 0);
+  EXPECT_EQ(bytes[1], 1);  // CDR_LE
+  EXPECT_TRUE(pronk::msgs::fromCdr<pronk_msgs::msg::JointState>(bytes) == js);
+
+  std::ostringstream os;
+  pronk::msgs::findType("pronk_msgs/msg/JointState")->print_yaml(bytes.data(), bytes.size(), os);
+  const std::string y = os.str();
+  EXPECT_NE(y.find("stamp:\n  sec: 3\n  nanosec: 1\n"), std::string::npos) << y;
+  EXPECT_NE(y.find("seq: 42\n"), std::string::npos) << y;
+  EXPECT_NE(y.find("position: [0.5, 0.0, 0.0"), std::string::npos) << y;
+  EXPECT_NE(y.find("-1.25]"), std::string::npos) << y;
+  EXPECT_NE(y.find("status: [0, 0, 1, 0"), std::string::npos) << y;
+  // Parses as YAML with the same values.
+  YAML::Node n = YAML::Load(y);
+  EXPECT_DOUBLE_EQ(n["position"][11].as<double>(), -1.25);
+  EXPECT_EQ(n["stamp"]["sec"].as<int>(), 3);
+
+  // Truncated data is an error, not garbage.
+  std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + 20);
+  EXPECT_THROW(pronk::msgs::findType("pronk_msgs/msg/JointState")->print_yaml(cut.data(), cut.size(), os),
+               std::runtime_error);
+
+  pronk_msgs::msg::Diagnostics d;
+  d.component_name("sim");
+  d.level(pronk_msgs::msg::Diagnostics_Constants::LEVEL_WARN);
+  pronk_msgs::msg::KeyValue kv;
+  kv.key("rate_hz");
+  kv.value("998.5");
+  d.values().push_back(kv);
+  const auto db = pronk::msgs::toCdr(d);
+  std::ostringstream ds;
+  pronk::msgs::findType("pronk_msgs::msg::dds_::Diagnostics_")->print_yaml(db.data(), db.size(), ds);
+  YAML::Node dn = YAML::Load(ds.str());
+  EXPECT_EQ(dn["component_name"].as<std::string>(), "sim");
+  EXPECT_EQ(dn["level"].as<int>(), 1);
+  EXPECT_EQ(dn["values"][0]["key"].as<std::string>(), "rate_hz");
+}
+
+TEST(Messages, DefinitionTextIncludesDependencies) {
+  const auto* t = pronk::msgs::findType("pronk_msgs/msg/Plan");
+  ASSERT_NE(t, nullptr);
+  EXPECT_NE(t->definition.find("PlanParams params"), std::string::npos);
+  EXPECT_NE(t->definition.find("MSG: pronk_msgs/PlanParams"), std::string::npos);
+  EXPECT_NE(t->definition.find("MSG: builtin_interfaces/Time"), std::string::npos);
+  EXPECT_NE(t->definition.find(std::string(80, '=')), std::string::npos);
+}

@@ -1,0 +1,144 @@
+// pronk-record / pronk-replay against real pronk::runtime nodes with the generated
+// pronk_msgs types (run inside its own network namespace): typed publishers are
+// recorded, the recorded CDR deserializes to the published values, and a typed
+// runtime subscription receives the replayed messages.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "pronk/bag/reader.hpp"
+#include "pronk/runtime/runtime.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+pid_t spawn(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int waitExit(pid_t pid, double timeout_s) {
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  int status = 0;
+  while (Clock::now() < end) {
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    std::this_thread::sleep_for(20ms);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return -1000;
+}
+
+template <class PubSub, class Msg>
+bool deserialize(const std::vector<uint8_t>& cdr, Msg* out) {
+  PubSub type;
+  eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<uint32_t>(cdr.size()));
+  std::memcpy(p.data, cdr.data(), cdr.size());
+  p.length = static_cast<uint32_t>(cdr.size());
+  return type.deserialize(&p, out);
+}
+
+}  // namespace
+
+TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
+  const fs::path bag = fs::temp_directory_path() / ("pronk_bag_interop_" + std::to_string(::getpid()));
+  fs::remove_all(bag);
+  std::vector<uint64_t> recorded_seq;
+  {
+    pronk::rt::Node node("interop_publisher");
+    auto plan_pub = node.createPublisher<pronk_msgs::msg::Plan>("/pronk/plan", pronk::rt::Qos::Latched());
+    auto js_pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
+                                                                   pronk::rt::Qos::SensorData());
+    pronk_msgs::msg::Plan plan;
+    plan.format("pronk.plan/1");
+    plan.case_name("elastic");
+    plan.n_nodes(150);
+    ASSERT_TRUE(plan_pub->publish(plan));
+
+    const pid_t rec = spawn({PRONK_RECORD_EXE, "-o", bag.string()});
+    ASSERT_TRUE(js_pub->waitForSubscriptions(1, 10s));
+    ASSERT_TRUE(plan_pub->waitForSubscriptions(1, 10s));
+    std::this_thread::sleep_for(200ms);
+    pronk_msgs::msg::JointState js;
+    for (uint64_t i = 0; i < 150; ++i) {
+      js.stamp(pronk::rt::toTimeMsg(pronk::rt::nowNs()));
+      js.seq(i);
+      js.position()[0] = 0.01 * static_cast<double>(i);
+      js.spring_torque()[11] = -2.5;
+      js_pub->publish(js);
+      std::this_thread::sleep_for(3ms);
+    }
+    std::this_thread::sleep_for(300ms);
+    kill(rec, SIGINT);
+    ASSERT_EQ(waitExit(rec, 10.0), 0);
+  }
+
+  pronk::bag::Reader reader(bag.string());
+  ASSERT_NE(reader.topic("/pronk/joint_states"), nullptr);
+  EXPECT_EQ(reader.topic("/pronk/joint_states")->type, "pronk_msgs/msg/JointState");
+  EXPECT_EQ(reader.topic("/pronk/joint_states")->offered_qos.at(0).reliability, pronk::bag::QosProfile::kBestEffort);
+  EXPECT_EQ(reader.topic("/pronk/plan")->offered_qos.at(0).durability, pronk::bag::QosProfile::kTransientLocal);
+  int plans = 0;
+  for (const auto& m : reader.readAll()) {
+    ASSERT_GE(m.data.size(), 4u);
+    EXPECT_EQ(m.data[0], 0x00);
+    EXPECT_EQ(m.data[1], 0x01);  // CDR little endian encapsulation
+    if (m.topic == "/pronk/joint_states") {
+      pronk_msgs::msg::JointState js;
+      ASSERT_TRUE((deserialize<pronk_msgs::msg::JointStatePubSubType>(m.data, &js)));
+      EXPECT_DOUBLE_EQ(js.position()[0], 0.01 * static_cast<double>(js.seq()));
+      EXPECT_DOUBLE_EQ(js.spring_torque()[11], -2.5);
+      if (!recorded_seq.empty()) EXPECT_GT(js.seq(), recorded_seq.back());
+      recorded_seq.push_back(js.seq());
+    } else if (m.topic == "/pronk/plan") {
+      pronk_msgs::msg::Plan p;
+      ASSERT_TRUE((deserialize<pronk_msgs::msg::PlanPubSubType>(m.data, &p)));
+      EXPECT_EQ(p.case_name(), "elastic");
+      EXPECT_EQ(p.n_nodes(), 150);
+      ++plans;
+    }
+  }
+  EXPECT_EQ(plans, 1);
+  EXPECT_GE(recorded_seq.size(), 135u);  // best effort on loopback: allow rare drops
+
+  // Replay into typed runtime subscriptions with the publishers' presets.
+  std::mutex mutex;
+  std::vector<uint64_t> replayed_seq;
+  std::vector<std::string> replayed_plans;
+  pronk::rt::Node node("interop_subscriber");
+  auto js_sub = node.createSubscription<pronk_msgs::msg::JointState>(
+      "/pronk/joint_states", pronk::rt::Qos::SensorData(), [&](const pronk_msgs::msg::JointState& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        replayed_seq.push_back(m.seq());
+      });
+  auto plan_sub = node.createSubscription<pronk_msgs::msg::Plan>(
+      "/pronk/plan", pronk::rt::Qos::Latched(), [&](const pronk_msgs::msg::Plan& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        replayed_plans.push_back(m.case_name());
+      });
+  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--rate", "2", "--delay", "1.0"});
+  ASSERT_EQ(waitExit(play, 20.0), 0);
+  std::this_thread::sleep_for(300ms);
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(replayed_plans, std::vector<std::string>{"elastic"});
+  EXPECT_GE(replayed_seq.size(), recorded_seq.size() * 9 / 10);
+  EXPECT_TRUE(std::includes(recorded_seq.begin(), recorded_seq.end(), replayed_seq.begin(), replayed_seq.end()))
+      << "replayed messages out of order or not from the bag";
+  fs::remove_all(bag);
+}
