@@ -31,7 +31,7 @@ RUN rm -rf /src/build* \
  && mkdir -p /opt/pronk \
  && cp -a /src/build/bin /src/build/lib /opt/pronk/ \
  && mkdir -p /opt/pronk/share && cp -a /src/config /opt/pronk/share/config \
- && cp -a /src/tools/dashboard /opt/pronk/share/dashboard
+ && if [ -d /src/build/share ]; then cp -a /src/build/share/. /opt/pronk/share/; fi
 
 # --- runtime: the dependency layer plus the build outputs (no sources, no build tree) -----------
 FROM deps AS runtime

@@ -39,9 +39,23 @@ target_link_libraries(sim_convergence PRIVATE pronk::sim pronk::warnings)
 target_compile_definitions(sim_convergence PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 pronk_add_gtest(test_sim
-  SOURCES test/scratch_tmp.cpp test/test_sim_model.cpp test/test_sim_physics.cpp test/test_sim_api.cpp
+  SOURCES test/test_sim_model.cpp test/test_sim_physics.cpp test/test_sim_api.cpp
   LIBS pronk::sim
   TIMEOUT 300)
 target_compile_definitions(test_sim PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PRONK_SIM_CLI="$<TARGET_FILE:pronk-sim>")
 add_dependencies(test_sim pronk-sim)
+
+# Phase 2: DDS process (needs the runtime and the generated messages).
+option(PRONK_SIM_BUILD_NODE "Build pronk-sim-node (DDS)" OFF)
+if(PRONK_SIM_BUILD_NODE AND TARGET pronk::runtime AND TARGET pronk::msgs)
+  add_executable(pronk-sim-node node/pronk_sim_node.cpp)
+  target_link_libraries(pronk-sim-node PRIVATE pronk::sim pronk::runtime pronk::msgs pronk::warnings)
+  target_compile_definitions(pronk-sim-node PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_executable(test_sim_node test/test_sim_node.cpp)
+  target_link_libraries(test_sim_node PRIVATE pronk::runtime pronk::msgs GTest::gtest GTest::gtest_main pronk::warnings)
+  target_compile_definitions(test_sim_node PRIVATE PRONK_SIM_NODE="$<TARGET_FILE:pronk-sim-node>")
+  add_dependencies(test_sim_node pronk-sim-node)
+  add_test(NAME test_sim_node COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_sim_node>)
+  set_tests_properties(test_sim_node PROPERTIES TIMEOUT 180)
+endif()

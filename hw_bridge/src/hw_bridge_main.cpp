@@ -3,18 +3,19 @@
 #include <exception>
 
 #include "cli_util.hpp"
+#include "pronk/hw_bridge/calibration.hpp"
 #include "pronk/hw_bridge/hw_bridge_node.hpp"
 #include "pronk/runtime/runtime.hpp"
 
 int main(int argc, char** argv) {
   const char* usage =
-      "usage: pronk-hw-bridge --config CALIB.yaml [--backend socketcan|virtual]\n"
+      "usage: pronk-hw-bridge --config CALIB.yaml [--backend socketcan|virtual|sim] [--sim-config SIM.yaml]\n"
       "         [--base-state-input TOPIC] [--autostart 1|0] [--fifo PRIO] [--cpu N]\n"
       "         [--joint-state-decimation N] [--diagnostics-rate-Hz R]\n"
       "  --autostart 1 configures and activates at start (default); 0 waits for\n"
       "  hw_bridge/change_state. SIGINT/SIGTERM: orderly disable, then exit.";
   auto args = pronk::hw::cli::parse(argc, argv,
-                                    {{"config", ""}, {"backend", "socketcan"},
+                                    {{"config", ""}, {"backend", "socketcan"}, {"sim-config", ""},
                                      {"base-state-input", "/pronk/estimator/base_state"},
                                      {"autostart", "1"}, {"fifo", "0"}, {"cpu", "-1"},
                                      {"joint-state-decimation", "1"}, {"diagnostics-rate-Hz", "10"}},
@@ -26,14 +27,21 @@ int main(int argc, char** argv) {
   pronk::hw::HwBridgeNodeOptions o;
   o.calibration_file = args["config"];
   o.backend = args["backend"];
+  o.sim_config = args["sim-config"];
   o.base_state_input = args["base-state-input"];
   o.fifo_priority = int(pronk::hw::cli::number(args, "fifo", 0, 99));
   o.cpu = int(pronk::hw::cli::number(args, "cpu", -1, 1023));
   o.joint_state_decimation = int(pronk::hw::cli::number(args, "joint-state-decimation", 1, 1000));
   o.diagnostics_rate_Hz = pronk::hw::cli::number(args, "diagnostics-rate-Hz", 0.1, 100);
   const bool autostart = pronk::hw::cli::number(args, "autostart", 0, 1) > 0.5;
-  if (o.backend != "socketcan" && o.backend != "virtual") {
-    std::fprintf(stderr, "error: --backend must be socketcan or virtual\n");
+  if (o.backend != "socketcan" && o.backend != "virtual" && o.backend != "sim") {
+    std::fprintf(stderr, "error: --backend must be socketcan, virtual or sim\n");
+    return 2;
+  }
+  try {  // bad calibration = bad input: exit 2 before touching DDS or the buses
+    pronk::hw::loadHardwareSetup(o.calibration_file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   }
   pronk::rt::installSignalHandlers();

@@ -11,8 +11,23 @@
 #include "pronk/hw_bridge/virtual_bus.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
+#ifdef PRONK_HW_HAVE_SIM
+#include "pronk/hw_bridge/sim_plant.hpp"
+#endif
 
 namespace pronk::hw {
+
+#ifdef PRONK_HW_HAVE_SIM
+struct SimBackend {
+  std::unique_ptr<sim::Simulator> plant;
+  std::unique_ptr<SimPlantLink> link;
+  std::mutex mu;                 // guards `state` (loop thread writes, publisher reads)
+  sim::JointStateOut state;
+  std::atomic<uint64_t> falls{0};
+};
+#else
+struct SimBackend {};
+#endif
 
 using pronk_msgs::msg::BaseState;
 using pronk_msgs::msg::EStop;
@@ -48,9 +63,14 @@ pronk_msgs::msg::KeyValue kv(const std::string& k, const std::string& v) {
 
 HwBridgeNode::HwBridgeNode(const HwBridgeNodeOptions& options, const std::string& name)
     : rt::LifecycleNode(name), options_(options), topics_(std::make_unique<Topics>()) {
-  if (options_.backend != "socketcan" && options_.backend != "virtual") {
-    throw std::invalid_argument("hw_bridge: backend must be 'socketcan' or 'virtual'");
+  if (options_.backend != "socketcan" && options_.backend != "virtual" && options_.backend != "sim") {
+    throw std::invalid_argument("hw_bridge: backend must be 'socketcan', 'virtual' or 'sim'");
   }
+#ifndef PRONK_HW_HAVE_SIM
+  if (options_.backend == "sim") {
+    throw std::invalid_argument("hw_bridge: built without pronk::sim, backend 'sim' unavailable");
+  }
+#endif
   if (options_.joint_state_decimation < 1) throw std::invalid_argument("hw_bridge: joint_state_decimation < 1");
   if (!(options_.diagnostics_rate_Hz > 0)) throw std::invalid_argument("hw_bridge: diagnostics_rate_Hz <= 0");
 }
@@ -81,7 +101,18 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
       vnet_ = std::make_unique<VirtualCanNetwork>(o);
       transport = vnet_->createEndpoint();
       std::vector<EmulatedMotorParams> motors;
-      for (int j = 0; j < kNumJoints; ++j) {
+#ifdef PRONK_HW_HAVE_SIM
+      if (options_.backend == "sim") {
+        sim_ = std::make_unique<SimBackend>();
+        sim_->plant = std::make_unique<sim::Simulator>(
+            options_.sim_config.empty() ? sim::SimConfig{} : sim::loadSimConfig(options_.sim_config));
+        sim_->plant->reset({0.0, 0.33, 0.0, 0.0, 0.0, 0.0});  // standing, joints at rest
+        emulator_ = std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), plantMotors(setup_.bridge));
+        sim_->link = std::make_unique<SimPlantLink>(emulator_.get(), setup_.bridge, sim_->plant.get());
+        sim_->state = sim_->plant->currentState();
+      }
+#endif
+      for (int j = 0; !sim_ && j < kNumJoints; ++j) {
         const JointCalibration& c = setup_.bridge.joints[j];
         EmulatedMotorParams p;
         p.motor_id = uint8_t(c.motor_id);
@@ -94,12 +125,13 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
         p.initial_p_rad = c.zero_offset_rad + c.direction * c.gear_ratio * rest;
         motors.push_back(p);
       }
-      emulator_ = std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), motors, 100000);
+      if (!sim_) emulator_ = std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), motors, 100000);
     }
     bridge_ = std::make_unique<Bridge>(setup_.bridge, transport);
   } catch (const std::exception& e) {
     logger().error(std::string("configure: ") + e.what());
     bridge_.reset();
+    sim_.reset();
     emulator_.reset();
     vnet_.reset();
     socketcan_.reset();
@@ -115,7 +147,7 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
       "/pronk/feedforward", rt::Qos::Latched(), [this](const MsgFeedforward& m) { onFeedforward(m); });
   t.estop = createSubscription<EStop>("/pronk/estop", rt::Qos::Latched(),
                                       [this](const EStop& m) { bridge_->setEstop(m.engaged()); });
-  if (!options_.base_state_input.empty()) {
+  if (!options_.base_state_input.empty() && !sim_) {  // the sim backend publishes its own base state
     t.base_state_in = createSubscription<BaseState>(options_.base_state_input, rt::Qos::SensorData(),
                                                     [this](const BaseState& m) { onBaseState(m); });
   }
@@ -176,6 +208,7 @@ rt::CallbackReturn HwBridgeNode::onCleanup() {
   Topics& t = *topics_;
   t = Topics{};
   bridge_.reset();
+  sim_.reset();
   emulator_.reset();
   vnet_.reset();
   socketcan_.reset();
@@ -290,6 +323,17 @@ void HwBridgeNode::loopThread() {
     if (vnet_) {
       vnet_->setTime(now - t0_ns_);
       emulator_->step(now - t0_ns_);
+#ifdef PRONK_HW_HAVE_SIM
+      if (sim_) {
+        if (!sim_->link->advance(double(setup_.bridge.periodNs()) * 1e-9)) {
+          ++sim_->falls;  // fall or integrator failure: stand the robot up again
+          sim_->plant->reset({0.0, 0.33, 0.0, 0.0, 0.0, 0.0});
+          sim_->link->syncFromPlant();
+        }
+        std::unique_lock<std::mutex> lk(sim_->mu, std::try_to_lock);
+        if (lk.owns_lock()) sim_->state = sim_->plant->currentState();
+      }
+#endif
       bridge_->tick(now - t0_ns_);
     } else {
       bridge_->tick(now);
@@ -335,6 +379,31 @@ void HwBridgeNode::publisherThread() {
       }
       topics_->joint_states->publish(js);
     }
+#ifdef PRONK_HW_HAVE_SIM
+    if (sim_) {  // base state of the simulated robot (stands in for the estimator)
+      BaseState bs;
+      {
+        std::lock_guard<std::mutex> lk(sim_->mu);
+        const sim::JointStateOut& p = sim_->state;
+        bs.position({p.base_pose[0], p.base_pose[1], p.base_pose[2]});
+        bs.orientation({p.base_pose[4], p.base_pose[5], p.base_pose[6], p.base_pose[3]});  // x y z w
+        bs.linear_velocity({p.base_twist[0], p.base_twist[1], p.base_twist[2]});
+        // BaseState wants the trunk-frame angular velocity: w_trunk = R^T w_world.
+        const double w = p.base_pose[3], x = p.base_pose[4], y = p.base_pose[5], z = p.base_pose[6];
+        const double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                                {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                                {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+        for (int r = 0; r < 3; ++r) {
+          bs.angular_velocity()[r] = R[0][r] * p.base_twist[3] + R[1][r] * p.base_twist[4] +
+                                     R[2][r] * p.base_twist[5];
+        }
+        for (int k = 0; k < kNumLegs; ++k) bs.foot_contact()[k] = p.contact[k];
+        for (int k = 0; k < 6; ++k) bs.sagittal_state()[k] = p.sagittal[k];
+      }
+      bs.stamp(rt::now());
+      onBaseState(bs);  // publishes /pronk/base_state and detects touchdown / apex
+    }
+#endif
     const int64_t now = monotonicNs();
     if (now >= next_diag) {
       next_diag += diag_period;

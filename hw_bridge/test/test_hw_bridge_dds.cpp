@@ -197,3 +197,56 @@ TEST(HwBridgeDds, ConfigureFailsCleanlyOnBadCalibration) {
     EXPECT_FALSE(node2.configure());
   }
 }
+
+#ifdef PRONK_HW_HAVE_SIM
+TEST(HwBridgeDds, SimBackendStandsAndPublishesBaseState) {
+  YAML::Node cfg = YAML::LoadFile(std::string(PRONK_HW_CONFIG_DIR) + "/vcan_4bus.yaml");
+  cfg["loop"]["reply_timeout_s"] = 0.3;
+  cfg["loop"]["rate_Hz"] = 500;
+  cfg["loop"]["ramp_s"] = 0.1;
+  const std::string path = ::testing::TempDir() + "/hw_bridge_dds_sim.yaml";
+  {
+    std::ofstream f(path);
+    f << cfg;
+  }
+  hw::HwBridgeNodeOptions o;
+  o.calibration_file = path;
+  o.backend = "sim";
+  hw::HwBridgeNode node(o, "hw_bridge_sim");
+  rt::Node client("learner_stub_sim");
+  std::mutex mu;
+  pronk_msgs::msg::BaseState base;
+  uint64_t n_base = 0;
+  auto base_sub = client.createSubscription<pronk_msgs::msg::BaseState>(
+      "/pronk/base_state", rt::Qos::SensorData(), [&](const pronk_msgs::msg::BaseState& m) {
+        std::lock_guard<std::mutex> lk(mu);
+        base = m;
+        ++n_base;
+      });
+  auto cmd_pub = client.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command", rt::Qos::Default());
+  ASSERT_TRUE(node.configure());
+  ASSERT_TRUE(node.activate());
+  ASSERT_TRUE(cmd_pub->waitForSubscriptions(1, 5s));
+  pronk_msgs::msg::JointCommand cmd;
+  cmd.mode(pronk_msgs::msg::JointCommand_Constants::MODE_PD);
+  for (int j = 0; j < kNumJoints; ++j) {
+    cmd.q_ref()[j] = rest(j);
+    cmd.kp()[j] = j % kJointsPerLeg == kHip ? 20.0 : 0.0;  // Eq. 30 holds thigh and calf
+    cmd.kd()[j] = 0.3;
+  }
+  for (int i = 0; i < 200; ++i) {
+    cmd.stamp(rt::now());
+    cmd_pub->publish(cmd);
+    std::this_thread::sleep_for(5ms);
+  }
+  {
+    std::lock_guard<std::mutex> lk(mu);
+    EXPECT_GT(n_base, 20u);
+    EXPECT_GT(base.position()[2], 0.2);   // trunk height: standing on the simulated ground
+    EXPECT_LT(base.position()[2], 0.34);
+    for (int k = 0; k < kNumLegs; ++k) EXPECT_TRUE(base.foot_contact()[k]) << k;
+  }
+  EXPECT_TRUE(node.deactivate());
+  EXPECT_TRUE(node.shutdown());
+}
+#endif

@@ -206,6 +206,12 @@ void printConvergence(const ConvergenceReport& c) {
   std::printf("convergence: rho(I - L W H) = %.9f = 1 - %.3g (%s), ||I - L W H||_2 = %.6f, cond(H) = %.3g\n",
               c.spectral_radius, 1.0 - c.spectral_radius, c.converges() ? "< 1: converges" : ">= 1: NOT guaranteed",
               c.max_singular_value, c.h_condition);
+  if (c.unlearned_directions > 0) {
+    std::printf("             W has %d zero entries: %d directions stay uncorrected (eigenvalue 1); "
+                "rho on the learned subspace = %.9f (%s)\n",
+                c.unlearned_directions, c.unlearned_directions, c.learned_radius,
+                c.convergesOnLearnedSubspace() ? "< 1" : ">= 1: NOT guaranteed");
+  }
 }
 
 int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::SimConfig& sim_cfg) {
@@ -233,8 +239,11 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
     csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae << ','
         << r.clamped << ',' << r.plant_status << '\n';
     if (!a.quiet) {
-      std::printf("iter %4d  mae %.4e  cot %7.3f  wall %7.3f s  %s\n", r.iteration, r.mae, r.cot, r.wall_s,
-                  r.plant_ok ? "" : r.plant_status.c_str());
+      if (r.plant_ok) {
+        std::printf("iter %4d  mae %.4e  cot %7.3f  wall %7.3f s\n", r.iteration, r.mae, r.cot, r.wall_s);
+      } else {
+        std::printf("iter %4d  plant failed: %s  wall %7.3f s\n", r.iteration, r.plant_status.c_str(), r.wall_s);
+      }
       std::fflush(stdout);
     }
   };
@@ -332,6 +341,12 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim:
         << ',' << r.cot << ',' << r.wall_s << ',' << r.end_state[1] << ',' << r.end_state[3] << ','
         << r.plant_status << '\n';
     if (!a.quiet) {
+      if (!r.plant_ok) {
+        std::printf("stride %4d  %s  dist %7.3f m  wall %7.2f s\n", r.iteration, r.plant_status.c_str(), r.distance_m,
+                    r.wall_s);
+        std::fflush(stdout);
+        return;
+      }
       std::printf("stride %4d  mae %.4e  wmae %.4e  dist %7.3f m  T %.3f s  wall %7.2f s %s\n", r.iteration, r.mae,
                   r.weighted_mae, r.distance_m, r.stride_time_s, r.wall_s, r.plant_ok ? "" : r.plant_status.c_str());
       std::fflush(stdout);
@@ -372,6 +387,8 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim:
   s["final_mae"] = out.history.back().mae;
   s["final_weighted_mae"] = out.history.back().weighted_mae;
   s["spectral_radius"] = out.convergence.spectral_radius;
+  s["learned_subspace_radius"] = out.convergence.learned_radius;
+  s["unlearned_directions"] = out.convergence.unlearned_directions;
   s["clamped_total"] = out.clamp_count;
   s["sim_time_s"] = out.t_s.empty() ? 0.0 : out.t_s.back();
   s["wall_s"] = wall;

@@ -344,7 +344,17 @@ ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::Matri
   ConvergenceReport r;
   Eigen::EigenSolver<Eigen::MatrixXd> es(M, /*computeEigenvectors=*/false);
   if (es.info() != Eigen::Success) throw std::runtime_error("convergenceReport: eigen solver failed");
-  r.spectral_radius = es.eigenvalues().cwiseAbs().maxCoeff();
+  Eigen::VectorXd mags = es.eigenvalues().cwiseAbs();
+  r.spectral_radius = mags.maxCoeff();
+  // Remove the eigenvalues forced to 1 by zero rows of W (one per zero entry).
+  for (Eigen::Index i = 0; i < w_diag.size(); ++i) r.unlearned_directions += w_diag(i) == 0.0 ? 1 : 0;
+  std::vector<std::pair<double, double>> ev;  // (distance to 1, magnitude)
+  for (Eigen::Index i = 0; i < mags.size(); ++i) ev.emplace_back(std::abs(es.eigenvalues()(i) - 1.0), mags(i));
+  std::sort(ev.begin(), ev.end());
+  r.learned_radius = 0.0;
+  for (std::size_t i = static_cast<std::size_t>(r.unlearned_directions); i < ev.size(); ++i) {
+    r.learned_radius = std::max(r.learned_radius, ev[i].second);
+  }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd_m(M);
   r.max_singular_value = svd_m.singularValues()(0);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd_h(H);

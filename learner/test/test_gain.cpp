@@ -73,6 +73,10 @@ TEST(Gain, WeightedIterationMatrixUsesW) {
   EXPECT_LT(a.spectral_radius, 1.0);
   EXPECT_GT(b.spectral_radius, a.spectral_radius);
   EXPECT_NEAR(b.spectral_radius, 1.0, 1e-9);
+  EXPECT_EQ(b.unlearned_directions, 3);
+  EXPECT_LT(b.learned_radius, 1.0);
+  EXPECT_TRUE(b.convergesOnLearnedSubspace());
+  EXPECT_FALSE(b.converges());
 }
 
 TEST(Updater, ClampsWeightsAndCounts) {

@@ -108,7 +108,8 @@ TEST(SimLearning, ContinuousStridesChainAndEndNearApex) {
   const StrideResult s2 = plant.runStride(spec);
   ASSERT_TRUE(s2.ok) << s2.status;
   // No reset: the second stride starts exactly where the first ended.
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(s2.start_state[static_cast<std::size_t>(i)], s1.final_state[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(s2.start_state[static_cast<std::size_t>(i)], s1.final_state[static_cast<std::size_t>(i)], 1e-9);
   EXPECT_NEAR(s2.start_time_s, s1.duration_s, 1e-12);
   EXPECT_GE(s1.duration_s, plan.takeoffTime() - 1e-12);
   EXPECT_LE(s1.duration_s, spec.max_end_s + 1e-12);

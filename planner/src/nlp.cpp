@@ -268,9 +268,26 @@ std::vector<double> PronkNlp::initialGuess(const Plan* warm) const {
     }
     v[ih()] = std::clamp(warm->h, cfg_.bounds.h_s.lo, cfg_.bounds.h_s.hi);
     v[ip()] = v[ix(n_td_, 0)] + l * std::sin(th);
+    // Different springs in the warm plan: keep its trajectory dynamically
+    // feasible by adding the spring-torque difference to the motor torques,
+    // tau_new = tau_warm + (K_new - K_warm)(theta - theta0) (clamped to limits).
+    const double warm_virt = 0.5 * (warm->foot_x_hind_m + warm->foot_x_front_m);
+    for (int n = n_td_; n < n_to_; ++n) {
+      const Vec3<double> q(v[ix(n, 0)], v[ix(n, 1)], v[ix(n, 2)]);
+      Vec4<double> theta;
+      stanceKinematics<double>(mp, q, warm_virt, theta, nullptr);
+      for (int j = 0; j < 4; ++j) {
+        const double dk = mp.k_Nm_per_rad[j] - warm->params.k_Nm_per_rad[j];
+        const double dtheta0 = mp.theta0_rad[j] - warm->params.theta0_rad[j];
+        double u = v[iu(n, j)] + dk * (theta(j) - mp.theta0_rad[j]) -
+                   warm->params.k_Nm_per_rad[j] * dtheta0;
+        u = std::clamp(u, -cfg_.bounds.tau_max_Nm[j], cfg_.bounds.tau_max_Nm[j]);
+        v[iu(n, j)] = u;
+      }
+    }
   } else {
     // Cold start: apex at node 0, ballistic fall to the touchdown height,
-    // a stance with constant upward acceleration that reverses zd, and the
+    // a half sine in z during stance that reverses zd (spring-mass bounce), the
     // mirrored flight; constant forward speed chosen so that the take-off
     // leg length equals l_virt; pitch 0; torques 0.
     const double h = cfg_.solver.h_init_s;
@@ -280,7 +297,6 @@ std::vector<double> PronkNlp::initialGuess(const Plan* warm) const {
     const double vz = g * Tf;
     const double z0 = z_td + 0.5 * g * Tf * Tf;
     const double vx = std::max(2.0 * l * std::sin(th) / Ts, 0.05);
-    const double acc = 2.0 * vz / Ts;
     for (int n = 0; n <= N_; ++n) {
       const double t = n * h;
       double z, zd;
@@ -288,9 +304,11 @@ std::vector<double> PronkNlp::initialGuess(const Plan* warm) const {
         z = z0 - 0.5 * g * t * t;
         zd = -g * t;
       } else if (n <= n_to_) {
+        // Spring-mass-like half oscillation that reverses zd.
+        const double w = M_PI / Ts;
         const double tau = t - Tf;
-        z = z_td - vz * tau + 0.5 * acc * tau * tau;
-        zd = -vz + acc * tau;
+        z = z_td - (vz / w) * std::sin(w * tau);
+        zd = -vz * std::cos(w * tau);
       } else {
         const double tau = t - Tf - Ts;
         z = z_td + vz * tau - 0.5 * g * tau * tau;

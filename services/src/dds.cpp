@@ -875,7 +875,7 @@ GenericSubscription::GenericSubscription(const Node& node, const std::string& to
   reader_->enable();
 }
 
-GenericSubscription::~GenericSubscription() { reader_.reset(); }
+GenericSubscription::~GenericSubscription() = default;  // reader_ deleted before being nulled
 
 bool GenericSubscription::take(SerializedMessage& out) { return reader_->take(&out.data, &out.info); }
 

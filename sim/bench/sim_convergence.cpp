@@ -1,2 +1,76 @@
-// placeholder replaced below
-int main() { return 0; }
+// sim_convergence: tolerance study for docs/sim.md. Runs the open-loop stride
+// (synthetic plan or --plan) at the configured tolerances and with rtol and
+// all atol tightened 10x and 100x, and prints the outputs at the plan's time
+// instances (nodes 75, 100, N) and their differences.
+//   sim_convergence [--config FILE] [--plan plan.json]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "../bench/synthetic.hpp"
+#include "pronk/sim/episode.hpp"
+
+using namespace pronk;
+using namespace pronk::sim;
+
+int main(int argc, char** argv) {
+  std::string config_file = std::string(PRONK_SIM_SOURCE_DIR) + "/config/default.yaml";
+  std::string plan_file;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--config" && i + 1 < argc) config_file = argv[++i];
+    else if (a == "--plan" && i + 1 < argc) plan_file = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: sim_convergence [--config FILE] [--plan plan.json]\n");
+      return 2;
+    }
+  }
+  try {
+    const SimConfig base = loadSimConfig(config_file);
+    const Plan plan = plan_file.empty() ? syntheticPronkPlan() : readPlanFile(plan_file);
+    EpisodeRequest req = Simulator::requestFromPlan(plan, {75, 100, plan.N}, plan.strideTime() - plan.t[0]);
+    req.kp = base.kp_default;
+    req.kd = base.kd_default;
+    std::vector<EpisodeResult> results;
+    const double factors[] = {1.0, 0.1, 0.01};
+    for (double f : factors) {
+      SimConfig c = base;
+      c.integrator.rtol *= f;
+      c.integrator.atol_position_m *= f;
+      c.integrator.atol_quaternion *= f;
+      c.integrator.atol_velocity *= f;
+      c.integrator.atol_energy_J *= f;
+      Simulator sim(c);
+      const auto t0 = std::chrono::steady_clock::now();
+      results.push_back(sim.run(req));
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const EpisodeResult& r = results.back();
+      std::printf("tolerances x%-5g rtol %.0e: status %s, steps %ld, rhs %ld, jac %ld, wall %.3f s, E %.4f J, CoT %.4f, TD %.5f s, TO %.5f s\n",
+                  f, c.integrator.rtol, toString(r.status), r.steps, r.rhs_evals, r.jacobian_evals, wall,
+                  r.energy_J, r.cot, r.touchdown_times_s.empty() ? -1.0 : r.touchdown_times_s[0],
+                  r.takeoff_times_s.empty() ? -1.0 : r.takeoff_times_s[0]);
+      for (const auto& o : r.outputs)
+        std::printf("    [% .6f % .6f % .6f % .6f % .6f % .6f]\n", o[0], o[1], o[2], o[3], o[4], o[5]);
+    }
+    const char* names[6] = {"x", "z", "pitch", "xd", "zd", "pitch_rate"};
+    for (int a = 0; a < 2; ++a) {
+      std::printf("max |outputs(x%g) - outputs(x%g)| per output:", factors[a], factors[a + 1]);
+      double mae = 0.0;
+      for (int k = 0; k < 6; ++k) {
+        double d = 0.0;
+        for (std::size_t i = 0; i < results[a].outputs.size(); ++i)
+          d = std::max(d, std::abs(results[a].outputs[i][k] - results[a + 1].outputs[i][k]));
+        std::printf(" %s %.2e", names[k], d);
+      }
+      if (results[a].outputs.size() == results[a + 1].outputs.size() && !results[a].outputs.empty())
+        mae = meanAbsoluteError(results[a + 1].outputs, results[a].outputs);
+      std::printf("  | Eq.29 MAE between them %.2e | dE %.2e J\n", mae,
+                  std::abs(results[a].energy_J - results[a + 1].energy_J));
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sim_convergence: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

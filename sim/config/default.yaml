@@ -28,11 +28,11 @@ terrain:
   scale_m: 0.2
   extent_m: 20.0
 integrator:                    # CVODE BDF + dense DQ Jacobian (convergence study: docs/sim.md)
-  rtol: 1.0e-4
-  atol_position_m: 1.0e-5
-  atol_quaternion: 1.0e-5
-  atol_velocity: 1.0e-3
-  atol_energy_J: 1.0e-3
+  rtol: 1.0e-5
+  atol_position_m: 1.0e-6
+  atol_quaternion: 1.0e-6
+  atol_velocity: 1.0e-4
+  atol_energy_J: 1.0e-4
   max_step_s: 2.0e-3
   max_steps: 200000
 control:

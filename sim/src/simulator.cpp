@@ -371,7 +371,6 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
   }
 
   int flag = CV_SUCCESS;
-  const bool reinit_on_contact = getenv("PRONK_REINIT") != nullptr;
   while (t < T) {
     double tout = T;
     if (dt_sample > 0.0) tout = std::min(tout, nextOf(dt_sample, k_sample));
@@ -400,10 +399,6 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
         n_contact += touch ? 1 : -1;
         if (before == 0 && n_contact > 0) res.touchdown_times_s.push_back(t);
         if (before > 0 && n_contact == 0) res.takeoff_times_s.push_back(t);
-      }
-      if (reinit_on_contact) {
-        CVodeReInit(cv, t, y);
-        CVodeSetStopTime(cv, rate > 0.0 ? nextOf(dt_tick, k_tick) : T);
       }
       continue;   // same tout again
     }
@@ -603,7 +598,13 @@ JointStateOut Simulator::currentState() const {
   const SpatialVec& V = im.model.trunk().getBodyVelocity(s);
   out.base_twist = {V[1][0], V[1][1], V[1][2], V[0][0], V[0][1], V[0][2]};
   out.sagittal = im.model.sagittal(s);
-  for (int leg = 0; leg < kNumLegs; ++leg) out.contact[leg] = im.model.report().gap_m[leg] < 0.0;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    out.contact[leg] = im.model.report().gap_m[leg] < 0.0;
+    out.foot_force_z_N[leg] = im.model.report().force_z_N[leg];
+  }
+  const JointConfig& jc = im.model.cfg().joints;
+  for (int i = 0; i < kNumJoints; ++i)
+    out.spring_torque_Nm[i] = -jc.spring_k_Nm_per_rad[i] * (out.q[i] - jc.spring_rest_rad[i]);
   return out;
 }
 

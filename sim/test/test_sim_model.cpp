@@ -94,7 +94,7 @@ TEST(SimConfig, BadValuesNameTheKey) {
   const std::string y = defaultYaml();
   expectConfigError(std::regex_replace(y, std::regex("friction_mu: 0.8"), "friction_mu: -1"), "contact.friction_mu");
   expectConfigError(std::regex_replace(y, std::regex("type: flat"), "type: lava"), "terrain.type");
-  expectConfigError(std::regex_replace(y, std::regex("rtol: 1.0e-4"), "rtol: 1.0e-4\n  bogus_key: 3"), "integrator.bogus_key");
+  expectConfigError(std::regex_replace(y, std::regex("rtol: 1.0e-5"), "rtol: 1.0e-5\n  bogus_key: 3"), "integrator.bogus_key");
   expectConfigError(std::regex_replace(y, std::regex("contact:"), "contactz:"), "contact");
   expectConfigError(std::regex_replace(y, std::regex("amplitude_m: 0.02"), "amplitude_m: 5"), "terrain.amplitude_m");
   expectConfigError(std::regex_replace(y, std::regex("torque_limit_Nm: \\[23.7, 23.7, 35.55\\]"), "torque_limit_Nm: [23.7, 35.55]"),

@@ -35,3 +35,53 @@ foreach(bad abc 233 -1)
   set_tests_properties(dds_bad_domain_id_${bad} PROPERTIES
     PASS_REGULAR_EXPRESSION "ROS_DOMAIN_ID" TIMEOUT 30)
 endforeach()
+
+# CLI: dispatcher, launch, topic (needs tools/cli).
+add_executable(dds_talker dds_talker.cpp)
+target_link_libraries(dds_talker PRIVATE pronk::runtime pronk::warnings)
+if(TARGET pronk_cli AND TARGET pronk_launch AND TARGET pronk_topic)
+  add_test(NAME cli_pronk_launch_topic
+    COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
+            $<TARGET_FILE_DIR:pronk_cli> $<TARGET_FILE:dds_talker>)
+  set_tests_properties(cli_pronk_launch_topic PROPERTIES TIMEOUT 120)
+endif()
+
+# The loopback XML profile for rclpy users must load and give a working participant.
+add_test(NAME dds_integration_xml_profile
+  COMMAND ${PRONK_NETNS_WRAPPER} env FASTRTPS_DEFAULT_PROFILES_FILE=${CMAKE_SOURCE_DIR}/config/dds/localhost_only.xml
+          $<TARGET_FILE:test_dds_integration> --gtest_filter=Service.PlanReplyWithLargeSequences)
+set_tests_properties(dds_integration_xml_profile PROPERTIES TIMEOUT 60 FAIL_REGULAR_EXPRESSION "XMLPARSER|Error")
+
+# Cyclone DDS interop: idlc types from the same rosidl IDL, subscriber in C.
+find_package(CycloneDDS QUIET)
+find_program(PRONK_IDLC idlc)
+if(CycloneDDS_FOUND AND PRONK_IDLC AND PRONK_IDL_ROOT)
+  set(cy_dir ${CMAKE_CURRENT_BINARY_DIR}/cyclone_gen)
+  set(cy_src ${cy_dir}/pronk_msgs/msg/JointState.c ${cy_dir}/builtin_interfaces/msg/Time.c)
+  add_custom_command(
+    OUTPUT ${cy_src}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${cy_dir}
+    COMMAND ${PRONK_IDLC} -t -Wno-implicit-extensibility -I ${PRONK_IDL_ROOT} -b ${PRONK_IDL_ROOT} -o ${cy_dir}
+            ${PRONK_IDL_ROOT}/pronk_msgs/msg/JointState.idl
+    COMMAND ${PRONK_IDLC} -t -Wno-implicit-extensibility -I ${PRONK_IDL_ROOT} -b ${PRONK_IDL_ROOT} -o ${cy_dir}
+            ${PRONK_IDL_ROOT}/builtin_interfaces/msg/Time.idl
+    DEPENDS pronk_msgs_generate ${PRONK_MSG_SOURCE_DIR}/pronk_msgs/msg/JointState.msg
+    COMMENT "idlc: Cyclone DDS C types for the interop test"
+    VERBATIM)
+  add_executable(cyclone_sub cyclone_sub.c ${cy_src})
+  target_include_directories(cyclone_sub PRIVATE ${cy_dir})
+  target_link_libraries(cyclone_sub PRIVATE CycloneDDS::ddsc m)
+  add_test(NAME dds_cyclone_interop
+    COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_interop.sh
+            $<TARGET_FILE:dds_talker> $<TARGET_FILE:cyclone_sub> ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_localhost.xml)
+  set_tests_properties(dds_cyclone_interop PROPERTIES TIMEOUT 60)
+else()
+  message(STATUS "tests/dds: Cyclone DDS or idlc not found, interop test disabled")
+endif()
+
+# 1 s smoke run of the latency benchmark (the real run is >= 10 s per row, see docs/runtime.md).
+if(TARGET bench_dds_latency)
+  add_test(NAME dds_bench_latency_smoke
+    COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:bench_dds_latency> --duration 1)
+  set_tests_properties(dds_bench_latency_smoke PROPERTIES TIMEOUT 90)
+endif()

@@ -38,18 +38,21 @@ struct Sample {
 };
 
 int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
 class Subscriber {
  public:
-  explicit Subscriber(const std::vector<std::string>& topics, size_t max_queue) : max_queue_(max_queue) {
+  explicit Subscriber(const std::vector<std::string>& topics, size_t max_queue)
+      : max_queue_(max_queue) {
     for (const auto& t : topics) wanted_.insert(t.empty() || t[0] == '/' ? t : "/" + t);
-    participant_ = std::make_unique<RawParticipant>("/pronk_dashboard", [this](const DiscoveredWriter& w) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      discovered_.push_back(w);
-    });
+    participant_ =
+        std::make_unique<RawParticipant>("/pronk_dashboard", [this](const DiscoveredWriter& w) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          discovered_.push_back(w);
+        });
   }
   ~Subscriber() { close(); }
 
@@ -125,14 +128,15 @@ class Subscriber {
       q.reliability = w.qos.reliability;
       q.durability = w.qos.durability;
       const std::string dds_type = w.dds_type;
-      auto reader = participant_->createReader(w.dds_topic, dds_type, q, [this, name, dds_type](const uint8_t* d, size_t n) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (queue_.size() >= max_queue_) {
-          queue_.pop_front();
-          ++dropped_;
-        }
-        queue_.push_back({name, dds_type, nowNs(), std::vector<uint8_t>(d, d + n)});
-      });
+      auto reader = participant_->createReader(
+          w.dds_topic, dds_type, q, [this, name, dds_type](const uint8_t* d, size_t n) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (queue_.size() >= max_queue_) {
+              queue_.pop_front();
+              ++dropped_;
+            }
+            queue_.push_back({name, dds_type, nowNs(), std::vector<uint8_t>(d, d + n)});
+          });
       std::lock_guard<std::mutex> lock(mutex_);
       readers_[name] = {dds_type, std::move(reader)};
     }
@@ -154,8 +158,8 @@ class Subscriber {
 PYBIND11_MODULE(pronk_py, m) {
   m.doc() = "pronk's DDS subscription API for Python (no ROS 2 needed)";
   py::class_<Subscriber>(m, "Subscriber")
-      .def(py::init<const std::vector<std::string>&, size_t>(), py::arg("topics") = std::vector<std::string>{},
-           py::arg("max_queue") = 100000,
+      .def(py::init<const std::vector<std::string>&, size_t>(),
+           py::arg("topics") = std::vector<std::string>{}, py::arg("max_queue") = 100000,
            "Subscribes to the given ROS topic names (all when empty) as publishers appear.")
       .def("poll", &Subscriber::poll, py::arg("max_messages") = 100000,
            "Received messages as [(topic, ros_type, receive_time_ns, dict)], oldest first.")

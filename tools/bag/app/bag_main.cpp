@@ -18,7 +18,8 @@ int usage(std::ostream& os, int code) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) return usage(std::cout, 0);
+  if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")))
+    return usage(std::cout, 0);
   if (argc != 3 || std::string(argv[1]) != "info") {
     std::cerr << "pronk bag: expected 'info BAG'\n";
     return usage(std::cerr, 2);

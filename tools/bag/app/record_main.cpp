@@ -62,7 +62,8 @@ pronk::bag::QosProfile adapt(const std::map<std::string, pronk::bag::QosProfile>
   q.durability = pronk::bag::QosProfile::kTransientLocal;
   for (const auto& [g, w] : writers) {
     if (w.reliability == pronk::bag::QosProfile::kBestEffort) q.reliability = w.reliability;
-    if (w.durability != pronk::bag::QosProfile::kTransientLocal) q.durability = pronk::bag::QosProfile::kVolatile;
+    if (w.durability != pronk::bag::QosProfile::kTransientLocal)
+      q.durability = pronk::bag::QosProfile::kVolatile;
   }
   return q;
 }
@@ -103,10 +104,11 @@ int main(int argc, char** argv) {
     pronk::bag::Writer bag(out);
     std::mutex mutex;
     std::deque<pronk::bag::DiscoveredWriter> pending;
-    pronk::bag::RawParticipant participant("/pronk_record", [&](const pronk::bag::DiscoveredWriter& w) {
-      std::lock_guard<std::mutex> lock(mutex);
-      pending.push_back(w);
-    });
+    pronk::bag::RawParticipant participant("/pronk_record",
+                                           [&](const pronk::bag::DiscoveredWriter& w) {
+                                             std::lock_guard<std::mutex> lock(mutex);
+                                             pending.push_back(w);
+                                           });
     std::map<std::string, TopicState> topics;  // by DDS topic name
     std::cerr << "pronk record: writing " << bag.databasePath()
               << (wanted.empty() ? " (all topics)" : "") << "\n";
@@ -128,19 +130,22 @@ int main(int argc, char** argv) {
           t.dds_type = w.dds_type;
           t.ros_type = pronk::bag::ddsTypeToRos(w.dds_type);
         } else if (t.dds_type != w.dds_type) {
-          std::cerr << "pronk record: ignoring a publisher of " << ros_name << " with type " << w.dds_type
-                    << " (recording " << t.dds_type << ")\n";
+          std::cerr << "pronk record: ignoring a publisher of " << ros_name << " with type "
+                    << w.dds_type << " (recording " << t.dds_type << ")\n";
           continue;
         }
-        if (w.alive) t.writers[w.guid] = w.qos;
-        else t.writers.erase(w.guid);
+        if (w.alive)
+          t.writers[w.guid] = w.qos;
+        else
+          t.writers.erase(w.guid);
         changed.insert(w.dds_topic);
       }
       for (const auto& name : changed) {
         TopicState& t = topics[name];
         if (t.writers.empty()) continue;  // keep the reader of a topic whose publishers left
         const auto q = adapt(t.writers);
-        if (t.reader && q.reliability == t.subscribed.reliability && q.durability == t.subscribed.durability) {
+        if (t.reader && q.reliability == t.subscribed.reliability &&
+            q.durability == t.subscribed.durability) {
           continue;
         }
         if (!bag.hasTopic(t.ros_name)) {
@@ -153,21 +158,27 @@ int main(int argc, char** argv) {
         t.reader.reset();
         t.subscribed = q;
         const std::string ros_name = t.ros_name;
-        t.reader = participant.createReader(name, t.dds_type, q, [&bag, ros_name](const uint8_t* d, size_t n) {
-          try {
-            bag.write(ros_name, pronk::bag::Writer::nowNs(), d, n);
-          } catch (const std::exception& e) {
-            std::cerr << "pronk record: dropped a message on " << ros_name << ": " << e.what() << "\n";
-          }
-        });
+        t.reader = participant.createReader(
+            name, t.dds_type, q, [&bag, ros_name](const uint8_t* d, size_t n) {
+              try {
+                bag.write(ros_name, pronk::bag::Writer::nowNs(), d, n);
+              } catch (const std::exception& e) {
+                std::cerr << "pronk record: dropped a message on " << ros_name << ": " << e.what()
+                          << "\n";
+              }
+            });
         std::cerr << "pronk record: subscribed " << t.ros_name << " [" << t.ros_type << "] "
-                  << (q.reliability == pronk::bag::QosProfile::kReliable ? "reliable" : "best_effort") << ", "
-                  << (q.durability == pronk::bag::QosProfile::kTransientLocal ? "transient_local" : "volatile")
+                  << (q.reliability == pronk::bag::QosProfile::kReliable ? "reliable"
+                                                                         : "best_effort")
+                  << ", "
+                  << (q.durability == pronk::bag::QosProfile::kTransientLocal ? "transient_local"
+                                                                              : "volatile")
                   << "\n";
       }
       bag.poll();
       if (duration_s > 0 &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >= duration_s) {
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() >=
+              duration_s) {
         break;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));

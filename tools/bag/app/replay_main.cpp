@@ -20,7 +20,8 @@ std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
 
 int usage(std::ostream& os, int code) {
-  os << "usage: pronk replay BAG [--rate R] [--loop] [--delay S] [--wait-for-subscribers] [--topics TOPIC...]\n"
+  os << "usage: pronk replay BAG [--rate R] [--loop] [--delay S] [--wait-for-subscribers] "
+        "[--topics TOPIC...]\n"
         "  --rate R     playback speed factor (default 1.0)\n"
         "  --loop       start again at the end\n"
         "  --delay S    wait S seconds after creating the publishers (discovery), default 0.5\n"
@@ -40,7 +41,8 @@ void sleepUntil(std::chrono::steady_clock::time_point t) {
   while (!g_stop) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= t) return;
-    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(t - now, std::chrono::milliseconds(50)));
+    std::this_thread::sleep_for(
+        std::min<std::chrono::steady_clock::duration>(t - now, std::chrono::milliseconds(50)));
   }
 }
 
@@ -70,7 +72,8 @@ int main(int argc, char** argv) {
     } else if (a == "--loop" || a == "-l") {
       loop = true;
     } else if (a == "--topics") {
-      for (++i; i < argc; ++i) topics.insert(argv[i][0] == '/' ? argv[i] : "/" + std::string(argv[i]));
+      for (++i; i < argc; ++i)
+        topics.insert(argv[i][0] == '/' ? argv[i] : "/" + std::string(argv[i]));
       if (topics.empty()) {
         std::cerr << "pronk replay: --topics needs at least one topic\n";
         return 2;
@@ -106,7 +109,8 @@ int main(int argc, char** argv) {
     for (const auto& t : reader->topics()) {
       if (!topics.empty() && !topics.count(t.name)) continue;
       if (t.serialization_format != "cdr") {
-        std::cerr << "pronk replay: skipping " << t.name << " (serialization " << t.serialization_format << ")\n";
+        std::cerr << "pronk replay: skipping " << t.name << " (serialization "
+                  << t.serialization_format << ")\n";
         continue;
       }
       pronk::bag::QosProfile q;
@@ -116,7 +120,8 @@ int main(int argc, char** argv) {
         // Reliable/transient local only if every recorded publisher offered it.
         for (const auto& o : t.offered_qos) {
           if (o.reliability == pronk::bag::QosProfile::kBestEffort) q.reliability = o.reliability;
-          if (o.durability != pronk::bag::QosProfile::kTransientLocal) q.durability = pronk::bag::QosProfile::kVolatile;
+          if (o.durability != pronk::bag::QosProfile::kTransientLocal)
+            q.durability = pronk::bag::QosProfile::kVolatile;
         }
       }
       if (q.history == pronk::bag::QosProfile::kHistoryUnknown) q.depth = 0;
@@ -133,7 +138,8 @@ int main(int argc, char** argv) {
       while (!g_stop && !all_matched() && std::chrono::steady_clock::now() < end) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
-      if (!all_matched()) std::cerr << "pronk replay: not every topic has a subscriber; starting anyway\n";
+      if (!all_matched())
+        std::cerr << "pronk replay: not every topic has a subscriber; starting anyway\n";
     }
     std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
     uint64_t published = 0;
@@ -170,7 +176,8 @@ int main(int argc, char** argv) {
         const double span_s = 1e-9 * static_cast<double>(t_last_bag - t0_bag);
         const double gap_s = (in_pass > 1 ? span_s / static_cast<double>(in_pass - 1) : 1.0) / rate;
         sleepUntil(std::chrono::steady_clock::now() +
-                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(gap_s)));
+                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                       std::chrono::duration<double>(gap_s)));
       } else if (loop) {
         break;  // nothing to play (empty bag or no message on the selected topics)
       }

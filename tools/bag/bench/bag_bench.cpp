@@ -1,10 +1,10 @@
 // Writer/reader throughput of pronk::bag (not a test): pronk_bag_bench [N] [BYTES]
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "pronk/bag/reader.hpp"
 #include "pronk/bag/writer.hpp"
@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: pronk_bag_bench [N>0] [BYTES>=4]\n");
     return 2;
   }
-  const auto dir = std::filesystem::temp_directory_path() / ("pronk_bag_bench_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("pronk_bag_bench_" + std::to_string(::getpid()));
   std::vector<uint8_t> payload(bytes, 0x5a);
   payload[0] = 0;
   payload[1] = 1;
@@ -25,7 +26,8 @@ int main(int argc, char** argv) {
   const auto t0 = Clock::now();
   {
     pronk::bag::Writer w(dir.string());
-    w.addTopic({"/pronk/joint_states", "pronk_msgs/msg/JointState", "cdr", {pronk::bag::QosProfile{}}});
+    w.addTopic(
+        {"/pronk/joint_states", "pronk_msgs/msg/JointState", "cdr", {pronk::bag::QosProfile{}}});
     for (int i = 0; i < n; ++i) w.write("/pronk/joint_states", 1000000LL * i, payload);
   }
   const auto t1 = Clock::now();
@@ -35,10 +37,12 @@ int main(int argc, char** argv) {
   const auto t2 = Clock::now();
   const double w_s = std::chrono::duration<double>(t1 - t0).count();
   const double r_s = std::chrono::duration<double>(t2 - t1).count();
-  std::printf("%d messages x %zu B: write %.3f s (%.0f msg/s, incl. close), read %.3f s (%.0f msg/s), ok %zu, "
-              "file %.1f MiB\n",
-              n, bytes, w_s, n / w_s, r_s, n / r_s, got,
-              std::filesystem::file_size(dir / (dir.filename().string() + "_0.db3")) / 1048576.0);
+  std::printf(
+      "%d messages x %zu B: write %.3f s (%.0f msg/s, incl. close), read %.3f s (%.0f msg/s), ok "
+      "%zu, "
+      "file %.1f MiB\n",
+      n, bytes, w_s, n / w_s, r_s, n / r_s, got,
+      std::filesystem::file_size(dir / (dir.filename().string() + "_0.db3")) / 1048576.0);
   std::filesystem::remove_all(dir);
   return got == static_cast<size_t>(n) ? 0 : 1;
 }

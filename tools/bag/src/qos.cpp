@@ -60,11 +60,12 @@ RmwDuration RmwDuration::fromSeconds(double s) {
 }
 
 bool QosProfile::operator==(const QosProfile& o) const {
-  auto eq = [](const RmwDuration& a, const RmwDuration& b) { return a.sec == b.sec && a.nsec == b.nsec; };
+  auto eq = [](const RmwDuration& a, const RmwDuration& b) {
+    return a.sec == b.sec && a.nsec == b.nsec;
+  };
   return history == o.history && depth == o.depth && reliability == o.reliability &&
          durability == o.durability && eq(deadline, o.deadline) && eq(lifespan, o.lifespan) &&
-         liveliness == o.liveliness &&
-         eq(liveliness_lease_duration, o.liveliness_lease_duration) &&
+         liveliness == o.liveliness && eq(liveliness_lease_duration, o.liveliness_lease_duration) &&
          avoid_ros_namespace_conventions == o.avoid_ros_namespace_conventions;
 }
 
@@ -103,18 +104,28 @@ std::vector<QosProfile> qosProfilesFromYaml(const std::string& text) {
       const std::string key = kv.first.as<std::string>();
       const YAML::Node& v = kv.second;
       try {
-        if (key == "history") p.history = enumValue(v, key);
-        else if (key == "depth") p.depth = v.as<int>();
-        else if (key == "reliability") p.reliability = enumValue(v, key);
-        else if (key == "durability") p.durability = enumValue(v, key);
-        else if (key == "deadline") p.deadline = durationValue(v, key);
-        else if (key == "lifespan") p.lifespan = durationValue(v, key);
-        else if (key == "liveliness") p.liveliness = enumValue(v, key);
-        else if (key == "liveliness_lease_duration") p.liveliness_lease_duration = durationValue(v, key);
-        else if (key == "avoid_ros_namespace_conventions") p.avoid_ros_namespace_conventions = v.as<bool>();
+        if (key == "history")
+          p.history = enumValue(v, key);
+        else if (key == "depth")
+          p.depth = v.as<int>();
+        else if (key == "reliability")
+          p.reliability = enumValue(v, key);
+        else if (key == "durability")
+          p.durability = enumValue(v, key);
+        else if (key == "deadline")
+          p.deadline = durationValue(v, key);
+        else if (key == "lifespan")
+          p.lifespan = durationValue(v, key);
+        else if (key == "liveliness")
+          p.liveliness = enumValue(v, key);
+        else if (key == "liveliness_lease_duration")
+          p.liveliness_lease_duration = durationValue(v, key);
+        else if (key == "avoid_ros_namespace_conventions")
+          p.avoid_ros_namespace_conventions = v.as<bool>();
         // Unknown keys from newer distros are ignored, as rosbag2 does.
       } catch (const YAML::Exception& e) {
-        throw std::runtime_error("offered_qos_profiles: bad value for key '" + key + "': " + e.what());
+        throw std::runtime_error("offered_qos_profiles: bad value for key '" + key +
+                                 "': " + e.what());
       }
     }
     out.push_back(p);

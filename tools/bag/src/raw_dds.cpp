@@ -1,5 +1,8 @@
 #include "pronk/bag/raw_dds.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -12,9 +15,6 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 
 #include <cstdlib>
 #include <cstring>
@@ -42,8 +42,8 @@ std::string rosTypeToDds(const std::string& ros_type) {
   const auto a = ros_type.find('/');
   const auto b = ros_type.rfind('/');
   if (a == std::string::npos || a == b) return ros_type;
-  return ros_type.substr(0, a) + "::" + ros_type.substr(a + 1, b - a - 1) + "::dds_::" + ros_type.substr(b + 1) +
-         "_";
+  return ros_type.substr(0, a) + "::" + ros_type.substr(a + 1, b - a - 1) +
+         "::dds_::" + ros_type.substr(b + 1) + "_";
 }
 
 std::string ddsTypeToRos(const std::string& dds_type) {
@@ -105,13 +105,14 @@ QosProfile fromWriterQos(const eprosima::fastdds::dds::WriterQos& q) {
   p.history = QosProfile::kHistoryUnknown;
   p.depth = 0;
   p.reliability = q.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS ? QosProfile::kReliable
-                                                                        : QosProfile::kBestEffort;
+                                                                         : QosProfile::kBestEffort;
   p.durability = q.m_durability.kind == fdds::VOLATILE_DURABILITY_QOS ? QosProfile::kVolatile
-                                                                     : QosProfile::kTransientLocal;
+                                                                      : QosProfile::kTransientLocal;
   p.deadline = fromDds(q.m_deadline.period);
   p.lifespan = fromDds(q.m_lifespan.duration);
-  p.liveliness = q.m_liveliness.kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS ? QosProfile::kManualByTopic
-                                                                            : QosProfile::kAutomatic;
+  p.liveliness = q.m_liveliness.kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS
+                     ? QosProfile::kManualByTopic
+                     : QosProfile::kAutomatic;
   p.liveliness_lease_duration = fromDds(q.m_liveliness.lease_duration);
   return p;
 }
@@ -119,7 +120,8 @@ QosProfile fromWriterQos(const eprosima::fastdds::dds::WriterQos& q) {
 class ParticipantListener : public fdds::DomainParticipantListener {
  public:
   explicit ParticipantListener(RawParticipant::DiscoveryCallback cb) : cb_(std::move(cb)) {}
-  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+  void on_publisher_discovery(fdds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     if (!cb_) return;
     using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
     DiscoveredWriter w;
@@ -146,7 +148,8 @@ class ReaderListener : public fdds::DataReaderListener {
       if (info.valid_data) cb_(sample_.bytes.data(), sample_.bytes.size());
     }
   }
-  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& s) override {
     matched = s.current_count;
   }
   std::atomic<int> matched{0};
@@ -183,7 +186,8 @@ void applyLocalhostOnly(fdds::DomainParticipantQos& qos) {
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
   udp->maxInitialPeersRange = 32;
   transport.user_transports.push_back(udp);
-  transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  transport.user_transports.push_back(
+      std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
   eprosima::fastrtps::rtps::Locator_t loopback;
   loopback.kind = LOCATOR_KIND_UDPv4;
   eprosima::fastrtps::rtps::IPLocator::setIPv4(loopback, 127, 0, 0, 1);
@@ -210,7 +214,8 @@ struct RawParticipant::Impl {
     std::lock_guard<std::mutex> lock(mutex);
     if (auto it = topics.find(name); it != topics.end()) {
       if (it->second->get_type_name() != type) {
-        throw std::runtime_error("dds: topic '" + name + "' already has type " + it->second->get_type_name());
+        throw std::runtime_error("dds: topic '" + name + "' already has type " +
+                                 it->second->get_type_name());
       }
       return it->second;
     }
@@ -280,7 +285,8 @@ int RawParticipant::domainIdFromEnv() {
   char* end = nullptr;
   const long v = std::strtol(env, &end, 10);
   if (*end != '\0' || v < 0 || v > 232) {
-    throw std::invalid_argument(std::string("ROS_DOMAIN_ID='") + env + "' is not an integer in [0, 232]");
+    throw std::invalid_argument(std::string("ROS_DOMAIN_ID='") + env +
+                                "' is not an integer in [0, 232]");
   }
   return static_cast<int>(v);
 }
@@ -292,7 +298,8 @@ RawParticipant::RawParticipant(const std::string& name, DiscoveryCallback on_wri
   factory->get_default_participant_qos(pqos);
   pqos.name(name);
   const std::string enclave = "enclave=/;";
-  pqos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
+  pqos.user_data().data_vec(
+      std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
   if (localhostOnlyFromEnv()) applyLocalhostOnly(pqos);
   impl_->listener = std::make_unique<ParticipantListener>(std::move(on_writer));
   impl_->participant = factory->create_participant(domainIdFromEnv(), pqos, impl_->listener.get(),
@@ -300,7 +307,8 @@ RawParticipant::RawParticipant(const std::string& name, DiscoveryCallback on_wri
   if (!impl_->participant) throw std::runtime_error("dds: cannot create participant");
   impl_->publisher = impl_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber = impl_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (!impl_->publisher || !impl_->subscriber) throw std::runtime_error("dds: cannot create publisher/subscriber");
+  if (!impl_->publisher || !impl_->subscriber)
+    throw std::runtime_error("dds: cannot create publisher/subscriber");
 }
 
 RawParticipant::~RawParticipant() {
@@ -310,43 +318,56 @@ RawParticipant::~RawParticipant() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(impl_->participant);
 }
 
-std::unique_ptr<RawReader> RawParticipant::createReader(const std::string& dds_topic, const std::string& dds_type,
-                                                        const QosProfile& qos, DataCallback on_data) {
+std::unique_ptr<RawReader> RawParticipant::createReader(const std::string& dds_topic,
+                                                        const std::string& dds_type,
+                                                        const QosProfile& qos,
+                                                        DataCallback on_data) {
   fdds::Topic* t = impl_->topic(dds_topic, dds_type);
   fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
-  rq.reliability().kind =
-      qos.reliability == QosProfile::kBestEffort ? fdds::BEST_EFFORT_RELIABILITY_QOS : fdds::RELIABLE_RELIABILITY_QOS;
-  rq.durability().kind =
-      qos.durability == QosProfile::kTransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  rq.reliability().kind = qos.reliability == QosProfile::kBestEffort
+                              ? fdds::BEST_EFFORT_RELIABILITY_QOS
+                              : fdds::RELIABLE_RELIABILITY_QOS;
+  rq.durability().kind = qos.durability == QosProfile::kTransientLocal
+                             ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                             : fdds::VOLATILE_DURABILITY_QOS;
   rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   rq.history().depth = std::max(qos.depth, 1000);
-  rq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  rq.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   auto listener = std::make_unique<ReaderListener>(std::move(on_data));
-  fdds::DataReader* r = impl_->subscriber->create_datareader(t, rq, listener.get(), fdds::StatusMask::all());
+  fdds::DataReader* r =
+      impl_->subscriber->create_datareader(t, rq, listener.get(), fdds::StatusMask::all());
   if (!r) throw std::runtime_error("dds: cannot create reader on " + dds_topic);
   return std::make_unique<RawReaderImpl>(impl_->subscriber, r, std::move(listener));
 }
 
-std::unique_ptr<RawWriter> RawParticipant::createWriter(const std::string& dds_topic, const std::string& dds_type,
+std::unique_ptr<RawWriter> RawParticipant::createWriter(const std::string& dds_topic,
+                                                        const std::string& dds_type,
                                                         const QosProfile& qos) {
   fdds::Topic* t = impl_->topic(dds_topic, dds_type);
   fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
   const bool latched = qos.durability == QosProfile::kTransientLocal;
-  wq.reliability().kind =
-      qos.reliability == QosProfile::kBestEffort ? fdds::BEST_EFFORT_RELIABILITY_QOS : fdds::RELIABLE_RELIABILITY_QOS;
-  wq.durability().kind = latched ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  wq.reliability().kind = qos.reliability == QosProfile::kBestEffort
+                              ? fdds::BEST_EFFORT_RELIABILITY_QOS
+                              : fdds::RELIABLE_RELIABILITY_QOS;
+  wq.durability().kind =
+      latched ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
   wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   wq.history().depth = latched ? std::max(qos.depth, 1) : std::max(qos.depth, 1000);
   if (!qos.deadline.isInfinite()) wq.deadline().period = toDds(qos.deadline);
   if (!qos.lifespan.isInfinite()) wq.lifespan().duration = toDds(qos.lifespan);
   if (!qos.liveliness_lease_duration.isInfinite()) {
     wq.liveliness().lease_duration = toDds(qos.liveliness_lease_duration);
-    wq.liveliness().announcement_period = toDds(RmwDuration::fromSeconds(qos.liveliness_lease_duration.toSeconds() * 2.0 / 3.0));
+    wq.liveliness().announcement_period =
+        toDds(RmwDuration::fromSeconds(qos.liveliness_lease_duration.toSeconds() * 2.0 / 3.0));
   }
-  if (qos.liveliness == QosProfile::kManualByTopic) wq.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-  wq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (qos.liveliness == QosProfile::kManualByTopic)
+    wq.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  wq.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   auto listener = std::make_unique<WriterListener>();
-  fdds::DataWriter* w = impl_->publisher->create_datawriter(t, wq, listener.get(), fdds::StatusMask::all());
+  fdds::DataWriter* w =
+      impl_->publisher->create_datawriter(t, wq, listener.get(), fdds::StatusMask::all());
   if (!w) throw std::runtime_error("dds: cannot create writer on " + dds_topic);
   return std::make_unique<RawWriterImpl>(impl_->publisher, w, std::move(listener));
 }

@@ -64,8 +64,10 @@ std::string humanSize(uint64_t bytes) {
     ++u;
   }
   char buf[32];
-  if (u == 0) std::snprintf(buf, sizeof buf, "%" PRIu64 " B", bytes);
-  else std::snprintf(buf, sizeof buf, "%.1f %s", v, units[u]);
+  if (u == 0)
+    std::snprintf(buf, sizeof buf, "%" PRIu64 " B", bytes);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f %s", v, units[u]);
   return buf;
 }
 
@@ -89,7 +91,8 @@ std::string formatSummary(const BagSummary& s) {
   auto field = [&](const char* k) { os << k << std::string(19 - std::string(k).size(), ' '); };
   os << "\n";
   field("Files:");
-  for (size_t i = 0; i < s.files.size(); ++i) os << (i ? std::string(19, ' ') : "") << s.files[i] << "\n";
+  for (size_t i = 0; i < s.files.size(); ++i)
+    os << (i ? std::string(19, ' ') : "") << s.files[i] << "\n";
   if (s.files.empty()) os << "\n";
   field("Bag size:");
   os << humanSize(s.size_bytes) << "\n";
@@ -109,9 +112,9 @@ std::string formatSummary(const BagSummary& s) {
   if (s.topics.empty()) os << "\n";
   for (size_t i = 0; i < s.topics.size(); ++i) {
     const auto& t = s.topics[i];
-    os << (i ? std::string(19, ' ') : "") << "Topic: " << t.topic.name << " | Type: " << t.topic.type
-       << " | Count: " << t.message_count << " | Serialization Format: " << t.topic.serialization_format
-       << "\n";
+    os << (i ? std::string(19, ' ') : "") << "Topic: " << t.topic.name
+       << " | Type: " << t.topic.type << " | Count: " << t.message_count
+       << " | Serialization Format: " << t.topic.serialization_format << "\n";
   }
   return os.str();
 }
@@ -166,9 +169,11 @@ Reader::Reader(const std::string& path) : impl_(std::make_unique<Impl>()) {
       if (!info || !info.IsMap()) {
         throw std::runtime_error("bag: " + meta.string() + " has no rosbag2_bagfile_information");
       }
-      const std::string storage = info["storage_identifier"] ? info["storage_identifier"].as<std::string>() : "";
+      const std::string storage =
+          info["storage_identifier"] ? info["storage_identifier"].as<std::string>() : "";
       if (storage != "sqlite3") {
-        throw std::runtime_error("bag: storage_identifier '" + storage + "' is not supported (only sqlite3)");
+        throw std::runtime_error("bag: storage_identifier '" + storage +
+                                 "' is not supported (only sqlite3)");
       }
       if (info["compression_format"] && !info["compression_format"].as<std::string>().empty()) {
         throw std::runtime_error("bag: compressed bags are not supported");
@@ -178,8 +183,10 @@ Reader::Reader(const std::string& path) : impl_(std::make_unique<Impl>()) {
         const std::string rel = n.as<std::string>();
         // Humble lists names relative to the bag directory; Foxy prefixed the directory.
         fs::path candidate = p / rel;
-        if (!fs::exists(candidate) && fs::exists(p.parent_path() / rel)) candidate = p.parent_path() / rel;
-        if (!fs::exists(candidate)) throw std::runtime_error("bag: listed file '" + rel + "' is missing");
+        if (!fs::exists(candidate) && fs::exists(p.parent_path() / rel))
+          candidate = p.parent_path() / rel;
+        if (!fs::exists(candidate))
+          throw std::runtime_error("bag: listed file '" + rel + "' is missing");
         listed.emplace_back(rel, candidate);
       }
     } else {
@@ -220,9 +227,9 @@ Reader::Reader(const std::string& path) : impl_(std::make_unique<Impl>()) {
         detail::Statement cols(f.db->get(), "PRAGMA table_info(topics);");
         while (cols.step()) has_qos = has_qos || cols.text(1) == "offered_qos_profiles";
       }
-      detail::Statement s(f.db->get(),
-                          std::string("SELECT name, type, serialization_format") +
-                              (has_qos ? ", offered_qos_profiles" : "") + " FROM topics ORDER BY id;");
+      detail::Statement s(f.db->get(), std::string("SELECT name, type, serialization_format") +
+                                           (has_qos ? ", offered_qos_profiles" : "") +
+                                           " FROM topics ORDER BY id;");
       while (s.step()) {
         TopicInfo t;
         t.name = s.text(0);
@@ -235,7 +242,8 @@ Reader::Reader(const std::string& path) : impl_(std::make_unique<Impl>()) {
         }
       }
     } catch (const detail::SqliteError& e) {
-      throw std::runtime_error("bag: '" + f.path + "' is not a readable rosbag2 database: " + e.what());
+      throw std::runtime_error("bag: '" + f.path +
+                               "' is not a readable rosbag2 database: " + e.what());
     }
     m.files.push_back(std::move(f));
   }

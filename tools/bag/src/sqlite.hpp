@@ -58,7 +58,8 @@ class Statement {
 
  private:
   void check(int rc) {
-    if (rc != SQLITE_OK) throw SqliteError(std::string("sqlite: bind failed: ") + sqlite3_errmsg(db_));
+    if (rc != SQLITE_OK)
+      throw SqliteError(std::string("sqlite: bind failed: ") + sqlite3_errmsg(db_));
   }
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;

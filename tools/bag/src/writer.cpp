@@ -93,10 +93,12 @@ struct Writer::Impl {
   void maybeCommitAndMetadata(bool force) {
     const auto now = Clock::now();
     const double age = std::chrono::duration<double>(now - txn_start).count();
-    if (force || (in_txn && (txn_count >= options.commit_max_messages || age >= options.commit_period_s))) {
+    if (force ||
+        (in_txn && (txn_count >= options.commit_max_messages || age >= options.commit_period_s))) {
       commit();
     }
-    if (force || std::chrono::duration<double>(now - last_metadata).count() >= options.metadata_period_s) {
+    if (force ||
+        std::chrono::duration<double>(now - last_metadata).count() >= options.metadata_period_s) {
       writeMetadata();
       last_metadata = now;
     }
@@ -106,7 +108,8 @@ struct Writer::Impl {
     const int64_t start = committed ? committed_min_ts : 0;
     const int64_t duration = committed ? committed_max_ts - committed_min_ts : 0;
     YAML::Emitter out;
-    out << YAML::BeginMap << YAML::Key << "rosbag2_bagfile_information" << YAML::Value << YAML::BeginMap;
+    out << YAML::BeginMap << YAML::Key << "rosbag2_bagfile_information" << YAML::Value
+        << YAML::BeginMap;
     out << YAML::Key << "version" << YAML::Value << kMetadataVersion;
     out << YAML::Key << "storage_identifier" << YAML::Value << "sqlite3";
     out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds"
@@ -130,7 +133,8 @@ struct Writer::Impl {
     out << YAML::EndSeq;
     out << YAML::Key << "compression_format" << YAML::Value << YAML::DoubleQuoted << "";
     out << YAML::Key << "compression_mode" << YAML::Value << YAML::DoubleQuoted << "";
-    out << YAML::Key << "relative_file_paths" << YAML::Value << YAML::BeginSeq << db_name << YAML::EndSeq;
+    out << YAML::Key << "relative_file_paths" << YAML::Value << YAML::BeginSeq << db_name
+        << YAML::EndSeq;
     out << YAML::Key << "files" << YAML::Value << YAML::BeginSeq << YAML::BeginMap;
     out << YAML::Key << "path" << YAML::Value << db_name;
     out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key
@@ -153,15 +157,18 @@ struct Writer::Impl {
 };
 
 Writer::Writer(const std::string& dir, WriterOptions options) : impl_(std::make_unique<Impl>()) {
-  if (!(options.commit_period_s > 0) || options.commit_max_messages < 1 || !(options.metadata_period_s > 0)) {
-    throw std::invalid_argument("bag writer: commit_period_s, commit_max_messages, metadata_period_s must be > 0");
+  if (!(options.commit_period_s > 0) || options.commit_max_messages < 1 ||
+      !(options.metadata_period_s > 0)) {
+    throw std::invalid_argument(
+        "bag writer: commit_period_s, commit_max_messages, metadata_period_s must be > 0");
   }
   Impl& m = *impl_;
   m.options = options;
   fs::path p = fs::path(dir).lexically_normal();
   if (p.filename().empty()) p = p.parent_path();  // trailing slash
   if (fs::exists(p) && !(fs::is_directory(p) && fs::is_empty(p))) {
-    throw std::runtime_error("bag: output '" + p.string() + "' already exists and is not an empty directory");
+    throw std::runtime_error("bag: output '" + p.string() +
+                             "' already exists and is not an empty directory");
   }
   fs::create_directories(p);
   m.dir = p.string();
@@ -179,7 +186,8 @@ Writer::Writer(const std::string& dir, WriterOptions options) : impl_(std::make_
       const char* env = std::getenv("ROS_DISTRO");
       distro = env && *env ? env : "humble";
     }
-    detail::Statement s(m.db->get(), "INSERT INTO schema (schema_version, ros_distro) VALUES (?, ?);");
+    detail::Statement s(m.db->get(),
+                        "INSERT INTO schema (schema_version, ros_distro) VALUES (?, ?);");
     s.bind(1, static_cast<int64_t>(kSchemaVersion));
     s.bind(2, distro);
     s.step();
@@ -231,7 +239,8 @@ bool Writer::hasTopic(const std::string& name) const {
   return impl_->topics.count(name) > 0;
 }
 
-void Writer::write(const std::string& topic, int64_t timestamp_ns, const uint8_t* cdr, size_t size) {
+void Writer::write(const std::string& topic, int64_t timestamp_ns, const uint8_t* cdr,
+                   size_t size) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   Impl& m = *impl_;
   if (m.closed) throw std::runtime_error("bag: write on a closed writer");
@@ -277,7 +286,9 @@ void Writer::close() {
 }
 
 const std::string& Writer::directory() const { return impl_->dir; }
-std::string Writer::databasePath() const { return (fs::path(impl_->dir) / impl_->db_name).string(); }
+std::string Writer::databasePath() const {
+  return (fs::path(impl_->dir) / impl_->db_name).string();
+}
 uint64_t Writer::messageCount() const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->written;

@@ -24,7 +24,8 @@ using namespace pronk::bag;
 namespace {
 
 fs::path freshDir(const std::string& name) {
-  const fs::path base = fs::temp_directory_path() / ("pronk_bag_test_" + std::to_string(::getpid()));
+  const fs::path base =
+      fs::temp_directory_path() / ("pronk_bag_test_" + std::to_string(::getpid()));
   fs::create_directories(base);
   const fs::path p = base / name;
   fs::remove_all(p);
@@ -39,8 +40,8 @@ std::vector<uint8_t> payload(uint32_t i, size_t extra = 8) {
 }
 
 uint32_t indexOf(const std::vector<uint8_t>& v) {
-  return static_cast<uint32_t>(v[4]) | static_cast<uint32_t>(v[5]) << 8 | static_cast<uint32_t>(v[6]) << 16 |
-         static_cast<uint32_t>(v[7]) << 24;
+  return static_cast<uint32_t>(v[4]) | static_cast<uint32_t>(v[5]) << 8 |
+         static_cast<uint32_t>(v[6]) << 16 | static_cast<uint32_t>(v[7]) << 24;
 }
 
 std::vector<std::string> sqlColumn(const std::string& db_path, const std::string& sql) {
@@ -74,8 +75,10 @@ TopicInfo topic(const std::string& name, int reliability, int durability) {
 TEST(BagQos, HumbleStringExact) {
   // The string rosbag2 Humble stores for a default (reliable, volatile) publisher.
   const std::string expected =
-      "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n"
-      "    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n"
+      "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: "
+      "9223372036\n"
+      "    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: "
+      "1\n"
       "  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n"
       "  avoid_ros_namespace_conventions: false";
   EXPECT_EQ(qosProfilesToYaml({QosProfile{}}), expected);
@@ -101,7 +104,8 @@ TEST(BagQos, RoundTripAndJazzyStrings) {
   EXPECT_EQ(back[0].deadline.nsec, 250000000);
   // Jazzy metadata v9 style (string enums).
   const auto j = qosProfilesFromYaml(
-      "- history: keep_last\n  depth: 1\n  reliability: best_effort\n  durability: transient_local\n"
+      "- history: keep_last\n  depth: 1\n  reliability: best_effort\n  durability: "
+      "transient_local\n"
       "  liveliness: automatic\n");
   ASSERT_EQ(j.size(), 1u);
   EXPECT_EQ(j[0].history, QosProfile::kKeepLast);
@@ -120,10 +124,12 @@ TEST(BagSchema, MatchesRosbag2HumbleExactly) {
   // statements of rosbag2_storage_default_plugins@humble SqliteStorage::initialize().
   const std::vector<std::string> expected = {
       "CREATE TABLE schema(schema_version INTEGER PRIMARY KEY,ros_distro TEXT NOT NULL)",
-      "CREATE TABLE metadata(id INTEGER PRIMARY KEY,metadata_version INTEGER NOT NULL,metadata TEXT NOT NULL)",
+      "CREATE TABLE metadata(id INTEGER PRIMARY KEY,metadata_version INTEGER NOT NULL,metadata "
+      "TEXT NOT NULL)",
       "CREATE TABLE topics(id INTEGER PRIMARY KEY,name TEXT NOT NULL,type TEXT NOT NULL,"
       "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL)",
-      "CREATE TABLE messages(id INTEGER PRIMARY KEY,topic_id INTEGER NOT NULL,timestamp INTEGER NOT NULL, "
+      "CREATE TABLE messages(id INTEGER PRIMARY KEY,topic_id INTEGER NOT NULL,timestamp INTEGER "
+      "NOT NULL, "
       "data BLOB NOT NULL)",
       "CREATE INDEX timestamp_idx ON messages (timestamp ASC)",
   };
@@ -191,12 +197,14 @@ TEST(BagRoundTrip, WriteReadInfoFilterMetadata) {
   EXPECT_EQ(s.duration_ns, all.back().timestamp_ns - all.front().timestamp_ns);
   const std::string text = formatSummary(s);
   EXPECT_NE(text.find("Messages:          500"), std::string::npos) << text;
-  EXPECT_NE(text.find("Topic: /plan | Type: pronk_msgs/msg/JointState | Count: 100 | Serialization Format: cdr"),
+  EXPECT_NE(text.find("Topic: /plan | Type: pronk_msgs/msg/JointState | Count: 100 | Serialization "
+                      "Format: cdr"),
             std::string::npos)
       << text;
 
   // metadata.yaml: version 5, QoS as a YAML string with int enums, counts and files.
-  const YAML::Node info = YAML::LoadFile((dir / "metadata.yaml").string())["rosbag2_bagfile_information"];
+  const YAML::Node info =
+      YAML::LoadFile((dir / "metadata.yaml").string())["rosbag2_bagfile_information"];
   EXPECT_EQ(info["version"].as<int>(), 5);
   EXPECT_EQ(info["storage_identifier"].as<std::string>(), "sqlite3");
   EXPECT_EQ(info["message_count"].as<uint64_t>(), 500u);
@@ -209,7 +217,8 @@ TEST(BagRoundTrip, WriteReadInfoFilterMetadata) {
   const YAML::Node t1 = info["topics_with_message_count"][1];
   EXPECT_EQ(t1["message_count"].as<uint64_t>(), 100u);
   ASSERT_TRUE(t1["topic_metadata"]["offered_qos_profiles"].IsScalar());
-  const auto qos = qosProfilesFromYaml(t1["topic_metadata"]["offered_qos_profiles"].as<std::string>());
+  const auto qos =
+      qosProfilesFromYaml(t1["topic_metadata"]["offered_qos_profiles"].as<std::string>());
   ASSERT_EQ(qos.size(), 1u);
   EXPECT_EQ(qos[0].durability, 1);
   EXPECT_NE(t1["topic_metadata"]["offered_qos_profiles"].as<std::string>().find("durability: 1"),
@@ -235,18 +244,24 @@ TEST(BagReaderCompat, JazzySchema4LoneDb) {
   ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
   const char* sql =
       "CREATE TABLE schema(schema_version INTEGER PRIMARY KEY,ros_distro TEXT NOT NULL);"
-      "CREATE TABLE metadata(id INTEGER PRIMARY KEY,metadata_version INTEGER NOT NULL,metadata TEXT NOT NULL);"
+      "CREATE TABLE metadata(id INTEGER PRIMARY KEY,metadata_version INTEGER NOT NULL,metadata "
+      "TEXT NOT NULL);"
       "CREATE TABLE topics(id INTEGER PRIMARY KEY,name TEXT NOT NULL,type TEXT NOT NULL,"
-      "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL,type_description_hash TEXT NOT NULL);"
-      "CREATE TABLE message_definitions(id INTEGER PRIMARY KEY,topic_type TEXT NOT NULL,encoding TEXT NOT NULL,"
+      "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL,type_description_hash "
+      "TEXT NOT NULL);"
+      "CREATE TABLE message_definitions(id INTEGER PRIMARY KEY,topic_type TEXT NOT NULL,encoding "
+      "TEXT NOT NULL,"
       "encoded_message_definition TEXT NOT NULL,type_description_hash TEXT NOT NULL);"
-      "CREATE TABLE messages(id INTEGER PRIMARY KEY,topic_id INTEGER NOT NULL,timestamp INTEGER NOT NULL, "
+      "CREATE TABLE messages(id INTEGER PRIMARY KEY,topic_id INTEGER NOT NULL,timestamp INTEGER "
+      "NOT NULL, "
       "data BLOB NOT NULL);"
       "CREATE INDEX timestamp_idx ON messages (timestamp ASC);"
       "INSERT INTO schema VALUES(4,'jazzy');"
       "INSERT INTO topics VALUES(1,'/chatter','std_msgs/msg/String','cdr',"
-      "'- history: keep_last\n  depth: 10\n  reliability: best_effort\n  durability: volatile\n','RIHS01_x');"
-      "INSERT INTO messages(topic_id,timestamp,data) VALUES(1,20,X'000100000600000068656C6C6F0000');"
+      "'- history: keep_last\n  depth: 10\n  reliability: best_effort\n  durability: "
+      "volatile\n','RIHS01_x');"
+      "INSERT INTO messages(topic_id,timestamp,data) "
+      "VALUES(1,20,X'000100000600000068656C6C6F0000');"
       "INSERT INTO messages(topic_id,timestamp,data) VALUES(1,10,X'0001000003000000686900');";
   char* err = nullptr;
   ASSERT_EQ(sqlite3_exec(h, sql, nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
@@ -285,8 +300,9 @@ TEST(BagBadInput, ClearErrors) {
 // integrity_check and holds every message committed up to ~1 s before the kill.
 TEST(BagCrash, KillNineLosesAtMostTheLastSecond) {
   const fs::path dir = freshDir("crash_bag");
-  auto* shared = static_cast<std::atomic<uint64_t>*>(
-      mmap(nullptr, sizeof(std::atomic<uint64_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0));
+  auto* shared = static_cast<std::atomic<uint64_t>*>(mmap(nullptr, sizeof(std::atomic<uint64_t>),
+                                                          PROT_READ | PROT_WRITE,
+                                                          MAP_SHARED | MAP_ANONYMOUS, -1, 0));
   ASSERT_NE(shared, MAP_FAILED);
   new (shared) std::atomic<uint64_t>(0);
   const pid_t pid = fork();
@@ -367,7 +383,8 @@ class ScratchCleanup : public ::testing::Environment {
  public:
   void TearDown() override {
     std::error_code ec;
-    fs::remove_all(fs::temp_directory_path() / ("pronk_bag_test_" + std::to_string(::getpid())), ec);
+    fs::remove_all(fs::temp_directory_path() / ("pronk_bag_test_" + std::to_string(::getpid())),
+                   ec);
   }
 };
 const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);

@@ -29,7 +29,8 @@ const std::string kBaseType = "pronk_msgs::msg::dds_::BaseState_";
 const std::string kPlanType = "pronk_msgs::msg::dds_::Plan_";
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("pronk_dds_bag_" + std::to_string(::getpid())) / name;
+  const fs::path p =
+      fs::temp_directory_path() / ("pronk_dds_bag_" + std::to_string(::getpid())) / name;
   fs::remove_all(p);
   fs::create_directories(p.parent_path());
   return p;
@@ -59,7 +60,8 @@ int waitExit(pid_t pid, double timeout_s) {
   const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
   int status = 0;
   while (Clock::now() < end) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    if (waitpid(pid, &status, WNOHANG) == pid)
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   kill(pid, SIGKILL);
@@ -104,23 +106,27 @@ struct Sink {
   }
 };
 
-std::map<std::string, std::vector<std::vector<uint8_t>>> byTopic(const std::vector<BagMessage>& msgs) {
+std::map<std::string, std::vector<std::vector<uint8_t>>> byTopic(
+    const std::vector<BagMessage>& msgs) {
   std::map<std::string, std::vector<std::vector<uint8_t>>> out;
   for (const auto& m : msgs) out[m.topic].push_back(m.data);
   return out;
 }
 
 // "" when equal, else a short description of the first difference (no byte dumps).
-std::string diff(const std::vector<std::vector<uint8_t>>& got, const std::vector<std::vector<uint8_t>>& want) {
+std::string diff(const std::vector<std::vector<uint8_t>>& got,
+                 const std::vector<std::vector<uint8_t>>& want) {
   for (size_t i = 0; i < std::min(got.size(), want.size()); ++i) {
     if (got[i] != want[i]) {
       size_t b = 0;
       while (b < std::min(got[i].size(), want[i].size()) && got[i][b] == want[i][b]) ++b;
-      return "message " + std::to_string(i) + " differs (" + std::to_string(got[i].size()) + " vs " +
-             std::to_string(want[i].size()) + " bytes, first at byte " + std::to_string(b) + ")";
+      return "message " + std::to_string(i) + " differs (" + std::to_string(got[i].size()) +
+             " vs " + std::to_string(want[i].size()) + " bytes, first at byte " +
+             std::to_string(b) + ")";
     }
   }
-  if (got.size() != want.size()) return std::to_string(got.size()) + " messages, expected " + std::to_string(want.size());
+  if (got.size() != want.size())
+    return std::to_string(got.size()) + " messages, expected " + std::to_string(want.size());
   return "";
 }
 
@@ -140,15 +146,22 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   const auto plan_msg = payload(3, 0, 300);
   {
     RawParticipant pub("/test_publisher");
-    auto joint = pub.createWriter("rt/joint_states", kJointType, qos(QosProfile::kReliable, QosProfile::kVolatile));
-    auto base = pub.createWriter("rt/base_state", kBaseType, qos(QosProfile::kBestEffort, QosProfile::kVolatile));
-    auto plan = pub.createWriter("rt/plan", kPlanType, qos(QosProfile::kReliable, QosProfile::kTransientLocal, 1));
-    ASSERT_TRUE(plan->write(plan_msg.data(), plan_msg.size()));  // latched, before the recorder exists
+    auto joint = pub.createWriter("rt/joint_states", kJointType,
+                                  qos(QosProfile::kReliable, QosProfile::kVolatile));
+    auto base = pub.createWriter("rt/base_state", kBaseType,
+                                 qos(QosProfile::kBestEffort, QosProfile::kVolatile));
+    auto plan = pub.createWriter("rt/plan", kPlanType,
+                                 qos(QosProfile::kReliable, QosProfile::kTransientLocal, 1));
+    ASSERT_TRUE(
+        plan->write(plan_msg.data(), plan_msg.size()));  // latched, before the recorder exists
 
     const pid_t rec = spawn({PRONK_RECORD_EXE, "-o", bag.string()});
-    ASSERT_TRUE(waitFor([&] { return joint->matchedSubscribers() > 0 && base->matchedSubscribers() > 0 &&
-                                     plan->matchedSubscribers() > 0; },
-                        10.0))
+    ASSERT_TRUE(waitFor(
+        [&] {
+          return joint->matchedSubscribers() > 0 && base->matchedSubscribers() > 0 &&
+                 plan->matchedSubscribers() > 0;
+        },
+        10.0))
         << "recorder did not subscribe";
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     for (uint32_t i = 0; i < 200; ++i) {
@@ -169,14 +182,15 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   Reader reader(bag.string());
   const auto recorded = reader.readAll();
   auto rec = byTopic(recorded);
-  EXPECT_EQ(diff(rec["/joint_states"], aligned4(sent_joint)), "");  // reliable: every message, in order
-  ASSERT_EQ(rec["/plan"].size(), 1u);           // the latched sample, from the writer's history
+  EXPECT_EQ(diff(rec["/joint_states"], aligned4(sent_joint)),
+            "");                       // reliable: every message, in order
+  ASSERT_EQ(rec["/plan"].size(), 1u);  // the latched sample, from the writer's history
   EXPECT_TRUE(rec["/plan"][0] == plan_msg);
   // Best effort on loopback: in order, nothing invented; allow rare drops.
   ASSERT_GE(rec["/base_state"].size(), sent_base.size() * 9 / 10);
-  EXPECT_TRUE(std::includes(sent_base.begin(), sent_base.end(), rec["/base_state"].begin(),
-                            rec["/base_state"].end(),
-                            [](const auto& a, const auto& b) { return a[8] + 256 * a[9] < b[8] + 256 * b[9]; }));
+  EXPECT_TRUE(std::includes(
+      sent_base.begin(), sent_base.end(), rec["/base_state"].begin(), rec["/base_state"].end(),
+      [](const auto& a, const auto& b) { return a[8] + 256 * a[9] < b[8] + 256 * b[9]; }));
   ASSERT_NE(reader.topic("/plan"), nullptr);
   EXPECT_EQ(reader.topic("/plan")->type, "pronk_msgs/msg/Plan");
   EXPECT_EQ(reader.topic("/plan")->offered_qos.at(0).durability, QosProfile::kTransientLocal);
@@ -186,13 +200,17 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   // Replay at twice the speed into fresh subscribers.
   Sink joint_sink, base_sink, plan_sink;
   RawParticipant sub("/test_subscriber");
-  auto r1 = sub.createReader("rt/joint_states", kJointType, qos(QosProfile::kReliable, QosProfile::kVolatile),
-                             joint_sink.callback());
-  auto r2 = sub.createReader("rt/base_state", kBaseType, qos(QosProfile::kBestEffort, QosProfile::kVolatile),
-                             base_sink.callback());
-  auto r3 = sub.createReader("rt/plan", kPlanType, qos(QosProfile::kReliable, QosProfile::kTransientLocal),
+  auto r1 =
+      sub.createReader("rt/joint_states", kJointType,
+                       qos(QosProfile::kReliable, QosProfile::kVolatile), joint_sink.callback());
+  auto r2 =
+      sub.createReader("rt/base_state", kBaseType,
+                       qos(QosProfile::kBestEffort, QosProfile::kVolatile), base_sink.callback());
+  auto r3 = sub.createReader("rt/plan", kPlanType,
+                             qos(QosProfile::kReliable, QosProfile::kTransientLocal),
                              plan_sink.callback());
-  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--rate", "2", "--wait-for-subscribers", "--delay", "0.3"});
+  const pid_t play = spawn(
+      {PRONK_REPLAY_EXE, bag.string(), "--rate", "2", "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);
   waitFor([&] { return joint_sink.size() >= rec["/joint_states"].size(); }, 3.0);
   {
@@ -221,17 +239,20 @@ TEST(BagDds, RecordReplayMessageByMessage) {
 
   // Only the listed topics.
   Sink only_plan;
-  auto r4 = sub.createReader("rt/plan", kPlanType, qos(QosProfile::kReliable, QosProfile::kVolatile),
+  // transient local: receives the latched sample even if it matches after the write
+  auto r4 = sub.createReader("rt/plan", kPlanType,
+                             qos(QosProfile::kReliable, QosProfile::kTransientLocal),
                              only_plan.callback());
   const size_t joints_before = joint_sink.size();
-  const pid_t play2 = spawn({PRONK_REPLAY_EXE, bag.string(), "--delay", "0.8", "--topics", "/plan"});
+  const pid_t play2 = spawn({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers", "--delay",
+                             "0.3", "--topics", "/plan"});
   ASSERT_EQ(waitExit(play2, 20.0), 0);
   EXPECT_TRUE(waitFor([&] { return only_plan.size() == 1; }, 2.0));
   EXPECT_EQ(joint_sink.size(), joints_before);
 
   // --loop repeats the bag until SIGINT.
-  const pid_t play3 =
-      spawn({PRONK_REPLAY_EXE, bag.string(), "--loop", "--rate", "4", "--delay", "0.5", "--topics", "/joint_states"});
+  const pid_t play3 = spawn({PRONK_REPLAY_EXE, bag.string(), "--loop", "--rate", "4", "--delay",
+                             "0.5", "--topics", "/joint_states"});
   const size_t per_pass = rec["/joint_states"].size();
   EXPECT_TRUE(waitFor([&] { return joint_sink.size() >= joints_before + 2 * per_pass + 10; }, 8.0))
       << joint_sink.size() - joints_before << " messages, one pass has " << per_pass;
@@ -243,7 +264,8 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   const auto& want = rec["/joint_states"];
   const auto begin = joint_sink.data.begin() + static_cast<std::ptrdiff_t>(joints_before) + 1;
   const auto found = std::search(begin, joint_sink.data.end(), want.begin(), want.end());
-  EXPECT_TRUE(found != joint_sink.data.end()) << "no complete pass of the bag among the looped messages";
+  EXPECT_TRUE(found != joint_sink.data.end())
+      << "no complete pass of the bag among the looped messages";
 }
 
 TEST(BagDds, CrashedRecordingOpensAndReplays) {
@@ -254,7 +276,8 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
   std::atomic<uint32_t> count{0};
   {
     RawParticipant pub("/test_publisher");
-    auto joint = pub.createWriter("rt/joint_states", kJointType, qos(QosProfile::kReliable, QosProfile::kVolatile));
+    auto joint = pub.createWriter("rt/joint_states", kJointType,
+                                  qos(QosProfile::kReliable, QosProfile::kVolatile));
     const pid_t rec = spawn({PRONK_RECORD_EXE, "-o", bag.string(), "/joint_states"});
     ASSERT_TRUE(waitFor([&] { return joint->matchedSubscribers() > 0; }, 10.0));
     std::thread t([&] {
@@ -276,16 +299,18 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
     Reader reader(bag.string());
     const auto msgs = reader.readAll();
     ASSERT_GE(msgs.size(), sent_1s_before_kill) << "lost more than the last second";
-    for (size_t i = 0; i < msgs.size(); ++i) ASSERT_TRUE(msgs[i].data == payload(1, static_cast<uint32_t>(i), 200)) << i;
+    for (size_t i = 0; i < msgs.size(); ++i)
+      ASSERT_TRUE(msgs[i].data == payload(1, static_cast<uint32_t>(i), 200)) << i;
   }
 
   Reader reader(bag.string());
   const auto recorded = byTopic(reader.readAll())["/joint_states"];
   Sink sink;
   RawParticipant sub("/test_subscriber");
-  auto r = sub.createReader("rt/joint_states", kJointType, qos(QosProfile::kReliable, QosProfile::kVolatile),
-                            sink.callback());
-  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--rate", "4", "--wait-for-subscribers", "--delay", "0.3"});
+  auto r = sub.createReader("rt/joint_states", kJointType,
+                            qos(QosProfile::kReliable, QosProfile::kVolatile), sink.callback());
+  const pid_t play = spawn(
+      {PRONK_REPLAY_EXE, bag.string(), "--rate", "4", "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);
   waitFor([&] { return sink.size() >= recorded.size(); }, 3.0);
   std::lock_guard<std::mutex> lock(sink.mutex);

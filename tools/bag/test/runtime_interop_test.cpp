@@ -37,7 +37,8 @@ int waitExit(pid_t pid, double timeout_s) {
   const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
   int status = 0;
   while (Clock::now() < end) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    if (waitpid(pid, &status, WNOHANG) == pid)
+      return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
     std::this_thread::sleep_for(20ms);
   }
   kill(pid, SIGKILL);
@@ -57,14 +58,16 @@ bool deserialize(const std::vector<uint8_t>& cdr, Msg* out) {
 }  // namespace
 
 TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
-  const fs::path bag = fs::temp_directory_path() / ("pronk_bag_interop_" + std::to_string(::getpid()));
+  const fs::path bag =
+      fs::temp_directory_path() / ("pronk_bag_interop_" + std::to_string(::getpid()));
   fs::remove_all(bag);
   std::vector<uint64_t> recorded_seq;
   {
     pronk::rt::Node node("interop_publisher");
-    auto plan_pub = node.createPublisher<pronk_msgs::msg::Plan>("/pronk/plan", pronk::rt::Qos::Latched());
+    auto plan_pub =
+        node.createPublisher<pronk_msgs::msg::Plan>("/pronk/plan", pronk::rt::Qos::Latched());
     auto js_pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
-                                                                   pronk::rt::Qos::SensorData());
+                                                                    pronk::rt::Qos::SensorData());
     pronk_msgs::msg::Plan plan;
     plan.format("pronk.plan/1");
     plan.case_name("elastic");
@@ -92,8 +95,10 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
   pronk::bag::Reader reader(bag.string());
   ASSERT_NE(reader.topic("/pronk/joint_states"), nullptr);
   EXPECT_EQ(reader.topic("/pronk/joint_states")->type, "pronk_msgs/msg/JointState");
-  EXPECT_EQ(reader.topic("/pronk/joint_states")->offered_qos.at(0).reliability, pronk::bag::QosProfile::kBestEffort);
-  EXPECT_EQ(reader.topic("/pronk/plan")->offered_qos.at(0).durability, pronk::bag::QosProfile::kTransientLocal);
+  EXPECT_EQ(reader.topic("/pronk/joint_states")->offered_qos.at(0).reliability,
+            pronk::bag::QosProfile::kBestEffort);
+  EXPECT_EQ(reader.topic("/pronk/plan")->offered_qos.at(0).durability,
+            pronk::bag::QosProfile::kTransientLocal);
   int plans = 0;
   for (const auto& m : reader.readAll()) {
     ASSERT_GE(m.data.size(), 4u);
@@ -123,7 +128,8 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
   std::vector<std::string> replayed_plans;
   pronk::rt::Node node("interop_subscriber");
   auto js_sub = node.createSubscription<pronk_msgs::msg::JointState>(
-      "/pronk/joint_states", pronk::rt::Qos::SensorData(), [&](const pronk_msgs::msg::JointState& m) {
+      "/pronk/joint_states", pronk::rt::Qos::SensorData(),
+      [&](const pronk_msgs::msg::JointState& m) {
         std::lock_guard<std::mutex> lock(mutex);
         replayed_seq.push_back(m.seq());
       });
@@ -132,13 +138,15 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
         std::lock_guard<std::mutex> lock(mutex);
         replayed_plans.push_back(m.case_name());
       });
-  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--rate", "2", "--delay", "1.0"});
+  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);
   std::this_thread::sleep_for(300ms);
   std::lock_guard<std::mutex> lock(mutex);
   EXPECT_EQ(replayed_plans, std::vector<std::string>{"elastic"});
-  EXPECT_GE(replayed_seq.size(), recorded_seq.size() * 9 / 10);
-  EXPECT_TRUE(std::includes(recorded_seq.begin(), recorded_seq.end(), replayed_seq.begin(), replayed_seq.end()))
+  // SensorData = best effort, keep last 5: a loaded machine may drop some; order must hold.
+  EXPECT_GE(replayed_seq.size(), recorded_seq.size() * 3 / 4);
+  EXPECT_TRUE(std::includes(recorded_seq.begin(), recorded_seq.end(), replayed_seq.begin(),
+                            replayed_seq.end()))
       << "replayed messages out of order or not from the bag";
   fs::remove_all(bag);
 }

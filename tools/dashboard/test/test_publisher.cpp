@@ -51,8 +51,9 @@ int main(int argc, char** argv) {
                                qos(QosProfile::kBestEffort, QosProfile::kVolatile));
   auto w_stride = p.createWriter("rt/pronk/stride_result", "pronk_msgs::msg::dds_::StrideResult_",
                                  qos(QosProfile::kReliable, QosProfile::kVolatile));
-  auto w_status = p.createWriter("rt/pronk/learning_status", "pronk_msgs::msg::dds_::LearningStatus_",
-                                 qos(QosProfile::kReliable, QosProfile::kVolatile));
+  auto w_status =
+      p.createWriter("rt/pronk/learning_status", "pronk_msgs::msg::dds_::LearningStatus_",
+                     qos(QosProfile::kReliable, QosProfile::kVolatile));
   auto w_plan = p.createWriter("rt/pronk/plan", "pronk_msgs::msg::dds_::Plan_",
                                qos(QosProfile::kReliable, QosProfile::kTransientLocal));
 

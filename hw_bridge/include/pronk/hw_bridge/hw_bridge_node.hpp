@@ -37,10 +37,14 @@ namespace pronk::hw {
 
 class VirtualCanNetwork;
 class ActuatorEmulator;
+class SimPlantLink;
+struct SimBackend;
 
 struct HwBridgeNodeOptions {
   std::string calibration_file;
-  std::string backend = "socketcan";       ///< "socketcan" or "virtual" (emulated actuators)
+  std::string backend = "socketcan";       ///< "socketcan", "virtual" (emulated actuators) or
+                                           ///< "sim" (emulated drives on the pronk::sim plant)
+  std::string sim_config;                  ///< sim backend: pronk::sim YAML, empty = defaults
   std::string base_state_input = "/pronk/estimator/base_state";
   int joint_state_decimation = 1;          ///< publish every n-th loop period
   double diagnostics_rate_Hz = 10.0;
@@ -83,6 +87,7 @@ class HwBridgeNode : public rt::LifecycleNode {
   std::unique_ptr<VirtualCanNetwork> vnet_;
   std::unique_ptr<ActuatorEmulator> emulator_;
   std::unique_ptr<Bridge> bridge_;
+  std::unique_ptr<SimBackend> sim_;  // sim backend only
   std::thread loop_thread_, pub_thread_;
   std::atomic<bool> stop_{false};
   int64_t t0_ns_ = 0;  // virtual backend: monotonic time of virtual t = 0

@@ -132,7 +132,14 @@ struct ConvergenceReport {
   double spectral_radius = 0.0;    ///< rho(I - L W H); < 1 <=> asymptotic convergence (Eq. 21)
   double max_singular_value = 0.0; ///< ||I - L W H||_2; < 1 => monotonic convergence
   double h_condition = 0.0;        ///< cond(H) (2-norm)
+  /// Zero entries of W leave this many directions of alpha uncorrected: their
+  /// eigenvalues of I - L W H are exactly 1 (marginal, neither learning nor growing).
+  int unlearned_directions = 0;
+  /// Largest |eigenvalue| among the remaining (learned) directions.
+  double learned_radius = 0.0;
   bool converges() const { return spectral_radius < 1.0; }
+  /// Convergent on the learned subspace (what continuous mode with s_x = 0 can offer).
+  bool convergesOnLearnedSubspace() const { return learned_radius < 1.0; }
 };
 /// For the continuous rule alpha += L W E the iteration matrix is I - L W H.
 ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::MatrixXd& H,

@@ -92,11 +92,11 @@ struct TerrainConfig {
 };
 
 struct IntegratorConfig {
-  double rtol = 1e-4;
-  double atol_position_m = 1e-5;      ///< base position and joint angles (rad)
-  double atol_quaternion = 1e-5;
-  double atol_velocity = 1e-3;        ///< m/s, rad/s
-  double atol_energy_J = 1e-3;        ///< energy quadratures
+  double rtol = 1e-5;
+  double atol_position_m = 1e-6;      ///< base position and joint angles (rad)
+  double atol_quaternion = 1e-6;
+  double atol_velocity = 1e-4;        ///< m/s, rad/s
+  double atol_energy_J = 1e-4;        ///< energy quadratures
   double max_step_s = 2e-3;
   int max_steps = 200000;             ///< per episode
 };
@@ -212,6 +212,8 @@ struct JointStateOut {
   std::array<double, 6> base_twist{};  ///< world linear (3), world angular (3)
   SagittalState sagittal{};
   std::array<bool, kNumLegs> contact{};
+  std::array<double, kNumLegs> foot_force_z_N{};
+  JointArray spring_torque_Nm{};       ///< parallel spring torque per joint
 };
 
 class Simulator {

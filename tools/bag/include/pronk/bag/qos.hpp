@@ -26,7 +26,12 @@ struct RmwDuration {
 /// rmw_qos_profile_t with rmw integer enums.
 struct QosProfile {
   // rmw_qos_history_policy_e: 0 SYSTEM_DEFAULT, 1 KEEP_LAST, 2 KEEP_ALL, 3 UNKNOWN
-  enum History : int { kHistorySystemDefault = 0, kKeepLast = 1, kKeepAll = 2, kHistoryUnknown = 3 };
+  enum History : int {
+    kHistorySystemDefault = 0,
+    kKeepLast = 1,
+    kKeepAll = 2,
+    kHistoryUnknown = 3
+  };
   // rmw_qos_reliability_policy_e: 1 RELIABLE, 2 BEST_EFFORT
   enum Reliability : int { kReliabilitySystemDefault = 0, kReliable = 1, kBestEffort = 2 };
   // rmw_qos_durability_policy_e: 1 TRANSIENT_LOCAL, 2 VOLATILE

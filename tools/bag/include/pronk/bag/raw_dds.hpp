@@ -27,9 +27,9 @@ std::string ddsTypeToRos(const std::string& dds_type);
 struct DiscoveredWriter {
   std::string dds_topic;
   std::string dds_type;
-  QosProfile qos;        ///< history UNKNOWN/depth 0, as rmw reports remote endpoints
-  std::string guid;      ///< of the remote writer
-  bool alive = true;     ///< false when the writer went away
+  QosProfile qos;     ///< history UNKNOWN/depth 0, as rmw reports remote endpoints
+  std::string guid;   ///< of the remote writer
+  bool alive = true;  ///< false when the writer went away
 };
 
 class RawReader {
@@ -66,7 +66,8 @@ class RawParticipant {
   /// `on_data` is called from a DDS thread for each received sample.
   std::unique_ptr<RawReader> createReader(const std::string& dds_topic, const std::string& dds_type,
                                           const QosProfile& qos, DataCallback on_data);
-  /// History: KEEP_LAST max(depth, 1) for transient local (latched), else KEEP_LAST max(depth, 1000).
+  /// History: KEEP_LAST max(depth, 1) for transient local (latched), else KEEP_LAST max(depth,
+  /// 1000).
   std::unique_ptr<RawWriter> createWriter(const std::string& dds_topic, const std::string& dds_type,
                                           const QosProfile& qos);
 

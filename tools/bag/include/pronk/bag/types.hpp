@@ -11,17 +11,17 @@ namespace pronk::bag {
 
 /// One row of the `topics` table.
 struct TopicInfo {
-  std::string name;                         ///< ROS name, e.g. "/joint_states"
-  std::string type;                         ///< ROS type, e.g. "pronk_msgs/msg/JointState"
+  std::string name;  ///< ROS name, e.g. "/joint_states"
+  std::string type;  ///< ROS type, e.g. "pronk_msgs/msg/JointState"
   std::string serialization_format = "cdr";
-  std::vector<QosProfile> offered_qos;      ///< stored as the Humble YAML string
+  std::vector<QosProfile> offered_qos;  ///< stored as the Humble YAML string
 };
 
 /// One recorded message: the rmw-serialized CDR bytes, including the 4-byte
 /// encapsulation header (00 01 00 00 for CDR little endian).
 struct BagMessage {
   std::string topic;
-  int64_t timestamp_ns = 0;                 ///< receive time, ns since the Unix epoch
+  int64_t timestamp_ns = 0;  ///< receive time, ns since the Unix epoch
   std::vector<uint8_t> data;
 };
 
@@ -33,15 +33,15 @@ struct TopicSummary {
 /// What `pronk bag info` prints (computed from the database, not metadata.yaml,
 /// so that it is right for a bag whose writer crashed).
 struct BagSummary {
-  std::vector<std::string> files;           ///< relative to the bag directory
-  uint64_t size_bytes = 0;                  ///< sum of the .db3 (+ -wal) sizes
+  std::vector<std::string> files;  ///< relative to the bag directory
+  uint64_t size_bytes = 0;         ///< sum of the .db3 (+ -wal) sizes
   std::string storage_identifier = "sqlite3";
-  int schema_version = 0;                   ///< 0 when the db has no `schema` table
+  int schema_version = 0;  ///< 0 when the db has no `schema` table
   std::string ros_distro;
   int64_t starting_time_ns = 0;
   int64_t duration_ns = 0;
   uint64_t message_count = 0;
-  std::vector<TopicSummary> topics;         ///< in `topics.id` order
+  std::vector<TopicSummary> topics;  ///< in `topics.id` order
   bool has_metadata_yaml = false;
 };
 

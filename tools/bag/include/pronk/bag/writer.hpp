@@ -23,10 +23,10 @@
 namespace pronk::bag {
 
 struct WriterOptions {
-  double commit_period_s = 0.5;        ///< max age of the open transaction
-  int commit_max_messages = 1000;      ///< max messages in one transaction
-  double metadata_period_s = 1.0;      ///< metadata.yaml rewrite period
-  std::string ros_distro;              ///< `schema.ros_distro`; empty -> $ROS_DISTRO or "humble"
+  double commit_period_s = 0.5;    ///< max age of the open transaction
+  int commit_max_messages = 1000;  ///< max messages in one transaction
+  double metadata_period_s = 1.0;  ///< metadata.yaml rewrite period
+  std::string ros_distro;          ///< `schema.ros_distro`; empty -> $ROS_DISTRO or "humble"
 };
 
 class Writer {
@@ -60,8 +60,8 @@ class Writer {
 
   const std::string& directory() const;
   std::string databasePath() const;
-  uint64_t messageCount() const;        ///< messages written (committed or not)
-  uint64_t committedCount() const;      ///< messages in committed transactions
+  uint64_t messageCount() const;    ///< messages written (committed or not)
+  uint64_t committedCount() const;  ///< messages in committed transactions
 
   /// Current time as ns since the Unix epoch (the recorder's clock).
   static int64_t nowNs();

@@ -1,0 +1,238 @@
+// pronk-topic list | echo NAME | hz NAME  -- like `ros2 topic`, over the same DDS graph.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pronk/msgs/type_registry.hpp"
+#include "pronk/runtime/runtime.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+
+void usage(FILE* f) {
+  std::fprintf(f,
+               "usage: pronk topic list [-t] [--wait S]\n"
+               "       pronk topic echo NAME [-n COUNT] [--timeout S]\n"
+               "       pronk topic hz NAME [--duration S] [--timeout S]\n"
+               "  list: ROS topics seen within --wait seconds (default 1.5); -t adds types and QoS\n"
+               "  echo: print each message as YAML, separated by '---'\n"
+               "  hz:   print the receive rate once per second\n"
+               "  A topic without publisher after --timeout (default 5 s) is an error (exit 2).\n");
+}
+
+struct Args {
+  std::string cmd, name;
+  bool types = false;
+  double wait_s = 1.5, timeout_s = 5.0, duration_s = 0.0;
+  long count = 0;
+};
+
+double parsePositive(const std::string& opt, const char* v) {
+  char* end = nullptr;
+  const double d = std::strtod(v, &end);
+  if (end == v || *end != '\0' || !(d > 0.0) || !std::isfinite(d)) {
+    throw std::invalid_argument(opt + ": expected a positive number, got '" + v + "'");
+  }
+  return d;
+}
+
+Args parseArgs(int argc, char** argv) {
+  Args a;
+  if (argc < 2) throw std::invalid_argument("missing command (list, echo, hz)");
+  a.cmd = argv[1];
+  if (a.cmd != "list" && a.cmd != "echo" && a.cmd != "hz") {
+    throw std::invalid_argument("unknown command '" + a.cmd + "' (list, echo, hz)");
+  }
+  int i = 2;
+  if (a.cmd != "list") {
+    if (argc < 3 || argv[2][0] == '-') throw std::invalid_argument(a.cmd + ": missing topic NAME");
+    a.name = argv[2];
+    i = 3;
+  }
+  for (; i < argc; ++i) {
+    const std::string o = argv[i];
+    auto value = [&]() -> const char* {
+      if (i + 1 >= argc) throw std::invalid_argument(o + ": missing value");
+      return argv[++i];
+    };
+    if (o == "-t" && a.cmd == "list") {
+      a.types = true;
+    } else if (o == "--wait" && a.cmd == "list") {
+      a.wait_s = parsePositive(o, value());
+    } else if (o == "--timeout" && a.cmd != "list") {
+      a.timeout_s = parsePositive(o, value());
+    } else if (o == "--duration" && a.cmd == "hz") {
+      a.duration_s = parsePositive(o, value());
+    } else if (o == "-n" && a.cmd == "echo") {
+      const double n = parsePositive(o, value());
+      if (n != std::floor(n)) throw std::invalid_argument("-n: expected a positive integer");
+      a.count = static_cast<long>(n);
+    } else {
+      throw std::invalid_argument("unknown option '" + o + "' for " + a.cmd);
+    }
+  }
+  return a;
+}
+
+int cmdList(pronk::rt::Node& node, const Args& a) {
+  pronk::rt::waitForShutdown(std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(a.wait_s)));
+  for (const auto& t : node.context().graph().topics()) {
+    if (pronk::rt::ddsTopicKind(t.dds_topic) != 't') continue;  // services and raw DDS: hidden
+    if (!a.types) {
+      std::printf("%s\n", t.ros_name.c_str());
+      continue;
+    }
+    std::string qos;
+    for (const auto& q : t.writer_qos) {
+      qos += std::string(qos.empty() ? "" : "; ") +
+             (q.reliability == pronk::rt::Reliability::kReliable ? "reliable" : "best_effort") + "/" +
+             (q.durability == pronk::rt::Durability::kTransientLocal ? "transient_local" : "volatile");
+    }
+    std::printf("%s [%s] publishers: %d subscribers: %d%s%s\n", t.ros_name.c_str(), t.ros_type.c_str(),
+                t.writers, t.readers, qos.empty() ? "" : " qos: ", qos.c_str());
+  }
+  std::fflush(stdout);
+  return 0;
+}
+
+/// Finds the publishers of `name`; exits 2 with a message if none / unknown type.
+struct Target {
+  std::string dds_type;
+  const pronk::msgs::TypeInfo* info = nullptr;
+  pronk::rt::Qos qos;
+};
+
+Target discover(pronk::rt::Node& node, const std::string& fq, double timeout_s) {
+  pronk::rt::EndpointInfo e;
+  const std::string dds_topic = pronk::rt::topicToDds(fq);
+  const auto timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  if (!node.context().graph().waitForWriter(dds_topic, timeout, &e)) {
+    char secs[32];
+    std::snprintf(secs, sizeof(secs), "%g", timeout_s);
+    throw std::invalid_argument("topic '" + fq + "' not found: no publisher discovered within " +
+                                std::string(secs) + " s (see `pronk topic list`)");
+  }
+  std::this_thread::sleep_for(200ms);  // let the other publishers of the topic be discovered
+  Target t;
+  t.dds_type = e.dds_type;
+  t.info = pronk::msgs::findType(e.dds_type);
+  if (t.info == nullptr) {
+    throw std::invalid_argument("topic '" + fq + "' has type '" + e.dds_type + "', which is not a pronk message type");
+  }
+  // Subscribe so that every publisher matches: best effort if any publisher is, transient
+  // local only if all are.
+  bool any_best_effort = false, all_tl = true;
+  for (const auto& ep : node.context().graph().endpoints()) {
+    if (!ep.is_writer || ep.dds_topic != dds_topic) continue;
+    any_best_effort = any_best_effort || ep.qos.reliability == pronk::rt::Reliability::kBestEffort;
+    all_tl = all_tl && ep.qos.durability == pronk::rt::Durability::kTransientLocal;
+  }
+  t.qos = pronk::rt::Qos::Default();
+  if (any_best_effort) t.qos.reliability = pronk::rt::Reliability::kBestEffort;
+  if (all_tl) t.qos.durability = pronk::rt::Durability::kTransientLocal;
+  return t;
+}
+
+int cmdEcho(pronk::rt::Node& node, const Args& a) {
+  const std::string fq = pronk::rt::resolveName(a.name);
+  const Target t = discover(node, fq, a.timeout_s);
+  std::mutex m;
+  long printed = 0;
+  int rc = 0;
+  pronk::rt::GenericSubscription sub(node, fq, t.dds_type, t.qos, [&](const pronk::rt::SerializedMessage& msg) {
+    std::lock_guard<std::mutex> lock(m);
+    if (a.count > 0 && printed >= a.count) return;
+    std::ostringstream os;
+    try {
+      t.info->print_yaml(msg.data.data(), msg.data.size(), os);
+    } catch (const std::exception& e) {
+      os << "# undecodable sample (" << msg.data.size() << " bytes): " << e.what() << "\n";
+    }
+    os << "---\n";
+    std::fwrite(os.str().data(), 1, os.str().size(), stdout);
+    std::fflush(stdout);
+    if (a.count > 0 && ++printed >= a.count) pronk::rt::requestShutdown();
+  });
+  pronk::rt::waitForShutdown();
+  return rc;
+}
+
+int cmdHz(pronk::rt::Node& node, const Args& a) {
+  const std::string fq = pronk::rt::resolveName(a.name);
+  const Target t = discover(node, fq, a.timeout_s);
+  std::mutex m;
+  std::deque<int64_t> stamps;  // reception times in the last window
+  long total = 0;
+  pronk::rt::GenericSubscription sub(node, fq, t.dds_type, t.qos, [&](const pronk::rt::SerializedMessage&) {
+    std::lock_guard<std::mutex> lock(m);
+    stamps.push_back(pronk::rt::nowNs());
+    if (stamps.size() > 10000) stamps.pop_front();
+    ++total;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!pronk::rt::waitForShutdown(1s)) {
+    std::lock_guard<std::mutex> lock(m);
+    if (stamps.size() < 2) {
+      std::printf("no new messages\n");
+    } else {
+      std::vector<double> dt;
+      for (std::size_t i = 1; i < stamps.size(); ++i) dt.push_back(1e-9 * static_cast<double>(stamps[i] - stamps[i - 1]));
+      double mean = 0, mn = 1e300, mx = 0;
+      for (double d : dt) {
+        mean += d;
+        mn = std::min(mn, d);
+        mx = std::max(mx, d);
+      }
+      mean /= static_cast<double>(dt.size());
+      double var = 0;
+      for (double d : dt) var += (d - mean) * (d - mean);
+      const double sd = std::sqrt(var / static_cast<double>(dt.size()));
+      std::printf("average rate: %.3f\n\tmin: %.6fs max: %.6fs std dev: %.6fs window: %zu\n", 1.0 / mean, mn, mx,
+                  sd, stamps.size());
+    }
+    std::fflush(stdout);
+    if (a.duration_s > 0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(a.duration_s)) break;
+  }
+  return total > 0 || a.duration_s == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    usage(stdout);
+    return 0;
+  }
+  pronk::rt::installSignalHandlers();
+  Args a;
+  try {
+    a = parseArgs(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "pronk topic: error: %s\n", e.what());
+    usage(stderr);
+    return 2;
+  }
+  try {
+    if (a.cmd != "list") pronk::rt::resolveName(a.name);  // name errors before any DDS work
+    pronk::rt::Node node("pronk_topic_" + std::to_string(getpid()));
+    if (a.cmd == "list") return cmdList(node, a);
+    if (a.cmd == "echo") return cmdEcho(node, a);
+    return cmdHz(node, a);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "pronk topic: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pronk topic: error: %s\n", e.what());
+    return 1;
+  }
+}
