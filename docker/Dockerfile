@@ -25,8 +25,10 @@ COPY . /src
 ARG JOBS=2
 # COMPONENTS: optional subset (e.g. "common;idl;tools") for quicker checks; empty = everything.
 ARG COMPONENTS=""
+# Extra CMake options; the default builds the simulator's DDS node (pronk-sim-node) too.
+ARG CMAKE_ARGS="-DPRONK_SIM_BUILD_NODE=ON"
 RUN rm -rf /src/build* \
- && cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=Release ${COMPONENTS:+"-DPRONK_COMPONENTS=${COMPONENTS}"} \
+ && cmake -S /src -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=Release ${COMPONENTS:+"-DPRONK_COMPONENTS=${COMPONENTS}"} ${CMAKE_ARGS} \
  && cmake --build /src/build -j "${JOBS}" \
  && mkdir -p /opt/pronk \
  && cp -a /src/build/bin /src/build/lib /opt/pronk/ \

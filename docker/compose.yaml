@@ -30,7 +30,9 @@ services:
     <<: *pronk
     image: localhost/pronk/sim
     build: {context: .., dockerfile: docker/Dockerfile, target: sim}
-    command: ["--config", "/config/sim.yaml"]
+    # the simulator's DDS node (publishes /pronk/joint_states and /pronk/base_state in real time)
+    entrypoint: ["/opt/pronk/bin/pronk-sim-node"]
+    command: ["realtime", "--config", "/config/sim.yaml"]
 
   planner:
     <<: *pronk

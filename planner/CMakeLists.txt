@@ -25,3 +25,20 @@ pronk_add_gtest(test_planner_derivatives
   SOURCES test/test_nlp_derivatives.cpp
   LIBS pronk::planner
   TIMEOUT 120)
+
+pronk_add_gtest(test_planner_solve
+  SOURCES test/test_solve.cpp
+  LIBS pronk::planner
+  TIMEOUT 300)
+target_compile_definitions(test_planner_solve PRIVATE
+  PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+
+add_test(NAME planner_cli_bad_input
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/test_cli.sh $<TARGET_FILE:pronk-plan>
+          ${CMAKE_CURRENT_SOURCE_DIR}/config)
+set_tests_properties(planner_cli_bad_input PROPERTIES TIMEOUT 120)
+
+add_executable(bench_planner src/bench_planner.cpp)
+target_compile_definitions(bench_planner PRIVATE
+  PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+target_link_libraries(bench_planner PRIVATE pronk::planner pronk::warnings)

@@ -19,7 +19,10 @@ namespace pronk::hw {
 
 #ifdef PRONK_HW_HAVE_SIM
 struct SimBackend {
-  std::unique_ptr<sim::Simulator> plant;
+  sim::SimConfig config;
+  std::atomic<int> ready{0};     // 1 plant built in the loop thread, -1 failed
+  std::string error;
+  std::unique_ptr<sim::Simulator> plant;  // built and used only by the loop thread
   std::unique_ptr<SimPlantLink> link;
   std::mutex mu;                 // guards `state` (loop thread writes, publisher reads)
   sim::JointStateOut state;
@@ -104,12 +107,9 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
 #ifdef PRONK_HW_HAVE_SIM
       if (options_.backend == "sim") {
         sim_ = std::make_unique<SimBackend>();
-        sim_->plant = std::make_unique<sim::Simulator>(
-            options_.sim_config.empty() ? sim::SimConfig{} : sim::loadSimConfig(options_.sim_config));
-        sim_->plant->reset({0.0, 0.33, 0.0, 0.0, 0.0, 0.0});  // standing, joints at rest
+        sim_->config = options_.sim_config.empty() ? sim::SimConfig{} : sim::loadSimConfig(options_.sim_config);
+        sim::validateSimConfig(sim_->config);
         emulator_ = std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), plantMotors(setup_.bridge));
-        sim_->link = std::make_unique<SimPlantLink>(emulator_.get(), setup_.bridge, sim_->plant.get());
-        sim_->state = sim_->plant->currentState();
       }
 #endif
       for (int j = 0; !sim_ && j < kNumJoints; ++j) {
@@ -154,6 +154,21 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
   stop_ = false;
   t0_ns_ = monotonicNs();
   loop_thread_ = std::thread([this] { loopThread(); });
+#ifdef PRONK_HW_HAVE_SIM
+  if (sim_) {  // the plant is built in the loop thread (one Simulator per thread)
+    while (sim_->ready.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (sim_->ready.load() < 0) {
+      logger().error("configure: sim plant: " + sim_->error);
+      stopThreads();
+      bridge_.reset();
+      sim_.reset();
+      emulator_.reset();
+      vnet_.reset();
+      t = Topics{};
+      return rt::CallbackReturn::kFailure;
+    }
+  }
+#endif
   pub_thread_ = std::thread([this] { publisherThread(); });
   logger().info("configured: " + std::to_string(setup_.interfaces.size()) + " bus(es), backend " +
                 options_.backend + ", " + std::to_string(int(setup_.bridge.rate_Hz)) + " Hz");
@@ -218,7 +233,9 @@ rt::CallbackReturn HwBridgeNode::onCleanup() {
 rt::CallbackReturn HwBridgeNode::onShutdown() {
   if (bridge_) {
     bridge_->requestDisable();
-    waitForMode(BridgeMode::kDisabled, setup_.bridge.disable_damping_s + 1.0);
+    const bool ok = waitForMode(BridgeMode::kDisabled, setup_.bridge.disable_damping_s + 1.0);
+    if (ok) logger().info("shutdown: motors disabled");
+    else logger().error("shutdown: disable did not complete");
   }
   return onCleanup();
 }
@@ -317,6 +334,21 @@ void HwBridgeNode::onBaseState(const BaseState& m) {
 void HwBridgeNode::loopThread() {
   const std::string rt_msg = setupRealtime(options_.fifo_priority, options_.cpu, false);
   if (options_.fifo_priority > 0 || options_.cpu >= 0) logger().info("loop thread: " + rt_msg);
+#ifdef PRONK_HW_HAVE_SIM
+  if (sim_) {
+    try {
+      sim_->plant = std::make_unique<sim::Simulator>(sim_->config);
+      sim_->plant->reset({0.0, 0.33, 0.0, 0.0, 0.0, 0.0});  // standing, joints at rest
+      sim_->link = std::make_unique<SimPlantLink>(emulator_.get(), setup_.bridge, sim_->plant.get());
+      sim_->state = sim_->plant->currentState();
+      sim_->ready = 1;
+    } catch (const std::exception& e) {
+      sim_->error = e.what();
+      sim_->ready = -1;
+      return;
+    }
+  }
+#endif
   LoopStats stats;  // no recording (capacity 0)
   runFixedRate(setup_.bridge.periodNs(), [this](int64_t now, bool) {
     const int64_t c0 = threadCpuNs();
@@ -341,6 +373,12 @@ void HwBridgeNode::loopThread() {
     bridge_->setLastTickCpu(threadCpuNs() - c0);
     return !stop_.load();
   }, stop_, &stats);
+#ifdef PRONK_HW_HAVE_SIM
+  if (sim_) {
+    sim_->link.reset();
+    sim_->plant.reset();  // destroyed by the thread that used it
+  }
+#endif
 }
 
 void HwBridgeNode::publisherThread() {

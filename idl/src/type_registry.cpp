@@ -18,8 +18,8 @@ std::string rosToDdsTypeName(const std::string& ros_name) {
       b + 1 >= ros_name.size() || ros_name.find('/', b + 1) != std::string::npos) {
     throw std::invalid_argument("type name '" + ros_name + "' is not of the form pkg/msg/Name");
   }
-  return ros_name.substr(0, a) + "::" + ros_name.substr(a + 1, b - a - 1) + "::dds_::" +
-         ros_name.substr(b + 1) + "_";
+  return ros_name.substr(0, a) + "::" + ros_name.substr(a + 1, b - a - 1) +
+         "::dds_::" + ros_name.substr(b + 1) + "_";
 }
 
 std::string ddsToRosTypeName(const std::string& dds_name) {
@@ -32,7 +32,8 @@ std::string ddsToRosTypeName(const std::string& dds_name) {
   if (a == std::string::npos || a >= m) return dds_name;
   const std::string pkg = dds_name.substr(0, a);
   const std::string sub = dds_name.substr(a + 2, m - a - 2);
-  const std::string name = dds_name.substr(m + marker.size(), dds_name.size() - m - marker.size() - 1);
+  const std::string name =
+      dds_name.substr(m + marker.size(), dds_name.size() - m - marker.size() - 1);
   if (pkg.empty() || sub.empty() || sub.find("::") != std::string::npos) return dds_name;
   return pkg + "/" + sub + "/" + name;
 }

@@ -22,8 +22,11 @@ grid:
   N: 150
   n_td: 50
   n_to: 100
-# Table II as printed, converted to this convention. pitch in [-5, 0] and
-# pitch_rate in [-2, 0] together with periodicity force a pitch-free stride.
+# Table II, converted to this convention (thesis alpha = -pitch), with ONE
+# override: the printed alphad in [0, 2] (pitch_rate in [-2, 0]) together with
+# periodicity forces pitch_rate = 0 at every node, and with RK4 and
+# zero-order-hold torques the elastic stride is then infeasible at the 1e-6
+# level (docs/planner.md). The code default (BoundsConfig) is as printed.
 bounds:
   h_s: [0.001, 0.01]
   x_m: [0.0, 2.0]
@@ -31,7 +34,7 @@ bounds:
   pitch_rad: [-5.0, 0.0]
   xd_mps: [0.0, 5.0]
   zd_mps: [-2.0, 2.0]
-  pitch_rate_radps: [-2.0, 0.0]
+  pitch_rate_radps: [-2.0, 2.0]   # override of the printed [-2, 0], see docs
   tau_max_Nm: [47.4, 71.1, 47.4, 71.1]
 solver:
   tol: 1.0e-8

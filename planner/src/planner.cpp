@@ -141,7 +141,7 @@ std::string statusName(Ipopt::ApplicationReturnStatus s) {
 
 }  // namespace
 
-SolveResult solvePlan(const PlannerConfig& config, const Plan* warm) {
+SolveResult solveOnce(const PlannerConfig& config, const Plan* warm) {
   const PronkNlp nlp(config);
   SolveResult result;
   Ipopt::SmartPtr<IpoptAdapter> adapter = new IpoptAdapter(nlp, nlp.initialGuess(warm), result.timing);
@@ -155,6 +155,10 @@ SolveResult solvePlan(const PlannerConfig& config, const Plan* warm) {
   app->Options()->SetNumericValue("tol", sc.tol);
   app->Options()->SetNumericValue("constr_viol_tol", sc.constr_viol_tol);
   app->Options()->SetIntegerValue("max_iter", sc.max_iter);
+  // Ipopt relaxes bounds by 1e-8 * max(1, |bound|) by default, which lets
+  // torques at their limit exceed it by ~1e-6; keep the relaxation far below
+  // the feasibility tolerance so the reported violation is meaningful.
+  app->Options()->SetNumericValue("bound_relax_factor", 1e-10);
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     throw std::runtime_error("Ipopt initialisation failed");
   }
@@ -182,6 +186,39 @@ SolveResult solvePlan(const PlannerConfig& config, const Plan* warm) {
     result.plan.solver.constraint_violation = std::numeric_limits<double>::infinity();
   }
   return result;
+}
+
+SolveResult solvePlan(const PlannerConfig& config, const Plan* warm) {
+  SolveResult r = solveOnce(config, warm);
+  if (r.success) return r;
+  double wall = r.timing.total_s;
+  int iterations = r.plan.solver.iterations;
+  auto accumulate = [&](SolveResult& next) {
+    wall += next.timing.total_s;
+    iterations += next.plan.solver.iterations;
+    next.plan.solver.wall_s = wall;
+    next.plan.solver.iterations = iterations;
+    next.timing.total_s = wall;
+  };
+  if (warm != nullptr) {
+    // Warm start failed: fall back to the documented cold start.
+    SolveResult cold = solvePlan(config, nullptr);
+    accumulate(cold);
+    return cold;
+  }
+  // Cold start failed: continuation in the springs. Solve the same problem
+  // with the reference elastic springs (100 Nm/rad, which converges from the
+  // cold guess), then warm-start the requested case from it with the
+  // spring-torque difference added to the motor torques (same trajectory).
+  PlannerConfig helper = config;
+  helper.model.k_Nm_per_rad = {100.0, 100.0, 100.0, 100.0};
+  if (helper.model.k_Nm_per_rad == config.model.k_Nm_per_rad) return r;
+  SolveResult pre = solveOnce(helper, nullptr);
+  accumulate(pre);
+  if (!pre.success) return r;
+  SolveResult second = solveOnce(config, &pre.plan);
+  accumulate(second);
+  return second;
 }
 
 }  // namespace pronk::planner

@@ -1,7 +1,7 @@
 // pronk-plan: solve one minimum-CoT pronking stride, or sweep theta_virt.
 //
 //   pronk-plan --config FILE.yaml [--theta-virt DEG] --out plan.json
-//   pronk-plan --sweep A:B:STEP --config FILE.yaml --out DIR [--jobs J]
+//   pronk-plan --sweep A:B:STEP --config FILE.yaml --out DIR [--jobs J] [--warm-start best|yes|no]
 //
 // Exit codes: 0 converged and feasible (every point for a sweep); 1 solver
 // did not converge (no plan file written for that point); 2 bad input.
@@ -42,7 +42,7 @@ struct UsageError : std::runtime_error {
 
 void usage(std::ostream& os) {
   os << "usage: pronk-plan --config FILE.yaml [--theta-virt DEG] --out plan.json\n"
-        "       pronk-plan --sweep A:B:STEP --config FILE.yaml --out DIR [--jobs J]\n";
+        "       pronk-plan --sweep A:B:STEP --config FILE.yaml --out DIR [--jobs J] [--warm-start best|yes|no]\n";
 }
 
 double parseDouble(const std::string& flag, const std::string& s) {
@@ -92,20 +92,28 @@ std::string planFileName(double theta_deg) {
 // Child process: solves its chunk in order, each point warm-started from the
 // previous converged one; cold retry on failure.
 int runChunk(const PlannerConfig& base, const std::vector<double>& thetas, const std::string& dir,
-             const std::string& part_file) {
+             const std::string& part_file, const std::string& warm_mode) {
   std::ofstream out(part_file);
   std::optional<pronk::Plan> previous;
   for (double th : thetas) {
     PlannerConfig cfg = base;
     cfg.model.theta_virt_rad = th * M_PI / 180.0;
-    pronk::planner::SolveResult r = pronk::planner::solvePlan(cfg, previous ? &*previous : nullptr);
+    const bool use_warm = warm_mode != "no" && previous.has_value();
+    pronk::planner::SolveResult r =
+        pronk::planner::solvePlan(cfg, use_warm ? &*previous : nullptr);
     double wall = r.plan.solver.wall_s;
     int iters = r.plan.solver.iterations;
-    if (!r.success && previous) {
-      r = pronk::planner::solvePlan(cfg, nullptr);
-      wall += r.plan.solver.wall_s;
-      iters += r.plan.solver.iterations;
+    if (use_warm && warm_mode == "best") {
+      // Also solve from the cold guess and keep the lower-CoT converged
+      // plan: the NLP has several local minima and either start can land on
+      // the worse one (docs/planner.md).
+      pronk::planner::SolveResult cold = pronk::planner::solvePlan(cfg, nullptr);
+      wall += cold.plan.solver.wall_s;
+      iters += cold.plan.solver.iterations;
+      if (cold.success && (!r.success || cold.plan.cot < r.plan.cot)) r = cold;
     }
+    r.plan.solver.wall_s = wall;
+    r.plan.solver.iterations = iters;
     if (r.success) {
       pronk::writePlanFile(r.plan, (std::filesystem::path(dir) / planFileName(th)).string());
       previous = r.plan;
@@ -120,7 +128,7 @@ int runChunk(const PlannerConfig& base, const std::vector<double>& thetas, const
 }
 
 int runSweep(const PlannerConfig& base, double a, double b, double step, const std::string& dir,
-             int jobs) {
+             int jobs, const std::string& warm_mode) {
   std::vector<double> thetas;
   for (int i = 0;; ++i) {
     const double th = a + i * step;
@@ -143,7 +151,7 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
     if (pid == 0) {
       int rc = 1;
       try {
-        rc = runChunk(base, chunk, dir, part);
+        rc = runChunk(base, chunk, dir, part, warm_mode);
       } catch (const std::exception& e) {
         std::cerr << "pronk-plan sweep worker: " << e.what() << "\n";
       }
@@ -234,6 +242,7 @@ int main(int argc, char** argv) {
   std::string config_path, out_path, sweep;
   std::optional<double> theta_deg;
   int jobs = 2;
+  std::string warm_mode = "best";
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -249,6 +258,11 @@ int main(int argc, char** argv) {
         const double j = parseDouble(a, value());
         if (j < 1 || j > 64 || j != std::floor(j)) throw UsageError("--jobs: must be an integer in [1, 64]");
         jobs = static_cast<int>(j);
+      } else if (a == "--warm-start") {
+        warm_mode = value();
+        if (warm_mode != "yes" && warm_mode != "no" && warm_mode != "best") {
+          throw UsageError("--warm-start: expected yes, no or best, got '" + warm_mode + "'");
+        }
       } else if (a == "-h" || a == "--help") {
         usage(std::cout);
         return 0;
@@ -269,7 +283,7 @@ int main(int argc, char** argv) {
       }
       checkTheta("--sweep", parts[0]);
       checkTheta("--sweep", parts[1]);
-      return runSweep(cfg, parts[0], parts[1], parts[2], out_path, jobs);
+      return runSweep(cfg, parts[0], parts[1], parts[2], out_path, jobs, warm_mode);
     }
     if (theta_deg) cfg.model.theta_virt_rad = *theta_deg * M_PI / 180.0;
     else checkTheta("model.theta_virt_deg", cfg.model.theta_virt_rad * 180.0 / M_PI);

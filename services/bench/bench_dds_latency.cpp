@@ -1,8 +1,9 @@
 // Joint-state latency between two processes at 1 kHz, over shared memory and over loopback UDP
 // (both in pronk's loopback-only mode). The ping process publishes JointState on /bench/ping
-// (reliable, keep last 100; --best-effort adds sensor-data rows) with a CLOCK_REALTIME stamp; the pong process (this executable,
-// forked with --pong) writes (receive time - stamp) into effort[0] and echoes on /bench/pong.
-// One-way latency = that difference (same host clock); loss = pings never echoed.
+// (reliable, keep last 100; --best-effort adds sensor-data rows) with a CLOCK_REALTIME stamp; the
+// pong process (this executable, forked with --pong) writes (receive time - stamp) into effort[0]
+// and echoes on /bench/pong. One-way latency = that difference (same host clock); loss = pings
+// never echoed.
 //
 // Usage: bench_dds_latency [--duration S] [--rate HZ] [--best-effort]
 #include <sys/wait.h>
@@ -45,7 +46,8 @@ int runPong(bool shm, bool best_effort) {
   pronk::rt::Node node("bench_pong", options(shm));
   auto pub = node.createPublisher<JointState>("/bench/pong", benchQos(best_effort));
   auto sub = node.createSubscriptionWithInfo<JointState>(
-      "/bench/ping", benchQos(best_effort), [&](const JointState& m, const pronk::rt::MessageInfo&) {
+      "/bench/ping", benchQos(best_effort),
+      [&](const JointState& m, const pronk::rt::MessageInfo&) {
         const int64_t now = pronk::rt::nowNs();
         JointState r = m;
         r.effort()[0] = static_cast<double>(now - pronk::rt::toNs(m.stamp()));
@@ -65,7 +67,8 @@ struct Row {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1));
+  const std::size_t i = std::min(
+      v.size() - 1, static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1));
   return v[i];
 }
 
@@ -75,7 +78,8 @@ Row runPing(const char* self, bool shm, bool best_effort, double duration_s, dou
   row.qos = best_effort ? "best_effort, keep_last(5)" : "reliable, keep_last(100)";
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(self, self, "--pong", shm ? "shm" : "udp", best_effort ? "be" : "rel", static_cast<char*>(nullptr));
+    execl(self, self, "--pong", shm ? "shm" : "udp", best_effort ? "be" : "rel",
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   {
@@ -84,14 +88,16 @@ Row runPing(const char* self, bool shm, bool best_effort, double duration_s, dou
     std::mutex m;
     std::vector<double> one_way_us, rtt_us;
     std::vector<char> seen;
-    auto sub = node.createSubscription<JointState>("/bench/pong", benchQos(best_effort), [&](const JointState& r) {
-      const int64_t now = pronk::rt::nowNs();
-      std::lock_guard<std::mutex> lock(m);
-      if (r.seq() == 0 || r.seq() > seen.size() || seen[r.seq() - 1]) return;  // warm-up / duplicate
-      seen[r.seq() - 1] = 1;
-      one_way_us.push_back(r.effort()[0] * 1e-3);
-      rtt_us.push_back(1e-3 * static_cast<double>(now - pronk::rt::toNs(r.stamp())));
-    });
+    auto sub = node.createSubscription<JointState>(
+        "/bench/pong", benchQos(best_effort), [&](const JointState& r) {
+          const int64_t now = pronk::rt::nowNs();
+          std::lock_guard<std::mutex> lock(m);
+          if (r.seq() == 0 || r.seq() > seen.size() || seen[r.seq() - 1])
+            return;  // warm-up / duplicate
+          seen[r.seq() - 1] = 1;
+          one_way_us.push_back(r.effort()[0] * 1e-3);
+          rtt_us.push_back(1e-3 * static_cast<double>(now - pronk::rt::toNs(r.stamp())));
+        });
     if (!pub->waitForSubscriptions(1, 20s) || !sub->waitForPublishers(1, 20s)) {
       std::fprintf(stderr, "bench: %s: peer not matched\n", row.transport.c_str());
       kill(pid, SIGTERM);
@@ -167,14 +173,17 @@ int main(int argc, char** argv) {
     rows.push_back(runPing(argv[0], shm, false, duration_s, rate_hz));
     if (best_effort) rows.push_back(runPing(argv[0], shm, true, duration_s, rate_hz));
   }
-  std::printf("\njoint-state latency, %.0f Hz, %.1f s per row, JointState %s\n", rate_hz, duration_s,
-              "(12 joints, ~470 B CDR)");
-  std::printf("| transport | QoS | sent | received | loss | p50 [us] | p99 [us] | max [us] | RTT p50 [us] | RTT p99 [us] |\n");
+  std::printf("\njoint-state latency, %.0f Hz, %.1f s per row, JointState %s\n", rate_hz,
+              duration_s, "(12 joints, ~470 B CDR)");
+  std::printf(
+      "| transport | QoS | sent | received | loss | p50 [us] | p99 [us] | max [us] | RTT p50 [us] "
+      "| RTT p99 [us] |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   bool all_ok = true;
   for (const Row& r : rows) {
-    std::printf("| %s | %s | %ld | %ld | %ld | %.1f | %.1f | %.1f | %.1f | %.1f |\n", r.transport.c_str(),
-                r.qos.c_str(), r.sent, r.received, r.sent - r.received, r.p50, r.p99, r.max, r.rtt_p50, r.rtt_p99);
+    std::printf("| %s | %s | %ld | %ld | %ld | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
+                r.transport.c_str(), r.qos.c_str(), r.sent, r.received, r.sent - r.received, r.p50,
+                r.p99, r.max, r.rtt_p50, r.rtt_p99);
     all_ok = all_ok && r.ok;
   }
   return all_ok ? 0 : 1;

@@ -1,6 +1,11 @@
 // Fast DDS 2.9 backend of the runtime: context (participant), node executor, readers and
 // writers, service client core, generic serialized type, graph cache.
 // All Fast DDS includes are confined to this translation unit (plus lifecycle.cpp via node.hpp).
+#include <fastdds/rtps/common/InstanceHandle.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/rtps/common/WriteParams.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -18,11 +23,6 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/common/InstanceHandle.h>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/rtps/common/WriteParams.h>
-#include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
 #include <atomic>
@@ -54,7 +54,8 @@ namespace pronk::rt {
 
 int parseDomainId(const std::string& text) {
   const std::string what = "ROS_DOMAIN_ID: '" + text + "' ";
-  if (text.empty()) throw std::invalid_argument(what + "is empty (expected an integer in [0, 232])");
+  if (text.empty())
+    throw std::invalid_argument(what + "is empty (expected an integer in [0, 232])");
   for (char c : text) {
     if (c < '0' || c > '9') throw std::invalid_argument(what + "is not an integer in [0, 232]");
   }
@@ -145,8 +146,10 @@ frtps::SampleIdentity fromSampleId(const SampleId& id) {
 
 Qos qosFrom(fdds::ReliabilityQosPolicyKind r, fdds::DurabilityQosPolicyKind d) {
   Qos q;
-  q.reliability = r == fdds::RELIABLE_RELIABILITY_QOS ? Reliability::kReliable : Reliability::kBestEffort;
-  q.durability = d == fdds::VOLATILE_DURABILITY_QOS ? Durability::kVolatile : Durability::kTransientLocal;
+  q.reliability =
+      r == fdds::RELIABLE_RELIABILITY_QOS ? Reliability::kReliable : Reliability::kBestEffort;
+  q.durability =
+      d == fdds::VOLATILE_DURABILITY_QOS ? Durability::kVolatile : Durability::kTransientLocal;
   q.depth = 0;
   return q;
 }
@@ -210,7 +213,8 @@ bool GraphCache::waitForWriter(const std::string& dds_topic, std::chrono::millis
 
 struct Context::Listener : public fdds::DomainParticipantListener {
   explicit Listener(GraphCache* g) : graph(g) {}
-  void on_publisher_discovery(fdds::DomainParticipant*, frtps::WriterDiscoveryInfo&& info) override {
+  void on_publisher_discovery(fdds::DomainParticipant*,
+                              frtps::WriterDiscoveryInfo&& info) override {
     EndpointInfo e;
     e.dds_topic = info.info.topicName().to_string();
     e.ros_name = ddsToRosName(e.dds_topic);
@@ -221,7 +225,8 @@ struct Context::Listener : public fdds::DomainParticipantListener {
     e.guid = guidToString(info.info.guid());
     graph->update(e, info.status != frtps::WriterDiscoveryInfo::REMOVED_WRITER);
   }
-  void on_subscriber_discovery(fdds::DomainParticipant*, frtps::ReaderDiscoveryInfo&& info) override {
+  void on_subscriber_discovery(fdds::DomainParticipant*,
+                               frtps::ReaderDiscoveryInfo&& info) override {
     EndpointInfo e;
     e.dds_topic = info.info.topicName().to_string();
     e.ros_name = ddsToRosName(e.dds_topic);
@@ -258,9 +263,11 @@ void Context::shutdownGlobal() {
 Context::Context(const ContextOptions& options) {
   domain_id_ = options.domain_id ? *options.domain_id : domainIdFromEnvironment();
   if (domain_id_ < 0 || domain_id_ > 232) {
-    throw std::invalid_argument("domain id " + std::to_string(domain_id_) + " is out of range [0, 232]");
+    throw std::invalid_argument("domain id " + std::to_string(domain_id_) +
+                                " is out of range [0, 232]");
   }
-  localhost_only_ = options.localhost_only ? *options.localhost_only : localhostOnlyFromEnvironment();
+  localhost_only_ =
+      options.localhost_only ? *options.localhost_only : localhostOnlyFromEnvironment();
   graph_ = std::make_unique<GraphCache>();
   listener_ = std::make_unique<Listener>(graph_.get());
 
@@ -274,7 +281,8 @@ Context::Context(const ContextOptions& options) {
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos,
                                              listener_.get(), mask);
   if (participant_ == nullptr) {
-    throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(domain_id_));
+    throw std::runtime_error("cannot create DDS participant on domain " +
+                             std::to_string(domain_id_));
   }
 }
 
@@ -418,7 +426,8 @@ struct NodeImpl {
       ++it->second.refs;
       return it->second.topic;
     }
-    fdds::Topic* topic = context->participant()->create_topic(dds_topic, type_name, fdds::TOPIC_QOS_DEFAULT);
+    fdds::Topic* topic =
+        context->participant()->create_topic(dds_topic, type_name, fdds::TOPIC_QOS_DEFAULT);
     if (topic == nullptr) throw std::runtime_error("cannot create topic " + dds_topic);
     registry->topics[dds_topic] = {topic, 1};
     return topic;
@@ -457,11 +466,14 @@ namespace {
 fdds::DataWriterQos writerQos(const Qos& q) {
   q.validate();
   fdds::DataWriterQos w = fdds::DATAWRITER_QOS_DEFAULT;
-  w.reliability().kind = q.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
-                                                                 : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  w.durability().kind = q.durability == Durability::kTransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                    : fdds::VOLATILE_DURABILITY_QOS;
-  w.history().kind = q.history == History::kKeepAll ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
+  w.reliability().kind = q.reliability == Reliability::kReliable
+                             ? fdds::RELIABLE_RELIABILITY_QOS
+                             : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  w.durability().kind = q.durability == Durability::kTransientLocal
+                            ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                            : fdds::VOLATILE_DURABILITY_QOS;
+  w.history().kind =
+      q.history == History::kKeepAll ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
   w.history().depth = q.history == History::kKeepAll ? 1 : q.depth;
   w.endpoint().history_memory_policy = frtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   w.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
@@ -472,11 +484,14 @@ fdds::DataWriterQos writerQos(const Qos& q) {
 fdds::DataReaderQos readerQos(const Qos& q) {
   q.validate();
   fdds::DataReaderQos r = fdds::DATAREADER_QOS_DEFAULT;
-  r.reliability().kind = q.reliability == Reliability::kReliable ? fdds::RELIABLE_RELIABILITY_QOS
-                                                                 : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  r.durability().kind = q.durability == Durability::kTransientLocal ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                    : fdds::VOLATILE_DURABILITY_QOS;
-  r.history().kind = q.history == History::kKeepAll ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
+  r.reliability().kind = q.reliability == Reliability::kReliable
+                             ? fdds::RELIABLE_RELIABILITY_QOS
+                             : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  r.durability().kind = q.durability == Durability::kTransientLocal
+                            ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                            : fdds::VOLATILE_DURABILITY_QOS;
+  r.history().kind =
+      q.history == History::kKeepAll ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
   r.history().depth = q.history == History::kKeepAll ? 1 : q.depth;
   r.endpoint().history_memory_policy = frtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   r.data_sharing().off();
@@ -515,8 +530,8 @@ WriterBase::WriterBase(std::shared_ptr<NodeImpl> node, const std::string& dds_to
   impl_->node = std::move(node);
   impl_->dds_topic = dds_topic;
   impl_->topic = impl_->node->acquireTopic(dds_topic, type, generic);
-  impl_->writer = impl_->node->publisher->create_datawriter(impl_->topic, writerQos(qos), impl_.get(),
-                                                            fdds::StatusMask::publication_matched());
+  impl_->writer = impl_->node->publisher->create_datawriter(
+      impl_->topic, writerQos(qos), impl_.get(), fdds::StatusMask::publication_matched());
   if (impl_->writer == nullptr) {
     impl_->node->releaseTopic(impl_->topic);
     throw std::runtime_error("cannot create writer on " + dds_topic);
@@ -545,7 +560,8 @@ int WriterBase::matchedReaders() const {
 
 bool WriterBase::waitForReaders(int n, std::chrono::nanoseconds timeout) const {
   std::unique_lock<std::mutex> lock(impl_->mutex);
-  return impl_->cv.wait_for(lock, timeout, [&] { return static_cast<int>(impl_->matched.size()) >= n; });
+  return impl_->cv.wait_for(lock, timeout,
+                            [&] { return static_cast<int>(impl_->matched.size()) >= n; });
 }
 
 bool WriterBase::isMatched(const std::array<uint8_t, 16>& reader_guid) const {
@@ -587,7 +603,8 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
       node->notify(handler_id);
     }
   }
-  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& s) override {
     {
       std::lock_guard<std::mutex> lock(mutex);
       matched = s.current_count;
@@ -735,9 +752,10 @@ ClientCore::ClientCore(std::shared_ptr<NodeImpl> node, const std::string& fq_nam
   impl_->writer = std::make_unique<WriterBase>(impl_->node, serviceRequestToDds(fq_name), req_type,
                                                Qos::Services(), false);
   Impl* raw = impl_.get();
-  impl_->reader = std::make_unique<ReaderBase>(impl_->node, serviceReplyToDds(fq_name), res_type,
-                                               Qos::Services(), false, [raw] { raw->onReply(); },
-                                               /*on_listener_thread=*/true);
+  impl_->reader = std::make_unique<ReaderBase>(
+      impl_->node, serviceReplyToDds(fq_name), res_type, Qos::Services(), false,
+      [raw] { raw->onReply(); },
+      /*on_listener_thread=*/true);
   impl_->reader->enable();
 }
 
@@ -755,7 +773,8 @@ bool ClientCore::waitForService(std::chrono::nanoseconds timeout) const {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   if (!impl_->writer->waitForReaders(1, timeout)) return false;
   const auto left = deadline - std::chrono::steady_clock::now();
-  return impl_->reader->waitForWriters(1, std::max(left, std::chrono::steady_clock::duration::zero()));
+  return impl_->reader->waitForWriters(1,
+                                       std::max(left, std::chrono::steady_clock::duration::zero()));
 }
 
 bool ClientCore::call(void* request, void* out, std::function<void(void*, void*)> move_into,
@@ -807,7 +826,8 @@ Node::Node(const std::string& name, const NodeOptions& options)
     impl_->registry = reg;
   }
   impl_->publisher = impl_->context->participant()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  impl_->subscriber = impl_->context->participant()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  impl_->subscriber =
+      impl_->context->participant()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (impl_->publisher == nullptr || impl_->subscriber == nullptr) {
     throw std::runtime_error("cannot create DDS publisher/subscriber for node " + name);
   }
@@ -851,7 +871,8 @@ class SerializedType : public fdds::TopicDataType {
     return true;
   }
   std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
-    return [data] { return static_cast<uint32_t>(static_cast<std::vector<uint8_t>*>(data)->size()); };
+    return
+        [data] { return static_cast<uint32_t>(static_cast<std::vector<uint8_t>*>(data)->size()); };
   }
   void* createData() override { return new std::vector<uint8_t>(); }
   void deleteData(void* data) override { delete static_cast<std::vector<uint8_t>*>(data); }
@@ -877,7 +898,9 @@ GenericSubscription::GenericSubscription(const Node& node, const std::string& to
 
 GenericSubscription::~GenericSubscription() = default;  // reader_ deleted before being nulled
 
-bool GenericSubscription::take(SerializedMessage& out) { return reader_->take(&out.data, &out.info); }
+bool GenericSubscription::take(SerializedMessage& out) {
+  return reader_->take(&out.data, &out.info);
+}
 
 void GenericSubscription::dispatch() {
   SerializedMessage m;
@@ -885,7 +908,8 @@ void GenericSubscription::dispatch() {
     try {
       cb_(m);
     } catch (const std::exception& e) {
-      detail::logCallbackError(node_, "generic subscription " + reader_->ddsTopic() + ": " + e.what());
+      detail::logCallbackError(node_,
+                               "generic subscription " + reader_->ddsTopic() + ": " + e.what());
     }
   }
 }
@@ -901,7 +925,8 @@ GenericPublisher::GenericPublisher(const Node& node, const std::string& topic,
                                    bool raw_dds_topic)
     : type_(makeSerializedType(dds_type_name)) {
   const std::string dds_topic = raw_dds_topic ? topic : topicToDds(node.resolve(topic));
-  writer_ = std::make_unique<detail::WriterBase>(detail::nodeImpl(node), dds_topic, type_.get(), qos, true);
+  writer_ = std::make_unique<detail::WriterBase>(detail::nodeImpl(node), dds_topic, type_.get(),
+                                                 qos, true);
 }
 
 GenericPublisher::~GenericPublisher() { writer_.reset(); }

@@ -8,23 +8,32 @@ namespace pronk::rt {
 
 const char* toString(LifecycleState s) {
   switch (s) {
-    case LifecycleState::kUnconfigured: return "unconfigured";
-    case LifecycleState::kInactive: return "inactive";
-    case LifecycleState::kActive: return "active";
-    case LifecycleState::kFinalized: return "finalized";
+    case LifecycleState::kUnconfigured:
+      return "unconfigured";
+    case LifecycleState::kInactive:
+      return "inactive";
+    case LifecycleState::kActive:
+      return "active";
+    case LifecycleState::kFinalized:
+      return "finalized";
   }
   return "unknown";
 }
 
 const char* toString(Transition t) {
   switch (t) {
-    case Transition::kConfigure: return "configure";
-    case Transition::kCleanup: return "cleanup";
-    case Transition::kActivate: return "activate";
-    case Transition::kDeactivate: return "deactivate";
+    case Transition::kConfigure:
+      return "configure";
+    case Transition::kCleanup:
+      return "cleanup";
+    case Transition::kActivate:
+      return "activate";
+    case Transition::kDeactivate:
+      return "deactivate";
     case Transition::kUnconfiguredShutdown:
     case Transition::kInactiveShutdown:
-    case Transition::kActiveShutdown: return "shutdown";
+    case Transition::kActiveShutdown:
+      return "shutdown";
   }
   return "unknown";
 }
@@ -36,9 +45,12 @@ Transition parseTransition(const std::string& label, LifecycleState from) {
   if (label == "deactivate") return Transition::kDeactivate;
   if (label == "shutdown") {
     switch (from) {
-      case LifecycleState::kUnconfigured: return Transition::kUnconfiguredShutdown;
-      case LifecycleState::kInactive: return Transition::kInactiveShutdown;
-      default: return Transition::kActiveShutdown;
+      case LifecycleState::kUnconfigured:
+        return Transition::kUnconfiguredShutdown;
+      case LifecycleState::kInactive:
+        return Transition::kInactiveShutdown;
+      default:
+        return Transition::kActiveShutdown;
     }
   }
   throw std::invalid_argument("unknown lifecycle transition '" + label +
@@ -118,17 +130,28 @@ bool LifecycleNode::trigger(Transition t) {
   const LifecycleState from = state();
   const auto target = transitionTarget(from, t);
   if (!target) {
-    logger().warn(std::string("transition '") + toString(t) + "' is not valid in state " + toString(from));
+    logger().warn(std::string("transition '") + toString(t) + "' is not valid in state " +
+                  toString(from));
     return false;
   }
   CallbackReturn r = CallbackReturn::kError;
   try {
     switch (t) {
-      case Transition::kConfigure: r = onConfigure(); break;
-      case Transition::kCleanup: r = onCleanup(); break;
-      case Transition::kActivate: r = onActivate(); break;
-      case Transition::kDeactivate: r = onDeactivate(); break;
-      default: r = onShutdown(); break;
+      case Transition::kConfigure:
+        r = onConfigure();
+        break;
+      case Transition::kCleanup:
+        r = onCleanup();
+        break;
+      case Transition::kActivate:
+        r = onActivate();
+        break;
+      case Transition::kDeactivate:
+        r = onDeactivate();
+        break;
+      default:
+        r = onShutdown();
+        break;
     }
   } catch (const std::exception& e) {
     logger().error(std::string(toString(t)) + " threw: " + e.what());
@@ -151,17 +174,23 @@ bool LifecycleNode::trigger(Transition t) {
     logger().error(std::string("onError threw: ") + ex.what());
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  state_ = e == CallbackReturn::kSuccess ? LifecycleState::kUnconfigured : LifecycleState::kFinalized;
-  logger().error(std::string("lifecycle: error during ") + toString(t) + ", now " + toString(state_));
+  state_ =
+      e == CallbackReturn::kSuccess ? LifecycleState::kUnconfigured : LifecycleState::kFinalized;
+  logger().error(std::string("lifecycle: error during ") + toString(t) + ", now " +
+                 toString(state_));
   return false;
 }
 
 bool LifecycleNode::shutdown() {
   switch (state()) {
-    case LifecycleState::kUnconfigured: return trigger(Transition::kUnconfiguredShutdown);
-    case LifecycleState::kInactive: return trigger(Transition::kInactiveShutdown);
-    case LifecycleState::kActive: return trigger(Transition::kActiveShutdown);
-    default: return true;
+    case LifecycleState::kUnconfigured:
+      return trigger(Transition::kUnconfiguredShutdown);
+    case LifecycleState::kInactive:
+      return trigger(Transition::kInactiveShutdown);
+    case LifecycleState::kActive:
+      return trigger(Transition::kActiveShutdown);
+    default:
+      return true;
   }
 }
 

@@ -17,7 +17,8 @@ std::atomic<int>& levelStore() {
     try {
       return static_cast<int>(parseLogLevel(env));
     } catch (const std::exception&) {
-      std::fprintf(stderr, "warning: PRONK_LOG_LEVEL='%s' is not debug|info|warn|error, using info\n", env);
+      std::fprintf(stderr,
+                   "warning: PRONK_LOG_LEVEL='%s' is not debug|info|warn|error, using info\n", env);
       return static_cast<int>(LogLevel::kInfo);
     }
   }();
@@ -25,10 +26,14 @@ std::atomic<int>& levelStore() {
 }
 const char* levelName(LogLevel l) {
   switch (l) {
-    case LogLevel::kDebug: return "DEBUG";
-    case LogLevel::kInfo: return "INFO";
-    case LogLevel::kWarn: return "WARN";
-    default: return "ERROR";
+    case LogLevel::kDebug:
+      return "DEBUG";
+    case LogLevel::kInfo:
+      return "INFO";
+    case LogLevel::kWarn:
+      return "WARN";
+    default:
+      return "ERROR";
   }
 }
 }  // namespace
@@ -45,7 +50,8 @@ LogLevel logLevel() { return static_cast<LogLevel>(levelStore().load()); }
 
 std::string formatLogLine(LogLevel level, const std::string& logger, const std::string& message) {
   const auto now = std::chrono::system_clock::now();
-  const auto us = std::chrono::duration_cast<std::chrono::microseconds>(now.time_since_epoch()).count();
+  const auto us =
+      std::chrono::duration_cast<std::chrono::microseconds>(now.time_since_epoch()).count();
   const std::time_t secs = static_cast<std::time_t>(us / 1000000);
   std::tm tm{};
   gmtime_r(&secs, &tm);

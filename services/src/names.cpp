@@ -11,9 +11,11 @@ bool validTokenChar(char c) { return std::isalnum(static_cast<unsigned char>(c))
 
 std::string validateToken(const std::string& tok) {
   if (tok.empty()) return "empty token";
-  if (std::isdigit(static_cast<unsigned char>(tok[0]))) return "token '" + tok + "' starts with a digit";
+  if (std::isdigit(static_cast<unsigned char>(tok[0])))
+    return "token '" + tok + "' starts with a digit";
   for (char c : tok) {
-    if (!validTokenChar(c)) return std::string("invalid character '") + c + "' in token '" + tok + "'";
+    if (!validTokenChar(c))
+      return std::string("invalid character '") + c + "' in token '" + tok + "'";
   }
   if (tok.find("__") != std::string::npos) return "token '" + tok + "' contains '__'";
   return "";
@@ -29,7 +31,8 @@ std::string validateFullName(const std::string& fq) {
   std::size_t start = 1;
   while (start <= fq.size()) {
     const std::size_t end = fq.find('/', start);
-    const std::string tok = fq.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    const std::string tok =
+        fq.substr(start, end == std::string::npos ? std::string::npos : end - start);
     const std::string err = validateToken(tok);
     if (!err.empty()) return err == "empty token" ? "name contains '//'" : err;
     if (end == std::string::npos) break;
@@ -51,7 +54,8 @@ std::string resolveName(const std::string& name, const std::string& node_name,
   if (name[0] == '/') {
     fq = name;
   } else if (name[0] == '~') {
-    if (node_name.empty()) throw std::invalid_argument("invalid name '" + name + "': '~' needs a node");
+    if (node_name.empty())
+      throw std::invalid_argument("invalid name '" + name + "': '~' needs a node");
     if (name.size() > 1 && name[1] != '/') {
       throw std::invalid_argument("invalid name '" + name + "': '~' must be followed by '/'");
     }
@@ -82,10 +86,14 @@ char ddsTopicKind(const std::string& t) {
 
 std::string ddsToRosName(const std::string& t) {
   switch (ddsTopicKind(t)) {
-    case 't': return t.substr(2);
-    case 'q': return t.substr(2, t.size() - 2 - 7);
-    case 'r': return t.substr(2, t.size() - 2 - 5);
-    default: return "";
+    case 't':
+      return t.substr(2);
+    case 'q':
+      return t.substr(2, t.size() - 2 - 7);
+    case 'r':
+      return t.substr(2, t.size() - 2 - 5);
+    default:
+      return "";
   }
 }
 

@@ -11,7 +11,8 @@ YAML::Node loadNodeParameters(const std::string& path, const std::string& node_n
   if (!root.IsMap()) throw ConfigError(path + ": top level must be a mapping of node names");
   auto merge = [&](const std::string& key) {
     const YAML::Node section = root[key];
-    if (!section.IsMap()) throw ConfigError(path + ": " + key + ": must be a mapping with ros__parameters");
+    if (!section.IsMap())
+      throw ConfigError(path + ": " + key + ": must be a mapping with ros__parameters");
     for (const auto& kv : section) {
       const std::string k = kv.first.as<std::string>();
       if (k != "ros__parameters") {
@@ -20,7 +21,8 @@ YAML::Node loadNodeParameters(const std::string& path, const std::string& node_n
     }
     const YAML::Node params = section["ros__parameters"];
     if (params.IsNull()) return;
-    if (!params.IsMap()) throw ConfigError(path + ": " + key + ".ros__parameters: must be a mapping");
+    if (!params.IsMap())
+      throw ConfigError(path + ": " + key + ".ros__parameters: must be a mapping");
     for (const auto& kv : params) result[kv.first.as<std::string>()] = kv.second;
   };
   // Sections of other nodes are allowed (one file may configure several nodes).

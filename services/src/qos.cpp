@@ -4,10 +4,18 @@
 
 namespace pronk::rt {
 
-Qos Qos::SensorData() { return {Reliability::kBestEffort, Durability::kVolatile, History::kKeepLast, 5}; }
-Qos Qos::Default() { return {Reliability::kReliable, Durability::kVolatile, History::kKeepLast, 10}; }
-Qos Qos::Latched() { return {Reliability::kReliable, Durability::kTransientLocal, History::kKeepLast, 1}; }
-Qos Qos::Services() { return {Reliability::kReliable, Durability::kVolatile, History::kKeepLast, 10}; }
+Qos Qos::SensorData() {
+  return {Reliability::kBestEffort, Durability::kVolatile, History::kKeepLast, 5};
+}
+Qos Qos::Default() {
+  return {Reliability::kReliable, Durability::kVolatile, History::kKeepLast, 10};
+}
+Qos Qos::Latched() {
+  return {Reliability::kReliable, Durability::kTransientLocal, History::kKeepLast, 1};
+}
+Qos Qos::Services() {
+  return {Reliability::kReliable, Durability::kVolatile, History::kKeepLast, 10};
+}
 
 void Qos::validate() const {
   if (history == History::kKeepLast && depth < 1) {
@@ -23,10 +31,12 @@ std::string Qos::toString() const {
 }
 
 bool qosCompatible(const Qos& offered, const Qos& requested) {
-  if (requested.reliability == Reliability::kReliable && offered.reliability == Reliability::kBestEffort) {
+  if (requested.reliability == Reliability::kReliable &&
+      offered.reliability == Reliability::kBestEffort) {
     return false;
   }
-  if (requested.durability == Durability::kTransientLocal && offered.durability == Durability::kVolatile) {
+  if (requested.durability == Durability::kTransientLocal &&
+      offered.durability == Durability::kVolatile) {
     return false;
   }
   return true;

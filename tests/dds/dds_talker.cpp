@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
     pronk::rt::Node node("dds_talker");
     auto pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
                                                                  pronk::rt::Qos::SensorData());
-    auto estop = node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", pronk::rt::Qos::Latched());
+    auto estop =
+        node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", pronk::rt::Qos::Latched());
     pronk_msgs::msg::EStop e;
     e.stamp(pronk::rt::now());
     e.engaged(false);
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
     while (!pronk::rt::shutdownRequested()) {
       js.stamp(pronk::rt::now());
       js.seq(js.seq() + 1);
-      for (int i = 0; i < 12; ++i) js.position()[i] = 0.01 * i + 1e-3 * static_cast<double>(js.seq() % 100);
+      for (int i = 0; i < 12; ++i)
+        js.position()[i] = 0.01 * i + 1e-3 * static_cast<double>(js.seq() % 100);
       pub->publish(js);
       next += period;
       std::this_thread::sleep_until(next);

@@ -22,7 +22,9 @@ namespace {
 
 class PeerEnv : public ::testing::Environment {
  public:
-  void SetUp() override { peer = std::make_unique<pronk::test::ChildProcess>(std::vector<std::string>{PRONK_DDS_PEER}); }
+  void SetUp() override {
+    peer = std::make_unique<pronk::test::ChildProcess>(std::vector<std::string>{PRONK_DDS_PEER});
+  }
   void TearDown() override {
     const int status = peer->stop();
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "peer status " << status;
@@ -201,8 +203,9 @@ TEST(Generic, SerializedBytesRoundTripThroughTypedPeer) {
                                   Qos::Default());
   std::mutex m;
   std::optional<pronk::rt::SerializedMessage> got;
-  pronk::rt::GenericSubscription sub(node, "/dds_test/out/pronk_msgs/msg/JointState", info->dds_name,
-                                     Qos::Default(), [&](const pronk::rt::SerializedMessage& s) {
+  pronk::rt::GenericSubscription sub(node, "/dds_test/out/pronk_msgs/msg/JointState",
+                                     info->dds_name, Qos::Default(),
+                                     [&](const pronk::rt::SerializedMessage& s) {
                                        std::lock_guard<std::mutex> lock(m);
                                        got = s;
                                      });
@@ -229,7 +232,8 @@ TEST(Generic, SerializedBytesRoundTripThroughTypedPeer) {
 TEST(Graph, DiscoversPeerTopicsWithRosNamesAndTypes) {
   Node node("dds_graph");
   pronk::rt::EndpointInfo e;
-  ASSERT_TRUE(node.context().graph().waitForWriter("rt/dds_test/out/pronk_msgs/msg/JointState", 20s, &e));
+  ASSERT_TRUE(
+      node.context().graph().waitForWriter("rt/dds_test/out/pronk_msgs/msg/JointState", 20s, &e));
   EXPECT_EQ(e.ros_name, "/dds_test/out/pronk_msgs/msg/JointState");
   EXPECT_EQ(e.dds_type, "pronk_msgs::msg::dds_::JointState_");
   EXPECT_EQ(e.ros_type, "pronk_msgs/msg/JointState");

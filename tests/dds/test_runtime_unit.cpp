@@ -154,8 +154,10 @@ TEST(Lifecycle, TransitionTable) {
   EXPECT_EQ(parseTransition("shutdown", S::kActive), T::kActiveShutdown);
   EXPECT_THROW(parseTransition("explode", S::kActive), std::invalid_argument);
   // Ids are those of lifecycle_msgs.
-  EXPECT_EQ(static_cast<int>(T::kConfigure), lifecycle_msgs::msg::Transition_Constants::TRANSITION_CONFIGURE);
-  EXPECT_EQ(static_cast<int>(S::kActive), lifecycle_msgs::msg::State_Constants::PRIMARY_STATE_ACTIVE);
+  EXPECT_EQ(static_cast<int>(T::kConfigure),
+            lifecycle_msgs::msg::Transition_Constants::TRANSITION_CONFIGURE);
+  EXPECT_EQ(static_cast<int>(S::kActive),
+            lifecycle_msgs::msg::State_Constants::PRIMARY_STATE_ACTIVE);
 }
 
 TEST(Log, StructuredLine) {
@@ -232,8 +234,9 @@ TEST(Messages, CdrRoundTripAndYaml) {
 
   // Truncated data is an error, not garbage.
   std::vector<uint8_t> cut(bytes.begin(), bytes.begin() + 20);
-  EXPECT_THROW(pronk::msgs::findType("pronk_msgs/msg/JointState")->print_yaml(cut.data(), cut.size(), os),
-               std::runtime_error);
+  EXPECT_THROW(
+      pronk::msgs::findType("pronk_msgs/msg/JointState")->print_yaml(cut.data(), cut.size(), os),
+      std::runtime_error);
 
   pronk_msgs::msg::Diagnostics d;
   d.component_name("sim");
@@ -244,7 +247,8 @@ TEST(Messages, CdrRoundTripAndYaml) {
   d.values().push_back(kv);
   const auto db = pronk::msgs::toCdr(d);
   std::ostringstream ds;
-  pronk::msgs::findType("pronk_msgs::msg::dds_::Diagnostics_")->print_yaml(db.data(), db.size(), ds);
+  pronk::msgs::findType("pronk_msgs::msg::dds_::Diagnostics_")
+      ->print_yaml(db.data(), db.size(), ds);
   YAML::Node dn = YAML::Load(ds.str());
   EXPECT_EQ(dn["component_name"].as<std::string>(), "sim");
   EXPECT_EQ(dn["level"].as<int>(), 1);

@@ -5,7 +5,8 @@
 //   grace_period_s: 5.0            # optional, SIGTERM -> SIGKILL delay, (0, 60]
 //   processes:
 //     - name: sim                  # required, [A-Za-z0-9_-]+, unique
-//       executable: pronk-sim      # required; absolute, relative to the launch file (contains '/'),
+//       executable: pronk-sim      # required; absolute, relative to the launch file (contains
+//       '/'),
 //                                  # else looked up next to pronk-launch (build/bin), then in PATH
 //       args: ["--rate", "1000"]   # optional list of strings
 //       env: {PRONK_LOCALHOST_ONLY: "1"}   # optional map of strings
@@ -84,7 +85,8 @@ std::string absolute(const std::string& base_dir, const std::string& p) {
   return b + "/" + p;
 }
 
-std::string resolveExecutable(const std::string& exe, const std::string& launch_dir, const std::string& key) {
+std::string resolveExecutable(const std::string& exe, const std::string& launch_dir,
+                              const std::string& key) {
   if (exe.find('/') != std::string::npos) {
     const std::string p = absolute(launch_dir, exe);
     if (isExecutable(p)) return p;
@@ -97,14 +99,15 @@ std::string resolveExecutable(const std::string& exe, const std::string& launch_
     std::size_t start = 0;
     while (start <= s.size()) {
       const std::size_t end = s.find(':', start);
-      const std::string dir = s.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      const std::string dir =
+          s.substr(start, end == std::string::npos ? std::string::npos : end - start);
       if (!dir.empty() && isExecutable(dir + "/" + exe)) return dir + "/" + exe;
       if (end == std::string::npos) break;
       start = end + 1;
     }
   }
-  throw LaunchError(key + ": executable '" + exe + "' not found next to pronk-launch (" + selfDir() +
-                    ") nor in PATH");
+  throw LaunchError(key + ": executable '" + exe + "' not found next to pronk-launch (" +
+                    selfDir() + ") nor in PATH");
 }
 
 std::string scalarString(const YAML::Node& n, const std::string& key) {
@@ -112,7 +115,8 @@ std::string scalarString(const YAML::Node& n, const std::string& key) {
   return n.as<std::string>();
 }
 
-void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& prefix) {
+void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed,
+               const std::string& prefix) {
   for (const auto& kv : map) {
     const std::string k = kv.first.as<std::string>();
     if (!allowed.count(k)) {
@@ -148,7 +152,8 @@ LaunchSpec parseLaunchFile(const std::string& path) {
   }
   const YAML::Node procs = root["processes"];
   if (!procs) throw LaunchError("processes: missing required key");
-  if (!procs.IsSequence() || procs.size() == 0) throw LaunchError("processes: expected a non-empty list");
+  if (!procs.IsSequence() || procs.size() == 0)
+    throw LaunchError("processes: expected a non-empty list");
   std::set<std::string> names;
   for (std::size_t i = 0; i < procs.size(); ++i) {
     const std::string pre = "processes[" + std::to_string(i) + "].";
@@ -158,12 +163,14 @@ LaunchSpec parseLaunchFile(const std::string& path) {
     ProcessSpec ps;
     if (!p["name"]) throw LaunchError(pre + "name: missing required key");
     ps.name = scalarString(p["name"], pre + "name");
-    if (ps.name.empty() || ps.name.find_first_not_of(
-                               "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
-                               std::string::npos) {
+    if (ps.name.empty() ||
+        ps.name.find_first_not_of(
+            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+            std::string::npos) {
       throw LaunchError(pre + "name: '" + ps.name + "' must be non-empty [A-Za-z0-9_-]");
     }
-    if (!names.insert(ps.name).second) throw LaunchError(pre + "name: duplicate name '" + ps.name + "'");
+    if (!names.insert(ps.name).second)
+      throw LaunchError(pre + "name: duplicate name '" + ps.name + "'");
     if (!p["executable"]) throw LaunchError(pre + "executable: missing required key");
     const std::string exe = scalarString(p["executable"], pre + "executable");
     if (exe.empty()) throw LaunchError(pre + "executable: empty");
@@ -178,13 +185,15 @@ LaunchSpec parseLaunchFile(const std::string& path) {
       if (!p["env"].IsMap()) throw LaunchError(pre + "env: expected a mapping of strings");
       for (const auto& kv : p["env"]) {
         const std::string k = kv.first.as<std::string>();
-        if (k.empty() || k.find('=') != std::string::npos) throw LaunchError(pre + "env." + k + ": invalid name");
+        if (k.empty() || k.find('=') != std::string::npos)
+          throw LaunchError(pre + "env." + k + ": invalid name");
         ps.env.emplace_back(k, scalarString(kv.second, pre + "env." + k));
       }
     }
     if (p["parameters"]) {
       const std::string f = absolute(dir, scalarString(p["parameters"], pre + "parameters"));
-      if (access(f.c_str(), R_OK) != 0) throw LaunchError(pre + "parameters: cannot read '" + f + "'");
+      if (access(f.c_str(), R_OK) != 0)
+        throw LaunchError(pre + "parameters: cannot read '" + f + "'");
       ps.parameters = f;
     }
     if (p["required"]) {
@@ -354,7 +363,8 @@ void stopAll(std::vector<Child>& children, double grace_s) {
     if (std::chrono::steady_clock::now() >= deadline) {
       for (auto& c : children) {
         if (c.running) {
-          logLaunch(c.spec.name + " did not stop within " + std::to_string(grace_s) + " s, sending SIGKILL");
+          logLaunch(c.spec.name + " did not stop within " + std::to_string(grace_s) +
+                    " s, sending SIGKILL");
           kill(-c.pid, SIGKILL);
         }
       }
@@ -401,7 +411,8 @@ int run(const LaunchSpec& spec) {
       stopAll(children, spec.grace_period_s);
       return 1;
     }
-    logLaunch("started " + c.spec.name + " (pid " + std::to_string(c.pid) + "): " + c.spec.executable);
+    logLaunch("started " + c.spec.name + " (pid " + std::to_string(c.pid) +
+              "): " + c.spec.executable);
   }
   int exit_code = 0;
   for (;;) {
@@ -439,11 +450,12 @@ int run(const LaunchSpec& spec) {
 
 int main(int argc, char** argv) {
   if (argc != 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::fprintf(argc == 2 ? stdout : stderr,
-                 "usage: pronk launch FILE.yaml\n"
-                 "  Starts the processes of FILE.yaml (keys: grace_period_s, processes[].{name,\n"
-                 "  executable, args, env, parameters, required}), prefixes their output with\n"
-                 "  [name], stops all on Ctrl-C. Exit 1 if a required process fails, 2 on a bad file.\n");
+    std::fprintf(
+        argc == 2 ? stdout : stderr,
+        "usage: pronk launch FILE.yaml\n"
+        "  Starts the processes of FILE.yaml (keys: grace_period_s, processes[].{name,\n"
+        "  executable, args, env, parameters, required}), prefixes their output with\n"
+        "  [name], stops all on Ctrl-C. Exit 1 if a required process fails, 2 on a bad file.\n");
     return argc == 2 ? 0 : 2;
   }
   LaunchSpec spec;

@@ -40,7 +40,8 @@ std::vector<std::string> subcommands(const std::string& dir) {
 }
 
 void usage(FILE* f, const std::string& dir) {
-  std::fprintf(f, "usage: pronk <subcommand> [args...]\n\nsubcommands (pronk-<name> in %s):\n", dir.c_str());
+  std::fprintf(f, "usage: pronk <subcommand> [args...]\n\nsubcommands (pronk-<name> in %s):\n",
+               dir.c_str());
   for (const auto& s : subcommands(dir)) std::fprintf(f, "  %s\n", s.c_str());
   std::fprintf(f, "\n`pronk <subcommand> --help` shows the options of a subcommand.\n");
 }
@@ -60,7 +61,8 @@ int main(int argc, char** argv) {
   const auto subs = subcommands(dir);
   if (sub.empty() || sub[0] == '-' || sub.find('/') != std::string::npos ||
       std::find(subs.begin(), subs.end(), sub) == subs.end()) {
-    std::fprintf(stderr, "pronk: unknown subcommand '%s' (run `pronk --help` for the list)\n", sub.c_str());
+    std::fprintf(stderr, "pronk: unknown subcommand '%s' (run `pronk --help` for the list)\n",
+                 sub.c_str());
     return 2;
   }
   const std::string path = dir + "/pronk-" + sub;

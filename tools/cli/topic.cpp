@@ -19,14 +19,15 @@ namespace {
 using namespace std::chrono_literals;
 
 void usage(FILE* f) {
-  std::fprintf(f,
-               "usage: pronk topic list [-t] [--wait S]\n"
-               "       pronk topic echo NAME [-n COUNT] [--timeout S]\n"
-               "       pronk topic hz NAME [--duration S] [--timeout S]\n"
-               "  list: ROS topics seen within --wait seconds (default 1.5); -t adds types and QoS\n"
-               "  echo: print each message as YAML, separated by '---'\n"
-               "  hz:   print the receive rate once per second\n"
-               "  A topic without publisher after --timeout (default 5 s) is an error (exit 2).\n");
+  std::fprintf(
+      f,
+      "usage: pronk topic list [-t] [--wait S]\n"
+      "       pronk topic echo NAME [-n COUNT] [--timeout S]\n"
+      "       pronk topic hz NAME [--duration S] [--timeout S]\n"
+      "  list: ROS topics seen within --wait seconds (default 1.5); -t adds types and QoS\n"
+      "  echo: print each message as YAML, separated by '---'\n"
+      "  hz:   print the receive rate once per second\n"
+      "  A topic without publisher after --timeout (default 5 s) is an error (exit 2).\n");
 }
 
 struct Args {
@@ -94,12 +95,13 @@ int cmdList(pronk::rt::Node& node, const Args& a) {
     }
     std::string qos;
     for (const auto& q : t.writer_qos) {
-      qos += std::string(qos.empty() ? "" : "; ") +
-             (q.reliability == pronk::rt::Reliability::kReliable ? "reliable" : "best_effort") + "/" +
-             (q.durability == pronk::rt::Durability::kTransientLocal ? "transient_local" : "volatile");
+      qos +=
+          std::string(qos.empty() ? "" : "; ") +
+          (q.reliability == pronk::rt::Reliability::kReliable ? "reliable" : "best_effort") + "/" +
+          (q.durability == pronk::rt::Durability::kTransientLocal ? "transient_local" : "volatile");
     }
-    std::printf("%s [%s] publishers: %d subscribers: %d%s%s\n", t.ros_name.c_str(), t.ros_type.c_str(),
-                t.writers, t.readers, qos.empty() ? "" : " qos: ", qos.c_str());
+    std::printf("%s [%s] publishers: %d subscribers: %d%s%s\n", t.ros_name.c_str(),
+                t.ros_type.c_str(), t.writers, t.readers, qos.empty() ? "" : " qos: ", qos.c_str());
   }
   std::fflush(stdout);
   return 0;
@@ -127,7 +129,8 @@ Target discover(pronk::rt::Node& node, const std::string& fq, double timeout_s) 
   t.dds_type = e.dds_type;
   t.info = pronk::msgs::findType(e.dds_type);
   if (t.info == nullptr) {
-    throw std::invalid_argument("topic '" + fq + "' has type '" + e.dds_type + "', which is not a pronk message type");
+    throw std::invalid_argument("topic '" + fq + "' has type '" + e.dds_type +
+                                "', which is not a pronk message type");
   }
   // Subscribe so that every publisher matches: best effort if any publisher is, transient
   // local only if all are.
@@ -149,20 +152,21 @@ int cmdEcho(pronk::rt::Node& node, const Args& a) {
   std::mutex m;
   long printed = 0;
   int rc = 0;
-  pronk::rt::GenericSubscription sub(node, fq, t.dds_type, t.qos, [&](const pronk::rt::SerializedMessage& msg) {
-    std::lock_guard<std::mutex> lock(m);
-    if (a.count > 0 && printed >= a.count) return;
-    std::ostringstream os;
-    try {
-      t.info->print_yaml(msg.data.data(), msg.data.size(), os);
-    } catch (const std::exception& e) {
-      os << "# undecodable sample (" << msg.data.size() << " bytes): " << e.what() << "\n";
-    }
-    os << "---\n";
-    std::fwrite(os.str().data(), 1, os.str().size(), stdout);
-    std::fflush(stdout);
-    if (a.count > 0 && ++printed >= a.count) pronk::rt::requestShutdown();
-  });
+  pronk::rt::GenericSubscription sub(
+      node, fq, t.dds_type, t.qos, [&](const pronk::rt::SerializedMessage& msg) {
+        std::lock_guard<std::mutex> lock(m);
+        if (a.count > 0 && printed >= a.count) return;
+        std::ostringstream os;
+        try {
+          t.info->print_yaml(msg.data.data(), msg.data.size(), os);
+        } catch (const std::exception& e) {
+          os << "# undecodable sample (" << msg.data.size() << " bytes): " << e.what() << "\n";
+        }
+        os << "---\n";
+        std::fwrite(os.str().data(), 1, os.str().size(), stdout);
+        std::fflush(stdout);
+        if (a.count > 0 && ++printed >= a.count) pronk::rt::requestShutdown();
+      });
   pronk::rt::waitForShutdown();
   return rc;
 }
@@ -173,12 +177,13 @@ int cmdHz(pronk::rt::Node& node, const Args& a) {
   std::mutex m;
   std::deque<int64_t> stamps;  // reception times in the last window
   long total = 0;
-  pronk::rt::GenericSubscription sub(node, fq, t.dds_type, t.qos, [&](const pronk::rt::SerializedMessage&) {
-    std::lock_guard<std::mutex> lock(m);
-    stamps.push_back(pronk::rt::nowNs());
-    if (stamps.size() > 10000) stamps.pop_front();
-    ++total;
-  });
+  pronk::rt::GenericSubscription sub(node, fq, t.dds_type, t.qos,
+                                     [&](const pronk::rt::SerializedMessage&) {
+                                       std::lock_guard<std::mutex> lock(m);
+                                       stamps.push_back(pronk::rt::nowNs());
+                                       if (stamps.size() > 10000) stamps.pop_front();
+                                       ++total;
+                                     });
   const auto t0 = std::chrono::steady_clock::now();
   while (!pronk::rt::waitForShutdown(1s)) {
     std::lock_guard<std::mutex> lock(m);
@@ -186,7 +191,8 @@ int cmdHz(pronk::rt::Node& node, const Args& a) {
       std::printf("no new messages\n");
     } else {
       std::vector<double> dt;
-      for (std::size_t i = 1; i < stamps.size(); ++i) dt.push_back(1e-9 * static_cast<double>(stamps[i] - stamps[i - 1]));
+      for (std::size_t i = 1; i < stamps.size(); ++i)
+        dt.push_back(1e-9 * static_cast<double>(stamps[i] - stamps[i - 1]));
       double mean = 0, mn = 1e300, mx = 0;
       for (double d : dt) {
         mean += d;
@@ -197,11 +203,13 @@ int cmdHz(pronk::rt::Node& node, const Args& a) {
       double var = 0;
       for (double d : dt) var += (d - mean) * (d - mean);
       const double sd = std::sqrt(var / static_cast<double>(dt.size()));
-      std::printf("average rate: %.3f\n\tmin: %.6fs max: %.6fs std dev: %.6fs window: %zu\n", 1.0 / mean, mn, mx,
-                  sd, stamps.size());
+      std::printf("average rate: %.3f\n\tmin: %.6fs max: %.6fs std dev: %.6fs window: %zu\n",
+                  1.0 / mean, mn, mx, sd, stamps.size());
     }
     std::fflush(stdout);
-    if (a.duration_s > 0 && std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(a.duration_s)) break;
+    if (a.duration_s > 0 &&
+        std::chrono::steady_clock::now() - t0 >= std::chrono::duration<double>(a.duration_s))
+      break;
   }
   return total > 0 || a.duration_s == 0 ? 0 : 1;
 }

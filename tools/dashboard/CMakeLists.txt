@@ -35,3 +35,4 @@ add_test(NAME pronk_dashboard_png
           --dashboard ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/pronk-dashboard
           --out ${CMAKE_CURRENT_BINARY_DIR}/dashboard_png)
 set_tests_properties(pronk_dashboard_png PROPERTIES TIMEOUT 90)
+

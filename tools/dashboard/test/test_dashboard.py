@@ -6,6 +6,7 @@ that every topic arrived."""
 import argparse
 import os
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -19,10 +20,14 @@ def main():
     p.add_argument("--publisher", required=True)
     p.add_argument("--dashboard", required=True)
     p.add_argument("--out", required=True)
+    p.add_argument("--publisher-args", default="12", help="arguments of the publisher (shell words)")
+    p.add_argument("--expect", nargs="+", default=["/pronk/joint_states", "/pronk/base_state",
+                                                   "/pronk/stride_result", "/pronk/learning_status",
+                                                   "/pronk/plan"], help="topics that must arrive")
     a = p.parse_args()
     shutil.rmtree(a.out, ignore_errors=True)
 
-    pub = subprocess.Popen([a.publisher, "12"])
+    pub = subprocess.Popen([a.publisher] + shlex.split(a.publisher_args))
     try:
         dash = subprocess.run([a.dashboard, "--source", "pronk_py", "--png", a.out, "--frames", "3",
                                "--period", "0.7", "--wait", "5"],
@@ -35,8 +40,7 @@ def main():
     assert dash.returncode == 0, f"dashboard exited with {dash.returncode}"
 
     counts = dict(re.findall(r"(/[\w/]+)=(\d+)", dash.stdout.strip().splitlines()[-1]))
-    for topic in ("/pronk/joint_states", "/pronk/base_state", "/pronk/stride_result", "/pronk/learning_status",
-                  "/pronk/plan"):
+    for topic in a.expect:
         assert int(counts.get(topic, 0)) > 0, f"no messages on {topic}: {counts}"
     assert int(counts["/pronk/joint_states"]) > 100, counts
 

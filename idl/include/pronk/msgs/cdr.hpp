@@ -17,7 +17,8 @@ namespace pronk::msgs {
 template <typename T>
 std::vector<uint8_t> toCdr(const T& msg) {
   typename MsgTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<T*>(&msg))());
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(
+      type.getSerializedSizeProvider(const_cast<T*>(&msg))());
   if (!type.serialize(const_cast<T*>(&msg), &payload)) {
     throw std::runtime_error(std::string("cannot serialize ") + MsgTraits<T>::kDdsName);
   }

@@ -39,7 +39,8 @@ const TypeInfo* findType(const std::string& dds_or_ros_name);
 
 /// "pkg/msg/Name" -> "pkg::msg::dds_::Name_"; throws std::invalid_argument on a malformed name.
 std::string rosToDdsTypeName(const std::string& ros_name);
-/// "pkg::msg::dds_::Name_" -> "pkg/msg/Name"; returns the input unchanged when it is not of that form.
+/// "pkg::msg::dds_::Name_" -> "pkg/msg/Name"; returns the input unchanged when it is not of that
+/// form.
 std::string ddsToRosTypeName(const std::string& dds_name);
 
 }  // namespace pronk::msgs

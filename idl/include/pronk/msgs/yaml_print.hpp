@@ -21,8 +21,14 @@
 namespace pronk::msgs::detail {
 
 inline void printValue(std::ostream& os, double v) {
-  if (std::isnan(v)) { os << ".nan"; return; }
-  if (std::isinf(v)) { os << (v > 0 ? ".inf" : "-.inf"); return; }
+  if (std::isnan(v)) {
+    os << ".nan";
+    return;
+  }
+  if (std::isinf(v)) {
+    os << (v > 0 ? ".inf" : "-.inf");
+    return;
+  }
   char buf[64];
   auto r = std::to_chars(buf, buf + sizeof(buf), v);
   std::string s(buf, r.ptr);
@@ -30,7 +36,10 @@ inline void printValue(std::ostream& os, double v) {
   os << s;
 }
 inline void printValue(std::ostream& os, float v) {
-  if (std::isnan(v) || std::isinf(v)) { printValue(os, static_cast<double>(v)); return; }
+  if (std::isnan(v) || std::isinf(v)) {
+    printValue(os, static_cast<double>(v));
+    return;
+  }
   char buf[64];
   auto r = std::to_chars(buf, buf + sizeof(buf), v);
   std::string s(buf, r.ptr);
@@ -42,15 +51,19 @@ inline void printValue(std::ostream& os, uint8_t v) { os << static_cast<unsigned
 inline void printValue(std::ostream& os, int8_t v) { os << static_cast<int>(v); }
 inline void printValue(std::ostream& os, char v) { os << static_cast<int>(v); }
 template <typename T>
-inline std::enable_if_t<std::is_integral_v<T> && (sizeof(T) > 1)> printValue(std::ostream& os, T v) {
+inline std::enable_if_t<std::is_integral_v<T> && (sizeof(T) > 1)> printValue(std::ostream& os,
+                                                                             T v) {
   os << v;
 }
 inline void printValue(std::ostream& os, const std::string& v) {
   os << '\'';
   for (char c : v) {
-    if (c == '\'') os << "''";
-    else if (c == '\n') os << ' ';
-    else os << c;
+    if (c == '\'')
+      os << "''";
+    else if (c == '\n')
+      os << ' ';
+    else
+      os << c;
   }
   os << '\'';
 }
@@ -78,12 +91,15 @@ TypeInfo makeInfo(const char* ros, const char* dds, const char* definition) {
   info.ros_name = ros;
   info.dds_name = dds;
   info.definition = definition;
-  info.create_type_support = []() -> eprosima::fastdds::dds::TopicDataType* { return new PubSub(); };
+  info.create_type_support = []() -> eprosima::fastdds::dds::TopicDataType* {
+    return new PubSub();
+  };
   const std::string dds_name = dds;
   info.print_yaml = [dds_name](const unsigned char* data, std::size_t size, std::ostream& os) {
     T msg;
     try {
-      eprosima::fastcdr::FastBuffer buf(reinterpret_cast<char*>(const_cast<unsigned char*>(data)), size);
+      eprosima::fastcdr::FastBuffer buf(reinterpret_cast<char*>(const_cast<unsigned char*>(data)),
+                                        size);
       eprosima::fastcdr::Cdr cdr(buf, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
                                  eprosima::fastcdr::Cdr::DDS_CDR);
       cdr.read_encapsulation();

@@ -137,9 +137,9 @@ struct ConvergenceReport {
   int unlearned_directions = 0;
   /// Largest |eigenvalue| among the remaining (learned) directions.
   double learned_radius = 0.0;
-  bool converges() const { return spectral_radius < 1.0; }
+  bool converges() const { return spectral_radius < 1.0 - 1e-12; }
   /// Convergent on the learned subspace (what continuous mode with s_x = 0 can offer).
-  bool convergesOnLearnedSubspace() const { return learned_radius < 1.0; }
+  bool convergesOnLearnedSubspace() const { return learned_radius < 1.0 - 1e-12; }
 };
 /// For the continuous rule alpha += L W E the iteration matrix is I - L W H.
 ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::MatrixXd& H,

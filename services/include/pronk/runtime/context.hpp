@@ -8,7 +8,7 @@
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
 class DomainParticipantQos;
-}
+}  // namespace eprosima::fastdds::dds
 
 namespace pronk::rt {
 

@@ -14,13 +14,13 @@
 namespace pronk::rt {
 
 struct EndpointInfo {
-  std::string dds_topic;   //!< "rt/pronk/joint_states"
-  std::string ros_name;    //!< "/pronk/joint_states" ("" if not a ROS entity)
-  std::string dds_type;    //!< "pronk_msgs::msg::dds_::JointState_"
-  std::string ros_type;    //!< "pronk_msgs/msg/JointState"
+  std::string dds_topic;  //!< "rt/pronk/joint_states"
+  std::string ros_name;   //!< "/pronk/joint_states" ("" if not a ROS entity)
+  std::string dds_type;   //!< "pronk_msgs::msg::dds_::JointState_"
+  std::string ros_type;   //!< "pronk_msgs/msg/JointState"
   bool is_writer = true;
-  Qos qos;                 //!< reliability and durability as announced (depth is not announced)
-  std::string guid;        //!< endpoint GUID as text
+  Qos qos;           //!< reliability and durability as announced (depth is not announced)
+  std::string guid;  //!< endpoint GUID as text
 };
 
 struct TopicInfo {

@@ -1,7 +1,8 @@
 // Managed node with the ROS 2 lifecycle (unconfigured, inactive, active, finalized).
 // Transitions are callable remotely through lifecycle_msgs services
 //   <node>/change_state (lifecycle_msgs/srv/ChangeState) and <node>/get_state (GetState),
-// e.g. `ros2 service call /sim/change_state lifecycle_msgs/srv/ChangeState "{transition: {id: 1}}"`.
+// e.g. `ros2 service call /sim/change_state lifecycle_msgs/srv/ChangeState "{transition: {id:
+// 1}}"`.
 //
 // Physical meaning (ros2_control): UNCONFIGURED = no resources; INACTIVE = configured,
 // communication up, states published, commands ignored; ACTIVE = commands executed;
@@ -19,17 +20,26 @@
 namespace pronk::rt {
 
 enum class LifecycleState : uint8_t {
-  kUnconfigured = 1, kInactive = 2, kActive = 3, kFinalized = 4,   // lifecycle_msgs/State ids
+  kUnconfigured = 1,
+  kInactive = 2,
+  kActive = 3,
+  kFinalized = 4,  // lifecycle_msgs/State ids
 };
 enum class Transition : uint8_t {
-  kConfigure = 1, kCleanup = 2, kActivate = 3, kDeactivate = 4,
-  kUnconfiguredShutdown = 5, kInactiveShutdown = 6, kActiveShutdown = 7,   // lifecycle_msgs/Transition ids
+  kConfigure = 1,
+  kCleanup = 2,
+  kActivate = 3,
+  kDeactivate = 4,
+  kUnconfiguredShutdown = 5,
+  kInactiveShutdown = 6,
+  kActiveShutdown = 7,  // lifecycle_msgs/Transition ids
 };
 enum class CallbackReturn { kSuccess, kFailure, kError };
 
-const char* toString(LifecycleState s);   //!< "unconfigured", ...
-const char* toString(Transition t);       //!< "configure", ...
-/// Parses "configure", "cleanup", "activate", "deactivate", "shutdown"; throws std::invalid_argument.
+const char* toString(LifecycleState s);  //!< "unconfigured", ...
+const char* toString(Transition t);      //!< "configure", ...
+/// Parses "configure", "cleanup", "activate", "deactivate", "shutdown"; throws
+/// std::invalid_argument.
 Transition parseTransition(const std::string& label, LifecycleState from);
 
 /// The pure state machine (no DDS), unit-testable. Returns the target state of `t` from `s`,

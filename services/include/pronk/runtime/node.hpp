@@ -21,8 +21,8 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "pronk/msgs/traits.hpp"
@@ -45,8 +45,8 @@ struct NodeOptions {
 
 /// Metadata of a received sample.
 struct MessageInfo {
-  int64_t source_timestamp_ns = 0;   //!< writer clock (CLOCK_REALTIME) at write
-  int64_t reception_timestamp_ns = 0;//!< reader clock at reception
+  int64_t source_timestamp_ns = 0;     //!< writer clock (CLOCK_REALTIME) at write
+  int64_t reception_timestamp_ns = 0;  //!< reader clock at reception
 };
 
 /// 16-byte GUID + sequence number: identifies a service request (rmw_request_id_t equivalent).
@@ -201,7 +201,9 @@ class Client {
   using Response = typename Srv::Response;
   Client(const Node& node, const std::string& name);
   /// True once the server's request reader and reply writer are both matched.
-  bool waitForService(std::chrono::nanoseconds timeout) const { return core_->waitForService(timeout); }
+  bool waitForService(std::chrono::nanoseconds timeout) const {
+    return core_->waitForService(timeout);
+  }
   /// Synchronous call: waits for the service (within `timeout`), sends, waits for the reply.
   /// Returns std::nullopt on timeout. Thread-safe; concurrent calls are matched by request id.
   std::optional<Response> call(const Request& request, std::chrono::nanoseconds timeout);
@@ -223,7 +225,7 @@ class Node {
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
-  const std::string& name() const;            //!< "sim"
+  const std::string& name() const;                //!< "sim"
   const std::string& fullyQualifiedName() const;  //!< "/sim" or "/ns/sim"
   const std::string& namespace_() const;
   const Logger& logger() const;
@@ -323,7 +325,8 @@ void Service<Srv>::dispatch() {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     if (!writer_->isMatched(related.guid)) {
-      detail::logCallbackError(node_, "service " + name_ + ": client reply reader not matched, replying anyway");
+      detail::logCallbackError(
+          node_, "service " + name_ + ": client reply reader not matched, replying anyway");
     }
     writer_->write(&res, &id, nullptr);
   }
@@ -343,7 +346,9 @@ std::optional<typename Client<Srv>::Response> Client<Srv>::call(const Request& r
   Response out;
   const bool ok = core_->call(
       const_cast<Request*>(&request), &out,
-      [](void* dst, void* src) { *static_cast<Response*>(dst) = std::move(*static_cast<Response*>(src)); },
+      [](void* dst, void* src) {
+        *static_cast<Response*>(dst) = std::move(*static_cast<Response*>(src));
+      },
       timeout);
   if (!ok) return std::nullopt;
   return out;

@@ -25,10 +25,23 @@ struct Qos {
   /// Reliable, volatile, keep last 10 (rmw_qos_profile_services_default).
   static Qos Services();
 
-  Qos& keepLast(int32_t d) { history = History::kKeepLast; depth = d; return *this; }
-  Qos& reliable() { reliability = Reliability::kReliable; return *this; }
-  Qos& bestEffort() { reliability = Reliability::kBestEffort; return *this; }
-  Qos& transientLocal() { durability = Durability::kTransientLocal; return *this; }
+  Qos& keepLast(int32_t d) {
+    history = History::kKeepLast;
+    depth = d;
+    return *this;
+  }
+  Qos& reliable() {
+    reliability = Reliability::kReliable;
+    return *this;
+  }
+  Qos& bestEffort() {
+    reliability = Reliability::kBestEffort;
+    return *this;
+  }
+  Qos& transientLocal() {
+    durability = Durability::kTransientLocal;
+    return *this;
+  }
 
   /// Throws std::invalid_argument when depth < 1 with keep-last.
   void validate() const;

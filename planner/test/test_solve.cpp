@@ -1,0 +1,108 @@
+// Full N = 150 solves of both thesis cases (a few seconds each on an idle
+// core) and the strict config loader.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "pronk/common/config.hpp"
+#include "pronk/planner/config.hpp"
+#include "pronk/planner/planner.hpp"
+
+#ifndef PRONK_PLANNER_CONFIG_DIR
+#error "PRONK_PLANNER_CONFIG_DIR must be defined"
+#endif
+
+namespace pronk::planner {
+namespace {
+
+const std::string kDir = PRONK_PLANNER_CONFIG_DIR;
+
+void expectPeriodicFeasible(const SolveResult& r) {
+  ASSERT_TRUE(r.success) << r.plan.solver.status;
+  EXPECT_EQ(r.plan.solver.status, "converged");
+  EXPECT_LE(r.plan.solver.constraint_violation, 1e-6);
+  const Plan& p = r.plan;
+  ASSERT_EQ(static_cast<int>(p.x.size()), p.N + 1);
+  EXPECT_NEAR(p.x[0][0], 0.0, 1e-12);
+  EXPECT_NEAR(p.x[0][4], 0.0, 1e-9);  // apex
+  for (int i = 1; i < 6; ++i) EXPECT_NEAR(p.x[p.N][i], p.x[0][i], 1e-6) << "state " << i;
+  EXPECT_GT(p.distance_m, 0.0);
+  EXPECT_GE(p.h, 0.001 - 1e-9);
+  EXPECT_LE(p.h, 0.01 + 1e-9);
+  // Touchdown and take-off manifolds.
+  const double l = p.params.l_virt_m, th = p.params.theta_virt_rad;
+  EXPECT_NEAR(p.x[p.n_td][1], l * std::cos(th), 1e-6);
+  const double virt = 0.5 * (p.foot_x_hind_m + p.foot_x_front_m);
+  EXPECT_NEAR(virt, p.x[p.n_td][0] + l * std::sin(th), 1e-6);
+  EXPECT_NEAR(std::hypot(p.x[p.n_to][0] - virt, p.x[p.n_to][1]), l, 1e-6);
+  // Flight torques are zero, stance joint angles present.
+  EXPECT_EQ(p.u[0][0], 0.0);
+  EXPECT_TRUE(p.joint_angles[p.n_td].has_value());
+  EXPECT_FALSE(p.joint_angles[0].has_value());
+  EXPECT_NEAR(p.cot, p.energy_J / (p.params.m_kg * p.params.g_mps2 * p.distance_m), 1e-12);
+  EXPECT_NO_THROW(p.validate());
+}
+
+TEST(PlannerSolve, ElasticIsCheaperThanStiff) {
+  const SolveResult elastic = solvePlan(loadPlannerConfig(kDir + "/elastic.yaml"));
+  expectPeriodicFeasible(elastic);
+  const SolveResult stiff = solvePlan(loadPlannerConfig(kDir + "/stiff.yaml"));
+  expectPeriodicFeasible(stiff);
+  EXPECT_LT(elastic.plan.cot, stiff.plan.cot);
+  EXPECT_GT(elastic.plan.cot, 0.0);
+  std::printf("elastic CoT %.4f (%.2f s, %d it), stiff CoT %.4f (%.2f s, %d it)\n",
+              elastic.plan.cot, elastic.plan.solver.wall_s, elastic.plan.solver.iterations,
+              stiff.plan.cot, stiff.plan.solver.wall_s, stiff.plan.solver.iterations);
+}
+
+TEST(PlannerConfigLoad, ShippedCasesLoad) {
+  const PlannerConfig e = loadPlannerConfig(kDir + "/elastic.yaml");
+  const PlannerConfig s = loadPlannerConfig(kDir + "/stiff.yaml");
+  EXPECT_EQ(e.case_name, "elastic");
+  EXPECT_DOUBLE_EQ(e.model.k_Nm_per_rad[1], 100.0);
+  EXPECT_DOUBLE_EQ(s.model.k_Nm_per_rad[1], 0.0);
+  EXPECT_NEAR(e.model.theta0_rad[0], M_PI / 4, 1e-12);
+  EXPECT_NEAR(e.model.theta0_rad[1], -M_PI / 2, 1e-12);
+  EXPECT_NEAR(e.model.theta_virt_rad, 13.0 * M_PI / 180.0, 1e-12);
+  EXPECT_EQ(e.N, 150);
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(PlannerConfigLoad, RejectsUnknownMissingAndOutOfRangeKeys) {
+  const std::string base = readFile(kDir + "/elastic.yaml");
+  auto expectError = [&](const std::string& text, const std::string& key) {
+    try {
+      parsePlannerConfig(text);
+      ADD_FAILURE() << "accepted config, expected error naming " << key;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  std::string t = base;
+  t.replace(t.find("  m_kg:"), 7, "  mass_kg: 1.0\n  m_kg:");
+  expectError(t, "model.mass_kg");
+  t = base;
+  t.replace(t.find("  m_kg:"), 7, "  mass_kg:");
+  expectError(t, "model.m_kg");
+  t = base;
+  t.replace(t.find("  J_kgm2: 0.103"), 14, "  J_kgm2: -1");
+  expectError(t, "model.J_kgm2");
+  t = base;
+  t.replace(t.find("k_Nm_per_rad: [100.0"), 20, "k_Nm_per_rad: [-5.0");
+  expectError(t, "model.k_Nm_per_rad");
+  t = base;
+  t.replace(t.find("h_s: [0.001, 0.01]"), 18, "h_s: [0.01, 0.001]");
+  expectError(t, "bounds.h_s");
+  t = base;
+  t.replace(t.find("  g_mps2: 9.81\n"), 15, "");
+  expectError(t, "model.g_mps2");
+}
+
+}  // namespace
+}  // namespace pronk::planner
