@@ -10,7 +10,8 @@ add_library(pronk_runtime STATIC
   src/params.cpp
   src/time.cpp
   src/dds.cpp
-  src/lifecycle.cpp)
+  src/lifecycle.cpp
+  src/convert.cpp)
 add_library(pronk::runtime ALIAS pronk_runtime)
 target_include_directories(pronk_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pronk_runtime

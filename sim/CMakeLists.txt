@@ -24,7 +24,8 @@ target_link_libraries(pronk_sim
 target_link_options(pronk_sim INTERFACE "LINKER:--exclude-libs,ALL")
 # Debian builds Simbody without NDEBUG and some SimTK class layouts depend on it:
 # compile the Simbody translation units without NDEBUG or State accessors crash.
-target_compile_options(pronk_sim PRIVATE -UNDEBUG -Wno-deprecated-declarations -Wno-pedantic)
+target_compile_options(pronk_sim PRIVATE -UNDEBUG -Wno-deprecated-declarations -Wno-pedantic
+  -Wno-array-bounds)   # GCC 12 false positive on SimTK::Mat33::diag() (stride-4 Vec view)
 
 add_executable(pronk-sim tools/pronk_sim_cli.cpp)
 target_link_libraries(pronk-sim PRIVATE pronk::sim pronk::warnings)
@@ -47,7 +48,7 @@ target_compile_definitions(test_sim PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURREN
 add_dependencies(test_sim pronk-sim)
 
 # Phase 2: DDS process (needs the runtime and the generated messages).
-option(PRONK_SIM_BUILD_NODE "Build pronk-sim-node (DDS)" OFF)
+option(PRONK_SIM_BUILD_NODE "Build pronk-sim-node (DDS)" ON)
 if(PRONK_SIM_BUILD_NODE AND TARGET pronk::runtime AND TARGET pronk::msgs)
   add_executable(pronk-sim-node node/pronk_sim_node.cpp)
   target_link_libraries(pronk-sim-node PRIVATE pronk::sim pronk::runtime pronk::msgs pronk::warnings)

@@ -30,18 +30,23 @@ YAML::Node StrictMap::LoadFile(const std::string& filename) {
   }
 }
 
-bool StrictMap::has(const std::string& key) const { return node_[key].IsDefined(); }
+bool StrictMap::has(const std::string& key) const {
+  const YAML::Node& self = node_;
+  return self[key].IsDefined();
+}
 
 std::string StrictMap::keyPath(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
 }
 
-const YAML::Node& StrictMap::at(const std::string& key) {
+YAML::Node StrictMap::at(const std::string& key) {
   consumed_.insert(key);
-  static thread_local YAML::Node scratch;
-  scratch = node_[key];
-  if (!scratch.IsDefined()) throw ConfigError(keyPath(key) + ": missing required key");
-  return scratch;
+  // Look up through a const node: yaml-cpp's non-const operator[] may insert, and
+  // assigning Node to Node writes through the referenced node.
+  const YAML::Node& self = node_;
+  YAML::Node value = self[key];
+  if (!value.IsDefined()) throw ConfigError(keyPath(key) + ": missing required key");
+  return value;
 }
 
 double StrictMap::toDouble(const YAML::Node& n, const std::string& key, Range range) const {
@@ -65,7 +70,7 @@ double StrictMap::requiredDouble(const std::string& key, Range range) {
 }
 
 int StrictMap::requiredInt(const std::string& key, Range range) {
-  const YAML::Node& n = at(key);
+  const YAML::Node n = at(key);
   long long v = 0;
   try {
     v = n.as<long long>();
@@ -80,7 +85,7 @@ int StrictMap::requiredInt(const std::string& key, Range range) {
 }
 
 bool StrictMap::requiredBool(const std::string& key) {
-  const YAML::Node& n = at(key);
+  const YAML::Node n = at(key);
   try {
     return n.as<bool>();
   } catch (const YAML::Exception&) {
@@ -89,7 +94,7 @@ bool StrictMap::requiredBool(const std::string& key) {
 }
 
 std::string StrictMap::requiredString(const std::string& key) {
-  const YAML::Node& n = at(key);
+  const YAML::Node n = at(key);
   if (!n.IsScalar()) throw ConfigError(keyPath(key) + ": expected a string");
   return n.Scalar();
 }
@@ -123,7 +128,7 @@ void StrictMap::optionalEnum(const std::string& key, std::string& value,
 
 void StrictMap::optionalVector(const std::string& key, std::vector<double>& value, Range range) {
   if (!has(key)) return;
-  const YAML::Node& n = at(key);
+  const YAML::Node n = at(key);
   if (!n.IsSequence()) throw ConfigError(keyPath(key) + ": expected a list of numbers");
   std::vector<double> out;
   for (std::size_t i = 0; i < n.size(); ++i) {
@@ -133,7 +138,7 @@ void StrictMap::optionalVector(const std::string& key, std::vector<double>& valu
 }
 
 StrictMap StrictMap::child(const std::string& key) {
-  const YAML::Node& n = at(key);
+  const YAML::Node n = at(key);
   if (!n.IsMap()) throw ConfigError(keyPath(key) + ": expected a mapping");
   return StrictMap(n, keyPath(key));
 }

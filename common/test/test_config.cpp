@@ -59,3 +59,25 @@ TEST(StrictMap, BadFileNamed) {
 
 }  // namespace
 }  // namespace pronk
+
+namespace pronk {
+namespace {
+
+TEST(StrictMap, NestedSectionsSurviveSiblingReads) {
+  YAML::Node n = YAML::Load("a: {x: 1, y: 2}\nb: {z: 3}\nc: 4\n");
+  StrictMap root(n, "");
+  StrictMap a = root.child("a");
+  EXPECT_EQ(a.requiredInt("x"), 1);
+  StrictMap b = root.child("b");
+  EXPECT_EQ(root.requiredInt("c"), 4);
+  EXPECT_EQ(a.requiredInt("y"), 2);
+  EXPECT_EQ(b.requiredInt("z"), 3);
+  a.finish();
+  b.finish();
+  root.finish();
+  EXPECT_TRUE(n["a"].IsMap());
+  EXPECT_EQ(n["a"]["x"].as<int>(), 1);
+}
+
+}  // namespace
+}  // namespace pronk

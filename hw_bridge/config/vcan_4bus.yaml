@@ -11,6 +11,7 @@ loop:
   enable_timeout_s: 0.5
   ramp_s: 1.0
   disable_damping_s: 0.3
+  disabled_poll_Hz: 50    # zero-torque frames while disabled so joint states stay published
 safety:
   damping_kd_Nms_per_rad: 1.0
   max_temperature_C: 80

@@ -47,6 +47,7 @@ void BridgeConfig::validate() const {
   req(ramp_s >= 0, "ramp_s must be >= 0");
   req(damping_kd_Nms_per_rad >= 0, "damping_kd_Nms_per_rad must be >= 0");
   req(disable_damping_s >= 0, "disable_damping_s must be >= 0");
+  req(disabled_poll_Hz >= 0 && disabled_poll_Hz <= rate_Hz, "disabled_poll_Hz must be in [0, rate_Hz]");
   req(enobufs_fault_ticks >= 1, "enobufs_fault_ticks must be >= 1");
   req(spring.kp_Nm_per_rad >= 0 && spring.kd_Nms_per_rad >= 0, "spring gains must be >= 0");
   for (int j = 0; j < kNumJoints; ++j) {
@@ -421,7 +422,16 @@ void Bridge::runStateMachine(int64_t now) {
 }
 
 void Bridge::sendCommands(int64_t now) {
-  if (mode_ == BridgeMode::kDisabled) return;
+  if (mode_ == BridgeMode::kDisabled) {
+    // Motors not in motor mode: an all-zero command makes every drive reply
+    // (states stay observable, zero torque even if a drive were in motor mode).
+    if (config_.disabled_poll_Hz > 0 && mode_since_ns_ != now &&
+        (last_poll_ns_ < 0 || now - last_poll_ns_ >= int64_t(1e9 / config_.disabled_poll_Hz))) {
+      last_poll_ns_ = now;
+      sendZero();
+    }
+    return;
+  }
   std::array<double, kNumJoints> tau_ff{};
   bool ff_on = false;
   if (mode_ == BridgeMode::kRunning && active_.has_ff) {

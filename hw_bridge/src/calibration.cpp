@@ -50,6 +50,7 @@ HardwareSetup hardwareSetupFromYaml(const YAML::Node& root_in, const std::string
   loop.optionalDouble("enable_timeout_s", c.enable_timeout_s, {1e-3, 10.0});
   loop.optionalDouble("ramp_s", c.ramp_s, {0.0, 10.0});
   loop.optionalDouble("disable_damping_s", c.disable_damping_s, {0.0, 10.0});
+  loop.optionalDouble("disabled_poll_Hz", c.disabled_poll_Hz, {0.0, 1000.0});
   loop.finish();
 
   Section safety_s = section(top, root, "safety");

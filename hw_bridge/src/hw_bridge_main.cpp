@@ -10,14 +10,15 @@
 int main(int argc, char** argv) {
   const char* usage =
       "usage: pronk-hw-bridge --config CALIB.yaml [--backend socketcan|virtual|sim] [--sim-config SIM.yaml]\n"
-      "         [--base-state-input TOPIC] [--autostart 1|0] [--fifo PRIO] [--cpu N]\n"
-      "         [--joint-state-decimation N] [--diagnostics-rate-Hz R]\n"
-      "  --autostart 1 configures and activates at start (default); 0 waits for\n"
-      "  hw_bridge/change_state. SIGINT/SIGTERM: orderly disable, then exit.";
+      "         [--base-state-input TOPIC] [--autostart none|configure|activate] [--fifo PRIO]\n"
+      "         [--cpu N] [--joint-state-decimation N] [--diagnostics-rate-Hz R]\n"
+      "  --autostart configure (default): buses up, states published, zero torque; the operator\n"
+      "  activates through hw_bridge/change_state. activate: also enables the motors.\n"
+      "  SIGINT/SIGTERM: orderly disable (damping, zero command, exit motor mode), then exit.";
   auto args = pronk::hw::cli::parse(argc, argv,
                                     {{"config", ""}, {"backend", "socketcan"}, {"sim-config", ""},
                                      {"base-state-input", "/pronk/estimator/base_state"},
-                                     {"autostart", "1"}, {"fifo", "0"}, {"cpu", "-1"},
+                                     {"autostart", "configure"}, {"fifo", "0"}, {"cpu", "-1"},
                                      {"joint-state-decimation", "1"}, {"diagnostics-rate-Hz", "10"}},
                                     usage);
   if (args["config"].empty()) {
@@ -33,7 +34,11 @@ int main(int argc, char** argv) {
   o.cpu = int(pronk::hw::cli::number(args, "cpu", -1, 1023));
   o.joint_state_decimation = int(pronk::hw::cli::number(args, "joint-state-decimation", 1, 1000));
   o.diagnostics_rate_Hz = pronk::hw::cli::number(args, "diagnostics-rate-Hz", 0.1, 100);
-  const bool autostart = pronk::hw::cli::number(args, "autostart", 0, 1) > 0.5;
+  const std::string autostart = args["autostart"];
+  if (autostart != "none" && autostart != "configure" && autostart != "activate") {
+    std::fprintf(stderr, "error: --autostart must be none, configure or activate\n");
+    return 2;
+  }
   if (o.backend != "socketcan" && o.backend != "virtual" && o.backend != "sim") {
     std::fprintf(stderr, "error: --backend must be socketcan, virtual or sim\n");
     return 2;
@@ -47,12 +52,12 @@ int main(int argc, char** argv) {
   pronk::rt::installSignalHandlers();
   try {
     pronk::hw::HwBridgeNode node(o);
-    if (autostart) {
+    if (autostart != "none") {
       if (!node.configure()) {
         std::fprintf(stderr, "error: configure failed (see log)\n");
         return 1;
       }
-      if (!node.activate()) {
+      if (autostart == "activate" && !node.activate()) {
         std::fprintf(stderr, "error: activate failed (see log)\n");
         node.shutdown();
         return 1;

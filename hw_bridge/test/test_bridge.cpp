@@ -379,10 +379,16 @@ TEST(Bridge, DisableDampsThenExitsMotorMode) {
     EXPECT_EQ(r.emu->state(i).exits, 1u);
     EXPECT_DOUBLE_EQ(r.emu->state(i).command.kp_Nm_per_rad, 0.0);  // zero command before FD
   }
-  // Nothing is sent while disabled.
+  // While disabled only zero-torque polls go out (50 Hz): states stay fresh, no motor mode.
   const uint64_t tx = r.bridge_ep->counters(0).tx_frames;
-  r.tick(20);
-  EXPECT_EQ(r.bridge_ep->counters(0).tx_frames, tx);
+  r.tick(100);
+  EXPECT_EQ(r.bridge_ep->counters(0).tx_frames - tx, 5u * 3u);  // 5 polls x 3 motors on bus 0
+  for (int i = 0; i < kNumJoints; ++i) {
+    EXPECT_FALSE(r.emu->state(i).motor_mode);
+    EXPECT_EQ(r.emu->state(i).enters, 1u);
+    EXPECT_DOUBLE_EQ(r.emu->state(i).command.kp_Nm_per_rad, 0.0);
+  }
+  EXPECT_EQ(r.bridge->mode(), BridgeMode::kDisabled);
   // Re-enable works.
   r.enable();
 }
@@ -566,4 +572,25 @@ TEST(Bridge, CommandModesPassiveAndDamping) {
   EXPECT_NEAR(r.bridge->lastMotorCommand(1).kd_Nms_per_rad, 1.0, 1e-12);
   cmd.mode = static_cast<CommandMode>(7);
   EXPECT_FALSE(r.bridge->setJointCommand(cmd, r.t));
+}
+
+TEST(Bridge, DisabledPollingKeepsStatesObservableWithoutTorque) {
+  BridgeConfig c = quickConfig();
+  Rig r(c);
+  r.emu->setExternalTorque(1, 0.02);  // the thigh drifts under a load, drives not enabled
+  r.tick(200);
+  EXPECT_EQ(r.bridge->mode(), BridgeMode::kDisabled);
+  EXPECT_TRUE(r.bridge->states().valid[1]);
+  EXPECT_GT(r.bridge->diagnostics().joints[1].replies, 5u);
+  EXPECT_NEAR(r.bridge->states().q_rad[1], r.emu->state(1).p_rad, 0.03);  // last reply, <= 20 ms old
+  EXPECT_GT(r.emu->state(1).p_rad, rest(1) + 0.01);
+  for (int i = 0; i < kNumJoints; ++i) {
+    EXPECT_FALSE(r.emu->state(i).motor_mode);
+    EXPECT_DOUBLE_EQ(r.emu->state(i).tau_Nm, 0.0);
+  }
+  c.disabled_poll_Hz = 0.0;
+  Rig silent(c);
+  silent.tick(100);
+  EXPECT_EQ(silent.bridge_ep->counters(0).tx_frames, 0u);
+  EXPECT_FALSE(silent.bridge->states().valid[0]);
 }

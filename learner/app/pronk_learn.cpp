@@ -51,6 +51,7 @@ const char* kUsage =
     "  --h-in FILE             use this H instead of identifying it\n"
     "  --weights-in FILE       initial weights (e.g. from a previous cycle)\n"
     "  --replace-nominal       learned feedforward replaces the plan torques\n"
+    "  --reidentify N          episodic extension: re-identify H at the current weights every N iterations\n"
     "  --no-plots              skip the matplotlib PNGs\n"
     "  --quiet                 no per-iteration lines\n";
 
@@ -58,6 +59,7 @@ struct Args {
   std::string plan, out, config, sim_config, h_in, weights_in, terrain = "flat";
   int iterations = -1;
   int workers = 0;
+  int reidentify = 0;
   unsigned seed = 1;
   double amplitude = 0.02;
   bool continuous = false, replace_nominal = false, plots = true, quiet = false, from_apex = false;
@@ -98,6 +100,7 @@ Args parseArgs(int argc, char** argv) {
     else if (f == "--sim-config") a.sim_config = value();
     else if (f == "--workers") a.workers = static_cast<int>(parseInt(f, value(), 1, 256));
     else if (f == "--h-in") a.h_in = value();
+    else if (f == "--reidentify") a.reidentify = static_cast<int>(parseInt(f, value(), 0, 100000));
     else if (f == "--weights-in") a.weights_in = value();
     else if (f == "--terrain") {
       a.terrain = value();
@@ -222,9 +225,11 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   saveLiftedModel(model, a.out + "/H.json");
   const double t_ident = std::chrono::duration<double>(Clock::now() - t0).count();
 
-  SimEpisodicPlant plant(sim_cfg);
+  auto plant_ptr = makeSimEpisodicPlant(sim_cfg, a.reidentify > 0 ? a.workers : 1);
+  EpisodicPlant& plant = *plant_ptr;
   EpisodicOptions opt;
   opt.iterations = a.iterations;
+  opt.reidentify_every = a.reidentify;
   opt.record_final_trajectory = true;
   for (int j : {0, 1, 2, 5, 10, 20, 50, 100}) if (j < a.iterations - 1) opt.record_iterations.push_back(j);
   if (!a.weights_in.empty()) {
@@ -291,6 +296,8 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   s["total_wall_s"] = total_wall;
   s["workers"] = a.workers;
   s["clamped_total"] = out.clamp_count;
+  s["reidentify_every"] = a.reidentify;
+  s["reidentifications"] = out.reidentifications;
   s["add_nominal"] = cfg.add_nominal;
   s["excitation_amplitude_Nms"] = model.excitation_amplitude;
   s["variance_s2"] = cfg.variance_s2;

@@ -195,6 +195,11 @@ void LiftedModel::checkCompatible(const FilcProblem& p) const {
 }
 
 LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant) {
+  return identifyLiftedModel(problem, plant, Eigen::VectorXd::Zero(problem.numColumns()));
+}
+
+LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant, const Eigen::VectorXd& alpha0) {
+  if (alpha0.size() != problem.numColumns()) bad("alpha0", "wrong length");
   const auto t0 = std::chrono::steady_clock::now();
   const int n = problem.numColumns();
   const double a = problem.config().excitation_amplitude;
@@ -208,14 +213,14 @@ LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant
     s.duration_s = problem.duration();
     return s;
   };
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+  const Eigen::VectorXd zero = alpha0;
   specs.push_back(spec(zero));
   for (int i = 0; i < n; ++i) {
     Eigen::VectorXd e = zero;
-    e(i) = a;
+    e(i) += a;
     specs.push_back(spec(e));
     if (central) {
-      e(i) = -a;
+      e(i) = zero(i) - a;
       specs.push_back(spec(e));
     }
   }
@@ -389,6 +394,11 @@ FilcUpdater::FilcUpdater(Eigen::MatrixXd L, Eigen::VectorXd reference, Eigen::Ve
   if (L_.cols() != ybar_.size() || w_.size() != ybar_.size()) bad("FilcUpdater", "L, reference and W sizes differ");
   alpha_ = Eigen::VectorXd::Zero(L_.rows());
   best_alpha_ = alpha_;
+}
+
+void FilcUpdater::setGain(const Eigen::MatrixXd& L) {
+  if (L.rows() != L_.rows() || L.cols() != L_.cols()) bad("L", "size differs");
+  L_ = L;
 }
 
 void FilcUpdater::setWeights(const Eigen::VectorXd& alpha) {

@@ -49,6 +49,11 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
 
   for (int j = 0; j < options.iterations; ++j) {
     const bool last = j + 1 == options.iterations;
+    if (options.reidentify_every > 0 && j > 0 && j % options.reidentify_every == 0) {
+      const LiftedModel local = identifyLiftedModel(problem, plant, upd.weights());
+      upd.setGain(gainFor(problem, local));
+      ++out.reidentifications;
+    }
     const Eigen::VectorXd alpha = upd.weights();
     const bool keep = std::find(options.record_iterations.begin(), options.record_iterations.end(), j) !=
                       options.record_iterations.end();

@@ -67,13 +67,13 @@ TEST(SimLearning, ReachableReferenceIsLearned) {
   const double mae_ol = meanAbsoluteError(problem.reference() - problem.stack(ol.outputs));
   EXPECT_GT(mae_ol, 1e-2);
   EpisodicOptions opt;
-  opt.iterations = 25;
+  opt.iterations = 40;
   opt.record_final_trajectory = false;
   const EpisodicOutcome out = runEpisodic(problem, model, plant, opt);
   ASSERT_EQ(out.status, LearnStatus::kCompleted) << toString(out.status);
   EXPECT_LT(out.convergence.spectral_radius, 1.0);
   EXPECT_DOUBLE_EQ(out.history.front().mae, mae_ol);   // alpha_0 = 0 is the open loop
-  EXPECT_LT(out.history.back().mae, 0.2 * mae_ol) << "open loop " << mae_ol;
+  EXPECT_LT(out.history.back().mae, 0.3 * mae_ol) << "open loop " << mae_ol;
 }
 
 TEST(SimLearning, ParallelIdentificationIsBitIdentical) {

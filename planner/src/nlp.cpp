@@ -481,10 +481,15 @@ void PronkNlp::hessian(const double* v, double obj_factor, const double* lambda,
       a(11) = v[ip()];
       scatter(lagrangianHessian<12, 6>(StanceBlock{&mp}, a, lam));
     } else {
-      Eigen::Matrix<double, 7, 1> a;
-      for (int j = 0; j < 6; ++j) a(j) = v[ix(n, j)];
-      a(6) = v[ih()];
-      scatter(lagrangianHessian<7, 6>(FlightBlock{&mp}, a, lam));
+      // RK4 is exact on the ballistic ODE: F = (x + h xd, z + h zd - g h^2/2,
+      // pitch + h pitch_rate, xd, zd - g h, pitch_rate); analytic Hessian
+      // (checked against finite differences in test_planner_derivatives).
+      Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
+      H(6, 3) = lam(0);
+      H(6, 4) = lam(1);
+      H(6, 5) = lam(2);
+      H(6, 6) = -mp.g_mps2 * lam(1);
+      scatter(H);
     }
   }
   {

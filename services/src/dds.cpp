@@ -451,7 +451,13 @@ struct NodeImpl {
       stop = true;
     }
     queue_cv.notify_all();
-    if (thread.joinable()) thread.join();
+    if (thread.joinable()) {
+      if (thread.get_id() == std::this_thread::get_id()) {
+        thread.detach();  // last owner released from inside a callback
+      } else {
+        thread.join();
+      }
+    }
     if (publisher != nullptr) context->participant()->delete_publisher(publisher);
     if (subscriber != nullptr) context->participant()->delete_subscriber(subscriber);
   }

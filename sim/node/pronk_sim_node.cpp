@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "pronk/common/config.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/sim/episode.hpp"
@@ -67,7 +68,7 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
   rt::Node node("sim_episode");
   using Req = pronk_msgs::srv::Episode_Request;
   using Res = pronk_msgs::srv::Episode_Response;
-  using C = pronk_msgs::srv::Episode_Response_Constants;
+  namespace C = pronk_msgs::srv::Episode_Response_Constants;
   // Simulators per terrain (seed, amplitude): cached, rebuilt when the request changes them.
   std::unique_ptr<Simulator> rough;
   std::uint32_t rough_seed = 0;

@@ -25,8 +25,8 @@ Transform toTransform(const urdf::Pose& p) {
 /// Mass properties of a URDF link expressed about the link frame origin (Simbody's convention).
 struct Lumped {
   double m = 0.0;
-  Vec3 first_moment{0};   // sum m_i c_i
-  Mat33 I_origin{0};      // about the link origin, link frame
+  Vec3 first_moment = Vec3(0.0);   // sum m_i c_i
+  Mat33 I_origin = Mat33(0.0);     // about the link origin, link frame
   void add(double m_i, const Vec3& com, const Mat33& I_com) {
     m += m_i;
     first_moment += m_i * com;

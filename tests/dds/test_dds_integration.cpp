@@ -190,6 +190,45 @@ TEST(Lifecycle, RemoteTransitionsFollowTheStateMachine) {
   EXPECT_EQ(state(), "unconfigured");
 }
 
+namespace {
+class FlakyNode : public pronk::rt::LifecycleNode {
+ public:
+  FlakyNode() : LifecycleNode("flaky") {}
+  int configure_calls = 0;
+  bool activate_throws = true;
+
+ protected:
+  pronk::rt::CallbackReturn onConfigure() override {
+    return ++configure_calls == 1 ? pronk::rt::CallbackReturn::kFailure
+                                  : pronk::rt::CallbackReturn::kSuccess;
+  }
+  pronk::rt::CallbackReturn onActivate() override {
+    if (activate_throws) throw std::runtime_error("motor driver not responding");
+    return pronk::rt::CallbackReturn::kSuccess;
+  }
+};
+}  // namespace
+
+TEST(Lifecycle, LocalFailureAndErrorPaths) {
+  using S = pronk::rt::LifecycleState;
+  FlakyNode n;
+  EXPECT_EQ(n.state(), S::kUnconfigured);
+  EXPECT_FALSE(n.activate());  // invalid from unconfigured, no callback
+  EXPECT_FALSE(n.configure());  // kFailure: stays unconfigured
+  EXPECT_EQ(n.state(), S::kUnconfigured);
+  EXPECT_TRUE(n.configure());
+  EXPECT_EQ(n.state(), S::kInactive);
+  EXPECT_FALSE(n.activate());  // throws -> onError (success) -> unconfigured
+  EXPECT_EQ(n.state(), S::kUnconfigured);
+  n.activate_throws = false;
+  EXPECT_TRUE(n.configure());
+  EXPECT_TRUE(n.activate());
+  EXPECT_EQ(n.state(), S::kActive);
+  EXPECT_TRUE(n.shutdown());
+  EXPECT_EQ(n.state(), S::kFinalized);
+  EXPECT_FALSE(n.configure());  // finalized is terminal
+}
+
 TEST(Generic, SerializedBytesRoundTripThroughTypedPeer) {
   // Generic endpoints only in this test binary run (ctest filter), typed in the peer.
   Node node("dds_generic");
@@ -239,14 +278,18 @@ TEST(Graph, DiscoversPeerTopicsWithRosNamesAndTypes) {
   EXPECT_EQ(e.ros_type, "pronk_msgs/msg/JointState");
   EXPECT_EQ(e.qos.reliability, pronk::rt::Reliability::kReliable);
   EXPECT_EQ(e.qos.durability, pronk::rt::Durability::kVolatile);
+  // Endpoints are discovered one by one: poll until the service request reader shows up.
   bool saw_service = false;
-  for (const auto& t : node.context().graph().topics()) {
-    if (t.dds_topic == "rq/dds_test/episodeRequest") {
-      saw_service = true;
-      EXPECT_EQ(t.dds_type, "pronk_msgs::srv::dds_::Episode_Request_");
-      EXPECT_EQ(t.ros_name, "/dds_test/episode");
-      EXPECT_GE(t.readers, 1);
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (!saw_service && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& t : node.context().graph().topics()) {
+      if (t.dds_topic == "rq/dds_test/episodeRequest" && t.readers >= 1) {
+        saw_service = true;
+        EXPECT_EQ(t.dds_type, "pronk_msgs::srv::dds_::Episode_Request_");
+        EXPECT_EQ(t.ros_name, "/dds_test/episode");
+      }
     }
+    if (!saw_service) std::this_thread::sleep_for(20ms);
   }
   EXPECT_TRUE(saw_service);
 }

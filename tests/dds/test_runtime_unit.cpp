@@ -263,3 +263,99 @@ TEST(Messages, DefinitionTextIncludesDependencies) {
   EXPECT_NE(t->definition.find("MSG: builtin_interfaces/Time"), std::string::npos);
   EXPECT_NE(t->definition.find(std::string(80, '=')), std::string::npos);
 }
+
+#include "pronk/runtime/convert.hpp"
+
+namespace {
+pronk::Plan smallPlan() {
+  pronk::Plan p;
+  p.case_name = "elastic";
+  p.N = 4;
+  p.n_td = 1;
+  p.n_to = 3;
+  p.h = 0.1;
+  p.params.k_Nm_per_rad = {10, 20, 30, 40};
+  p.params.theta0_rad = {0.7, -1.5, 0.7, -1.5};
+  for (int k = 0; k <= p.N; ++k) {
+    p.t.push_back(0.1 * k);
+    p.x.push_back({0.1 * k, 0.3, 0.01 * k, 1.0, -0.1 * k, 0.2});
+    p.joint_angles.push_back(k >= 1 && k <= 3 ? std::optional<pronk::SagittalInput>({0.5, -1.0, 0.6, -1.1})
+                                              : std::nullopt);
+  }
+  for (int k = 0; k < p.N; ++k) p.u.push_back({1.0 * k, -2.0, 3.0, -4.0 * k});
+  p.cot = 0.4;
+  p.energy_J = 12.5;
+  p.solver.status = "converged";
+  p.solver.iterations = 17;
+  return p;
+}
+}  // namespace
+
+TEST(Convert, PlanRoundTripAndBoundaryChecks) {
+  const pronk::Plan p = smallPlan();
+  const pronk_msgs::msg::Plan m = toMsg(p);
+  EXPECT_EQ(m.x().size(), 5u * 6u);
+  EXPECT_EQ(m.u().size(), 4u * 4u);
+  EXPECT_FALSE(m.joint_angles_valid()[0]);
+  EXPECT_TRUE(m.joint_angles_valid()[2]);
+  const pronk::Plan q = fromMsg(m);
+  EXPECT_EQ(pronk::planToJson(q), pronk::planToJson(p));
+
+  auto expectError = [](pronk_msgs::msg::Plan bad, const std::string& field) {
+    try {
+      fromMsg(bad);
+      ADD_FAILURE() << "accepted bad " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  pronk_msgs::msg::Plan bad = m;
+  bad.x()[7] = std::nan("");
+  expectError(bad, "Plan.x[7]");
+  bad = m;
+  bad.u().pop_back();
+  expectError(bad, "Plan.u");
+  bad = m;
+  bad.params().m_kg(INFINITY);
+  expectError(bad, "Plan.params.m_kg");
+  bad = m;
+  bad.t_s()[2] = bad.t_s()[1];
+  expectError(bad, "plan.t");  // Plan::validate: must increase
+  bad = m;
+  bad.n_nodes(0);
+  expectError(bad, "Plan.n_nodes");
+}
+
+TEST(Convert, FeedforwardRoundTripEvaluatesIdentically) {
+  pronk::FeedforwardProfile p;
+  p.t_touchdown_s = 0.05;
+  p.t_takeoff_s = 0.2;
+  p.variance_s2 = 4e-4;
+  p.means_s = pronk::FeedforwardProfile::evenlySpacedMeans(0.05, 0.2, 8);
+  for (std::size_t i = 0; i < p.means_s.size(); ++i) p.weights.push_back(0.1 * static_cast<double>(i) - 0.3);
+  p.nominal_dt_s = 0.01;
+  for (int k = 0; k < 30; ++k) p.nominal_Nm.push_back({0.1 * k, -0.2 * k, 1.0, -1.0});
+  const pronk::FeedforwardProfile q = fromMsg(toMsg(p));
+  for (double t = 0.0; t < 0.35; t += 0.0037) {
+    const auto a = p.evaluate(t);
+    const auto b = q.evaluate(t);
+    for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(a[i], b[i]) << "t=" << t;
+  }
+  auto m = toMsg(p);
+  m.weights().pop_back();
+  EXPECT_THROW(fromMsg(m), std::invalid_argument);
+  m = toMsg(p);
+  m.nominal_torque().pop_back();
+  EXPECT_THROW(fromMsg(m), std::invalid_argument);
+  m = toMsg(p);
+  m.means_s()[3] = std::nan("");
+  try {
+    fromMsg(m);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("FeedforwardProfile.means_s[3]"), std::string::npos) << e.what();
+  }
+  m = toMsg(p);
+  m.variance_s2(-1.0);
+  EXPECT_THROW(fromMsg(m), std::invalid_argument);
+}

@@ -78,7 +78,7 @@ class StrictMap {
   void finish() const;
 
  private:
-  const YAML::Node& at(const std::string& key);
+  YAML::Node at(const std::string& key);
   double toDouble(const YAML::Node& n, const std::string& key, Range range) const;
 
   YAML::Node node_;
@@ -92,7 +92,7 @@ std::string formatNumber(double v);
 template <std::size_t N>
 void StrictMap::optionalArray(const std::string& key, std::array<double, N>& value, Range range) {
   if (!has(key)) return;
-  const YAML::Node& n = at(key);
+  const YAML::Node n = at(key);
   if (!n.IsSequence() || n.size() != N) {
     throw ConfigError(keyPath(key) + ": expected a list of " + std::to_string(N) + " numbers");
   }

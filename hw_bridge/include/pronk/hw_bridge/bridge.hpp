@@ -57,6 +57,7 @@ struct BridgeConfig {
   double ramp_s = 1.0;                     ///< startup ramp of gains and torques
   double damping_kd_Nms_per_rad = 1.0;     ///< joint-side damping in damping mode
   double disable_damping_s = 0.3;          ///< damping before exit motor mode
+  double disabled_poll_Hz = 50.0;          ///< DISABLED: all-zero command frames (zero torque) to read states, 0 = silent
   double max_temperature_C = 80.0;
   int enobufs_fault_ticks = 50;            ///< consecutive ticks with a dropped frame -> fault
   double soft_stop_kp_Nm_per_rad = 100.0;  ///< SPIne-style soft stop beyond q limits
@@ -232,7 +233,7 @@ class Bridge {
   std::array<bool, kNumJoints> replied_this_tick_{};
   std::array<can::MitCommand, kNumJoints> last_motor_cmd_{};
   std::array<double, kNumJoints> hold_q_{};   // damping / ramp reference
-  bool enable_sent_ = false;
+  int64_t last_poll_ns_ = -1;
 
   mutable std::mutex snapshot_mu_;
   JointStates snap_states_;

@@ -119,6 +119,10 @@ struct LiftedModel {
 /// initial state and are submitted as one batch. Throws std::runtime_error if
 /// an excitation episode fails.
 LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant);
+/// Same around the operating point alpha0 (d = Y(alpha0), columns from alpha0 + a e_i):
+/// re-linearisation during learning.
+LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant,
+                                const Eigen::VectorXd& alpha0);
 
 void saveLiftedModel(const LiftedModel& model, const std::string& path);
 LiftedModel loadLiftedModel(const std::string& path);
@@ -157,6 +161,8 @@ class FilcUpdater {
               double weight_bound, int divergence_iterations);
 
   void setWeights(const Eigen::VectorXd& alpha);
+  /// Replaces the gain (e.g. after re-identifying H); keeps weights and history.
+  void setGain(const Eigen::MatrixXd& L);
   const Eigen::VectorXd& weights() const { return alpha_; }
   const Eigen::VectorXd& bestWeights() const { return best_alpha_; }
   double bestError() const { return best_metric_; }

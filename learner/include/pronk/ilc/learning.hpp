@@ -33,6 +33,9 @@ struct EpisodicOptions {
   int iterations = 150;      ///< number of plant runs (the last one is evaluated, not updated)
   std::optional<Eigen::VectorXd> initial_weights;
   bool record_final_trajectory = true;
+  /// Extension (not in the thesis): re-identify H around the current weights
+  /// every this many iterations (0 = never, thesis); costs m o + 1 episodes each.
+  int reidentify_every = 0;
   /// Iterations whose trajectory is kept (Fig. 7 top panel).
   std::vector<int> record_iterations;
   std::function<void(const IterationRecord&)> on_iteration;
@@ -49,6 +52,7 @@ struct EpisodicOutcome {
   std::vector<std::pair<int, PlantResult>> recorded;  ///< record_iterations that ran
   std::int64_t clamp_count = 0;
   double wall_s = 0.0;
+  int reidentifications = 0;
 };
 
 /// Runs `iterations` episodes, updating the weights after each one with the

@@ -3,6 +3,7 @@
 
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/context.hpp"
+#include "pronk/runtime/convert.hpp"
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/graph.hpp"
 #include "pronk/runtime/lifecycle.hpp"
