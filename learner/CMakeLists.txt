@@ -29,6 +29,19 @@ if(TARGET pronk::sim)
     target_compile_definitions(pronk-learn PRIVATE
       PRONK_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    # Bad input must exit with code 2 and a message.
+    set(_bad_yaml ${CMAKE_CURRENT_BINARY_DIR}/bad_filc.yaml)
+    file(WRITE ${_bad_yaml} "filc:\n  unknown_key: 1\n")
+    foreach(_case
+        "unknown_arg|--bogus"
+        "missing_plan|--plan;/nonexistent/plan.json;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_out"
+        "bad_iterations|--plan;x.json;--out;d;--iterations;-3"
+        "bad_config|--plan;${CMAKE_CURRENT_SOURCE_DIR}/test/data/tiny_plan.json;--config;${_bad_yaml};--out;${CMAKE_CURRENT_BINARY_DIR}/cli_out")
+      string(REPLACE "|" ";" _parts "${_case}")
+      list(POP_FRONT _parts _name)
+      add_test(NAME pronk_learn_rejects_${_name}
+               COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learn> ${_parts})
+    endforeach()
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_learner.cpp)
     add_executable(bench_learner bench/bench_learner.cpp)

@@ -42,3 +42,4 @@ add_executable(bench_planner src/bench_planner.cpp)
 target_compile_definitions(bench_planner PRIVATE
   PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 target_link_libraries(bench_planner PRIVATE pronk::planner pronk::warnings)
+add_subdirectory(node)

@@ -20,7 +20,7 @@ target_link_libraries(pronk_sim
   PUBLIC pronk::common
   PRIVATE SUNDIALS::cvode_static SUNDIALS::nvecserial_static SUNDIALS::sunmatrixdense_static
           SUNDIALS::sunlinsoldense_static
-          ${Simbody_LIBRARIES} PkgConfig::URDFDOM pronk::warnings)
+          ${Simbody_LIBRARIES} PkgConfig::URDFDOM Eigen3::Eigen pronk::warnings)
 target_link_options(pronk_sim INTERFACE "LINKER:--exclude-libs,ALL")
 # Debian builds Simbody without NDEBUG and some SimTK class layouts depend on it:
 # compile the Simbody translation units without NDEBUG or State accessors crash.

@@ -277,13 +277,21 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   for (const auto& [j, r] : out.recorded) writeTrajectory(a.out + "/tracking_iter" + std::to_string(j) + ".csv", r);
 
   const IterationRecord& last = out.history.back();
+  // MAE of the reported run (the last iteration, or the best weights after a stop).
+  double final_mae = last.mae;
+  if (out.status != LearnStatus::kCompleted) {
+    final_mae = out.final_run.outputs.size() == problem.outputTimes().size()
+                    ? meanAbsoluteError(problem.reference() - problem.stack(out.final_run.outputs))
+                    : std::nan("");
+  }
   nlohmann::json s;
   s["mode"] = "episodic";
   s["plan_case"] = plan.case_name;
   s["planned_cot"] = plan.cot;
   s["iterations_run"] = out.history.size();
   s["status"] = toString(out.status);
-  s["final_mae"] = last.mae;
+  s["final_mae"] = final_mae;
+  s["last_iteration_mae"] = last.mae;
   s["final_cot"] = out.final_run.cot;
   s["best_mae"] = out.best_mae;
   s["open_loop_mae"] = ol_mae;
@@ -306,8 +314,9 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   std::ofstream(a.out + "/summary.json") << s.dump(1) << '\n';
 
   std::printf("open loop (plan torques, no learning): mae %.4f  cot %.3f  (%s)\n", ol_mae, ol.cot, ol.status.c_str());
-  std::printf("fILC after %zu iterations: mae %.4e  cot %.3f  (planned cot %.3f)  status %s\n", out.history.size(),
-              last.mae, out.final_run.cot, plan.cot, toString(out.status).c_str());
+  std::printf("fILC after %zu iterations: mae %.4e  cot %.3f  (planned cot %.3f)  status %s%s\n", out.history.size(),
+              final_mae, out.final_run.cot, plan.cot, toString(out.status).c_str(),
+              out.status == LearnStatus::kCompleted ? "" : " (reported: best weights)");
   std::printf("total wall time (H identification + %zu iterations): %.3f s\n", out.history.size(), total_wall);
   runPlots(a, "episodic");
   return out.status == LearnStatus::kCompleted ? 0 : 1;
@@ -391,8 +400,11 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim:
   s["distance_m"] = out.distance_m;
   s["falls"] = out.falls;
   s["status"] = toString(out.status);
-  s["final_mae"] = out.history.back().mae;
-  s["final_weighted_mae"] = out.history.back().weighted_mae;
+  const IterationRecord* last_ok = nullptr;
+  for (const auto& r : out.history)
+    if (r.plant_ok) last_ok = &r;
+  s["final_mae"] = last_ok ? last_ok->mae : std::nan("");
+  s["final_weighted_mae"] = last_ok ? last_ok->weighted_mae : std::nan("");
   s["spectral_radius"] = out.convergence.spectral_radius;
   s["learned_subspace_radius"] = out.convergence.learned_radius;
   s["unlearned_directions"] = out.convergence.unlearned_directions;
@@ -402,7 +414,7 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim:
   s["weights_in"] = a.weights_in;
   std::ofstream(a.out + "/summary.json") << s.dump(1) << '\n';
   std::printf("continuous (%s): %zu strides, distance %.3f m, falls %d, final mae %.4e, status %s, wall %.1f s\n",
-              a.terrain.c_str(), out.history.size(), out.distance_m, out.falls, out.history.back().mae,
+              a.terrain.c_str(), out.history.size(), out.distance_m, out.falls, last_ok ? last_ok->mae : std::nan(""),
               toString(out.status).c_str(), wall);
   runPlots(a, "continuous");
   return (out.falls == 0 && out.status == LearnStatus::kCompleted) ? 0 : 1;

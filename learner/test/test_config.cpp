@@ -39,6 +39,7 @@ void expectError(const std::string& yaml, const std::string& key) {
 TEST(Config, RejectsUnknownMissingAndOutOfRange) {
   EXPECT_NO_THROW(filcConfigFromYaml(valid()));
   expectError(valid() + "  gain: 3\n", "filc.gain");
+  expectError(valid() + "other: 1\n", "other");
   std::string missing = valid();
   missing.replace(missing.find("  q: 1\n"), 7, "");
   expectError(missing, "filc.q");

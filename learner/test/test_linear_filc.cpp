@@ -80,6 +80,26 @@ TEST(LinearFilc, ThesisGainsConvergeAtPredictedRate) {
   EXPECT_LE(ratio, std::pow(rho, 10) * 1.5 + 1e-15);
 }
 
+TEST(LinearFilc, ReidentificationKeepsLinearConvergence) {
+  // On a linear plant the local H equals the global one, so re-identifying
+  // around the current weights must not change the result (beyond round-off).
+  test::LinearPlant plant;
+  FilcProblem p(test::linearTestPlan(), squareConfig());
+  const LiftedModel m = identifyLiftedModel(p, plant);
+  EpisodicOptions opt;
+  opt.iterations = 12;
+  opt.record_final_trajectory = false;
+  const EpisodicOutcome a = runEpisodic(p, m, plant, opt);
+  opt.reidentify_every = 5;
+  const int runs_before = plant.runs;
+  const EpisodicOutcome b = runEpisodic(p, m, plant, opt);
+  EXPECT_EQ(b.reidentifications, 2);
+  EXPECT_EQ(plant.runs - runs_before, 12 + 2 * 19);
+  const LiftedModel local = identifyLiftedModel(p, plant, a.final_weights);
+  EXPECT_LT((local.H - m.H).cwiseAbs().maxCoeff(), 1e-8 * m.H.cwiseAbs().maxCoeff());
+  EXPECT_LT(b.history.back().mae, 1e-10);
+}
+
 TEST(LinearFilc, WrongSignModelDivergesAndStops) {
   test::LinearPlant plant;
   FilcConfig cfg = squareConfig();

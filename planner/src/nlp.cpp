@@ -9,7 +9,10 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <cstring>
 #include <stdexcept>
+
+#include "hyperdual.hpp"
 
 namespace pronk::planner {
 namespace {
@@ -98,6 +101,21 @@ struct TakeoffBlock {
   }
 };
 
+/// Value, Jacobian (NO x NV, row-major) and the NO packed Hessians of f in
+/// one second-order forward pass.
+template <int NV, int NO, class F>
+void secondOrderBlock(const F& f, const Eigen::Matrix<double, NV, 1>& v, double* jac,
+                      double* hess) {
+  using HD = hd::HyperDual<NV>;
+  Eigen::Matrix<HD, NV, 1> a;
+  for (int i = 0; i < NV; ++i) a(i) = HD::variable(v(i), i);
+  const Eigen::Matrix<HD, NO, 1> r = f(a);
+  for (int o = 0; o < NO; ++o) {
+    std::memcpy(jac + o * NV, r(o).g.data(), sizeof(double) * NV);
+    std::memcpy(hess + o * HD::kH, r(o).H.data(), sizeof(double) * HD::kH);
+  }
+}
+
 constexpr double kInf = 1e19;  // Ipopt's default nlp_upper_bound_inf is 1e19
 
 }  // namespace
@@ -115,6 +133,10 @@ PronkNlp::PronkNlp(const PlannerConfig& config) : cfg_(config) {
   row_foot_ = row_to_ + 1;
   row_pow_ = row_foot_ + 1;
   num_cons_ = row_pow_ + 4 * n_stance_;
+  stance_jac_.resize(static_cast<std::size_t>(n_stance_) * 6 * 12);
+  stance_hess_.resize(static_cast<std::size_t>(n_stance_) * 6 * 78);
+  power_jac_.resize(static_cast<std::size_t>(n_stance_) * 4 * 11);
+  power_hess_.resize(static_cast<std::size_t>(n_stance_) * 4 * 66);
 
   // Jacobian structure (the fill order of jacobian() must match).
   auto jac = [this](int r, int c) {
@@ -399,20 +421,36 @@ void PronkNlp::constraints(const double* v, double* g) const {
   }
 }
 
+void PronkNlp::evaluateBlocks(const double* v) const {
+  const std::size_t nv = static_cast<std::size_t>(num_vars_);
+  if (cache_v_.size() == nv && std::memcmp(cache_v_.data(), v, nv * sizeof(double)) == 0) return;
+  cache_v_.clear();  // invalid while being filled
+  const ModelParams& mp = cfg_.model;
+  for (int k = 0; k < n_stance_; ++k) {
+    const int n = n_td_ + k;
+    Eigen::Matrix<double, 12, 1> a;
+    for (int j = 0; j < 6; ++j) a(j) = v[ix(n, j)];
+    for (int j = 0; j < 4; ++j) a(6 + j) = v[iu(n, j)];
+    a(10) = v[ih()];
+    a(11) = v[ip()];
+    secondOrderBlock<12, 6>(StanceBlock{&mp}, a, &stance_jac_[k * 6 * 12], &stance_hess_[k * 6 * 78]);
+    Eigen::Matrix<double, 11, 1> b;
+    for (int j = 0; j < 10; ++j) b(j) = a(j);
+    b(10) = v[ip()];
+    secondOrderBlock<11, 4>(PowerBlock{&mp}, b, &power_jac_[k * 4 * 11], &power_hess_[k * 4 * 66]);
+  }
+  cache_v_.assign(v, v + nv);
+}
+
 void PronkNlp::jacobian(const double* v, double* values) const {
   const ModelParams& mp = cfg_.model;
+  evaluateBlocks(v);
   int c = 0;
   for (int n = 0; n < N_; ++n) {
     if (isStanceInterval(n)) {
-      Eigen::Matrix<double, 12, 1> a;
-      for (int j = 0; j < 6; ++j) a(j) = v[ix(n, j)];
-      for (int j = 0; j < 4; ++j) a(6 + j) = v[iu(n, j)];
-      a(10) = v[ih()];
-      a(11) = v[ip()];
-      Eigen::Matrix<double, 6, 12> J;
-      valueAndJacobian<12, 6>(StanceBlock{&mp}, a, nullptr, &J);
+      const double* J = &stance_jac_[(n - n_td_) * 6 * 12];
       for (int i = 0; i < 6; ++i) {
-        for (int j = 0; j < 12; ++j) values[c++] = J(i, j);
+        for (int j = 0; j < 12; ++j) values[c++] = J[i * 12 + j];
         values[c++] = -1.0;
       }
     } else {
@@ -441,17 +479,11 @@ void PronkNlp::jacobian(const double* v, double* values) const {
   values[c++] = -1.0;
   values[c++] = 1.0;
   for (int k = 0; k < n_stance_; ++k) {
-    const int n = n_td_ + k;
-    Eigen::Matrix<double, 11, 1> a;
-    for (int j = 0; j < 6; ++j) a(j) = v[ix(n, j)];
-    for (int j = 0; j < 4; ++j) a(6 + j) = v[iu(n, j)];
-    a(10) = v[ip()];
-    Eigen::Matrix<double, 4, 11> J;
-    valueAndJacobian<11, 4>(PowerBlock{&mp}, a, nullptr, &J);
+    const double* J = &power_jac_[k * 4 * 11];
     for (int i = 0; i < 4; ++i) {
-      for (int j = 0; j < 6; ++j) values[c++] = -J(i, j);
-      values[c++] = -J(i, 6 + i);
-      values[c++] = -J(i, 10);
+      for (int j = 0; j < 6; ++j) values[c++] = -J[i * 11 + j];
+      values[c++] = -J[i * 11 + 6 + i];
+      values[c++] = -J[i * 11 + 10];
       values[c++] = 1.0;
       values[c++] = -1.0;
     }
@@ -462,6 +494,7 @@ void PronkNlp::jacobian(const double* v, double* values) const {
 void PronkNlp::hessian(const double* v, double obj_factor, const double* lambda,
                        double* values) const {
   const ModelParams& mp = cfg_.model;
+  evaluateBlocks(v);
   std::fill(values, values + hess_rows_.size(), 0.0);
   int c = 0;
   auto scatter = [&](const auto& H) {
@@ -470,16 +503,19 @@ void PronkNlp::hessian(const double* v, double obj_factor, const double* lambda,
       for (int b = 0; b <= a; ++b) values[hess_slots_[c++]] += H(a, b);
     }
   };
+  // Packed lower triangles (same a >= b order) of NO outputs, weighted by lam.
+  auto scatterPacked = [&](const double* Hs, int no, int nh, const double* lam) {
+    for (int k = 0; k < nh; ++k) {
+      double s = 0.0;
+      for (int o = 0; o < no; ++o) s += lam[o] * Hs[o * nh + k];
+      values[hess_slots_[c++]] += s;
+    }
+  };
   for (int n = 0; n < N_; ++n) {
     Eigen::Matrix<double, 6, 1> lam;
     for (int i = 0; i < 6; ++i) lam(i) = lambda[6 * n + i];
     if (isStanceInterval(n)) {
-      Eigen::Matrix<double, 12, 1> a;
-      for (int j = 0; j < 6; ++j) a(j) = v[ix(n, j)];
-      for (int j = 0; j < 4; ++j) a(6 + j) = v[iu(n, j)];
-      a(10) = v[ih()];
-      a(11) = v[ip()];
-      scatter(lagrangianHessian<12, 6>(StanceBlock{&mp}, a, lam));
+      scatterPacked(&stance_hess_[(n - n_td_) * 6 * 78], 6, 78, lam.data());
     } else {
       // RK4 is exact on the ballistic ODE: F = (x + h xd, z + h zd - g h^2/2,
       // pitch + h pitch_rate, xd, zd - g h, pitch_rate); analytic Hessian
@@ -499,14 +535,9 @@ void PronkNlp::hessian(const double* v, double obj_factor, const double* lambda,
     scatter(lagrangianHessian<3, 1>(TakeoffBlock{&mp}, a, lam));
   }
   for (int k = 0; k < n_stance_; ++k) {
-    const int n = n_td_ + k;
-    Eigen::Matrix<double, 11, 1> a;
-    for (int j = 0; j < 6; ++j) a(j) = v[ix(n, j)];
-    for (int j = 0; j < 4; ++j) a(6 + j) = v[iu(n, j)];
-    a(10) = v[ip()];
-    Eigen::Matrix<double, 4, 1> lam;
-    for (int i = 0; i < 4; ++i) lam(i) = -lambda[row_pow_ + 4 * k + i];
-    scatter(lagrangianHessian<11, 4>(PowerBlock{&mp}, a, lam));
+    double lam[4];
+    for (int i = 0; i < 4; ++i) lam[i] = -lambda[row_pow_ + 4 * k + i];
+    scatterPacked(&power_hess_[k * 4 * 66], 4, 66, lam);
   }
   if (c != static_cast<int>(hess_slots_.size())) throw std::logic_error("hessian fill mismatch");
   // Objective f = h S / (C xN).

@@ -4,6 +4,8 @@
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <stdexcept>
 #include <vector>
@@ -189,7 +191,17 @@ SolveResult solveOnce(const PlannerConfig& config, const Plan* warm) {
 }
 
 SolveResult solvePlan(const PlannerConfig& config, const Plan* warm) {
-  SolveResult r = solveOnce(config, warm);
+  // When a fallback exists (warm start -> cold start; cold start without the
+  // reference springs -> spring continuation), the first attempt gets at most
+  // kFirstAttemptMaxIter iterations: on this non-convex problem an attempt
+  // that has not converged by then rarely converges soon (measured: the stiff
+  // cold start wandered for ~1000 iterations, the continuation needs ~200).
+  constexpr int kFirstAttemptMaxIter = 250;
+  const bool has_fallback = warm != nullptr ||
+                            config.model.k_Nm_per_rad != std::array<double, 4>{100.0, 100.0, 100.0, 100.0};
+  PlannerConfig first = config;
+  if (has_fallback) first.solver.max_iter = std::min(config.solver.max_iter, kFirstAttemptMaxIter);
+  SolveResult r = solveOnce(first, warm);
   if (r.success) return r;
   double wall = r.timing.total_s;
   int iterations = r.plan.solver.iterations;

@@ -43,7 +43,8 @@ pronk_msgs::msg::FeedforwardProfile toMsg(const FeedforwardProfile& p) {
   m.weights(p.weights);
   m.nominal_dt_s(p.nominal_dt_s);
   m.nominal_torque().reserve(p.nominal_Nm.size() * kNumSagittalInputs);
-  for (const auto& u : p.nominal_Nm) m.nominal_torque().insert(m.nominal_torque().end(), u.begin(), u.end());
+  for (const auto& u : p.nominal_Nm)
+    m.nominal_torque().insert(m.nominal_torque().end(), u.begin(), u.end());
   return m;
 }
 
@@ -58,7 +59,8 @@ FeedforwardProfile fromMsg(const pronk_msgs::msg::FeedforwardProfile& m) {
   allFinite(m.nominal_torque(), f + "nominal_torque");
   size(m.weights().size(), m.means_s().size(), f + "weights");
   if (m.nominal_torque().size() % kNumSagittalInputs != 0) {
-    throw std::invalid_argument(f + "nominal_torque: length " + std::to_string(m.nominal_torque().size()) +
+    throw std::invalid_argument(f + "nominal_torque: length " +
+                                std::to_string(m.nominal_torque().size()) +
                                 " is not a multiple of 4");
   }
   FeedforwardProfile p;
@@ -71,7 +73,8 @@ FeedforwardProfile fromMsg(const pronk_msgs::msg::FeedforwardProfile& m) {
   const std::size_t n = m.nominal_torque().size() / kNumSagittalInputs;
   p.nominal_Nm.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    for (int i = 0; i < kNumSagittalInputs; ++i) p.nominal_Nm[k][i] = m.nominal_torque()[k * kNumSagittalInputs + i];
+    for (int i = 0; i < kNumSagittalInputs; ++i)
+      p.nominal_Nm[k][i] = m.nominal_torque()[k * kNumSagittalInputs + i];
   }
   rethrowAs("FeedforwardProfile", [&] { p.validate(); });
   return p;
@@ -124,7 +127,8 @@ pronk_msgs::msg::Plan toMsg(const Plan& p) {
 
 Plan fromMsg(const pronk_msgs::msg::Plan& m) {
   const std::string f = "Plan.";
-  if (m.n_nodes() < 1) throw std::invalid_argument(f + "n_nodes: must be >= 1, got " + std::to_string(m.n_nodes()));
+  if (m.n_nodes() < 1)
+    throw std::invalid_argument(f + "n_nodes: must be >= 1, got " + std::to_string(m.n_nodes()));
   const std::size_t n = static_cast<std::size_t>(m.n_nodes());
   size(m.t_s().size(), n + 1, f + "t_s");
   size(m.x().size(), (n + 1) * kNumSagittalStates, f + "x");
@@ -135,17 +139,25 @@ Plan fromMsg(const pronk_msgs::msg::Plan& m) {
   allFinite(m.x(), f + "x");
   allFinite(m.u(), f + "u");
   const auto& q = m.params();
-  for (const auto& [v, name] : {std::pair<double, const char*>{q.m_kg(), "m_kg"}, {q.j_kgm2(), "j_kgm2"},
-                                {q.g_mps2(), "g_mps2"}, {q.l_thigh_m(), "l_thigh_m"}, {q.l_calf_m(), "l_calf_m"},
-                                {q.l_trunk_m(), "l_trunk_m"}, {q.l_virt_m(), "l_virt_m"},
+  for (const auto& [v, name] : {std::pair<double, const char*>{q.m_kg(), "m_kg"},
+                                {q.j_kgm2(), "j_kgm2"},
+                                {q.g_mps2(), "g_mps2"},
+                                {q.l_thigh_m(), "l_thigh_m"},
+                                {q.l_calf_m(), "l_calf_m"},
+                                {q.l_trunk_m(), "l_trunk_m"},
+                                {q.l_virt_m(), "l_virt_m"},
                                 {q.theta_virt_rad(), "theta_virt_rad"}}) {
     finite(v, f + "params." + name);
   }
   allFinite(q.k_nm_per_rad(), f + "params.k_nm_per_rad");
   allFinite(q.theta0_rad(), f + "params.theta0_rad");
-  for (const auto& [v, name] : {std::pair<double, const char*>{m.h_s(), "h_s"}, {m.foot_x_hind_m(), "foot_x_hind_m"},
-                                {m.foot_x_front_m(), "foot_x_front_m"}, {m.cot(), "cot"}, {m.energy_j(), "energy_j"},
-                                {m.distance_m(), "distance_m"}, {m.avg_speed_mps(), "avg_speed_mps"}}) {
+  for (const auto& [v, name] : {std::pair<double, const char*>{m.h_s(), "h_s"},
+                                {m.foot_x_hind_m(), "foot_x_hind_m"},
+                                {m.foot_x_front_m(), "foot_x_front_m"},
+                                {m.cot(), "cot"},
+                                {m.energy_j(), "energy_j"},
+                                {m.distance_m(), "distance_m"},
+                                {m.avg_speed_mps(), "avg_speed_mps"}}) {
     finite(v, f + name);
   }
   Plan p;

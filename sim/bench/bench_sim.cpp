@@ -34,13 +34,13 @@ Run timeOne(Simulator& sim, const EpisodeRequest& r) {
 void report(const char* name, Simulator& sim, const EpisodeRequest& r, int reps) {
   std::vector<Run> runs;
   for (int i = 0; i < reps; ++i) runs.push_back(timeOne(sim, r));
-  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.wall_s < b.wall_s; });
+  // Median by CPU time: the shared machine is loaded, wall time is noisy.
+  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.cpu_s < b.cpu_s; });
   const Run& m = runs[runs.size() / 2];
-  const int n = sim.numStates() + 3;
-  const double per_rhs_us = 1e6 * m.wall_s / static_cast<double>(m.res.rhs_evals);
-  std::printf("%-22s sim %.3f s  wall %.4f s  RTF %.1f (CPU-time RTF %.1f)  status %s  steps %ld  rhs %ld (of which %ld for %ld DQ Jacobians of n=%d)  ~%.1f us/rhs  clamped %ld\n",
+  const double per_rhs_us = 1e6 * m.cpu_s / static_cast<double>(m.res.rhs_evals);
+  std::printf("%-22s sim %.3f s  wall %.4f s  RTF %.1f (CPU-time RTF %.1f)  status %s  steps %ld  rhs %ld (incl. Jacobians)  Jacobians %ld  ~%.1f us/rhs  clamped %ld\n",
               name, m.sim_s, m.wall_s, m.sim_s / m.wall_s, m.sim_s / std::max(m.cpu_s, 1e-9), toString(m.res.status), m.res.steps,
-              m.res.rhs_evals, m.res.jacobian_evals * n, m.res.jacobian_evals, n, per_rhs_us,
+              m.res.rhs_evals, m.res.jacobian_evals, per_rhs_us,
               m.res.clamped_torque_evals);
   if (!m.res.reason.empty()) std::printf("  reason: %s\n", m.res.reason.c_str());
 }

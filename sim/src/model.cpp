@@ -246,6 +246,8 @@ Model::Model(const SimConfig& cfg)
     if (it != wanted.end()) {
       joints_[it->second] = pin;
       found[it->second] = true;
+      X_PF_[it->second] = Transform(p.X_PJ.R() * R_JF, p.X_PJ.p());
+      X_MB_[it->second] = ~Transform(R_JF, Vec3(0));
       if (it->second % kJointsPerLeg == kCalf) {
         const int leg = it->second / kJointsPerLeg;
         const std::string foot_name = std::string(kLegNames[leg]) + "_foot";
@@ -272,6 +274,17 @@ Model::Model(const SimConfig& cfg)
     // Documented full-state layout (episode.hpp): joint i at q[7 + i], u[6 + i].
     if (q_index_[i] != 7 + i || u_index_[i] != 6 + i)
       throw ConfigError("model_file: joints must form a tree of 12 pins below the trunk in Unitree order");
+  }
+  // Closed-form foot kinematics (footGaps) needs trunk -> hip -> thigh -> calf chains.
+  closed_form_chain_ = true;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const MobilizedBody* parent = &trunk_;
+    for (int j = 0; j < kJointsPerLeg; ++j) {
+      const MobilizedBody& b = joints_[jointIndex(leg, j)];
+      if (b.getParentMobilizedBody().getMobilizedBodyIndex() != parent->getMobilizedBodyIndex())
+        closed_form_chain_ = false;
+      parent = &b;
+    }
   }
 }
 
@@ -330,6 +343,31 @@ double Model::footGap(const State& s, int leg) const {
   double hx = 0.0, hy = 0.0;
   const double h = terrain_->height(p[0], p[1], &hx, &hy);
   return (p[2] - h) / std::sqrt(1.0 + hx * hx + hy * hy) - cfg_.contact.foot_radius_m;
+}
+
+void Model::footGaps(const double* q, std::array<double, kNumLegs>& gaps) const {
+  const double rf = cfg_.contact.foot_radius_m;
+  if (!closed_form_chain_) {
+    State& s = const_cast<State&>(state_);
+    Vector& Q = s.updQ();
+    for (int i = 0; i < s.getNQ(); ++i) Q[i] = q[i];
+    system_.realize(s, Stage::Position);
+    for (int leg = 0; leg < kNumLegs; ++leg) gaps[leg] = footGap(s, leg);
+    return;
+  }
+  // Free mobilizer: q = [quaternion (normalised by Quaternion(Vec4)), position in ground].
+  const Transform X_G0(Rotation(Quaternion(Vec4(q[0], q[1], q[2], q[3]))), Vec3(q[4], q[5], q[6]));
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    Transform X = X_G0;
+    for (int j = 0; j < kJointsPerLeg; ++j) {
+      const int i = jointIndex(leg, j);
+      X = X * X_PF_[i] * Transform(Rotation(q[q_index_[i]], ZAxis), Vec3(0)) * X_MB_[i];
+    }
+    const Vec3 p = X * foot_station_[leg];
+    double hx = 0.0, hy = 0.0;
+    const double h = terrain_->height(p[0], p[1], &hx, &hy);
+    gaps[leg] = (p[2] - h) / std::sqrt(1.0 + hx * hx + hy * hy) - rf;
+  }
 }
 
 }  // namespace pronk::sim::detail

@@ -65,6 +65,11 @@ class Model {
   void jointStates(const SimTK::State& s, JointArray& q, JointArray& qd) const;
   /// Foot clearance (sphere surface above terrain along the normal); needs Stage::Position.
   double footGap(const SimTK::State& s, int leg) const;
+  /// The four foot clearances from the generalized coordinates alone (closed-form
+  /// chain trunk -> hip -> thigh -> calf with the mobilizer frames), without a
+  /// Simbody realization; equals footGap() (test SimModel.ClosedFormFootGapMatchesSimbody).
+  /// Falls back to a Position realization of `scratch` if the legs are not plain chains.
+  void footGaps(const double* q, std::array<double, kNumLegs>& gaps) const;
 
   int qIndex(int joint) const { return q_index_[joint]; }
   int uIndex(int joint) const { return u_index_[joint]; }
@@ -78,6 +83,8 @@ class Model {
   std::array<SimTK::MobilizedBody, kNumJoints> joints_;
   std::array<SimTK::Vec3, kNumLegs> foot_station_;   ///< foot sphere centre in calf frame
   std::array<int, kNumJoints> q_index_{}, u_index_{};
+  std::array<SimTK::Transform, kNumJoints> X_PF_{}, X_MB_{};   ///< pin frames (X_MB = ~X_BM)
+  bool closed_form_chain_ = false;
   std::unique_ptr<Terrain> terrain_;
   SimTK::State state_;
   double total_mass_ = 0.0;

@@ -213,7 +213,7 @@ TEST(Lifecycle, LocalFailureAndErrorPaths) {
   using S = pronk::rt::LifecycleState;
   FlakyNode n;
   EXPECT_EQ(n.state(), S::kUnconfigured);
-  EXPECT_FALSE(n.activate());  // invalid from unconfigured, no callback
+  EXPECT_FALSE(n.activate());   // invalid from unconfigured, no callback
   EXPECT_FALSE(n.configure());  // kFailure: stays unconfigured
   EXPECT_EQ(n.state(), S::kUnconfigured);
   EXPECT_TRUE(n.configure());

@@ -279,8 +279,9 @@ pronk::Plan smallPlan() {
   for (int k = 0; k <= p.N; ++k) {
     p.t.push_back(0.1 * k);
     p.x.push_back({0.1 * k, 0.3, 0.01 * k, 1.0, -0.1 * k, 0.2});
-    p.joint_angles.push_back(k >= 1 && k <= 3 ? std::optional<pronk::SagittalInput>({0.5, -1.0, 0.6, -1.1})
-                                              : std::nullopt);
+    p.joint_angles.push_back(k >= 1 && k <= 3
+                                 ? std::optional<pronk::SagittalInput>({0.5, -1.0, 0.6, -1.1})
+                                 : std::nullopt);
   }
   for (int k = 0; k < p.N; ++k) p.u.push_back({1.0 * k, -2.0, 3.0, -4.0 * k});
   p.cot = 0.4;
@@ -332,7 +333,8 @@ TEST(Convert, FeedforwardRoundTripEvaluatesIdentically) {
   p.t_takeoff_s = 0.2;
   p.variance_s2 = 4e-4;
   p.means_s = pronk::FeedforwardProfile::evenlySpacedMeans(0.05, 0.2, 8);
-  for (std::size_t i = 0; i < p.means_s.size(); ++i) p.weights.push_back(0.1 * static_cast<double>(i) - 0.3);
+  for (std::size_t i = 0; i < p.means_s.size(); ++i)
+    p.weights.push_back(0.1 * static_cast<double>(i) - 0.3);
   p.nominal_dt_s = 0.01;
   for (int k = 0; k < 30; ++k) p.nominal_Nm.push_back({0.1 * k, -0.2 * k, 1.0, -1.0});
   const pronk::FeedforwardProfile q = fromMsg(toMsg(p));
@@ -353,7 +355,8 @@ TEST(Convert, FeedforwardRoundTripEvaluatesIdentically) {
     fromMsg(m);
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("FeedforwardProfile.means_s[3]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("FeedforwardProfile.means_s[3]"), std::string::npos)
+        << e.what();
   }
   m = toMsg(p);
   m.variance_s2(-1.0);

@@ -26,7 +26,7 @@ TOPICS = {
     "base_state": "/pronk/base_state",
     "stride_result": "/pronk/stride_result",
     "learning_status": "/pronk/learning_status",
-    "plan": "/pronk/plan",
+    "plan": "/pronk/reference",
 }
 STATE_NAMES = {0: "idle", 1: "running", 2: "converged", 3: "stopped", 4: "failed"}
 # Unitree order FR, FL, RR, RL x (hip, thigh, calf); the sagittal joints shown.

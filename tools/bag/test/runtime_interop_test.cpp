@@ -109,7 +109,9 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
       ASSERT_TRUE((deserialize<pronk_msgs::msg::JointStatePubSubType>(m.data, &js)));
       EXPECT_DOUBLE_EQ(js.position()[0], 0.01 * static_cast<double>(js.seq()));
       EXPECT_DOUBLE_EQ(js.spring_torque()[11], -2.5);
-      if (!recorded_seq.empty()) EXPECT_GT(js.seq(), recorded_seq.back());
+      if (!recorded_seq.empty()) {
+        EXPECT_GT(js.seq(), recorded_seq.back());
+      }
       recorded_seq.push_back(js.seq());
     } else if (m.topic == "/pronk/plan") {
       pronk_msgs::msg::Plan p;

@@ -23,7 +23,7 @@ def main():
     p.add_argument("--publisher-args", default="12", help="arguments of the publisher (shell words)")
     p.add_argument("--expect", nargs="+", default=["/pronk/joint_states", "/pronk/base_state",
                                                    "/pronk/stride_result", "/pronk/learning_status",
-                                                   "/pronk/plan"], help="topics that must arrive")
+                                                   "/pronk/reference"], help="topics that must arrive")
     a = p.parse_args()
     shutil.rmtree(a.out, ignore_errors=True)
 

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   auto w_status =
       p.createWriter("rt/pronk/learning_status", "pronk_msgs::msg::dds_::LearningStatus_",
                      qos(QosProfile::kReliable, QosProfile::kVolatile));
-  auto w_plan = p.createWriter("rt/pronk/plan", "pronk_msgs::msg::dds_::Plan_",
+  auto w_plan = p.createWriter("rt/pronk/reference", "pronk_msgs::msg::dds_::Plan_",
                                qos(QosProfile::kReliable, QosProfile::kTransientLocal));
 
   // Reference: a hop of 0.4 m at 0.8 m/s with a 5 cm apex rise.

@@ -58,6 +58,9 @@ class PronkNlp {
   void jacobian(const double* v, double* values) const;
 
   /// Lower triangle (row >= col) of obj_factor * d2f + sum lambda_j d2g_j.
+  /// jacobian() and hessian() share one second-order AD pass over the stance
+  /// and power blocks, cached for the last v (compared by value), so these
+  /// const methods are not thread-safe on one object.
   const std::vector<int>& hessianRows() const { return hess_rows_; }
   const std::vector<int>& hessianCols() const { return hess_cols_; }
   void hessian(const double* v, double obj_factor, const double* lambda, double* values) const;
@@ -78,6 +81,14 @@ class PronkNlp {
   std::vector<int> hess_rows_, hess_cols_;
   std::vector<int> hess_slots_;  // contribution order -> unique entry
   std::vector<int> obj_slots_;
+
+  /// Fills the block cache below for v unless it already holds v.
+  void evaluateBlocks(const double* v) const;
+  mutable std::vector<double> cache_v_;
+  mutable std::vector<double> stance_jac_;   // per stance interval 6 x 12, row-major
+  mutable std::vector<double> stance_hess_;  // per stance interval 6 x 78 (packed lower)
+  mutable std::vector<double> power_jac_;    // per stance node 4 x 11
+  mutable std::vector<double> power_hess_;   // per stance node 4 x 66
 };
 
 }  // namespace pronk::planner

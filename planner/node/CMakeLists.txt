@@ -1,0 +1,21 @@
+# pronk-planner: the planner as a DDS service (/pronk/plan, latched /pronk/reference).
+# Needs the node runtime (services/); skipped when that component is not configured.
+if(NOT TARGET pronk::runtime)
+  message(STATUS "planner/node: pronk::runtime not available, pronk-planner not built")
+  return()
+endif()
+
+add_executable(pronk-planner pronk_planner_main.cpp)
+target_compile_definitions(pronk-planner PRIVATE
+  PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+target_link_libraries(pronk-planner PRIVATE pronk::planner pronk::runtime pronk::msgs pronk::warnings)
+
+add_executable(test_planner_node test/test_planner_node.cpp)
+target_link_libraries(test_planner_node PRIVATE
+  pronk::runtime pronk::msgs GTest::gtest GTest::gtest_main pronk::warnings)
+target_compile_definitions(test_planner_node PRIVATE
+  PRONK_PLANNER_NODE="$<TARGET_FILE:pronk-planner>"
+  PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
+add_dependencies(test_planner_node pronk-planner)
+add_test(NAME planner_node_dds COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_planner_node>)
+set_tests_properties(planner_node_dds PROPERTIES TIMEOUT 240)
