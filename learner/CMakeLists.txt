@@ -57,3 +57,7 @@ if(TARGET pronk::sim)
     target_compile_definitions(test_ilc_sim PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 endif()
+
+if(TARGET pronk::runtime)
+  add_subdirectory(node)
+endif()

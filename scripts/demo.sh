@@ -68,8 +68,8 @@ for c in elastic stiff; do
 done
 wait %2 %3 2>/dev/null || wait
 
-step "theta_virt sweep 5:30:1 (Fig. 4)"
-pronk plan --sweep 5:30:1 --config "$ROOT/planner/config/elastic.yaml" --out "$OUT/sweep" \
+step "theta_virt sweep 5:30:1 (Fig. 4; h >= 2 ms, see docs/planner.md)"
+pronk plan --sweep 5:30:1 --config "$ROOT/planner/config/elastic_sweep.yaml" --out "$OUT/sweep" \
   --jobs "$(nproc)" --warm-start no 2>&1 | tail -n 3 | tee "$OUT/logs/sweep.log"
 
 for c in elastic stiff; do

@@ -41,8 +41,14 @@ target_compile_definitions(sim_convergence PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE
 
 pronk_add_gtest(test_sim
   SOURCES test/test_sim_model.cpp test/test_sim_physics.cpp test/test_sim_api.cpp
+          test/test_sim_kinematics.cpp
   LIBS pronk::sim
   TIMEOUT 300)
+# test_sim_kinematics.cpp checks internals (src/model.hpp) and includes Simbody:
+# compile it like the library sources (-UNDEBUG, see above).
+target_include_directories(test_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${Simbody_INCLUDE_DIR})
+set_source_files_properties(test/test_sim_kinematics.cpp PROPERTIES COMPILE_OPTIONS
+  "-UNDEBUG;-Wno-deprecated-declarations;-Wno-pedantic;-Wno-array-bounds")
 target_compile_definitions(test_sim PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PRONK_SIM_CLI="$<TARGET_FILE:pronk-sim>")
 add_dependencies(test_sim pronk-sim)

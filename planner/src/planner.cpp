@@ -191,20 +191,8 @@ SolveResult solveOnce(const PlannerConfig& config, const Plan* warm) {
 }
 
 SolveResult solvePlan(const PlannerConfig& config, const Plan* warm) {
-  // When a fallback exists (warm start -> cold start; cold start without the
-  // reference springs -> spring continuation), the first attempt gets at most
-  // kFirstAttemptMaxIter iterations: on this non-convex problem an attempt
-  // that has not converged by then rarely converges soon (measured: the stiff
-  // cold start wandered for ~1000 iterations, the continuation needs ~200).
-  constexpr int kFirstAttemptMaxIter = 250;
-  const bool has_fallback = warm != nullptr ||
-                            config.model.k_Nm_per_rad != std::array<double, 4>{100.0, 100.0, 100.0, 100.0};
-  PlannerConfig first = config;
-  if (has_fallback) first.solver.max_iter = std::min(config.solver.max_iter, kFirstAttemptMaxIter);
-  SolveResult r = solveOnce(first, warm);
-  if (r.success) return r;
-  double wall = r.timing.total_s;
-  int iterations = r.plan.solver.iterations;
+  double wall = 0.0;
+  int iterations = 0;
   auto accumulate = [&](SolveResult& next) {
     wall += next.timing.total_s;
     iterations += next.plan.solver.iterations;
@@ -212,25 +200,43 @@ SolveResult solvePlan(const PlannerConfig& config, const Plan* warm) {
     next.plan.solver.iterations = iterations;
     next.timing.total_s = wall;
   };
+  const std::array<double, 4> k_ref{100.0, 100.0, 100.0, 100.0};
   if (warm != nullptr) {
-    // Warm start failed: fall back to the documented cold start.
+    // A warm start that has not converged within kWarmMaxIter iterations
+    // rarely converges soon on this non-convex problem: fall back to the
+    // documented cold start.
+    constexpr int kWarmMaxIter = 250;
+    PlannerConfig first = config;
+    first.solver.max_iter = std::min(config.solver.max_iter, kWarmMaxIter);
+    SolveResult r = solveOnce(first, warm);
+    accumulate(r);
+    if (r.success) return r;
     SolveResult cold = solvePlan(config, nullptr);
     accumulate(cold);
     return cold;
   }
-  // Cold start failed: continuation in the springs. Solve the same problem
-  // with the reference elastic springs (100 Nm/rad, which converges from the
-  // cold guess), then warm-start the requested case from it with the
-  // spring-torque difference added to the motor torques (same trajectory).
-  PlannerConfig helper = config;
-  helper.model.k_Nm_per_rad = {100.0, 100.0, 100.0, 100.0};
-  if (helper.model.k_Nm_per_rad == config.model.k_Nm_per_rad) return r;
-  SolveResult pre = solveOnce(helper, nullptr);
-  accumulate(pre);
-  if (!pre.success) return r;
-  SolveResult second = solveOnce(config, &pre.plan);
-  accumulate(second);
-  return second;
+  if (config.model.k_Nm_per_rad != k_ref) {
+    // Springs other than the reference 100 Nm/rad: the cold guess (a
+    // spring-mass bounce) suits the reference springs, so go straight to the
+    // continuation in the springs: solve with the reference springs from the
+    // cold guess, then warm-start the requested case from it with the
+    // spring-torque difference added to the motor torques (same trajectory).
+    // Measured on the stiff case: ~237 iterations this way; a cold start
+    // first wandered for ~1000 iterations (docs/planner.md).
+    PlannerConfig helper = config;
+    helper.model.k_Nm_per_rad = k_ref;
+    SolveResult pre = solveOnce(helper, nullptr);
+    accumulate(pre);
+    if (pre.success) {
+      SolveResult second = solveOnce(config, &pre.plan);
+      accumulate(second);
+      if (second.success) return second;
+    }
+    // Continuation failed: plain cold start as the last resort.
+  }
+  SolveResult r = solveOnce(config, nullptr);
+  accumulate(r);
+  return r;
 }
 
 }  // namespace pronk::planner

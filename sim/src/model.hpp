@@ -70,6 +70,7 @@ class Model {
   /// Simbody realization; equals footGap() (test SimModel.ClosedFormFootGapMatchesSimbody).
   /// Falls back to a Position realization of `scratch` if the legs are not plain chains.
   void footGaps(const double* q, std::array<double, kNumLegs>& gaps) const;
+  bool closedFormFootKinematics() const { return closed_form_chain_; }
 
   int qIndex(int joint) const { return q_index_[joint]; }
   int uIndex(int joint) const { return u_index_[joint]; }

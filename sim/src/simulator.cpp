@@ -321,12 +321,10 @@ struct Simulator::Impl {
     LS = newEigenDenseSolver(n, ctx);
     if (!A || !LS || CVodeSetLinearSolver(cv, LS, A) != CVLS_SUCCESS)
       throw std::runtime_error("CVODE dense linear solver setup failed");
-    // Performance choices measured in docs/sim.md ("Performance"): structured DQ
-    // Jacobian, and Jacobian reuse for up to 100 steps (CVODE default 51; CVODE still
-    // re-evaluates it after a Newton convergence failure or a large change of gamma).
-    // A BDF order limit of 3 is cheaper still but breaks the lossless energy test.
+    // Structured DQ Jacobian (docs/sim.md, "Performance"). CVODE's default Jacobian
+    // reuse (msbj 51) and BDF order 5 are kept: msbj 100 or order <= 3 are 6-11 %
+    // cheaper but leave the convergence band or break the lossless energy test.
     CVodeSetJacFn(cv, &Impl::jac);
-    // CVodeSetJacEvalFrequency(cv, 100);
     CVodeSetMaxNumSteps(cv, ic.max_steps);
     CVodeSetMaxStep(cv, ic.max_step_s);
     CVodeSetInitStep(cv, 1e-5);   // fixed, so outputs do not depend on the sampling grid

@@ -1,0 +1,577 @@
+// pronk-learner: episodic fILC over DDS (docs/learner.md, section "DDS process").
+//
+//   pronk-learner [--plan FILE | --reference /pronk/reference] --iterations N --out DIR
+//                 [--workers /pronk/sim/episode,/pronk/sim/episode_1] [--config FILE]
+//                 [--sim-config FILE] [--call-timeout-s S] [--wait-s S]
+//
+// The plant is the sim's episode service: one Client per worker service
+// (`pronk-sim-node episode --service NAME`), H identification spread over the
+// workers in threads (one outstanding call per worker), learning iterations on
+// worker 0. Publishes /pronk/learning_status (every iteration),
+// /pronk/feedforward (latched, current profile) and /pronk/stride_result.
+// Exit codes: 0 completed or interrupted (SIGINT/SIGTERM, best weights kept),
+// 1 learning stopped / plant failure / no worker, 2 bad input.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pronk/common/config.hpp"
+#include "pronk/common/plan.hpp"
+#include "pronk/ilc/config.hpp"
+#include "pronk/ilc/filc.hpp"
+#include "pronk/ilc/learning.hpp"
+#include "pronk/msgs/all.hpp"
+#include "pronk/runtime/convert.hpp"
+#include "pronk/runtime/runtime.hpp"
+#include "pronk/sim/episode.hpp"
+
+namespace {
+
+using namespace pronk;
+using namespace pronk::ilc;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using EpisodeReq = pronk_msgs::srv::Episode_Request;
+using EpisodeRes = pronk_msgs::srv::Episode_Response;
+using EpisodeClient = rt::Client<pronk::srv::Episode>;
+namespace ResC = pronk_msgs::srv::Episode_Response_Constants;
+namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
+namespace StrideC = pronk_msgs::msg::StrideResult_Constants;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* kUsage =
+    "usage: pronk-learner --out DIR [--iterations N] [options]\n"
+    "  --plan FILE             reference plan (default: wait for latched /pronk/reference)\n"
+    "  --reference TOPIC       reference topic (default /pronk/reference)\n"
+    "  --workers LIST          comma-separated episode services (default /pronk/sim/episode)\n"
+    "  --iterations N          learning iterations (default 150)\n"
+    "  --config FILE           learner YAML (default learner/config/episodic.yaml)\n"
+    "  --sim-config FILE       sim YAML for the joint PD gains (default sim/config/default.yaml)\n"
+    "  --call-timeout-s S      timeout of one episode call (default 30)\n"
+    "  --wait-s S              wait for the reference and the workers (default 60)\n";
+
+struct Args {
+  std::string plan, out, config, sim_config, reference = "/pronk/reference";
+  std::vector<std::string> workers{"/pronk/sim/episode"};
+  int iterations = 150;
+  double call_timeout_s = 30.0;
+  double wait_s = 60.0;
+};
+
+double parseDouble(const std::string& flag, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !std::isfinite(x) || x < lo || x > hi) {
+    throw UsageError(flag + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                     "], got '" + v + "'");
+  }
+  return x;
+}
+
+Args parseArgs(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string f = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(f + ": missing value");
+      return argv[++i];
+    };
+    if (f == "--plan") a.plan = value();
+    else if (f == "--reference") a.reference = value();
+    else if (f == "--out") a.out = value();
+    else if (f == "--config") a.config = value();
+    else if (f == "--sim-config") a.sim_config = value();
+    else if (f == "--iterations") a.iterations = static_cast<int>(parseDouble(f, value(), 1, 100000));
+    else if (f == "--call-timeout-s") a.call_timeout_s = parseDouble(f, value(), 0.1, 3600);
+    else if (f == "--wait-s") a.wait_s = parseDouble(f, value(), 0.1, 3600);
+    else if (f == "--workers") {
+      a.workers.clear();
+      std::stringstream ss(value());
+      std::string w;
+      while (std::getline(ss, w, ',')) {
+        if (!w.empty()) a.workers.push_back(w);
+      }
+      if (a.workers.empty()) throw UsageError("--workers: empty list");
+    } else if (f == "--help" || f == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else {
+      throw UsageError("unknown argument '" + f + "'");
+    }
+  }
+  if (a.out.empty()) throw UsageError("--out: required");
+  if (a.config.empty()) a.config = std::string(PRONK_LEARNER_SOURCE_DIR) + "/config/episodic.yaml";
+  if (a.sim_config.empty()) a.sim_config = std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml";
+  return a;
+}
+
+/// EpisodicPlant on the sim's episode service. Episode.srv defines output
+/// times "since touchdown" (the server probes the touchdown, then samples
+/// t_td + tau), the library uses times since the episode start. We request
+/// tau = t - t_td_guess, check the touchdown the server reports, and repeat the
+/// call with the reported touchdown when it differs (the server's touchdown is
+/// deterministic for the same request), so outputs are exactly at the requested
+/// episode times. The guess is shared and updated (usually one extra call in total).
+class DdsEpisodicPlant final : public EpisodicPlant {
+ public:
+  DdsEpisodicPlant(std::vector<std::shared_ptr<EpisodeClient>> clients, const sim::SimConfig& sim_cfg,
+                   double t_td_guess, std::chrono::nanoseconds timeout)
+      : clients_(std::move(clients)), mu_(clients_.size()), timeout_(timeout), td_guess_(t_td_guess) {
+    kp_ = sim_cfg.kp_default;
+    kd_ = sim_cfg.kd_default;
+    q_ref_ = sim::EpisodeRequest{}.q_ref;
+  }
+
+  PlantResult run(const EpisodeSpec& spec) override {
+    PlantResult r = callOn(0, spec);
+    std::lock_guard<std::mutex> lock(last_mu_);
+    last_profile_ = spec.profile;
+    last_result_ = r;
+    return r;
+  }
+
+  std::vector<PlantResult> runBatch(const std::vector<EpisodeSpec>& specs) override {
+    std::vector<PlantResult> out(specs.size());
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> threads;
+    for (std::size_t w = 0; w < clients_.size(); ++w) {
+      threads.emplace_back([&, w] {
+        for (std::size_t i = next++; i < specs.size(); i = next++) out[i] = callOn(w, specs[i]);
+      });
+    }
+    for (auto& t : threads) t.join();
+    return out;
+  }
+
+  int concurrency() const override { return static_cast<int>(clients_.size()); }
+
+  FeedforwardProfile lastProfile() const {
+    std::lock_guard<std::mutex> lock(last_mu_);
+    return last_profile_;
+  }
+  PlantResult lastResult() const {
+    std::lock_guard<std::mutex> lock(last_mu_);
+    return last_result_;
+  }
+  double lastTouchdown() const { return last_td_.load(); }
+  double lastTakeoff() const { return last_to_.load(); }
+  long calls() const { return calls_.load(); }
+  long retries() const { return retries_.load(); }
+
+ private:
+  static PlantResult failed(const std::string& why) {
+    PlantResult r;
+    r.ok = false;
+    r.status = why;
+    return r;
+  }
+
+  PlantResult callOn(std::size_t w, const EpisodeSpec& spec) {
+    std::lock_guard<std::mutex> worker_lock(mu_[w]);  // one outstanding call per worker
+    double td;
+    {
+      std::lock_guard<std::mutex> lock(td_mu_);
+      td = td_guess_;
+    }
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      if (rt::shutdownRequested()) return failed("interrupted");
+      EpisodeReq req;
+      req.episode_id(next_id_++);
+      for (int k = 0; k < kNumSagittalStates; ++k) req.initial_state()[k] = spec.x0[k];
+      req.feedforward(rt::toMsg(spec.profile));
+      req.feedforward().time_origin(pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START);
+      for (int i = 0; i < kNumJoints; ++i) {
+        req.kp()[i] = kp_[i];
+        req.kd()[i] = kd_[i];
+        req.q_ref()[i] = q_ref_[i];
+      }
+      req.duration_s(spec.duration_s);
+      std::vector<double> taus;
+      for (double t : spec.output_times_s) {
+        double tau = t - td;
+        while (td + tau > t) tau = std::nextafter(tau, -std::numeric_limits<double>::infinity());
+        taus.push_back(tau);
+      }
+      req.output_times_s(taus);
+      req.sample_dt_s(spec.record_trajectory ? 0.002 : 0.0);
+      req.terrain_type(pronk_msgs::srv::Episode_Request_Constants::TERRAIN_FLAT);
+      ++calls_;
+      const std::optional<EpisodeRes> res = clients_[w]->call(req, timeout_);
+      if (!res) return failed("timeout: no reply from " + names(w) + " within the call timeout");
+      if (res->episode_id() != req.episode_id()) return failed("wrong episode_id in reply from " + names(w));
+      if (res->status() == ResC::STATUS_INVALID_REQUEST) return failed("invalid_request: " + res->reason());
+      if (res->status() == ResC::STATUS_NO_TOUCHDOWN) return failed("no_touchdown: " + res->reason());
+      const double td_res = res->t_touchdown_s();
+      last_td_ = td_res;
+      last_to_ = res->t_takeoff_s();
+      const bool ok = res->status() == ResC::STATUS_OK;
+      if (td_res >= 0.0 && std::abs(td_res - td) > 1e-12) {
+        // Touchdown differs from the guess: the samples are not at the requested times.
+        {
+          std::lock_guard<std::mutex> lock(td_mu_);
+          td_guess_ = td_res;
+        }
+        td = td_res;
+        ++retries_;
+        continue;
+      }
+      PlantResult r;
+      r.ok = ok && res->outputs().size() == 6 * spec.output_times_s.size();
+      r.status = ok ? "ok" : (res->status() == ResC::STATUS_FELL ? "fell: " : "sim_failure: ") + res->reason();
+      if (ok && !r.ok) r.status = "incomplete outputs from " + names(w);
+      const auto& o = res->outputs();
+      for (std::size_t k = 0; k + 5 < o.size(); k += 6) {
+        SagittalState s{};
+        for (int j = 0; j < 6; ++j) s[j] = o[k + j];
+        for (double v : s) {
+          if (!std::isfinite(v)) {
+            r.ok = false;
+            r.status = "non-finite output from " + names(w);
+          }
+        }
+        r.outputs.push_back(s);
+      }
+      for (std::size_t i = 0; i < res->output_times_s().size() && i < spec.output_times_s.size(); ++i) {
+        if (std::abs(td_res + res->output_times_s()[i] - spec.output_times_s[i]) > 1e-9) {
+          r.ok = false;
+          r.status = "output time mismatch from " + names(w);
+        }
+      }
+      r.energy_J = res->energy_j();
+      r.cot = res->cot();
+      r.distance_m = res->distance_m();
+      r.duration_s = spec.duration_s;
+      if (!r.outputs.empty()) r.final_state = r.outputs.back();
+      const auto& st = res->sample_times_s();
+      const auto& ss = res->sample_states();
+      const auto& tq = res->sample_torques();
+      if (ss.size() == 6 * st.size() && tq.size() == 4 * st.size()) {
+        for (std::size_t i = 0; i < st.size(); ++i) {
+          r.t_s.push_back(st[i]);
+          SagittalState x{};
+          SagittalInput u{};
+          for (int j = 0; j < 6; ++j) x[j] = ss[6 * i + j];
+          for (int j = 0; j < 4; ++j) u[j] = tq[4 * i + j];
+          r.x.push_back(x);
+          r.u_Nm.push_back(u);
+        }
+        if (!r.x.empty()) r.final_state = r.x.back();
+      }
+      return r;
+    }
+    return failed("touchdown time not reproducible on " + names(w));
+  }
+
+  std::string names(std::size_t w) const { return "worker " + std::to_string(w); }
+
+  std::vector<std::shared_ptr<EpisodeClient>> clients_;
+  std::vector<std::mutex> mu_;
+  std::chrono::nanoseconds timeout_;
+  sim::JointArray kp_{}, kd_{}, q_ref_{};
+  std::mutex td_mu_;
+  double td_guess_;
+  std::atomic<std::uint64_t> next_id_{1};
+  std::atomic<long> calls_{0}, retries_{0};
+  std::atomic<double> last_td_{-1.0}, last_to_{-1.0};
+  mutable std::mutex last_mu_;
+  FeedforwardProfile last_profile_;
+  PlantResult last_result_;
+};
+
+std::vector<double> flatten(const std::vector<SagittalState>& v) {
+  std::vector<double> out;
+  for (const auto& s : v) out.insert(out.end(), s.begin(), s.end());
+  return out;
+}
+
+void writeWeights(const std::string& path, const FilcProblem& p, const Eigen::VectorXd& alpha,
+                  const std::string& note) {
+  WeightsFile w;
+  w.alpha = alpha;
+  w.variance_s2 = p.config().variance_s2;
+  w.instance_nodes = p.nodes();
+  w.t_touchdown_s = p.plan().touchdownTime();
+  w.t_takeoff_s = p.plan().takeoffTime();
+  w.add_nominal = p.config().add_nominal;
+  w.mode = "episodic";
+  w.note = note;
+  saveWeights(w, path);
+}
+
+class Learner {
+ public:
+  explicit Learner(const Args& a) : a_(a), node_("learner") {
+    status_pub_ = node_.createPublisher<pronk_msgs::msg::LearningStatus>("/pronk/learning_status",
+                                                                         rt::Qos::Default());
+    ff_pub_ = node_.createPublisher<pronk_msgs::msg::FeedforwardProfile>("/pronk/feedforward", rt::Qos::Latched());
+    stride_pub_ = node_.createPublisher<pronk_msgs::msg::StrideResult>("/pronk/stride_result", rt::Qos::Default());
+  }
+
+  void status(std::uint8_t state, std::uint32_t iteration, double mae, double best, double cot,
+              const std::vector<double>& weights, const std::string& message) {
+    pronk_msgs::msg::LearningStatus m;
+    m.stamp(rt::now());
+    m.mode("episodic");
+    m.state(state);
+    m.iteration(iteration);
+    m.max_iterations(static_cast<std::uint32_t>(a_.iterations));
+    m.mae(mae);
+    m.best_mae(best);
+    m.cot(cot);
+    m.weights(weights);
+    m.message(message);
+    status_pub_->publish(m);
+    node_.logger().info("status " + std::to_string(state) + " it " + std::to_string(iteration) + ": " + message);
+  }
+
+  void publishFeedforward(const FeedforwardProfile& p, std::uint64_t id) {
+    pronk_msgs::msg::FeedforwardProfile m = rt::toMsg(p);
+    m.stamp(rt::now());
+    m.profile_id(id);
+    m.time_origin(pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START);
+    ff_pub_->publish(m);
+  }
+
+  std::optional<Plan> reference() {
+    if (!a_.plan.empty()) return readPlanFile(a_.plan);
+    std::mutex mu;
+    std::optional<pronk_msgs::msg::Plan> got;
+    auto sub = node_.createSubscription<pronk_msgs::msg::Plan>(
+        a_.reference, rt::Qos::Latched(), [&](const pronk_msgs::msg::Plan& m) {
+          std::lock_guard<std::mutex> lock(mu);
+          got = m;
+        });
+    node_.logger().info("waiting for the reference on " + a_.reference);
+    const auto deadline = Clock::now() + std::chrono::duration<double>(a_.wait_s);
+    while (Clock::now() < deadline && !rt::shutdownRequested()) {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (got) return rt::fromMsg(*got);  // boundary check: sizes, finiteness, validate()
+      }
+      rt::waitForShutdown(50ms);
+    }
+    return std::nullopt;
+  }
+
+  int run() {
+    status(StatusC::STATE_IDLE, 0, 0, 0, 0, {}, "waiting for the reference");
+    std::optional<Plan> plan_opt;
+    try {
+      plan_opt = reference();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "pronk-learner: bad reference: %s\n", e.what());
+      status(StatusC::STATE_FAILED, 0, 0, 0, 0, {}, std::string("bad reference: ") + e.what());
+      return 2;
+    }
+    if (!plan_opt) {
+      const std::string why = rt::shutdownRequested() ? "interrupted while waiting for the reference"
+                                                      : "no reference on " + a_.reference;
+      status(rt::shutdownRequested() ? StatusC::STATE_STOPPED : StatusC::STATE_FAILED, 0, 0, 0, 0, {}, why);
+      std::fprintf(stderr, "pronk-learner: %s\n", why.c_str());
+      return rt::shutdownRequested() ? 0 : 1;
+    }
+    const Plan plan = *plan_opt;
+    FilcConfig cfg = loadFilcConfig(a_.config);
+    const FilcProblem problem(plan, cfg);  // throws std::invalid_argument if nodes do not fit
+    const sim::SimConfig sim_cfg = sim::loadSimConfig(a_.sim_config);
+
+    // Workers: keep the services that answer discovery within --wait-s.
+    std::vector<std::shared_ptr<EpisodeClient>> clients;
+    std::vector<std::string> found;
+    for (const auto& w : a_.workers) {
+      auto c = node_.createClient<pronk::srv::Episode>(w);
+      const auto deadline = Clock::now() + std::chrono::duration<double>(a_.wait_s);
+      bool ok = false;
+      while (!ok && Clock::now() < deadline && !rt::shutdownRequested()) ok = c->waitForService(200ms);
+      if (ok) {
+        clients.push_back(c);
+        found.push_back(w);
+      } else {
+        node_.logger().warn("episode service " + w + " not found; not using it");
+      }
+    }
+    if (clients.empty()) {
+      status(StatusC::STATE_FAILED, 0, 0, 0, 0, {}, "no episode service found");
+      std::fprintf(stderr, "pronk-learner: no episode service found\n");
+      return rt::shutdownRequested() ? 0 : 1;
+    }
+    std::string found_list;
+    for (const auto& f : found) found_list += (found_list.empty() ? "" : ",") + f;
+    node_.logger().info("using " + std::to_string(clients.size()) + " worker(s): " + found_list);
+
+    std::filesystem::create_directories(a_.out);
+    DdsEpisodicPlant plant(clients, sim_cfg, plan.touchdownTime(),
+                           std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::duration<double>(a_.call_timeout_s)));
+
+    const auto t0 = Clock::now();
+    status(StatusC::STATE_RUNNING, 0, 0, 0, 0, {}, "identifying H on " + std::to_string(clients.size()) + " worker(s)");
+    LiftedModel model;
+    try {
+      model = identifyLiftedModel(problem, plant);
+    } catch (const std::exception& e) {
+      const bool intr = rt::shutdownRequested();
+      status(intr ? StatusC::STATE_STOPPED : StatusC::STATE_FAILED, 0, 0, 0, 0, {},
+             std::string("H identification failed: ") + e.what());
+      std::fprintf(stderr, "pronk-learner: H identification failed: %s\n", e.what());
+      return intr ? 0 : 1;
+    }
+    model.source = "pronk-sim-node episode service (" + found_list + "), plan " + plan.case_name;
+    saveLiftedModel(model, a_.out + "/H.json");
+    const double t_ident = std::chrono::duration<double>(Clock::now() - t0).count();
+    const Eigen::MatrixXd L = learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
+                                           Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
+    const ConvergenceReport conv = convergenceReport(L, model.H, problem.wDiagonal());
+    {
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "H identified: %d episodes in %.3f s; rho(I - L H) = %.9f, cond(H) = %.3g",
+                    model.episodes, t_ident, conv.spectral_radius, conv.h_condition);
+      status(StatusC::STATE_RUNNING, 0, 0, 0, 0, {}, buf);
+    }
+
+    std::ofstream csv(a_.out + "/learning.csv");
+    csv << "iteration,mae,cot,wall_s,weighted_mae,clamped,plant_status\n";
+    csv.precision(10);
+    double best = std::numeric_limits<double>::infinity();
+    EpisodicOptions opt;
+    opt.iterations = a_.iterations;
+    opt.record_final_trajectory = false;
+    opt.on_iteration = [&](const IterationRecord& r) {
+      csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae << ','
+          << r.clamped << ',' << r.plant_status << '\n';
+      csv.flush();
+      const FeedforwardProfile prof = plant.lastProfile();
+      const PlantResult res = plant.lastResult();
+      if (r.plant_ok && std::isfinite(r.mae)) best = std::min(best, r.mae);
+      publishFeedforward(prof, static_cast<std::uint64_t>(r.iteration));
+      pronk_msgs::msg::StrideResult sr;
+      sr.stamp(rt::now());
+      sr.iteration(static_cast<std::uint32_t>(r.iteration));
+      sr.profile_id(static_cast<std::uint64_t>(r.iteration));
+      const bool timeout = r.plant_status.rfind("timeout", 0) == 0;
+      const bool fell = r.plant_status.rfind("fell", 0) == 0;
+      const bool notd = r.plant_status.rfind("no_touchdown", 0) == 0;
+      sr.status(r.plant_ok ? StrideC::STATUS_OK
+                           : timeout ? StrideC::STATUS_TIMEOUT
+                           : fell ? StrideC::STATUS_FELL
+                           : notd ? StrideC::STATUS_NO_TOUCHDOWN : StrideC::STATUS_ERROR);
+      sr.message(r.plant_ok ? "" : r.plant_status);
+      std::vector<double> times;
+      for (double t : problem.outputTimes()) times.push_back(t - plant.lastTouchdown());
+      sr.output_times_s(times);
+      sr.outputs(flatten(res.outputs));
+      sr.reference(std::vector<double>(problem.reference().data(),
+                                       problem.reference().data() + problem.reference().size()));
+      sr.t_touchdown_s(plant.lastTouchdown());
+      sr.t_takeoff_s(plant.lastTakeoff());
+      sr.cot(r.cot);
+      sr.mae(r.mae);
+      stride_pub_->publish(sr);
+      char buf[160];
+      if (r.plant_ok) {
+        std::snprintf(buf, sizeof buf, "iteration %d: mae %.4e cot %.3f wall %.2f s", r.iteration, r.mae, r.cot,
+                      r.wall_s);
+      } else {
+        std::snprintf(buf, sizeof buf, "iteration %d: episode failed: %s", r.iteration, r.plant_status.c_str());
+      }
+      status(StatusC::STATE_RUNNING, static_cast<std::uint32_t>(r.iteration), r.mae,
+             std::isfinite(best) ? best : 0.0, r.cot, prof.weights, buf);
+    };
+    const EpisodicOutcome out = runEpisodic(problem, model, plant, opt, t_ident);
+    csv.close();
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    const bool interrupted = rt::shutdownRequested();
+
+    writeWeights(a_.out + "/weights.json", problem, out.final_weights,
+                 "pronk-learner episodic (DDS), plan case '" + plan.case_name + "', status " +
+                     (interrupted ? std::string("interrupted") : toString(out.status)));
+    publishFeedforward(problem.profile(out.final_weights), static_cast<std::uint64_t>(out.history.size()));
+
+    const IterationRecord& last = out.history.back();
+    nlohmann::json s;
+    s["mode"] = "episodic";
+    s["transport"] = "dds";
+    s["workers"] = found;
+    s["plan_case"] = plan.case_name;
+    s["iterations_run"] = out.history.size();
+    s["status"] = interrupted ? std::string("interrupted") : toString(out.status);
+    s["iteration0_mae"] = out.history.front().mae;
+    s["last_iteration_mae"] = last.mae;
+    s["best_mae"] = out.best_mae;
+    s["spectral_radius"] = conv.spectral_radius;
+    s["h_condition"] = conv.h_condition;
+    s["h_identification_wall_s"] = t_ident;
+    s["total_wall_s"] = wall;
+    s["episode_calls"] = plant.calls();
+    s["touchdown_retries"] = plant.retries();
+    std::ofstream(a_.out + "/summary.json") << s.dump(1) << '\n';
+
+    std::vector<double> wv(out.final_weights.data(), out.final_weights.data() + out.final_weights.size());
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s after %zu iterations: last mae %.4e, best mae %.4e, %.2f s (%ld calls)",
+                  interrupted ? "interrupted" : toString(out.status).c_str(), out.history.size(), last.mae,
+                  out.best_mae, wall, plant.calls());
+    std::uint8_t st = StatusC::STATE_CONVERGED;
+    if (interrupted) st = StatusC::STATE_STOPPED;
+    else if (out.status == LearnStatus::kPlantFailed) st = StatusC::STATE_FAILED;
+    else if (out.status != LearnStatus::kCompleted) st = StatusC::STATE_STOPPED;
+    status(st, static_cast<std::uint32_t>(last.iteration), last.mae, out.best_mae, last.cot, wv, buf);
+    std::printf("%s\n", buf);
+    // Give reliable readers a moment to receive the final samples.
+    status_pub_->waitForSubscriptions(1, 100ms);
+    std::this_thread::sleep_for(300ms);
+    if (interrupted) return 0;
+    return out.status == LearnStatus::kCompleted ? 0 : 1;
+  }
+
+ private:
+  Args a_;
+  rt::Node node_;
+  std::shared_ptr<rt::Publisher<pronk_msgs::msg::LearningStatus>> status_pub_;
+  std::shared_ptr<rt::Publisher<pronk_msgs::msg::FeedforwardProfile>> ff_pub_;
+  std::shared_ptr<rt::Publisher<pronk_msgs::msg::StrideResult>> stride_pub_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  try {
+    a = parseArgs(argc, argv);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "pronk-learner: %s\n%s", e.what(), kUsage);
+    return 2;
+  }
+  rt::installSignalHandlers();
+  try {
+    Learner learner(a);
+    return learner.run();
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "pronk-learner: config: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "pronk-learner: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pronk-learner: error: %s\n", e.what());
+    return 1;
+  }
+}

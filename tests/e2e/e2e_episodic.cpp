@@ -1,0 +1,186 @@
+// End-to-end test of episodic learning over DDS (docs/learner.md, "DDS process").
+//
+//   e2e_episodic --bin DIR --plan FILE --out DIR [--iterations N] [--factor F] [--timeout-s S]
+//
+// Starts, as separate processes in the current (network) namespace:
+//   * the reference source: `pronk-planner --preload elastic` when DIR/pronk-planner exists
+//     (the learner then takes the latched /pronk/reference), else the learner gets --plan FILE;
+//   * two `pronk-sim-node episode` workers (/pronk/sim/episode, /pronk/sim/episode_1);
+//   * `pronk-learner --workers both --iterations N --out OUT`.
+// Subscribes to /pronk/learning_status and /pronk/feedforward and checks: one RUNNING status per
+// iteration with a finite MAE, a final CONVERGED status, last-iteration MAE < F x iteration-0 MAE,
+// the latched feedforward arrives with the learned weights, weights.json and learning.csv exist,
+// the learner exits 0 and every other process exits 0 on SIGTERM. Exit 0 = pass.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "pronk/msgs/all.hpp"
+#include "pronk/runtime/runtime.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
+
+int failures = 0;
+void check(bool ok, const std::string& what) {
+  std::printf("[%s] %s\n", ok ? "PASS" : "FAIL", what.c_str());
+  std::fflush(stdout);
+  if (!ok) ++failures;
+}
+
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    FILE* f = std::fopen(log.c_str(), "w");
+    if (f) {
+      dup2(fileno(f), 1);
+      dup2(fileno(f), 2);
+    }
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    std::perror("execv");
+    _exit(127);
+  }
+  std::printf("started %s (pid %d, log %s)\n", argv[0].c_str(), pid, log.c_str());
+  return pid;
+}
+
+/// Waits for pid up to timeout; returns the exit code, or -1 (timeout, killed), or 128 + signal.
+int waitExit(pid_t pid, std::chrono::duration<double> timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    int st = 0;
+    const pid_t r = waitpid(pid, &st, WNOHANG);
+    if (r == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    std::this_thread::sleep_for(20ms);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string bin, plan, out;
+  int iterations = 10;
+  double factor = 0.7, timeout_s = 80.0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string f = argv[i], v = argv[i + 1];
+    if (f == "--bin") bin = v;
+    else if (f == "--plan") plan = v;
+    else if (f == "--out") out = v;
+    else if (f == "--iterations") iterations = std::stoi(v);
+    else if (f == "--factor") factor = std::stod(v);
+    else if (f == "--timeout-s") timeout_s = std::stod(v);
+    else {
+      std::fprintf(stderr, "e2e_episodic: unknown argument %s\n", f.c_str());
+      return 2;
+    }
+  }
+  if (bin.empty() || plan.empty() || out.empty()) {
+    std::fprintf(stderr, "usage: e2e_episodic --bin DIR --plan FILE --out DIR [--iterations N] [--factor F]\n");
+    return 2;
+  }
+  std::filesystem::remove_all(out);
+  std::filesystem::create_directories(out);
+  const auto t0 = Clock::now();
+
+  std::mutex mu;
+  std::vector<pronk_msgs::msg::LearningStatus> statuses;
+  std::vector<pronk_msgs::msg::FeedforwardProfile> profiles;
+  pronk::rt::Node node("e2e_observer");
+  auto sub = node.createSubscription<pronk_msgs::msg::LearningStatus>(
+      "/pronk/learning_status", pronk::rt::Qos::Default(), [&](const pronk_msgs::msg::LearningStatus& m) {
+        std::lock_guard<std::mutex> lock(mu);
+        statuses.push_back(m);
+      });
+  auto ff_sub = node.createSubscription<pronk_msgs::msg::FeedforwardProfile>(
+      "/pronk/feedforward", pronk::rt::Qos::Latched(), [&](const pronk_msgs::msg::FeedforwardProfile& m) {
+        std::lock_guard<std::mutex> lock(mu);
+        profiles.push_back(m);
+      });
+
+  std::vector<pid_t> helpers;
+  const bool use_planner = std::filesystem::exists(bin + "/pronk-planner");
+  std::printf("reference source: %s\n", use_planner ? "pronk-planner --preload elastic (/pronk/reference)"
+                                                    : ("--plan " + plan).c_str());
+  if (use_planner) helpers.push_back(spawn({bin + "/pronk-planner", "--preload", "elastic"}, out + "/planner.log"));
+  helpers.push_back(spawn({bin + "/pronk-sim-node", "episode", "--service", "/pronk/sim/episode"}, out + "/sim0.log"));
+  helpers.push_back(
+      spawn({bin + "/pronk-sim-node", "episode", "--service", "/pronk/sim/episode_1"}, out + "/sim1.log"));
+  std::vector<std::string> largs{bin + "/pronk-learner", "--workers", "/pronk/sim/episode,/pronk/sim/episode_1",
+                                 "--iterations", std::to_string(iterations), "--out", out + "/learn",
+                                 "--wait-s", "60", "--call-timeout-s", "30"};
+  if (!use_planner) {
+    largs.push_back("--plan");
+    largs.push_back(plan);
+  }
+  const pid_t learner = spawn(largs, out + "/learner.log");
+  const int lrc = waitExit(learner, std::chrono::duration<double>(timeout_s));
+  check(lrc == 0, "pronk-learner exited with 0 (got " + std::to_string(lrc) + ")");
+  std::this_thread::sleep_for(300ms);  // last samples in flight
+
+  for (pid_t p : helpers) kill(p, SIGTERM);
+  for (pid_t p : helpers) {
+    const int rc = waitExit(p, 15s);
+    check(rc == 0, "helper pid " + std::to_string(p) + " exited cleanly on SIGTERM (got " + std::to_string(rc) + ")");
+  }
+
+  std::lock_guard<std::mutex> lock(mu);
+  std::map<std::uint32_t, double> mae;   // RUNNING status with an iteration result
+  const pronk_msgs::msg::LearningStatus* final_status = nullptr;
+  for (const auto& s : statuses) {
+    if (s.state() == StatusC::STATE_RUNNING && s.message().rfind("iteration ", 0) == 0) mae[s.iteration()] = s.mae();
+    if (s.state() != StatusC::STATE_RUNNING && s.state() != StatusC::STATE_IDLE) final_status = &s;
+  }
+  std::printf("received %zu learning_status messages, %zu feedforward profiles\n", statuses.size(), profiles.size());
+  check(static_cast<int>(mae.size()) == iterations,
+        "one RUNNING status per iteration (" + std::to_string(mae.size()) + " of " + std::to_string(iterations) + ")");
+  bool finite = !mae.empty();
+  for (const auto& [it, e] : mae) {
+    std::printf("  iteration %u: mae %.5f\n", it, e);
+    finite = finite && std::isfinite(e) && e > 0.0;
+  }
+  check(finite, "every iteration MAE is finite and positive");
+  check(final_status && final_status->state() == StatusC::STATE_CONVERGED,
+        "final status is CONVERGED (completed): " + (final_status ? final_status->message() : std::string("none")));
+  if (mae.count(0) && !mae.empty()) {
+    const double e0 = mae.at(0), el = mae.rbegin()->second;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "last-iteration MAE %.5f < %.2f x iteration-0 MAE %.5f (ratio %.3f)", el, factor,
+                  e0, el / e0);
+    check(el < factor * e0, buf);
+  } else {
+    check(false, "iteration-0 status received");
+  }
+  check(!profiles.empty() && final_status && profiles.back().weights() == final_status->weights() &&
+            !profiles.back().weights().empty(),
+        "latched /pronk/feedforward carries the final weights");
+  check(std::filesystem::exists(out + "/learn/weights.json"), "weights.json written");
+  {
+    std::ifstream f(out + "/learn/learning.csv");
+    int lines = 0;
+    for (std::string l; std::getline(f, l);) ++lines;
+    check(lines == iterations + 1, "learning.csv has a header and one row per iteration");
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::printf("e2e wall time %.1f s; %s\n", wall, failures == 0 ? "ALL PASSED" : "FAILED");
+  return failures == 0 ? 0 : 1;
+}
