@@ -418,6 +418,7 @@ class Learner {
     node_.logger().info("using " + std::to_string(clients.size()) + " worker(s): " + found_list);
 
     std::filesystem::create_directories(a_.out);
+    writePlanFile(plan, a_.out + "/reference_plan.json");  // the reference actually used
     DdsEpisodicPlant plant(clients, sim_cfg, plan.touchdownTime(),
                            std::chrono::duration_cast<std::chrono::nanoseconds>(
                                std::chrono::duration<double>(a_.call_timeout_s)));
@@ -446,6 +447,14 @@ class Learner {
                     model.episodes, t_ident, conv.spectral_radius, conv.h_condition);
       status(StatusC::STATE_RUNNING, 0, 0, 0, 0, {}, buf);
     }
+
+    // Open-loop baseline (plan torques, no learning), one episode; not part of the learning.
+    double ol_mae = std::nan("");
+    const PlantResult ol = runOpenLoop(problem, plant, false);
+    if (ol.outputs.size() == problem.outputTimes().size())
+      ol_mae = meanAbsoluteError(problem.reference() - problem.stack(ol.outputs));
+    status(StatusC::STATE_RUNNING, 0, std::isfinite(ol_mae) ? ol_mae : 0.0, 0, ol.cot, {},
+           "open loop (plan torques): mae " + std::to_string(ol_mae) + " (" + ol.status + ")");
 
     std::ofstream csv(a_.out + "/learning.csv");
     csv << "iteration,mae,cot,wall_s,weighted_mae,clamped,plant_status\n";
@@ -516,6 +525,9 @@ class Learner {
     s["iteration0_mae"] = out.history.front().mae;
     s["last_iteration_mae"] = last.mae;
     s["best_mae"] = out.best_mae;
+    s["open_loop_mae"] = ol_mae;
+    s["open_loop_cot"] = ol.cot;
+    s["add_nominal"] = cfg.add_nominal;
     s["spectral_radius"] = conv.spectral_radius;
     s["h_condition"] = conv.h_condition;
     s["h_identification_wall_s"] = t_ident;

@@ -26,6 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
 
@@ -78,7 +80,7 @@ int waitExit(pid_t pid, std::chrono::duration<double> timeout) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string bin, plan, out;
+  std::string bin, plan, out, config;
   int iterations = 10;
   double factor = 0.7, timeout_s = 80.0;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -86,6 +88,7 @@ int main(int argc, char** argv) {
     if (f == "--bin") bin = v;
     else if (f == "--plan") plan = v;
     else if (f == "--out") out = v;
+    else if (f == "--config") config = v;
     else if (f == "--iterations") iterations = std::stoi(v);
     else if (f == "--factor") factor = std::stod(v);
     else if (f == "--timeout-s") timeout_s = std::stod(v);
@@ -128,6 +131,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> largs{bin + "/pronk-learner", "--workers", "/pronk/sim/episode,/pronk/sim/episode_1",
                                  "--iterations", std::to_string(iterations), "--out", out + "/learn",
                                  "--wait-s", "60", "--call-timeout-s", "30"};
+  if (!config.empty()) {
+    largs.push_back("--config");
+    largs.push_back(config);
+  }
   if (!use_planner) {
     largs.push_back("--plan");
     largs.push_back(plan);
@@ -174,6 +181,49 @@ int main(int argc, char** argv) {
             !profiles.back().weights().empty(),
         "latched /pronk/feedforward carries the final weights");
   check(std::filesystem::exists(out + "/learn/weights.json"), "weights.json written");
+  // Open-loop baseline (plan torques) reported by the learner.
+  double ol_mae = std::nan("");
+  try {
+    std::ifstream sf(out + "/learn/summary.json");
+    ol_mae = nlohmann::json::parse(sf).at("open_loop_mae").get<double>();
+  } catch (const std::exception& e) {
+    std::printf("summary.json: %s\n", e.what());
+  }
+  if (!mae.empty()) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "last-iteration MAE %.5f < %.2f x open-loop MAE %.5f (ratio %.3f)",
+                  mae.rbegin()->second, factor, ol_mae, mae.rbegin()->second / ol_mae);
+    check(std::isfinite(ol_mae) && mae.rbegin()->second < factor * ol_mae, buf);
+  }
+  // The DDS plant must reproduce the in-process plant (pronk-learn) on the same reference:
+  // output times converted exactly from "since touchdown", same H, same iterations.
+  if (std::filesystem::exists(bin + "/pronk-learn") && std::filesystem::exists(out + "/learn/reference_plan.json")) {
+    std::vector<std::string> cargs{bin + "/pronk-learn", "--plan", out + "/learn/reference_plan.json",
+                                   "--iterations", std::to_string(iterations), "--out", out + "/cli",
+                                   "--no-plots", "--quiet", "--workers", "1"};
+    if (!config.empty()) {
+      cargs.push_back("--config");
+      cargs.push_back(config);
+    }
+    const int crc = waitExit(spawn(cargs, out + "/cli.log"), 60s);
+    std::ifstream f(out + "/cli/learning.csv");
+    std::string line;
+    std::getline(f, line);
+    double max_diff = -1.0;
+    int rows = 0;
+    while (std::getline(f, line)) {
+      const auto c1 = line.find(',');
+      const auto c2 = line.find(',', c1 + 1);
+      const std::uint32_t it = static_cast<std::uint32_t>(std::stoul(line.substr(0, c1)));
+      const double e = std::stod(line.substr(c1 + 1, c2 - c1 - 1));
+      if (mae.count(it)) max_diff = std::max(max_diff, std::abs(e - mae.at(it)));
+      ++rows;
+    }
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "in-process pronk-learn (rc %d, %d rows) gives the same MAE per iteration "
+                  "(max |diff| %.3g <= 1e-9)", crc, rows, max_diff);
+    check(crc == 0 && rows == iterations && max_diff >= 0.0 && max_diff <= 1e-9, buf);
+  }
   {
     std::ifstream f(out + "/learn/learning.csv");
     int lines = 0;
