@@ -10,4 +10,8 @@ if(TARGET pronk::ilc_sim)
            COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --bogus)
   add_test(NAME pronk_learner_rejects_bad_iterations
            COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --out x --iterations -1)
+  # Opens a DDS participant before reading the plan: own network namespace.
+  add_test(NAME pronk_learner_rejects_missing_plan
+           COMMAND ${PRONK_NETNS_WRAPPER} sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner>
+                   --plan /nonexistent/plan.json --out ${CMAKE_CURRENT_BINARY_DIR}/rejects_out)
 endif()

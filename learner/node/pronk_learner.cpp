@@ -99,7 +99,11 @@ Args parseArgs(int argc, char** argv) {
     else if (f == "--out") a.out = value();
     else if (f == "--config") a.config = value();
     else if (f == "--sim-config") a.sim_config = value();
-    else if (f == "--iterations") a.iterations = static_cast<int>(parseDouble(f, value(), 1, 100000));
+    else if (f == "--iterations") {
+      const double n = parseDouble(f, value(), 1, 100000);
+      if (n != std::floor(n)) throw UsageError("--iterations: expected an integer");
+      a.iterations = static_cast<int>(n);
+    }
     else if (f == "--call-timeout-s") a.call_timeout_s = parseDouble(f, value(), 0.1, 3600);
     else if (f == "--wait-s") a.wait_s = parseDouble(f, value(), 0.1, 3600);
     else if (f == "--workers") {
@@ -132,16 +136,19 @@ Args parseArgs(int argc, char** argv) {
 /// episode times. The guess is shared and updated (usually one extra call in total).
 class DdsEpisodicPlant final : public EpisodicPlant {
  public:
-  DdsEpisodicPlant(std::vector<std::shared_ptr<EpisodeClient>> clients, const sim::SimConfig& sim_cfg,
+  DdsEpisodicPlant(std::vector<std::shared_ptr<EpisodeClient>> clients, std::vector<std::string> service_names,
+                   const sim::SimConfig& sim_cfg,
                    double t_td_guess, std::chrono::nanoseconds timeout)
-      : clients_(std::move(clients)), mu_(clients_.size()), timeout_(timeout), td_guess_(t_td_guess) {
+      : clients_(std::move(clients)), service_names_(std::move(service_names)), mu_(clients_.size()), dead_(clients_.size()), timeout_(timeout),
+        td_guess_(t_td_guess) {
+    for (auto& d : dead_) d = false;
     kp_ = sim_cfg.kp_default;
     kd_ = sim_cfg.kd_default;
     q_ref_ = sim::EpisodeRequest{}.q_ref;
   }
 
   PlantResult run(const EpisodeSpec& spec) override {
-    PlantResult r = callOn(0, spec);
+    PlantResult r = runOnLive(spec);
     std::lock_guard<std::mutex> lock(last_mu_);
     last_profile_ = spec.profile;
     last_result_ = r;
@@ -149,15 +156,42 @@ class DdsEpisodicPlant final : public EpisodicPlant {
   }
 
   std::vector<PlantResult> runBatch(const std::vector<EpisodeSpec>& specs) override {
+    // One thread per live worker, each takes the next episode; an episode whose worker timed
+    // out is requeued for the remaining workers (the timed-out worker is not used again).
     std::vector<PlantResult> out(specs.size());
-    std::atomic<std::size_t> next{0};
+    std::mutex qmu;
+    std::vector<std::size_t> queue;
+    for (std::size_t i = specs.size(); i-- > 0;) queue.push_back(i);
     std::vector<std::thread> threads;
     for (std::size_t w = 0; w < clients_.size(); ++w) {
+      if (dead_[w]) continue;
       threads.emplace_back([&, w] {
-        for (std::size_t i = next++; i < specs.size(); i = next++) out[i] = callOn(w, specs[i]);
+        for (;;) {
+          std::size_t i;
+          {
+            std::lock_guard<std::mutex> lock(qmu);
+            if (queue.empty()) return;
+            i = queue.back();
+            queue.pop_back();
+          }
+          out[i] = callOn(w, specs[i]);
+          if (dead_[w]) {
+            bool others = false;
+            for (std::size_t k = 0; k < clients_.size(); ++k) others = others || !dead_[k];
+            if (others) {
+              std::lock_guard<std::mutex> lock(qmu);
+              queue.push_back(i);
+            }
+            return;
+          }
+        }
       });
     }
     for (auto& t : threads) t.join();
+    // Episodes lost to a worker that timed out after the others had finished: rerun them.
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      if (!out[i].ok && out[i].status.rfind("timeout", 0) == 0) out[i] = runOnLive(specs[i]);
+    }
     return out;
   }
 
@@ -177,6 +211,17 @@ class DdsEpisodicPlant final : public EpisodicPlant {
   long retries() const { return retries_.load(); }
 
  private:
+  /// On the first live worker; a worker that times out is dropped and the episode goes to the next.
+  PlantResult runOnLive(const EpisodeSpec& spec) {
+    PlantResult r = failed("no live episode worker (all timed out)");
+    for (std::size_t w = 0; w < clients_.size(); ++w) {
+      if (dead_[w]) continue;
+      r = callOn(w, spec);
+      if (!dead_[w]) break;
+    }
+    return r;
+  }
+
   static PlantResult failed(const std::string& why) {
     PlantResult r;
     r.ok = false;
@@ -215,7 +260,10 @@ class DdsEpisodicPlant final : public EpisodicPlant {
       req.terrain_type(pronk_msgs::srv::Episode_Request_Constants::TERRAIN_FLAT);
       ++calls_;
       const std::optional<EpisodeRes> res = clients_[w]->call(req, timeout_);
-      if (!res) return failed("timeout: no reply from " + names(w) + " within the call timeout");
+      if (!res) {
+        dead_[w] = true;
+        return failed("timeout: no reply from " + names(w) + " within the call timeout");
+      }
       if (res->episode_id() != req.episode_id()) return failed("wrong episode_id in reply from " + names(w));
       if (res->status() == ResC::STATUS_INVALID_REQUEST) return failed("invalid_request: " + res->reason());
       if (res->status() == ResC::STATUS_NO_TOUCHDOWN) return failed("no_touchdown: " + res->reason());
@@ -280,10 +328,12 @@ class DdsEpisodicPlant final : public EpisodicPlant {
     return failed("touchdown time not reproducible on " + names(w));
   }
 
-  std::string names(std::size_t w) const { return "worker " + std::to_string(w); }
+  std::string names(std::size_t w) const { return "worker " + std::to_string(w) + " (" + service_names_[w] + ")"; }
 
   std::vector<std::shared_ptr<EpisodeClient>> clients_;
+  std::vector<std::string> service_names_;
   std::vector<std::mutex> mu_;
+  std::vector<std::atomic<bool>> dead_;   // timed out once: not used again
   std::chrono::nanoseconds timeout_;
   sim::JointArray kp_{}, kd_{}, q_ref_{};
   std::mutex td_mu_;
@@ -419,7 +469,7 @@ class Learner {
 
     std::filesystem::create_directories(a_.out);
     writePlanFile(plan, a_.out + "/reference_plan.json");  // the reference actually used
-    DdsEpisodicPlant plant(clients, sim_cfg, plan.touchdownTime(),
+    DdsEpisodicPlant plant(clients, found, sim_cfg, plan.touchdownTime(),
                            std::chrono::duration_cast<std::chrono::nanoseconds>(
                                std::chrono::duration<double>(a_.call_timeout_s)));
 
@@ -514,7 +564,14 @@ class Learner {
                      (interrupted ? std::string("interrupted") : toString(out.status)));
     publishFeedforward(problem.profile(out.final_weights), static_cast<std::uint64_t>(out.history.size()));
 
-    const IterationRecord& last = out.history.back();
+    // Last iteration with a plant result (an interrupted or failed episode has no MAE).
+    IterationRecord last = out.history.back();
+    for (auto it = out.history.rbegin(); it != out.history.rend(); ++it) {
+      if (it->plant_ok) {
+        last = *it;
+        break;
+      }
+    }
     nlohmann::json s;
     s["mode"] = "episodic";
     s["transport"] = "dds";
