@@ -63,7 +63,29 @@ if os.path.exists(sweep_csv):
               f"linear fit of average speed R^2 = {fmt(r2, '.3f')} (thesis: linear). "
               "Plot: `sweep/sweep.png`."]
 
-lines += ["", "## Learner (fILC on the Simbody/CVODE E-Go, Table III)", "",
+def last_csv_row(path):
+    try:
+        rows = list(csv.DictReader(open(os.path.join(out, path))))
+        return rows[-1] if rows else None
+    except OSError:
+        return None
+
+
+dds = {c: load(f"learn_dds_{c}/summary.json") for c in ("elastic", "stiff")}
+lines += ["", "## Learner over DDS (pronk-learner + 2 pronk-sim-node workers; elastic: Gaussians replace the plan torques, stiff: on top of them)", "",
+          "| case | open-loop MAE | iteration-0 MAE | last MAE | best MAE | last CoT | iterations | status | wall [s] |",
+          "|---|---|---|---|---|---|---|---|---|"]
+for c, s in dds.items():
+    if not s:
+        lines.append(f"| {c} | n/a | | | | | | not run | |")
+        continue
+    row = last_csv_row(f"learn_dds_{c}/learning.csv") or {}
+    lines.append(f"| {c} | {fmt(s.get('open_loop_mae'))} | {fmt(s.get('iteration0_mae'))} | "
+                 f"{fmt(s.get('last_iteration_mae'))} | {fmt(s.get('best_mae'))} | "
+                 f"{fmt(float(row['cot'])) if row.get('cot') else 'n/a'} | {s.get('iterations_run')} | "
+                 f"{s.get('status')} | {fmt(s.get('total_wall_s'))} |")
+
+lines += ["", "## Learner in-process, thesis variant (learned torques on top of the plan torques; Table III)", "",
           "| quantity | stiff, no learning | elastic, no learning | elastic with fILC | stiff with fILC |",
           "|---|---|---|---|---|"]
 le, ls = learn["elastic"] or {}, learn["stiff"] or {}
