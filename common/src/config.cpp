@@ -11,7 +11,8 @@ std::string formatNumber(double v) {
   return os.str();
 }
 
-StrictMap::StrictMap(const YAML::Node& node, std::string path) : node_(node), path_(std::move(path)) {
+StrictMap::StrictMap(const YAML::Node& node, std::string path)
+    : node_(node), path_(std::move(path)) {
   if (!node_.IsDefined() || node_.IsNull()) {
     node_ = YAML::Node(YAML::NodeType::Map);
   }
@@ -99,7 +100,8 @@ std::string StrictMap::requiredString(const std::string& key) {
   return n.Scalar();
 }
 
-std::string StrictMap::requiredEnum(const std::string& key, const std::vector<std::string>& allowed) {
+std::string StrictMap::requiredEnum(const std::string& key,
+                                    const std::vector<std::string>& allowed) {
   std::string v = requiredString(key);
   if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
     std::string list;

@@ -43,7 +43,8 @@ void FeedforwardProfile::validate() const {
   auto bad = [](const std::string& field, const std::string& why) {
     throw std::invalid_argument("feedforward." + field + ": " + why);
   };
-  if (!std::isfinite(t_touchdown_s) || !std::isfinite(t_takeoff_s)) bad("t_touchdown_s", "not finite");
+  if (!std::isfinite(t_touchdown_s) || !std::isfinite(t_takeoff_s))
+    bad("t_touchdown_s", "not finite");
   if (t_takeoff_s < t_touchdown_s) bad("t_takeoff_s", "must not precede t_touchdown_s");
   if (!(variance_s2 > 0.0) || !std::isfinite(variance_s2)) bad("variance_s2", "must be > 0");
   if (means_s.size() != weights.size()) bad("weights", "length must equal means_s length");

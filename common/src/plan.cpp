@@ -46,7 +46,8 @@ void Plan::validate() const {
   const auto n1 = static_cast<std::size_t>(N + 1);
   if (t.size() != n1) throw std::invalid_argument("plan.t: expected N+1 entries");
   if (x.size() != n1) throw std::invalid_argument("plan.x: expected N+1 rows");
-  if (u.size() != static_cast<std::size_t>(N)) throw std::invalid_argument("plan.u: expected N rows");
+  if (u.size() != static_cast<std::size_t>(N))
+    throw std::invalid_argument("plan.u: expected N rows");
   if (!joint_angles.empty() && joint_angles.size() != n1) {
     throw std::invalid_argument("plan.joint_angles: expected N+1 rows");
   }
@@ -76,9 +77,10 @@ std::string planToJson(const Plan& p, int indent) {
   par["theta_virt"] = p.params.theta_virt_rad;
   par["k"] = toJson(p.params.k_Nm_per_rad);
   par["theta0"] = toJson(p.params.theta0_rad);
-  par["joint_order"] = std::vector<std::string>(sagittalInputNames().begin(), sagittalInputNames().end());
-  par["units"] = {{"m", "kg"}, {"J", "kg m^2"}, {"g", "m/s^2"}, {"lengths", "m"},
-                  {"angles", "rad"}, {"k", "N m/rad"}};
+  par["joint_order"] =
+      std::vector<std::string>(sagittalInputNames().begin(), sagittalInputNames().end());
+  par["units"] = {{"m", "kg"},      {"J", "kg m^2"},   {"g", "m/s^2"},
+                  {"lengths", "m"}, {"angles", "rad"}, {"k", "N m/rad"}};
   j["params"] = par;
   j["N"] = p.N;
   j["n_td"] = p.n_td;

@@ -25,7 +25,7 @@ TEST(RobotLayout, RestPostureFootBelowHip) {
   const double foot_z = knee_z - l * std::cos(kRestThighRad + kRestCalfRad);
   EXPECT_NEAR(foot_x, 0.0, 1e-12);
   EXPECT_NEAR(-foot_z, std::sqrt(2.0) * l, 1e-12);  // 0.301 m
-  EXPECT_LT(knee_x, 0.0);                            // knee behind the hip
+  EXPECT_LT(knee_x, 0.0);                           // knee behind the hip
 }
 
 }  // namespace

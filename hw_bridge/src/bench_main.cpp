@@ -43,9 +43,10 @@ JointCommand standCommand() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const char* usage = "usage: bench_hw_bridge [--duration-s 5] [--rate-Hz 1000] [--buses 4] [--fifo 0]";
-  auto args = cli::parse(argc, argv,
-                         {{"duration-s", "5"}, {"rate-Hz", "1000"}, {"buses", "4"}, {"fifo", "0"}}, usage);
+  const char* usage =
+      "usage: bench_hw_bridge [--duration-s 5] [--rate-Hz 1000] [--buses 4] [--fifo 0]";
+  auto args = cli::parse(
+      argc, argv, {{"duration-s", "5"}, {"rate-Hz", "1000"}, {"buses", "4"}, {"fifo", "0"}}, usage);
   const double duration_s = cli::number(args, "duration-s", 0.1, 3600);
   const double rate = cli::number(args, "rate-Hz", 500, 1000);
   const int buses = int(cli::number(args, "buses", 1, 4));
@@ -62,8 +63,8 @@ int main(int argc, char** argv) {
   VirtualCanNetwork net(nopt);
   Bridge bridge(cfg, net.createEndpoint());
   ActuatorEmulator emu(net.createEndpoint(), motorsFor(cfg));
-  std::printf("bench_hw_bridge: %d actuators on %d virtual bus(es), %.0f Hz, %.1f s; %s\n", kNumJoints,
-              buses, rate, duration_s, setupRealtime(fifo, -1, fifo > 0).c_str());
+  std::printf("bench_hw_bridge: %d actuators on %d virtual bus(es), %.0f Hz, %.1f s; %s\n",
+              kNumJoints, buses, rate, duration_s, setupRealtime(fifo, -1, fifo > 0).c_str());
   const JointCommand cmd = standCommand();
   const int64_t period = cfg.periodNs();
   const std::size_t n_ticks = std::size_t(duration_s * rate) + 10;
@@ -74,31 +75,36 @@ int main(int argc, char** argv) {
   std::atomic<bool> stop{false};
   int64_t t0 = -1;
   bridge.requestEnable();
-  runFixedRate(period, [&](int64_t now, bool) {
-    if (t0 < 0) t0 = now;
-    net.setTime(now - t0);
-    emu.step(now - t0);                        // actuators answer the previous tick's frames
-    bridge.setJointCommand(cmd, now - t0);     // fresh command every tick (learner stand-in)
-    const int64_t c0 = threadCpuNs();
-    bridge.tick(now - t0);
-    const int64_t c1 = threadCpuNs();
-    if (tick_cpu.size() < tick_cpu.capacity()) tick_cpu.push_back(c1 - c0);
-    return now - t0 < int64_t(duration_s * 1e9);
-  }, stop, &stats);
+  runFixedRate(
+      period,
+      [&](int64_t now, bool) {
+        if (t0 < 0) t0 = now;
+        net.setTime(now - t0);
+        emu.step(now - t0);                     // actuators answer the previous tick's frames
+        bridge.setJointCommand(cmd, now - t0);  // fresh command every tick (learner stand-in)
+        const int64_t c0 = threadCpuNs();
+        bridge.tick(now - t0);
+        const int64_t c1 = threadCpuNs();
+        if (tick_cpu.size() < tick_cpu.capacity()) tick_cpu.push_back(c1 - c0);
+        return now - t0 < int64_t(duration_s * 1e9);
+      },
+      stop, &stats);
   std::vector<int64_t> jitter;
   jitter.reserve(stats.period_ns.size());
   for (int64_t p : stats.period_ns) jitter.push_back(p > period ? p - period : period - p);
   const Diagnostics& d = bridge.diagnostics();
-  std::printf("mode at end: %s, faults 0x%x, replies joint0 %llu, missed %llu\n", modeName(d.mode), d.faults,
-              (unsigned long long)d.joints[0].replies, (unsigned long long)d.joints[0].missed_replies);
+  std::printf("mode at end: %s, faults 0x%x, replies joint0 %llu, missed %llu\n", modeName(d.mode),
+              d.faults, (unsigned long long)d.joints[0].replies,
+              (unsigned long long)d.joints[0].missed_replies);
   std::printf("ticks %llu, overruns (periods skipped) %llu\n", (unsigned long long)stats.ticks,
               (unsigned long long)stats.overruns);
   std::printf("period   us: p50 %.1f  p99 %.1f  max %.1f\n", percentile(stats.period_ns, 50) / 1e3,
               percentile(stats.period_ns, 99) / 1e3, percentile(stats.period_ns, 100) / 1e3);
   std::printf("|jitter| us: p50 %.1f  p99 %.1f  max %.1f\n", percentile(jitter, 50) / 1e3,
               percentile(jitter, 99) / 1e3, percentile(jitter, 100) / 1e3);
-  std::printf("wake-up late us: p50 %.1f  p99 %.1f  max %.1f\n", percentile(stats.wake_late_ns, 50) / 1e3,
-              percentile(stats.wake_late_ns, 99) / 1e3, percentile(stats.wake_late_ns, 100) / 1e3);
+  std::printf("wake-up late us: p50 %.1f  p99 %.1f  max %.1f\n",
+              percentile(stats.wake_late_ns, 50) / 1e3, percentile(stats.wake_late_ns, 99) / 1e3,
+              percentile(stats.wake_late_ns, 100) / 1e3);
   std::printf("bridge.tick CPU us: p50 %.2f  p99 %.2f  max %.2f\n", percentile(tick_cpu, 50) / 1e3,
               percentile(tick_cpu, 99) / 1e3, percentile(tick_cpu, 100) / 1e3);
   std::printf("loop body (emulator + bridge) CPU us: p50 %.2f  p99 %.2f  max %.2f\n",
@@ -106,8 +112,11 @@ int main(int argc, char** argv) {
               percentile(stats.cpu_ns, 100) / 1e3);
 
   // ---- 2. virtual-time bus-load sweep ----
-  std::printf("\nbus load, 12 motors, 1 Mbit/s, worst-case stuffing, command (8 B) + reply (8 B) per motor per tick:\n");
-  std::printf("%6s %8s %10s %12s %14s %10s\n", "buses", "rate_Hz", "load_max", "tx_enobufs", "missed/joint", "mode");
+  std::printf(
+      "\nbus load, 12 motors, 1 Mbit/s, worst-case stuffing, command (8 B) + reply (8 B) per motor "
+      "per tick:\n");
+  std::printf("%6s %8s %10s %12s %14s %10s\n", "buses", "rate_Hz", "load_max", "tx_enobufs",
+              "missed/joint", "mode");
   for (int nb : {1, 2, 4}) {
     for (double r : {500.0, 1000.0}) {
       BridgeConfig c = defaultBridgeConfig(nb);
@@ -128,17 +137,20 @@ int main(int argc, char** argv) {
         e.step(t);
         b.setJointCommand(cmd, t);
         b.tick(t);
-        if (k == int64_t(r) / 2) for (int bus = 0; bus < nb; ++bus) vn.takeBusLoad(bus);
+        if (k == int64_t(r) / 2)
+          for (int bus = 0; bus < nb; ++bus) vn.takeBusLoad(bus);
       }
       vn.setTime(int64_t(r) * p);
       for (int bus = 0; bus < nb; ++bus) load = std::max(load, vn.takeBusLoad(bus));
       uint64_t enobufs = 0, missed = 0;
       for (int bus = 0; bus < nb; ++bus) enobufs += b.diagnostics().buses[bus].tx_no_buffer;
       for (int j = 0; j < kNumJoints; ++j) missed += b.diagnostics().joints[j].missed_replies;
-      std::printf("%6d %8.0f %9.0f%% %12llu %14.1f %10s\n", nb, r, 100 * load, (unsigned long long)enobufs,
-                  double(missed) / kNumJoints, modeName(b.mode()));
+      std::printf("%6d %8.0f %9.0f%% %12llu %14.1f %10s\n", nb, r, 100 * load,
+                  (unsigned long long)enobufs, double(missed) / kNumJoints, modeName(b.mode()));
     }
   }
-  std::printf("(load counts the wire time of the frames actually sent; a saturated bus drops frames with ENOBUFS)\n");
+  std::printf(
+      "(load counts the wire time of the frames actually sent; a saturated bus drops frames with "
+      "ENOBUFS)\n");
   return 0;
 }

@@ -16,9 +16,12 @@ bool finiteAll(const std::array<double, kNumJoints>& a) {
 
 double restAngle(int j) {
   switch (j % kJointsPerLeg) {
-    case kThigh: return kRestThighRad;
-    case kCalf: return kRestCalfRad;
-    default: return kRestHipRad;
+    case kThigh:
+      return kRestThighRad;
+    case kCalf:
+      return kRestCalfRad;
+    default:
+      return kRestHipRad;
   }
 }
 
@@ -26,12 +29,18 @@ double restAngle(int j) {
 
 const char* modeName(BridgeMode m) {
   switch (m) {
-    case BridgeMode::kDisabled: return "disabled";
-    case BridgeMode::kEnabling: return "enabling";
-    case BridgeMode::kDamping: return "damping";
-    case BridgeMode::kRunning: return "running";
-    case BridgeMode::kFault: return "fault";
-    case BridgeMode::kDisabling: return "disabling";
+    case BridgeMode::kDisabled:
+      return "disabled";
+    case BridgeMode::kEnabling:
+      return "enabling";
+    case BridgeMode::kDamping:
+      return "damping";
+    case BridgeMode::kRunning:
+      return "running";
+    case BridgeMode::kFault:
+      return "fault";
+    case BridgeMode::kDisabling:
+      return "disabling";
   }
   return "?";
 }
@@ -47,7 +56,8 @@ void BridgeConfig::validate() const {
   req(ramp_s >= 0, "ramp_s must be >= 0");
   req(damping_kd_Nms_per_rad >= 0, "damping_kd_Nms_per_rad must be >= 0");
   req(disable_damping_s >= 0, "disable_damping_s must be >= 0");
-  req(disabled_poll_Hz >= 0 && disabled_poll_Hz <= rate_Hz, "disabled_poll_Hz must be in [0, rate_Hz]");
+  req(disabled_poll_Hz >= 0 && disabled_poll_Hz <= rate_Hz,
+      "disabled_poll_Hz must be in [0, rate_Hz]");
   req(enobufs_fault_ticks >= 1, "enobufs_fault_ticks must be >= 1");
   req(spring.kp_Nm_per_rad >= 0 && spring.kd_Nms_per_rad >= 0, "spring gains must be >= 0");
   for (int j = 0; j < kNumJoints; ++j) {
@@ -80,9 +90,18 @@ BridgeConfig defaultBridgeConfig(int num_buses) {
     const int kind = j % kJointsPerLeg;
     jc.model = kind == kCalf ? "Go1-calf" : "Go1-hip-thigh";
     jc.tau_max_Nm = kind == kCalf ? 35.55 : 23.7;
-    if (kind == kHip) { jc.q_min_rad = -0.863; jc.q_max_rad = 0.863; }
-    if (kind == kThigh) { jc.q_min_rad = -0.686; jc.q_max_rad = 4.501; }
-    if (kind == kCalf) { jc.q_min_rad = -2.818; jc.q_max_rad = -0.888; }
+    if (kind == kHip) {
+      jc.q_min_rad = -0.863;
+      jc.q_max_rad = 0.863;
+    }
+    if (kind == kThigh) {
+      jc.q_min_rad = -0.686;
+      jc.q_max_rad = 4.501;
+    }
+    if (kind == kCalf) {
+      jc.q_min_rad = -2.818;
+      jc.q_max_rad = -0.888;
+    }
   }
   return c;
 }
@@ -116,9 +135,9 @@ bool Bridge::setJointCommand(const JointCommand& cmd, int64_t stamp_ns) {
     const JointCalibration& c = config_.joints[j];
     const double m = config_.hard_limit_margin_rad;
     ok = cmd.q_rad[j] >= c.q_min_rad - m && cmd.q_rad[j] <= c.q_max_rad + m &&
-         std::abs(cmd.qd_rad_s[j]) <= config_.max_command_qd_rad_s &&
-         cmd.kp_Nm_per_rad[j] >= 0 && cmd.kp_Nm_per_rad[j] <= config_.max_command_kp_Nm_per_rad &&
-         cmd.kd_Nms_per_rad[j] >= 0 && cmd.kd_Nms_per_rad[j] <= config_.max_command_kd_Nms_per_rad &&
+         std::abs(cmd.qd_rad_s[j]) <= config_.max_command_qd_rad_s && cmd.kp_Nm_per_rad[j] >= 0 &&
+         cmd.kp_Nm_per_rad[j] <= config_.max_command_kp_Nm_per_rad && cmd.kd_Nms_per_rad[j] >= 0 &&
+         cmd.kd_Nms_per_rad[j] <= config_.max_command_kd_Nms_per_rad &&
          std::abs(cmd.tau_Nm[j]) <= c.tau_max_Nm;
   }
   if (!ok) {
@@ -238,8 +257,8 @@ void Bridge::checkFaults(int64_t now) {
   for (int j = 0; j < kNumJoints; ++j) {
     const JointDiagnostics& d = diag_.joints[j];
     const JointCalibration& c = config_.joints[j];
-    if (d.error_code != 0) latch(d.error_code == 1 ? kFaultOverTemperature | kFaultMotorError
-                                                   : kFaultMotorError, j);
+    if (d.error_code != 0)
+      latch(d.error_code == 1 ? kFaultOverTemperature | kFaultMotorError : kFaultMotorError, j);
     if (d.temperature_C > config_.max_temperature_C) latch(kFaultOverTemperature, j);
     if (transport_->counters(c.bus).bus_off) latch(kFaultBusOff, j);
     if (tx_fail_streak_[j] >= config_.enobufs_fault_ticks) latch(kFaultTxQueue, j);
@@ -345,7 +364,7 @@ void Bridge::runStateMachine(int64_t now) {
         diag_.fault_joints = 0;
         tx_fail_streak_.fill(0);
         for (auto& d : diag_.joints) d.last_reply_ns = -1;
-        sendZero();                               // "initial kick": zero first
+        sendZero();  // "initial kick": zero first
         sendSpecial(can::Special::kEnterMotorMode);
         enter(BridgeMode::kEnabling);
       }
@@ -360,7 +379,8 @@ void Bridge::runStateMachine(int64_t now) {
         return;
       }
       bool all = true;
-      for (int j = 0; j < kNumJoints; ++j) all = all && diag_.joints[j].last_reply_ns >= mode_since_ns_;
+      for (int j = 0; j < kNumJoints; ++j)
+        all = all && diag_.joints[j].last_reply_ns >= mode_since_ns_;
       if (all) {
         hold_q_ = states_.q_rad;
         enter(BridgeMode::kDamping);
@@ -441,8 +461,8 @@ void Bridge::sendCommands(int64_t now) {
       ff_on = true;
     }
   }
-  const bool cmd_fresh = active_.has_command &&
-                         now - active_.command_stamp_ns <= int64_t(config_.watchdog_timeout_s * 1e9);
+  const bool cmd_fresh = active_.has_command && now - active_.command_stamp_ns <=
+                                                    int64_t(config_.watchdog_timeout_s * 1e9);
   double ramp = 1.0;
   if (mode_ == BridgeMode::kRunning && config_.ramp_s > 0 && running_since_ns_ >= 0) {
     ramp = std::min(1.0, double(now - running_since_ns_) * 1e-9 / config_.ramp_s);

@@ -40,7 +40,8 @@ HardwareSetup hardwareSetupFromYaml(const YAML::Node& root_in, const std::string
     s.interfaces.push_back(buses.requiredString(key));
   }
   buses.finish();
-  if (s.interfaces.empty()) throw ConfigError(top.keyPath("buses") + ": needs bus0 (bus0..bus3 in order)");
+  if (s.interfaces.empty())
+    throw ConfigError(top.keyPath("buses") + ": needs bus0 (bus0..bus3 in order)");
 
   Section loop_s = section(top, root, "loop");
   StrictMap& loop = loop_s.map;
@@ -121,7 +122,8 @@ HardwareSetup hardwareSetupFromYaml(const YAML::Node& root_in, const std::string
     jc.model = jm.requiredString("model");
     bool known = false;
     for (const auto& m : c.models) known = known || m.name == jc.model;
-    if (!known) throw ConfigError(jm.keyPath("model") + ": unknown actuator model '" + jc.model + "'");
+    if (!known)
+      throw ConfigError(jm.keyPath("model") + ": unknown actuator model '" + jc.model + "'");
     jc.zero_offset_rad = jm.requiredDouble("zero_offset_rad", {-100.0, 100.0});
     jc.direction = jm.requiredDouble("direction", {-1.0, 1.0});
     if (jc.direction != 1.0 && jc.direction != -1.0) {
@@ -130,7 +132,8 @@ HardwareSetup hardwareSetupFromYaml(const YAML::Node& root_in, const std::string
     jc.gear_ratio = jm.requiredDouble("gear_ratio", {0.01, 100.0});
     jc.q_min_rad = jm.requiredDouble("q_min_rad", {-10.0, 10.0});
     jc.q_max_rad = jm.requiredDouble("q_max_rad", {-10.0, 10.0});
-    if (jc.q_min_rad >= jc.q_max_rad) throw ConfigError(jm.keyPath("q_max_rad") + ": must be > q_min_rad");
+    if (jc.q_min_rad >= jc.q_max_rad)
+      throw ConfigError(jm.keyPath("q_max_rad") + ": must be > q_min_rad");
     jc.tau_max_Nm = jm.requiredDouble("tau_max_Nm", Range::Positive());
     jm.finish();
     for (int k = 0; k < j; ++k) {

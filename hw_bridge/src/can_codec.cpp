@@ -161,9 +161,9 @@ int packReply(const MitReply& r, const ActuatorModel& m, int dlc, uint8_t out[8]
                                   kPositionBits, Rounding::kTruncate);
   const uint32_t vi = floatToUint(clip(r.v_rad_s, -m.v_max_rad_s, m.v_max_rad_s), -m.v_max_rad_s,
                                   m.v_max_rad_s, kVelocityBits, Rounding::kTruncate);
-  const uint32_t ii = floatToUint(clip(r.t_Nm, -m.reply_t_max_Nm, m.reply_t_max_Nm),
-                                  -m.reply_t_max_Nm, m.reply_t_max_Nm, kTorqueBits,
-                                  Rounding::kTruncate);
+  const uint32_t ii =
+      floatToUint(clip(r.t_Nm, -m.reply_t_max_Nm, m.reply_t_max_Nm), -m.reply_t_max_Nm,
+                  m.reply_t_max_Nm, kTorqueBits, Rounding::kTruncate);
   out[0] = r.motor_id;
   out[1] = uint8_t(pi >> 8);
   out[2] = uint8_t(pi & 0xFF);
@@ -204,14 +204,22 @@ void zeroCommandFrame(const ActuatorModel& model, uint8_t out[8]) {
 
 const char* errorCodeName(uint8_t code) {
   switch (code) {
-    case 0: return "none";
-    case 1: return "over_temperature";
-    case 2: return "over_current";
-    case 3: return "over_voltage";
-    case 4: return "under_voltage";
-    case 5: return "encoder_fault";
-    case 6: return "phase_current_unbalance";
-    default: return "unknown";
+    case 0:
+      return "none";
+    case 1:
+      return "over_temperature";
+    case 2:
+      return "over_current";
+    case 3:
+      return "over_voltage";
+    case 4:
+      return "under_voltage";
+    case 5:
+      return "encoder_fault";
+    case 6:
+      return "phase_current_unbalance";
+    default:
+      return "unknown";
   }
 }
 

@@ -35,8 +35,8 @@ inline double number(const std::map<std::string, std::string>& args, const std::
   const std::string& s = args.at(key);
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi) {
-    std::fprintf(stderr, "error: --%s must be a number in [%g, %g], got '%s'\n", key.c_str(), lo, hi,
-                 s.c_str());
+    std::fprintf(stderr, "error: --%s must be a number in [%g, %g], got '%s'\n", key.c_str(), lo,
+                 hi, s.c_str());
     std::exit(2);
   }
   return v;

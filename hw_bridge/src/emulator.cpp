@@ -83,10 +83,10 @@ void ActuatorEmulator::integrate(int i, double dt) {
           t_ff_filt_[i];
     tau = std::clamp(tau, -P.model.t_max_Nm, P.model.t_max_Nm);
   }
-  const double acc = (tau - P.damping_Nms_per_rad * S.v_rad_s -
-                      P.spring_Nm_per_rad * (p_true_[i] - P.spring_rest_rad) + P.load_torque_Nm +
-                      external_[i]) /
-                     P.inertia_kgm2;
+  const double acc =
+      (tau - P.damping_Nms_per_rad * S.v_rad_s -
+       P.spring_Nm_per_rad * (p_true_[i] - P.spring_rest_rad) + P.load_torque_Nm + external_[i]) /
+      P.inertia_kgm2;
   S.v_rad_s += acc * dt;
   p_true_[i] += S.v_rad_s * dt;
   S.p_rad = p_true_[i] - zero_offset_[i];
@@ -159,7 +159,8 @@ void ActuatorEmulator::step(int64_t now_ns) {
     for (int i = 0; i < numMotors(); ++i) {
       EmulatedMotorState& S = states_[i];
       const double to = params_[i].timeout_s;
-      if (S.motor_mode && !S.timed_out && to > 0 && time_ns_ - S.last_command_ns > int64_t(to * 1e9)) {
+      if (S.motor_mode && !S.timed_out && to > 0 &&
+          time_ns_ - S.last_command_ns > int64_t(to * 1e9)) {
         S.timed_out = true;
         S.command = can::MitCommand{};  // zero_commands(): limp
       }
@@ -189,8 +190,10 @@ void ActuatorEmulator::step(int64_t now_ns) {
       const TxStatus st = transport_->send(pr.bus, pr.frame);
       const int i = find(pr.bus, pr.frame.data[0]);
       if (i >= 0) {
-        if (st == TxStatus::kOk) ++states_[i].replies;
-        else ++states_[i].dropped;
+        if (st == TxStatus::kOk)
+          ++states_[i].replies;
+        else
+          ++states_[i].dropped;
       }
     } else {
       pending_.push(pr);

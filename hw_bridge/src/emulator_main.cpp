@@ -16,10 +16,13 @@ using namespace pronk::hw;
 
 int main(int argc, char** argv) {
   const char* usage =
-      "usage: pronk-can-emulator --config CALIB.yaml [--duration-s S] [--reply-dlc 6|7|8] [--substep-us 25]\n"
+      "usage: pronk-can-emulator --config CALIB.yaml [--duration-s S] [--reply-dlc 6|7|8] "
+      "[--substep-us 25]\n"
       "  Emulates every actuator of the calibration file on its SocketCAN bus until\n"
       "  SIGINT/SIGTERM or the duration elapses (0 = forever), then prints EMU_SUMMARY.";
-  auto args = cli::parse(argc, argv, {{"config", ""}, {"duration-s", "0"}, {"reply-dlc", "8"}, {"substep-us", "25"}}, usage);
+  auto args = cli::parse(
+      argc, argv, {{"config", ""}, {"duration-s", "0"}, {"reply-dlc", "8"}, {"substep-us", "25"}},
+      usage);
   if (args["config"].empty()) {
     std::fprintf(stderr, "error: --config is required\n%s\n", usage);
     return 2;
@@ -45,8 +48,9 @@ int main(int argc, char** argv) {
     for (const auto& m : setup.bridge.models) {
       if (m.name == c.model) p.model = m;
     }
-    const double q_rest = j % kJointsPerLeg == kThigh ? kRestThighRad
-                          : j % kJointsPerLeg == kCalf ? kRestCalfRad : 0.0;
+    const double q_rest = j % kJointsPerLeg == kThigh  ? kRestThighRad
+                          : j % kJointsPerLeg == kCalf ? kRestCalfRad
+                                                       : 0.0;
     p.initial_p_rad = c.zero_offset_rad + c.direction * c.gear_ratio * q_rest;
     p.reply_dlc = dlc;
     motors.push_back(p);
@@ -80,19 +84,22 @@ int main(int argc, char** argv) {
       replies += s.replies;
       in_mode += s.motor_mode ? 1 : 0;
       bool all_enter_exit = s.enters > 0 && s.exits > 0;
-      if (!all_enter_exit) std::printf("EMU motor bus=%d id=%d enters=%llu exits=%llu\n",
-                                       emu.params(i).bus, emu.params(i).motor_id,
-                                       (unsigned long long)s.enters, (unsigned long long)s.exits);
+      if (!all_enter_exit)
+        std::printf("EMU motor bus=%d id=%d enters=%llu exits=%llu\n", emu.params(i).bus,
+                    emu.params(i).motor_id, (unsigned long long)s.enters,
+                    (unsigned long long)s.exits);
     }
     int motors_cycled = 0;
     for (int i = 0; i < emu.numMotors(); ++i) {
-      if (emu.state(i).enters > 0 && emu.state(i).exits > 0 && emu.state(i).commands > 0) ++motors_cycled;
+      if (emu.state(i).enters > 0 && emu.state(i).exits > 0 && emu.state(i).commands > 0)
+        ++motors_cycled;
     }
-    std::printf("EMU_SUMMARY motors=%d enters=%llu exits=%llu commands=%llu replies=%llu in_motor_mode=%d "
-                "cycled=%d all_disabled=%d\n",
-                emu.numMotors(), (unsigned long long)enters, (unsigned long long)exits,
-                (unsigned long long)commands, (unsigned long long)replies, in_mode, motors_cycled,
-                (in_mode == 0 && motors_cycled == emu.numMotors()) ? 1 : 0);
+    std::printf(
+        "EMU_SUMMARY motors=%d enters=%llu exits=%llu commands=%llu replies=%llu in_motor_mode=%d "
+        "cycled=%d all_disabled=%d\n",
+        emu.numMotors(), (unsigned long long)enters, (unsigned long long)exits,
+        (unsigned long long)commands, (unsigned long long)replies, in_mode, motors_cycled,
+        (in_mode == 0 && motors_cycled == emu.numMotors()) ? 1 : 0);
     std::fflush(stdout);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

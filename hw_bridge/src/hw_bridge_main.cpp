@@ -9,17 +9,23 @@
 
 int main(int argc, char** argv) {
   const char* usage =
-      "usage: pronk-hw-bridge --config CALIB.yaml [--backend socketcan|virtual|sim] [--sim-config SIM.yaml]\n"
+      "usage: pronk-hw-bridge --config CALIB.yaml [--backend socketcan|virtual|sim] [--sim-config "
+      "SIM.yaml]\n"
       "         [--base-state-input TOPIC] [--autostart none|configure|activate] [--fifo PRIO]\n"
       "         [--cpu N] [--joint-state-decimation N] [--diagnostics-rate-Hz R]\n"
       "  --autostart configure (default): buses up, states published, zero torque; the operator\n"
       "  activates through hw_bridge/change_state. activate: also enables the motors.\n"
       "  SIGINT/SIGTERM: orderly disable (damping, zero command, exit motor mode), then exit.";
   auto args = pronk::hw::cli::parse(argc, argv,
-                                    {{"config", ""}, {"backend", "socketcan"}, {"sim-config", ""},
+                                    {{"config", ""},
+                                     {"backend", "socketcan"},
+                                     {"sim-config", ""},
                                      {"base-state-input", "/pronk/estimator/base_state"},
-                                     {"autostart", "configure"}, {"fifo", "0"}, {"cpu", "-1"},
-                                     {"joint-state-decimation", "1"}, {"diagnostics-rate-Hz", "10"}},
+                                     {"autostart", "configure"},
+                                     {"fifo", "0"},
+                                     {"cpu", "-1"},
+                                     {"joint-state-decimation", "1"},
+                                     {"diagnostics-rate-Hz", "10"}},
                                     usage);
   if (args["config"].empty()) {
     std::fprintf(stderr, "error: --config is required\n%s\n", usage);

@@ -20,11 +20,11 @@ namespace pronk::hw {
 #ifdef PRONK_HW_HAVE_SIM
 struct SimBackend {
   sim::SimConfig config;
-  std::atomic<int> ready{0};     // 1 plant built in the loop thread, -1 failed
+  std::atomic<int> ready{0};  // 1 plant built in the loop thread, -1 failed
   std::string error;
   std::unique_ptr<sim::Simulator> plant;  // built and used only by the loop thread
   std::unique_ptr<SimPlantLink> link;
-  std::mutex mu;                 // guards `state` (loop thread writes, publisher reads)
+  std::mutex mu;  // guards `state` (loop thread writes, publisher reads)
   sim::JointStateOut state;
   std::atomic<uint64_t> falls{0};
 };
@@ -66,7 +66,8 @@ pronk_msgs::msg::KeyValue kv(const std::string& k, const std::string& v) {
 
 HwBridgeNode::HwBridgeNode(const HwBridgeNodeOptions& options, const std::string& name)
     : rt::LifecycleNode(name), options_(options), topics_(std::make_unique<Topics>()) {
-  if (options_.backend != "socketcan" && options_.backend != "virtual" && options_.backend != "sim") {
+  if (options_.backend != "socketcan" && options_.backend != "virtual" &&
+      options_.backend != "sim") {
     throw std::invalid_argument("hw_bridge: backend must be 'socketcan', 'virtual' or 'sim'");
   }
 #ifndef PRONK_HW_HAVE_SIM
@@ -74,8 +75,10 @@ HwBridgeNode::HwBridgeNode(const HwBridgeNodeOptions& options, const std::string
     throw std::invalid_argument("hw_bridge: built without pronk::sim, backend 'sim' unavailable");
   }
 #endif
-  if (options_.joint_state_decimation < 1) throw std::invalid_argument("hw_bridge: joint_state_decimation < 1");
-  if (!(options_.diagnostics_rate_Hz > 0)) throw std::invalid_argument("hw_bridge: diagnostics_rate_Hz <= 0");
+  if (options_.joint_state_decimation < 1)
+    throw std::invalid_argument("hw_bridge: joint_state_decimation < 1");
+  if (!(options_.diagnostics_rate_Hz > 0))
+    throw std::invalid_argument("hw_bridge: diagnostics_rate_Hz <= 0");
 }
 
 HwBridgeNode::~HwBridgeNode() {
@@ -107,9 +110,11 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
 #ifdef PRONK_HW_HAVE_SIM
       if (options_.backend == "sim") {
         sim_ = std::make_unique<SimBackend>();
-        sim_->config = options_.sim_config.empty() ? sim::SimConfig{} : sim::loadSimConfig(options_.sim_config);
+        sim_->config = options_.sim_config.empty() ? sim::SimConfig{}
+                                                   : sim::loadSimConfig(options_.sim_config);
         sim::validateSimConfig(sim_->config);
-        emulator_ = std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), plantMotors(setup_.bridge));
+        emulator_ =
+            std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), plantMotors(setup_.bridge));
       }
 #endif
       for (int j = 0; !sim_ && j < kNumJoints; ++j) {
@@ -125,7 +130,8 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
         p.initial_p_rad = c.zero_offset_rad + c.direction * c.gear_ratio * rest;
         motors.push_back(p);
       }
-      if (!sim_) emulator_ = std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), motors, 100000);
+      if (!sim_)
+        emulator_ = std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), motors, 100000);
     }
     bridge_ = std::make_unique<Bridge>(setup_.bridge, transport);
   } catch (const std::exception& e) {
@@ -141,15 +147,19 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
   t.joint_states = createPublisher<JointState>("/pronk/joint_states", rt::Qos::SensorData());
   t.diagnostics = createPublisher<MsgDiagnostics>("/pronk/diagnostics", rt::Qos::Default());
   t.base_state = createPublisher<BaseState>("/pronk/base_state", rt::Qos::SensorData());
-  t.joint_command = createSubscription<MsgJointCommand>(
-      "/pronk/joint_command", rt::Qos::Default(), [this](const MsgJointCommand& m) { onJointCommand(m); });
-  t.feedforward = createSubscription<MsgFeedforward>(
-      "/pronk/feedforward", rt::Qos::Latched(), [this](const MsgFeedforward& m) { onFeedforward(m); });
+  t.joint_command =
+      createSubscription<MsgJointCommand>("/pronk/joint_command", rt::Qos::Default(),
+                                          [this](const MsgJointCommand& m) { onJointCommand(m); });
+  t.feedforward =
+      createSubscription<MsgFeedforward>("/pronk/feedforward", rt::Qos::Latched(),
+                                         [this](const MsgFeedforward& m) { onFeedforward(m); });
   t.estop = createSubscription<EStop>("/pronk/estop", rt::Qos::Latched(),
                                       [this](const EStop& m) { bridge_->setEstop(m.engaged()); });
-  if (!options_.base_state_input.empty() && !sim_) {  // the sim backend publishes its own base state
-    t.base_state_in = createSubscription<BaseState>(options_.base_state_input, rt::Qos::SensorData(),
-                                                    [this](const BaseState& m) { onBaseState(m); });
+  if (!options_.base_state_input.empty() &&
+      !sim_) {  // the sim backend publishes its own base state
+    t.base_state_in =
+        createSubscription<BaseState>(options_.base_state_input, rt::Qos::SensorData(),
+                                      [this](const BaseState& m) { onBaseState(m); });
   }
   stop_ = false;
   t0_ns_ = monotonicNs();
@@ -192,8 +202,8 @@ rt::CallbackReturn HwBridgeNode::onActivate() {
   if (!waitForMode(BridgeMode::kDamping, setup_.bridge.enable_timeout_s + 0.5)) {
     pronk::hw::Diagnostics d;
     bridge_->snapshot(nullptr, &d);
-    logger().error(std::string("activate: enabling failed, mode ") + modeName(d.mode) + ", faults 0x" +
-                   std::to_string(d.faults));
+    logger().error(std::string("activate: enabling failed, mode ") + modeName(d.mode) +
+                   ", faults 0x" + std::to_string(d.faults));
     bridge_->requestDisable();
     waitForMode(BridgeMode::kDisabled, setup_.bridge.disable_damping_s + 1.0);
     return rt::CallbackReturn::kFailure;
@@ -234,8 +244,10 @@ rt::CallbackReturn HwBridgeNode::onShutdown() {
   if (bridge_) {
     bridge_->requestDisable();
     const bool ok = waitForMode(BridgeMode::kDisabled, setup_.bridge.disable_damping_s + 1.0);
-    if (ok) logger().info("shutdown: motors disabled");
-    else logger().error("shutdown: disable did not complete");
+    if (ok)
+      logger().info("shutdown: motors disabled");
+    else
+      logger().error("shutdown: disable did not complete");
   }
   return onCleanup();
 }
@@ -285,16 +297,19 @@ void HwBridgeNode::onFeedforward(const MsgFeedforward& m) {
     logger().warn("feedforward rejected: nominal_torque length not a multiple of 4");
     return;
   }
-  for (std::size_t k = 0; k + 3 < nom.size(); k += 4) p->nominal_Nm.push_back({nom[k], nom[k + 1], nom[k + 2], nom[k + 3]});
+  for (std::size_t k = 0; k + 3 < nom.size(); k += 4)
+    p->nominal_Nm.push_back({nom[k], nom[k + 1], nom[k + 2], nom[k + 3]});
   const uint8_t origin = m.time_origin();
-  if (origin == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_STAMP || origin == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START) {
+  if (origin == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_STAMP ||
+      origin == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START) {
     // The hardware has no episode service: episode start = the message stamp.
     if (!bridge_->setFeedforward(*p, bridgeTime(rt::toNs(m.stamp())))) {
       logger().warn("feedforward " + std::to_string(m.profile_id()) + " rejected");
     }
     return;
   }
-  if (origin != pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN && origin != pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_APEX) {
+  if (origin != pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN &&
+      origin != pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_APEX) {
     logger().warn("feedforward rejected: unknown time_origin " + std::to_string(origin));
     return;
   }
@@ -318,8 +333,11 @@ void HwBridgeNode::onBaseState(const BaseState& m) {
   if (pending_ff_ && have_prev_base_) {
     const bool touchdown = contact && !prev_contact_;
     const bool apex = !contact && prev_zd_ > 0.0 && zd <= 0.0;
-    if ((pending_origin_ == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN && touchdown) ||
-        (pending_origin_ == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_APEX && apex)) {
+    if ((pending_origin_ ==
+             pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN &&
+         touchdown) ||
+        (pending_origin_ == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_APEX &&
+         apex)) {
       if (!bridge_->setFeedforward(*pending_ff_, bridgeTime(rt::toNs(m.stamp())))) {
         logger().warn("feedforward rejected at its time origin");
       }
@@ -339,7 +357,8 @@ void HwBridgeNode::loopThread() {
     try {
       sim_->plant = std::make_unique<sim::Simulator>(sim_->config);
       sim_->plant->reset({0.0, 0.33, 0.0, 0.0, 0.0, 0.0});  // standing, joints at rest
-      sim_->link = std::make_unique<SimPlantLink>(emulator_.get(), setup_.bridge, sim_->plant.get());
+      sim_->link =
+          std::make_unique<SimPlantLink>(emulator_.get(), setup_.bridge, sim_->plant.get());
       sim_->state = sim_->plant->currentState();
       sim_->ready = 1;
     } catch (const std::exception& e) {
@@ -350,29 +369,32 @@ void HwBridgeNode::loopThread() {
   }
 #endif
   LoopStats stats;  // no recording (capacity 0)
-  runFixedRate(setup_.bridge.periodNs(), [this](int64_t now, bool) {
-    const int64_t c0 = threadCpuNs();
-    if (vnet_) {
-      vnet_->setTime(now - t0_ns_);
-      emulator_->step(now - t0_ns_);
+  runFixedRate(
+      setup_.bridge.periodNs(),
+      [this](int64_t now, bool) {
+        const int64_t c0 = threadCpuNs();
+        if (vnet_) {
+          vnet_->setTime(now - t0_ns_);
+          emulator_->step(now - t0_ns_);
 #ifdef PRONK_HW_HAVE_SIM
-      if (sim_) {
-        if (!sim_->link->advance(double(setup_.bridge.periodNs()) * 1e-9)) {
-          ++sim_->falls;  // fall or integrator failure: stand the robot up again
-          sim_->plant->reset({0.0, 0.33, 0.0, 0.0, 0.0, 0.0});
-          sim_->link->syncFromPlant();
-        }
-        std::unique_lock<std::mutex> lk(sim_->mu, std::try_to_lock);
-        if (lk.owns_lock()) sim_->state = sim_->plant->currentState();
-      }
+          if (sim_) {
+            if (!sim_->link->advance(double(setup_.bridge.periodNs()) * 1e-9)) {
+              ++sim_->falls;  // fall or integrator failure: stand the robot up again
+              sim_->plant->reset({0.0, 0.33, 0.0, 0.0, 0.0, 0.0});
+              sim_->link->syncFromPlant();
+            }
+            std::unique_lock<std::mutex> lk(sim_->mu, std::try_to_lock);
+            if (lk.owns_lock()) sim_->state = sim_->plant->currentState();
+          }
 #endif
-      bridge_->tick(now - t0_ns_);
-    } else {
-      bridge_->tick(now);
-    }
-    bridge_->setLastTickCpu(threadCpuNs() - c0);
-    return !stop_.load();
-  }, stop_, &stats);
+          bridge_->tick(now - t0_ns_);
+        } else {
+          bridge_->tick(now);
+        }
+        bridge_->setLastTickCpu(threadCpuNs() - c0);
+        return !stop_.load();
+      },
+      stop_, &stats);
 #ifdef PRONK_HW_HAVE_SIM
   if (sim_) {
     sim_->link.reset();
@@ -391,7 +413,8 @@ void HwBridgeNode::publisherThread() {
   uint64_t seq = 0, diag_seq = 0;
   while (!stop_.load()) {
     next += period;
-    std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<int64_t>(0, next - monotonicNs())));
+    std::this_thread::sleep_for(
+        std::chrono::nanoseconds(std::max<int64_t>(0, next - monotonicNs())));
     bridge_->snapshot(&s, &d);
     if (d.mode == BridgeMode::kDisabled && !s.valid[0]) {
       // nothing measured yet
@@ -406,13 +429,17 @@ void HwBridgeNode::publisherThread() {
         js.temperature()[j] = float(s.temperature_C[j]);
         uint32_t st = 0;
         const uint8_t ec = d.joints[j].error_code;
-        if (ec == 1 || d.joints[j].temperature_C > setup_.bridge.max_temperature_C) st |= pronk_msgs::msg::JointState_Constants::STATUS_OVER_TEMPERATURE;
+        if (ec == 1 || d.joints[j].temperature_C > setup_.bridge.max_temperature_C)
+          st |= pronk_msgs::msg::JointState_Constants::STATUS_OVER_TEMPERATURE;
         if (ec == 2) st |= pronk_msgs::msg::JointState_Constants::STATUS_OVER_CURRENT;
         if (ec == 5) st |= pronk_msgs::msg::JointState_Constants::STATUS_ENCODER_FAULT;
-        if ((d.faults & kFaultReplyTimeout) && (d.fault_joints & (1u << j))) st |= pronk_msgs::msg::JointState_Constants::STATUS_COMM_TIMEOUT;
+        if ((d.faults & kFaultReplyTimeout) && (d.fault_joints & (1u << j)))
+          st |= pronk_msgs::msg::JointState_Constants::STATUS_COMM_TIMEOUT;
         const JointCalibration& c = setup_.bridge.joints[j];
-        if (s.q_rad[j] < c.q_min_rad || s.q_rad[j] > c.q_max_rad) st |= pronk_msgs::msg::JointState_Constants::STATUS_POSITION_LIMIT;
-        if (d.mode == BridgeMode::kDisabled || d.mode == BridgeMode::kEnabling) st |= pronk_msgs::msg::JointState_Constants::STATUS_DISABLED;
+        if (s.q_rad[j] < c.q_min_rad || s.q_rad[j] > c.q_max_rad)
+          st |= pronk_msgs::msg::JointState_Constants::STATUS_POSITION_LIMIT;
+        if (d.mode == BridgeMode::kDisabled || d.mode == BridgeMode::kEnabling)
+          st |= pronk_msgs::msg::JointState_Constants::STATUS_DISABLED;
         js.status()[j] = st;
       }
       topics_->joint_states->publish(js);
@@ -424,16 +451,18 @@ void HwBridgeNode::publisherThread() {
         std::lock_guard<std::mutex> lk(sim_->mu);
         const sim::JointStateOut& p = sim_->state;
         bs.position({p.base_pose[0], p.base_pose[1], p.base_pose[2]});
-        bs.orientation({p.base_pose[4], p.base_pose[5], p.base_pose[6], p.base_pose[3]});  // x y z w
+        bs.orientation(
+            {p.base_pose[4], p.base_pose[5], p.base_pose[6], p.base_pose[3]});  // x y z w
         bs.linear_velocity({p.base_twist[0], p.base_twist[1], p.base_twist[2]});
         // BaseState wants the trunk-frame angular velocity: w_trunk = R^T w_world.
         const double w = p.base_pose[3], x = p.base_pose[4], y = p.base_pose[5], z = p.base_pose[6];
-        const double R[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
-                                {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
-                                {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+        const double R[3][3] = {
+            {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+            {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+            {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
         for (int r = 0; r < 3; ++r) {
-          bs.angular_velocity()[r] = R[0][r] * p.base_twist[3] + R[1][r] * p.base_twist[4] +
-                                     R[2][r] * p.base_twist[5];
+          bs.angular_velocity()[r] =
+              R[0][r] * p.base_twist[3] + R[1][r] * p.base_twist[4] + R[2][r] * p.base_twist[5];
         }
         for (int k = 0; k < kNumLegs; ++k) bs.foot_contact()[k] = p.contact[k];
         for (int k = 0; k < 6; ++k) bs.sagittal_state()[k] = p.sagittal[k];
@@ -450,8 +479,9 @@ void HwBridgeNode::publisherThread() {
       msg.component_name("hw_bridge");
       const bool fault = d.mode == BridgeMode::kFault;
       msg.level(fault ? pronk_msgs::msg::Diagnostics_Constants::LEVEL_ERROR
-                      : (d.watchdog_tripped || d.mode == BridgeMode::kDisabled) ? pronk_msgs::msg::Diagnostics_Constants::LEVEL_WARN
-                                                                                 : pronk_msgs::msg::Diagnostics_Constants::LEVEL_OK);
+                : (d.watchdog_tripped || d.mode == BridgeMode::kDisabled)
+                    ? pronk_msgs::msg::Diagnostics_Constants::LEVEL_WARN
+                    : pronk_msgs::msg::Diagnostics_Constants::LEVEL_OK);
       msg.message(std::string("mode ") + modeName(d.mode) + (fault ? ", faults latched" : ""));
       auto& v = msg.values();
       v.push_back(kv("seq", std::to_string(++diag_seq)));

@@ -72,8 +72,9 @@ void runFixedRate(int64_t period_ns, const std::function<bool(int64_t, bool)>& b
 std::string setupRealtime(int fifo_priority, int cpu, bool lock_memory) {
   std::string msg;
   if (lock_memory) {
-    msg += mlockall(MCL_CURRENT | MCL_FUTURE) == 0 ? "mlockall ok; "
-                                                  : std::string("mlockall failed: ") + strerror(errno) + "; ";
+    msg += mlockall(MCL_CURRENT | MCL_FUTURE) == 0
+               ? "mlockall ok; "
+               : std::string("mlockall failed: ") + strerror(errno) + "; ";
   }
   if (cpu >= 0) {
     cpu_set_t set;

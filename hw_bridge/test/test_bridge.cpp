@@ -124,7 +124,8 @@ TEST(Bridge, EnableSendsZeroCommandThenEnterMotorMode) {
         const bool special = can::isSpecialFrame(rx[k].frame.data, 8, &s);
         if (seen == 0 && !special) {
           const auto c = can::unpackCommand(rx[k].frame.data, *can::findBuiltinModel("Go1-calf"));
-          if (c.kp_Nm_per_rad == 0 && c.kd_Nms_per_rad == 0 && std::abs(c.t_ff_Nm) < 0.01) ++zero_first;
+          if (c.kp_Nm_per_rad == 0 && c.kd_Nms_per_rad == 0 && std::abs(c.t_ff_Nm) < 0.01)
+            ++zero_first;
         }
         if (seen == 1) {
           EXPECT_TRUE(special && s == can::Special::kEnterMotorMode);
@@ -278,7 +279,7 @@ TEST(Bridge, TorqueClampBoundsPredictedTorque) {
   r.run(cmd, 1);
   const auto& mc = r.bridge->lastMotorCommand(1);
   const double q = r.bridge->states().q_rad[1];
-  EXPECT_LE(std::abs(mc.kp_Nm_per_rad * (mc.p_rad - q)) , 23.7 + 1e-9);
+  EXPECT_LE(std::abs(mc.kp_Nm_per_rad * (mc.p_rad - q)), 23.7 + 1e-9);
   EXPECT_GT(r.bridge->diagnostics().joints[1].torque_clamps, 0u);
   r.run(cmd, 500);
   EXPECT_LE(std::abs(r.emu->state(1).tau_Nm), 23.7 + 0.1);
@@ -582,7 +583,8 @@ TEST(Bridge, DisabledPollingKeepsStatesObservableWithoutTorque) {
   EXPECT_EQ(r.bridge->mode(), BridgeMode::kDisabled);
   EXPECT_TRUE(r.bridge->states().valid[1]);
   EXPECT_GT(r.bridge->diagnostics().joints[1].replies, 5u);
-  EXPECT_NEAR(r.bridge->states().q_rad[1], r.emu->state(1).p_rad, 0.03);  // last reply, <= 20 ms old
+  EXPECT_NEAR(r.bridge->states().q_rad[1], r.emu->state(1).p_rad,
+              0.03);  // last reply, <= 20 ms old
   EXPECT_GT(r.emu->state(1).p_rad, rest(1) + 0.01);
   for (int i = 0; i < kNumJoints; ++i) {
     EXPECT_FALSE(r.emu->state(i).motor_mode);

@@ -34,7 +34,8 @@ TEST(CanCodec, EveryCodeRoundTripsForAllFieldWidths) {
       const uint32_t n = 1u << bits[f];
       for (uint32_t c = 0; c < n; ++c) {
         const double x = uintToFloat(c, ranges[f][0], ranges[f][1], bits[f]);
-        ASSERT_EQ(floatToUint(x, ranges[f][0], ranges[f][1], bits[f]), c) << m.name << " field " << f;
+        ASSERT_EQ(floatToUint(x, ranges[f][0], ranges[f][1], bits[f]), c)
+            << m.name << " field " << f;
         ASSERT_EQ(floatToUint(x, ranges[f][0], ranges[f][1], bits[f], Rounding::kNearest), c);
       }
     }
@@ -131,7 +132,8 @@ TEST(CanCodec, OutOfRangeIsClampedAndReported) {
 }
 
 TEST(CanCodec, NonFiniteRejectedAndOutputUntouched) {
-  const double bad[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
                         -std::numeric_limits<double>::infinity()};
   for (double x : bad) {
     for (int f = 0; f < 5; ++f) {
@@ -229,9 +231,9 @@ TEST(CanCodec, ReplyGoldenBytesAndWrap) {
   const ActuatorModel& m = ak809();
   MitReply r;
   r.motor_id = 0x2A;
-  r.p_rad = -12.5;  // code 0
-  r.v_rad_s = 50.0; // code 0xFFF
-  r.t_Nm = -18.0;   // code 0
+  r.p_rad = -12.5;   // code 0
+  r.v_rad_s = 50.0;  // code 0xFFF
+  r.t_Nm = -18.0;    // code 0
   uint8_t d[8];
   packReply(r, m, 6, d);
   const uint8_t expect[6] = {0x2A, 0x00, 0x00, 0xFF, 0xF0, 0x00};

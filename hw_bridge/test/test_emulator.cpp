@@ -93,8 +93,15 @@ TEST(Emulator, ImpedanceLawReachesTargetAndMatchesStaticEquilibrium) {
     r.advance(1000000, &rep);
   }
   // kp (1 - q) + t_ff - k q + load = 0 -> q = (kp + t_ff + load) / (kp + k)
-  const auto dec = can::unpackCommand([&] { static uint8_t d[8]; can::packCommand(c, p.model, d); return d; }(), p.model);
-  const double q_eq = (dec.kp_Nm_per_rad * dec.p_rad + dec.t_ff_Nm + 0.5) / (dec.kp_Nm_per_rad + 10.0);
+  const auto dec = can::unpackCommand(
+      [&] {
+        static uint8_t d[8];
+        can::packCommand(c, p.model, d);
+        return d;
+      }(),
+      p.model);
+  const double q_eq =
+      (dec.kp_Nm_per_rad * dec.p_rad + dec.t_ff_Nm + 0.5) / (dec.kp_Nm_per_rad + 10.0);
   EXPECT_NEAR(r.emu.state(0).p_rad, q_eq, 1e-3);
   EXPECT_NEAR(rep.p_rad, q_eq, 2e-3);
   EXPECT_NEAR(r.emu.state(0).tau_Nm, 10.0 * q_eq - 0.5, 0.05);
@@ -161,7 +168,8 @@ TEST(Emulator, FaultInjection) {
     const int n = r.host->receive(rx, 16, 0);
     for (int k = 0; k < n; ++k) {
       ++from[rx[k].frame.data[0]];
-      if (rx[k].frame.data[0] == 3) can::unpackReply(rx[k].frame.data, 8, r.emu.params(2).model, &rep);
+      if (rx[k].frame.data[0] == 3)
+        can::unpackReply(rx[k].frame.data, 8, r.emu.params(2).model, &rep);
     }
   }
   EXPECT_GT(from[1], 140);  // ~50 % of 403

@@ -93,20 +93,26 @@ TEST(HwBridgeDds, LifecycleTopicsWatchdogEstop) {
         std::lock_guard<std::mutex> lk(obs.mu);
         ++obs.base_count;
       });
-  auto cmd_pub = client.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command", rt::Qos::Default());
-  auto ff_pub = client.createPublisher<pronk_msgs::msg::FeedforwardProfile>("/pronk/feedforward", rt::Qos::Latched());
-  auto estop_pub = client.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", rt::Qos::Latched());
-  auto est_pub = client.createPublisher<pronk_msgs::msg::BaseState>("/pronk/estimator/base_state", rt::Qos::SensorData());
+  auto cmd_pub = client.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command",
+                                                                       rt::Qos::Default());
+  auto ff_pub = client.createPublisher<pronk_msgs::msg::FeedforwardProfile>("/pronk/feedforward",
+                                                                            rt::Qos::Latched());
+  auto estop_pub =
+      client.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", rt::Qos::Latched());
+  auto est_pub = client.createPublisher<pronk_msgs::msg::BaseState>("/pronk/estimator/base_state",
+                                                                    rt::Qos::SensorData());
 
   ASSERT_TRUE(node.configure());
   ASSERT_TRUE(node.activate());
   ASSERT_TRUE(cmd_pub->waitForSubscriptions(1, 5s));
   ASSERT_TRUE(waitFor([&] { return obs.get("mode") == "damping"; }, 5000ms)) << obs.get("mode");
-  ASSERT_TRUE(waitFor([&] {
-    std::lock_guard<std::mutex> lk(obs.mu);
-    return obs.js_count > 10 && std::abs(obs.js.position()[1] - rest(1)) < 0.01 &&
-           (obs.js.status()[1] & pronk_msgs::msg::JointState_Constants::STATUS_DISABLED) == 0;
-  }, 3000ms));
+  ASSERT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> lk(obs.mu);
+        return obs.js_count > 10 && std::abs(obs.js.position()[1] - rest(1)) < 0.01 &&
+               (obs.js.status()[1] & pronk_msgs::msg::JointState_Constants::STATUS_DISABLED) == 0;
+      },
+      3000ms));
 
   // Commands at 200 Hz: thigh target rest + 0.1 with kp 20, plus Eq. 30 (60 around rest).
   pronk_msgs::msg::JointCommand cmd;
@@ -153,10 +159,16 @@ TEST(HwBridgeDds, LifecycleTopicsWatchdogEstop) {
     est_pub->publish(bs);
     std::this_thread::sleep_for(5ms);
   }
-  EXPECT_TRUE(waitFor([&] { std::lock_guard<std::mutex> lk(obs.mu); return obs.base_count > 5; }, 2000ms));
+  EXPECT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> lk(obs.mu);
+        return obs.base_count > 5;
+      },
+      2000ms));
 
   // Inputs stop -> watchdog -> damping.
-  EXPECT_TRUE(waitFor([&] { return obs.get("mode") == "damping" && obs.get("watchdog_trips") != "0"; }, 3000ms))
+  EXPECT_TRUE(waitFor(
+      [&] { return obs.get("mode") == "damping" && obs.get("watchdog_trips") != "0"; }, 3000ms))
       << obs.get("mode");
 
   // E-stop latches a fault.
@@ -165,18 +177,24 @@ TEST(HwBridgeDds, LifecycleTopicsWatchdogEstop) {
   e.source("test");
   estop_pub->publish(e);
   EXPECT_TRUE(waitFor([&] { return obs.get("mode") == "fault"; }, 2000ms));
-  EXPECT_TRUE(waitFor([&] { std::lock_guard<std::mutex> lk(obs.mu);
-                            return obs.diag_level == pronk_msgs::msg::Diagnostics_Constants::LEVEL_ERROR; }, 2000ms));
+  EXPECT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> lk(obs.mu);
+        return obs.diag_level == pronk_msgs::msg::Diagnostics_Constants::LEVEL_ERROR;
+      },
+      2000ms));
   e.engaged(false);
   estop_pub->publish(e);
 
   // Orderly disable through the lifecycle.
   EXPECT_TRUE(node.deactivate());
-  EXPECT_TRUE(waitFor([&] {
-    std::lock_guard<std::mutex> lk(obs.mu);
-    return obs.diag["mode"] == "disabled" &&
-           (obs.js.status()[0] & pronk_msgs::msg::JointState_Constants::STATUS_DISABLED) != 0;
-  }, 2000ms));
+  EXPECT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> lk(obs.mu);
+        return obs.diag["mode"] == "disabled" &&
+               (obs.js.status()[0] & pronk_msgs::msg::JointState_Constants::STATUS_DISABLED) != 0;
+      },
+      2000ms));
   EXPECT_TRUE(node.cleanup());
   EXPECT_TRUE(node.shutdown());
 }
@@ -223,7 +241,8 @@ TEST(HwBridgeDds, SimBackendStandsAndPublishesBaseState) {
         base = m;
         ++n_base;
       });
-  auto cmd_pub = client.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command", rt::Qos::Default());
+  auto cmd_pub = client.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command",
+                                                                       rt::Qos::Default());
   ASSERT_TRUE(node.configure());
   ASSERT_TRUE(node.activate());
   ASSERT_TRUE(cmd_pub->waitForSubscriptions(1, 5s));
@@ -242,7 +261,7 @@ TEST(HwBridgeDds, SimBackendStandsAndPublishesBaseState) {
   {
     std::lock_guard<std::mutex> lk(mu);
     EXPECT_GT(n_base, 20u);
-    EXPECT_GT(base.position()[2], 0.2);   // trunk height: standing on the simulated ground
+    EXPECT_GT(base.position()[2], 0.2);  // trunk height: standing on the simulated ground
     EXPECT_LT(base.position()[2], 0.34);
     for (int k = 0; k < kNumLegs; ++k) EXPECT_TRUE(base.foot_contact()[k]) << k;
   }

@@ -60,7 +60,7 @@ TEST(HwBridgeSim, BridgeStandsTheSimulatedRobotThroughCan) {
   EXPECT_EQ(bridge.mode(), BridgeMode::kRunning);
   EXPECT_EQ(bridge.diagnostics().faults, 0u);
   sim::JointStateOut s = plant.currentState();
-  EXPECT_GT(s.sagittal[1], 0.2);   // standing: trunk height
+  EXPECT_GT(s.sagittal[1], 0.2);  // standing: trunk height
   EXPECT_LT(s.sagittal[1], 0.34);
   for (int leg = 0; leg < kNumLegs; ++leg) EXPECT_TRUE(s.contact[leg]) << leg;
   // Bridge joint states = plant joint states (quantisation + one tick of motion).
@@ -70,7 +70,7 @@ TEST(HwBridgeSim, BridgeStandsTheSimulatedRobotThroughCan) {
   // The plant receives the Eq. 30 law (kp 60 on thigh/calf, merged with the command).
   EXPECT_NEAR(link.lastPlantCommand().kp[1], 60.0, 0.2);
   EXPECT_NEAR(link.lastPlantCommand().q_ref[1], rest(1), 1e-3);
-  EXPECT_NEAR(link.lastPlantCommand().kp[4], 60.0, 0.3);   // through the geared, mirrored joint
+  EXPECT_NEAR(link.lastPlantCommand().kp[4], 60.0, 0.3);  // through the geared, mirrored joint
   EXPECT_NEAR(link.lastPlantCommand().q_ref[4], rest(4), 2e-3);
   // Sign check: asking FR_thigh to swing further back moves it that way in the plant.
   const double q_before = s.q[1];

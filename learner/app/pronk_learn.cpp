@@ -51,7 +51,8 @@ const char* kUsage =
     "  --h-in FILE             use this H instead of identifying it\n"
     "  --weights-in FILE       initial weights (e.g. from a previous cycle)\n"
     "  --replace-nominal       learned feedforward replaces the plan torques\n"
-    "  --reidentify N          episodic extension: re-identify H at the current weights every N iterations\n"
+    "  --reidentify N          episodic extension: re-identify H at the current weights every N "
+    "iterations\n"
     "  --no-plots              skip the matplotlib PNGs\n"
     "  --quiet                 no per-iteration lines\n";
 
@@ -69,8 +70,8 @@ long parseInt(const std::string& flag, const std::string& v, long lo, long hi) {
   char* end = nullptr;
   const long x = std::strtol(v.c_str(), &end, 10);
   if (v.empty() || *end != '\0' || x < lo || x > hi) {
-    throw UsageError(flag + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                     "], got '" + v + "'");
+    throw UsageError(flag + ": expected an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got '" + v + "'");
   }
   return x;
 }
@@ -79,8 +80,8 @@ double parseDouble(const std::string& flag, const std::string& v, double lo, dou
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
   if (v.empty() || *end != '\0' || !std::isfinite(x) || x < lo || x > hi) {
-    throw UsageError(flag + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                     "], got '" + v + "'");
+    throw UsageError(flag + ": expected a number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got '" + v + "'");
   }
   return x;
 }
@@ -93,25 +94,42 @@ Args parseArgs(int argc, char** argv) {
       if (i + 1 >= argc) throw UsageError(f + ": missing value");
       return argv[++i];
     };
-    if (f == "--plan") a.plan = value();
-    else if (f == "--out") a.out = value();
-    else if (f == "--iterations") a.iterations = static_cast<int>(parseInt(f, value(), 1, 100000));
-    else if (f == "--config") a.config = value();
-    else if (f == "--sim-config") a.sim_config = value();
-    else if (f == "--workers") a.workers = static_cast<int>(parseInt(f, value(), 1, 256));
-    else if (f == "--h-in") a.h_in = value();
-    else if (f == "--reidentify") a.reidentify = static_cast<int>(parseInt(f, value(), 0, 100000));
-    else if (f == "--weights-in") a.weights_in = value();
+    if (f == "--plan")
+      a.plan = value();
+    else if (f == "--out")
+      a.out = value();
+    else if (f == "--iterations")
+      a.iterations = static_cast<int>(parseInt(f, value(), 1, 100000));
+    else if (f == "--config")
+      a.config = value();
+    else if (f == "--sim-config")
+      a.sim_config = value();
+    else if (f == "--workers")
+      a.workers = static_cast<int>(parseInt(f, value(), 1, 256));
+    else if (f == "--h-in")
+      a.h_in = value();
+    else if (f == "--reidentify")
+      a.reidentify = static_cast<int>(parseInt(f, value(), 0, 100000));
+    else if (f == "--weights-in")
+      a.weights_in = value();
     else if (f == "--terrain") {
       a.terrain = value();
-      if (a.terrain != "flat" && a.terrain != "rough") throw UsageError("--terrain: expected flat or rough");
-    } else if (f == "--seed") a.seed = static_cast<unsigned>(parseInt(f, value(), 0, 4294967295L));
-    else if (f == "--amplitude") a.amplitude = parseDouble(f, value(), 0.0, 0.2);
-    else if (f == "--continuous") a.continuous = true;
-    else if (f == "--from-apex") a.from_apex = true;
-    else if (f == "--replace-nominal") a.replace_nominal = true;
-    else if (f == "--no-plots") a.plots = false;
-    else if (f == "--quiet") a.quiet = true;
+      if (a.terrain != "flat" && a.terrain != "rough")
+        throw UsageError("--terrain: expected flat or rough");
+    } else if (f == "--seed")
+      a.seed = static_cast<unsigned>(parseInt(f, value(), 0, 4294967295L));
+    else if (f == "--amplitude")
+      a.amplitude = parseDouble(f, value(), 0.0, 0.2);
+    else if (f == "--continuous")
+      a.continuous = true;
+    else if (f == "--from-apex")
+      a.from_apex = true;
+    else if (f == "--replace-nominal")
+      a.replace_nominal = true;
+    else if (f == "--no-plots")
+      a.plots = false;
+    else if (f == "--quiet")
+      a.quiet = true;
     else if (f == "--help" || f == "-h") {
       std::cout << kUsage;
       std::exit(0);
@@ -124,10 +142,13 @@ Args parseArgs(int argc, char** argv) {
   if (!a.continuous && a.terrain != "flat") throw UsageError("--terrain needs --continuous");
   if (a.iterations < 0) a.iterations = a.continuous ? 110 : 150;
   if (a.config.empty()) {
-    a.config = std::string(PRONK_LEARNER_SOURCE_DIR) + (a.continuous ? "/config/continuous.yaml" : "/config/episodic.yaml");
+    a.config = std::string(PRONK_LEARNER_SOURCE_DIR) +
+               (a.continuous ? "/config/continuous.yaml" : "/config/episodic.yaml");
   }
-  if (a.sim_config.empty()) a.sim_config = std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml";
-  if (a.workers <= 0) a.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (a.sim_config.empty())
+    a.sim_config = std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml";
+  if (a.workers <= 0)
+    a.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return a;
 }
 
@@ -135,7 +156,8 @@ std::string stateHeader() { return "x_m,z_m,pitch_rad,xd_mps,zd_mps,pitch_rate_r
 
 void writeTrajectory(const std::string& path, const PlantResult& r) {
   std::ofstream f(path);
-  f << "t_s," << stateHeader() << ",tau_hind_thigh_Nm,tau_hind_calf_Nm,tau_front_thigh_Nm,tau_front_calf_Nm\n";
+  f << "t_s," << stateHeader()
+    << ",tau_hind_thigh_Nm,tau_hind_calf_Nm,tau_front_thigh_Nm,tau_front_calf_Nm\n";
   f.precision(10);
   for (std::size_t i = 0; i < r.t_s.size(); ++i) {
     f << r.t_s[i];
@@ -152,7 +174,8 @@ void writeReference(const std::string& path, const FilcProblem& p) {
   const auto& t = p.referenceTimes();
   const auto& x = p.referenceStates();
   for (std::size_t k = 0; k < t.size(); ++k) {
-    const bool inst = std::find(p.nodes().begin(), p.nodes().end(), static_cast<int>(k)) != p.nodes().end();
+    const bool inst =
+        std::find(p.nodes().begin(), p.nodes().end(), static_cast<int>(k)) != p.nodes().end();
     f << k << ',' << t[k];
     for (double v : x[k]) f << ',' << v;
     f << ',' << (inst ? 1 : 0) << '\n';
@@ -191,7 +214,8 @@ void runPlots(const Args& a, const std::string& mode) {
   if (std::system(cmd.c_str()) != 0) std::cerr << "warning: plotting failed (" << cmd << ")\n";
 }
 
-LiftedModel obtainModel(const Args& a, const FilcProblem& problem, const sim::SimConfig& flat_cfg, int workers) {
+LiftedModel obtainModel(const Args& a, const FilcProblem& problem, const sim::SimConfig& flat_cfg,
+                        int workers) {
   if (!a.h_in.empty()) {
     LiftedModel m = loadLiftedModel(a.h_in);
     m.checkCompatible(problem);
@@ -206,14 +230,18 @@ LiftedModel obtainModel(const Args& a, const FilcProblem& problem, const sim::Si
 }
 
 void printConvergence(const ConvergenceReport& c) {
-  std::printf("convergence: rho(I - L W H) = %.9f = 1 - %.3g (%s), ||I - L W H||_2 = %.6f, cond(H) = %.3g\n",
-              c.spectral_radius, 1.0 - c.spectral_radius, c.converges() ? "< 1: converges" : ">= 1: NOT guaranteed",
-              c.max_singular_value, c.h_condition);
+  std::printf(
+      "convergence: rho(I - L W H) = %.9f = 1 - %.3g (%s), ||I - L W H||_2 = %.6f, cond(H) = "
+      "%.3g\n",
+      c.spectral_radius, 1.0 - c.spectral_radius,
+      c.converges() ? "< 1: converges" : ">= 1: NOT guaranteed", c.max_singular_value,
+      c.h_condition);
   if (c.unlearned_directions > 0) {
-    std::printf("             W has %d zero entries: %d directions stay uncorrected (eigenvalue 1); "
-                "rho on the learned subspace = %.9f (%s)\n",
-                c.unlearned_directions, c.unlearned_directions, c.learned_radius,
-                c.convergesOnLearnedSubspace() ? "< 1" : ">= 1: NOT guaranteed");
+    std::printf(
+        "             W has %d zero entries: %d directions stay uncorrected (eigenvalue 1); "
+        "rho on the learned subspace = %.9f (%s)\n",
+        c.unlearned_directions, c.unlearned_directions, c.learned_radius,
+        c.convergesOnLearnedSubspace() ? "< 1" : ">= 1: NOT guaranteed");
   }
 }
 
@@ -231,30 +259,35 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   opt.iterations = a.iterations;
   opt.reidentify_every = a.reidentify;
   opt.record_final_trajectory = true;
-  for (int j : {0, 1, 2, 5, 10, 20, 50, 100}) if (j < a.iterations - 1) opt.record_iterations.push_back(j);
+  for (int j : {0, 1, 2, 5, 10, 20, 50, 100})
+    if (j < a.iterations - 1) opt.record_iterations.push_back(j);
   if (!a.weights_in.empty()) {
     const WeightsFile w = loadWeights(a.weights_in);
-    if (w.alpha.size() != problem.numColumns()) throw std::invalid_argument("--weights-in: wrong number of weights");
+    if (w.alpha.size() != problem.numColumns())
+      throw std::invalid_argument("--weights-in: wrong number of weights");
     opt.initial_weights = w.alpha;
   }
   std::ofstream csv(a.out + "/learning.csv");
   csv << "iteration,mae,cot,wall_s,weighted_mae,clamped,plant_status\n";
   csv.precision(10);
   opt.on_iteration = [&](const IterationRecord& r) {
-    csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae << ','
-        << r.clamped << ',' << r.plant_status << '\n';
+    csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae
+        << ',' << r.clamped << ',' << r.plant_status << '\n';
     if (!a.quiet) {
       if (r.plant_ok) {
-        std::printf("iter %4d  mae %.4e  cot %7.3f  wall %7.3f s\n", r.iteration, r.mae, r.cot, r.wall_s);
+        std::printf("iter %4d  mae %.4e  cot %7.3f  wall %7.3f s\n", r.iteration, r.mae, r.cot,
+                    r.wall_s);
       } else {
-        std::printf("iter %4d  plant failed: %s  wall %7.3f s\n", r.iteration, r.plant_status.c_str(), r.wall_s);
+        std::printf("iter %4d  plant failed: %s  wall %7.3f s\n", r.iteration,
+                    r.plant_status.c_str(), r.wall_s);
       }
       std::fflush(stdout);
     }
   };
   {
-    const Eigen::MatrixXd L = learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
-                                           Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
+    const Eigen::MatrixXd L =
+        learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
+                     Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
     printConvergence(convergenceReport(L, model.H, problem.wDiagonal()));
   }
   const EpisodicOutcome out = runEpisodic(problem, model, plant, opt, t_ident);
@@ -274,7 +307,8 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   writeTrajectory(a.out + "/openloop.csv", ol);
   writeReference(a.out + "/reference.csv", problem);
   writeProfile(a.out + "/input.csv", problem.profile(out.final_weights), problem.duration());
-  for (const auto& [j, r] : out.recorded) writeTrajectory(a.out + "/tracking_iter" + std::to_string(j) + ".csv", r);
+  for (const auto& [j, r] : out.recorded)
+    writeTrajectory(a.out + "/tracking_iter" + std::to_string(j) + ".csv", r);
 
   const IterationRecord& last = out.history.back();
   // MAE of the reported run (the last iteration, or the best weights after a stop).
@@ -313,16 +347,20 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   s["s"] = cfg.s;
   std::ofstream(a.out + "/summary.json") << s.dump(1) << '\n';
 
-  std::printf("open loop (plan torques, no learning): mae %.4f  cot %.3f  (%s)\n", ol_mae, ol.cot, ol.status.c_str());
-  std::printf("fILC after %zu iterations: mae %.4e  cot %.3f  (planned cot %.3f)  status %s%s\n", out.history.size(),
-              final_mae, out.final_run.cot, plan.cot, toString(out.status).c_str(),
+  std::printf("open loop (plan torques, no learning): mae %.4f  cot %.3f  (%s)\n", ol_mae, ol.cot,
+              ol.status.c_str());
+  std::printf("fILC after %zu iterations: mae %.4e  cot %.3f  (planned cot %.3f)  status %s%s\n",
+              out.history.size(), final_mae, out.final_run.cot, plan.cot,
+              toString(out.status).c_str(),
               out.status == LearnStatus::kCompleted ? "" : " (reported: best weights)");
-  std::printf("total wall time (H identification + %zu iterations): %.3f s\n", out.history.size(), total_wall);
+  std::printf("total wall time (H identification + %zu iterations): %.3f s\n", out.history.size(),
+              total_wall);
   runPlots(a, "episodic");
   return out.status == LearnStatus::kCompleted ? 0 : 1;
 }
 
-int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::SimConfig& flat_cfg) {
+int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
+                     const sim::SimConfig& flat_cfg) {
   const auto t0 = Clock::now();
   if (a.replace_nominal) cfg.add_nominal = false;
   const FilcProblem problem(plan, cfg);
@@ -343,34 +381,39 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim:
   opt.from_standstill = !a.from_apex;
   if (!a.weights_in.empty()) {
     const WeightsFile w = loadWeights(a.weights_in);
-    if (w.alpha.size() != problem.numColumns()) throw std::invalid_argument("--weights-in: wrong number of weights");
+    if (w.alpha.size() != problem.numColumns())
+      throw std::invalid_argument("--weights-in: wrong number of weights");
     if (std::abs(w.variance_s2 - cfg.variance_s2) > 1e-12) {
-      std::printf("warning: weights were learned with sigma^2 = %g, config uses %g\n", w.variance_s2, cfg.variance_s2);
+      std::printf("warning: weights were learned with sigma^2 = %g, config uses %g\n",
+                  w.variance_s2, cfg.variance_s2);
     }
     opt.initial_weights = w.alpha;
   }
   std::ofstream csv(a.out + "/strides.csv");
-  csv << "iteration,mae,weighted_mae,distance_m,stride_time_s,cot,wall_s,z_end_m,xd_end_mps,plant_status\n";
+  csv << "iteration,mae,weighted_mae,distance_m,stride_time_s,cot,wall_s,z_end_m,xd_end_mps,plant_"
+         "status\n";
   csv.precision(10);
   opt.on_iteration = [&](const IterationRecord& r) {
-    csv << r.iteration << ',' << r.mae << ',' << r.weighted_mae << ',' << r.distance_m << ',' << r.stride_time_s
-        << ',' << r.cot << ',' << r.wall_s << ',' << r.end_state[1] << ',' << r.end_state[3] << ','
-        << r.plant_status << '\n';
+    csv << r.iteration << ',' << r.mae << ',' << r.weighted_mae << ',' << r.distance_m << ','
+        << r.stride_time_s << ',' << r.cot << ',' << r.wall_s << ',' << r.end_state[1] << ','
+        << r.end_state[3] << ',' << r.plant_status << '\n';
     if (!a.quiet) {
       if (!r.plant_ok) {
-        std::printf("stride %4d  %s  dist %7.3f m  wall %7.2f s\n", r.iteration, r.plant_status.c_str(), r.distance_m,
-                    r.wall_s);
+        std::printf("stride %4d  %s  dist %7.3f m  wall %7.2f s\n", r.iteration,
+                    r.plant_status.c_str(), r.distance_m, r.wall_s);
         std::fflush(stdout);
         return;
       }
-      std::printf("stride %4d  mae %.4e  wmae %.4e  dist %7.3f m  T %.3f s  wall %7.2f s %s\n", r.iteration, r.mae,
-                  r.weighted_mae, r.distance_m, r.stride_time_s, r.wall_s, r.plant_ok ? "" : r.plant_status.c_str());
+      std::printf("stride %4d  mae %.4e  wmae %.4e  dist %7.3f m  T %.3f s  wall %7.2f s %s\n",
+                  r.iteration, r.mae, r.weighted_mae, r.distance_m, r.stride_time_s, r.wall_s,
+                  r.plant_ok ? "" : r.plant_status.c_str());
       std::fflush(stdout);
     }
   };
   {
-    const Eigen::MatrixXd L = learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
-                                           Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
+    const Eigen::MatrixXd L =
+        learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
+                     Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
     printConvergence(convergenceReport(L, model.H, problem.wDiagonal()));
   }
   const ContinuousOutcome out = runContinuous(problem, model, plant, opt);
@@ -386,8 +429,9 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim:
     }
   }
   writeReference(a.out + "/reference.csv", problem);
-  writeWeights(a.out + "/weights.json", problem, out.final_weights, "continuous",
-               "pronk-learn continuous, terrain " + a.terrain + ", plan case '" + plan.case_name + "'");
+  writeWeights(
+      a.out + "/weights.json", problem, out.final_weights, "continuous",
+      "pronk-learn continuous, terrain " + a.terrain + ", plan case '" + plan.case_name + "'");
   writeProfile(a.out + "/input.csv", problem.profile(out.final_weights), problem.duration());
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   nlohmann::json s;
@@ -413,9 +457,11 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim:
   s["wall_s"] = wall;
   s["weights_in"] = a.weights_in;
   std::ofstream(a.out + "/summary.json") << s.dump(1) << '\n';
-  std::printf("continuous (%s): %zu strides, distance %.3f m, falls %d, final mae %.4e, status %s, wall %.1f s\n",
-              a.terrain.c_str(), out.history.size(), out.distance_m, out.falls, last_ok ? last_ok->mae : std::nan(""),
-              toString(out.status).c_str(), wall);
+  std::printf(
+      "continuous (%s): %zu strides, distance %.3f m, falls %d, final mae %.4e, status %s, wall "
+      "%.1f s\n",
+      a.terrain.c_str(), out.history.size(), out.distance_m, out.falls,
+      last_ok ? last_ok->mae : std::nan(""), toString(out.status).c_str(), wall);
   runPlots(a, "continuous");
   return (out.falls == 0 && out.status == LearnStatus::kCompleted) ? 0 : 1;
 }
@@ -442,7 +488,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return a.continuous ? runContinuousCli(a, plan, cfg, sim_cfg) : runEpisodicCli(a, plan, cfg, sim_cfg);
+    return a.continuous ? runContinuousCli(a, plan, cfg, sim_cfg)
+                        : runEpisodicCli(a, plan, cfg, sim_cfg);
   } catch (const std::invalid_argument& e) {
     std::cerr << "pronk-learn: " << e.what() << "\n";
     return 2;

@@ -26,7 +26,9 @@ using namespace pronk;
 using namespace pronk::ilc;
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 Plan reachablePlan(sim::Simulator& sim) {
   Plan p;
@@ -68,8 +70,10 @@ Plan reachablePlan(sim::Simulator& sim) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string plan_file, write_plan, sim_cfg_file = std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml";
-  int iterations = 150, workers = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
+  std::string plan_file, write_plan,
+      sim_cfg_file = std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml";
+  int iterations = 150,
+      workers = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
   int repeat = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
@@ -80,12 +84,18 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (f == "--plan") plan_file = val();
-    else if (f == "--iterations") iterations = std::atoi(val().c_str());
-    else if (f == "--workers") workers = std::atoi(val().c_str());
-    else if (f == "--repeat") repeat = std::atoi(val().c_str());
-    else if (f == "--sim-config") sim_cfg_file = val();
-    else if (f == "--write-plan") write_plan = val();
+    if (f == "--plan")
+      plan_file = val();
+    else if (f == "--iterations")
+      iterations = std::atoi(val().c_str());
+    else if (f == "--workers")
+      workers = std::atoi(val().c_str());
+    else if (f == "--repeat")
+      repeat = std::atoi(val().c_str());
+    else if (f == "--sim-config")
+      sim_cfg_file = val();
+    else if (f == "--write-plan")
+      write_plan = val();
     else {
       std::fprintf(stderr, "unknown argument %s\n", f.c_str());
       return 2;
@@ -98,15 +108,17 @@ int main(int argc, char** argv) {
   try {
     const sim::SimConfig cfg = sim::loadSimConfig(sim_cfg_file);
     SimEpisodicPlant serial(cfg);
-    const Plan plan = plan_file.empty() ? reachablePlan(serial.simulator()) : readPlanFile(plan_file);
+    const Plan plan =
+        plan_file.empty() ? reachablePlan(serial.simulator()) : readPlanFile(plan_file);
     if (!write_plan.empty()) {
       writePlanFile(plan, write_plan);
       std::printf("wrote %s\n", write_plan.c_str());
       return 0;
     }
     const FilcProblem problem(plan, FilcConfig{});
-    std::printf("plan '%s': stride %.3f s, %d basis columns, %u hardware threads\n", plan.case_name.c_str(),
-                plan.strideTime(), problem.numColumns(), std::thread::hardware_concurrency());
+    std::printf("plan '%s': stride %.3f s, %d basis columns, %u hardware threads\n",
+                plan.case_name.c_str(), plan.strideTime(), problem.numColumns(),
+                std::thread::hardware_concurrency());
     for (int rep = 0; rep < repeat; ++rep) {
       auto t0 = Clock::now();
       const LiftedModel m1 = identifyLiftedModel(problem, serial);
@@ -115,20 +127,23 @@ int main(int argc, char** argv) {
       t0 = Clock::now();
       const LiftedModel m2 = identifyLiftedModel(problem, *par);
       const double t_par = since(t0);
-      std::printf("H identification (%d episodes): serial %.3f s (%.1f ms/episode), %d threads %.3f s, speed-up %.2fx, "
-                  "identical %s\n",
-                  m1.episodes, t_serial, 1e3 * t_serial / m1.episodes, workers, t_par, t_serial / t_par,
-                  (m1.H == m2.H && m1.d == m2.d) ? "yes" : "NO");
+      std::printf(
+          "H identification (%d episodes): serial %.3f s (%.1f ms/episode), %d threads %.3f s, "
+          "speed-up %.2fx, "
+          "identical %s\n",
+          m1.episodes, t_serial, 1e3 * t_serial / m1.episodes, workers, t_par, t_serial / t_par,
+          (m1.H == m2.H && m1.d == m2.d) ? "yes" : "NO");
       EpisodicOptions opt;
       opt.iterations = iterations;
       opt.record_final_trajectory = false;
       t0 = Clock::now();
       const EpisodicOutcome out = runEpisodic(problem, m2, serial, opt, t_par);
       const double t_learn = since(t0);
-      std::printf("learning %zu iterations: %.3f s (%.1f ms/iteration); total incl. parallel H %.3f s; "
-                  "mae %.3e -> %.3e, status %s\n",
-                  out.history.size(), t_learn, 1e3 * t_learn / out.history.size(), t_learn + t_par,
-                  out.history.front().mae, out.history.back().mae, toString(out.status).c_str());
+      std::printf(
+          "learning %zu iterations: %.3f s (%.1f ms/iteration); total incl. parallel H %.3f s; "
+          "mae %.3e -> %.3e, status %s\n",
+          out.history.size(), t_learn, 1e3 * t_learn / out.history.size(), t_learn + t_par,
+          out.history.front().mae, out.history.back().mae, toString(out.status).c_str());
       std::printf("sim rhs evaluations (serial plant, cumulative): %ld\n", serial.rhsEvals());
     }
   } catch (const std::exception& e) {

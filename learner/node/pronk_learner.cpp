@@ -80,8 +80,8 @@ double parseDouble(const std::string& flag, const std::string& v, double lo, dou
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
   if (v.empty() || *end != '\0' || !std::isfinite(x) || x < lo || x > hi) {
-    throw UsageError(flag + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                     "], got '" + v + "'");
+    throw UsageError(flag + ": expected a number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got '" + v + "'");
   }
   return x;
 }
@@ -94,18 +94,24 @@ Args parseArgs(int argc, char** argv) {
       if (i + 1 >= argc) throw UsageError(f + ": missing value");
       return argv[++i];
     };
-    if (f == "--plan") a.plan = value();
-    else if (f == "--reference") a.reference = value();
-    else if (f == "--out") a.out = value();
-    else if (f == "--config") a.config = value();
-    else if (f == "--sim-config") a.sim_config = value();
+    if (f == "--plan")
+      a.plan = value();
+    else if (f == "--reference")
+      a.reference = value();
+    else if (f == "--out")
+      a.out = value();
+    else if (f == "--config")
+      a.config = value();
+    else if (f == "--sim-config")
+      a.sim_config = value();
     else if (f == "--iterations") {
       const double n = parseDouble(f, value(), 1, 100000);
       if (n != std::floor(n)) throw UsageError("--iterations: expected an integer");
       a.iterations = static_cast<int>(n);
-    }
-    else if (f == "--call-timeout-s") a.call_timeout_s = parseDouble(f, value(), 0.1, 3600);
-    else if (f == "--wait-s") a.wait_s = parseDouble(f, value(), 0.1, 3600);
+    } else if (f == "--call-timeout-s")
+      a.call_timeout_s = parseDouble(f, value(), 0.1, 3600);
+    else if (f == "--wait-s")
+      a.wait_s = parseDouble(f, value(), 0.1, 3600);
     else if (f == "--workers") {
       a.workers.clear();
       std::stringstream ss(value());
@@ -123,7 +129,8 @@ Args parseArgs(int argc, char** argv) {
   }
   if (a.out.empty()) throw UsageError("--out: required");
   if (a.config.empty()) a.config = std::string(PRONK_LEARNER_SOURCE_DIR) + "/config/episodic.yaml";
-  if (a.sim_config.empty()) a.sim_config = std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml";
+  if (a.sim_config.empty())
+    a.sim_config = std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml";
   return a;
 }
 
@@ -136,10 +143,14 @@ Args parseArgs(int argc, char** argv) {
 /// episode times. The guess is shared and updated (usually one extra call in total).
 class DdsEpisodicPlant final : public EpisodicPlant {
  public:
-  DdsEpisodicPlant(std::vector<std::shared_ptr<EpisodeClient>> clients, std::vector<std::string> service_names,
-                   const sim::SimConfig& sim_cfg,
+  DdsEpisodicPlant(std::vector<std::shared_ptr<EpisodeClient>> clients,
+                   std::vector<std::string> service_names, const sim::SimConfig& sim_cfg,
                    double t_td_guess, std::chrono::nanoseconds timeout)
-      : clients_(std::move(clients)), service_names_(std::move(service_names)), mu_(clients_.size()), dead_(clients_.size()), timeout_(timeout),
+      : clients_(std::move(clients)),
+        service_names_(std::move(service_names)),
+        mu_(clients_.size()),
+        dead_(clients_.size()),
+        timeout_(timeout),
         td_guess_(t_td_guess) {
     for (auto& d : dead_) d = false;
     kp_ = sim_cfg.kp_default;
@@ -242,7 +253,8 @@ class DdsEpisodicPlant final : public EpisodicPlant {
       req.episode_id(next_id_++);
       for (int k = 0; k < kNumSagittalStates; ++k) req.initial_state()[k] = spec.x0[k];
       req.feedforward(rt::toMsg(spec.profile));
-      req.feedforward().time_origin(pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START);
+      req.feedforward().time_origin(
+          pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START);
       for (int i = 0; i < kNumJoints; ++i) {
         req.kp()[i] = kp_[i];
         req.kd()[i] = kd_[i];
@@ -264,9 +276,12 @@ class DdsEpisodicPlant final : public EpisodicPlant {
         dead_[w] = true;
         return failed("timeout: no reply from " + names(w) + " within the call timeout");
       }
-      if (res->episode_id() != req.episode_id()) return failed("wrong episode_id in reply from " + names(w));
-      if (res->status() == ResC::STATUS_INVALID_REQUEST) return failed("invalid_request: " + res->reason());
-      if (res->status() == ResC::STATUS_NO_TOUCHDOWN) return failed("no_touchdown: " + res->reason());
+      if (res->episode_id() != req.episode_id())
+        return failed("wrong episode_id in reply from " + names(w));
+      if (res->status() == ResC::STATUS_INVALID_REQUEST)
+        return failed("invalid_request: " + res->reason());
+      if (res->status() == ResC::STATUS_NO_TOUCHDOWN)
+        return failed("no_touchdown: " + res->reason());
       const double td_res = res->t_touchdown_s();
       last_td_ = td_res;
       last_to_ = res->t_takeoff_s();
@@ -283,7 +298,9 @@ class DdsEpisodicPlant final : public EpisodicPlant {
       }
       PlantResult r;
       r.ok = ok && res->outputs().size() == 6 * spec.output_times_s.size();
-      r.status = ok ? "ok" : (res->status() == ResC::STATUS_FELL ? "fell: " : "sim_failure: ") + res->reason();
+      r.status =
+          ok ? "ok"
+             : (res->status() == ResC::STATUS_FELL ? "fell: " : "sim_failure: ") + res->reason();
       if (ok && !r.ok) r.status = "incomplete outputs from " + names(w);
       const auto& o = res->outputs();
       for (std::size_t k = 0; k + 5 < o.size(); k += 6) {
@@ -297,7 +314,8 @@ class DdsEpisodicPlant final : public EpisodicPlant {
         }
         r.outputs.push_back(s);
       }
-      for (std::size_t i = 0; i < res->output_times_s().size() && i < spec.output_times_s.size(); ++i) {
+      for (std::size_t i = 0; i < res->output_times_s().size() && i < spec.output_times_s.size();
+           ++i) {
         if (std::abs(td_res + res->output_times_s()[i] - spec.output_times_s[i]) > 1e-9) {
           r.ok = false;
           r.status = "output time mismatch from " + names(w);
@@ -328,12 +346,14 @@ class DdsEpisodicPlant final : public EpisodicPlant {
     return failed("touchdown time not reproducible on " + names(w));
   }
 
-  std::string names(std::size_t w) const { return "worker " + std::to_string(w) + " (" + service_names_[w] + ")"; }
+  std::string names(std::size_t w) const {
+    return "worker " + std::to_string(w) + " (" + service_names_[w] + ")";
+  }
 
   std::vector<std::shared_ptr<EpisodeClient>> clients_;
   std::vector<std::string> service_names_;
   std::vector<std::mutex> mu_;
-  std::vector<std::atomic<bool>> dead_;   // timed out once: not used again
+  std::vector<std::atomic<bool>> dead_;  // timed out once: not used again
   std::chrono::nanoseconds timeout_;
   sim::JointArray kp_{}, kd_{}, q_ref_{};
   std::mutex td_mu_;
@@ -371,8 +391,10 @@ class Learner {
   explicit Learner(const Args& a) : a_(a), node_("learner") {
     status_pub_ = node_.createPublisher<pronk_msgs::msg::LearningStatus>("/pronk/learning_status",
                                                                          rt::Qos::Default());
-    ff_pub_ = node_.createPublisher<pronk_msgs::msg::FeedforwardProfile>("/pronk/feedforward", rt::Qos::Latched());
-    stride_pub_ = node_.createPublisher<pronk_msgs::msg::StrideResult>("/pronk/stride_result", rt::Qos::Default());
+    ff_pub_ = node_.createPublisher<pronk_msgs::msg::FeedforwardProfile>("/pronk/feedforward",
+                                                                         rt::Qos::Latched());
+    stride_pub_ = node_.createPublisher<pronk_msgs::msg::StrideResult>("/pronk/stride_result",
+                                                                       rt::Qos::Default());
   }
 
   void status(std::uint8_t state, std::uint32_t iteration, double mae, double best, double cot,
@@ -389,7 +411,8 @@ class Learner {
     m.weights(weights);
     m.message(message);
     status_pub_->publish(m);
-    node_.logger().info("status " + std::to_string(state) + " it " + std::to_string(iteration) + ": " + message);
+    node_.logger().info("status " + std::to_string(state) + " it " + std::to_string(iteration) +
+                        ": " + message);
   }
 
   void publishFeedforward(const FeedforwardProfile& p, std::uint64_t id) {
@@ -432,9 +455,11 @@ class Learner {
       return 2;
     }
     if (!plan_opt) {
-      const std::string why = rt::shutdownRequested() ? "interrupted while waiting for the reference"
-                                                      : "no reference on " + a_.reference;
-      status(rt::shutdownRequested() ? StatusC::STATE_STOPPED : StatusC::STATE_FAILED, 0, 0, 0, 0, {}, why);
+      const std::string why = rt::shutdownRequested()
+                                  ? "interrupted while waiting for the reference"
+                                  : "no reference on " + a_.reference;
+      status(rt::shutdownRequested() ? StatusC::STATE_STOPPED : StatusC::STATE_FAILED, 0, 0, 0, 0,
+             {}, why);
       std::fprintf(stderr, "pronk-learner: %s\n", why.c_str());
       return rt::shutdownRequested() ? 0 : 1;
     }
@@ -450,7 +475,8 @@ class Learner {
       auto c = node_.createClient<pronk::srv::Episode>(w);
       const auto deadline = Clock::now() + std::chrono::duration<double>(a_.wait_s);
       bool ok = false;
-      while (!ok && Clock::now() < deadline && !rt::shutdownRequested()) ok = c->waitForService(200ms);
+      while (!ok && Clock::now() < deadline && !rt::shutdownRequested())
+        ok = c->waitForService(200ms);
       if (ok) {
         clients.push_back(c);
         found.push_back(w);
@@ -474,7 +500,8 @@ class Learner {
                                std::chrono::duration<double>(a_.call_timeout_s)));
 
     const auto t0 = Clock::now();
-    status(StatusC::STATE_RUNNING, 0, 0, 0, 0, {}, "identifying H on " + std::to_string(clients.size()) + " worker(s)");
+    status(StatusC::STATE_RUNNING, 0, 0, 0, 0, {},
+           "identifying H on " + std::to_string(clients.size()) + " worker(s)");
     LiftedModel model;
     try {
       model = identifyLiftedModel(problem, plant);
@@ -488,12 +515,14 @@ class Learner {
     model.source = "pronk-sim-node episode service (" + found_list + "), plan " + plan.case_name;
     saveLiftedModel(model, a_.out + "/H.json");
     const double t_ident = std::chrono::duration<double>(Clock::now() - t0).count();
-    const Eigen::MatrixXd L = learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
-                                           Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
+    const Eigen::MatrixXd L =
+        learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
+                     Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
     const ConvergenceReport conv = convergenceReport(L, model.H, problem.wDiagonal());
     {
       char buf[256];
-      std::snprintf(buf, sizeof buf, "H identified: %d episodes in %.3f s; rho(I - L H) = %.9f, cond(H) = %.3g",
+      std::snprintf(buf, sizeof buf,
+                    "H identified: %d episodes in %.3f s; rho(I - L H) = %.9f, cond(H) = %.3g",
                     model.episodes, t_ident, conv.spectral_radius, conv.h_condition);
       status(StatusC::STATE_RUNNING, 0, 0, 0, 0, {}, buf);
     }
@@ -514,8 +543,8 @@ class Learner {
     opt.iterations = a_.iterations;
     opt.record_final_trajectory = false;
     opt.on_iteration = [&](const IterationRecord& r) {
-      csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae << ','
-          << r.clamped << ',' << r.plant_status << '\n';
+      csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae
+          << ',' << r.clamped << ',' << r.plant_status << '\n';
       csv.flush();
       const FeedforwardProfile prof = plant.lastProfile();
       const PlantResult res = plant.lastResult();
@@ -529,9 +558,10 @@ class Learner {
       const bool fell = r.plant_status.rfind("fell", 0) == 0;
       const bool notd = r.plant_status.rfind("no_touchdown", 0) == 0;
       sr.status(r.plant_ok ? StrideC::STATUS_OK
-                           : timeout ? StrideC::STATUS_TIMEOUT
-                           : fell ? StrideC::STATUS_FELL
-                           : notd ? StrideC::STATUS_NO_TOUCHDOWN : StrideC::STATUS_ERROR);
+                : timeout  ? StrideC::STATUS_TIMEOUT
+                : fell     ? StrideC::STATUS_FELL
+                : notd     ? StrideC::STATUS_NO_TOUCHDOWN
+                           : StrideC::STATUS_ERROR);
       sr.message(r.plant_ok ? "" : r.plant_status);
       std::vector<double> times;
       for (double t : problem.outputTimes()) times.push_back(t - plant.lastTouchdown());
@@ -546,10 +576,11 @@ class Learner {
       stride_pub_->publish(sr);
       char buf[160];
       if (r.plant_ok) {
-        std::snprintf(buf, sizeof buf, "iteration %d: mae %.4e cot %.3f wall %.2f s", r.iteration, r.mae, r.cot,
-                      r.wall_s);
+        std::snprintf(buf, sizeof buf, "iteration %d: mae %.4e cot %.3f wall %.2f s", r.iteration,
+                      r.mae, r.cot, r.wall_s);
       } else {
-        std::snprintf(buf, sizeof buf, "iteration %d: episode failed: %s", r.iteration, r.plant_status.c_str());
+        std::snprintf(buf, sizeof buf, "iteration %d: episode failed: %s", r.iteration,
+                      r.plant_status.c_str());
       }
       status(StatusC::STATE_RUNNING, static_cast<std::uint32_t>(r.iteration), r.mae,
              std::isfinite(best) ? best : 0.0, r.cot, prof.weights, buf);
@@ -562,7 +593,8 @@ class Learner {
     writeWeights(a_.out + "/weights.json", problem, out.final_weights,
                  "pronk-learner episodic (DDS), plan case '" + plan.case_name + "', status " +
                      (interrupted ? std::string("interrupted") : toString(out.status)));
-    publishFeedforward(problem.profile(out.final_weights), static_cast<std::uint64_t>(out.history.size()));
+    publishFeedforward(problem.profile(out.final_weights),
+                       static_cast<std::uint64_t>(out.history.size()));
 
     // Last iteration with a plant result (an interrupted or failed episode has no MAE).
     IterationRecord last = out.history.back();
@@ -593,16 +625,22 @@ class Learner {
     s["touchdown_retries"] = plant.retries();
     std::ofstream(a_.out + "/summary.json") << s.dump(1) << '\n';
 
-    std::vector<double> wv(out.final_weights.data(), out.final_weights.data() + out.final_weights.size());
+    std::vector<double> wv(out.final_weights.data(),
+                           out.final_weights.data() + out.final_weights.size());
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%s after %zu iterations: last mae %.4e, best mae %.4e, %.2f s (%ld calls)",
-                  interrupted ? "interrupted" : toString(out.status).c_str(), out.history.size(), last.mae,
-                  out.best_mae, wall, plant.calls());
+    std::snprintf(buf, sizeof buf,
+                  "%s after %zu iterations: last mae %.4e, best mae %.4e, %.2f s (%ld calls)",
+                  interrupted ? "interrupted" : toString(out.status).c_str(), out.history.size(),
+                  last.mae, out.best_mae, wall, plant.calls());
     std::uint8_t st = StatusC::STATE_CONVERGED;
-    if (interrupted) st = StatusC::STATE_STOPPED;
-    else if (out.status == LearnStatus::kPlantFailed) st = StatusC::STATE_FAILED;
-    else if (out.status != LearnStatus::kCompleted) st = StatusC::STATE_STOPPED;
-    status(st, static_cast<std::uint32_t>(last.iteration), last.mae, out.best_mae, last.cot, wv, buf);
+    if (interrupted)
+      st = StatusC::STATE_STOPPED;
+    else if (out.status == LearnStatus::kPlantFailed)
+      st = StatusC::STATE_FAILED;
+    else if (out.status != LearnStatus::kCompleted)
+      st = StatusC::STATE_STOPPED;
+    status(st, static_cast<std::uint32_t>(last.iteration), last.mae, out.best_mae, last.cot, wv,
+           buf);
     std::printf("%s\n", buf);
     // Give reliable readers a moment to receive the final samples.
     status_pub_->waitForSubscriptions(1, 100ms);

@@ -19,11 +19,13 @@ FilcConfig fromNode(const YAML::Node& root) {
   StrictMap m(section, "filc");
   FilcConfig c;
   std::vector<double> nodes;
-  if (!m.has("instance_nodes")) throw ConfigError(m.keyPath("instance_nodes") + ": missing required key");
+  if (!m.has("instance_nodes"))
+    throw ConfigError(m.keyPath("instance_nodes") + ": missing required key");
   m.optionalVector("instance_nodes", nodes, Range{1.0, 100000.0});
   c.instance_nodes.clear();
   for (double n : nodes) {
-    if (n != std::floor(n)) throw ConfigError(m.keyPath("instance_nodes") + ": node indices must be integers");
+    if (n != std::floor(n))
+      throw ConfigError(m.keyPath("instance_nodes") + ": node indices must be integers");
     c.instance_nodes.push_back(static_cast<int>(n));
   }
   c.variance_s2 = m.requiredDouble("variance_s2", Range{1e-8, 10.0});
@@ -51,7 +53,9 @@ FilcConfig fromNode(const YAML::Node& root) {
 
 }  // namespace
 
-FilcConfig loadFilcConfig(const std::string& yaml_file) { return fromNode(StrictMap::LoadFile(yaml_file)); }
+FilcConfig loadFilcConfig(const std::string& yaml_file) {
+  return fromNode(StrictMap::LoadFile(yaml_file));
+}
 
 FilcConfig filcConfigFromYaml(const std::string& yaml_text) {
   YAML::Node n;

@@ -38,7 +38,8 @@ void writeTextAtomic(const std::string& path, const std::string& text) {
     out << text;
     if (!out) throw std::runtime_error("write failed: " + tmp);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename to " + path);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot rename to " + path);
 }
 
 const json& need(const json& j, const std::string& key, const std::string& ctx) {
@@ -57,11 +58,14 @@ double finiteNumber(const json& j, const std::string& name) {
 Eigen::VectorXd vectorFrom(const json& j, const std::string& name) {
   if (!j.is_array()) throw std::invalid_argument(name + ": expected a list");
   Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
-  for (std::size_t i = 0; i < j.size(); ++i) v(static_cast<Eigen::Index>(i)) = finiteNumber(j[i], name);
+  for (std::size_t i = 0; i < j.size(); ++i)
+    v(static_cast<Eigen::Index>(i)) = finiteNumber(j[i], name);
   return v;
 }
 
-json vectorTo(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
+json vectorTo(const Eigen::VectorXd& v) {
+  return json(std::vector<double>(v.data(), v.data() + v.size()));
+}
 
 }  // namespace
 
@@ -69,7 +73,8 @@ void FilcConfig::validate() const {
   if (instance_nodes.empty()) bad("instance_nodes", "must not be empty");
   for (std::size_t i = 0; i < instance_nodes.size(); ++i) {
     if (instance_nodes[i] < 1) bad("instance_nodes", "nodes must be >= 1");
-    if (i > 0 && instance_nodes[i] <= instance_nodes[i - 1]) bad("instance_nodes", "must increase strictly");
+    if (i > 0 && instance_nodes[i] <= instance_nodes[i - 1])
+      bad("instance_nodes", "must increase strictly");
   }
   if (!(variance_s2 > 0.0) || !std::isfinite(variance_s2)) bad("variance_s2", "must be > 0");
   if (!(q > 0.0) || !std::isfinite(q)) bad("q", "must be > 0");
@@ -83,7 +88,8 @@ void FilcConfig::validate() const {
   if (divergence_iterations < 1) bad("divergence_iterations", "must be >= 1");
 }
 
-FilcProblem::FilcProblem(const Plan& plan, const FilcConfig& config) : plan_(plan), config_(config) {
+FilcProblem::FilcProblem(const Plan& plan, const FilcConfig& config)
+    : plan_(plan), config_(config) {
   plan_.validate();
   config_.validate();
   const int N = plan_.N;
@@ -103,12 +109,15 @@ FilcProblem::FilcProblem(const Plan& plan, const FilcConfig& config) : plan_(pla
   }
   nodes_ = config_.instance_nodes;
   for (int n : nodes_) {
-    if (n > total) bad("instance_nodes", "node " + std::to_string(n) + " beyond the last node " + std::to_string(total));
+    if (n > total)
+      bad("instance_nodes",
+          "node " + std::to_string(n) + " beyond the last node " + std::to_string(total));
     times_.push_back(ref_t_[static_cast<std::size_t>(n)]);
   }
   ybar_.resize(numOutputs());
   for (int k = 0; k < numInstances(); ++k)
-    for (int s = 0; s < kNumOutputs; ++s) ybar_(kNumOutputs * k + s) = ref_x_[static_cast<std::size_t>(nodes_[k])][s];
+    for (int s = 0; s < kNumOutputs; ++s)
+      ybar_(kNumOutputs * k + s) = ref_x_[static_cast<std::size_t>(nodes_[k])][s];
 
   // Basis (Eq. 26-27): m o Gaussians, means evenly spaced in stance, equal variance.
   base_.variance_s2 = config_.variance_s2;
@@ -116,14 +125,16 @@ FilcProblem::FilcProblem(const Plan& plan, const FilcConfig& config) : plan_(pla
   base_.t_takeoff_s = plan_.takeoffTime();
   const int cols = numColumns();
   if (!config_.double_stride) {
-    base_.means_s = FeedforwardProfile::evenlySpacedMeans(base_.t_touchdown_s, base_.t_takeoff_s, cols);
+    base_.means_s =
+        FeedforwardProfile::evenlySpacedMeans(base_.t_touchdown_s, base_.t_takeoff_s, cols);
   } else {
     // Two stance windows; half of the columns in each. The profile's single
     // window spans both stances (the intermediate flight sees only Gaussian tails).
     const int half = cols / 2;
     auto a = FeedforwardProfile::evenlySpacedMeans(base_.t_touchdown_s, base_.t_takeoff_s, half);
-    auto b = FeedforwardProfile::evenlySpacedMeans(base_.t_touchdown_s + plan_.strideTime(),
-                                                   base_.t_takeoff_s + plan_.strideTime(), cols - half);
+    auto b =
+        FeedforwardProfile::evenlySpacedMeans(base_.t_touchdown_s + plan_.strideTime(),
+                                              base_.t_takeoff_s + plan_.strideTime(), cols - half);
     base_.means_s = a;
     base_.means_s.insert(base_.means_s.end(), b.begin(), b.end());
     base_.t_takeoff_s += plan_.strideTime();
@@ -132,20 +143,23 @@ FilcProblem::FilcProblem(const Plan& plan, const FilcConfig& config) : plan_(pla
   if (config_.add_nominal) {
     base_.nominal_dt_s = plan_.h;
     base_.nominal_Nm.assign(plan_.u.begin(), plan_.u.end());
-    if (config_.double_stride) base_.nominal_Nm.insert(base_.nominal_Nm.end(), plan_.u.begin(), plan_.u.end());
+    if (config_.double_stride)
+      base_.nominal_Nm.insert(base_.nominal_Nm.end(), plan_.u.begin(), plan_.u.end());
   }
 }
 
 Eigen::VectorXd FilcProblem::wDiagonal() const {
   Eigen::VectorXd w(numOutputs());
   for (int k = 0; k < numInstances(); ++k)
-    for (int s = 0; s < kNumOutputs; ++s) w(kNumOutputs * k + s) = config_.w_scale[static_cast<std::size_t>(s)];
+    for (int s = 0; s < kNumOutputs; ++s)
+      w(kNumOutputs * k + s) = config_.w_scale[static_cast<std::size_t>(s)];
   return w;
 }
 
 FeedforwardProfile FilcProblem::profile(const Eigen::VectorXd& alpha) const {
   if (alpha.size() != numColumns()) {
-    bad("weights", "expected " + std::to_string(numColumns()) + " entries, got " + std::to_string(alpha.size()));
+    bad("weights", "expected " + std::to_string(numColumns()) + " entries, got " +
+                       std::to_string(alpha.size()));
   }
   FeedforwardProfile p = base_;
   for (int i = 0; i < numColumns(); ++i) p.weights[static_cast<std::size_t>(i)] = alpha(i);
@@ -157,18 +171,20 @@ FeedforwardProfile FilcProblem::openLoopProfile() const {
   std::fill(p.weights.begin(), p.weights.end(), 0.0);
   p.nominal_dt_s = plan_.h;
   p.nominal_Nm.assign(plan_.u.begin(), plan_.u.end());
-  if (config_.double_stride) p.nominal_Nm.insert(p.nominal_Nm.end(), plan_.u.begin(), plan_.u.end());
+  if (config_.double_stride)
+    p.nominal_Nm.insert(p.nominal_Nm.end(), plan_.u.begin(), plan_.u.end());
   return p;
 }
 
 Eigen::VectorXd FilcProblem::stack(const std::vector<SagittalState>& outputs) const {
   if (static_cast<int>(outputs.size()) != numInstances()) {
-    throw std::runtime_error("plant returned " + std::to_string(outputs.size()) + " outputs, expected " +
-                             std::to_string(numInstances()));
+    throw std::runtime_error("plant returned " + std::to_string(outputs.size()) +
+                             " outputs, expected " + std::to_string(numInstances()));
   }
   Eigen::VectorXd y(numOutputs());
   for (int k = 0; k < numInstances(); ++k)
-    for (int s = 0; s < kNumOutputs; ++s) y(kNumOutputs * k + s) = outputs[static_cast<std::size_t>(k)][s];
+    for (int s = 0; s < kNumOutputs; ++s)
+      y(kNumOutputs * k + s) = outputs[static_cast<std::size_t>(k)][s];
   return y;
 }
 
@@ -182,8 +198,8 @@ double meanAbsoluteError(const Eigen::VectorXd& error) {
 void LiftedModel::checkCompatible(const FilcProblem& p) const {
   const int n = p.numOutputs();
   if (H.rows() != n || H.cols() != p.numColumns()) {
-    bad("H", "is " + std::to_string(H.rows()) + "x" + std::to_string(H.cols()) + ", problem needs " +
-                 std::to_string(n) + "x" + std::to_string(p.numColumns()));
+    bad("H", "is " + std::to_string(H.rows()) + "x" + std::to_string(H.cols()) +
+                 ", problem needs " + std::to_string(n) + "x" + std::to_string(p.numColumns()));
   }
   if (d.size() != n) bad("d", "expected " + std::to_string(n) + " entries");
   if (!H.allFinite() || !d.allFinite()) bad("H", "not finite");
@@ -191,14 +207,16 @@ void LiftedModel::checkCompatible(const FilcProblem& p) const {
     bad("H.variance_s2", "model identified with sigma^2 = " + std::to_string(variance_s2) +
                              ", config uses " + std::to_string(p.config().variance_s2));
   }
-  if (instance_nodes != p.nodes()) bad("H.instance_nodes", "differ from the config's instance nodes");
+  if (instance_nodes != p.nodes())
+    bad("H.instance_nodes", "differ from the config's instance nodes");
 }
 
 LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant) {
   return identifyLiftedModel(problem, plant, Eigen::VectorXd::Zero(problem.numColumns()));
 }
 
-LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant, const Eigen::VectorXd& alpha0) {
+LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant,
+                                const Eigen::VectorXd& alpha0) {
   if (alpha0.size() != problem.numColumns()) bad("alpha0", "wrong length");
   const auto t0 = std::chrono::steady_clock::now();
   const int n = problem.numColumns();
@@ -225,7 +243,8 @@ LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant
     }
   }
   const std::vector<PlantResult> results = plant.runBatch(specs);
-  if (results.size() != specs.size()) throw std::runtime_error("plant batch returned the wrong number of results");
+  if (results.size() != specs.size())
+    throw std::runtime_error("plant batch returned the wrong number of results");
   for (std::size_t k = 0; k < results.size(); ++k) {
     if (!results[k].ok) {
       throw std::runtime_error("H identification: excitation episode " + std::to_string(k) +
@@ -254,7 +273,8 @@ LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant
   m.episodes = static_cast<int>(specs.size());
   m.source = std::string(central ? "central" : "forward") + "-difference excitation, plan case '" +
              problem.plan().case_name + "'";
-  m.identification_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.identification_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!m.H.allFinite()) throw std::runtime_error("H identification produced non-finite entries");
   return m;
 }
@@ -271,7 +291,9 @@ void saveLiftedModel(const LiftedModel& m, const std::string& path) {
   }
   j["H"] = rows;
   j["d"] = vectorTo(m.d);
-  j["layout"] = "Y[6 k + s] = state s (x, z, pitch, xd, zd, pitch_rate) at instance k; column i drives sagittal input i mod 4";
+  j["layout"] =
+      "Y[6 k + s] = state s (x, z, pitch, xd, zd, pitch_rate) at instance k; column i drives "
+      "sagittal input i mod 4";
   j["excitation_amplitude_Nms"] = m.excitation_amplitude;
   j["variance_s2"] = m.variance_s2;
   j["instance_nodes"] = m.instance_nodes;
@@ -294,22 +316,27 @@ LiftedModel loadLiftedModel(const std::string& path) {
     throw std::invalid_argument(path + ": not valid JSON: " + e.what());
   }
   const std::string ctx = path;
-  if (need(j, "format", ctx) != "pronk.ilc_model/1") throw std::invalid_argument(ctx + ".format: expected pronk.ilc_model/1");
+  if (need(j, "format", ctx) != "pronk.ilc_model/1")
+    throw std::invalid_argument(ctx + ".format: expected pronk.ilc_model/1");
   const int rows = need(j, "rows", ctx).get<int>();
   const int cols = need(j, "cols", ctx).get<int>();
   if (rows <= 0 || cols <= 0) throw std::invalid_argument(ctx + ".rows/cols: must be > 0");
   const json& H = need(j, "H", ctx);
-  if (!H.is_array() || static_cast<int>(H.size()) != rows) throw std::invalid_argument(ctx + ".H: expected " + std::to_string(rows) + " rows");
+  if (!H.is_array() || static_cast<int>(H.size()) != rows)
+    throw std::invalid_argument(ctx + ".H: expected " + std::to_string(rows) + " rows");
   LiftedModel m;
   m.H.resize(rows, cols);
   for (int r = 0; r < rows; ++r) {
     Eigen::VectorXd row = vectorFrom(H[static_cast<std::size_t>(r)], ctx + ".H");
-    if (row.size() != cols) throw std::invalid_argument(ctx + ".H: row " + std::to_string(r) + " has the wrong length");
+    if (row.size() != cols)
+      throw std::invalid_argument(ctx + ".H: row " + std::to_string(r) + " has the wrong length");
     m.H.row(r) = row.transpose();
   }
   m.d = vectorFrom(need(j, "d", ctx), ctx + ".d");
-  if (m.d.size() != rows) throw std::invalid_argument(ctx + ".d: expected " + std::to_string(rows) + " entries");
-  m.excitation_amplitude = finiteNumber(need(j, "excitation_amplitude_Nms", ctx), ctx + ".excitation_amplitude_Nms");
+  if (m.d.size() != rows)
+    throw std::invalid_argument(ctx + ".d: expected " + std::to_string(rows) + " entries");
+  m.excitation_amplitude =
+      finiteNumber(need(j, "excitation_amplitude_Nms", ctx), ctx + ".excitation_amplitude_Nms");
   m.variance_s2 = finiteNumber(need(j, "variance_s2", ctx), ctx + ".variance_s2");
   m.instance_nodes = need(j, "instance_nodes", ctx).get<std::vector<int>>();
   m.output_times_s = need(j, "output_times_s", ctx).get<std::vector<double>>();
@@ -337,7 +364,8 @@ Eigen::MatrixXd learningGain(const Eigen::MatrixXd& H, const Eigen::VectorXd& q_
   // A is symmetric positive definite when Q > 0 and (S > 0 or H full column rank).
   Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
-    throw std::runtime_error("learningGain: H^T Q H + S is not positive definite (H rank deficient and S = 0?)");
+    throw std::runtime_error(
+        "learningGain: H^T Q H + S is not positive definite (H rank deficient and S = 0?)");
   }
   return ldlt.solve(HtQ);
 }
@@ -348,13 +376,16 @@ ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::Matri
   const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n) - L * w_diag.asDiagonal() * H;
   ConvergenceReport r;
   Eigen::EigenSolver<Eigen::MatrixXd> es(M, /*computeEigenvectors=*/false);
-  if (es.info() != Eigen::Success) throw std::runtime_error("convergenceReport: eigen solver failed");
+  if (es.info() != Eigen::Success)
+    throw std::runtime_error("convergenceReport: eigen solver failed");
   Eigen::VectorXd mags = es.eigenvalues().cwiseAbs();
   r.spectral_radius = mags.maxCoeff();
   // Remove the eigenvalues forced to 1 by zero rows of W (one per zero entry).
-  for (Eigen::Index i = 0; i < w_diag.size(); ++i) r.unlearned_directions += w_diag(i) == 0.0 ? 1 : 0;
+  for (Eigen::Index i = 0; i < w_diag.size(); ++i)
+    r.unlearned_directions += w_diag(i) == 0.0 ? 1 : 0;
   std::vector<std::pair<double, double>> ev;  // (distance to 1, magnitude)
-  for (Eigen::Index i = 0; i < mags.size(); ++i) ev.emplace_back(std::abs(es.eigenvalues()(i) - 1.0), mags(i));
+  for (Eigen::Index i = 0; i < mags.size(); ++i)
+    ev.emplace_back(std::abs(es.eigenvalues()(i) - 1.0), mags(i));
   std::sort(ev.begin(), ev.end());
   r.learned_radius = 0.0;
   for (std::size_t i = static_cast<std::size_t>(r.unlearned_directions); i < ev.size(); ++i) {
@@ -364,7 +395,8 @@ ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::Matri
   r.max_singular_value = svd_m.singularValues()(0);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd_h(H);
   const auto& sv = svd_h.singularValues();
-  r.h_condition = sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : std::numeric_limits<double>::infinity();
+  r.h_condition =
+      sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : std::numeric_limits<double>::infinity();
   return r;
 }
 
@@ -372,11 +404,16 @@ ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::Matri
 
 std::string toString(LearnStatus s) {
   switch (s) {
-    case LearnStatus::kRunning: return "running";
-    case LearnStatus::kCompleted: return "completed";
-    case LearnStatus::kDiverged: return "diverged";
-    case LearnStatus::kNaN: return "nan";
-    case LearnStatus::kPlantFailed: return "plant_failed";
+    case LearnStatus::kRunning:
+      return "running";
+    case LearnStatus::kCompleted:
+      return "completed";
+    case LearnStatus::kDiverged:
+      return "diverged";
+    case LearnStatus::kNaN:
+      return "nan";
+    case LearnStatus::kPlantFailed:
+      return "plant_failed";
   }
   return "unknown";
 }
@@ -391,7 +428,8 @@ FilcUpdater::FilcUpdater(Eigen::MatrixXd L, Eigen::VectorXd reference, Eigen::Ve
       best_metric_(std::numeric_limits<double>::infinity()),
       best_mae_(std::numeric_limits<double>::infinity()),
       last_metric_(std::numeric_limits<double>::infinity()) {
-  if (L_.cols() != ybar_.size() || w_.size() != ybar_.size()) bad("FilcUpdater", "L, reference and W sizes differ");
+  if (L_.cols() != ybar_.size() || w_.size() != ybar_.size())
+    bad("FilcUpdater", "L, reference and W sizes differ");
   alpha_ = Eigen::VectorXd::Zero(L_.rows());
   best_alpha_ = alpha_;
 }
@@ -402,7 +440,8 @@ void FilcUpdater::setGain(const Eigen::MatrixXd& L) {
 }
 
 void FilcUpdater::setWeights(const Eigen::VectorXd& alpha) {
-  if (alpha.size() != L_.rows()) bad("weights", "expected " + std::to_string(L_.rows()) + " entries");
+  if (alpha.size() != L_.rows())
+    bad("weights", "expected " + std::to_string(L_.rows()) + " entries");
   if (!alpha.allFinite()) bad("weights", "not finite");
   alpha_ = alpha;
   best_alpha_ = alpha;
@@ -414,7 +453,8 @@ FilcUpdater::Step FilcUpdater::observe(const Eigen::VectorXd& Y) {
     st.status = status_;
     return st;
   }
-  if (Y.size() != ybar_.size()) bad("outputs", "expected " + std::to_string(ybar_.size()) + " entries");
+  if (Y.size() != ybar_.size())
+    bad("outputs", "expected " + std::to_string(ybar_.size()) + " entries");
   const Eigen::VectorXd E = ybar_ - Y;
   const Eigen::VectorXd WE = w_.asDiagonal() * E;
   st.mae = meanAbsoluteError(E);
@@ -478,7 +518,8 @@ void saveWeights(const WeightsFile& w, const std::string& path) {
   j["add_nominal"] = w.add_nominal;
   j["mode"] = w.mode;
   j["note"] = w.note;
-  j["layout"] = "column i drives sagittal input i mod 4 (hind_thigh, hind_calf, front_thigh, front_calf)";
+  j["layout"] =
+      "column i drives sagittal input i mod 4 (hind_thigh, hind_calf, front_thigh, front_calf)";
   writeTextAtomic(path, j.dump(1) + "\n");
 }
 
@@ -490,7 +531,8 @@ WeightsFile loadWeights(const std::string& path) {
     throw std::invalid_argument(path + ": not valid JSON: " + e.what());
   }
   const std::string ctx = path;
-  if (need(j, "format", ctx) != "pronk.ilc_weights/1") throw std::invalid_argument(ctx + ".format: expected pronk.ilc_weights/1");
+  if (need(j, "format", ctx) != "pronk.ilc_weights/1")
+    throw std::invalid_argument(ctx + ".format: expected pronk.ilc_weights/1");
   WeightsFile w;
   w.alpha = vectorFrom(need(j, "weights_Nms", ctx), ctx + ".weights_Nms");
   w.variance_s2 = finiteNumber(need(j, "variance_s2", ctx), ctx + ".variance_s2");

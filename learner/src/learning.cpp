@@ -9,7 +9,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 Eigen::MatrixXd gainFor(const FilcProblem& p, const LiftedModel& model) {
   model.checkCompatible(p);
@@ -36,8 +38,9 @@ PlantResult runOpenLoop(const FilcProblem& problem, EpisodicPlant& plant, bool r
   return plant.run(spec);
 }
 
-EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model, EpisodicPlant& plant,
-                            const EpisodicOptions& options, double wall_offset_s) {
+EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model,
+                            EpisodicPlant& plant, const EpisodicOptions& options,
+                            double wall_offset_s) {
   if (options.iterations < 1) throw std::invalid_argument("iterations: must be >= 1");
   const auto t0 = Clock::now();
   EpisodicOutcome out;
@@ -55,10 +58,10 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
       ++out.reidentifications;
     }
     const Eigen::VectorXd alpha = upd.weights();
-    const bool keep = std::find(options.record_iterations.begin(), options.record_iterations.end(), j) !=
-                      options.record_iterations.end();
-    PlantResult r =
-        plant.run(episodeFor(problem, problem.profile(alpha), keep || (last && options.record_final_trajectory)));
+    const bool keep = std::find(options.record_iterations.begin(), options.record_iterations.end(),
+                                j) != options.record_iterations.end();
+    PlantResult r = plant.run(episodeFor(problem, problem.profile(alpha),
+                                         keep || (last && options.record_final_trajectory)));
     if (keep) out.recorded.emplace_back(j, r);
     IterationRecord rec;
     rec.iteration = j;
@@ -96,14 +99,15 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
   if (out.status != LearnStatus::kCompleted) {
     // Stopped early: report a run with the best weights.
     out.final_weights = upd.bestWeights();
-    out.final_run = plant.run(episodeFor(problem, problem.profile(out.final_weights), options.record_final_trajectory));
+    out.final_run = plant.run(
+        episodeFor(problem, problem.profile(out.final_weights), options.record_final_trajectory));
   }
   out.wall_s = wall_offset_s + since(t0);
   return out;
 }
 
-ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& model, ContinuousPlant& plant,
-                                const ContinuousOptions& options) {
+ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& model,
+                                ContinuousPlant& plant, const ContinuousOptions& options) {
   if (options.iterations < 1) throw std::invalid_argument("iterations: must be >= 1");
   const auto t0 = Clock::now();
   ContinuousOutcome out;
@@ -130,8 +134,9 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
     StrideSpec spec;
     spec.profile = problem.profile(upd.weights());
     spec.output_times_s = problem.outputTimes();
-    spec.min_end_s = problem.config().double_stride ? problem.plan().takeoffTime() + problem.plan().strideTime()
-                                                    : problem.plan().takeoffTime();
+    spec.min_end_s = problem.config().double_stride
+                         ? problem.plan().takeoffTime() + problem.plan().strideTime()
+                         : problem.plan().takeoffTime();
     spec.max_end_s = options.max_stride_factor * problem.duration();
     spec.end_at_apex = true;
     spec.record_trajectory = options.record_trajectory;

@@ -21,7 +21,9 @@ ParallelEpisodicPlant::ParallelEpisodicPlant(const Factory& factory, int workers
   for (int i = 0; i < workers; ++i) workers_.push_back(factory());
 }
 
-PlantResult ParallelEpisodicPlant::run(const EpisodeSpec& spec) { return workers_.front()->run(spec); }
+PlantResult ParallelEpisodicPlant::run(const EpisodeSpec& spec) {
+  return workers_.front()->run(spec);
+}
 
 std::vector<PlantResult> ParallelEpisodicPlant::runBatch(const std::vector<EpisodeSpec>& specs) {
   std::vector<PlantResult> out(specs.size());
@@ -36,7 +38,8 @@ std::vector<PlantResult> ParallelEpisodicPlant::runBatch(const std::vector<Episo
   for (std::size_t w = 0; w < workers_.size(); ++w) {
     threads.emplace_back([&, w] {
       try {
-        for (std::size_t i = next++; i < specs.size(); i = next++) out[i] = workers_[w]->run(specs[i]);
+        for (std::size_t i = next++; i < specs.size(); i = next++)
+          out[i] = workers_[w]->run(specs[i]);
       } catch (...) {
         errors[w] = std::current_exception();
         next = specs.size();
@@ -60,8 +63,10 @@ FeedforwardProfile shiftProfile(const FeedforwardProfile& p, double dt_s) {
     if (std::abs(k_real - static_cast<double>(k)) > 1e-6) {
       throw std::invalid_argument("shiftProfile: shift is not a multiple of nominal_dt_s");
     }
-    const auto drop = std::min<std::size_t>(static_cast<std::size_t>(std::max(0L, k)), q.nominal_Nm.size());
-    q.nominal_Nm.erase(q.nominal_Nm.begin(), q.nominal_Nm.begin() + static_cast<std::ptrdiff_t>(drop));
+    const auto drop =
+        std::min<std::size_t>(static_cast<std::size_t>(std::max(0L, k)), q.nominal_Nm.size());
+    q.nominal_Nm.erase(q.nominal_Nm.begin(),
+                       q.nominal_Nm.begin() + static_cast<std::ptrdiff_t>(drop));
   }
   return q;
 }

@@ -44,8 +44,9 @@ PlantResult SimEpisodicPlant::run(const EpisodeSpec& spec) {
   rhs_evals_ += r.rhs_evals;
   PlantResult out;
   out.ok = r.status == sim::Status::kOk && r.outputs.size() == spec.output_times_s.size();
-  out.status = r.status == sim::Status::kOk ? std::string("ok")
-                                            : std::string(sim::toString(r.status)) + ": " + r.reason;
+  out.status = r.status == sim::Status::kOk
+                   ? std::string("ok")
+                   : std::string(sim::toString(r.status)) + ": " + r.reason;
   out.outputs = r.outputs;
   out.energy_J = r.energy_J;
   out.cot = r.cot;
@@ -82,8 +83,8 @@ void SimContinuousPlant::resetStanding() {
   req.sample_rate_hz = 0.0;
   const sim::EpisodeResult r = sim_->run(req);
   if (r.status != sim::Status::kOk) {
-    throw std::runtime_error(std::string("resetStanding: settling failed: ") + sim::toString(r.status) +
-                             " " + r.reason);
+    throw std::runtime_error(std::string("resetStanding: settling failed: ") +
+                             sim::toString(r.status) + " " + r.reason);
   }
   full_ = r.final_full_state;
   x0_ = r.final_state;
@@ -158,8 +159,9 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
       dur = spec.max_end_s - elapsed;
       continue;
     }
-    if (airborne && zd <= apex_tolerance_mps) break;           // apex reached (or just passed)
-    dur = (airborne && zd > 0.0) ? onGrid(zd / g) : onGrid(0.05);  // ballistic apex prediction / wait
+    if (airborne && zd <= apex_tolerance_mps) break;  // apex reached (or just passed)
+    dur =
+        (airborne && zd > 0.0) ? onGrid(zd / g) : onGrid(0.05);  // ballistic apex prediction / wait
   }
   for (std::size_t i = 0; i < have.size(); ++i)
     if (!have[i]) out.outputs[i] = out.final_state;

@@ -1,8 +1,8 @@
 // Test plant: a linear chain of three masses (wall-k-m1-k-m2-k-m3), state
 // [p1, p2, p3, v1, v2, v3] (6 outputs like the sagittal state), three force
-// inputs and one velocity source, integrated with classic RK4 at a fixed step. fILC provably converges
-// on it (Eq. 21 with the identified H), so the learner must reach ~machine
-// precision at the instances when H is square and full rank.
+// inputs and one velocity source, integrated with classic RK4 at a fixed step. fILC provably
+// converges on it (Eq. 21 with the identified H), so the learner must reach ~machine precision at
+// the instances when H is square and full rank.
 #pragma once
 
 #include <Eigen/Dense>
@@ -27,10 +27,10 @@ struct LinearChain {
     A.block<3, 3>(3, 0) = -K / m;
     A.block<3, 3>(3, 3) = -(c / m) * Eigen::Matrix3d::Identity();
     B.setZero();
-    B(3, 0) = 1.0 / m;   // input 0 -> mass 1
-    B(4, 1) = 1.0 / m;   // input 1 -> mass 2
-    B(5, 2) = 1.0 / m;   // input 2 -> mass 3
-    B(0, 3) = 1.0;       // input 3 -> velocity source on mass 1 (keeps B full rank)
+    B(3, 0) = 1.0 / m;  // input 0 -> mass 1
+    B(4, 1) = 1.0 / m;  // input 1 -> mass 2
+    B(5, 2) = 1.0 / m;  // input 2 -> mass 3
+    B(0, 3) = 1.0;      // input 3 -> velocity source on mass 1 (keeps B full rank)
   }
 };
 
@@ -99,8 +99,8 @@ inline Plan linearTestPlan() {
   for (int k = 0; k <= 150; ++k) {
     p.t[static_cast<std::size_t>(k)] = 0.01 * k;
     const double s = 0.01 * k;
-    p.x[static_cast<std::size_t>(k)] = {0.1 * std::sin(3 * s), -0.05 * s, 0.02 * std::cos(s), 0.3 * std::cos(3 * s),
-                                        -0.05, -0.02 * std::sin(s)};
+    p.x[static_cast<std::size_t>(k)] = {0.1 * std::sin(3 * s), -0.05 * s, 0.02 * std::cos(s),
+                                        0.3 * std::cos(3 * s), -0.05,     -0.02 * std::sin(s)};
   }
   p.x[0] = {0.05, 0.0, -0.03, 0.0, 0.1, 0.0};
   for (int k = 0; k < 150; ++k) p.u[static_cast<std::size_t>(k)] = {0.2, -0.1, 0.0, 0.05 * (k % 3)};
@@ -126,7 +126,8 @@ inline Eigen::MatrixXd analyticH(const LinearChain& sys, const FeedforwardProfil
       const Eigen::Matrix<double, 6, 4> PB = Phi * sys.B;
       for (int i = 0; i < n; ++i) {
         const double v = basis.basis(i, tau);
-        H.block(6 * static_cast<int>(k), i, 6, 1) += (wq * hq / 3.0) * v * PB.col(FeedforwardProfile::inputOfColumn(i));
+        H.block(6 * static_cast<int>(k), i, 6, 1) +=
+            (wq * hq / 3.0) * v * PB.col(FeedforwardProfile::inputOfColumn(i));
       }
     }
   }

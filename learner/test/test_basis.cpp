@@ -41,7 +41,8 @@ TEST(Basis, EachColumnDrivesInputIModFourOnly) {
       if (k == i % 4) {
         EXPECT_NEAR(u[static_cast<std::size_t>(k)], 2.0 * peak, 1e-9) << "column " << i;
       } else {
-        EXPECT_EQ(u[static_cast<std::size_t>(k)], 0.0) << "column " << i << " leaks into input " << k;
+        EXPECT_EQ(u[static_cast<std::size_t>(k)], 0.0)
+            << "column " << i << " leaks into input " << k;
       }
     }
   }
@@ -54,7 +55,8 @@ TEST(Basis, ZeroOutsideStanceAndNormalised) {
   FilcProblem p(plan, cfg);
   Eigen::VectorXd a = Eigen::VectorXd::Ones(p.numColumns());
   const auto prof = p.profile(a);
-  for (double t : {0.0, 0.2, plan.touchdownTime() - 1e-6, plan.takeoffTime() + 1e-6, 1.2, plan.strideTime()}) {
+  for (double t :
+       {0.0, 0.2, plan.touchdownTime() - 1e-6, plan.takeoffTime() + 1e-6, 1.2, plan.strideTime()}) {
     const auto u = prof.evaluate(t);
     for (double v : u) EXPECT_EQ(v, 0.0) << "t = " << t;
   }
@@ -93,7 +95,8 @@ TEST(Basis, ShiftProfileMovesTimeOrigin) {
   for (double t : {0.01, 0.2, 0.333, 0.5, 0.71, 0.9}) {
     const auto u0 = prof.evaluate(t + dt);
     const auto u1 = shifted.evaluate(t);
-    for (int k = 0; k < 4; ++k) EXPECT_NEAR(u0[static_cast<std::size_t>(k)], u1[static_cast<std::size_t>(k)], 1e-12) << t;
+    for (int k = 0; k < 4; ++k)
+      EXPECT_NEAR(u0[static_cast<std::size_t>(k)], u1[static_cast<std::size_t>(k)], 1e-12) << t;
   }
   EXPECT_THROW(shiftProfile(prof, 0.5 * plan.h), std::invalid_argument);
 }
@@ -107,7 +110,7 @@ TEST(Basis, DoubleStrideReferenceAndMeans) {
   EXPECT_EQ(p.numColumns(), 36);
   EXPECT_DOUBLE_EQ(p.duration(), 2 * plan.strideTime());
   const double dx = plan.x[150][0] - plan.x[0][0];
-  EXPECT_DOUBLE_EQ(p.reference()(6 * 3 + 0), plan.x[75][0] + dx);   // node 225 = 150 + 75
+  EXPECT_DOUBLE_EQ(p.reference()(6 * 3 + 0), plan.x[75][0] + dx);  // node 225 = 150 + 75
   EXPECT_DOUBLE_EQ(p.reference()(6 * 3 + 1), plan.x[75][1]);
   const auto prof = p.profile(Eigen::VectorXd::Zero(36));
   EXPECT_DOUBLE_EQ(prof.means_s[18], plan.touchdownTime() + plan.strideTime());

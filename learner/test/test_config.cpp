@@ -24,7 +24,8 @@ TEST(Config, ShippedFilesLoad) {
 std::string valid() {
   return "filc:\n  instance_nodes: [75, 100, 150]\n  variance_s2: 0.0004\n  q: 1\n  s: 1\n"
          "  w_scale: [1, 1, 1, 1, 1, 1]\n  add_nominal: true\n  excitation_amplitude_Nms: 0.05\n"
-         "  central_differences: false\n  weight_bound_Nms: 20\n  divergence_iterations: 8\n  double_stride: false\n";
+         "  central_differences: false\n  weight_bound_Nms: 20\n  divergence_iterations: 8\n  "
+         "double_stride: false\n";
 }
 
 void expectError(const std::string& yaml, const std::string& key) {

@@ -31,10 +31,12 @@ TEST(Files, LiftedModelRoundTripIsExact) {
   // A model for another basis is refused.
   FilcConfig other = cfg;
   other.variance_s2 = 1e-3;
-  EXPECT_THROW(r.checkCompatible(FilcProblem(test::linearTestPlan(), other)), std::invalid_argument);
+  EXPECT_THROW(r.checkCompatible(FilcProblem(test::linearTestPlan(), other)),
+               std::invalid_argument);
   other = cfg;
   other.instance_nodes = {75, 100, 150};
-  EXPECT_THROW(r.checkCompatible(FilcProblem(test::linearTestPlan(), other)), std::invalid_argument);
+  EXPECT_THROW(r.checkCompatible(FilcProblem(test::linearTestPlan(), other)),
+               std::invalid_argument);
 }
 
 TEST(Files, WeightsRoundTripIsExact) {
@@ -57,7 +59,8 @@ TEST(Files, WeightsRoundTripIsExact) {
 TEST(Files, BadFilesAreRejectedWithTheField) {
   const std::string path = tmpPath("bad.json");
   {
-    std::ofstream(path) << R"({"format": "pronk.ilc_weights/1", "weights_Nms": [1, 2], "variance_s2": 0.0004,
+    std::ofstream(path)
+        << R"({"format": "pronk.ilc_weights/1", "weights_Nms": [1, 2], "variance_s2": 0.0004,
       "instance_nodes": [75, 100, 150], "t_touchdown_s": 0.1, "t_takeoff_s": 0.2, "add_nominal": true})";
   }
   try {

@@ -43,14 +43,16 @@ TEST(Gain, NonSquareHandZeroS) {
   // Rank-deficient H with S = 0 is rejected.
   Eigen::MatrixXd Hd = H;
   Hd.col(3) = Hd.col(4);
-  EXPECT_THROW(learningGain(Hd, Eigen::VectorXd::Ones(24), Eigen::VectorXd::Zero(18)), std::runtime_error);
+  EXPECT_THROW(learningGain(Hd, Eigen::VectorXd::Ones(24), Eigen::VectorXd::Zero(18)),
+               std::runtime_error);
 }
 
 TEST(Gain, SpectralRadiusMatchesSingularValues) {
   // For Q = q I, S = s I: I - L H = (H^T Q H + S)^-1 S, eigenvalues s / (s + q sigma_i^2).
   const Eigen::MatrixXd H = randomMatrix(18, 18, 5);
   const double q = 0.05, s = 1.0;
-  const Eigen::MatrixXd L = learningGain(H, Eigen::VectorXd::Constant(18, q), Eigen::VectorXd::Constant(18, s));
+  const Eigen::MatrixXd L =
+      learningGain(H, Eigen::VectorXd::Constant(18, q), Eigen::VectorXd::Constant(18, s));
   const ConvergenceReport rep = convergenceReport(L, H, Eigen::VectorXd::Ones(18));
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(H);
   const double smin = svd.singularValues().minCoeff();
@@ -58,7 +60,8 @@ TEST(Gain, SpectralRadiusMatchesSingularValues) {
   EXPECT_TRUE(rep.converges());
   EXPECT_LT(rep.max_singular_value, 1.0);
   // A gain built for -H applied to H diverges.
-  const Eigen::MatrixXd Lwrong = learningGain(-H, Eigen::VectorXd::Constant(18, q), Eigen::VectorXd::Constant(18, s));
+  const Eigen::MatrixXd Lwrong =
+      learningGain(-H, Eigen::VectorXd::Constant(18, q), Eigen::VectorXd::Constant(18, s));
   EXPECT_GT(convergenceReport(Lwrong, H, Eigen::VectorXd::Ones(18)).spectral_radius, 1.0);
 }
 
@@ -92,9 +95,9 @@ TEST(Updater, ClampsWeightsAndCounts) {
 TEST(Updater, NaNStopsAndKeepsBest) {
   const Eigen::MatrixXd L = 0.5 * Eigen::MatrixXd::Identity(6, 6);
   FilcUpdater u(L, Eigen::VectorXd::Ones(6), Eigen::VectorXd::Ones(6), 50.0, 3);
-  u.observe(Eigen::VectorXd::Zero(6));          // alpha_0 = 0 is best so far; alpha_1 = 0.5
+  u.observe(Eigen::VectorXd::Zero(6));  // alpha_0 = 0 is best so far; alpha_1 = 0.5
   const Eigen::VectorXd a1 = u.weights();
-  u.observe(Eigen::VectorXd::Constant(6, 0.5)); // better: best = alpha_1
+  u.observe(Eigen::VectorXd::Constant(6, 0.5));  // better: best = alpha_1
   Eigen::VectorXd y = Eigen::VectorXd::Zero(6);
   y(2) = std::nan("");
   const auto st = u.observe(y);

@@ -14,7 +14,7 @@ FilcConfig squareConfig() {
   FilcConfig cfg;
   cfg.instance_nodes = {70, 85, 100};  // inside stance: H (18 x 18) has full rank
   cfg.q = 1.0;
-  cfg.s = 1e-9;   // near-Newton step: rho(I - L H) ~ 1e-3 for cond(H) ~ 2e4
+  cfg.s = 1e-9;  // near-Newton step: rho(I - L H) ~ 1e-3 for cond(H) ~ 2e4
   cfg.excitation_amplitude = 0.1;
   cfg.weight_bound = 1e6;
   return cfg;
@@ -26,7 +26,8 @@ TEST(LinearFilc, ExcitationMatchesAnalyticH) {
   const LiftedModel m = identifyLiftedModel(p, plant);
   EXPECT_EQ(m.episodes, 19);
   EXPECT_EQ(plant.runs, 19);
-  const Eigen::MatrixXd Ha = test::analyticH(plant.system(), p.profile(Eigen::VectorXd::Zero(18)), p.outputTimes());
+  const Eigen::MatrixXd Ha =
+      test::analyticH(plant.system(), p.profile(Eigen::VectorXd::Zero(18)), p.outputTimes());
   // RK4 across the window edges (the basis jumps there) costs O(dt) in H.
   EXPECT_LT((m.H - Ha).cwiseAbs().maxCoeff(), 2e-3 * Ha.cwiseAbs().maxCoeff());
   // Linear plant: forward and central differences agree to round-off.
@@ -55,8 +56,8 @@ TEST(LinearFilc, ConvergesToMachinePrecisionWhenSquare) {
   // The error contracts at least as fast as rho predicts (identified H is exact here).
   const double rho = out.convergence.spectral_radius;
   for (int j = 1; j < 10; ++j) {
-    EXPECT_LE(out.history[static_cast<std::size_t>(j)].mae,
-              mae0 * std::pow(rho, j) * 50.0 + 1e-12) << "iteration " << j;
+    EXPECT_LE(out.history[static_cast<std::size_t>(j)].mae, mae0 * std::pow(rho, j) * 50.0 + 1e-12)
+        << "iteration " << j;
   }
 }
 
@@ -115,7 +116,7 @@ TEST(LinearFilc, WrongSignModelDivergesAndStops) {
   // The certificate is computed for the (wrong) model, so it cannot see the
   // mismatch: only the divergence stop protects the plant.
   EXPECT_LT(out.convergence.spectral_radius, 1.0);
-  EXPECT_LE(out.history.size(), 6u);   // 1 best run + 4 growing runs (+ the stop)
+  EXPECT_LE(out.history.size(), 6u);  // 1 best run + 4 growing runs (+ the stop)
   EXPECT_EQ(out.best_weights, Eigen::VectorXd::Zero(18));
   EXPECT_EQ(out.final_weights, out.best_weights);
   EXPECT_DOUBLE_EQ(out.best_mae, out.history.front().mae);
@@ -157,7 +158,8 @@ TEST(LinearFilc, DefaultInstancesWithFlightAreRankDeficientButSRegularises) {
   const LiftedModel m = identifyLiftedModel(p, plant);
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(m.H);
   const Eigen::VectorXd sv = svd.singularValues();
-  // 6 directions are only O(dt) (exactly 0 in continuous time) (the basis jumps at take-off, RK4 smears it).
+  // 6 directions are only O(dt) (exactly 0 in continuous time) (the basis jumps at take-off, RK4
+  // smears it).
   EXPECT_LT(sv(12) / sv(0), 1e-4) << sv.transpose();
   EXPECT_GT(sv(11) / sv(0), 1e-4) << sv.transpose();
   EpisodicOptions opt;

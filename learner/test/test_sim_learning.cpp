@@ -10,7 +10,9 @@
 namespace pronk::ilc {
 namespace {
 
-sim::SimConfig simConfig() { return sim::loadSimConfig(PRONK_SOURCE_DIR "/sim/config/default.yaml"); }
+sim::SimConfig simConfig() {
+  return sim::loadSimConfig(PRONK_SOURCE_DIR "/sim/config/default.yaml");
+}
 
 /// An open-loop pronking stride from an apex (150 nodes, push-off torques in
 /// stance nodes 50..100), same shape as sim/bench/synthetic.hpp.
@@ -72,7 +74,7 @@ TEST(SimLearning, ReachableReferenceIsLearned) {
   const EpisodicOutcome out = runEpisodic(problem, model, plant, opt);
   ASSERT_EQ(out.status, LearnStatus::kCompleted) << toString(out.status);
   EXPECT_LT(out.convergence.spectral_radius, 1.0);
-  EXPECT_DOUBLE_EQ(out.history.front().mae, mae_ol);   // alpha_0 = 0 is the open loop
+  EXPECT_DOUBLE_EQ(out.history.front().mae, mae_ol);  // alpha_0 = 0 is the open loop
   EXPECT_LT(out.history.back().mae, 0.3 * mae_ol) << "open loop " << mae_ol;
 }
 
@@ -109,7 +111,8 @@ TEST(SimLearning, ContinuousStridesChainAndEndNearApex) {
   ASSERT_TRUE(s2.ok) << s2.status;
   // No reset: the second stride starts exactly where the first ended.
   for (int i = 0; i < 6; ++i)
-    EXPECT_NEAR(s2.start_state[static_cast<std::size_t>(i)], s1.final_state[static_cast<std::size_t>(i)], 1e-9);
+    EXPECT_NEAR(s2.start_state[static_cast<std::size_t>(i)],
+                s1.final_state[static_cast<std::size_t>(i)], 1e-9);
   EXPECT_NEAR(s2.start_time_s, s1.duration_s, 1e-12);
   EXPECT_GE(s1.duration_s, plan.takeoffTime() - 1e-12);
   EXPECT_LE(s1.duration_s, spec.max_end_s + 1e-12);

@@ -112,25 +112,38 @@ std::string lower(std::string s) {
 struct LeafKey {
   std::string section;
   std::string key;
-  int size;        // 0 = scalar, n = list of n numbers
+  int size;  // 0 = scalar, n = list of n numbers
   bool integer;
 };
 
 const std::vector<LeafKey>& schema() {
   static const std::vector<LeafKey> keys = {
-      {"model", "m_kg", 0, false},          {"model", "J_kgm2", 0, false},
-      {"model", "g_mps2", 0, false},        {"model", "l_thigh_m", 0, false},
-      {"model", "l_calf_m", 0, false},      {"model", "l_trunk_m", 0, false},
-      {"model", "l_virt_m", 0, false},      {"model", "theta_virt_deg", 0, false},
-      {"model", "k_Nm_per_rad", 4, false},  {"model", "theta0_deg", 4, false},
-      {"grid", "N", 0, true},               {"grid", "n_td", 0, true},
-      {"grid", "n_to", 0, true},            {"bounds", "h_s", 2, false},
-      {"bounds", "x_m", 2, false},          {"bounds", "z_m", 2, false},
-      {"bounds", "pitch_rad", 2, false},    {"bounds", "xd_mps", 2, false},
-      {"bounds", "zd_mps", 2, false},       {"bounds", "pitch_rate_radps", 2, false},
-      {"bounds", "tau_max_Nm", 4, false},   {"solver", "tol", 0, false},
-      {"solver", "constr_viol_tol", 0, false}, {"solver", "max_iter", 0, true},
-      {"solver", "h_init_s", 0, false},     {"solver", "feasibility_tol", 0, false},
+      {"model", "m_kg", 0, false},
+      {"model", "J_kgm2", 0, false},
+      {"model", "g_mps2", 0, false},
+      {"model", "l_thigh_m", 0, false},
+      {"model", "l_calf_m", 0, false},
+      {"model", "l_trunk_m", 0, false},
+      {"model", "l_virt_m", 0, false},
+      {"model", "theta_virt_deg", 0, false},
+      {"model", "k_Nm_per_rad", 4, false},
+      {"model", "theta0_deg", 4, false},
+      {"grid", "N", 0, true},
+      {"grid", "n_td", 0, true},
+      {"grid", "n_to", 0, true},
+      {"bounds", "h_s", 2, false},
+      {"bounds", "x_m", 2, false},
+      {"bounds", "z_m", 2, false},
+      {"bounds", "pitch_rad", 2, false},
+      {"bounds", "xd_mps", 2, false},
+      {"bounds", "zd_mps", 2, false},
+      {"bounds", "pitch_rate_radps", 2, false},
+      {"bounds", "tau_max_Nm", 4, false},
+      {"solver", "tol", 0, false},
+      {"solver", "constr_viol_tol", 0, false},
+      {"solver", "max_iter", 0, true},
+      {"solver", "h_init_s", 0, false},
+      {"solver", "feasibility_tol", 0, false},
   };
   return keys;
 }
@@ -168,7 +181,8 @@ ResolvedKey resolveKey(const std::string& name) {
   const LeafKey* found = nullptr;
   for (const LeafKey& k : schema()) {
     if (lower(k.key) == lower(s) && (section.empty() || section == k.section)) {
-      if (found) throw std::invalid_argument("override '" + name + "': ambiguous, give the section");
+      if (found)
+        throw std::invalid_argument("override '" + name + "': ambiguous, give the section");
       found = &k;
     }
   }
@@ -235,7 +249,7 @@ YAML::Node toYaml(const PlannerConfig& c) {
 
 struct ChildOutcome {
   bool ok = false;
-  std::string status;   // converged | <solver status> | timeout | crashed | shutdown
+  std::string status;  // converged | <solver status> | timeout | crashed | shutdown
   std::string message;
   Plan plan;
 };
@@ -319,9 +333,12 @@ ChildOutcome solveInChild(const PlannerConfig& cfg, const Plan* warm, double tim
     if (pr > 0) {
       char buf[65536];
       const ssize_t n = ::read(fds[0], buf, sizeof buf);
-      if (n > 0) data.append(buf, static_cast<std::size_t>(n));
-      else if (n == 0) eof = true;
-      else if (errno != EINTR && errno != EAGAIN) eof = true;
+      if (n > 0)
+        data.append(buf, static_cast<std::size_t>(n));
+      else if (n == 0)
+        eof = true;
+      else if (errno != EINTR && errno != EAGAIN)
+        eof = true;
     }
   }
   ::close(fds[0]);
@@ -373,8 +390,8 @@ class PlannerService {
   PlannerService(const NodeParams& p, rt::Node& node)
       : params_(p),
         node_(node),
-        reference_pub_(node.createPublisher<pronk_msgs::msg::Plan>(p.reference_topic,
-                                                                   rt::Qos::Latched())) {}
+        reference_pub_(
+            node.createPublisher<pronk_msgs::msg::Plan>(p.reference_topic, rt::Qos::Latched())) {}
 
   /// Handles one request (serialised by a mutex; also used for --preload from main).
   void handle(const Request& req, Response& res) {
@@ -401,8 +418,8 @@ class PlannerService {
     for (CacheEntry& e : cache_) {
       if (e.case_name == cfg.case_name && e.overrides == overrides && e.theta_rad == theta) {
         e.last_used = ++clock_;
-        reply(e.plan, res, "served from cache (solved earlier in " + fmt(e.plan.solver.wall_s) +
-                               " s)");
+        reply(e.plan, res,
+              "served from cache (solved earlier in " + fmt(e.plan.solver.wall_s) + " s)");
         node_.logger().info("plan " + describe(cfg.case_name, overrides, theta) + ": cache hit");
         return;
       }
@@ -426,21 +443,24 @@ class PlannerService {
     }
     const std::string start =
         warm ? "warm start from theta_virt " + fmt(warm->theta_rad / kDeg) + " deg" : "cold start";
-    node_.logger().info("solving " + describe(cfg.case_name, overrides, theta) + " (" + start + ")");
+    node_.logger().info("solving " + describe(cfg.case_name, overrides, theta) + " (" + start +
+                        ")");
     ChildOutcome r = solveInChild(cfg, warm ? &warm->plan : nullptr, params_.solve_timeout_s);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!r.ok) {
       res.status(r.status);
       res.message(r.message + " (" + start + ", " + fmt(wall) + " s)");
-      node_.logger().warn("plan " + describe(cfg.case_name, overrides, theta) + " failed: " +
-                          r.status + ": " + r.message);
+      node_.logger().warn("plan " + describe(cfg.case_name, overrides, theta) +
+                          " failed: " + r.status + ": " + r.message);
       return;
     }
     CacheEntry entry{cfg.case_name, overrides, theta, std::move(r.plan), ++clock_};
     insert(std::move(entry));
     const Plan& plan = cache_.back().plan;
-    reply(plan, res, "solved (" + start + ", " + std::to_string(plan.solver.iterations) +
-                         " iterations, " + fmt(wall) + " s)");
+    reply(plan, res,
+          "solved (" + start + ", " + std::to_string(plan.solver.iterations) + " iterations, " +
+              fmt(wall) + " s)");
     node_.logger().info("plan " + describe(cfg.case_name, overrides, theta) + ": cot " +
                         fmt(plan.cot) + ", " + std::to_string(plan.solver.iterations) +
                         " iterations, " + fmt(wall) + " s");
@@ -461,10 +481,9 @@ class PlannerService {
       throw std::invalid_argument("case_name: unknown case '" + case_name + "' (no " + file + ")");
     }
     if (req.override_names().size() != req.override_values().size()) {
-      throw std::invalid_argument("override_values: length " +
-                                  std::to_string(req.override_values().size()) +
-                                  " differs from override_names length " +
-                                  std::to_string(req.override_names().size()));
+      throw std::invalid_argument(
+          "override_values: length " + std::to_string(req.override_values().size()) +
+          " differs from override_names length " + std::to_string(req.override_names().size()));
     }
     if (req.set_theta_virt()) {
       const double th = req.theta_virt_rad();
@@ -502,8 +521,10 @@ class PlannerService {
       const auto& [k, v] = kv;
       YAML::Node leaf = root[k.leaf->section][k.leaf->key];
       const std::string text = k.leaf->integer ? std::to_string(static_cast<long long>(v)) : fmt(v);
-      if (k.index >= 0) leaf[k.index] = text;
-      else root[k.leaf->section][k.leaf->key] = text;
+      if (k.index >= 0)
+        leaf[k.index] = text;
+      else
+        root[k.leaf->section][k.leaf->key] = text;
       canonical_overrides += name + "=" + fmt(v) + ";";
     }
     if (req.set_theta_virt()) root["model"]["theta_virt_deg"] = fmt(req.theta_virt_rad() / kDeg);
@@ -590,13 +611,20 @@ int run(int argc, char** argv) {
     if (i + 1 >= argc) usage(a + ": missing value");
     const char* v = argv[++i];
     if (a == "--params") continue;
-    if (a == "--config-dir") p.config_dir = v;
-    else if (a == "--default-case") p.default_case = v;
-    else if (a == "--timeout-s") p.solve_timeout_s = number(a, v);
-    else if (a == "--preload") p.preload = v;
-    else if (a == "--service") p.service = v;
-    else if (a == "--reference") p.reference_topic = v;
-    else usage("unknown argument '" + a + "'");
+    if (a == "--config-dir")
+      p.config_dir = v;
+    else if (a == "--default-case")
+      p.default_case = v;
+    else if (a == "--timeout-s")
+      p.solve_timeout_s = number(a, v);
+    else if (a == "--preload")
+      p.preload = v;
+    else if (a == "--service")
+      p.service = v;
+    else if (a == "--reference")
+      p.reference_topic = v;
+    else
+      usage("unknown argument '" + a + "'");
   }
   if (!(p.solve_timeout_s >= 0.1 && p.solve_timeout_s <= 3600.0)) {
     usage("--timeout-s / solve_timeout_s: must be in [0.1, 3600]");
@@ -626,8 +654,8 @@ int run(int argc, char** argv) {
     req.case_name(c);
     Response res;
     service.handle(req, res);
-    node.logger().info("preload '" + c + "': " + (res.ok() ? "ok" : "FAILED") + ", " + res.status() +
-                       ", " + res.message());
+    node.logger().info("preload '" + c + "': " + (res.ok() ? "ok" : "FAILED") + ", " +
+                       res.status() + ", " + res.message());
   }
   rt::waitForShutdown();
   node.logger().info("shutting down");

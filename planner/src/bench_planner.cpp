@@ -4,10 +4,10 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cmath>
-#include <optional>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,11 +54,11 @@ int main(int argc, char** argv) {
     std::sort(cpu.begin(), cpu.end());
     double total = 0;
     for (double w : wall) total += w;
-    std::printf("%-8s solves=%d all_converged=%d cot=%.4f iterations=%d wall_s median=%.3f min=%.3f "
-                "max=%.3f cpu_s median=%.3f | callbacks %.0f%% (hessian %.0f%%), ipopt+mumps %.0f%%\n",
-                c.c_str(), reps, ok ? 1 : 0, cot, it, wall[reps / 2], wall.front(), wall.back(),
-                cpu[reps / 2],
-                100 * cb / total, 100 * hess / total, 100 * ipopt / total);
+    std::printf(
+        "%-8s solves=%d all_converged=%d cot=%.4f iterations=%d wall_s median=%.3f min=%.3f "
+        "max=%.3f cpu_s median=%.3f | callbacks %.0f%% (hessian %.0f%%), ipopt+mumps %.0f%%\n",
+        c.c_str(), reps, ok ? 1 : 0, cot, it, wall[reps / 2], wall.front(), wall.back(),
+        cpu[reps / 2], 100 * cb / total, 100 * hess / total, 100 * ipopt / total);
   }
   // Sequential warm-started sweep 5:30:1 deg (elastic), one process.
   PlannerConfig cfg = loadPlannerConfig(dir + "/elastic.yaml");
@@ -75,8 +75,9 @@ int main(int argc, char** argv) {
     }
   }
   const double sweep = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("sweep    points=26 converged=%d total_wall_s=%.2f cpu_s=%.2f (one process, "
-              "warm-started; pronk-plan --sweep uses 2 processes)\n",
-              converged, sweep, cpuSeconds() - sc0);
+  std::printf(
+      "sweep    points=26 converged=%d total_wall_s=%.2f cpu_s=%.2f (one process, "
+      "warm-started; pronk-plan --sweep uses 2 processes)\n",
+      converged, sweep, cpuSeconds() - sc0);
   return 0;
 }

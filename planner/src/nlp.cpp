@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
-#include <cstring>
 #include <stdexcept>
 
 #include "hyperdual.hpp"
@@ -50,7 +50,8 @@ Eigen::Matrix<double, NV, NV> lagrangianHessian(const F& f, const Eigen::Matrix<
   Eigen::Matrix<double, NV, NV> H = Eigen::Matrix<double, NV, NV>::Zero();
   for (int o = 0; o < NO; ++o) {
     if (lambda(o) == 0.0) continue;
-    for (int j = 0; j < NV; ++j) H.row(j) += lambda(o) * r(o).derivatives()(j).derivatives().transpose();
+    for (int j = 0; j < NV; ++j)
+      H.row(j) += lambda(o) * r(o).derivatives()(j).derivatives().transpose();
   }
   return H;
 }
@@ -433,7 +434,8 @@ void PronkNlp::evaluateBlocks(const double* v) const {
     for (int j = 0; j < 4; ++j) a(6 + j) = v[iu(n, j)];
     a(10) = v[ih()];
     a(11) = v[ip()];
-    secondOrderBlock<12, 6>(StanceBlock{&mp}, a, &stance_jac_[k * 6 * 12], &stance_hess_[k * 6 * 78]);
+    secondOrderBlock<12, 6>(StanceBlock{&mp}, a, &stance_jac_[k * 6 * 12],
+                            &stance_hess_[k * 6 * 78]);
     Eigen::Matrix<double, 11, 1> b;
     for (int j = 0; j < 10; ++j) b(j) = a(j);
     b(10) = v[ip()];

@@ -71,7 +71,8 @@ class IpoptAdapter : public Ipopt::TNLP {
     nlp_.gradient(x, g);
     return true;
   }
-  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m,
+              Ipopt::Number* g) override {
     ScopedTimer t(timing_.eval_g_s);
     nlp_.constraints(x, g);
     for (Ipopt::Index j = 0; j < m; ++j) {
@@ -128,16 +129,26 @@ class IpoptAdapter : public Ipopt::TNLP {
 
 std::string statusName(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "converged";
-    case Ipopt::Solved_To_Acceptable_Level: return "acceptable_only";
-    case Ipopt::Infeasible_Problem_Detected: return "infeasible";
-    case Ipopt::Maximum_Iterations_Exceeded: return "max_iterations";
-    case Ipopt::Restoration_Failed: return "restoration_failed";
-    case Ipopt::Error_In_Step_Computation: return "step_error";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "max_cpu_time";
-    case Ipopt::Diverging_Iterates: return "diverging";
-    case Ipopt::Invalid_Number_Detected: return "invalid_number";
-    default: return "ipopt_error_" + std::to_string(static_cast<int>(s));
+    case Ipopt::Solve_Succeeded:
+      return "converged";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "acceptable_only";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "infeasible";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "max_iterations";
+    case Ipopt::Restoration_Failed:
+      return "restoration_failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "step_error";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "max_cpu_time";
+    case Ipopt::Diverging_Iterates:
+      return "diverging";
+    case Ipopt::Invalid_Number_Detected:
+      return "invalid_number";
+    default:
+      return "ipopt_error_" + std::to_string(static_cast<int>(s));
   }
 }
 
@@ -146,7 +157,8 @@ std::string statusName(Ipopt::ApplicationReturnStatus s) {
 SolveResult solveOnce(const PlannerConfig& config, const Plan* warm) {
   const PronkNlp nlp(config);
   SolveResult result;
-  Ipopt::SmartPtr<IpoptAdapter> adapter = new IpoptAdapter(nlp, nlp.initialGuess(warm), result.timing);
+  Ipopt::SmartPtr<IpoptAdapter> adapter =
+      new IpoptAdapter(nlp, nlp.initialGuess(warm), result.timing);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   const SolverConfig& sc = config.solver;
   app->Options()->SetStringValue("sb", "yes");

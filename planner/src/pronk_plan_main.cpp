@@ -42,7 +42,8 @@ struct UsageError : std::runtime_error {
 
 void usage(std::ostream& os) {
   os << "usage: pronk-plan --config FILE.yaml [--theta-virt DEG] --out plan.json\n"
-        "       pronk-plan --sweep A:B:STEP --config FILE.yaml --out DIR [--jobs J] [--warm-start best|yes|no]\n";
+        "       pronk-plan --sweep A:B:STEP --config FILE.yaml --out DIR [--jobs J] [--warm-start "
+        "best|yes|no]\n";
 }
 
 double parseDouble(const std::string& flag, const std::string& s) {
@@ -99,8 +100,7 @@ int runChunk(const PlannerConfig& base, const std::vector<double>& thetas, const
     PlannerConfig cfg = base;
     cfg.model.theta_virt_rad = th * M_PI / 180.0;
     const bool use_warm = warm_mode != "no" && previous.has_value();
-    pronk::planner::SolveResult r =
-        pronk::planner::solvePlan(cfg, use_warm ? &*previous : nullptr);
+    pronk::planner::SolveResult r = pronk::planner::solvePlan(cfg, use_warm ? &*previous : nullptr);
     double wall = r.plan.solver.wall_s;
     int iters = r.plan.solver.iterations;
     if (use_warm && warm_mode == "best") {
@@ -144,7 +144,8 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
   for (int j = 0; j < jobs; ++j) {
     const std::size_t lo = thetas.size() * j / jobs, hi = thetas.size() * (j + 1) / jobs;
     std::vector<double> chunk(thetas.begin() + lo, thetas.begin() + hi);
-    const std::string part = (std::filesystem::path(dir) / (".sweep_part_" + std::to_string(j))).string();
+    const std::string part =
+        (std::filesystem::path(dir) / (".sweep_part_" + std::to_string(j))).string();
     parts.push_back(part);
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error("fork failed");
@@ -166,7 +167,8 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
     waitpid(pid, &st, 0);
     workers_ok = workers_ok && WIFEXITED(st) && WEXITSTATUS(st) == 0;
   }
-  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::vector<SweepRow> rows;
   for (const std::string& part : parts) {
@@ -227,10 +229,11 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
   const std::string cmd = "/usr/bin/python3 '" + std::string(PRONK_PLANNER_SCRIPT_DIR) +
                           "/plot_sweep.py' '" + csv + "' '" + png + "'";
   const int plot_rc = std::system(cmd.c_str());
-  std::printf("sweep: points=%zu converged=%d total_wall_s=%.2f jobs=%d fit avg_speed_mps = %.5f * "
-              "theta_deg + %.5f R2=%.4f csv=%s png=%s\n",
-              rows.size(), converged, total_s, jobs, slope, icpt, r2, csv.c_str(),
-              plot_rc == 0 ? png.c_str() : "(plot failed)");
+  std::printf(
+      "sweep: points=%zu converged=%d total_wall_s=%.2f jobs=%d fit avg_speed_mps = %.5f * "
+      "theta_deg + %.5f R2=%.4f csv=%s png=%s\n",
+      rows.size(), converged, total_s, jobs, slope, icpt, r2, csv.c_str(),
+      plot_rc == 0 ? png.c_str() : "(plot failed)");
   if (plot_rc != 0) std::cerr << "pronk-plan: plot script failed: " << cmd << "\n";
   const bool all = converged == static_cast<int>(thetas.size()) && rows.size() == thetas.size();
   return (all && workers_ok && plot_rc == 0) ? 0 : 1;
@@ -250,13 +253,18 @@ int main(int argc, char** argv) {
         if (i + 1 >= argc) throw UsageError(a + ": missing value");
         return argv[++i];
       };
-      if (a == "--config") config_path = value();
-      else if (a == "--out") out_path = value();
-      else if (a == "--theta-virt") theta_deg = checkTheta(a, parseDouble(a, value()));
-      else if (a == "--sweep") sweep = value();
+      if (a == "--config")
+        config_path = value();
+      else if (a == "--out")
+        out_path = value();
+      else if (a == "--theta-virt")
+        theta_deg = checkTheta(a, parseDouble(a, value()));
+      else if (a == "--sweep")
+        sweep = value();
       else if (a == "--jobs") {
         const double j = parseDouble(a, value());
-        if (j < 1 || j > 64 || j != std::floor(j)) throw UsageError("--jobs: must be an integer in [1, 64]");
+        if (j < 1 || j > 64 || j != std::floor(j))
+          throw UsageError("--jobs: must be an integer in [1, 64]");
         jobs = static_cast<int>(j);
       } else if (a == "--warm-start") {
         warm_mode = value();
@@ -266,7 +274,8 @@ int main(int argc, char** argv) {
       } else if (a == "-h" || a == "--help") {
         usage(std::cout);
         return 0;
-      } else throw UsageError("unknown argument '" + a + "'");
+      } else
+        throw UsageError("unknown argument '" + a + "'");
     }
     if (config_path.empty()) throw UsageError("--config is required");
     if (out_path.empty()) throw UsageError("--out is required");
@@ -279,14 +288,17 @@ int main(int argc, char** argv) {
       std::string f;
       while (std::getline(ss, f, ':')) parts.push_back(parseDouble("--sweep", f));
       if (parts.size() != 3 || !(parts[2] > 0) || parts[1] < parts[0]) {
-        throw UsageError("--sweep: expected A:B:STEP with A <= B and STEP > 0, got '" + sweep + "'");
+        throw UsageError("--sweep: expected A:B:STEP with A <= B and STEP > 0, got '" + sweep +
+                         "'");
       }
       checkTheta("--sweep", parts[0]);
       checkTheta("--sweep", parts[1]);
       return runSweep(cfg, parts[0], parts[1], parts[2], out_path, jobs, warm_mode);
     }
-    if (theta_deg) cfg.model.theta_virt_rad = *theta_deg * M_PI / 180.0;
-    else checkTheta("model.theta_virt_deg", cfg.model.theta_virt_rad * 180.0 / M_PI);
+    if (theta_deg)
+      cfg.model.theta_virt_rad = *theta_deg * M_PI / 180.0;
+    else
+      checkTheta("model.theta_virt_deg", cfg.model.theta_virt_rad * 180.0 / M_PI);
     const pronk::planner::SolveResult r = pronk::planner::solvePlan(cfg);
     std::cout << summary(r, cfg.model.theta_virt_rad * 180.0 / M_PI) << "\n";
     if (!r.success) {

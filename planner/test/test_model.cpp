@@ -115,8 +115,8 @@ TEST(PlannerModel, EnergyRateEqualsMotorPowerInActuatedStance) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
-    const Vec6<double> s = stanceState(0.03 * U(rng), 0.28 + 0.01 * U(rng), 0.1 * U(rng), U(rng),
-                                       U(rng), U(rng));
+    const Vec6<double> s =
+        stanceState(0.03 * U(rng), 0.28 + 0.01 * U(rng), 0.1 * U(rng), U(rng), U(rng), U(rng));
     Vec4<double> tau;
     tau << 20 * U(rng), 30 * U(rng), 20 * U(rng), 30 * U(rng);
     const double virt = 0.01 * U(rng);

@@ -4,9 +4,9 @@
 //   bench_sim [--config FILE] [--plan plan.json] [--reps N]
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -38,10 +38,12 @@ void report(const char* name, Simulator& sim, const EpisodeRequest& r, int reps)
   std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.cpu_s < b.cpu_s; });
   const Run& m = runs[runs.size() / 2];
   const double per_rhs_us = 1e6 * m.cpu_s / static_cast<double>(m.res.rhs_evals);
-  std::printf("%-22s sim %.3f s  wall %.4f s  RTF %.1f (CPU-time RTF %.1f)  status %s  steps %ld  rhs %ld (incl. Jacobians)  Jacobians %ld  ~%.1f us/rhs  clamped %ld\n",
-              name, m.sim_s, m.wall_s, m.sim_s / m.wall_s, m.sim_s / std::max(m.cpu_s, 1e-9), toString(m.res.status), m.res.steps,
-              m.res.rhs_evals, m.res.jacobian_evals, per_rhs_us,
-              m.res.clamped_torque_evals);
+  std::printf(
+      "%-22s sim %.3f s  wall %.4f s  RTF %.1f (CPU-time RTF %.1f)  status %s  steps %ld  rhs %ld "
+      "(incl. Jacobians)  Jacobians %ld  ~%.1f us/rhs  clamped %ld\n",
+      name, m.sim_s, m.wall_s, m.sim_s / m.wall_s, m.sim_s / std::max(m.cpu_s, 1e-9),
+      toString(m.res.status), m.res.steps, m.res.rhs_evals, m.res.jacobian_evals, per_rhs_us,
+      m.res.clamped_torque_evals);
   if (!m.res.reason.empty()) std::printf("  reason: %s\n", m.res.reason.c_str());
 }
 }  // namespace
@@ -53,13 +55,20 @@ int main(int argc, char** argv) {
   double rtol = -1, max_step = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc) config_file = argv[++i];
-    else if (a == "--plan" && i + 1 < argc) plan_file = argv[++i];
-    else if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--rtol" && i + 1 < argc) rtol = std::atof(argv[++i]);
-    else if (a == "--max-step" && i + 1 < argc) max_step = std::atof(argv[++i]);
+    if (a == "--config" && i + 1 < argc)
+      config_file = argv[++i];
+    else if (a == "--plan" && i + 1 < argc)
+      plan_file = argv[++i];
+    else if (a == "--reps" && i + 1 < argc)
+      reps = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--rtol" && i + 1 < argc)
+      rtol = std::atof(argv[++i]);
+    else if (a == "--max-step" && i + 1 < argc)
+      max_step = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_sim [--config FILE] [--plan plan.json] [--reps N] [--rtol R] [--max-step S]\n");
+      std::fprintf(stderr,
+                   "usage: bench_sim [--config FILE] [--plan plan.json] [--reps N] [--rtol R] "
+                   "[--max-step S]\n");
       return 2;
     }
   }
@@ -68,7 +77,8 @@ int main(int argc, char** argv) {
     if (rtol > 0) cfg.integrator.rtol = rtol;
     if (max_step > 0) cfg.integrator.max_step_s = max_step;
     Simulator sim(cfg);
-    std::printf("bench_sim: config %s, %d states, median of %d\n", config_file.c_str(), sim.numStates(), reps);
+    std::printf("bench_sim: config %s, %d states, median of %d\n", config_file.c_str(),
+                sim.numStates(), reps);
     EpisodeRequest stand;
     stand.initial = {0.0, 0.321, 0.0, 0.0, 0.0, 0.0};
     stand.duration_s = 2.0;
@@ -77,7 +87,8 @@ int main(int argc, char** argv) {
     report("passive standing 2 s", sim, stand, reps);
 
     const Plan plan = plan_file.empty() ? syntheticPronkPlan() : readPlanFile(plan_file);
-    EpisodeRequest stride = Simulator::requestFromPlan(plan, {75, 100, plan.N}, plan.strideTime() - plan.t[0]);
+    EpisodeRequest stride =
+        Simulator::requestFromPlan(plan, {75, 100, plan.N}, plan.strideTime() - plan.t[0]);
     stride.kp = cfg.kp_default;
     stride.kd = cfg.kd_default;
     report("open-loop pronk stride", sim, stride, reps);

@@ -19,8 +19,10 @@ int main(int argc, char** argv) {
   std::string plan_file;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc) config_file = argv[++i];
-    else if (a == "--plan" && i + 1 < argc) plan_file = argv[++i];
+    if (a == "--config" && i + 1 < argc)
+      config_file = argv[++i];
+    else if (a == "--plan" && i + 1 < argc)
+      plan_file = argv[++i];
     else {
       std::fprintf(stderr, "usage: sim_convergence [--config FILE] [--plan plan.json]\n");
       return 2;
@@ -29,7 +31,8 @@ int main(int argc, char** argv) {
   try {
     const SimConfig base = loadSimConfig(config_file);
     const Plan plan = plan_file.empty() ? syntheticPronkPlan() : readPlanFile(plan_file);
-    EpisodeRequest req = Simulator::requestFromPlan(plan, {75, 100, plan.N}, plan.strideTime() - plan.t[0]);
+    EpisodeRequest req =
+        Simulator::requestFromPlan(plan, {75, 100, plan.N}, plan.strideTime() - plan.t[0]);
     req.kp = base.kp_default;
     req.kd = base.kd_default;
     std::vector<EpisodeResult> results;
@@ -44,14 +47,18 @@ int main(int argc, char** argv) {
       Simulator sim(c);
       const auto t0 = std::chrono::steady_clock::now();
       results.push_back(sim.run(req));
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const EpisodeResult& r = results.back();
-      std::printf("tolerances x%-5g rtol %.0e: status %s, steps %ld, rhs %ld, jac %ld, wall %.3f s, E %.4f J, CoT %.4f, TD %.5f s, TO %.5f s\n",
-                  f, c.integrator.rtol, toString(r.status), r.steps, r.rhs_evals, r.jacobian_evals, wall,
-                  r.energy_J, r.cot, r.touchdown_times_s.empty() ? -1.0 : r.touchdown_times_s[0],
-                  r.takeoff_times_s.empty() ? -1.0 : r.takeoff_times_s[0]);
+      std::printf(
+          "tolerances x%-5g rtol %.0e: status %s, steps %ld, rhs %ld, jac %ld, wall %.3f s, E %.4f "
+          "J, CoT %.4f, TD %.5f s, TO %.5f s\n",
+          f, c.integrator.rtol, toString(r.status), r.steps, r.rhs_evals, r.jacobian_evals, wall,
+          r.energy_J, r.cot, r.touchdown_times_s.empty() ? -1.0 : r.touchdown_times_s[0],
+          r.takeoff_times_s.empty() ? -1.0 : r.takeoff_times_s[0]);
       for (const auto& o : r.outputs)
-        std::printf("    [% .6f % .6f % .6f % .6f % .6f % .6f]\n", o[0], o[1], o[2], o[3], o[4], o[5]);
+        std::printf("    [% .6f % .6f % .6f % .6f % .6f % .6f]\n", o[0], o[1], o[2], o[3], o[4],
+                    o[5]);
     }
     const char* names[6] = {"x", "z", "pitch", "xd", "zd", "pitch_rate"};
     for (int a = 0; a < 2; ++a) {

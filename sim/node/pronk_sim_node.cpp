@@ -30,10 +30,11 @@ using namespace std::chrono_literals;
 namespace {
 
 [[noreturn]] void usage(const std::string& msg) {
-  std::fprintf(stderr,
-               "pronk-sim-node: %s\nusage: pronk-sim-node episode [--config FILE] [--service NAME]\n"
-               "       pronk-sim-node realtime [--config FILE] [--rtf R] [--rate-hz HZ] [--duration S]\n",
-               msg.c_str());
+  std::fprintf(
+      stderr,
+      "pronk-sim-node: %s\nusage: pronk-sim-node episode [--config FILE] [--service NAME]\n"
+      "       pronk-sim-node realtime [--config FILE] [--rtf R] [--rate-hz HZ] [--duration S]\n",
+      msg.c_str());
   std::exit(2);
 }
 
@@ -56,8 +57,8 @@ FeedforwardProfile toProfile(const pronk_msgs::msg::FeedforwardProfile& m) {
   if (m.nominal_torque().size() % kNumSagittalInputs != 0)
     throw std::invalid_argument("feedforward.nominal_torque: length must be a multiple of 4");
   for (std::size_t k = 0; k + 3 < m.nominal_torque().size(); k += 4)
-    p.nominal_Nm.push_back({m.nominal_torque()[k], m.nominal_torque()[k + 1], m.nominal_torque()[k + 2],
-                            m.nominal_torque()[k + 3]});
+    p.nominal_Nm.push_back({m.nominal_torque()[k], m.nominal_torque()[k + 1],
+                            m.nominal_torque()[k + 2], m.nominal_torque()[k + 3]});
   p.validate();
   return p;
 }
@@ -97,7 +98,7 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
           rc.terrain.type = TerrainConfig::Type::kRough;
           rc.terrain.seed = req.terrain_seed();
           rc.terrain.amplitude_m = req.terrain_amplitude_m();
-          rough = std::make_unique<Simulator>(rc);   // validates: ConfigError names the field
+          rough = std::make_unique<Simulator>(rc);  // validates: ConfigError names the field
           rough_seed = req.terrain_seed();
           rough_amp = req.terrain_amplitude_m();
         }
@@ -135,10 +136,18 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
     }
     r = plant->run(er);
     switch (r.status) {
-      case Status::kOk: res.status(C::STATUS_OK); break;
-      case Status::kFell: res.status(C::STATUS_FELL); break;
-      case Status::kInvalidRequest: res.status(C::STATUS_INVALID_REQUEST); break;
-      default: res.status(C::STATUS_SIM_FAILURE); break;
+      case Status::kOk:
+        res.status(C::STATUS_OK);
+        break;
+      case Status::kFell:
+        res.status(C::STATUS_FELL);
+        break;
+      case Status::kInvalidRequest:
+        res.status(C::STATUS_INVALID_REQUEST);
+        break;
+      default:
+        res.status(C::STATUS_SIM_FAILURE);
+        break;
     }
     res.reason(r.reason);
     const double t_td = r.touchdown_times_s.empty() ? -1.0 : r.touchdown_times_s.front();
@@ -185,10 +194,13 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
   std::optional<FeedforwardProfile> pending_ff;
   bool ff_at_touchdown = false;
   long rejected = 0;
-  auto js_pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states", rt::Qos::SensorData());
-  auto bs_pub = node.createPublisher<pronk_msgs::msg::BaseState>("/pronk/base_state", rt::Qos::SensorData());
+  auto js_pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
+                                                                  rt::Qos::SensorData());
+  auto bs_pub =
+      node.createPublisher<pronk_msgs::msg::BaseState>("/pronk/base_state", rt::Qos::SensorData());
   std::shared_ptr<rt::Publisher<rosgraph_msgs::msg::Clock>> clock_pub;
-  if (rtf == 0.0) clock_pub = node.createPublisher<rosgraph_msgs::msg::Clock>("/clock", rt::Qos::Default());
+  if (rtf == 0.0)
+    clock_pub = node.createPublisher<rosgraph_msgs::msg::Clock>("/clock", rt::Qos::Default());
   auto cmd_sub = node.createSubscription<pronk_msgs::msg::JointCommand>(
       "/pronk/joint_command", rt::Qos::Default(), [&](const pronk_msgs::msg::JointCommand& m) {
         JointCommand c;
@@ -198,8 +210,10 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
           c.kp[i] = m.kp()[i];
           c.kd[i] = m.kd()[i];
           c.tau_ff[i] = m.tau_ff()[i];
-          if (m.mode() == pronk_msgs::msg::JointCommand_Constants::MODE_PASSIVE) c.kp[i] = c.kd[i] = c.tau_ff[i] = 0;
-          if (m.mode() == pronk_msgs::msg::JointCommand_Constants::MODE_DAMPING) c.kp[i] = c.tau_ff[i] = 0;
+          if (m.mode() == pronk_msgs::msg::JointCommand_Constants::MODE_PASSIVE)
+            c.kp[i] = c.kd[i] = c.tau_ff[i] = 0;
+          if (m.mode() == pronk_msgs::msg::JointCommand_Constants::MODE_DAMPING)
+            c.kp[i] = c.tau_ff[i] = 0;
         }
         for (int i = 0; i < kNumJoints; ++i) {
           for (double v : {c.q_ref[i], c.qd_ref[i], c.kp[i], c.kd[i], c.tau_ff[i]}) {
@@ -220,7 +234,9 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
           FeedforwardProfile p = toProfile(m);
           std::lock_guard<std::mutex> lock(mu);
           pending_ff = p;
-          ff_at_touchdown = m.time_origin() == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN;
+          ff_at_touchdown =
+              m.time_origin() ==
+              pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN;
         } catch (const std::exception& e) {
           node.logger().warn(std::string("rejected /pronk/feedforward: ") + e.what());
         }
@@ -231,7 +247,8 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
   pronk_msgs::msg::BaseState bs;
   std::uint64_t seq = 0;
   bool was_airborne = false;
-  node.logger().info("real-time sim running, rtf " + std::to_string(rtf) + ", " + std::to_string(rate_hz) + " Hz");
+  node.logger().info("real-time sim running, rtf " + std::to_string(rtf) + ", " +
+                     std::to_string(rate_hz) + " Hz");
   while (!rt::shutdownRequested()) {
     JointCommand c;
     {
@@ -239,7 +256,8 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
       c = cmd;
       if (pending_ff && (!ff_at_touchdown || was_airborne)) {
         const JointStateOut now_state = sim.currentState();
-        const bool touching = now_state.contact[0] || now_state.contact[1] || now_state.contact[2] || now_state.contact[3];
+        const bool touching = now_state.contact[0] || now_state.contact[1] ||
+                              now_state.contact[2] || now_state.contact[3];
         if (!ff_at_touchdown || touching) {
           sim.setFeedforward(*pending_ff);
           pending_ff.reset();
@@ -252,7 +270,8 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
     }
     const JointStateOut s = sim.currentState();
     was_airborne = !(s.contact[0] || s.contact[1] || s.contact[2] || s.contact[3]);
-    const auto stamp = rtf == 0.0 ? rt::toTimeMsg(static_cast<int64_t>(std::llround(s.t_s * 1e9))) : rt::now();
+    const auto stamp =
+        rtf == 0.0 ? rt::toTimeMsg(static_cast<int64_t>(std::llround(s.t_s * 1e9))) : rt::now();
     js.stamp(stamp);
     js.seq(++seq);
     js.position(s.q);
@@ -305,12 +324,18 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) usage(a + ": missing value");
-    if (a == "--config") config_file = argv[++i];
-    else if (a == "--service") service = argv[++i];
-    else if (a == "--rtf") rtf = number(a, argv[++i]);
-    else if (a == "--rate-hz") rate = number(a, argv[++i]);
-    else if (a == "--duration") duration = number(a, argv[++i]);
-    else usage("unknown argument '" + a + "'");
+    if (a == "--config")
+      config_file = argv[++i];
+    else if (a == "--service")
+      service = argv[++i];
+    else if (a == "--rtf")
+      rtf = number(a, argv[++i]);
+    else if (a == "--rate-hz")
+      rate = number(a, argv[++i]);
+    else if (a == "--duration")
+      duration = number(a, argv[++i]);
+    else
+      usage("unknown argument '" + a + "'");
   }
   if (rtf < 0.0 || rtf > 1000.0) usage("--rtf: must be in [0, 1000] (0 = as fast as possible)");
   if (rate < 100.0 || rate > 5000.0) usage("--rate-hz: must be in [100, 5000]");

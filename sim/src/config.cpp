@@ -20,7 +20,8 @@ void fail(const std::string& key, const std::string& why) { throw ConfigError(ke
 
 void checkRange(const std::string& key, double v, double lo, double hi) {
   if (!(v >= lo && v <= hi) || !std::isfinite(v)) {
-    fail(key, "must be in [" + formatNumber(lo) + ", " + formatNumber(hi) + "], got " + formatNumber(v));
+    fail(key,
+         "must be in [" + formatNumber(lo) + ", " + formatNumber(hi) + "], got " + formatNumber(v));
   }
 }
 
@@ -30,7 +31,7 @@ void checkRange(const std::string& key, double v, double lo, double hi) {
 // a deep copy of each section, taken before child() marks it consumed.
 StrictMap section(StrictMap& parent, const YAML::Node& parent_node, const std::string& key) {
   YAML::Node copy = YAML::Clone(parent_node[key]);
-  parent.child(key);   // marks consumed; throws if missing / not a mapping
+  parent.child(key);  // marks consumed; throws if missing / not a mapping
   return StrictMap(copy, parent.keyPath(key));
 }
 
@@ -117,8 +118,10 @@ SimConfig fromNode(const YAML::Node& root_in) {
 void validateSimConfig(const SimConfig& c) {
   checkRange("gravity_mps2", c.gravity_mps2, 0.0, 20.0);
   for (int i = 0; i < kNumJoints; ++i) {
-    checkRange("joints.spring_k_Nm_per_rad[" + std::to_string(i) + "]", c.joints.spring_k_Nm_per_rad[i], 0, 1e4);
-    checkRange("joints.spring_rest_rad[" + std::to_string(i) + "]", c.joints.spring_rest_rad[i], -M_PI, M_PI);
+    checkRange("joints.spring_k_Nm_per_rad[" + std::to_string(i) + "]",
+               c.joints.spring_k_Nm_per_rad[i], 0, 1e4);
+    checkRange("joints.spring_rest_rad[" + std::to_string(i) + "]", c.joints.spring_rest_rad[i],
+               -M_PI, M_PI);
   }
   checkRange("joints.damping_Nms_per_rad", c.joints.damping_Nms_per_rad, 0, 100);
   checkRange("joints.friction_Nm", c.joints.friction_Nm, 0, 20);
@@ -129,7 +132,8 @@ void validateSimConfig(const SimConfig& c) {
     const std::string s = "[" + std::to_string(k) + "]";
     checkRange("joints.q_min_rad" + s, c.joints.q_min_rad[k], -2 * M_PI, 2 * M_PI);
     checkRange("joints.q_max_rad" + s, c.joints.q_max_rad[k], -2 * M_PI, 2 * M_PI);
-    if (!(c.joints.q_min_rad[k] < c.joints.q_max_rad[k])) fail("joints.q_max_rad" + s, "must exceed q_min_rad" + s);
+    if (!(c.joints.q_min_rad[k] < c.joints.q_max_rad[k]))
+      fail("joints.q_max_rad" + s, "must exceed q_min_rad" + s);
     checkRange("joints.torque_limit_Nm" + s, c.joints.torque_limit_Nm[k], 0, 1000);
   }
   checkRange("contact.foot_radius_m", c.contact.foot_radius_m, 1e-3, 0.2);
@@ -171,6 +175,8 @@ SimConfig simConfigFromYaml(const std::string& yaml_text) {
   return fromNode(n);
 }
 
-SimConfig loadSimConfig(const std::string& yaml_file) { return fromNode(StrictMap::LoadFile(yaml_file)); }
+SimConfig loadSimConfig(const std::string& yaml_file) {
+  return fromNode(StrictMap::LoadFile(yaml_file));
+}
 
 }  // namespace pronk::sim

@@ -19,14 +19,15 @@ namespace {
 Transform toTransform(const urdf::Pose& p) {
   double qx, qy, qz, qw;
   p.rotation.getQuaternion(qx, qy, qz, qw);
-  return Transform(Rotation(Quaternion(qw, qx, qy, qz)), Vec3(p.position.x, p.position.y, p.position.z));
+  return Transform(Rotation(Quaternion(qw, qx, qy, qz)),
+                   Vec3(p.position.x, p.position.y, p.position.z));
 }
 
 /// Mass properties of a URDF link expressed about the link frame origin (Simbody's convention).
 struct Lumped {
   double m = 0.0;
-  Vec3 first_moment = Vec3(0.0);   // sum m_i c_i
-  Mat33 I_origin = Mat33(0.0);     // about the link origin, link frame
+  Vec3 first_moment = Vec3(0.0);  // sum m_i c_i
+  Mat33 I_origin = Mat33(0.0);    // about the link origin, link frame
   void add(double m_i, const Vec3& com, const Mat33& I_com) {
     m += m_i;
     first_moment += m_i * com;
@@ -38,7 +39,8 @@ struct Lumped {
   }
 };
 
-void addLinkInertial(const urdf::Link& link, const Transform& X_PL, Lumped& acc, const std::string& file) {
+void addLinkInertial(const urdf::Link& link, const Transform& X_PL, Lumped& acc,
+                     const std::string& file) {
   if (!link.inertial) return;
   const auto& in = *link.inertial;
   if (!(in.mass > 0.0) || !std::isfinite(in.mass)) {
@@ -47,7 +49,9 @@ void addLinkInertial(const urdf::Link& link, const Transform& X_PL, Lumped& acc,
   const Transform X_LC = toTransform(in.origin);
   const Transform X_PC = X_PL * X_LC;
   Mat33 Ic;
-  Ic(0, 0) = in.ixx; Ic(1, 1) = in.iyy; Ic(2, 2) = in.izz;
+  Ic(0, 0) = in.ixx;
+  Ic(1, 1) = in.iyy;
+  Ic(2, 2) = in.izz;
   Ic(0, 1) = Ic(1, 0) = in.ixy;
   Ic(0, 2) = Ic(2, 0) = in.ixz;
   Ic(1, 2) = Ic(2, 1) = in.iyz;
@@ -110,11 +114,13 @@ class PlantForce : public Force::Custom::Implementation {
       if (q[i] < lo) {
         const double d = lo - q[i];
         stop_elastic = jc.stop_stiffness_Nm_per_rad * d;
-        diss += std::max(-stop_elastic, -jc.stop_stiffness_Nm_per_rad * d * jc.stop_damping_s * qd[i]);
+        diss +=
+            std::max(-stop_elastic, -jc.stop_stiffness_Nm_per_rad * d * jc.stop_damping_s * qd[i]);
       } else if (q[i] > hi) {
         const double d = q[i] - hi;
         stop_elastic = -jc.stop_stiffness_Nm_per_rad * d;
-        diss += std::min(-stop_elastic, -jc.stop_stiffness_Nm_per_rad * d * jc.stop_damping_s * qd[i]);
+        diss +=
+            std::min(-stop_elastic, -jc.stop_stiffness_Nm_per_rad * d * jc.stop_damping_s * qd[i]);
       }
       const double tau = rep.tau_motor[i];
       mobility_forces[model_.uIndex(i)] += spring + stop_elastic + diss + tau;
@@ -137,15 +143,17 @@ class PlantForce : public Force::Custom::Implementation {
       rep.gap_m[leg] = gap;
       rep.force_z_N[leg] = 0.0;
       if (gap >= 0.0) continue;
-      const Vec3 r_B = st - (~body.getBodyRotation(s)) * (cc.foot_radius_m * n);  // contact point on body
+      const Vec3 r_B =
+          st - (~body.getBodyRotation(s)) * (cc.foot_radius_m * n);  // contact point on body
       const Vec3 v = body.findStationVelocityInGround(s, r_B);
       const double d = -gap;
       const double vn = dot(v, n);
-      const double fn = std::max(0.0, cc.stiffness_N_per_m1p5 * d * std::sqrt(d) *
-                                          (1.0 - cc.dissipation_s_per_m * vn));
+      const double fn = std::max(
+          0.0, cc.stiffness_N_per_m1p5 * d * std::sqrt(d) * (1.0 - cc.dissipation_s_per_m * vn));
       const Vec3 vt = v - vn * n;
       const double vt2 = dot(vt, vt);
-      const Vec3 ft = (-cc.friction_mu * fn / std::sqrt(vt2 + cc.friction_vel_mps * cc.friction_vel_mps)) * vt;
+      const Vec3 ft =
+          (-cc.friction_mu * fn / std::sqrt(vt2 + cc.friction_vel_mps * cc.friction_vel_mps)) * vt;
       const Vec3 f = fn * n + ft;
       body.applyForceToBodyPoint(s, r_B, f, body_forces);
       p_passive += dot(f, v);
@@ -179,7 +187,10 @@ class PlantForce : public Force::Custom::Implementation {
 }  // namespace
 
 Model::Model(const SimConfig& cfg)
-    : cfg_(cfg), matter_(system_), forces_(system_), terrain_(std::make_unique<Terrain>(cfg.terrain)) {
+    : cfg_(cfg),
+      matter_(system_),
+      forces_(system_),
+      terrain_(std::make_unique<Terrain>(cfg.terrain)) {
   const std::string file = cfg.model_file.empty() ? defaultModelFile() : cfg.model_file;
   std::ifstream in(file);
   if (!in) throw ConfigError("model_file: cannot open '" + file + "'");
@@ -197,13 +208,15 @@ Model::Model(const SimConfig& cfg)
   std::map<std::string, Transform> frames;
   Lumped trunk_mass;
   lumpFixed(*root, Transform(), trunk_mass, moving, frames, file);
-  trunk_ = MobilizedBody::Free(matter_.Ground(), Transform(), Body::Rigid(trunk_mass.props()), Transform());
+  trunk_ = MobilizedBody::Free(matter_.Ground(), Transform(), Body::Rigid(trunk_mass.props()),
+                               Transform());
   total_mass_ = trunk_mass.m;
 
   // Recursively add the moving joints; record the 12 named leg joints.
   std::map<std::string, int> wanted;
   for (int leg = 0; leg < kNumLegs; ++leg)
-    for (int j = 0; j < kJointsPerLeg; ++j) wanted[std::string(kLegNames[leg]) + kJointSuffix[j]] = jointIndex(leg, j);
+    for (int j = 0; j < kJointsPerLeg; ++j)
+      wanted[std::string(kLegNames[leg]) + kJointSuffix[j]] = jointIndex(leg, j);
   std::array<bool, kNumJoints> found{};
   std::array<bool, kNumLegs> foot_found{};
 
@@ -227,21 +240,23 @@ Model::Model(const SimConfig& cfg)
     todo.erase(todo.begin());
     const urdf::Joint& j = *p.joint;
     if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS) {
-      throw ConfigError("model_file: joint " + j.name + ": only revolute, continuous and fixed joints are supported");
+      throw ConfigError("model_file: joint " + j.name +
+                        ": only revolute, continuous and fixed joints are supported");
     }
     const urdf::LinkConstSharedPtr child = urdf_model->getLink(j.child_link_name);
     if (!child) throw ConfigError("model_file: joint " + j.name + ": child link missing");
     Vec3 axis(j.axis.x, j.axis.y, j.axis.z);
-    if (!(axis.norm() > 0.5)) throw ConfigError("model_file: joint " + j.name + ": axis must be non-zero");
-    const Rotation R_JF(UnitVec3(axis), ZAxis);   // pin z axis along the URDF axis
+    if (!(axis.norm() > 0.5))
+      throw ConfigError("model_file: joint " + j.name + ": axis must be non-zero");
+    const Rotation R_JF(UnitVec3(axis), ZAxis);  // pin z axis along the URDF axis
     std::vector<std::pair<urdf::JointConstSharedPtr, Transform>> below;
     std::map<std::string, Transform> child_frames;
     Lumped mass;
     lumpFixed(*child, Transform(), mass, below, child_frames, file);
     if (!(mass.m > 0.0)) throw ConfigError("model_file: link " + child->name + ": needs mass > 0");
     total_mass_ += mass.m;
-    MobilizedBody::Pin pin(p.parent, Transform(p.X_PJ.R() * R_JF, p.X_PJ.p()), Body::Rigid(mass.props()),
-                           Transform(R_JF, Vec3(0)));
+    MobilizedBody::Pin pin(p.parent, Transform(p.X_PJ.R() * R_JF, p.X_PJ.p()),
+                           Body::Rigid(mass.props()), Transform(R_JF, Vec3(0)));
     auto it = wanted.find(j.name);
     if (it != wanted.end()) {
       joints_[it->second] = pin;
@@ -263,7 +278,8 @@ Model::Model(const SimConfig& cfg)
     todo.insert(todo.begin(), next.begin(), next.end());
   }
   for (int i = 0; i < kNumJoints; ++i)
-    if (!found[i]) throw ConfigError("model_file: missing revolute joint " + jointNames()[i] + "_joint");
+    if (!found[i])
+      throw ConfigError("model_file: missing revolute joint " + jointNames()[i] + "_joint");
 
   Force::Custom(forces_, new PlantForce(*this));
   state_ = system_.realizeTopology();
@@ -273,7 +289,8 @@ Model::Model(const SimConfig& cfg)
     u_index_[i] = joints_[i].getFirstUIndex(state_);
     // Documented full-state layout (episode.hpp): joint i at q[7 + i], u[6 + i].
     if (q_index_[i] != 7 + i || u_index_[i] != 6 + i)
-      throw ConfigError("model_file: joints must form a tree of 12 pins below the trunk in Unitree order");
+      throw ConfigError(
+          "model_file: joints must form a tree of 12 pins below the trunk in Unitree order");
   }
   // Closed-form foot kinematics (footGaps) needs trunk -> hip -> thigh -> calf chains.
   closed_form_chain_ = true;

@@ -27,11 +27,11 @@ struct Controls {
 /// Quantities computed in the last force evaluation (power, torques, contact).
 struct ForceReport {
   JointArray tau_motor{};
-  double p_motor_W = 0.0;        ///< sum tau qd
-  double p_motor_abs_W = 0.0;    ///< sum |tau qd|
-  double p_passive_W = 0.0;      ///< damping + friction + stop dissipation + contact
+  double p_motor_W = 0.0;      ///< sum tau qd
+  double p_motor_abs_W = 0.0;  ///< sum |tau qd|
+  double p_passive_W = 0.0;    ///< damping + friction + stop dissipation + contact
   bool any_clamped = false;
-  std::array<double, kNumLegs> gap_m{};      ///< foot sphere clearance above terrain
+  std::array<double, kNumLegs> gap_m{};  ///< foot sphere clearance above terrain
   std::array<double, kNumLegs> force_z_N{};
 };
 
@@ -61,7 +61,7 @@ class Model {
                     bool& clamped) const;
   /// Sets the state to the sagittal pose (joints at spring rest, zero joint velocity).
   void setSagittal(SimTK::State& s, const SagittalState& x) const;
-  SagittalState sagittal(const SimTK::State& s) const;     ///< needs Stage::Velocity
+  SagittalState sagittal(const SimTK::State& s) const;  ///< needs Stage::Velocity
   void jointStates(const SimTK::State& s, JointArray& q, JointArray& qd) const;
   /// Foot clearance (sphere surface above terrain along the normal); needs Stage::Position.
   double footGap(const SimTK::State& s, int leg) const;
@@ -82,9 +82,9 @@ class Model {
   SimTK::GeneralForceSubsystem forces_;
   SimTK::MobilizedBody trunk_;
   std::array<SimTK::MobilizedBody, kNumJoints> joints_;
-  std::array<SimTK::Vec3, kNumLegs> foot_station_;   ///< foot sphere centre in calf frame
+  std::array<SimTK::Vec3, kNumLegs> foot_station_;  ///< foot sphere centre in calf frame
   std::array<int, kNumJoints> q_index_{}, u_index_{};
-  std::array<SimTK::Transform, kNumJoints> X_PF_{}, X_MB_{};   ///< pin frames (X_MB = ~X_BM)
+  std::array<SimTK::Transform, kNumJoints> X_PF_{}, X_MB_{};  ///< pin frames (X_MB = ~X_BM)
   bool closed_form_chain_ = false;
   std::unique_ptr<Terrain> terrain_;
   SimTK::State state_;

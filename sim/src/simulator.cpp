@@ -32,11 +32,16 @@ using detail::Model;
 
 const char* toString(Status s) {
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kFell: return "fell";
-    case Status::kNonFinite: return "non_finite";
-    case Status::kIntegratorFailure: return "integrator_failure";
-    case Status::kInvalidRequest: return "invalid_request";
+    case Status::kOk:
+      return "ok";
+    case Status::kFell:
+      return "fell";
+    case Status::kNonFinite:
+      return "non_finite";
+    case Status::kIntegratorFailure:
+      return "integrator_failure";
+    case Status::kInvalidRequest:
+      return "invalid_request";
   }
   return "unknown";
 }
@@ -71,7 +76,7 @@ SUNLinearSolver newEigenDenseSolver(int n, SUNContext ctx) {
     for (int i = 0; i < c->n; ++i) {
       if (d[i] == 0.0 || !std::isfinite(d[i])) {
         c->last_flag = i + 1;
-        return static_cast<int>(SUNLS_LUFACT_FAIL);   // recoverable: CVODE retries with smaller h
+        return static_cast<int>(SUNLS_LUFACT_FAIL);  // recoverable: CVODE retries with smaller h
       }
     }
     c->last_flag = 0;
@@ -83,7 +88,9 @@ SUNLinearSolver newEigenDenseSolver(int n, SUNContext ctx) {
     xv = c->lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), c->n));
     return static_cast<int>(SUNLS_SUCCESS);
   };
-  S->ops->lastflag = [](SUNLinearSolver LS) { return static_cast<EigenLuContent*>(LS->content)->last_flag; };
+  S->ops->lastflag = [](SUNLinearSolver LS) {
+    return static_cast<EigenLuContent*>(LS->content)->last_flag;
+  };
   S->ops->free = [](SUNLinearSolver LS) {
     if (!LS) return static_cast<int>(SUNLS_SUCCESS);
     delete static_cast<EigenLuContent*>(LS->content);
@@ -126,7 +133,7 @@ struct Simulator::Impl {
   double t = 0.0;
   long clamped_evals = 0;
   long jac_calls = 0;
-  long jac_rhs = 0;   ///< realizations inside jac() (counted in rhs_evals)
+  long jac_rhs = 0;  ///< realizations inside jac() (counted in rhs_evals)
   bool saw_nonfinite = false;
   std::string last_error;
   std::array<bool, kNumLegs> in_contact{};
@@ -307,10 +314,14 @@ struct Simulator::Impl {
     for (int i = ny_mb; i < n; ++i) yp[i] = 0.0;
     const int nq = model.state().getNQ();
     for (int i = 0; i < n; ++i) {
-      if (i < 4) ap[i] = ic.atol_quaternion;
-      else if (i < nq) ap[i] = ic.atol_position_m;
-      else if (i < ny_mb) ap[i] = ic.atol_velocity;
-      else ap[i] = ic.atol_energy_J;
+      if (i < 4)
+        ap[i] = ic.atol_quaternion;
+      else if (i < nq)
+        ap[i] = ic.atol_position_m;
+      else if (i < ny_mb)
+        ap[i] = ic.atol_velocity;
+      else
+        ap[i] = ic.atol_energy_J;
     }
     cv = CVodeCreate(CV_BDF, ctx);
     CVodeSetErrHandlerFn(cv, &Impl::errHandler, this);
@@ -327,7 +338,7 @@ struct Simulator::Impl {
     CVodeSetJacFn(cv, &Impl::jac);
     CVodeSetMaxNumSteps(cv, ic.max_steps);
     CVodeSetMaxStep(cv, ic.max_step_s);
-    CVodeSetInitStep(cv, 1e-5);   // fixed, so outputs do not depend on the sampling grid
+    CVodeSetInitStep(cv, 1e-5);  // fixed, so outputs do not depend on the sampling grid
     CVodeSetMaxHnilWarns(cv, -1);
     CVodeRootInit(cv, kNumLegs, &Impl::roots);
     CVodeSetNoInactiveRootWarn(cv);
@@ -338,7 +349,8 @@ struct Simulator::Impl {
     saw_nonfinite = false;
     last_error.clear();
     loadState(yp, t0, Stage::Position);
-    for (int leg = 0; leg < kNumLegs; ++leg) in_contact[leg] = model.footGap(model.state(), leg) < 0.0;
+    for (int leg = 0; leg < kNumLegs; ++leg)
+      in_contact[leg] = model.footGap(model.state(), leg) < 0.0;
   }
 
   /// Normalises the quaternion of the Free mobilizer in the model state.
@@ -357,11 +369,14 @@ struct Simulator::Impl {
     const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
     const double roll = std::atan2(R(2, 1), R(2, 2));
     if (z < fc.min_trunk_height_m)
-      return "trunk height " + fmt(z) + " m below fall.min_trunk_height_m at t = " + fmt(time) + " s";
+      return "trunk height " + fmt(z) + " m below fall.min_trunk_height_m at t = " + fmt(time) +
+             " s";
     if (std::abs(pitch) > fc.max_abs_pitch_rad)
-      return "|pitch| " + fmt(std::abs(pitch)) + " rad over fall.max_abs_pitch_rad at t = " + fmt(time) + " s";
+      return "|pitch| " + fmt(std::abs(pitch)) +
+             " rad over fall.max_abs_pitch_rad at t = " + fmt(time) + " s";
     if (std::abs(roll) > fc.max_abs_roll_rad)
-      return "|roll| " + fmt(std::abs(roll)) + " rad over fall.max_abs_roll_rad at t = " + fmt(time) + " s";
+      return "|roll| " + fmt(std::abs(roll)) +
+             " rad over fall.max_abs_roll_rad at t = " + fmt(time) + " s";
     return {};
   }
 
@@ -437,7 +452,8 @@ std::string validateRequest(const EpisodeRequest& r, int n_states) {
       return "output_times_s[" + std::to_string(i) + "]: must be ascending in [0, duration_s]";
     prev = v;
   }
-  if (!(r.sample_rate_hz >= 0.0) || r.sample_rate_hz > 1e5) return "sample_rate_hz: must be in [0, 1e5]";
+  if (!(r.sample_rate_hz >= 0.0) || r.sample_rate_hz > 1e5)
+    return "sample_rate_hz: must be in [0, 1e5]";
   try {
     r.feedforward.validate();
   } catch (const std::exception& e) {
@@ -499,7 +515,9 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
   std::string fall_reason;
   double fall_time = -1.0;
 
-  auto nextOf = [&](double dt, long k) { return dt > 0.0 ? std::min(T, dt * static_cast<double>(k)) : T; };
+  auto nextOf = [&](double dt, long k) {
+    return dt > 0.0 ? std::min(T, dt * static_cast<double>(k)) : T;
+  };
   CVodeSetStopTime(cv, rate > 0.0 ? std::min(T, dt_tick) : T);
   if (rate > 0.0) k_tick = 1;
   k_check = 1;
@@ -523,7 +541,7 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
       flag = CVode(cv, tout, y, &tret, CV_NORMAL);
       if (flag < 0) break;
     } else {
-      flag = CV_SUCCESS;   // several targets at the same instant
+      flag = CV_SUCCESS;  // several targets at the same instant
       tret = tout;
     }
     t = tret;
@@ -541,7 +559,7 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
         if (before == 0 && n_contact > 0) res.touchdown_times_s.push_back(t);
         if (before > 0 && n_contact == 0) res.takeoff_times_s.push_back(t);
       }
-      continue;   // same tout again
+      continue;  // same tout again
     }
     // Reached tout (CV_SUCCESS or CV_TSTOP_RETURN).
     if (t >= tout) t = tout;
@@ -591,7 +609,8 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
     loadState(yp, t, Stage::Velocity);
     res.final_state = model.sagittal(s);
     res.final_full_state.assign(yp, yp + ny_mb);
-    if (dt_sample > 0.0 && (res.trajectory.empty() || res.trajectory.back().t_s < t - 1e-9)) res.trajectory.push_back(sample(t));
+    if (dt_sample > 0.0 && (res.trajectory.empty() || res.trajectory.back().t_s < t - 1e-9))
+      res.trajectory.push_back(sample(t));
   }
   res.energy_J = yp[ny_mb];
   res.motor_work_J = yp[ny_mb + 1];
@@ -624,7 +643,7 @@ Simulator::~Simulator() = default;
 EpisodeResult Simulator::run(const EpisodeRequest& request) {
   try {
     return impl_->run(request);
-  } catch (const std::exception& e) {   // never crash the caller on a physics failure
+  } catch (const std::exception& e) {  // never crash the caller on a physics failure
     impl_->closeSession();
     impl_->model.controls().feedforward = nullptr;
     EpisodeResult res;
@@ -673,7 +692,8 @@ bool Simulator::step(double dt_s, const JointCommand& cmd) {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw std::invalid_argument("dt_s: must be > 0");
   auto check = [](const JointArray& a, const char* name) {
     for (int i = 0; i < kNumJoints; ++i)
-      if (!std::isfinite(a[i])) throw std::invalid_argument(std::string(name) + "[" + std::to_string(i) + "]: not finite");
+      if (!std::isfinite(a[i]))
+        throw std::invalid_argument(std::string(name) + "[" + std::to_string(i) + "]: not finite");
   };
   check(cmd.q_ref, "q_ref");
   check(cmd.qd_ref, "qd_ref");
@@ -762,7 +782,9 @@ long Simulator::clampedCommandCount() const { return impl_->clamped_commands; }
 double Simulator::totalMass() const { return impl_->model.totalMass(); }
 int Simulator::numStates() const { return impl_->ny_mb; }
 const SimConfig& Simulator::config() const { return impl_->model.cfg(); }
-double Simulator::terrainHeight(double x, double y) const { return impl_->model.terrain().height(x, y); }
+double Simulator::terrainHeight(double x, double y) const {
+  return impl_->model.terrain().height(x, y);
+}
 
 std::array<std::array<double, 3>, kNumLegs> Simulator::hipPositions(const SagittalState& x) const {
   Impl& im = *impl_;
@@ -796,7 +818,8 @@ std::array<std::array<double, 3>, kNumLegs> Simulator::footPositions(const Sagit
 
 double Simulator::mechanicalEnergy(const std::vector<double>& full) const {
   Impl& im = *impl_;
-  if (static_cast<int>(full.size()) != im.ny_mb) throw std::invalid_argument("full_state: wrong size");
+  if (static_cast<int>(full.size()) != im.ny_mb)
+    throw std::invalid_argument("full_state: wrong size");
   im.stream_open = false;
   State& s = im.model.state();
   Vector& Y = s.updY();
@@ -840,7 +863,8 @@ EpisodeRequest Simulator::requestFromPlan(const Plan& plan, const std::vector<in
   return r;
 }
 
-double meanAbsoluteError(const std::vector<SagittalState>& reference, const std::vector<SagittalState>& actual) {
+double meanAbsoluteError(const std::vector<SagittalState>& reference,
+                         const std::vector<SagittalState>& actual) {
   if (reference.size() != actual.size() || reference.empty())
     throw std::invalid_argument("meanAbsoluteError: sizes differ or are zero");
   double sum = 0.0;

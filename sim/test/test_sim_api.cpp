@@ -52,8 +52,8 @@ TEST(SimApi, StreamingRejectsNanAndClampsOutOfRange) {
   bad.tau_ff[4] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(sim.step(0.002, bad), std::invalid_argument);
   JointCommand big = cmd;
-  big.tau_ff[2] = 1e6;   // far over the 35.55 Nm calf limit
-  big.q_ref[1] = 10.0;   // outside the thigh range
+  big.tau_ff[2] = 1e6;  // far over the 35.55 Nm calf limit
+  big.q_ref[1] = 10.0;  // outside the thigh range
   ASSERT_TRUE(sim.step(0.002, big));
   EXPECT_EQ(sim.clampedCommandCount(), 1);
   const JointStateOut st = sim.currentState();
@@ -84,11 +84,13 @@ std::string readAll(const std::string& path) {
 TEST(SimCli, StandAndPlanWriteOutputs) {
   const std::string dir = ::testing::TempDir() + "/pronk_sim_cli";
   std::filesystem::remove_all(dir);
-  ASSERT_EQ(runCli("--stand --duration 0.3 --no-plot --out " + dir + "/stand", dir + ".log1"), 0) << readAll(dir + ".log1");
+  ASSERT_EQ(runCli("--stand --duration 0.3 --no-plot --out " + dir + "/stand", dir + ".log1"), 0)
+      << readAll(dir + ".log1");
   EXPECT_TRUE(std::filesystem::exists(dir + "/stand/trajectory.csv"));
   const std::string plan_file = ::testing::TempDir() + "/synthetic_plan.json";
   writePlanFile(syntheticPronkPlan(), plan_file);
-  ASSERT_EQ(runCli("--plan " + plan_file + " --duration 0.4 --out " + dir + "/plan", dir + ".log2"), 0)
+  ASSERT_EQ(runCli("--plan " + plan_file + " --duration 0.4 --out " + dir + "/plan", dir + ".log2"),
+            0)
       << readAll(dir + ".log2");
   const auto summary = nlohmann::json::parse(readAll(dir + "/plan/summary.json"));
   EXPECT_EQ(summary["status"], "ok");

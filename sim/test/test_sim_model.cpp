@@ -24,11 +24,11 @@ TEST(SimModel, RestPostureMatchesPlannerSagittalModel) {
   const SagittalState s{0.5, 0.4, 0.0, 0.0, 0.0, 0.0};
   const auto hips = sim.hipPositions(s);
   const auto feet = sim.footPositions(s, restPosture());
-  const double l_virt = 0.213 * std::sqrt(2.0);   // 0.301 m, planner's virtual leg
+  const double l_virt = 0.213 * std::sqrt(2.0);  // 0.301 m, planner's virtual leg
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const double sx = isFrontLeg(leg) ? 1.0 : -1.0;
     const double sy = (leg == kFL || leg == kRL) ? 1.0 : -1.0;
-    EXPECT_NEAR(hips[leg][0], 0.5 + sx * 0.1881, 1e-12) << leg;   // l_trunk of the planner
+    EXPECT_NEAR(hips[leg][0], 0.5 + sx * 0.1881, 1e-12) << leg;  // l_trunk of the planner
     EXPECT_NEAR(hips[leg][1], sy * 0.04675, 1e-12);
     EXPECT_NEAR(hips[leg][2], 0.4, 1e-12);
     EXPECT_NEAR(feet[leg][0], hips[leg][0], 1e-12) << "foot directly below the hip";
@@ -92,12 +92,17 @@ TEST(SimConfig, DefaultFilesLoad) {
 
 TEST(SimConfig, BadValuesNameTheKey) {
   const std::string y = defaultYaml();
-  expectConfigError(std::regex_replace(y, std::regex("friction_mu: 0.8"), "friction_mu: -1"), "contact.friction_mu");
+  expectConfigError(std::regex_replace(y, std::regex("friction_mu: 0.8"), "friction_mu: -1"),
+                    "contact.friction_mu");
   expectConfigError(std::regex_replace(y, std::regex("type: flat"), "type: lava"), "terrain.type");
-  expectConfigError(std::regex_replace(y, std::regex("rtol: 1.0e-5"), "rtol: 1.0e-5\n  bogus_key: 3"), "integrator.bogus_key");
+  expectConfigError(
+      std::regex_replace(y, std::regex("rtol: 1.0e-5"), "rtol: 1.0e-5\n  bogus_key: 3"),
+      "integrator.bogus_key");
   expectConfigError(std::regex_replace(y, std::regex("contact:"), "contactz:"), "contact");
-  expectConfigError(std::regex_replace(y, std::regex("amplitude_m: 0.02"), "amplitude_m: 5"), "terrain.amplitude_m");
-  expectConfigError(std::regex_replace(y, std::regex("torque_limit_Nm: \\[23.7, 23.7, 35.55\\]"), "torque_limit_Nm: [23.7, 35.55]"),
+  expectConfigError(std::regex_replace(y, std::regex("amplitude_m: 0.02"), "amplitude_m: 5"),
+                    "terrain.amplitude_m");
+  expectConfigError(std::regex_replace(y, std::regex("torque_limit_Nm: \\[23.7, 23.7, 35.55\\]"),
+                                       "torque_limit_Nm: [23.7, 35.55]"),
                     "joints.torque_limit_Nm");
 }
 
@@ -112,7 +117,8 @@ TEST(SimConfig, BadModelNamesTheProblem) {
   }
   std::ifstream f(defaultModelFile());
   std::string urdf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  c.model_file = writeTemp("renamed.urdf", std::regex_replace(urdf, std::regex("RL_calf_joint"), "RL_knee_joint"));
+  c.model_file = writeTemp("renamed.urdf",
+                           std::regex_replace(urdf, std::regex("RL_calf_joint"), "RL_knee_joint"));
   try {
     Simulator sim(c);
     FAIL();
@@ -141,9 +147,9 @@ TEST(SimTerrain, RoughIsSeededBoundedAndSmooth) {
     }
   }
   EXPECT_GT(max_abs, 0.01);
-  EXPECT_LE(max_abs, 0.03 * 1.25);   // Catmull-Rom overshoot is bounded
+  EXPECT_LE(max_abs, 0.03 * 1.25);  // Catmull-Rom overshoot is bounded
   EXPECT_GT(diff, 0.005);
-  EXPECT_EQ(a.terrainHeight(-0.5, 0.0), 0.0);   // level start area
+  EXPECT_EQ(a.terrainHeight(-0.5, 0.0), 0.0);  // level start area
   // Continuity across grid lines.
   EXPECT_NEAR(a.terrainHeight(1.0 - 1e-9, 0.1), a.terrainHeight(1.0 + 1e-9, 0.1), 1e-8);
   Simulator flat(defaultConfig());

@@ -66,7 +66,7 @@ TEST(SimNode, EpisodeServiceAnswers) {
   EXPECT_EQ(res->status(), pronk_msgs::srv::Episode_Response_Constants::STATUS_OK) << res->reason();
   EXPECT_EQ(res->outputs().size(), 12u);
   EXPECT_GT(res->t_touchdown_s(), 0.05);
-  EXPECT_NEAR(res->outputs()[1], 0.321, 0.01);   // z at touchdown: feet just on the ground
+  EXPECT_NEAR(res->outputs()[1], 0.321, 0.01);  // z at touchdown: feet just on the ground
   EXPECT_GE(res->sample_times_s().size(), 30u);
   EXPECT_EQ(res->sample_torques().size(), 4 * res->sample_times_s().size());
 
@@ -83,16 +83,19 @@ TEST(SimNode, RealtimeModePublishesStatesAndClock) {
   std::atomic<int> n_js{0}, n_clock{0};
   std::atomic<bool> finite{true};
   auto js = node.createSubscription<pronk_msgs::msg::JointState>(
-      "/pronk/joint_states", pronk::rt::Qos::SensorData(), [&](const pronk_msgs::msg::JointState& m) {
+      "/pronk/joint_states", pronk::rt::Qos::SensorData(),
+      [&](const pronk_msgs::msg::JointState& m) {
         for (double v : m.position()) finite = finite && std::isfinite(v);
         ++n_js;
       });
   auto ck = node.createSubscription<rosgraph_msgs::msg::Clock>(
       "/clock", pronk::rt::Qos::Default(), [&](const rosgraph_msgs::msg::Clock&) { ++n_clock; });
-  const pid_t pid = spawn({PRONK_SIM_NODE, "realtime", "--rtf", "0", "--rate-hz", "500", "--duration", "600"});
+  const pid_t pid =
+      spawn({PRONK_SIM_NODE, "realtime", "--rtf", "0", "--rate-hz", "500", "--duration", "600"});
   ASSERT_GT(pid, 0);
   const auto t0 = std::chrono::steady_clock::now();
-  while ((n_js < 50 || n_clock < 50) && std::chrono::steady_clock::now() - t0 < 30s) std::this_thread::sleep_for(50ms);
+  while ((n_js < 50 || n_clock < 50) && std::chrono::steady_clock::now() - t0 < 30s)
+    std::this_thread::sleep_for(50ms);
   stop(pid);
   EXPECT_GE(n_js.load(), 50);
   EXPECT_GE(n_clock.load(), 50);

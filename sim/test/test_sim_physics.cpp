@@ -29,13 +29,13 @@ TEST(SimPhysics, FreeFallConservesEnergy) {
   Simulator sim(losslessConfig());
   EpisodeRequest r;
   r.continue_from = airborneState(sim, 2.0, someJointOffsets(), someJointRates());
-  r.duration_s = 0.3;   // stays airborne (drop of ~0.6 m from z = 2)
+  r.duration_s = 0.3;  // stays airborne (drop of ~0.6 m from z = 2)
   const double e0 = sim.mechanicalEnergy(r.continue_from);
   EpisodeResult res = sim.run(r);
   ASSERT_EQ(res.status, Status::kOk) << res.reason;
   EXPECT_TRUE(res.touchdown_times_s.empty());
   const double e1 = sim.mechanicalEnergy(res.final_full_state);
-  EXPECT_NEAR(e1, e0, 5e-3) << "E0 " << e0;   // rtol 1e-4: drift ~1e-5 of E0
+  EXPECT_NEAR(e1, e0, 5e-3) << "E0 " << e0;  // rtol 1e-4: drift ~1e-5 of E0
   EXPECT_EQ(res.motor_work_J, 0.0);
   EXPECT_NEAR(res.passive_work_J, 0.0, 1e-9);
   // Centre of mass falls ballistically: zd(t) of the trunk oscillates with the
@@ -83,7 +83,7 @@ TEST(SimPhysics, PowerBalanceThroughContact) {
   r.kd = sim.config().kd_default;
   EpisodeRequest r0 = r;
   r0.duration_s = 1e-4;
-  const double e0 = sim.mechanicalEnergy(sim.run(r0).final_full_state);   // state at t ~ 0
+  const double e0 = sim.mechanicalEnergy(sim.run(r0).final_full_state);  // state at t ~ 0
   r.continue_from = sim.run(r0).final_full_state;
   EpisodeResult res = sim.run(r);
   ASSERT_EQ(res.status, Status::kOk) << res.reason;
@@ -147,7 +147,8 @@ TEST(SimPhysics, PassiveStandingHoldsItsWeight) {
   EXPECT_NEAR(fz_sum / n, m * kG, 0.01 * m * kG);
   // And nearly at rest at the end: instantaneous force within 3 %.
   const auto& last = res.trajectory.back();
-  const double fz_last = std::accumulate(last.foot_force_z_N.begin(), last.foot_force_z_N.end(), 0.0);
+  const double fz_last =
+      std::accumulate(last.foot_force_z_N.begin(), last.foot_force_z_N.end(), 0.0);
   EXPECT_NEAR(fz_last, m * kG, 0.03 * m * kG);
 }
 
@@ -191,7 +192,8 @@ TEST(SimPhysics, DeterministicBitIdentical) {
     EXPECT_EQ(ra.rhs_evals, o->rhs_evals);
     EXPECT_EQ(ra.energy_J, o->energy_J);
     for (std::size_t i = 0; i < ra.outputs.size(); ++i) EXPECT_EQ(ra.outputs[i], o->outputs[i]);
-    for (std::size_t i = 0; i < ra.trajectory.size(); ++i) EXPECT_EQ(ra.trajectory[i].q, o->trajectory[i].q);
+    for (std::size_t i = 0; i < ra.trajectory.size(); ++i)
+      EXPECT_EQ(ra.trajectory[i].q, o->trajectory[i].q);
   }
 }
 
@@ -201,7 +203,7 @@ TEST(SimPhysics, ContinuationEqualsOneLongRunClosely) {
   Simulator sim(defaultConfig());
   const Plan plan = syntheticPronkPlan();
   EpisodeRequest r = Simulator::requestFromPlan(plan, {150}, plan.strideTime());
-  r.feedforward.nominal_Nm.clear();   // passive hops: no time-dependent input
+  r.feedforward.nominal_Nm.clear();  // passive hops: no time-dependent input
   r.feedforward.nominal_dt_s = 0.0;
   r.kp = sim.config().kp_default;
   r.kd = sim.config().kd_default;
@@ -217,7 +219,8 @@ TEST(SimPhysics, ContinuationEqualsOneLongRunClosely) {
   EpisodeResult f = sim.run(full);
   ASSERT_EQ(h2.status, Status::kOk);
   ASSERT_EQ(f.status, Status::kOk);
-  for (int k = 0; k < 6; ++k) EXPECT_NEAR(h2.final_state[k], f.final_state[k], k < 3 ? 5e-3 : 0.1) << k;
+  for (int k = 0; k < 6; ++k)
+    EXPECT_NEAR(h2.final_state[k], f.final_state[k], k < 3 ? 5e-3 : 0.1) << k;
 }
 
 TEST(SimPhysics, ZeroOrderHoldControlMatchesContinuous) {
@@ -239,7 +242,7 @@ TEST(SimPhysics, RoughTerrainEpisodeRunsAndDependsOnSeed) {
   SimConfig cfg = loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/rough.yaml");
   const Plan plan = syntheticPronkPlan();
   EpisodeRequest r = Simulator::requestFromPlan(plan, {150}, plan.strideTime());
-  r.initial[0] = 1.0;   // start over the rough part
+  r.initial[0] = 1.0;  // start over the rough part
   r.kp = cfg.kp_default;
   r.kd = cfg.kd_default;
   Simulator a(cfg);
@@ -248,12 +251,14 @@ TEST(SimPhysics, RoughTerrainEpisodeRunsAndDependsOnSeed) {
   EpisodeResult ra = a.run(r), rb = b.run(r);
   ASSERT_EQ(ra.status, Status::kOk) << ra.reason;
   ASSERT_EQ(rb.status, Status::kOk) << rb.reason;
-  EXPECT_GT(std::abs(ra.final_state[1] - rb.final_state[1]) + std::abs(ra.final_state[2] - rb.final_state[2]), 1e-4);
+  EXPECT_GT(std::abs(ra.final_state[1] - rb.final_state[1]) +
+                std::abs(ra.final_state[2] - rb.final_state[2]),
+            1e-4);
 }
 
 TEST(SimPhysics, FallIsReportedNotThrown) {
   SimConfig cfg = defaultConfig();
-  for (double& k : cfg.joints.spring_k_Nm_per_rad) k = 0.0;   // no springs, no PD: collapses
+  for (double& k : cfg.joints.spring_k_Nm_per_rad) k = 0.0;  // no springs, no PD: collapses
   Simulator sim(cfg);
   EpisodeRequest r;
   r.initial = {0.0, 0.33, 0.0, 0.0, 0.0, 0.0};

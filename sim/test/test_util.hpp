@@ -7,7 +7,9 @@
 
 namespace pronk::sim::testing {
 
-inline SimConfig defaultConfig() { return loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/default.yaml"); }
+inline SimConfig defaultConfig() {
+  return loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/default.yaml");
+}
 
 /// Default config without any dissipation (for conservation tests).
 inline SimConfig losslessConfig() {
@@ -29,7 +31,8 @@ inline JointArray restPosture() {
 }
 
 /// Full state with the trunk high in the air and the given joint offsets / rates.
-inline std::vector<double> airborneState(Simulator& sim, double z, const JointArray& dq, const JointArray& qd) {
+inline std::vector<double> airborneState(Simulator& sim, double z, const JointArray& dq,
+                                         const JointArray& qd) {
   EpisodeRequest r;
   r.initial = {0.0, z, 0.0, 0.3, 0.5, 0.8};
   r.duration_s = 1e-4;

@@ -1,5 +1,6 @@
 // pronk-sim: run the full-order plant from the command line.
-//   pronk-sim --config FILE.yaml --plan plan.json --duration S --out DIR [--nodes 75,100,150] [--no-plot]
+//   pronk-sim --config FILE.yaml --plan plan.json --duration S --out DIR [--nodes 75,100,150]
+//   [--no-plot]
 //       feeds the plan's torques open-loop (FeedforwardProfile nominal part, ZOH on the plan
 //       grid) plus the config's default PD (hips held) into the 3D robot, starting from the
 //       plan's apex state (thesis "without learning" case).
@@ -32,7 +33,8 @@ namespace {
 
 [[noreturn]] void usage(const std::string& msg) {
   std::cerr << "pronk-sim: " << msg << "\n"
-            << "usage: pronk-sim [--config FILE.yaml] (--plan plan.json | --stand) --duration S --out DIR\n"
+            << "usage: pronk-sim [--config FILE.yaml] (--plan plan.json | --stand) --duration S "
+               "--out DIR\n"
             << "                 [--nodes 75,100,150] [--no-plot]\n";
   std::exit(2);
 }
@@ -84,15 +86,24 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) usage(key + ": missing value");
       return argv[++i];
     };
-    if (a == "--config") config_file = value(a);
-    else if (a == "--plan") plan_file = value(a);
-    else if (a == "--duration") duration = parseDouble("--duration", value(a));
-    else if (a == "--out") out_dir = value(a);
-    else if (a == "--nodes") nodes_arg = value(a);
-    else if (a == "--stand") stand = true;
-    else if (a == "--no-plot") plot = false;
-    else if (a == "--help" || a == "-h") usage("help");
-    else usage("unknown argument '" + a + "'");
+    if (a == "--config")
+      config_file = value(a);
+    else if (a == "--plan")
+      plan_file = value(a);
+    else if (a == "--duration")
+      duration = parseDouble("--duration", value(a));
+    else if (a == "--out")
+      out_dir = value(a);
+    else if (a == "--nodes")
+      nodes_arg = value(a);
+    else if (a == "--stand")
+      stand = true;
+    else if (a == "--no-plot")
+      plot = false;
+    else if (a == "--help" || a == "-h")
+      usage("help");
+    else
+      usage("unknown argument '" + a + "'");
   }
   if (stand == !plan_file.empty()) usage("give exactly one of --plan or --stand");
   if (!(duration > 0.0) || duration > 3600.0) usage("--duration: must be in (0, 3600] s");
@@ -118,7 +129,8 @@ int main(int argc, char** argv) {
       std::string tok;
       while (std::getline(ss, tok, ',')) {
         const double v = parseDouble("--nodes", tok);
-        if (v < 0 || v > plan.N || v != std::floor(v)) usage("--nodes: node " + tok + " outside [0, N]");
+        if (v < 0 || v > plan.N || v != std::floor(v))
+          usage("--nodes: node " + tok + " outside [0, N]");
         nodes.push_back(static_cast<int>(v));
       }
       req = Simulator::requestFromPlan(plan, nodes, duration);
@@ -192,8 +204,10 @@ int main(int argc, char** argv) {
     if (!stand) {
       summary["plan_cot"] = plan.cot;
       summary["output_nodes"] = nodes;
-      if (!ref.empty() && ref.size() == nodes.size()) summary["mae"] = meanAbsoluteError(ref, res.outputs);
-      else summary["mae"] = nullptr;   // episode ended before all instances
+      if (!ref.empty() && ref.size() == nodes.size())
+        summary["mae"] = meanAbsoluteError(ref, res.outputs);
+      else
+        summary["mae"] = nullptr;  // episode ended before all instances
     }
   }
   std::ofstream(out_dir + "/summary.json") << summary.dump(2) << "\n";
@@ -203,7 +217,8 @@ int main(int argc, char** argv) {
     const std::string script = std::string(PRONK_SIM_SOURCE_DIR) + "/tools/plot_sim.py";
     const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out_dir + "'" +
                             (stand ? std::string() : " '" + plan_file + "'");
-    if (std::system(cmd.c_str()) != 0) std::cerr << "pronk-sim: warning: plotting failed (" << cmd << ")\n";
+    if (std::system(cmd.c_str()) != 0)
+      std::cerr << "pronk-sim: warning: plotting failed (" << cmd << ")\n";
   }
   return res.status == Status::kOk ? 0 : 1;
 }

@@ -85,20 +85,29 @@ int main(int argc, char** argv) {
   double factor = 0.7, timeout_s = 80.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string f = argv[i], v = argv[i + 1];
-    if (f == "--bin") bin = v;
-    else if (f == "--plan") plan = v;
-    else if (f == "--out") out = v;
-    else if (f == "--config") config = v;
-    else if (f == "--iterations") iterations = std::stoi(v);
-    else if (f == "--factor") factor = std::stod(v);
-    else if (f == "--timeout-s") timeout_s = std::stod(v);
+    if (f == "--bin")
+      bin = v;
+    else if (f == "--plan")
+      plan = v;
+    else if (f == "--out")
+      out = v;
+    else if (f == "--config")
+      config = v;
+    else if (f == "--iterations")
+      iterations = std::stoi(v);
+    else if (f == "--factor")
+      factor = std::stod(v);
+    else if (f == "--timeout-s")
+      timeout_s = std::stod(v);
     else {
       std::fprintf(stderr, "e2e_episodic: unknown argument %s\n", f.c_str());
       return 2;
     }
   }
   if (bin.empty() || plan.empty() || out.empty()) {
-    std::fprintf(stderr, "usage: e2e_episodic --bin DIR --plan FILE --out DIR [--iterations N] [--factor F]\n");
+    std::fprintf(
+        stderr,
+        "usage: e2e_episodic --bin DIR --plan FILE --out DIR [--iterations N] [--factor F]\n");
     return 2;
   }
   std::filesystem::remove_all(out);
@@ -110,27 +119,41 @@ int main(int argc, char** argv) {
   std::vector<pronk_msgs::msg::FeedforwardProfile> profiles;
   pronk::rt::Node node("e2e_observer");
   auto sub = node.createSubscription<pronk_msgs::msg::LearningStatus>(
-      "/pronk/learning_status", pronk::rt::Qos::Default(), [&](const pronk_msgs::msg::LearningStatus& m) {
+      "/pronk/learning_status", pronk::rt::Qos::Default(),
+      [&](const pronk_msgs::msg::LearningStatus& m) {
         std::lock_guard<std::mutex> lock(mu);
         statuses.push_back(m);
       });
   auto ff_sub = node.createSubscription<pronk_msgs::msg::FeedforwardProfile>(
-      "/pronk/feedforward", pronk::rt::Qos::Latched(), [&](const pronk_msgs::msg::FeedforwardProfile& m) {
+      "/pronk/feedforward", pronk::rt::Qos::Latched(),
+      [&](const pronk_msgs::msg::FeedforwardProfile& m) {
         std::lock_guard<std::mutex> lock(mu);
         profiles.push_back(m);
       });
 
   std::vector<pid_t> helpers;
   const bool use_planner = std::filesystem::exists(bin + "/pronk-planner");
-  std::printf("reference source: %s\n", use_planner ? "pronk-planner --preload elastic (/pronk/reference)"
-                                                    : ("--plan " + plan).c_str());
-  if (use_planner) helpers.push_back(spawn({bin + "/pronk-planner", "--preload", "elastic"}, out + "/planner.log"));
-  helpers.push_back(spawn({bin + "/pronk-sim-node", "episode", "--service", "/pronk/sim/episode"}, out + "/sim0.log"));
-  helpers.push_back(
-      spawn({bin + "/pronk-sim-node", "episode", "--service", "/pronk/sim/episode_1"}, out + "/sim1.log"));
-  std::vector<std::string> largs{bin + "/pronk-learner", "--workers", "/pronk/sim/episode,/pronk/sim/episode_1",
-                                 "--iterations", std::to_string(iterations), "--out", out + "/learn",
-                                 "--wait-s", "60", "--call-timeout-s", "30"};
+  std::printf("reference source: %s\n", use_planner
+                                            ? "pronk-planner --preload elastic (/pronk/reference)"
+                                            : ("--plan " + plan).c_str());
+  if (use_planner)
+    helpers.push_back(
+        spawn({bin + "/pronk-planner", "--preload", "elastic"}, out + "/planner.log"));
+  helpers.push_back(spawn({bin + "/pronk-sim-node", "episode", "--service", "/pronk/sim/episode"},
+                          out + "/sim0.log"));
+  helpers.push_back(spawn({bin + "/pronk-sim-node", "episode", "--service", "/pronk/sim/episode_1"},
+                          out + "/sim1.log"));
+  std::vector<std::string> largs{bin + "/pronk-learner",
+                                 "--workers",
+                                 "/pronk/sim/episode,/pronk/sim/episode_1",
+                                 "--iterations",
+                                 std::to_string(iterations),
+                                 "--out",
+                                 out + "/learn",
+                                 "--wait-s",
+                                 "60",
+                                 "--call-timeout-s",
+                                 "30"};
   if (!config.empty()) {
     largs.push_back("--config");
     largs.push_back(config);
@@ -147,19 +170,23 @@ int main(int argc, char** argv) {
   for (pid_t p : helpers) kill(p, SIGTERM);
   for (pid_t p : helpers) {
     const int rc = waitExit(p, 15s);
-    check(rc == 0, "helper pid " + std::to_string(p) + " exited cleanly on SIGTERM (got " + std::to_string(rc) + ")");
+    check(rc == 0, "helper pid " + std::to_string(p) + " exited cleanly on SIGTERM (got " +
+                       std::to_string(rc) + ")");
   }
 
   std::lock_guard<std::mutex> lock(mu);
-  std::map<std::uint32_t, double> mae;   // RUNNING status with an iteration result
+  std::map<std::uint32_t, double> mae;  // RUNNING status with an iteration result
   const pronk_msgs::msg::LearningStatus* final_status = nullptr;
   for (const auto& s : statuses) {
-    if (s.state() == StatusC::STATE_RUNNING && s.message().rfind("iteration ", 0) == 0) mae[s.iteration()] = s.mae();
+    if (s.state() == StatusC::STATE_RUNNING && s.message().rfind("iteration ", 0) == 0)
+      mae[s.iteration()] = s.mae();
     if (s.state() != StatusC::STATE_RUNNING && s.state() != StatusC::STATE_IDLE) final_status = &s;
   }
-  std::printf("received %zu learning_status messages, %zu feedforward profiles\n", statuses.size(), profiles.size());
-  check(static_cast<int>(mae.size()) == iterations,
-        "one RUNNING status per iteration (" + std::to_string(mae.size()) + " of " + std::to_string(iterations) + ")");
+  std::printf("received %zu learning_status messages, %zu feedforward profiles\n", statuses.size(),
+              profiles.size());
+  check(static_cast<int>(mae.size()) == iterations, "one RUNNING status per iteration (" +
+                                                        std::to_string(mae.size()) + " of " +
+                                                        std::to_string(iterations) + ")");
   bool finite = !mae.empty();
   for (const auto& [it, e] : mae) {
     std::printf("  iteration %u: mae %.5f\n", it, e);
@@ -167,11 +194,13 @@ int main(int argc, char** argv) {
   }
   check(finite, "every iteration MAE is finite and positive");
   check(final_status && final_status->state() == StatusC::STATE_CONVERGED,
-        "final status is CONVERGED (completed): " + (final_status ? final_status->message() : std::string("none")));
+        "final status is CONVERGED (completed): " +
+            (final_status ? final_status->message() : std::string("none")));
   if (mae.count(0) && !mae.empty()) {
     const double e0 = mae.at(0), el = mae.rbegin()->second;
     char buf[160];
-    std::snprintf(buf, sizeof buf, "last-iteration MAE %.5f < %.2f x iteration-0 MAE %.5f (ratio %.3f)", el, factor,
+    std::snprintf(buf, sizeof buf,
+                  "last-iteration MAE %.5f < %.2f x iteration-0 MAE %.5f (ratio %.3f)", el, factor,
                   e0, el / e0);
     check(el < factor * e0, buf);
   } else {
@@ -191,16 +220,26 @@ int main(int argc, char** argv) {
   }
   if (!mae.empty()) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "last-iteration MAE %.5f < %.2f x open-loop MAE %.5f (ratio %.3f)",
+    std::snprintf(buf, sizeof buf,
+                  "last-iteration MAE %.5f < %.2f x open-loop MAE %.5f (ratio %.3f)",
                   mae.rbegin()->second, factor, ol_mae, mae.rbegin()->second / ol_mae);
     check(std::isfinite(ol_mae) && mae.rbegin()->second < factor * ol_mae, buf);
   }
   // The DDS plant must reproduce the in-process plant (pronk-learn) on the same reference:
   // output times converted exactly from "since touchdown", same H, same iterations.
-  if (std::filesystem::exists(bin + "/pronk-learn") && std::filesystem::exists(out + "/learn/reference_plan.json")) {
-    std::vector<std::string> cargs{bin + "/pronk-learn", "--plan", out + "/learn/reference_plan.json",
-                                   "--iterations", std::to_string(iterations), "--out", out + "/cli",
-                                   "--no-plots", "--quiet", "--workers", "1"};
+  if (std::filesystem::exists(bin + "/pronk-learn") &&
+      std::filesystem::exists(out + "/learn/reference_plan.json")) {
+    std::vector<std::string> cargs{bin + "/pronk-learn",
+                                   "--plan",
+                                   out + "/learn/reference_plan.json",
+                                   "--iterations",
+                                   std::to_string(iterations),
+                                   "--out",
+                                   out + "/cli",
+                                   "--no-plots",
+                                   "--quiet",
+                                   "--workers",
+                                   "1"};
     if (!config.empty()) {
       cargs.push_back("--config");
       cargs.push_back(config);
@@ -220,8 +259,10 @@ int main(int argc, char** argv) {
       ++rows;
     }
     char buf[200];
-    std::snprintf(buf, sizeof buf, "in-process pronk-learn (rc %d, %d rows) gives the same MAE per iteration "
-                  "(max |diff| %.3g <= 1e-9)", crc, rows, max_diff);
+    std::snprintf(buf, sizeof buf,
+                  "in-process pronk-learn (rc %d, %d rows) gives the same MAE per iteration "
+                  "(max |diff| %.3g <= 1e-9)",
+                  crc, rows, max_diff);
     check(crc == 0 && rows == iterations && max_diff >= 0.0 && max_diff <= 1e-9, buf);
   }
   {

@@ -84,8 +84,8 @@ TEST(PlannerNode, BadCommandLineAndParametersExit2) {
 }
 
 TEST(PlannerNode, ServesCachesLatchesAndRejectsBadRequests) {
-  const pid_t pid = spawn({PRONK_PLANNER_NODE, "--config-dir", PRONK_PLANNER_CONFIG_DIR,
-                           "--timeout-s", "150"});
+  const pid_t pid =
+      spawn({PRONK_PLANNER_NODE, "--config-dir", PRONK_PLANNER_CONFIG_DIR, "--timeout-s", "150"});
   ASSERT_GT(pid, 0);
   pronk::rt::Node node("planner_node_test_client");
   auto client = node.createClient<pronk::srv::PlanRequest>("/pronk/plan");
@@ -190,8 +190,8 @@ TEST(PlannerNode, ServesCachesLatchesAndRejectsBadRequests) {
   EXPECT_NEAR(wres->plan().params().theta_virt_rad(), 14.0 * M_PI / 180.0, 1e-12);
   EXPECT_LE(wres->plan().solver().constraint_violation(), 1e-6);
   EXPECT_NE(wres->plan().cot(), plan.cot());
-  std::printf("warm-started solve (14 deg from 13 deg): %.2f s, %d iterations (cold: %d)\n",
-              t_warm, wres->plan().solver().iterations(), plan.solver().iterations());
+  std::printf("warm-started solve (14 deg from 13 deg): %.2f s, %d iterations (cold: %d)\n", t_warm,
+              wres->plan().solver().iterations(), plan.solver().iterations());
 
   // 6. Clean shutdown on SIGTERM.
   ASSERT_TRUE(alive(pid));

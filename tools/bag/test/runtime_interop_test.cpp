@@ -140,7 +140,8 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
         std::lock_guard<std::mutex> lock(mutex);
         replayed_plans.push_back(m.case_name());
       });
-  const pid_t play = spawn({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers", "--delay", "0.3"});
+  const pid_t play =
+      spawn({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);
   std::this_thread::sleep_for(300ms);
   std::lock_guard<std::mutex> lock(mutex);

@@ -31,7 +31,9 @@ struct Range {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   static Range AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
-  static Range Positive() { return {std::numeric_limits<double>::min(), std::numeric_limits<double>::infinity()}; }
+  static Range Positive() {
+    return {std::numeric_limits<double>::min(), std::numeric_limits<double>::infinity()};
+  }
   static Range NonNegative() { return AtLeast(0.0); }
   static Range Any() { return {}; }
 };

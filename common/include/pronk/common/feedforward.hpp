@@ -23,10 +23,10 @@ struct FeedforwardProfile {
   double t_touchdown_s = 0.0;
   double t_takeoff_s = 0.0;
   double variance_s2 = 4e-4;
-  std::vector<double> means_s;   // one per basis column
-  std::vector<double> weights;   // alpha, same length as means_s, N m (per unit basis area)
+  std::vector<double> means_s;  // one per basis column
+  std::vector<double> weights;  // alpha, same length as means_s, N m (per unit basis area)
   // Nominal torques, ZOH on a uniform grid starting at t = 0.
-  double nominal_dt_s = 0.0;     // 0 = no nominal part
+  double nominal_dt_s = 0.0;  // 0 = no nominal part
   std::vector<std::array<double, kNumSagittalInputs>> nominal_Nm;
 
   /// Means evenly spaced in [t_td, t_to] (inclusive), n_columns of them.

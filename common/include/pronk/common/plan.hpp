@@ -13,8 +13,9 @@
 
 namespace pronk {
 
-using SagittalState = std::array<double, kNumSagittalStates>;   // x, z, pitch, xd, zd, pitch_rate
-using SagittalInput = std::array<double, kNumSagittalInputs>;   // hind_thigh, hind_calf, front_thigh, front_calf
+using SagittalState = std::array<double, kNumSagittalStates>;  // x, z, pitch, xd, zd, pitch_rate
+using SagittalInput =
+    std::array<double, kNumSagittalInputs>;  // hind_thigh, hind_calf, front_thigh, front_calf
 
 struct PlanParams {
   double m_kg = 12.013;
@@ -25,12 +26,12 @@ struct PlanParams {
   double l_trunk_m = 0.1881;
   double l_virt_m = 0.301;
   double theta_virt_rad = 13.0 * M_PI / 180.0;
-  SagittalInput k_Nm_per_rad{};   // per sagittal joint (2D model: twice the 3D value)
-  SagittalInput theta0_rad{};     // spring rest angles, robot_layout convention
+  SagittalInput k_Nm_per_rad{};  // per sagittal joint (2D model: twice the 3D value)
+  SagittalInput theta0_rad{};    // spring rest angles, robot_layout convention
 };
 
 struct SolverInfo {
-  std::string status;             // "converged", "infeasible", "max_iterations", ...
+  std::string status;  // "converged", "infeasible", "max_iterations", ...
   int iterations = 0;
   double wall_s = 0.0;
   double constraint_violation = 0.0;
@@ -38,15 +39,15 @@ struct SolverInfo {
 
 struct Plan {
   std::string format = "pronk.plan/1";
-  std::string case_name;          // "elastic", "stiff", or user name
+  std::string case_name;  // "elastic", "stiff", or user name
   PlanParams params;
   int N = 150;
   int n_td = 50;
   int n_to = 100;
-  double h = 0.0;                 // s
-  std::vector<double> t;          // [N+1], s
-  std::vector<SagittalState> x;   // [N+1]
-  std::vector<SagittalInput> u;   // [N], N m
+  double h = 0.0;                                          // s
+  std::vector<double> t;                                   // [N+1], s
+  std::vector<SagittalState> x;                            // [N+1]
+  std::vector<SagittalInput> u;                            // [N], N m
   std::vector<std::optional<SagittalInput>> joint_angles;  // [N+1], rad, set on stance nodes
   double foot_x_hind_m = 0.0;
   double foot_x_front_m = 0.0;

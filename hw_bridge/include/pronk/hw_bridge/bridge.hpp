@@ -35,35 +35,36 @@ struct JointCalibration {
   int bus = 0;
   int motor_id = 1;
   std::string model = "AK80-9";
-  double zero_offset_rad = 0.0;      ///< motor position at joint angle 0
-  double direction = 1.0;            ///< +1 or -1
-  double gear_ratio = 1.0;           ///< joint-side reduction after the actuator output
+  double zero_offset_rad = 0.0;              ///< motor position at joint angle 0
+  double direction = 1.0;                    ///< +1 or -1
+  double gear_ratio = 1.0;                   ///< joint-side reduction after the actuator output
   double q_min_rad = -3.0, q_max_rad = 3.0;  ///< soft joint limits
-  double tau_max_Nm = 18.0;          ///< joint torque clamp
+  double tau_max_Nm = 18.0;                  ///< joint torque clamp
 };
 
 struct SpringCompensation {
   bool enabled = true;
-  double kp_Nm_per_rad = 60.0;       ///< thesis Eq. 30
+  double kp_Nm_per_rad = 60.0;  ///< thesis Eq. 30
   double kd_Nms_per_rad = 1.0;
-  bool include_hips = false;         ///< hips are held by the joint command's PD
+  bool include_hips = false;  ///< hips are held by the joint command's PD
 };
 
 struct BridgeConfig {
-  double rate_Hz = 1000.0;                 ///< 500..1000
-  double watchdog_timeout_s = 0.05;        ///< input age -> damping
-  double reply_timeout_s = 0.02;           ///< motor silent this long -> fault
-  double enable_timeout_s = 0.5;           ///< every motor must answer FC within this
-  double ramp_s = 1.0;                     ///< startup ramp of gains and torques
-  double damping_kd_Nms_per_rad = 1.0;     ///< joint-side damping in damping mode
-  double disable_damping_s = 0.3;          ///< damping before exit motor mode
-  double disabled_poll_Hz = 50.0;          ///< DISABLED: all-zero command frames (zero torque) to read states, 0 = silent
+  double rate_Hz = 1000.0;              ///< 500..1000
+  double watchdog_timeout_s = 0.05;     ///< input age -> damping
+  double reply_timeout_s = 0.02;        ///< motor silent this long -> fault
+  double enable_timeout_s = 0.5;        ///< every motor must answer FC within this
+  double ramp_s = 1.0;                  ///< startup ramp of gains and torques
+  double damping_kd_Nms_per_rad = 1.0;  ///< joint-side damping in damping mode
+  double disable_damping_s = 0.3;       ///< damping before exit motor mode
+  double disabled_poll_Hz =
+      50.0;  ///< DISABLED: all-zero command frames (zero torque) to read states, 0 = silent
   double max_temperature_C = 80.0;
   int enobufs_fault_ticks = 50;            ///< consecutive ticks with a dropped frame -> fault
   double soft_stop_kp_Nm_per_rad = 100.0;  ///< SPIne-style soft stop beyond q limits
   double soft_stop_kd_Nms_per_rad = 0.4;
-  double hard_limit_margin_rad = 0.3;      ///< beyond soft limit + margin -> fault
-  double max_command_kp_Nm_per_rad = 200.0;   ///< joint-side gains above: command rejected
+  double hard_limit_margin_rad = 0.3;        ///< beyond soft limit + margin -> fault
+  double max_command_kp_Nm_per_rad = 200.0;  ///< joint-side gains above: command rejected
   double max_command_kd_Nms_per_rad = 10.0;
   double max_command_qd_rad_s = 30.0;
   SpringCompensation spring;
@@ -98,7 +99,7 @@ struct JointStates {
   std::array<double, kNumJoints> qd_rad_s{};
   std::array<double, kNumJoints> tau_Nm{};
   std::array<double, kNumJoints> temperature_C{};
-  std::array<bool, kNumJoints> valid{};   ///< a reply has been received
+  std::array<bool, kNumJoints> valid{};  ///< a reply has been received
 };
 
 enum class BridgeMode : uint8_t { kDisabled, kEnabling, kDamping, kRunning, kFault, kDisabling };
@@ -106,12 +107,12 @@ const char* modeName(BridgeMode m);
 
 /// Latched fault bits (Diagnostics::faults); cleared only by resetFaults().
 enum FaultBits : uint32_t {
-  kFaultMotorError = 1u << 0,     ///< a motor reported a non-zero error code
+  kFaultMotorError = 1u << 0,  ///< a motor reported a non-zero error code
   kFaultOverTemperature = 1u << 1,
   kFaultReplyTimeout = 1u << 2,
   kFaultBusOff = 1u << 3,
-  kFaultTxQueue = 1u << 4,        ///< persistent ENOBUFS
-  kFaultJointLimit = 1u << 5,     ///< beyond soft limit + hard margin
+  kFaultTxQueue = 1u << 4,     ///< persistent ENOBUFS
+  kFaultJointLimit = 1u << 5,  ///< beyond soft limit + hard margin
   kFaultEStop = 1u << 6,
   kFaultEnableTimeout = 1u << 7,
   kFaultTransport = 1u << 8,
@@ -123,9 +124,9 @@ struct JointDiagnostics {
   double temperature_C = 0.0;
   uint8_t error_code = 0;
   uint64_t replies = 0;
-  uint64_t missed_replies = 0;      ///< ticks where no reply arrived while enabled
-  uint64_t clamped_fields = 0;      ///< codec clamps (motor range)
-  uint64_t torque_clamps = 0;       ///< joint torque clamp applied
+  uint64_t missed_replies = 0;  ///< ticks where no reply arrived while enabled
+  uint64_t clamped_fields = 0;  ///< codec clamps (motor range)
+  uint64_t torque_clamps = 0;   ///< joint torque clamp applied
   uint64_t soft_limit_ticks = 0;
   int64_t last_reply_ns = 0;
 };
@@ -133,25 +134,25 @@ struct JointDiagnostics {
 struct Diagnostics {
   BridgeMode mode = BridgeMode::kDisabled;
   uint32_t faults = 0;
-  uint32_t fault_joints = 0;        ///< bit i: joint i caused a fault
+  uint32_t fault_joints = 0;  ///< bit i: joint i caused a fault
   bool estop = false;
-  bool watchdog_tripped = false;    ///< damping because inputs went stale
-  double ramp = 0.0;                ///< 0..1
+  bool watchdog_tripped = false;  ///< damping because inputs went stale
+  double ramp = 0.0;              ///< 0..1
   std::array<JointDiagnostics, kNumJoints> joints{};
   std::array<BusCounters, kMaxBuses> buses{};
   int num_buses = 0;
   uint64_t ticks = 0;
-  uint64_t overruns = 0;            ///< period > 1.5 x nominal (or reported by the runner)
+  uint64_t overruns = 0;  ///< period > 1.5 x nominal (or reported by the runner)
   uint64_t commands_accepted = 0;
-  uint64_t commands_rejected = 0;   ///< NaN / out of range
+  uint64_t commands_rejected = 0;  ///< NaN / out of range
   uint64_t feedforward_accepted = 0;
   uint64_t feedforward_rejected = 0;
   uint64_t watchdog_trips = 0;
-  uint64_t unknown_frames = 0;      ///< replies with an unknown motor id / bad DLC
+  uint64_t unknown_frames = 0;  ///< replies with an unknown motor id / bad DLC
   int64_t last_period_ns = 0;
   int64_t max_period_ns = 0;
   int64_t min_period_ns = 0;
-  int64_t last_tick_cpu_ns = 0;     ///< set by the runner
+  int64_t last_tick_cpu_ns = 0;  ///< set by the runner
 };
 
 class Bridge {
@@ -206,7 +207,8 @@ class Bridge {
   void sendZero();
   void latch(uint32_t bits, int joint);
   bool inputsFresh(int64_t now) const;
-  void jointToMotor(int j, double q, double qd, double kp, double kd, double tau, can::MitCommand* out) const;
+  void jointToMotor(int j, double q, double qd, double kp, double kd, double tau,
+                    can::MitCommand* out) const;
 
   BridgeConfig config_;
   CanTransport* transport_;
@@ -232,7 +234,7 @@ class Bridge {
   std::array<int, kNumJoints> tx_fail_streak_{};
   std::array<bool, kNumJoints> replied_this_tick_{};
   std::array<can::MitCommand, kNumJoints> last_motor_cmd_{};
-  std::array<double, kNumJoints> hold_q_{};   // damping / ramp reference
+  std::array<double, kNumJoints> hold_q_{};  // damping / ramp reference
   int64_t last_poll_ns_ = -1;
 
   mutable std::mutex snapshot_mu_;

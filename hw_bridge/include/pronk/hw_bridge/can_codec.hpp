@@ -31,21 +31,22 @@ constexpr uint32_t kMasterId = 0;  ///< Reply CAN ID of every motor (CAN_MASTER)
 
 /// How data[6] / data[7] of a reply are interpreted.
 enum class ReplyFormat {
-  kTMotor,   ///< DLC 6 or 8; data[6] temperature (signed 8-bit deg C, unverified on hardware), data[7] error code
-  kBgkatz,   ///< DLC 6 or 7; data[6] bus voltage over 0..40 V
+  kTMotor,  ///< DLC 6 or 8; data[6] temperature (signed 8-bit deg C, unverified on hardware),
+            ///< data[7] error code
+  kBgkatz,  ///< DLC 6 or 7; data[6] bus voltage over 0..40 V
 };
 
 /// Value ranges of one actuator model / firmware version (motor side, output shaft).
 struct ActuatorModel {
   std::string name;
-  double p_max_rad = 12.5;      ///< position range [-p_max, p_max]
-  double v_max_rad_s = 50.0;    ///< velocity range [-v_max, v_max]
-  double t_max_Nm = 18.0;       ///< command torque range [-t_max, t_max]
-  double kp_max_Nm_per_rad = 500.0;   ///< kp range [0, kp_max]
-  double kd_max_Nms_per_rad = 5.0;    ///< kd range [0, kd_max]
-  double reply_t_max_Nm = 18.0; ///< torque scale of the reply's 12-bit current field
+  double p_max_rad = 12.5;           ///< position range [-p_max, p_max]
+  double v_max_rad_s = 50.0;         ///< velocity range [-v_max, v_max]
+  double t_max_Nm = 18.0;            ///< command torque range [-t_max, t_max]
+  double kp_max_Nm_per_rad = 500.0;  ///< kp range [0, kp_max]
+  double kd_max_Nms_per_rad = 5.0;   ///< kd range [0, kd_max]
+  double reply_t_max_Nm = 18.0;      ///< torque scale of the reply's 12-bit current field
   ReplyFormat reply_format = ReplyFormat::kTMotor;
-  double v_bus_max_V = 40.0;    ///< bgkatz voltage byte scale
+  double v_bus_max_V = 40.0;  ///< bgkatz voltage byte scale
 };
 
 /// Built-in table (reference note section 6; Go1-like models for the sim's Go1).
@@ -59,7 +60,8 @@ const ActuatorModel* findBuiltinModel(const std::string& name);
 enum class Rounding { kNearest, kTruncate };
 
 /// Maps x (already clamped to [lo, hi]) to an unsigned code of `bits` bits.
-uint32_t floatToUint(double x, double lo, double hi, int bits, Rounding rounding = Rounding::kNearest);
+uint32_t floatToUint(double x, double lo, double hi, int bits,
+                     Rounding rounding = Rounding::kNearest);
 /// Inverse map of a code (bgkatz uint_to_float).
 double uintToFloat(uint32_t code, double lo, double hi, int bits);
 /// One least significant bit of a field.
@@ -98,7 +100,8 @@ struct MitReply {
   bool has_temperature = false;
   double temperature_C = 0.0;
   bool has_error_code = false;
-  uint8_t error_code = 0;  ///< T-Motor: 0 none, 1 over temp, 2 over current, 3 over V, 4 under V, 5 encoder, 6 phase
+  uint8_t error_code =
+      0;  ///< T-Motor: 0 none, 1 over temp, 2 over current, 3 over V, 4 under V, 5 encoder, 6 phase
 };
 
 enum class UnpackStatus { kOk, kBadLength };

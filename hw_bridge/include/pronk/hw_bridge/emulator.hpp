@@ -33,9 +33,9 @@ struct EmulatedMotorParams {
   double spring_rest_rad = 0.0;
   double load_torque_Nm = 0.0;
   double initial_p_rad = 0.0;
-  int reply_dlc = 8;                 ///< 6, 7 (bgkatz) or 8 (T-Motor)
-  double timeout_s = 0.025;          ///< firmware CAN timeout, 0 = none
-  double zero_silence_s = 1.0;       ///< silence after set-zero
+  int reply_dlc = 8;            ///< 6, 7 (bgkatz) or 8 (T-Motor)
+  double timeout_s = 0.025;     ///< firmware CAN timeout, 0 = none
+  double zero_silence_s = 1.0;  ///< silence after set-zero
   double temperature_C = 30.0;
   double v_bus_V = 24.0;
   /// true: no internal dynamics; an external plant (e.g. pronk::sim) applies
@@ -44,20 +44,20 @@ struct EmulatedMotorParams {
 };
 
 struct MotorFaults {
-  double drop_probability = 0.0;     ///< reply dropped with this probability
-  int64_t reply_delay_ns = 0;        ///< late replies
-  bool silent = false;               ///< no replies, no torque (dead drive)
-  uint8_t error_code = 0;            ///< reported in DLC-8 replies; non-zero cuts torque
-  double temperature_C = -1000.0;    ///< > -1000 overrides the reported temperature
+  double drop_probability = 0.0;   ///< reply dropped with this probability
+  int64_t reply_delay_ns = 0;      ///< late replies
+  bool silent = false;             ///< no replies, no torque (dead drive)
+  uint8_t error_code = 0;          ///< reported in DLC-8 replies; non-zero cuts torque
+  double temperature_C = -1000.0;  ///< > -1000 overrides the reported temperature
 };
 
 struct EmulatedMotorState {
-  double p_rad = 0.0;                ///< as reported (after set-zero offset)
+  double p_rad = 0.0;  ///< as reported (after set-zero offset)
   double v_rad_s = 0.0;
-  double tau_Nm = 0.0;               ///< motor torque currently applied
+  double tau_Nm = 0.0;  ///< motor torque currently applied
   bool motor_mode = false;
-  bool timed_out = false;            ///< limp after the firmware timeout
-  can::MitCommand command;           ///< last decoded command ("remembers last command")
+  bool timed_out = false;   ///< limp after the firmware timeout
+  can::MitCommand command;  ///< last decoded command ("remembers last command")
   uint64_t commands = 0, enters = 0, exits = 0, zeros = 0, replies = 0, dropped = 0;
   int64_t last_command_ns = 0;
 };
@@ -103,7 +103,7 @@ class ActuatorEmulator {
   std::vector<EmulatedMotorState> states_;
   std::vector<MotorFaults> faults_;
   std::vector<double> external_;
-  std::vector<double> p_true_;       // physical position (without zero offset)
+  std::vector<double> p_true_;  // physical position (without zero offset)
   std::vector<double> zero_offset_;
   std::vector<double> t_ff_filt_;
   std::vector<int64_t> silent_until_ns_;

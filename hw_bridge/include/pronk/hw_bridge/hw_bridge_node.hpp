@@ -42,14 +42,14 @@ struct SimBackend;
 
 struct HwBridgeNodeOptions {
   std::string calibration_file;
-  std::string backend = "socketcan";       ///< "socketcan", "virtual" (emulated actuators) or
-                                           ///< "sim" (emulated drives on the pronk::sim plant)
-  std::string sim_config;                  ///< sim backend: pronk::sim YAML, empty = defaults
+  std::string backend = "socketcan";  ///< "socketcan", "virtual" (emulated actuators) or
+                                      ///< "sim" (emulated drives on the pronk::sim plant)
+  std::string sim_config;             ///< sim backend: pronk::sim YAML, empty = defaults
   std::string base_state_input = "/pronk/estimator/base_state";
-  int joint_state_decimation = 1;          ///< publish every n-th loop period
+  int joint_state_decimation = 1;  ///< publish every n-th loop period
   double diagnostics_rate_Hz = 10.0;
-  int fifo_priority = 0;                   ///< SCHED_FIFO priority of the loop thread, 0 = none
-  int cpu = -1;                            ///< pin the loop thread, -1 = no
+  int fifo_priority = 0;  ///< SCHED_FIFO priority of the loop thread, 0 = none
+  int cpu = -1;           ///< pin the loop thread, -1 = no
 };
 
 class HwBridgeNode : public rt::LifecycleNode {

@@ -16,11 +16,11 @@ int64_t monotonicNs();
 int64_t threadCpuNs();
 
 struct LoopStats {
-  std::vector<int64_t> period_ns;  ///< reserved by the caller; recording stops when full
-  std::vector<int64_t> cpu_ns;     ///< CPU time of body() per tick
+  std::vector<int64_t> period_ns;     ///< reserved by the caller; recording stops when full
+  std::vector<int64_t> cpu_ns;        ///< CPU time of body() per tick
   std::vector<int64_t> wake_late_ns;  ///< wake-up time minus the scheduled time
   uint64_t ticks = 0;
-  uint64_t overruns = 0;           ///< ticks that started more than one period late (periods skipped)
+  uint64_t overruns = 0;  ///< ticks that started more than one period late (periods skipped)
   void reserve(std::size_t n) {
     period_ns.reserve(n);
     cpu_ns.reserve(n);
@@ -32,7 +32,8 @@ struct LoopStats {
 /// (in which case body keeps being called until it returns false, so the
 /// caller can run an orderly disable). Never allocates while running when the
 /// stats buffers are reserved.
-void runFixedRate(int64_t period_ns, const std::function<bool(int64_t now_ns, bool stop_requested)>& body,
+void runFixedRate(int64_t period_ns,
+                  const std::function<bool(int64_t now_ns, bool stop_requested)>& body,
                   const std::atomic<bool>& stop, LoopStats* stats);
 
 /// Best-effort real-time setup; returns a description of what worked / failed.

@@ -22,7 +22,8 @@ std::vector<EmulatedMotorParams> plantMotors(const BridgeConfig& calib);
 
 class SimPlantLink {
  public:
-  /// `emu` must hold plantMotors(calib) (motor i = joint i). Throws std::invalid_argument otherwise.
+  /// `emu` must hold plantMotors(calib) (motor i = joint i). Throws std::invalid_argument
+  /// otherwise.
   SimPlantLink(ActuatorEmulator* emu, const BridgeConfig& calib, sim::Simulator* plant);
 
   /// Drives' commands -> plant step of dt_s -> drives' measured state.

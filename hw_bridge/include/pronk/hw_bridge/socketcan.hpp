@@ -24,7 +24,7 @@ class SocketCanTransport final : public CanTransport {
     std::vector<Filter> filters;          ///< applied to every bus; empty = receive all
     uint32_t error_mask = kErrBusOff | kErrRestarted | kErrCrtl | kErrTxTimeout | kErrProt |
                           kErrTrx | kErrAck;  ///< CAN_RAW_ERR_FILTER (no BUSERROR: may flood)
-    int sndbuf_bytes = 0;                 ///< 0 = kernel default; small values surface ENOBUFS early
+    int sndbuf_bytes = 0;  ///< 0 = kernel default; small values surface ENOBUFS early
   };
 
   /// Opens and binds the sockets. Throws std::runtime_error naming the

@@ -38,10 +38,10 @@ struct RxFrame {
 
 enum class TxStatus {
   kOk,
-  kNoBuffer,   ///< ENOBUFS / EAGAIN: queue full, frame dropped (caller retries next tick)
-  kBusOff,     ///< controller bus-off
-  kDown,       ///< interface down (ENETDOWN)
-  kError,      ///< any other error
+  kNoBuffer,  ///< ENOBUFS / EAGAIN: queue full, frame dropped (caller retries next tick)
+  kBusOff,    ///< controller bus-off
+  kDown,      ///< interface down (ENETDOWN)
+  kError,     ///< any other error
 };
 
 /// Per-bus counters (monotonic).
@@ -51,10 +51,10 @@ struct BusCounters {
   uint64_t tx_errors = 0;
   uint64_t rx_frames = 0;
   uint64_t rx_error_frames = 0;
-  uint64_t rx_overflow = 0;   ///< controller RX overflow reported in error frames, or socket drops
+  uint64_t rx_overflow = 0;  ///< controller RX overflow reported in error frames, or socket drops
   uint64_t bus_off_events = 0;
   uint64_t restarts = 0;
-  bool bus_off = false;       ///< latched until a "restarted" error frame arrives
+  bool bus_off = false;  ///< latched until a "restarted" error frame arrives
 };
 
 class CanTransport {

@@ -54,9 +54,9 @@ class VirtualCanNetwork {
  public:
   struct Options {
     int num_buses = 1;
-    double bitrate_bps = 1e6;     ///< 0 = no wire time
-    int tx_queue_len = 64;        ///< per endpoint and bus, like txqueuelen
-    int64_t extra_latency_ns = 0; ///< driver/USB latency added to each delivery
+    double bitrate_bps = 1e6;      ///< 0 = no wire time
+    int tx_queue_len = 64;         ///< per endpoint and bus, like txqueuelen
+    int64_t extra_latency_ns = 0;  ///< driver/USB latency added to each delivery
   };
   VirtualCanNetwork();
   explicit VirtualCanNetwork(const Options& options);
@@ -107,7 +107,11 @@ class VirtualCanEndpoint final : public CanTransport {
 
  private:
   friend class VirtualCanNetwork;
-  struct Filter { int bus; uint32_t id; uint32_t mask; };
+  struct Filter {
+    int bus;
+    uint32_t id;
+    uint32_t mask;
+  };
   bool accepts(int bus, uint32_t id) const;
   void deliver(const RxFrame& rx);
 

@@ -41,10 +41,11 @@ struct FilcConfig {
   /// Excitation amplitude a of H identification, N m s (weight units; a
   /// normalised Gaussian of weight a has area a N m s, peak a/(sigma sqrt(2 pi))).
   double excitation_amplitude = 0.05;
-  bool central_differences = false;   ///< identify with +-a (2 mo + 0 episodes) instead of d and +a
-  double weight_bound = 20.0;         ///< |alpha_i| clamp, N m s
-  int divergence_iterations = 8;      ///< stop when the error grew this many iterations in a row
-  bool double_stride = false;         ///< App. B: reference repeated once, instances {50,100,150,225,250,300}
+  bool central_differences = false;  ///< identify with +-a (2 mo + 0 episodes) instead of d and +a
+  double weight_bound = 20.0;        ///< |alpha_i| clamp, N m s
+  int divergence_iterations = 8;     ///< stop when the error grew this many iterations in a row
+  bool double_stride =
+      false;  ///< App. B: reference repeated once, instances {50,100,150,225,250,300}
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -88,7 +89,7 @@ class FilcProblem {
   std::vector<double> ref_t_;
   std::vector<SagittalState> ref_x_;
   Eigen::VectorXd ybar_;
-  FeedforwardProfile base_;   // basis and nominal, zero weights
+  FeedforwardProfile base_;  // basis and nominal, zero weights
 };
 
 /// Mean absolute error of Eq. 29.
@@ -104,7 +105,7 @@ struct LiftedModel {
   std::vector<double> output_times_s;
   double t_touchdown_s = 0.0;
   double t_takeoff_s = 0.0;
-  std::string source;      ///< free text, e.g. "pronk-sim excitation, plan elastic"
+  std::string source;  ///< free text, e.g. "pronk-sim excitation, plan elastic"
   bool add_nominal = true;
   double identification_wall_s = 0.0;
   int episodes = 0;
@@ -133,9 +134,9 @@ Eigen::MatrixXd learningGain(const Eigen::MatrixXd& H, const Eigen::VectorXd& q_
 
 /// Convergence certificate of the weight iteration for the model H.
 struct ConvergenceReport {
-  double spectral_radius = 0.0;    ///< rho(I - L W H); < 1 <=> asymptotic convergence (Eq. 21)
-  double max_singular_value = 0.0; ///< ||I - L W H||_2; < 1 => monotonic convergence
-  double h_condition = 0.0;        ///< cond(H) (2-norm)
+  double spectral_radius = 0.0;     ///< rho(I - L W H); < 1 <=> asymptotic convergence (Eq. 21)
+  double max_singular_value = 0.0;  ///< ||I - L W H||_2; < 1 => monotonic convergence
+  double h_condition = 0.0;         ///< cond(H) (2-norm)
   /// Zero entries of W leave this many directions of alpha uncorrected: their
   /// eigenvalues of I - L W H are exactly 1 (marginal, neither learning nor growing).
   int unlearned_directions = 0;
@@ -172,8 +173,8 @@ class FilcUpdater {
   std::int64_t clampCount() const { return clamp_count_; }
 
   struct Step {
-    double mae = 0.0;       ///< Eq. 29 on the raw error
-    double metric = 0.0;    ///< mean |W E|, used for divergence and "best"
+    double mae = 0.0;     ///< Eq. 29 on the raw error
+    double metric = 0.0;  ///< mean |W E|, used for divergence and "best"
     LearnStatus status = LearnStatus::kRunning;
     int clamped = 0;
   };
@@ -207,7 +208,7 @@ struct WeightsFile {
   double t_touchdown_s = 0.0;
   double t_takeoff_s = 0.0;
   bool add_nominal = true;
-  std::string mode;        ///< "episodic" or "continuous"
+  std::string mode;  ///< "episodic" or "continuous"
   std::string note;
 };
 void saveWeights(const WeightsFile& w, const std::string& path);

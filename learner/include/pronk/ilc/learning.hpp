@@ -15,13 +15,13 @@
 namespace pronk::ilc {
 
 struct IterationRecord {
-  int iteration = 0;         ///< 0 = first run (alpha_0)
-  double mae = 0.0;          ///< Eq. 29, unweighted
-  double weighted_mae = 0.0; ///< mean |W E| (continuous: x excluded by s_x = 0)
+  int iteration = 0;          ///< 0 = first run (alpha_0)
+  double mae = 0.0;           ///< Eq. 29, unweighted
+  double weighted_mae = 0.0;  ///< mean |W E| (continuous: x excluded by s_x = 0)
   double cot = 0.0;
   double energy_J = 0.0;
-  double distance_m = 0.0;   ///< episodic: per episode; continuous: cumulative
-  double wall_s = 0.0;       ///< since the start of the run (H identification included)
+  double distance_m = 0.0;  ///< episodic: per episode; continuous: cumulative
+  double wall_s = 0.0;      ///< since the start of the run (H identification included)
   double stride_time_s = 0.0;
   int clamped = 0;
   bool plant_ok = true;
@@ -30,7 +30,7 @@ struct IterationRecord {
 };
 
 struct EpisodicOptions {
-  int iterations = 150;      ///< number of plant runs (the last one is evaluated, not updated)
+  int iterations = 150;  ///< number of plant runs (the last one is evaluated, not updated)
   std::optional<Eigen::VectorXd> initial_weights;
   bool record_final_trajectory = true;
   /// Extension (not in the thesis): re-identify H around the current weights
@@ -44,11 +44,11 @@ struct EpisodicOptions {
 struct EpisodicOutcome {
   LearnStatus status = LearnStatus::kCompleted;
   std::vector<IterationRecord> history;
-  Eigen::VectorXd final_weights;      ///< weights of the last run (best weights if stopped)
+  Eigen::VectorXd final_weights;  ///< weights of the last run (best weights if stopped)
   Eigen::VectorXd best_weights;
   double best_mae = 0.0;
   ConvergenceReport convergence;
-  PlantResult final_run;              ///< run with final_weights (trajectory if requested)
+  PlantResult final_run;  ///< run with final_weights (trajectory if requested)
   std::vector<std::pair<int, PlantResult>> recorded;  ///< record_iterations that ran
   std::int64_t clamp_count = 0;
   double wall_s = 0.0;
@@ -69,9 +69,9 @@ PlantResult runOpenLoop(const FilcProblem& problem, EpisodicPlant& plant, bool r
 struct ContinuousOptions {
   int iterations = 110;
   std::optional<Eigen::VectorXd> initial_weights;
-  bool from_standstill = true;       ///< else start at the plan's initial apex state
-  double max_stride_factor = 1.5;    ///< stride ends at the latest at factor x planned stride time
-  bool record_trajectory = true;     ///< CoM path over all strides
+  bool from_standstill = true;     ///< else start at the plan's initial apex state
+  double max_stride_factor = 1.5;  ///< stride ends at the latest at factor x planned stride time
+  bool record_trajectory = true;   ///< CoM path over all strides
   std::function<void(const IterationRecord&)> on_iteration;
 };
 
@@ -81,10 +81,10 @@ struct ContinuousOutcome {
   Eigen::VectorXd final_weights;
   Eigen::VectorXd best_weights;
   ConvergenceReport convergence;
-  double distance_m = 0.0;           ///< x(end) - x(start)
+  double distance_m = 0.0;  ///< x(end) - x(start)
   int falls = 0;
   std::int64_t clamp_count = 0;
-  std::vector<double> t_s;           ///< CoM path (plant time)
+  std::vector<double> t_s;  ///< CoM path (plant time)
   std::vector<SagittalState> x;
   double wall_s = 0.0;
 };

@@ -21,10 +21,10 @@ struct PlantResult {
   std::string status = "ok";
   /// Sagittal state at each requested output time, same order as requested.
   std::vector<SagittalState> outputs;
-  double energy_J = 0.0;   ///< actuator energy, sum of integral |tau qd| dt
-  double cot = 0.0;        ///< energy / (m g distance)
-  double distance_m = 0.0; ///< forward CoM displacement over the run
-  double duration_s = 0.0; ///< simulated time actually run
+  double energy_J = 0.0;    ///< actuator energy, sum of integral |tau qd| dt
+  double cot = 0.0;         ///< energy / (m g distance)
+  double distance_m = 0.0;  ///< forward CoM displacement over the run
+  double duration_s = 0.0;  ///< simulated time actually run
   SagittalState final_state{};
   /// Optional trajectory samples (only when requested).
   std::vector<double> t_s;
@@ -81,8 +81,8 @@ FeedforwardProfile shiftProfile(const FeedforwardProfile& p, double dt_s);
 /// velocity crossing zero from above, i.e. zd(t-) > 0 >= zd(t), while airborne),
 /// or at `max_end_s` if no apex occurs (e.g. still standing at the start).
 struct StrideSpec {
-  FeedforwardProfile profile;           ///< time origin = stride start
-  std::vector<double> output_times_s;   ///< relative to stride start
+  FeedforwardProfile profile;          ///< time origin = stride start
+  std::vector<double> output_times_s;  ///< relative to stride start
   double min_end_s = 0.0;
   double max_end_s = 0.0;
   bool end_at_apex = true;
@@ -94,7 +94,7 @@ struct StrideSpec {
 /// reported as the end state (the final apex instance is the stride end).
 struct StrideResult : PlantResult {
   SagittalState start_state{};
-  double start_time_s = 0.0;   ///< plant time at stride start
+  double start_time_s = 0.0;  ///< plant time at stride start
 };
 
 /// A plant that is not reset between strides (thesis Sec. VI-C).

@@ -55,7 +55,7 @@ class SimContinuousPlant final : public ContinuousPlant {
  private:
   std::unique_ptr<sim::Simulator> sim_;
   SagittalState x0_{};
-  std::vector<double> full_;   // empty -> start from x0_
+  std::vector<double> full_;  // empty -> start from x0_
   double t_ = 0.0;
 };
 

@@ -36,10 +36,10 @@ struct SolverConfig {
   double constr_viol_tol = 1e-8;
   int max_iter = 3000;
   int print_level = 0;
-  std::string hessian = "exact";          // exact | limited-memory
-  std::string mu_strategy = "adaptive";   // adaptive | monotone
-  double h_init_s = 0.0025;               // initial guess of the time step
-  double feasibility_tol = 1e-6;          // max violation accepted as "feasible"
+  std::string hessian = "exact";         // exact | limited-memory
+  std::string mu_strategy = "adaptive";  // adaptive | monotone
+  double h_init_s = 0.0025;              // initial guess of the time step
+  double feasibility_tol = 1e-6;         // max violation accepted as "feasible"
 };
 
 struct PlannerConfig {
@@ -59,6 +59,7 @@ struct PlannerConfig {
 /// values throw pronk::ConfigError naming the key).
 PlannerConfig loadPlannerConfig(const std::string& filename);
 /// Same, from YAML text (used by tests and the DDS service).
-PlannerConfig parsePlannerConfig(const std::string& yaml_text, const std::string& origin = "<text>");
+PlannerConfig parsePlannerConfig(const std::string& yaml_text,
+                                 const std::string& origin = "<text>");
 
 }  // namespace pronk::planner

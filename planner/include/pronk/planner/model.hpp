@@ -28,8 +28,8 @@ struct ModelParams {
   double g_mps2 = 9.81;
   double l_thigh_m = 0.213;
   double l_calf_m = 0.213;
-  double l_trunk_m = 0.188;   // half trunk length: CoM to hip
-  double l_virt_m = 0.301;    // virtual TSLIP leg length
+  double l_trunk_m = 0.188;  // half trunk length: CoM to hip
+  double l_virt_m = 0.301;   // virtual TSLIP leg length
   double theta_virt_rad = 13.0 * M_PI / 180.0;
   std::array<double, 4> k_Nm_per_rad{100.0, 100.0, 100.0, 100.0};
   std::array<double, 4> theta0_rad{M_PI / 4, -M_PI / 2, M_PI / 4, -M_PI / 2};
@@ -139,7 +139,8 @@ Vec6<T> flightDynamics(const ModelParams& p, const Vec6<T>& s) {
 /// generalised forces of the joint torques by virtual work (feet fixed,
 /// massless legs), equivalent to thesis Eq. 38-42.
 template <typename T>
-Vec6<T> stanceDynamics(const ModelParams& p, const Vec6<T>& s, const Vec4<T>& tau, const T& virt_x) {
+Vec6<T> stanceDynamics(const ModelParams& p, const Vec6<T>& s, const Vec4<T>& tau,
+                       const T& virt_x) {
   Vec4<T> theta;
   Eigen::Matrix<T, 4, 3> Jh;
   const Vec3<T> q = s.template head<3>();

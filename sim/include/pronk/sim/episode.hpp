@@ -58,11 +58,12 @@ struct JointConfig {
   /// real E-Go: thigh 16, calf 6 (sim/config/ego_real.yaml).
   JointArray spring_k_Nm_per_rad{0, 50, 50, 0, 50, 50, 0, 50, 50, 0, 50, 50};
   /// Spring rest angles; default the shared rest posture (0, pi/4, -pi/2).
-  JointArray spring_rest_rad{kRestHipRad, kRestThighRad, kRestCalfRad, kRestHipRad, kRestThighRad,
-                             kRestCalfRad, kRestHipRad, kRestThighRad, kRestCalfRad, kRestHipRad,
-                             kRestThighRad, kRestCalfRad};
-  double damping_Nms_per_rad = 0.1;        ///< viscous, all joints (URDF 0.01 leaves the stance rocking undamped)
-  double friction_Nm = 0.0;                ///< smooth Coulomb friction torque, all joints
+  JointArray spring_rest_rad{kRestHipRad,   kRestThighRad, kRestCalfRad,  kRestHipRad,
+                             kRestThighRad, kRestCalfRad,  kRestHipRad,   kRestThighRad,
+                             kRestCalfRad,  kRestHipRad,   kRestThighRad, kRestCalfRad};
+  double damping_Nms_per_rad =
+      0.1;                   ///< viscous, all joints (URDF 0.01 leaves the stance rocking undamped)
+  double friction_Nm = 0.0;  ///< smooth Coulomb friction torque, all joints
   double friction_vel_rad_per_s = 0.05;    ///< tanh regularisation velocity of the friction
   double stop_stiffness_Nm_per_rad = 500;  ///< compliant joint stops at the limits below
   double stop_damping_s = 0.05;            ///< Hunt-Crossley style: f = k d (1 + c d_dot)
@@ -78,27 +79,27 @@ struct ContactConfig {
   /// Smooth Hunt-Crossley normal force fn = k d^1.5 (1 + c d_dot), d = penetration.
   double stiffness_N_per_m1p5 = 2.0e5;
   double dissipation_s_per_m = 2.0;
-  double friction_mu = 0.8;                  ///< regularised Coulomb friction
-  double friction_vel_mps = 0.01;            ///< friction transition velocity
+  double friction_mu = 0.8;        ///< regularised Coulomb friction
+  double friction_vel_mps = 0.01;  ///< friction transition velocity
 };
 
 struct TerrainConfig {
   enum class Type { kFlat, kRough };
   Type type = Type::kFlat;
-  std::uint32_t seed = 1;        ///< rough only: seeded height field
-  double amplitude_m = 0.02;     ///< rough only: heights uniform in [-amplitude, +amplitude]
-  double scale_m = 0.2;          ///< rough only: grid spacing of the height field (bicubic)
-  double extent_m = 20.0;        ///< rough only: field covers [-2, extent] x [-extent/2, extent/2]
+  std::uint32_t seed = 1;     ///< rough only: seeded height field
+  double amplitude_m = 0.02;  ///< rough only: heights uniform in [-amplitude, +amplitude]
+  double scale_m = 0.2;       ///< rough only: grid spacing of the height field (bicubic)
+  double extent_m = 20.0;     ///< rough only: field covers [-2, extent] x [-extent/2, extent/2]
 };
 
 struct IntegratorConfig {
   double rtol = 1e-5;
-  double atol_position_m = 1e-6;      ///< base position and joint angles (rad)
+  double atol_position_m = 1e-6;  ///< base position and joint angles (rad)
   double atol_quaternion = 1e-6;
-  double atol_velocity = 1e-4;        ///< m/s, rad/s
-  double atol_energy_J = 1e-4;        ///< energy quadratures
+  double atol_velocity = 1e-4;  ///< m/s, rad/s
+  double atol_energy_J = 1e-4;  ///< energy quadratures
   double max_step_s = 2e-3;
-  int max_steps = 200000;             ///< per episode
+  int max_steps = 200000;  ///< per episode
 };
 
 struct ControlConfig {
@@ -108,13 +109,13 @@ struct ControlConfig {
 };
 
 struct FallConfig {
-  double min_trunk_height_m = 0.08;   ///< trunk origin below this -> fall
+  double min_trunk_height_m = 0.08;  ///< trunk origin below this -> fall
   double max_abs_pitch_rad = 1.2;
   double max_abs_roll_rad = 1.2;
 };
 
 struct SimConfig {
-  std::string model_file;             ///< URDF; empty = sim/models/ego.urdf (installed path)
+  std::string model_file;  ///< URDF; empty = sim/models/ego.urdf (installed path)
   double gravity_mps2 = 9.81;
   JointConfig joints;
   ContactConfig contact;
@@ -123,7 +124,7 @@ struct SimConfig {
   ControlConfig control;
   FallConfig fall;
   /// Default episode gains (used by CLI/node when the request gives none).
-  JointArray kp_default{};            ///< thesis simulation: 0 (springs only); E-Go HW: 60
+  JointArray kp_default{};  ///< thesis simulation: 0 (springs only); E-Go HW: 60
   JointArray kd_default{};
 };
 
@@ -140,23 +141,23 @@ std::string defaultModelFile();
 // ---------------------------------------------------------------------------
 
 enum class Status {
-  kOk,                  ///< ran for duration_s
-  kFell,                ///< trunk too low / |pitch| or |roll| over the limit
-  kNonFinite,           ///< NaN/Inf in the state
-  kIntegratorFailure,   ///< CVODE gave up (error test / convergence failures, too much work)
-  kInvalidRequest       ///< request rejected before simulating (reason names the field)
+  kOk,                 ///< ran for duration_s
+  kFell,               ///< trunk too low / |pitch| or |roll| over the limit
+  kNonFinite,          ///< NaN/Inf in the state
+  kIntegratorFailure,  ///< CVODE gave up (error test / convergence failures, too much work)
+  kInvalidRequest      ///< request rejected before simulating (reason names the field)
 };
 const char* toString(Status s);
 
 struct EpisodeRequest {
   SagittalState initial{0.0, 0.35, 0.0, 0.0, 0.0, 0.0};  ///< used when continue_from is empty
-  std::vector<double> continue_from;   ///< a previous EpisodeResult::final_full_state, or empty
-  FeedforwardProfile feedforward;      ///< times relative to the episode start
-  JointArray kp{};                     ///< Nm/rad (default 0 = passive springs only)
-  JointArray kd{};                     ///< Nms/rad
-  JointArray q_ref{kRestHipRad, kRestThighRad, kRestCalfRad, kRestHipRad, kRestThighRad,
-                   kRestCalfRad, kRestHipRad, kRestThighRad, kRestCalfRad, kRestHipRad,
-                   kRestThighRad, kRestCalfRad};
+  std::vector<double> continue_from;  ///< a previous EpisodeResult::final_full_state, or empty
+  FeedforwardProfile feedforward;     ///< times relative to the episode start
+  JointArray kp{};                    ///< Nm/rad (default 0 = passive springs only)
+  JointArray kd{};                    ///< Nms/rad
+  JointArray q_ref{kRestHipRad,   kRestThighRad, kRestCalfRad,  kRestHipRad,
+                   kRestThighRad, kRestCalfRad,  kRestHipRad,   kRestThighRad,
+                   kRestCalfRad,  kRestHipRad,   kRestThighRad, kRestCalfRad};
   JointArray qd_ref{};
   double duration_s = 0.0;
   std::vector<double> output_times_s;  ///< ascending, in [0, duration_s]
@@ -169,26 +170,26 @@ struct TrajectorySample {
   SagittalState sagittal{};
   double y_m = 0.0, roll_rad = 0.0, yaw_rad = 0.0;
   JointArray q{}, qd{}, tau_motor{};
-  std::array<bool, kNumLegs> contact{};        ///< foot penetrating the terrain
+  std::array<bool, kNumLegs> contact{};  ///< foot penetrating the terrain
   std::array<double, kNumLegs> foot_force_z_N{};
 };
 
 struct EpisodeResult {
   Status status = Status::kOk;
-  std::string reason;                          ///< empty when kOk
-  double t_end_s = 0.0;                        ///< simulated time reached
-  std::vector<SagittalState> outputs;          ///< at request.output_times_s (only those reached)
-  std::vector<double> touchdown_times_s;       ///< first foot making contact after all were off
-  std::vector<double> takeoff_times_s;         ///< last foot leaving contact
+  std::string reason;                     ///< empty when kOk
+  double t_end_s = 0.0;                   ///< simulated time reached
+  std::vector<SagittalState> outputs;     ///< at request.output_times_s (only those reached)
+  std::vector<double> touchdown_times_s;  ///< first foot making contact after all were off
+  std::vector<double> takeoff_times_s;    ///< last foot leaving contact
   std::vector<std::array<double, 3>> foot_events;  ///< (t_s, leg, +1 touchdown / -1 take-off)
-  std::vector<TrajectorySample> trajectory;    ///< at sample_rate_hz (+ t = 0 and t_end)
-  double energy_J = 0.0;                       ///< sum_j integral |tau_motor_j qd_j| dt
-  double motor_work_J = 0.0;                   ///< sum_j integral tau_motor_j qd_j dt (signed)
-  double passive_work_J = 0.0;                 ///< work of damping, friction, stops, contact (<= 0 mostly)
-  double distance_m = 0.0;                     ///< x(t_end) - x(0)
-  double cot = 0.0;                            ///< energy / (m g distance); 0 if distance <= 0
+  std::vector<TrajectorySample> trajectory;        ///< at sample_rate_hz (+ t = 0 and t_end)
+  double energy_J = 0.0;                           ///< sum_j integral |tau_motor_j qd_j| dt
+  double motor_work_J = 0.0;                       ///< sum_j integral tau_motor_j qd_j dt (signed)
+  double passive_work_J = 0.0;  ///< work of damping, friction, stops, contact (<= 0 mostly)
+  double distance_m = 0.0;      ///< x(t_end) - x(0)
+  double cot = 0.0;             ///< energy / (m g distance); 0 if distance <= 0
   long rhs_evals = 0, jacobian_evals = 0, steps = 0;
-  long clamped_torque_evals = 0;               ///< rhs evaluations in which >= 1 motor torque saturated
+  long clamped_torque_evals = 0;  ///< rhs evaluations in which >= 1 motor torque saturated
   SagittalState final_state{};
   /// Pass as continue_from for the next stride. Layout (37 values, Simbody Y):
   ///   [0..3]  trunk quaternion (w, x, y, z), world
@@ -213,7 +214,7 @@ struct JointStateOut {
   SagittalState sagittal{};
   std::array<bool, kNumLegs> contact{};
   std::array<double, kNumLegs> foot_force_z_N{};
-  JointArray spring_torque_Nm{};       ///< parallel spring torque per joint
+  JointArray spring_torque_Nm{};  ///< parallel spring torque per joint
 };
 
 class Simulator {
@@ -244,8 +245,8 @@ class Simulator {
   long clampedCommandCount() const;
 
   // --- model queries ---
-  double totalMass() const;                         ///< kg, from the URDF
-  int numStates() const;                            ///< length of final_full_state
+  double totalMass() const;  ///< kg, from the URDF
+  int numStates() const;     ///< length of final_full_state
   /// Hip joint positions in the world for a given sagittal state, joints at rest (FR, FL, RR, RL).
   std::array<std::array<double, 3>, kNumLegs> hipPositions(const SagittalState& s) const;
   /// Foot (sphere centre) positions for the given sagittal state and joint angles.
