@@ -9,3 +9,8 @@ target_link_libraries(pronk_common PUBLIC yaml-cpp nlohmann_json::nlohmann_json 
 pronk_add_gtest(test_common
   SOURCES test/test_config.cpp test/test_feedforward.cpp test/test_robot_layout.cpp test/test_plan.cpp
   LIBS pronk::common)
+
+# Header-only helpers shared by tests of every component.
+add_library(pronk_test_support INTERFACE)
+add_library(pronk::test_support ALIAS pronk_test_support)
+target_include_directories(pronk_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)

@@ -12,7 +12,7 @@ target_link_libraries(pronk-planner PRIVATE pronk::planner pronk::runtime pronk:
 
 add_executable(test_planner_node test/test_planner_node.cpp)
 target_link_libraries(test_planner_node PRIVATE
-  pronk::runtime pronk::msgs GTest::gtest GTest::gtest_main pronk::warnings)
+  pronk::runtime pronk::msgs pronk::test_support GTest::gtest GTest::gtest_main pronk::warnings)
 target_compile_definitions(test_planner_node PRIVATE
   PRONK_PLANNER_NODE="$<TARGET_FILE:pronk-planner>"
   PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")

@@ -13,22 +13,13 @@
 
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
+#include "pronk/testing/child_process.hpp"
 
 using namespace std::chrono_literals;
 
 namespace {
 
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
+using pronk::testing::spawnProcess;
 
 int stop(pid_t pid) {
   kill(pid, SIGTERM);
@@ -38,7 +29,8 @@ int stop(pid_t pid) {
 }
 
 TEST(SimNode, EpisodeServiceAnswers) {
-  const pid_t pid = spawn({PRONK_SIM_NODE, "episode", "--service", "/pronk/sim/episode_test"});
+  const pid_t pid =
+      spawnProcess({PRONK_SIM_NODE, "episode", "--service", "/pronk/sim/episode_test"});
   ASSERT_GT(pid, 0);
   pronk::rt::Node node("sim_node_test_client");
   auto client = node.createClient<pronk::srv::Episode>("/pronk/sim/episode_test");
@@ -90,8 +82,8 @@ TEST(SimNode, RealtimeModePublishesStatesAndClock) {
       });
   auto ck = node.createSubscription<rosgraph_msgs::msg::Clock>(
       "/clock", pronk::rt::Qos::Default(), [&](const rosgraph_msgs::msg::Clock&) { ++n_clock; });
-  const pid_t pid =
-      spawn({PRONK_SIM_NODE, "realtime", "--rtf", "0", "--rate-hz", "500", "--duration", "600"});
+  const pid_t pid = spawnProcess(
+      {PRONK_SIM_NODE, "realtime", "--rtf", "0", "--rate-hz", "500", "--duration", "600"});
   ASSERT_GT(pid, 0);
   const auto t0 = std::chrono::steady_clock::now();
   while ((n_js < 50 || n_clock < 50) && std::chrono::steady_clock::now() - t0 < 30s)

@@ -17,6 +17,7 @@
 
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
+#include "pronk/testing/child_process.hpp"
 
 using namespace std::chrono_literals;
 using Request = pronk_msgs::srv::PlanRequest_Request;
@@ -24,17 +25,7 @@ using Response = pronk_msgs::srv::PlanRequest_Response;
 
 namespace {
 
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
+using pronk::testing::spawnProcess;
 
 bool alive(pid_t pid) {
   int status = 0;
@@ -84,8 +75,8 @@ TEST(PlannerNode, BadCommandLineAndParametersExit2) {
 }
 
 TEST(PlannerNode, ServesCachesLatchesAndRejectsBadRequests) {
-  const pid_t pid =
-      spawn({PRONK_PLANNER_NODE, "--config-dir", PRONK_PLANNER_CONFIG_DIR, "--timeout-s", "150"});
+  const pid_t pid = spawnProcess(
+      {PRONK_PLANNER_NODE, "--config-dir", PRONK_PLANNER_CONFIG_DIR, "--timeout-s", "150"});
   ASSERT_GT(pid, 0);
   pronk::rt::Node node("planner_node_test_client");
   auto client = node.createClient<pronk::srv::PlanRequest>("/pronk/plan");
@@ -205,9 +196,9 @@ TEST(PlannerNode, ServesCachesLatchesAndRejectsBadRequests) {
 TEST(PlannerNode, TimeoutKillsTheSolveAndShutdownAbortsIt) {
   // A 0.5 s timeout cannot fit an Ipopt solve: the child is killed, the reply says so and the
   // server keeps serving.
-  const pid_t pid = spawn({PRONK_PLANNER_NODE, "--config-dir", PRONK_PLANNER_CONFIG_DIR,
-                           "--timeout-s", "0.5", "--service", "/pronk/plan_timeout_test",
-                           "--reference", "/pronk/reference_timeout_test"});
+  const pid_t pid = spawnProcess({PRONK_PLANNER_NODE, "--config-dir", PRONK_PLANNER_CONFIG_DIR,
+                                  "--timeout-s", "0.5", "--service", "/pronk/plan_timeout_test",
+                                  "--reference", "/pronk/reference_timeout_test"});
   ASSERT_GT(pid, 0);
   pronk::rt::Node node("planner_node_timeout_client");
   auto client = node.createClient<pronk::srv::PlanRequest>("/pronk/plan_timeout_test");
@@ -232,9 +223,9 @@ TEST(PlannerNode, TimeoutKillsTheSolveAndShutdownAbortsIt) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
 
   // SIGTERM during a (preload) solve: the child is killed and the server exits 0 promptly.
-  const pid_t pid2 = spawn({PRONK_PLANNER_NODE, "--config-dir", PRONK_PLANNER_CONFIG_DIR,
-                            "--preload", "elastic", "--service", "/pronk/plan_preload_test",
-                            "--reference", "/pronk/reference_preload_test"});
+  const pid_t pid2 = spawnProcess({PRONK_PLANNER_NODE, "--config-dir", PRONK_PLANNER_CONFIG_DIR,
+                                   "--preload", "elastic", "--service", "/pronk/plan_preload_test",
+                                   "--reference", "/pronk/reference_preload_test"});
   ASSERT_GT(pid2, 0);
   auto client2 = node.createClient<pronk::srv::PlanRequest>("/pronk/plan_preload_test");
   ASSERT_TRUE(client2->waitForService(30s));

@@ -8,7 +8,7 @@ add_dependencies(pronk_bag_test pronk-bag)
 # Live DDS record/replay test: one process tree in its own network namespace.
 if(TARGET pronk-record AND TARGET pronk-replay)
   add_executable(pronk_bag_dds_test dds_record_replay_test.cpp)
-  target_link_libraries(pronk_bag_dds_test PRIVATE pronk::bag pronk::bag_dds GTest::gtest Threads::Threads
+  target_link_libraries(pronk_bag_dds_test PRIVATE pronk::test_support pronk::bag pronk::bag_dds GTest::gtest Threads::Threads
                         pronk::warnings)
   target_compile_definitions(pronk_bag_dds_test PRIVATE
     PRONK_RECORD_EXE="$<TARGET_FILE:pronk-record>" PRONK_REPLAY_EXE="$<TARGET_FILE:pronk-replay>")
@@ -20,7 +20,7 @@ endif()
 # Interop with pronk::runtime nodes and the generated types (needs services + idl).
 if(TARGET pronk-record AND TARGET pronk::runtime)
   add_executable(pronk_bag_runtime_interop_test runtime_interop_test.cpp)
-  target_link_libraries(pronk_bag_runtime_interop_test PRIVATE pronk::bag pronk::runtime GTest::gtest
+  target_link_libraries(pronk_bag_runtime_interop_test PRIVATE pronk::test_support pronk::bag pronk::runtime GTest::gtest
                         GTest::gtest_main pronk::warnings)
   target_compile_definitions(pronk_bag_runtime_interop_test PRIVATE
     PRONK_RECORD_EXE="$<TARGET_FILE:pronk-record>" PRONK_REPLAY_EXE="$<TARGET_FILE:pronk-replay>")

@@ -17,6 +17,7 @@
 
 #include "pronk/bag/raw_dds.hpp"
 #include "pronk/bag/reader.hpp"
+#include "pronk/testing/child_process.hpp"
 
 namespace fs = std::filesystem;
 using namespace pronk::bag;
@@ -44,17 +45,7 @@ std::vector<uint8_t> payload(uint32_t tag, uint32_t i, size_t n) {
   return v;
 }
 
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
+using pronk::testing::spawnProcess;
 
 int waitExit(pid_t pid, double timeout_s) {
   const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
@@ -155,7 +146,7 @@ TEST(BagDds, RecordReplayMessageByMessage) {
     ASSERT_TRUE(
         plan->write(plan_msg.data(), plan_msg.size()));  // latched, before the recorder exists
 
-    const pid_t rec = spawn({PRONK_RECORD_EXE, "-o", bag.string()});
+    const pid_t rec = spawnProcess({PRONK_RECORD_EXE, "-o", bag.string()});
     ASSERT_TRUE(waitFor(
         [&] {
           return joint->matchedSubscribers() > 0 && base->matchedSubscribers() > 0 &&
@@ -209,7 +200,7 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   auto r3 = sub.createReader("rt/plan", kPlanType,
                              qos(QosProfile::kReliable, QosProfile::kTransientLocal),
                              plan_sink.callback());
-  const pid_t play = spawn(
+  const pid_t play = spawnProcess(
       {PRONK_REPLAY_EXE, bag.string(), "--rate", "2", "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);
   waitFor([&] { return joint_sink.size() >= rec["/joint_states"].size(); }, 3.0);
@@ -244,15 +235,15 @@ TEST(BagDds, RecordReplayMessageByMessage) {
                              qos(QosProfile::kReliable, QosProfile::kTransientLocal),
                              only_plan.callback());
   const size_t joints_before = joint_sink.size();
-  const pid_t play2 = spawn({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers", "--delay",
-                             "0.3", "--topics", "/plan"});
+  const pid_t play2 = spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers",
+                                    "--delay", "0.3", "--topics", "/plan"});
   ASSERT_EQ(waitExit(play2, 20.0), 0);
   EXPECT_TRUE(waitFor([&] { return only_plan.size() == 1; }, 2.0));
   EXPECT_EQ(joint_sink.size(), joints_before);
 
   // --loop repeats the bag until SIGINT.
-  const pid_t play3 = spawn({PRONK_REPLAY_EXE, bag.string(), "--loop", "--rate", "4", "--delay",
-                             "0.5", "--topics", "/joint_states"});
+  const pid_t play3 = spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--loop", "--rate", "4",
+                                    "--delay", "0.5", "--topics", "/joint_states"});
   const size_t per_pass = rec["/joint_states"].size();
   EXPECT_TRUE(waitFor([&] { return joint_sink.size() >= joints_before + 2 * per_pass + 10; }, 8.0))
       << joint_sink.size() - joints_before << " messages, one pass has " << per_pass;
@@ -278,7 +269,7 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
     RawParticipant pub("/test_publisher");
     auto joint = pub.createWriter("rt/joint_states", kJointType,
                                   qos(QosProfile::kReliable, QosProfile::kVolatile));
-    const pid_t rec = spawn({PRONK_RECORD_EXE, "-o", bag.string(), "/joint_states"});
+    const pid_t rec = spawnProcess({PRONK_RECORD_EXE, "-o", bag.string(), "/joint_states"});
     ASSERT_TRUE(waitFor([&] { return joint->matchedSubscribers() > 0; }, 10.0));
     std::thread t([&] {
       for (uint32_t i = 0; !stop; ++i) {
@@ -309,7 +300,7 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
   RawParticipant sub("/test_subscriber");
   auto r = sub.createReader("rt/joint_states", kJointType,
                             qos(QosProfile::kReliable, QosProfile::kVolatile), sink.callback());
-  const pid_t play = spawn(
+  const pid_t play = spawnProcess(
       {PRONK_REPLAY_EXE, bag.string(), "--rate", "4", "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);
   waitFor([&] { return sink.size() >= recorded.size(); }, 3.0);
@@ -318,11 +309,11 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
 }
 
 TEST(BagDds, BadArgumentsExitWithCode2) {
-  EXPECT_EQ(waitExit(spawn({PRONK_RECORD_EXE, "--bogus"}), 5.0), 2);
-  EXPECT_EQ(waitExit(spawn({PRONK_RECORD_EXE, "--duration", "-1"}), 5.0), 2);
-  EXPECT_EQ(waitExit(spawn({PRONK_REPLAY_EXE}), 5.0), 2);
-  EXPECT_EQ(waitExit(spawn({PRONK_REPLAY_EXE, "/nonexistent/bag"}), 5.0), 2);
-  EXPECT_EQ(waitExit(spawn({PRONK_REPLAY_EXE, "x", "--rate", "0"}), 5.0), 2);
+  EXPECT_EQ(waitExit(spawnProcess({PRONK_RECORD_EXE, "--bogus"}), 5.0), 2);
+  EXPECT_EQ(waitExit(spawnProcess({PRONK_RECORD_EXE, "--duration", "-1"}), 5.0), 2);
+  EXPECT_EQ(waitExit(spawnProcess({PRONK_REPLAY_EXE}), 5.0), 2);
+  EXPECT_EQ(waitExit(spawnProcess({PRONK_REPLAY_EXE, "/nonexistent/bag"}), 5.0), 2);
+  EXPECT_EQ(waitExit(spawnProcess({PRONK_REPLAY_EXE, "x", "--rate", "0"}), 5.0), 2);
 }
 
 int main(int argc, char** argv) {

@@ -14,6 +14,7 @@
 
 #include "pronk/bag/reader.hpp"
 #include "pronk/runtime/runtime.hpp"
+#include "pronk/testing/child_process.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -21,17 +22,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
+using pronk::testing::spawnProcess;
 
 int waitExit(pid_t pid, double timeout_s) {
   const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
@@ -74,7 +65,7 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
     plan.n_nodes(150);
     ASSERT_TRUE(plan_pub->publish(plan));
 
-    const pid_t rec = spawn({PRONK_RECORD_EXE, "-o", bag.string()});
+    const pid_t rec = spawnProcess({PRONK_RECORD_EXE, "-o", bag.string()});
     ASSERT_TRUE(js_pub->waitForSubscriptions(1, 10s));
     ASSERT_TRUE(plan_pub->waitForSubscriptions(1, 10s));
     std::this_thread::sleep_for(200ms);
@@ -141,7 +132,7 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
         replayed_plans.push_back(m.case_name());
       });
   const pid_t play =
-      spawn({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers", "--delay", "0.3"});
+      spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);
   std::this_thread::sleep_for(300ms);
   std::lock_guard<std::mutex> lock(mutex);
