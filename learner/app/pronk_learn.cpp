@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "pronk/common/cli_args.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/common/plan.hpp"
 #include "pronk/ilc/config.hpp"
@@ -32,10 +33,6 @@ namespace {
 using namespace pronk;
 using namespace pronk::ilc;
 using Clock = std::chrono::steady_clock;
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 const char* kUsage =
     "usage: pronk-learn --plan PLAN.json --out DIR [--iterations N] [options]\n"
@@ -66,26 +63,6 @@ struct Args {
   bool continuous = false, replace_nominal = false, plots = true, quiet = false, from_apex = false;
 };
 
-long parseInt(const std::string& flag, const std::string& v, long lo, long hi) {
-  char* end = nullptr;
-  const long x = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || x < lo || x > hi) {
-    throw UsageError(flag + ": expected an integer in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "], got '" + v + "'");
-  }
-  return x;
-}
-
-double parseDouble(const std::string& flag, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(x) || x < lo || x > hi) {
-    throw UsageError(flag + ": expected a number in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "], got '" + v + "'");
-  }
-  return x;
-}
-
 Args parseArgs(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
@@ -99,17 +76,17 @@ Args parseArgs(int argc, char** argv) {
     else if (f == "--out")
       a.out = value();
     else if (f == "--iterations")
-      a.iterations = static_cast<int>(parseInt(f, value(), 1, 100000));
+      a.iterations = static_cast<int>(parseIntArg(f, value(), 1, 100000));
     else if (f == "--config")
       a.config = value();
     else if (f == "--sim-config")
       a.sim_config = value();
     else if (f == "--workers")
-      a.workers = static_cast<int>(parseInt(f, value(), 1, 256));
+      a.workers = static_cast<int>(parseIntArg(f, value(), 1, 256));
     else if (f == "--h-in")
       a.h_in = value();
     else if (f == "--reidentify")
-      a.reidentify = static_cast<int>(parseInt(f, value(), 0, 100000));
+      a.reidentify = static_cast<int>(parseIntArg(f, value(), 0, 100000));
     else if (f == "--weights-in")
       a.weights_in = value();
     else if (f == "--terrain") {
@@ -117,9 +94,9 @@ Args parseArgs(int argc, char** argv) {
       if (a.terrain != "flat" && a.terrain != "rough")
         throw UsageError("--terrain: expected flat or rough");
     } else if (f == "--seed")
-      a.seed = static_cast<unsigned>(parseInt(f, value(), 0, 4294967295L));
+      a.seed = static_cast<unsigned>(parseIntArg(f, value(), 0, 4294967295L));
     else if (f == "--amplitude")
-      a.amplitude = parseDouble(f, value(), 0.0, 0.2);
+      a.amplitude = parseDoubleArg(f, value(), 0.0, 0.2);
     else if (f == "--continuous")
       a.continuous = true;
     else if (f == "--from-apex")

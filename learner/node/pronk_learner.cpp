@@ -30,6 +30,7 @@
 #include <thread>
 #include <vector>
 
+#include "pronk/common/cli_args.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/common/plan.hpp"
 #include "pronk/ilc/config.hpp"
@@ -53,10 +54,6 @@ namespace ResC = pronk_msgs::srv::Episode_Response_Constants;
 namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
 namespace StrideC = pronk_msgs::msg::StrideResult_Constants;
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 const char* kUsage =
     "usage: pronk-learner --out DIR [--iterations N] [options]\n"
     "  --plan FILE             reference plan (default: wait for latched /pronk/reference)\n"
@@ -75,16 +72,6 @@ struct Args {
   double call_timeout_s = 30.0;
   double wait_s = 60.0;
 };
-
-double parseDouble(const std::string& flag, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !std::isfinite(x) || x < lo || x > hi) {
-    throw UsageError(flag + ": expected a number in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "], got '" + v + "'");
-  }
-  return x;
-}
 
 Args parseArgs(int argc, char** argv) {
   Args a;
@@ -105,13 +92,13 @@ Args parseArgs(int argc, char** argv) {
     else if (f == "--sim-config")
       a.sim_config = value();
     else if (f == "--iterations") {
-      const double n = parseDouble(f, value(), 1, 100000);
+      const double n = parseDoubleArg(f, value(), 1, 100000);
       if (n != std::floor(n)) throw UsageError("--iterations: expected an integer");
       a.iterations = static_cast<int>(n);
     } else if (f == "--call-timeout-s")
-      a.call_timeout_s = parseDouble(f, value(), 0.1, 3600);
+      a.call_timeout_s = parseDoubleArg(f, value(), 0.1, 3600);
     else if (f == "--wait-s")
-      a.wait_s = parseDouble(f, value(), 0.1, 3600);
+      a.wait_s = parseDoubleArg(f, value(), 0.1, 3600);
     else if (f == "--workers") {
       a.workers.clear();
       std::stringstream ss(value());
