@@ -38,6 +38,18 @@ RUN rm -rf /src/build* \
 # --- runtime: the dependency layer plus the build outputs (no sources, no build tree) -----------
 FROM deps AS runtime
 COPY --from=build /opt/pronk /opt/pronk
+# Data files the executables find at their compiled-in source paths (/src/<component>/...): the
+# sim's URDF models and default config, the planner/learner/hw_bridge configs, the plotting
+# scripts. Only these, not the C++ sources.
+COPY --from=build /src/config /src/config
+COPY --from=build /src/sim/config /src/sim/config
+COPY --from=build /src/sim/models /src/sim/models
+COPY --from=build /src/sim/tools /src/sim/tools
+COPY --from=build /src/planner/config /src/planner/config
+COPY --from=build /src/planner/scripts /src/planner/scripts
+COPY --from=build /src/learner/config /src/learner/config
+COPY --from=build /src/learner/scripts /src/learner/scripts
+COPY --from=build /src/hw_bridge/config /src/hw_bridge/config
 ENV PATH=/opt/pronk/bin:${PATH} \
     LD_LIBRARY_PATH=/opt/pronk/lib \
     ROS_DOMAIN_ID=0

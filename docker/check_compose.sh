@@ -11,9 +11,10 @@ expected="dashboard hw_bridge learner planner recorder sim "
 [ "$services" = "$expected" ] || { echo "check_compose: services '$services', expected '$expected'"; exit 1; }
 out="$("${compose[@]}" config)"
 # hw_bridge and dashboard are opt-in profiles; the four default services have none.
-/usr/bin/python3 - "$out" <<'PY'
-import sys, yaml
+/usr/bin/python3 - "$out" "$here/.." <<'PY'
+import os, sys, yaml
 doc = yaml.safe_load(sys.argv[1])
+repo = sys.argv[2]
 s = doc["services"]
 assert s["hw_bridge"]["profiles"] == ["hardware"], s["hw_bridge"].get("profiles")
 assert s["dashboard"]["profiles"] == ["dashboard"], s["dashboard"].get("profiles")
@@ -26,5 +27,11 @@ assert s["recorder"]["command"][0] == "record"
 assert s["hw_bridge"]["network_mode"] == "host"
 for name in ("sim", "planner", "learner", "recorder", "hw_bridge"):
     assert s[name]["build"]["dockerfile"] == "docker/Dockerfile", name
+# Files the commands name inside the images (/src/<component>/... = the repository's files the
+# Dockerfile copies into the runtime stage) must exist.
+for name, svc in s.items():
+    for arg in list(svc.get("command") or []) + list(svc.get("entrypoint") or []):
+        if isinstance(arg, str) and arg.startswith("/src/"):
+            assert os.path.exists(os.path.join(repo, arg[len("/src/"):])), f"{name}: {arg} missing"
 print("check_compose: ok,", len(s), "services")
 PY

@@ -12,7 +12,9 @@
 #
 # All services use the host network: DDS discovery (multicast/unicast on ports 7400+) then works
 # between containers, with the host and with ROS 2 tools, with no port mapping.
-# The commands follow each component's CLI (`<component> --help`); adjust configs in ../config.
+# The commands follow each component's CLI (`<executable> --help`). The images carry the
+# components' configs at their source paths (/src/<component>/config/...); ../config (DDS XML
+# profiles) is mounted at /config, and files given there can replace them.
 
 x-pronk: &pronk
   network_mode: host
@@ -30,21 +32,32 @@ services:
     <<: *pronk
     image: localhost/pronk/sim
     build: {context: .., dockerfile: docker/Dockerfile, target: sim}
-    # the simulator's DDS node (publishes /pronk/joint_states and /pronk/base_state in real time)
+    # the simulator's DDS node as an episode worker for the learner (/pronk/sim/episode); for the
+    # real-time plant use `command: ["realtime", "--rtf", "1.0"]`. Default config (in the image):
+    # /src/sim/config/default.yaml.
     entrypoint: ["/opt/pronk/bin/pronk-sim-node"]
-    command: ["realtime", "--config", "/config/sim.yaml"]
+    command: ["episode", "--service", "/pronk/sim/episode"]
 
   planner:
     <<: *pronk
     image: localhost/pronk/planner
     build: {context: .., dockerfile: docker/Dockerfile, target: planner}
-    command: ["--config", "/config/planner.yaml", "--out", "/data/plan.json"]
+    # the planner's DDS node: serves /pronk/plan, solves the elastic case at start and latches it on
+    # /pronk/reference (case configs in the image: /src/planner/config). The image's entrypoint
+    # is the plan CLI (`pronk-plan --config ... --out ...`) for one-off solves.
+    entrypoint: ["/opt/pronk/bin/pronk-planner"]
+    command: ["--preload", "elastic"]
 
   learner:
     <<: *pronk
     image: localhost/pronk/learner
     build: {context: .., dockerfile: docker/Dockerfile, target: learner}
-    command: ["--config", "/config/learner.yaml"]
+    # the learner's DDS node: waits for the latched /pronk/reference, learns through the sim
+    # episode worker(s), publishes /pronk/stride_result and /pronk/learning_status. The image's
+    # entrypoint is the in-process CLI `pronk-learn`.
+    entrypoint: ["/opt/pronk/bin/pronk-learner"]
+    command: ["--out", "/data/learn", "--iterations", "150", "--workers", "/pronk/sim/episode",
+              "--config", "/src/learner/config/episodic_replace.yaml"]
 
   recorder:
     <<: *pronk
@@ -60,7 +73,7 @@ services:
     profiles: ["hardware"]
     image: localhost/pronk/hw_bridge
     build: {context: .., dockerfile: docker/Dockerfile, target: hw_bridge}
-    command: ["--config", "/config/hw_bridge.yaml"]
+    command: ["--config", "/src/hw_bridge/config/go1_4bus.yaml", "--backend", "socketcan"]
     # SocketCAN interfaces (can0, ...) are network devices: the host network gives access.
     cap_add: [NET_ADMIN, SYS_NICE]   # bring CAN links up, real-time scheduling
     environment:

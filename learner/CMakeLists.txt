@@ -13,7 +13,7 @@ target_link_libraries(pronk_ilc PUBLIC pronk::common Eigen3::Eigen Threads::Thre
                                 PRIVATE nlohmann_json::nlohmann_json pronk::warnings)
 
 pronk_add_gtest(test_ilc
-  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp
+  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp test/test_extensions.cpp
   LIBS pronk::ilc
   TIMEOUT 120)
 target_compile_definitions(test_ilc PRIVATE PRONK_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -36,7 +36,9 @@ if(TARGET pronk::sim)
         "unknown_arg|--bogus"
         "missing_plan|--plan;/nonexistent/plan.json;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_out"
         "bad_iterations|--plan;x.json;--out;d;--iterations;-3"
-        "bad_config|--plan;${CMAKE_CURRENT_SOURCE_DIR}/test/data/tiny_plan.json;--config;${_bad_yaml};--out;${CMAKE_CURRENT_BINARY_DIR}/cli_out")
+        "bad_config|--plan;${CMAKE_CURRENT_SOURCE_DIR}/test/data/tiny_plan.json;--config;${_bad_yaml};--out;${CMAKE_CURRENT_BINARY_DIR}/cli_out"
+        "bad_state_in|--continuous;--plan;${CMAKE_CURRENT_SOURCE_DIR}/test/data/tiny_plan.json;--state-in;/nonexistent/state.json;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_out"
+        "state_in_episodic|--plan;${CMAKE_CURRENT_SOURCE_DIR}/test/data/tiny_plan.json;--state-in;x.json;--out;${CMAKE_CURRENT_BINARY_DIR}/cli_out")
       string(REPLACE "|" ";" _parts "${_case}")
       list(POP_FRONT _parts _name)
       add_test(NAME pronk_learn_rejects_${_name}
@@ -47,6 +49,9 @@ if(TARGET pronk::sim)
     add_executable(bench_learner bench/bench_learner.cpp)
     target_link_libraries(bench_learner PRIVATE pronk::ilc_sim pronk::warnings)
     target_compile_definitions(bench_learner PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    add_executable(diag_learner bench/diag_learner.cpp)
+    target_link_libraries(diag_learner PRIVATE pronk::ilc_sim pronk::warnings)
+    target_compile_definitions(diag_learner PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_sim_learning.cpp)

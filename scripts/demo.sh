@@ -4,14 +4,19 @@
 #  2. `pronk launch` starts the recorder, the planner service, two sim episode workers, the sim
 #     in real-time mode and the learner as separate DDS processes (loopback only); the learner
 #     runs 150 episodic fILC iterations per case through the sim workers, then launch stops all;
-#  3. for comparison, `pronk learn` runs the thesis variant (learned torques on top of the plan
+#  3. replays the recording into `pronk dashboard --png` (frames in out/demo/dashboard/);
+#  4. for comparison, `pronk learn` runs the thesis variant (learned torques on top of the plan
 #     torques) in-process, then learns continuously on flat and on rough terrain;
-#  4. writes out/demo/report.md (measured numbers beside the thesis' Table III).
+#  5. when pronk-learner has --continuous: continuous learning as DDS processes (sim real time);
+#  6. writes out/demo/report.md (measured numbers beside the thesis' Table III).
+# Progress: one line per iteration / stride / sweep point on the terminal; full logs in logs/.
+# Environment: PRONK_DEMO_ITERATIONS (150), PRONK_DEMO_CONTINUOUS_ITERATIONS (110),
+# PRONK_DEMO_OUT (out/demo), PRONK_DEMO_CONTINUOUS_DDS (1; 0 skips step 5).
 set -euo pipefail
 BUILD_DIR=${1:-build}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=$ROOT/$BUILD_DIR/bin
-OUT=$ROOT/out/demo
+OUT=${PRONK_DEMO_OUT:-$ROOT/out/demo}
 ITER=${PRONK_DEMO_ITERATIONS:-150}
 CITER=${PRONK_DEMO_CONTINUOUS_ITERATIONS:-110}
 export PRONK_LOCALHOST_ONLY=${PRONK_LOCALHOST_ONLY:-1}   # embedded single-machine default
@@ -19,8 +24,21 @@ export PATH=$BIN:$PATH
 
 rm -rf "$OUT"
 mkdir -p "$OUT"/plans "$OUT"/logs
-step() { printf '\n\033[1m[demo %s] %s\033[0m\n' "$(date +%H:%M:%S)" "$*"; }
+step() { printf '\n\033[1m[demo %s, +%ds] %s\033[0m\n' "$(date +%H:%M:%S)" "$(( $(date +%s) - T0 ))" "$*"; }
 T0=$(date +%s)
+# Progress: runs a command with its whole output in LOG and shows the lines matching the ERE
+# FILTER on the terminal as they come (one line per iteration / stride / sweep point).
+# stdbuf makes the C/C++ programs line-buffer their stdout into the pipe. Returns the command's
+# exit code.
+run_logged() {
+  local log=$1 filter=$2 rc
+  shift 2
+  set +e
+  stdbuf -oL -eL "$@" 2>&1 | tee "$log" | grep --line-buffered -E "$filter" | sed -u 's/^/  /'
+  rc=${PIPESTATUS[0]}
+  set -e
+  return "$rc"
+}
 
 step "planning the elastic and the stiff stride (Ipopt)"
 pids=()
@@ -29,13 +47,13 @@ for c in elastic stiff; do
     > "$OUT/logs/plan_$c.log" 2>&1 &
   pids+=($!)
 done
-for p in "${pids[@]}"; do wait "$p"; done
-cat "$OUT"/logs/plan_*.log
+for p in "${pids[@]}"; do wait "$p" || echo "  a plan failed (see $OUT/logs)"; done
+sed 's/^/  /' "$OUT"/logs/plan_*.log
 
-step "theta_virt sweep 5:30:1 (Fig. 4; h >= 2 ms, see docs/planner.md)"
-pronk plan --sweep 5:30:1 --config "$ROOT/planner/config/elastic_sweep.yaml" --out "$OUT/sweep" \
-  --jobs "$(nproc)" --warm-start no > "$OUT/logs/sweep.log" 2>&1
-tail -n 1 "$OUT/logs/sweep.log"
+step "theta_virt sweep 5:30:1 (Fig. 4; h >= 2 ms, see docs/planner.md), one line per point"
+run_logged "$OUT/logs/sweep.log" '^status=' \
+  pronk plan --sweep 5:30:1 --config "$ROOT/planner/config/elastic_sweep.yaml" --out "$OUT/sweep" \
+  --jobs "$(nproc)" --warm-start no || echo "  sweep failed (see $OUT/logs/sweep.log)"
 
 step "pronk launch: recorder, planner service, 2 sim episode workers, sim real-time, learner"
 cat > "$OUT/launch.yaml" <<YAML
@@ -61,29 +79,75 @@ processes:
     executable: bash
     args: ["$ROOT/scripts/demo_learner.sh", "$OUT", "$ITER", "$ROOT"]
 YAML
+echo "  (one line per iteration from the learner; full output of every process in logs/launch.log)"
 pronk launch "$OUT/launch.yaml" 2>&1 | tee "$OUT/logs/launch.log" \
-  | grep --line-buffered -E "^\[learner\]" | grep --line-buffered -vE "^\[learner\] +$" || true
+  | grep --line-buffered -E "^\[learner\]" | grep --line-buffered -vE "^\[learner\] +$" \
+  | sed -u -E 's/\[[0-9T:.-]+Z\] \[[A-Z]+\] \[learner\] //; s/status [0-9]+ it [0-9]+: (iteration [0-9]+:)/\1/; s/^/  /' || true
 pronk bag info "$OUT/recording" > "$OUT/logs/bag_info.txt" 2>&1 || true
 head -n 12 "$OUT/logs/bag_info.txt"
 
+step "dashboard from the recording: pronk replay (x10) -> pronk dashboard --png (pronk_py)"
+if [ -x "$BIN/pronk-dashboard" ] && [ -d "$OUT/recording" ]; then
+  pronk dashboard --source pronk_py --png "$OUT/dashboard" --frames 4 --period 1.5 --wait 10 \
+    --stats "$OUT/dashboard/stats.json" > "$OUT/logs/dashboard.log" 2>&1 &
+  dash=$!
+  run_logged "$OUT/logs/replay.log" 'published' \
+    pronk replay "$OUT/recording" --rate 10 --wait-for-subscribers --delay 0.5 \
+    --topics /pronk/reference /pronk/stride_result /pronk/learning_status /pronk/base_state \
+    /pronk/joint_states || echo "  replay failed (see $OUT/logs/replay.log)"
+  wait "$dash" || echo "  dashboard failed (see $OUT/logs/dashboard.log)"
+  sed 's/^/  /' "$OUT/logs/dashboard.log" | tail -n 2
+else
+  echo "  skipped (no pronk-dashboard or no recording)"
+fi
+
 for c in elastic stiff; do
   step "episodic fILC in-process (thesis variant: learned on top of the plan torques), $c, $ITER iterations"
-  pronk learn --plan "$OUT/plans/${c}_plan.json" --iterations "$ITER" --out "$OUT/learn_$c" \
-    > "$OUT/logs/learn_$c.log" 2>&1 || true
-  grep -E "^(open loop|fILC after|total wall)" "$OUT/logs/learn_$c.log" | sort -u || true
+  run_logged "$OUT/logs/learn_$c.log" '^(H identified|convergence|iter |open loop|fILC after|total wall)' \
+    pronk learn --plan "$OUT/plans/${c}_plan.json" --iterations "$ITER" --out "$OUT/learn_$c" \
+    || echo "  pronk learn exited non-zero (see $OUT/logs/learn_$c.log)"
 done
 
 step "continuous fILC on flat terrain, $CITER strides"
-pronk learn --continuous --plan "$OUT/plans/elastic_plan.json" --iterations "$CITER" \
-  --terrain flat --out "$OUT/continuous_flat" > "$OUT/logs/continuous_flat.log" 2>&1 || true
-tail -n 1 "$OUT/logs/continuous_flat.log"
+run_logged "$OUT/logs/continuous_flat.log" '^(stride|continuous)' \
+  pronk learn --continuous --plan "$OUT/plans/elastic_plan.json" --iterations "$CITER" \
+  --terrain flat --out "$OUT/continuous_flat" \
+  || echo "  pronk learn --continuous exited non-zero (see $OUT/logs/continuous_flat.log)"
 
 step "continuous fILC on rough terrain (seed 3, 2 cm), starting from the flat weights"
-pronk learn --continuous --plan "$OUT/plans/elastic_plan.json" --iterations "$CITER" \
-  --terrain rough --seed 3 --amplitude 0.02 --weights-in "$OUT/continuous_flat/weights.json" \
-  --out "$OUT/continuous_rough" > "$OUT/logs/continuous_rough.log" 2>&1 || true
-tail -n 1 "$OUT/logs/continuous_rough.log"
+weights_in=()
+[ -f "$OUT/continuous_flat/weights.json" ] && weights_in=(--weights-in "$OUT/continuous_flat/weights.json")
+run_logged "$OUT/logs/continuous_rough.log" '^(stride|continuous)' \
+  pronk learn --continuous --plan "$OUT/plans/elastic_plan.json" --iterations "$CITER" \
+  --terrain rough --seed 3 --amplitude 0.02 "${weights_in[@]}" --out "$OUT/continuous_rough" \
+  || echo "  pronk learn --continuous exited non-zero (see $OUT/logs/continuous_rough.log)"
 
-step "writing report"
-/usr/bin/python3 "$ROOT/scripts/demo_report.py" "$OUT" "$(( $(date +%s) - T0 ))" > /dev/null
+# Continuous fILC as separate DDS processes (pronk-sim-node realtime streams the robot, pronk-learner
+# --continuous learns stride by stride from /pronk/base_state and latches /pronk/feedforward),
+# when this build's pronk-learner has the mode. H is identified in simulation first (as the
+# thesis did). PRONK_DEMO_CONTINUOUS_DDS=0 skips it.
+if [ "${PRONK_DEMO_CONTINUOUS_DDS:-1}" = 1 ] && pronk-learner --help 2>&1 | grep -q -- "--continuous"; then
+  step "continuous fILC over DDS: pronk launch (pronk-sim-node realtime + pronk-learner --continuous), $CITER strides"
+  echo "  identifying H in simulation first (pronk learn --continuous --iterations 1):"
+  run_logged "$OUT/logs/continuous_dds_h.log" '^(H identified|continuous)' \
+    pronk learn --continuous --plan "$OUT/plans/elastic_plan.json" --iterations 1 --no-plots --quiet \
+    --out "$OUT/continuous_dds_h" || echo "  H identification failed (see $OUT/logs/continuous_dds_h.log)"
+  cat > "$OUT/launch_continuous.yaml" <<YAML
+# generated by scripts/demo.sh
+grace_period_s: 10.0
+processes:
+  - name: plant
+    executable: pronk-sim-node
+    args: ["realtime", "--rtf", "1", "--rate-hz", "500"]
+  - name: learner
+    executable: pronk-learner
+    args: ["--continuous", "--plan", "$OUT/plans/elastic_plan.json", "--h-in",
+           "$OUT/continuous_dds_h/H.json", "--iterations", "$CITER", "--out", "$OUT/continuous_dds"]
+YAML
+  pronk launch "$OUT/launch_continuous.yaml" 2>&1 | tee "$OUT/logs/launch_continuous.log" \
+    | grep --line-buffered -E "^\[learner\] (stride|continuous|pronk-learner)" | sed -u 's/^/  /' || true
+fi
+
+step "writing report (Table III: measured beside the thesis)"
+/usr/bin/python3 "$ROOT/scripts/demo_report.py" "$OUT" "$(( $(date +%s) - T0 ))" --summary
 echo "report: $OUT/report.md"

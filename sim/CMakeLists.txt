@@ -41,7 +41,7 @@ target_compile_definitions(sim_convergence PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE
 
 pronk_add_gtest(test_sim
   SOURCES test/test_sim_model.cpp test/test_sim_physics.cpp test/test_sim_api.cpp
-          test/test_sim_kinematics.cpp
+          test/test_sim_kinematics.cpp test/test_sim_com.cpp
   LIBS pronk::sim
   TIMEOUT 300)
 # test_sim_kinematics.cpp checks internals (src/model.hpp) and includes Simbody:

@@ -26,6 +26,7 @@ struct SimBackend {
   std::unique_ptr<SimPlantLink> link;
   std::mutex mu;  // guards `state` (loop thread writes, publisher reads)
   sim::JointStateOut state;
+  int64_t state_time_ns = 0;  // plant clock of `state` (see HwBridgeNode::bridgeNow)
   std::atomic<uint64_t> falls{0};
 };
 #else
@@ -143,6 +144,11 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
     socketcan_.reset();
     return rt::CallbackReturn::kFailure;
   }
+  // Sim backend: the plant clock advances exactly one loop period per executed tick (the bridge,
+  // the drives and the simulated robot share it), stamps are epoch + plant time.
+  sim_clock_ = sim_ != nullptr;
+  sim_time_ns_ = 0;
+  epoch_ns_ = rt::nowNs();
   Topics& t = *topics_;
   t.joint_states = createPublisher<JointState>("/pronk/joint_states", rt::Qos::SensorData());
   t.diagnostics = createPublisher<MsgDiagnostics>("/pronk/diagnostics", rt::Qos::Default());
@@ -191,6 +197,9 @@ bool HwBridgeNode::waitForMode(BridgeMode wanted, double timeout_s) {
     pronk::hw::Diagnostics d;
     bridge_->snapshot(nullptr, &d);
     if (d.mode == wanted) return true;
+    // Enabled = DAMPING, or already RUNNING when fresh commands were waiting (e.g. a learner's
+    // hold command): the bridge may pass DAMPING within one tick, between two polls.
+    if (wanted == BridgeMode::kDamping && d.mode == BridgeMode::kRunning) return true;
     if (wanted != BridgeMode::kDisabled && d.mode == BridgeMode::kFault) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -261,10 +270,18 @@ rt::CallbackReturn HwBridgeNode::onError() {
   return rt::CallbackReturn::kSuccess;
 }
 
-int64_t HwBridgeNode::bridgeNow() const { return monotonicNs() - (vnet_ ? t0_ns_ : 0); }
+int64_t HwBridgeNode::bridgeNow() const {
+  if (sim_clock_) return sim_time_ns_.load();
+  return monotonicNs() - (vnet_ ? t0_ns_ : 0);
+}
 
 int64_t HwBridgeNode::bridgeTime(int64_t realtime_ns) const {
+  if (sim_clock_) return realtime_ns - epoch_ns_;  // stamps are epoch + plant time
   return realtimeToMonotonic(realtime_ns) - (vnet_ ? t0_ns_ : 0);
+}
+
+int64_t HwBridgeNode::stampNs() const {
+  return sim_clock_ ? epoch_ns_ + sim_time_ns_.load() : rt::nowNs();
 }
 
 void HwBridgeNode::onJointCommand(const MsgJointCommand& m) {
@@ -374,8 +391,13 @@ void HwBridgeNode::loopThread() {
       [this](int64_t now, bool) {
         const int64_t c0 = threadCpuNs();
         if (vnet_) {
-          vnet_->setTime(now - t0_ns_);
-          emulator_->step(now - t0_ns_);
+          // Virtual backend: bus time = monotonic - t0. Sim backend: plant time, one period per
+          // executed tick, so a skipped period delays the plant instead of desynchronising the
+          // feedforward clock from the simulated robot.
+          const int64_t vt =
+              sim_clock_ ? sim_time_ns_.load() + setup_.bridge.periodNs() : now - t0_ns_;
+          vnet_->setTime(vt);
+          emulator_->step(vt);
 #ifdef PRONK_HW_HAVE_SIM
           if (sim_) {
             if (!sim_->link->advance(double(setup_.bridge.periodNs()) * 1e-9)) {
@@ -383,11 +405,15 @@ void HwBridgeNode::loopThread() {
               sim_->plant->reset({0.0, 0.33, 0.0, 0.0, 0.0, 0.0});
               sim_->link->syncFromPlant();
             }
+            sim_time_ns_.store(vt);
             std::unique_lock<std::mutex> lk(sim_->mu, std::try_to_lock);
-            if (lk.owns_lock()) sim_->state = sim_->plant->currentState();
+            if (lk.owns_lock()) {
+              sim_->state = sim_->plant->currentState();
+              sim_->state_time_ns = vt;
+            }
           }
 #endif
-          bridge_->tick(now - t0_ns_);
+          bridge_->tick(vt);
         } else {
           bridge_->tick(now);
         }
@@ -419,7 +445,7 @@ void HwBridgeNode::publisherThread() {
     if (d.mode == BridgeMode::kDisabled && !s.valid[0]) {
       // nothing measured yet
     } else {
-      js.stamp(rt::now());
+      js.stamp(rt::toTimeMsg(stampNs()));
       js.seq(++seq);
       for (int j = 0; j < kNumJoints; ++j) {
         js.position()[j] = s.q_rad[j];
@@ -450,6 +476,7 @@ void HwBridgeNode::publisherThread() {
       {
         std::lock_guard<std::mutex> lk(sim_->mu);
         const sim::JointStateOut& p = sim_->state;
+        bs.stamp(rt::toTimeMsg(epoch_ns_ + sim_->state_time_ns));
         bs.position({p.base_pose[0], p.base_pose[1], p.base_pose[2]});
         bs.orientation(
             {p.base_pose[4], p.base_pose[5], p.base_pose[6], p.base_pose[3]});  // x y z w
@@ -467,7 +494,6 @@ void HwBridgeNode::publisherThread() {
         for (int k = 0; k < kNumLegs; ++k) bs.foot_contact()[k] = p.contact[k];
         for (int k = 0; k < 6; ++k) bs.sagittal_state()[k] = p.sagittal[k];
       }
-      bs.stamp(rt::now());
       onBaseState(bs);  // publishes /pronk/base_state and detects touchdown / apex
     }
 #endif
@@ -500,6 +526,12 @@ void HwBridgeNode::publisherThread() {
       v.push_back(kv("max_period_us", std::to_string(d.max_period_ns / 1000)));
       v.push_back(kv("last_tick_cpu_us", std::to_string(d.last_tick_cpu_ns / 1000)));
       v.push_back(kv("unknown_frames", std::to_string(d.unknown_frames)));
+      if (sim_clock_) {  // periods above are in plant time; how far the plant lags the wall clock
+        v.push_back(kv("sim_plant_time_s", std::to_string(double(sim_time_ns_.load()) * 1e-9)));
+        v.push_back(
+            kv("sim_plant_lag_ms",
+               std::to_string(double(rt::nowNs() - epoch_ns_ - sim_time_ns_.load()) * 1e-6)));
+      }
       for (int j = 0; j < kNumJoints; ++j) {
         const std::string n = jointNames()[j] + ".";
         const auto& jd = d.joints[j];

@@ -22,7 +22,7 @@ void expectError(YAML::Node n, const std::string& needle) {
 }  // namespace
 
 TEST(Calibration, ShippedFilesLoad) {
-  for (const char* f : {"go1_4bus.yaml", "go1_2bus.yaml", "vcan_4bus.yaml"}) {
+  for (const char* f : {"go1_4bus.yaml", "go1_2bus.yaml", "vcan_4bus.yaml", "sim_4bus.yaml"}) {
     const HardwareSetup s = loadHardwareSetup(file(f));
     EXPECT_GE(s.interfaces.size(), 2u) << f;
     EXPECT_DOUBLE_EQ(s.bridge.spring.kp_Nm_per_rad, 60.0);

@@ -42,8 +42,13 @@ const char* kUsage =
     "  --seed N                rough terrain seed (default 1)\n"
     "  --amplitude M           rough terrain amplitude in m (default 0.02)\n"
     "  --from-apex             continuous: start at the plan's apex instead of standstill\n"
-    "  --config FILE           learner YAML (default learner/config/{episodic,continuous}.yaml)\n"
-    "  --sim-config FILE       sim YAML (default sim/config/default.yaml)\n"
+    "  --state-in FILE         continuous: start from a saved plant state (final_state.json of a\n"
+    "                          previous cycle, x moved to 0) instead of standstill\n"
+    "  --config FILE           learner YAML (default learner/config/continuous.yaml, or\n"
+    "                          episodic.yaml / episodic_stiff.yaml for a plan with / without "
+    "springs)\n"
+    "  --sim-config FILE       sim YAML (default: the learner config's sim_config, else\n"
+    "                          sim/config/default.yaml)\n"
     "  --workers N             parallel simulators for H identification (default: cores)\n"
     "  --h-in FILE             use this H instead of identifying it\n"
     "  --weights-in FILE       initial weights (e.g. from a previous cycle)\n"
@@ -54,7 +59,7 @@ const char* kUsage =
     "  --quiet                 no per-iteration lines\n";
 
 struct Args {
-  std::string plan, out, config, sim_config, h_in, weights_in, terrain = "flat";
+  std::string plan, out, config, sim_config, h_in, weights_in, state_in, terrain = "flat";
   int iterations = -1;
   int workers = 0;
   int reidentify = 0;
@@ -101,6 +106,8 @@ Args parseArgs(int argc, char** argv) {
       a.continuous = true;
     else if (f == "--from-apex")
       a.from_apex = true;
+    else if (f == "--state-in")
+      a.state_in = value();
     else if (f == "--replace-nominal")
       a.replace_nominal = true;
     else if (f == "--no-plots")
@@ -117,13 +124,8 @@ Args parseArgs(int argc, char** argv) {
   if (a.plan.empty()) throw UsageError("--plan is required");
   if (a.out.empty()) throw UsageError("--out is required");
   if (!a.continuous && a.terrain != "flat") throw UsageError("--terrain needs --continuous");
+  if (!a.continuous && !a.state_in.empty()) throw UsageError("--state-in needs --continuous");
   if (a.iterations < 0) a.iterations = a.continuous ? 110 : 150;
-  if (a.config.empty()) {
-    a.config = std::string(PRONK_LEARNER_SOURCE_DIR) +
-               (a.continuous ? "/config/continuous.yaml" : "/config/episodic.yaml");
-  }
-  if (a.sim_config.empty())
-    a.sim_config = std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml";
   if (a.workers <= 0)
     a.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return a;
@@ -230,7 +232,8 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   saveLiftedModel(model, a.out + "/H.json");
   const double t_ident = std::chrono::duration<double>(Clock::now() - t0).count();
 
-  auto plant_ptr = makeSimEpisodicPlant(sim_cfg, a.reidentify > 0 ? a.workers : 1);
+  auto plant_ptr =
+      makeSimEpisodicPlant(sim_cfg, (a.reidentify > 0 || cfg.reidentify_every > 0) ? a.workers : 1);
   EpisodicPlant& plant = *plant_ptr;
   EpisodicOptions opt;
   opt.iterations = a.iterations;
@@ -315,7 +318,11 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   s["total_wall_s"] = total_wall;
   s["workers"] = a.workers;
   s["clamped_total"] = out.clamp_count;
-  s["reidentify_every"] = a.reidentify;
+  s["reidentify_every"] = a.reidentify > 0 ? a.reidentify : cfg.reidentify_every;
+  s["model_update"] = cfg.model_update == FilcConfig::ModelUpdate::kBroyden ? "broyden" : "fixed";
+  s["step_control"] =
+      cfg.step_control == FilcConfig::StepControl::kBacktrack ? "backtrack" : "none";
+  s["output_point"] = cfg.output_point;
   s["reidentifications"] = out.reidentifications;
   s["add_nominal"] = cfg.add_nominal;
   s["excitation_amplitude_Nms"] = model.excitation_amplitude;
@@ -340,6 +347,29 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
                      const sim::SimConfig& flat_cfg) {
   const auto t0 = Clock::now();
   if (a.replace_nominal) cfg.add_nominal = false;
+  // A previous cycle's final plant state (--state-in), moved to x = 0 (level start).
+  std::vector<double> state_in;
+  if (!a.state_in.empty()) {
+    nlohmann::json j;
+    try {
+      std::ifstream f(a.state_in);
+      if (!f) throw std::runtime_error("cannot open");
+      j = nlohmann::json::parse(f);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("--state-in " + a.state_in + ": " + e.what());
+    }
+    if (!j.is_object() || j.value("format", "") != "pronk.sim_state/1" ||
+        !j.contains("full_state") || !j["full_state"].is_array())
+      throw std::invalid_argument("--state-in " + a.state_in +
+                                  ": expected format pronk.sim_state/1 with full_state");
+    for (const auto& v : j["full_state"]) {
+      if (!v.is_number())
+        throw std::invalid_argument("--state-in: full_state entries must be numbers");
+      state_in.push_back(v.get<double>());
+    }
+    if (state_in.size() < 5) throw std::invalid_argument("--state-in: full_state too short");
+    state_in[4] = 0.0;  // trunk origin x
+  }
   const FilcProblem problem(plan, cfg);
   const LiftedModel model = obtainModel(a, problem, flat_cfg, a.workers);
   saveLiftedModel(model, a.out + "/H.json");
@@ -356,6 +386,7 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
   ContinuousOptions opt;
   opt.iterations = a.iterations;
   opt.from_standstill = !a.from_apex;
+  if (!state_in.empty()) opt.initial_full_state = state_in;
   if (!a.weights_in.empty()) {
     const WeightsFile w = loadWeights(a.weights_in);
     if (w.alpha.size() != problem.numColumns())
@@ -410,6 +441,15 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
       a.out + "/weights.json", problem, out.final_weights, "continuous",
       "pronk-learn continuous, terrain " + a.terrain + ", plan case '" + plan.case_name + "'");
   writeProfile(a.out + "/input.csv", problem.profile(out.final_weights), problem.duration());
+  if (!out.final_full_state.empty()) {
+    nlohmann::json st;
+    st["format"] = "pronk.sim_state/1";
+    st["layout"] = "pronk::sim::EpisodeResult::final_full_state (37 values)";
+    st["full_state"] = out.final_full_state;
+    st["note"] =
+        "end of the continuous cycle (an apex unless it fell); --state-in continues from it";
+    std::ofstream(a.out + "/final_state.json") << st.dump(1) << '\n';
+  }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   nlohmann::json s;
   s["mode"] = "continuous";
@@ -433,6 +473,7 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
   s["sim_time_s"] = out.t_s.empty() ? 0.0 : out.t_s.back();
   s["wall_s"] = wall;
   s["weights_in"] = a.weights_in;
+  s["state_in"] = a.state_in;
   std::ofstream(a.out + "/summary.json") << s.dump(1) << '\n';
   std::printf(
       "continuous (%s): %zu strides, distance %.3f m, falls %d, final mae %.4e, status %s, wall "
@@ -453,8 +494,28 @@ int main(int argc, char** argv) {
   try {
     a = parseArgs(argc, argv);
     plan = readPlanFile(a.plan);
+    if (a.config.empty()) {
+      // Default tuning: continuous, episodic, or episodic for a rigid-leg (k = 0, "stiff") plan,
+      // whose plant is the sim without parallel springs (config/episodic_stiff.yaml).
+      bool rigid = true;
+      for (double k : plan.params.k_Nm_per_rad) rigid = rigid && k == 0.0;
+      a.config = std::string(PRONK_LEARNER_SOURCE_DIR) + (a.continuous ? "/config/continuous.yaml"
+                                                          : rigid ? "/config/episodic_stiff.yaml"
+                                                                  : "/config/episodic.yaml");
+    }
+    std::printf("learner config: %s\n", a.config.c_str());
     cfg = loadFilcConfig(a.config);
+    if (a.sim_config.empty()) {
+      // The learner config may name the plant configuration its tuning belongs to.
+      const std::string rel = cfg.sim_config.empty() ? "sim/config/default.yaml" : cfg.sim_config;
+      a.sim_config = rel.front() == '/' ? rel : std::string(PRONK_SOURCE_DIR) + "/" + rel;
+    }
+    std::printf("plant: %s (outputs at the %s)\n", a.sim_config.c_str(),
+                cfg.output_point == "com" ? "whole-body CoM" : "trunk origin");
     sim_cfg = sim::loadSimConfig(a.sim_config);
+    // The learner config decides which point the plant's sagittal state describes.
+    sim_cfg.outputs.point = cfg.output_point == "com" ? sim::OutputConfig::Point::kCenterOfMass
+                                                      : sim::OutputConfig::Point::kTrunkOrigin;
     std::filesystem::create_directories(a.out);
     FilcProblem check(plan, cfg);  // validates the instances against the plan
   } catch (const UsageError& e) {

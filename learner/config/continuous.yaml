@@ -1,15 +1,22 @@
-# Continuous fILC (thesis Sec. VI-C / VIII-C): no reset between strides,
-# x not learned (W = diag(s, s, s), s = (0, 10, 1, 2, 2, 1)), Q = 0.05 I, S = I,
-# sigma^2 = 0.001. Every key is required; unknown keys are rejected.
+# Continuous fILC (thesis Sec. VI-C / VIII-C): no reset between strides, x not learned
+# (s_x = 0), S = I, sigma^2 = 0.001, learned on top of the plan torques, as in the thesis.
+# Default = best measured (docs/learner.md): whole-body CoM outputs, Q = 0.025 I (thesis sim
+# 0.05, hardware 0.01), s = (0, 10, 1, 3, 2, 1) (thesis s_xd = 2) on the thesis HARDWARE plant model (E-Go springs 16/6 Nm/rad
+# + PD-impedance Kp 60 / Kd 1 on all joints, thesis Eq. 30: sim/config/ego_real.yaml); with the
+# 50 Nm/rad passive springs of the thesis simulation the robot falls within ~11 strides.
+# The thesis-exact tuning is config/continuous_thesis.yaml.
 filc:
   instance_nodes: [75, 100, 150]
   variance_s2: 0.001
-  q: 0.05
+  q: 0.025
   s: 1.0
-  w_scale: [0, 10, 1, 2, 2, 1]       # x, z, pitch, xd, zd, pitch_rate
+  w_scale: [0, 10, 1, 3, 2, 1]       # x, z, pitch, xd, zd, pitch_rate (thesis: 0, 10, 1, 2, 2, 1)
   add_nominal: true
   excitation_amplitude_Nms: 0.05
   central_differences: false
   weight_bound_Nms: 20.0
   divergence_iterations: 25          # strides are noisy (no reset): a longer window
   double_stride: false
+  output_point: com
+  sync_touchdown: false              # extension: stance basis starts at the detected touchdown
+  sim_config: sim/config/ego_real.yaml

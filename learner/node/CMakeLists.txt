@@ -1,6 +1,7 @@
-# pronk-learner: episodic fILC over DDS (docs/learner.md, "DDS process").
+# pronk-learner: episodic fILC over the sim's episode service and continuous fILC over the
+# streaming topics (docs/learner.md, "DDS process").
 if(TARGET pronk::ilc_sim)
-  add_executable(pronk-learner pronk_learner.cpp)
+  add_executable(pronk-learner pronk_learner.cpp dds_continuous_plant.cpp)
   target_link_libraries(pronk-learner PRIVATE pronk::ilc_sim pronk::runtime nlohmann_json::nlohmann_json
                                               pronk::warnings)
   target_compile_definitions(pronk-learner PRIVATE
@@ -8,10 +9,25 @@ if(TARGET pronk::ilc_sim)
     PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME pronk_learner_rejects_unknown_arg
            COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --bogus)
+  add_test(NAME pronk_learner_rejects_continuous_without_h
+           COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --out x --continuous)
+  add_test(NAME pronk_learner_rejects_bad_settle
+           COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --out x --continuous
+                   --h-in H.json --settle-s nan)
   add_test(NAME pronk_learner_rejects_bad_iterations
            COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --out x --iterations -1)
   # Opens a DDS participant before reading the plan: own network namespace.
   add_test(NAME pronk_learner_rejects_missing_plan
            COMMAND ${PRONK_NETNS_WRAPPER} sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner>
                    --plan /nonexistent/plan.json --out ${CMAKE_CURRENT_BINARY_DIR}/rejects_out)
+endif()
+
+# DdsContinuousPlant against a synthetic stream with known apexes (DDS: own network namespace).
+if(TARGET pronk::ilc_sim AND TARGET GTest::gtest_main)
+  add_executable(test_dds_continuous_plant test_dds_continuous_plant.cpp dds_continuous_plant.cpp)
+  target_link_libraries(test_dds_continuous_plant PRIVATE pronk::ilc pronk::runtime GTest::gtest
+                                                          GTest::gtest_main pronk::warnings)
+  add_test(NAME test_dds_continuous_plant
+           COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_dds_continuous_plant>)
+  set_tests_properties(test_dds_continuous_plant PROPERTIES TIMEOUT 60)
 endif()

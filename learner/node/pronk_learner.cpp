@@ -1,8 +1,16 @@
-// pronk-learner: episodic fILC over DDS (docs/learner.md, section "DDS process").
+// pronk-learner: fILC over DDS (docs/learner.md, section "DDS process").
 //
 //   pronk-learner [--plan FILE | --reference /pronk/reference] --iterations N --out DIR
 //                 [--workers /pronk/sim/episode,/pronk/sim/episode_1] [--config FILE]
 //                 [--sim-config FILE] [--call-timeout-s S] [--wait-s S]
+//   pronk-learner --continuous --h-in H.json [--weights-in W.json] --iterations N --out DIR
+//                 [--plan FILE | --reference TOPIC] [--config FILE] [--sim-config FILE]
+//                 [--settle-s S] [--stand-timeout-s S] [--stream-timeout-s S]
+//                 [--command-rate-hz R]
+//
+// Continuous mode learns stride by stride through the streaming topics of a running plant
+// (pronk-sim-node realtime or pronk-hw-bridge): DdsContinuousPlant (dds_continuous_plant.hpp)
+// implements ilc::ContinuousPlant and the library's runContinuous drives it.
 //
 // The plant is the sim's episode service: one Client per worker service
 // (`pronk-sim-node episode --service NAME`), H identification spread over the
@@ -17,6 +25,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +33,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -40,6 +50,8 @@
 #include "pronk/runtime/convert.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/sim/episode.hpp"
+
+#include "dds_continuous_plant.hpp"
 
 namespace {
 
@@ -58,19 +70,36 @@ const char* kUsage =
     "usage: pronk-learner --out DIR [--iterations N] [options]\n"
     "  --plan FILE             reference plan (default: wait for latched /pronk/reference)\n"
     "  --reference TOPIC       reference topic (default /pronk/reference)\n"
-    "  --workers LIST          comma-separated episode services (default /pronk/sim/episode)\n"
+    "  --workers LIST|auto     comma-separated episode services, or auto (default): every\n"
+    "                          service /pronk/sim/episode* that graph discovery finds\n"
+    "  --discover-s S          auto: keep discovering this long after the first worker (default "
+    "2)\n"
     "  --iterations N          learning iterations (default 150)\n"
     "  --config FILE           learner YAML (default learner/config/episodic.yaml)\n"
-    "  --sim-config FILE       sim YAML for the joint PD gains (default sim/config/default.yaml)\n"
+    "  --sim-config FILE       sim YAML for the joint PD gains (default: the learner config's\n"
+    "                          sim_config, else sim/config/default.yaml)\n"
     "  --call-timeout-s S      timeout of one episode call (default 30)\n"
-    "  --wait-s S              wait for the reference and the workers (default 60)\n";
+    "  --wait-s S              wait for the reference and the workers (default 60)\n"
+    "continuous mode (streaming topics of pronk-sim-node realtime / pronk-hw-bridge):\n"
+    "  --continuous            learn stride by stride on the running robot (default 110 strides)\n"
+    "  --h-in FILE             H.json (pronk.ilc_model/1, e.g. from pronk-learn --continuous)\n"
+    "  --weights-in FILE       initial weights (pronk.ilc_weights/1)\n"
+    "  --settle-s S            standstill before the first stride, plant time (default 1.5)\n"
+    "  --stand-timeout-s S     wall time to wait for the stream and standstill (default 60)\n"
+    "  --stream-timeout-s S    longest tolerated gap of /pronk/base_state, wall (default 5)\n"
+    "  --command-rate-hz R     hold command (sim config PD) rate, 0 = none (default 100)\n"
+    "  (--config default learner/config/continuous.yaml)\n";
 
 struct Args {
   std::string plan, out, config, sim_config, reference = "/pronk/reference";
-  std::vector<std::string> workers{"/pronk/sim/episode"};
-  int iterations = 150;
+  std::vector<std::string> workers{"auto"};
+  double discover_s = 2.0;
+  int iterations = -1;  // default 150 episodic, 110 continuous
   double call_timeout_s = 30.0;
   double wait_s = 60.0;
+  bool continuous = false;
+  std::string h_in, weights_in;
+  double settle_s = 1.5, stand_timeout_s = 60.0, stream_timeout_s = 5.0, command_rate_hz = 100.0;
 };
 
 Args parseArgs(int argc, char** argv) {
@@ -99,6 +128,8 @@ Args parseArgs(int argc, char** argv) {
       a.call_timeout_s = parseDoubleArg(f, value(), 0.1, 3600);
     else if (f == "--wait-s")
       a.wait_s = parseDoubleArg(f, value(), 0.1, 3600);
+    else if (f == "--discover-s")
+      a.discover_s = parseDoubleArg(f, value(), 0.0, 600);
     else if (f == "--workers") {
       a.workers.clear();
       std::stringstream ss(value());
@@ -107,6 +138,23 @@ Args parseArgs(int argc, char** argv) {
         if (!w.empty()) a.workers.push_back(w);
       }
       if (a.workers.empty()) throw UsageError("--workers: empty list");
+      if (a.workers.size() > 1 &&
+          std::find(a.workers.begin(), a.workers.end(), "auto") != a.workers.end())
+        throw UsageError("--workers: 'auto' cannot be combined with service names");
+    } else if (f == "--continuous") {
+      a.continuous = true;
+    } else if (f == "--h-in") {
+      a.h_in = value();
+    } else if (f == "--weights-in") {
+      a.weights_in = value();
+    } else if (f == "--settle-s") {
+      a.settle_s = parseDoubleArg(f, value(), 0.0, 60);
+    } else if (f == "--stand-timeout-s") {
+      a.stand_timeout_s = parseDoubleArg(f, value(), 0.1, 3600);
+    } else if (f == "--stream-timeout-s") {
+      a.stream_timeout_s = parseDoubleArg(f, value(), 0.1, 600);
+    } else if (f == "--command-rate-hz") {
+      a.command_rate_hz = parseDoubleArg(f, value(), 0, 1000);
     } else if (f == "--help" || f == "-h") {
       std::fputs(kUsage, stdout);
       std::exit(0);
@@ -115,9 +163,14 @@ Args parseArgs(int argc, char** argv) {
     }
   }
   if (a.out.empty()) throw UsageError("--out: required");
-  if (a.config.empty()) a.config = std::string(PRONK_LEARNER_SOURCE_DIR) + "/config/episodic.yaml";
-  if (a.sim_config.empty())
-    a.sim_config = std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml";
+  if (a.continuous && a.h_in.empty())
+    throw UsageError("--continuous: needs --h-in H.json (H identified in simulation)");
+  if (!a.continuous && (!a.h_in.empty() || !a.weights_in.empty()))
+    throw UsageError("--h-in / --weights-in: only with --continuous");
+  if (a.iterations < 0) a.iterations = a.continuous ? 110 : 150;
+  if (a.config.empty())
+    a.config = std::string(PRONK_LEARNER_SOURCE_DIR) +
+               (a.continuous ? "/config/continuous.yaml" : "/config/episodic.yaml");
   return a;
 }
 
@@ -388,7 +441,7 @@ class Learner {
               const std::vector<double>& weights, const std::string& message) {
     pronk_msgs::msg::LearningStatus m;
     m.stamp(rt::now());
-    m.mode("episodic");
+    m.mode(a_.continuous ? "continuous" : "episodic");
     m.state(state);
     m.iteration(iteration);
     m.max_iterations(static_cast<std::uint32_t>(a_.iterations));
@@ -408,6 +461,31 @@ class Learner {
     m.profile_id(id);
     m.time_origin(pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START);
     ff_pub_->publish(m);
+  }
+
+  /// Every Episode service named /pronk/sim/episode* in the DDS graph (a server has a writer on
+  /// "rr/<name>Reply"): waits up to --wait-s for the first, then --discover-s for more. Sorted.
+  std::vector<std::string> discoverWorkers() {
+    node_.logger().info("discovering episode workers /pronk/sim/episode*");
+    std::set<std::string> found;
+    const auto deadline = Clock::now() + std::chrono::duration<double>(a_.wait_s);
+    Clock::time_point first{};
+    while (!rt::shutdownRequested()) {
+      for (const rt::EndpointInfo& e : node_.context().graph().endpoints()) {
+        if (!e.is_writer || rt::ddsTopicKind(e.dds_topic) != 'r') continue;
+        if (e.ros_name.rfind("/pronk/sim/episode", 0) != 0) continue;
+        if (e.dds_type.find("Episode_Response") == std::string::npos) continue;
+        if (found.insert(e.ros_name).second && found.size() == 1) first = Clock::now();
+      }
+      const auto now = Clock::now();
+      if (!found.empty() && now - first >= std::chrono::duration<double>(a_.discover_s)) break;
+      if (now > deadline) break;
+      rt::waitForShutdown(100ms);
+    }
+    std::string list;
+    for (const auto& f : found) list += (list.empty() ? "" : ", ") + f;
+    node_.logger().info("discovered " + std::to_string(found.size()) + " worker(s): " + list);
+    return {found.begin(), found.end()};
   }
 
   std::optional<Plan> reference() {
@@ -453,12 +531,31 @@ class Learner {
     const Plan plan = *plan_opt;
     FilcConfig cfg = loadFilcConfig(a_.config);
     const FilcProblem problem(plan, cfg);  // throws std::invalid_argument if nodes do not fit
-    const sim::SimConfig sim_cfg = sim::loadSimConfig(a_.sim_config);
+    // Plant config (joint gains, fall limits, mass): --sim-config, else the learner config's
+    // sim_config (relative to the source tree), else sim/config/default.yaml, as pronk-learn.
+    std::string sim_path = a_.sim_config;
+    if (sim_path.empty()) {
+      const std::string rel = cfg.sim_config.empty() ? "sim/config/default.yaml" : cfg.sim_config;
+      sim_path = rel.front() == '/' ? rel : std::string(PRONK_SOURCE_DIR) + "/" + rel;
+    }
+    sim::SimConfig sim_cfg = sim::loadSimConfig(sim_path);
+    sim_cfg.outputs.point = cfg.output_point == "com" ? sim::OutputConfig::Point::kCenterOfMass
+                                                      : sim::OutputConfig::Point::kTrunkOrigin;
+    node_.logger().info("plant config " + sim_path + ", outputs at the " +
+                        (cfg.output_point == "com" ? "whole-body CoM" : "trunk origin") +
+                        " (the plant must report this point)");
+    if (a_.continuous) return runContinuousMode(plan, cfg, problem, sim_cfg);
+    if (cfg.output_point == "com")
+      node_.logger().warn(
+          "output_point com: the episode workers must run a sim config with outputs.point com "
+          "(Episode.srv does not carry the point)");
 
     // Workers: keep the services that answer discovery within --wait-s.
     std::vector<std::shared_ptr<EpisodeClient>> clients;
     std::vector<std::string> found;
-    for (const auto& w : a_.workers) {
+    std::vector<std::string> wanted = a_.workers;
+    if (wanted.size() == 1 && wanted[0] == "auto") wanted = discoverWorkers();
+    for (const auto& w : wanted) {
       auto c = node_.createClient<pronk::srv::Episode>(w);
       const auto deadline = Clock::now() + std::chrono::duration<double>(a_.wait_s);
       bool ok = false;
@@ -637,6 +734,272 @@ class Learner {
   }
 
  private:
+  static void atomicWeights(const std::string& path, const FilcProblem& p,
+                            const Eigen::VectorXd& alpha, const std::string& note) {
+    WeightsFile w;
+    w.alpha = alpha;
+    w.variance_s2 = p.config().variance_s2;
+    w.instance_nodes = p.nodes();
+    w.t_touchdown_s = p.plan().touchdownTime();
+    w.t_takeoff_s = p.plan().takeoffTime();
+    w.add_nominal = p.config().add_nominal;
+    w.mode = "continuous";
+    w.note = note;
+    saveWeights(w, path + ".tmp");
+    std::filesystem::rename(path + ".tmp", path);  // never a half-written weights file
+  }
+
+  /// Continuous learning through the streaming topics (DdsContinuousPlant + runContinuous).
+  int runContinuousMode(const Plan& plan, const FilcConfig& cfg, const FilcProblem& problem,
+                        const sim::SimConfig& sim_cfg) {
+    const auto t0 = Clock::now();
+    if (cfg.sync_touchdown)
+      throw std::invalid_argument(
+          "config: sync_touchdown is not supported by the streaming plant (use false)");
+    LiftedModel model;
+    try {  // bad input: exit 2 (std::invalid_argument)
+      model = loadLiftedModel(a_.h_in);
+      model.checkCompatible(problem);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("--h-in " + a_.h_in + ": " + e.what());
+    }
+    ContinuousOptions opt;
+    opt.iterations = a_.iterations;
+    opt.from_standstill = true;  // a streaming robot starts standing
+    opt.record_trajectory = true;
+    if (!a_.weights_in.empty()) {
+      WeightsFile w;
+      try {
+        w = loadWeights(a_.weights_in);
+      } catch (const std::exception& e) {
+        throw std::invalid_argument("--weights-in " + a_.weights_in + ": " + e.what());
+      }
+      if (w.alpha.size() != problem.numColumns())
+        throw std::invalid_argument("--weights-in: " + std::to_string(w.alpha.size()) +
+                                    " weights, the config needs " +
+                                    std::to_string(problem.numColumns()));
+      if (std::abs(w.variance_s2 - cfg.variance_s2) > 1e-12)
+        node_.logger().warn("--weights-in: learned with another sigma^2 (" +
+                            std::to_string(w.variance_s2) + ")");
+      opt.initial_weights = w.alpha;
+    }
+    std::filesystem::create_directories(a_.out);
+    writePlanFile(plan, a_.out + "/reference_plan.json");
+    saveLiftedModel(model, a_.out + "/H.json");
+    const Eigen::MatrixXd L =
+        learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
+                     Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
+    const ConvergenceReport conv = convergenceReport(L, model.H, problem.wDiagonal());
+
+    learner::DdsContinuousOptions po;
+    po.settle_s = a_.settle_s;
+    po.stand_timeout_s = a_.stand_timeout_s;
+    po.stream_timeout_s = a_.stream_timeout_s;
+    po.command_rate_hz = a_.command_rate_hz;
+    po.hold_kp = sim_cfg.kp_default;
+    po.hold_kd = sim_cfg.kd_default;
+    po.hold_q_ref = sim_cfg.joints.spring_rest_rad;
+    po.gravity_mps2 = sim_cfg.gravity_mps2;
+    po.fall_min_trunk_height_m = sim_cfg.fall.min_trunk_height_m;
+    po.fall_max_abs_pitch_rad = sim_cfg.fall.max_abs_pitch_rad;
+    po.fall_max_abs_roll_rad = sim_cfg.fall.max_abs_roll_rad;
+    po.mass_kg = sim::Simulator(sim_cfg).totalMass();
+    learner::DdsContinuousPlant plant(node_, po);
+    {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "continuous: H from %s; rho(I - L W H) = %.9f, learned subspace %.9f "
+                    "(%d unlearned directions); waiting for a standing robot",
+                    a_.h_in.c_str(), conv.spectral_radius, conv.learned_radius,
+                    conv.unlearned_directions);
+      status(StatusC::STATE_IDLE, 0, 0, 0, 0, {}, buf);
+    }
+
+    std::ofstream csv(a_.out + "/strides.csv");
+    csv << "iteration,mae,weighted_mae,distance_m,stride_time_s,cot,wall_s,z_end_m,xd_end_mps,"
+           "plant_status,ended_at_apex,t_start_s,t_touchdown_s,t_takeoff_s,max_gap_s\n";
+    csv.precision(10);
+    double best = std::numeric_limits<double>::infinity();
+    const std::string note =
+        "pronk-learner continuous (DDS streaming), plan case '" + plan.case_name + "'";
+    int apex_strides = 0;
+    std::mutex wmu;
+    std::condition_variable wcv;
+    std::optional<std::vector<double>> pending_w;
+    bool wstop = false;
+    std::thread writer([&] {
+      std::unique_lock<std::mutex> lock(wmu);
+      for (;;) {
+        wcv.wait(lock, [&] { return wstop || pending_w.has_value(); });
+        if (!pending_w) return;
+        const std::vector<double> w = *pending_w;
+        pending_w.reset();
+        lock.unlock();
+        if (static_cast<int>(w.size()) == problem.numColumns()) {
+          try {
+            atomicWeights(
+                a_.out + "/weights.json", problem,
+                Eigen::Map<const Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size())),
+                note + ", running (weights of the last stride)");
+          } catch (const std::exception& e) {
+            node_.logger().warn(std::string("weights.json: ") + e.what());
+          }
+        }
+        lock.lock();
+        if (wstop && !pending_w) return;
+      }
+    });
+    opt.on_iteration = [&](const IterationRecord& r) {
+      const learner::StrideInfo& si = plant.lastStride();
+      if (si.ended_at_apex) ++apex_strides;
+      csv << r.iteration << ',' << r.mae << ',' << r.weighted_mae << ',' << r.distance_m << ','
+          << r.stride_time_s << ',' << r.cot << ',' << r.wall_s << ',' << r.end_state[1] << ','
+          << r.end_state[3] << ',' << r.plant_status << ',' << (si.ended_at_apex ? 1 : 0) << ','
+          << si.t_start_s << ',' << si.t_touchdown_s << ',' << si.t_takeoff_s << ',' << si.max_gap_s
+          << '\n';
+      csv.flush();
+      if (r.plant_ok && std::isfinite(r.mae)) best = std::min(best, r.mae);
+      pronk_msgs::msg::StrideResult sr;
+      sr.stamp(rt::now());
+      sr.iteration(static_cast<std::uint32_t>(r.iteration));
+      sr.profile_id(si.profile_id);
+      const bool fell = r.plant_status.rfind("fell", 0) == 0;
+      const bool lost = r.plant_status.rfind("stream lost", 0) == 0;
+      sr.status(r.plant_ok ? (si.ended_at_apex ? StrideC::STATUS_OK : StrideC::STATUS_TIMEOUT)
+                : fell     ? StrideC::STATUS_FELL
+                : lost     ? StrideC::STATUS_TIMEOUT
+                           : StrideC::STATUS_ERROR);
+      sr.message(r.plant_ok ? si.end_reason : r.plant_status);
+      std::vector<double> times;  // StrideResult: since touchdown (stride start if none)
+      const double td = si.t_touchdown_s >= 0.0 ? si.t_touchdown_s : 0.0;
+      for (double t : problem.outputTimes()) times.push_back(t - td);
+      sr.output_times_s(times);
+      sr.t_touchdown_s(si.t_touchdown_s);
+      sr.t_takeoff_s(si.t_takeoff_s);
+      sr.cot(r.cot);
+      sr.mae(r.mae);
+      std::vector<double> ref(problem.reference().data(),
+                              problem.reference().data() + problem.reference().size());
+      for (int k = 0; k < problem.numInstances(); ++k)
+        ref[static_cast<std::size_t>(kNumOutputs * k)] -= problem.initialState()[0];
+      sr.reference(ref);       // x relative to the stride start, as learned
+      sr.outputs(si.outputs);  // x relative to the stride start
+      stride_pub_->publish(sr);
+      // Persist the weights of every stride (off the stride's critical path: a writer thread),
+      // so even a killed learner leaves its last weights; the kept ones are written at the end.
+      {
+        std::lock_guard<std::mutex> lock(wmu);
+        pending_w = si.weights;
+      }
+      wcv.notify_one();
+      char buf[256];
+      if (r.plant_ok) {
+        std::snprintf(buf, sizeof buf,
+                      "stride %d: mae %.4e wmae %.4e dist %.3f m T %.3f s (%s) wall %.2f s",
+                      r.iteration, r.mae, r.weighted_mae, r.distance_m, r.stride_time_s,
+                      si.end_reason.c_str(), r.wall_s);
+      } else {
+        std::snprintf(buf, sizeof buf, "stride %d: %s (dist %.3f m)", r.iteration,
+                      r.plant_status.c_str(), r.distance_m);
+      }
+      status(StatusC::STATE_RUNNING, static_cast<std::uint32_t>(r.iteration), r.mae,
+             std::isfinite(best) ? best : 0.0, r.cot, si.weights, buf);
+      std::printf("%s\n", buf);
+      std::fflush(stdout);
+    };
+    ContinuousOutcome out;
+    std::string failure;
+    try {
+      out = runContinuous(problem, model, plant, opt);
+    } catch (const std::exception& e) {  // no stream / not standing / interrupted at start
+      failure = e.what();
+    }
+    csv.close();
+    plant.stopCommands();
+    {
+      std::lock_guard<std::mutex> lock(wmu);
+      wstop = true;
+    }
+    wcv.notify_one();
+    writer.join();  // before the final weights are written
+    const bool interrupted = plant.interrupted() || rt::shutdownRequested();
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!failure.empty()) {
+      status(interrupted ? StatusC::STATE_STOPPED : StatusC::STATE_FAILED, 0, 0, 0, 0, {}, failure);
+      std::fprintf(stderr, "pronk-learner: %s\n", failure.c_str());
+      if (opt.initial_weights)
+        atomicWeights(a_.out + "/weights.json", problem, *opt.initial_weights,
+                      note + ", unchanged");
+      status_pub_->waitForSubscriptions(1, 100ms);
+      std::this_thread::sleep_for(300ms);
+      return interrupted ? 0 : 1;
+    }
+    // On a stop (fall, divergence, NaN, interrupt) the library reverts to the best weights.
+    const std::string st_name = interrupted ? std::string("interrupted") : toString(out.status);
+    atomicWeights(a_.out + "/weights.json", problem, out.final_weights,
+                  note + ", status " + st_name);
+    atomicWeights(a_.out + "/weights_best.json", problem, out.best_weights, note + ", best");
+    {
+      std::ofstream f(a_.out + "/com_path.csv");
+      f << "t_s,x_m,z_m,pitch_rad,xd_mps,zd_mps,pitch_rate_radps,terrain_z_m\n";
+      f.precision(10);
+      for (std::size_t i = 0; i < out.t_s.size(); ++i) {
+        f << out.t_s[i];
+        for (double v : out.x[i]) f << ',' << v;
+        f << ",0\n";  // terrain unknown to the learner (flat assumed)
+      }
+    }
+    const IterationRecord* last_ok = nullptr;
+    for (const auto& r : out.history)
+      if (r.plant_ok) last_ok = &r;
+    const int falls = plant.falls();
+    nlohmann::json s;
+    s["mode"] = "continuous";
+    s["transport"] = "dds";
+    s["plan_case"] = plan.case_name;
+    s["h_in"] = a_.h_in;
+    s["weights_in"] = a_.weights_in;
+    s["strides"] = out.history.size();
+    s["strides_ended_at_apex"] = apex_strides;
+    s["distance_m"] = out.distance_m;
+    s["falls"] = falls;
+    s["status"] = st_name;
+    s["final_mae"] = last_ok ? last_ok->mae : std::nan("");
+    s["final_weighted_mae"] = last_ok ? last_ok->weighted_mae : std::nan("");
+    s["first_mae"] = out.history.empty() ? std::nan("") : out.history.front().mae;
+    s["best_mae"] = std::isfinite(best) ? best : std::nan("");
+    s["spectral_radius"] = out.convergence.spectral_radius;
+    s["learned_subspace_radius"] = out.convergence.learned_radius;
+    s["unlearned_directions"] = out.convergence.unlearned_directions;
+    s["clamped_total"] = out.clamp_count;
+    s["plant_time_s"] = out.t_s.empty() ? 0.0 : out.t_s.back() - out.t_s.front();
+    s["wall_s"] = wall;
+    std::ofstream(a_.out + "/summary.json") << s.dump(1) << '\n';
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "continuous (DDS): %s after %zu strides, distance %.3f m, falls %d, final mae "
+                  "%.4e, %.1f s",
+                  st_name.c_str(), out.history.size(), out.distance_m, falls,
+                  last_ok ? last_ok->mae : std::nan(""), wall);
+    std::uint8_t st = StatusC::STATE_CONVERGED;
+    if (interrupted)
+      st = StatusC::STATE_STOPPED;
+    else if (out.status == LearnStatus::kPlantFailed)
+      st = StatusC::STATE_FAILED;
+    else if (out.status != LearnStatus::kCompleted)
+      st = StatusC::STATE_STOPPED;
+    std::vector<double> wv(out.final_weights.data(),
+                           out.final_weights.data() + out.final_weights.size());
+    status(st, static_cast<std::uint32_t>(out.history.empty() ? 0 : out.history.back().iteration),
+           last_ok ? last_ok->mae : 0.0, std::isfinite(best) ? best : 0.0,
+           last_ok ? last_ok->cot : 0.0, wv, buf);
+    std::printf("%s\n", buf);
+    status_pub_->waitForSubscriptions(1, 100ms);
+    std::this_thread::sleep_for(300ms);
+    if (interrupted) return 0;
+    return (falls == 0 && out.status == LearnStatus::kCompleted) ? 0 : 1;
+  }
+
   Args a_;
   rt::Node node_;
   std::shared_ptr<rt::Publisher<pronk_msgs::msg::LearningStatus>> status_pub_;

@@ -39,6 +39,21 @@ FilcConfig fromNode(const YAML::Node& root) {
   c.weight_bound = m.requiredDouble("weight_bound_Nms", Range{1e-6, 1e6});
   c.divergence_iterations = m.requiredInt("divergence_iterations", Range{1.0, 1e6});
   c.double_stride = m.requiredBool("double_stride");
+  // Extensions (optional; absent = thesis behaviour, docs/learner.md).
+  std::string mu = "fixed";
+  m.optionalEnum("model_update", mu, {"fixed", "broyden"});
+  c.model_update =
+      mu == "broyden" ? FilcConfig::ModelUpdate::kBroyden : FilcConfig::ModelUpdate::kFixed;
+  std::string sc = "none";
+  m.optionalEnum("step_control", sc, {"none", "backtrack"});
+  c.step_control =
+      sc == "backtrack" ? FilcConfig::StepControl::kBacktrack : FilcConfig::StepControl::kNone;
+  m.optionalDouble("step_shrink", c.step_shrink, Range{1e-3, 0.999});
+  m.optionalEnum("output_point", c.output_point, {"com", "trunk_origin"});
+  m.optionalInt("reidentify_every", c.reidentify_every, Range{0.0, 1e6});
+  m.optionalBool("sync_touchdown", c.sync_touchdown);
+  m.optionalString("sim_config", c.sim_config);
+  m.optionalInt("reidentify_after_rejections", c.reidentify_after_rejections, Range{0.0, 1e6});
   m.finish();
   StrictMap top(root, "");
   (void)top.child("filc");

@@ -86,6 +86,11 @@ void FilcConfig::validate() const {
   }
   if (!(weight_bound > 0.0)) bad("weight_bound", "must be > 0");
   if (divergence_iterations < 1) bad("divergence_iterations", "must be >= 1");
+  if (!(step_shrink > 0.0 && step_shrink < 1.0)) bad("step_shrink", "must be in (0, 1)");
+  if (output_point != "com" && output_point != "trunk_origin")
+    bad("output_point", "must be com or trunk_origin");
+  if (reidentify_every < 0) bad("reidentify_every", "must be >= 0");
+  if (reidentify_after_rejections < 0) bad("reidentify_after_rejections", "must be >= 0");
 }
 
 FilcProblem::FilcProblem(const Plan& plan, const FilcConfig& config)
@@ -354,6 +359,15 @@ LiftedModel loadLiftedModel(const std::string& path) {
 
 // ---------------------------------------------------------------- gain
 
+Eigen::MatrixXd broydenUpdate(const Eigen::MatrixXd& H, const Eigen::VectorXd& da,
+                              const Eigen::VectorXd& dY) {
+  if (da.size() != H.cols()) bad("broyden.delta_alpha", "length must equal H cols");
+  if (dY.size() != H.rows()) bad("broyden.delta_Y", "length must equal H rows");
+  const double n2 = da.squaredNorm();
+  if (!(n2 > 0.0) || !std::isfinite(n2) || !dY.allFinite()) return H;
+  return H + ((dY - H * da) / n2) * da.transpose();
+}
+
 Eigen::MatrixXd learningGain(const Eigen::MatrixXd& H, const Eigen::VectorXd& q_diag,
                              const Eigen::VectorXd& s_diag) {
   if (q_diag.size() != H.rows()) bad("Q", "diagonal length must equal H rows");
@@ -447,6 +461,26 @@ void FilcUpdater::setWeights(const Eigen::VectorXd& alpha) {
   best_alpha_ = alpha;
 }
 
+void FilcUpdater::enableStepControl(double shrink) {
+  if (!(shrink > 0.0 && shrink < 1.0)) bad("step_shrink", "must be in (0, 1)");
+  step_control_ = true;
+  shrink_ = shrink;
+  scale_ = 1.0;
+}
+
+Eigen::VectorXd FilcUpdater::clampStep(Eigen::VectorXd next, int* clamped) {
+  for (Eigen::Index i = 0; i < next.size(); ++i) {
+    if (next(i) > bound_) {
+      next(i) = bound_;
+      ++*clamped;
+    } else if (next(i) < -bound_) {
+      next(i) = -bound_;
+      ++*clamped;
+    }
+  }
+  return next;
+}
+
 FilcUpdater::Step FilcUpdater::observe(const Eigen::VectorXd& Y) {
   Step st;
   if (status_ != LearnStatus::kRunning) {
@@ -455,6 +489,7 @@ FilcUpdater::Step FilcUpdater::observe(const Eigen::VectorXd& Y) {
   }
   if (Y.size() != ybar_.size())
     bad("outputs", "expected " + std::to_string(ybar_.size()) + " entries");
+  last_trial_ = alpha_;
   const Eigen::VectorXd E = ybar_ - Y;
   const Eigen::VectorXd WE = w_.asDiagonal() * E;
   st.mae = meanAbsoluteError(E);
@@ -463,41 +498,66 @@ FilcUpdater::Step FilcUpdater::observe(const Eigen::VectorXd& Y) {
     status_ = LearnStatus::kNaN;
     alpha_ = best_alpha_;
     st.status = status_;
+    last_accepted_ = false;
     return st;
   }
-  if (st.metric < best_metric_) {
+  const bool improved = st.metric < best_metric_;
+  if (improved) {
     best_metric_ = st.metric;
     best_mae_ = st.mae;
     best_alpha_ = alpha_;
+    best_we_ = WE;
   }
-  grow_count_ = st.metric > last_metric_ ? grow_count_ + 1 : 0;
-  last_metric_ = st.metric;
-  if (grow_count_ >= divergence_k_) {
-    status_ = LearnStatus::kDiverged;
-    alpha_ = best_alpha_;
-    st.status = status_;
-    return st;
+  Eigen::VectorXd next;
+  if (!step_control_) {
+    last_accepted_ = true;
+    grow_count_ = st.metric > last_metric_ ? grow_count_ + 1 : 0;
+    last_metric_ = st.metric;
+    if (grow_count_ >= divergence_k_) {
+      status_ = LearnStatus::kDiverged;
+      alpha_ = best_alpha_;
+      st.status = status_;
+      return st;
+    }
+    next = alpha_ + L_ * WE;
+  } else {
+    // Backtracking: continue only from the best weights; a worse trial shrinks the step.
+    last_accepted_ = improved;
+    if (improved) {
+      grow_count_ = 0;
+      scale_ = std::min(1.0, scale_ / shrink_);
+    } else {
+      ++grow_count_;
+      scale_ *= shrink_;
+    }
+    last_metric_ = st.metric;
+    if (grow_count_ >= divergence_k_) {
+      status_ = LearnStatus::kDiverged;
+      alpha_ = best_alpha_;
+      st.status = status_;
+      return st;
+    }
+    next = best_alpha_ + scale_ * (L_ * best_we_);
   }
-  Eigen::VectorXd next = alpha_ + L_ * WE;
   if (!next.allFinite()) {
     status_ = LearnStatus::kNaN;
     alpha_ = best_alpha_;
     st.status = status_;
     return st;
   }
-  for (Eigen::Index i = 0; i < next.size(); ++i) {
-    if (next(i) > bound_) {
-      next(i) = bound_;
-      ++st.clamped;
-    } else if (next(i) < -bound_) {
-      next(i) = -bound_;
-      ++st.clamped;
-    }
-  }
+  next = clampStep(std::move(next), &st.clamped);
   clamp_count_ += st.clamped;
   alpha_ = next;
   st.status = status_;
   return st;
+}
+
+void FilcUpdater::replanFromBest(double scale) {
+  if (!step_control_ || best_we_.size() != ybar_.size() || status_ != LearnStatus::kRunning) return;
+  scale_ = scale;
+  int clamped = 0;
+  alpha_ = clampStep(best_alpha_ + scale_ * (L_ * best_we_), &clamped);
+  clamp_count_ += clamped;
 }
 
 void FilcUpdater::failPlant() {

@@ -46,16 +46,32 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
   EpisodicOutcome out;
   const Eigen::MatrixXd L = gainFor(problem, model);
   out.convergence = convergenceReport(L, model.H, problem.wDiagonal());
-  FilcUpdater upd(L, problem.reference(), problem.wDiagonal(), problem.config().weight_bound,
-                  problem.config().divergence_iterations);
+  const FilcConfig& cfg = problem.config();
+  FilcUpdater upd(L, problem.reference(), problem.wDiagonal(), cfg.weight_bound,
+                  cfg.divergence_iterations);
+  if (cfg.step_control == FilcConfig::StepControl::kBacktrack)
+    upd.enableStepControl(cfg.step_shrink);
   if (options.initial_weights) upd.setWeights(*options.initial_weights);
+  const int reident =
+      options.reidentify_every > 0 ? options.reidentify_every : cfg.reidentify_every;
+  const bool broyden = cfg.model_update == FilcConfig::ModelUpdate::kBroyden;
+  LiftedModel current = model;  // H as updated by Broyden / re-identification
+  Eigen::VectorXd prev_alpha, prev_Y;
 
   for (int j = 0; j < options.iterations; ++j) {
     const bool last = j + 1 == options.iterations;
-    if (options.reidentify_every > 0 && j > 0 && j % options.reidentify_every == 0) {
-      const LiftedModel local = identifyLiftedModel(problem, plant, upd.weights());
-      upd.setGain(gainFor(problem, local));
+    const bool stepctl = cfg.step_control == FilcConfig::StepControl::kBacktrack;
+    const bool periodic = reident > 0 && j > 0 && j % reident == 0;
+    const bool on_reject = stepctl && cfg.reidentify_after_rejections > 0 && j > 0 &&
+                           upd.growCount() > 0 &&
+                           upd.growCount() % cfg.reidentify_after_rejections == 0;
+    if (periodic || on_reject) {
+      // With step control the model is refreshed where learning continues: the best weights.
+      current = identifyLiftedModel(problem, plant, stepctl ? upd.bestWeights() : upd.weights());
+      upd.setGain(gainFor(problem, current));
+      if (stepctl) upd.replanFromBest(1.0);
       ++out.reidentifications;
+      prev_alpha.resize(0);
     }
     const Eigen::VectorXd alpha = upd.weights();
     const bool keep = std::find(options.record_iterations.begin(), options.record_iterations.end(),
@@ -79,7 +95,15 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
       if (options.on_iteration) options.on_iteration(rec);
       break;
     }
-    const FilcUpdater::Step st = upd.observe(problem.stack(r.outputs));
+    const Eigen::VectorXd Y = problem.stack(r.outputs);
+    if (broyden && !last && prev_alpha.size() == alpha.size()) {
+      // Secant information of this trial relative to the previous one (no extra episode).
+      current.H = broydenUpdate(current.H, alpha - prev_alpha, Y - prev_Y);
+      upd.setGain(gainFor(problem, current));
+    }
+    prev_alpha = alpha;
+    prev_Y = Y;
+    const FilcUpdater::Step st = upd.observe(Y);
     rec.mae = st.mae;
     rec.weighted_mae = st.metric;
     rec.clamped = st.clamped;
@@ -121,7 +145,10 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
                   problem.config().divergence_iterations);
   if (options.initial_weights) upd.setWeights(*options.initial_weights);
 
-  if (options.from_standstill) {
+  if (options.initial_full_state) {
+    if (!plant.resetToFullState(*options.initial_full_state))
+      throw std::invalid_argument("initial_full_state: the plant cannot start from this state");
+  } else if (options.from_standstill) {
     plant.resetStanding();
   } else {
     plant.resetTo(problem.initialState());
@@ -140,6 +167,8 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
     spec.max_end_s = options.max_stride_factor * problem.duration();
     spec.end_at_apex = true;
     spec.record_trajectory = options.record_trajectory;
+    spec.sync_touchdown = problem.config().sync_touchdown;
+    spec.planned_touchdown_s = problem.plan().touchdownTime();
     StrideResult r = plant.runStride(spec);
     if (!have_start) {
       x_start = r.start_state[0];
@@ -185,6 +214,7 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
   out.final_weights = upd.weights();
   out.best_weights = upd.bestWeights();
   out.clamp_count = upd.clampCount();
+  out.final_full_state = plant.fullState();
   out.wall_s = since(t0);
   return out;
 }

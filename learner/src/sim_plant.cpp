@@ -75,6 +75,23 @@ void SimContinuousPlant::resetTo(const SagittalState& x0) {
   t_ = 0.0;
 }
 
+bool SimContinuousPlant::resetToFullState(const std::vector<double>& full_state) {
+  if (static_cast<int>(full_state.size()) != sim_->numStates()) return false;
+  for (double v : full_state)
+    if (!std::isfinite(v)) return false;
+  // Validate by a zero-length step and take the sagittal state from it.
+  sim::EpisodeRequest req = baseRequest(sim_->config());
+  req.continue_from = full_state;
+  req.duration_s = 1e-6;
+  req.sample_rate_hz = 0.0;
+  const sim::EpisodeResult r = sim_->run(req);
+  if (r.status != sim::Status::kOk) return false;
+  full_ = full_state;
+  x0_ = r.final_state;
+  t_ = 0.0;
+  return true;
+}
+
 void SimContinuousPlant::resetStanding() {
   // Drop from just above standing height with zero torque and let it settle.
   sim::EpisodeRequest req = baseRequest(sim_->config());
@@ -104,23 +121,40 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
   out.outputs.assign(spec.output_times_s.size(), SagittalState{});
   std::vector<bool> have(spec.output_times_s.size(), false);
 
+  // Profile time = stride time - delta (delta > 0: the stance basis starts later).
+  double delta = 0.0;
+  // Flight part of the profile (sync_touchdown): Gaussian weights zero, and the nominal
+  // torques from the planned touchdown on held at the last flight sample, so the flight
+  // until the actual touchdown sees no stance torques whenever it lands.
+  FeedforwardProfile flight = spec.profile;
+  std::fill(flight.weights.begin(), flight.weights.end(), 0.0);
+  if (spec.sync_touchdown && grid > 0.0) {
+    const auto k_td =
+        static_cast<std::size_t>(std::max(0L, std::lround(spec.planned_touchdown_s / grid)));
+    for (std::size_t k = std::max<std::size_t>(k_td, 1); k < flight.nominal_Nm.size(); ++k)
+      flight.nominal_Nm[k] = flight.nominal_Nm[k_td > 0 ? k_td - 1 : 0];
+  }
   double elapsed = 0.0;
-  double dur = onGrid(spec.min_end_s);
   bool first = true;
-  for (int segment = 0; segment < 64; ++segment) {
-    dur = std::min(dur, spec.max_end_s - elapsed);
-    if (grid > 0.0) dur = std::max(grid, std::round(dur / grid) * grid);
+  auto request = [&]() {
     sim::EpisodeRequest req = baseRequest(sim_->config());
     if (full_.empty()) {
       req.initial = x0_;
     } else {
       req.continue_from = full_;
     }
-    req.feedforward = elapsed > 0.0 ? shiftProfile(spec.profile, elapsed) : spec.profile;
+    return req;
+  };
+  // One segment [elapsed, elapsed + dur] with `profile` (time origin = segment start).
+  // Returns false when the stride must end (plant failure).
+  sim::EpisodeResult last;
+  auto segment = [&](const FeedforwardProfile& profile, double dur) {
+    sim::EpisodeRequest req = request();
+    req.feedforward = profile;
     req.duration_s = dur;
     std::vector<std::size_t> idx;
     for (std::size_t i = 0; i < spec.output_times_s.size(); ++i) {
-      const double tr = spec.output_times_s[i] - elapsed;
+      const double tr = spec.output_times_s[i] + delta - elapsed;
       if (!have[i] && tr >= 0.0 && tr <= dur) {
         req.output_times_s.push_back(tr);
         idx.push_back(i);
@@ -128,7 +162,8 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
     }
     // A sparse trajectory is enough to know whether the feet are off the ground.
     req.sample_rate_hz = spec.record_trajectory ? 500.0 : 50.0;
-    const sim::EpisodeResult r = sim_->run(req);
+    last = sim_->run(req);
+    const sim::EpisodeResult& r = last;
     if (first) {
       out.start_state = r.trajectory.empty() ? out.start_state : r.trajectory.front().sagittal;
       first = false;
@@ -142,14 +177,44 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
     }
     elapsed += r.t_end_s;
     out.final_state = r.final_state;
+    full_ = r.final_full_state;
     if (r.status != sim::Status::kOk) {
       out.ok = false;
       out.status = std::string(sim::toString(r.status)) + ": " + r.reason;
-      full_ = r.final_full_state;
-      break;
+      return false;
     }
-    full_ = r.final_full_state;
+    return true;
+  };
+  auto profileAt = [&](double t) {  // spec.profile seen from stride time t >= delta
+    const double shift = t - delta;
+    return shift > 0.0 ? shiftProfile(spec.profile, shift) : spec.profile;
+  };
+
+  bool alive = true;
+  if (spec.sync_touchdown) {
+    // Probe the flight (deterministic: the same request as the real flight segment).
+    sim::EpisodeRequest probe = request();
+    probe.feedforward = flight;
+    probe.duration_s = spec.max_end_s;
+    probe.sample_rate_hz = 0.0;
+    const sim::EpisodeResult pr = sim_->run(probe);
+    if (!pr.touchdown_times_s.empty()) {
+      const double t_c = onGrid(pr.touchdown_times_s.front());
+      delta = t_c - spec.planned_touchdown_s;
+      if (grid > 0.0) delta = std::round(delta / grid) * grid;
+      // Fly to the touchdown with the flight torques; then the stance basis starts.
+      if (t_c < spec.max_end_s) alive = segment(flight, t_c);
+    }
+  }
+
+  double dur = onGrid(spec.min_end_s + delta) - elapsed;
+  for (int segment_no = 0; alive && segment_no < 64; ++segment_no) {
+    dur = std::min(dur, spec.max_end_s - elapsed);
+    if (grid > 0.0) dur = std::max(grid, std::round(dur / grid) * grid);
+    if (dur <= 0.0) break;
+    if (!segment(profileAt(elapsed), dur)) break;
     if (elapsed >= spec.max_end_s - 1e-9) break;
+    const sim::EpisodeResult& r = last;
     const double zd = r.final_state[4];
     bool airborne = true;
     if (!r.trajectory.empty()) {
@@ -159,7 +224,8 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
       dur = spec.max_end_s - elapsed;
       continue;
     }
-    if (airborne && zd <= apex_tolerance_mps) break;  // apex reached (or just passed)
+    if (elapsed + 1e-9 >= spec.min_end_s + delta && airborne && zd <= apex_tolerance_mps)
+      break;  // apex reached (or just passed)
     dur =
         (airborne && zd > 0.0) ? onGrid(zd / g) : onGrid(0.05);  // ballistic apex prediction / wait
   }

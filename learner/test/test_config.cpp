@@ -12,11 +12,26 @@ const std::string kDir = PRONK_LEARNER_SOURCE_DIR "/config/";
 TEST(Config, ShippedFilesLoad) {
   const FilcConfig e = loadFilcConfig(kDir + "episodic.yaml");
   EXPECT_EQ(e.instance_nodes, (std::vector<int>{75, 100, 150}));
-  EXPECT_DOUBLE_EQ(e.variance_s2, 4e-4);
+  EXPECT_DOUBLE_EQ(e.variance_s2, 2e-4);
+  EXPECT_FALSE(e.add_nominal);
+  EXPECT_EQ(e.output_point, "com");
+  EXPECT_EQ(e.reidentify_every, 5);
+  EXPECT_EQ(e.sim_config, "sim/config/precise.yaml");
+  const FilcConfig t = loadFilcConfig(kDir + "episodic_thesis.yaml");
+  EXPECT_DOUBLE_EQ(t.variance_s2, 4e-4);
+  EXPECT_TRUE(t.add_nominal);
+  EXPECT_EQ(t.output_point, "trunk_origin");
+  EXPECT_EQ(t.model_update, FilcConfig::ModelUpdate::kFixed);
+  EXPECT_EQ(t.step_control, FilcConfig::StepControl::kNone);
+  EXPECT_FALSE(loadFilcConfig(kDir + "episodic_replace.yaml").add_nominal);
   const FilcConfig c = loadFilcConfig(kDir + "continuous.yaml");
-  EXPECT_DOUBLE_EQ(c.q, 0.05);
+  EXPECT_DOUBLE_EQ(c.q, 0.025);
   EXPECT_DOUBLE_EQ(c.w_scale[1], 10.0);
   EXPECT_DOUBLE_EQ(c.w_scale[0], 0.0);
+  EXPECT_EQ(c.sim_config, "sim/config/ego_real.yaml");
+  const FilcConfig ct = loadFilcConfig(kDir + "continuous_thesis.yaml");
+  EXPECT_DOUBLE_EQ(ct.q, 0.05);
+  EXPECT_EQ(ct.output_point, "trunk_origin");
   const FilcConfig d = loadFilcConfig(kDir + "double_stride.yaml");
   EXPECT_TRUE(d.double_stride);
 }

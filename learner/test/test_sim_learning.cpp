@@ -125,6 +125,59 @@ TEST(SimLearning, ContinuousStridesChainAndEndNearApex) {
   ASSERT_FALSE(s1.t_s.empty());
   EXPECT_NEAR(s1.t_s.back(), s1.duration_s, 1e-9);
   EXPECT_GT(s1.distance_m, 0.0);
+  // A cycle can continue from a saved plant state: the next stride starts exactly there.
+  SimContinuousPlant again(cfg);
+  EXPECT_FALSE(again.resetToFullState({1.0, 2.0}));
+  ASSERT_TRUE(again.resetToFullState(plant.fullState()));
+  const StrideResult s3 = again.runStride(spec);
+  // (the push-off stride is unstable in pitch: the third one may fall; only its start matters)
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(s3.start_state[static_cast<std::size_t>(i)],
+                s2.final_state[static_cast<std::size_t>(i)], 1e-9);
+}
+
+TEST(SimLearning, TouchdownSyncStartsTheStanceAtTheActualTouchdown) {
+  // Start 10 cm above the plan's apex: the robot (legs at rest, no flight torques) lands
+  // ballistically when the trunk origin is 0.321 m high, ~35 ms after the planned touchdown.
+  const sim::SimConfig cfg = simConfig();
+  const Plan plan = pushOffPlan();
+  FilcConfig fc;
+  fc.variance_s2 = 1e-3;
+  const FilcProblem problem(plan, fc);
+  SagittalState x0 = problem.initialState();
+  x0[1] += 0.10;
+  const double t_land = std::sqrt(2.0 * (x0[1] - 0.321) / cfg.gravity_mps2);
+  ASSERT_GT(t_land, plan.touchdownTime() + 0.02);
+  auto firstTorque = [](const StrideResult& r) {
+    for (std::size_t i = 0; i < r.t_s.size(); ++i)
+      for (double u : r.u_Nm[i])
+        if (std::abs(u) > 1.0) return r.t_s[i];
+    return -1.0;
+  };
+  StrideSpec spec;
+  spec.profile = problem.profile(Eigen::VectorXd::Zero(problem.numColumns()));
+  spec.output_times_s = problem.outputTimes();
+  spec.min_end_s = plan.takeoffTime();
+  spec.max_end_s = 1.5 * plan.strideTime();
+  spec.record_trajectory = true;
+  spec.planned_touchdown_s = plan.touchdownTime();
+  SimContinuousPlant timed(cfg);
+  timed.resetTo(x0);
+  const StrideResult a = timed.runStride(spec);
+  ASSERT_TRUE(a.ok) << a.status;
+  // Time-based: the stance torques start at the planned touchdown, in the air.
+  EXPECT_NEAR(firstTorque(a), plan.touchdownTime(), 2.5e-3);
+  spec.sync_touchdown = true;
+  SimContinuousPlant synced(cfg);
+  synced.resetTo(x0);
+  const StrideResult b = synced.runStride(spec);
+  ASSERT_TRUE(b.ok) << b.status;
+  // Synchronised: they start at the touchdown (rounded up to the plan grid).
+  EXPECT_GE(firstTorque(b), t_land - 2.5e-3);
+  EXPECT_LE(firstTorque(b), t_land + plan.h + 2.5e-3);
+  // The stride still ends at an apex after the (delayed) take-off.
+  EXPECT_GT(b.duration_s, plan.takeoffTime() + (t_land - plan.touchdownTime()) - plan.h);
+  EXPECT_LT(b.final_state[4], synced.apex_tolerance_mps + 1e-12);
 }
 
 }  // namespace

@@ -144,14 +144,47 @@ frtps::SampleIdentity fromSampleId(const SampleId& id) {
   return s;
 }
 
-Qos qosFrom(fdds::ReliabilityQosPolicyKind r, fdds::DurabilityQosPolicyKind d) {
+std::chrono::nanoseconds fromDuration(const eprosima::fastrtps::Duration_t& d) {
+  if (d == eprosima::fastrtps::c_TimeInfinite) return kInfiniteDuration;
+  return std::chrono::seconds(d.seconds) + std::chrono::nanoseconds(d.nanosec);
+}
+
+eprosima::fastrtps::Duration_t toDuration(std::chrono::nanoseconds d) {
+  if (d == kInfiniteDuration) return eprosima::fastrtps::c_TimeInfinite;
+  const auto s = std::chrono::duration_cast<std::chrono::seconds>(d);
+  return {static_cast<int32_t>(s.count()), static_cast<uint32_t>((d - s).count())};
+}
+
+// Announced QoS of a remote endpoint (WriterQos / ReaderQos of the discovery data). The history
+// depth is not announced: depth 0, as rmw reports it.
+template <class EndpointQos>
+Qos qosFrom(const EndpointQos& e) {
   Qos q;
-  q.reliability =
-      r == fdds::RELIABLE_RELIABILITY_QOS ? Reliability::kReliable : Reliability::kBestEffort;
-  q.durability =
-      d == fdds::VOLATILE_DURABILITY_QOS ? Durability::kVolatile : Durability::kTransientLocal;
+  q.reliability = e.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS ? Reliability::kReliable
+                                                                         : Reliability::kBestEffort;
+  q.durability = e.m_durability.kind == fdds::VOLATILE_DURABILITY_QOS ? Durability::kVolatile
+                                                                      : Durability::kTransientLocal;
   q.depth = 0;
+  q.deadline = fromDuration(e.m_deadline.period);
+  q.lifespan = fromDuration(e.m_lifespan.duration);
+  q.liveliness = e.m_liveliness.kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS
+                     ? Liveliness::kManualByTopic
+                     : Liveliness::kAutomatic;
+  q.liveliness_lease_duration = fromDuration(e.m_liveliness.lease_duration);
   return q;
+}
+
+// deadline / lifespan / liveliness of `q` into a DataWriterQos or DataReaderQos.
+template <class EntityQos>
+void applyOptionalPolicies(const Qos& q, EntityQos& e) {
+  if (q.deadline != kInfiniteDuration) e.deadline().period = toDuration(q.deadline);
+  if (q.lifespan != kInfiniteDuration) e.lifespan().duration = toDuration(q.lifespan);
+  if (q.liveliness == Liveliness::kManualByTopic)
+    e.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  if (q.liveliness_lease_duration != kInfiniteDuration) {
+    e.liveliness().lease_duration = toDuration(q.liveliness_lease_duration);
+    e.liveliness().announcement_period = toDuration(q.liveliness_lease_duration * 2 / 3);  // rmw
+  }
 }
 }  // namespace
 
@@ -163,8 +196,14 @@ void GraphCache::update(const EndpointInfo& e, bool alive) {
     } else {
       by_guid_.erase(e.guid);
     }
+    ++version_;
   }
   cv_.notify_all();
+}
+
+uint64_t GraphCache::version() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return version_;
 }
 
 std::vector<EndpointInfo> GraphCache::endpoints() const {
@@ -221,7 +260,7 @@ struct Context::Listener : public fdds::DomainParticipantListener {
     e.dds_type = info.info.typeName().to_string();
     e.ros_type = msgs::ddsToRosTypeName(e.dds_type);
     e.is_writer = true;
-    e.qos = qosFrom(info.info.m_qos.m_reliability.kind, info.info.m_qos.m_durability.kind);
+    e.qos = qosFrom(info.info.m_qos);
     e.guid = guidToString(info.info.guid());
     graph->update(e, info.status != frtps::WriterDiscoveryInfo::REMOVED_WRITER);
   }
@@ -233,7 +272,7 @@ struct Context::Listener : public fdds::DomainParticipantListener {
     e.dds_type = info.info.typeName().to_string();
     e.ros_type = msgs::ddsToRosTypeName(e.dds_type);
     e.is_writer = false;
-    e.qos = qosFrom(info.info.m_qos.m_reliability.kind, info.info.m_qos.m_durability.kind);
+    e.qos = qosFrom(info.info.m_qos);
     e.guid = guidToString(info.info.guid());
     graph->update(e, info.status != frtps::ReaderDiscoveryInfo::REMOVED_READER);
   }
@@ -485,6 +524,7 @@ fdds::DataWriterQos writerQos(const Qos& q) {
   w.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   w.data_sharing().off();
   w.reliable_writer_qos().times.heartbeatPeriod = {0, 100000000};  // 100 ms
+  applyOptionalPolicies(q, w);
   return w;
 }
 fdds::DataReaderQos readerQos(const Qos& q) {
@@ -501,6 +541,7 @@ fdds::DataReaderQos readerQos(const Qos& q) {
   r.history().depth = q.history == History::kKeepAll ? 1 : q.depth;
   r.endpoint().history_memory_policy = frtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   r.data_sharing().off();
+  applyOptionalPolicies(q, r);
   return r;
 }
 }  // namespace
@@ -573,6 +614,10 @@ bool WriterBase::waitForReaders(int n, std::chrono::nanoseconds timeout) const {
 bool WriterBase::isMatched(const std::array<uint8_t, 16>& reader_guid) const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->matched.count(reader_guid) > 0;
+}
+
+bool WriterBase::waitForAcknowledgments(std::chrono::nanoseconds timeout) const {
+  return impl_->writer->wait_for_acknowledgments(toDuration(timeout)) == ReturnCode_t::RETCODE_OK;
 }
 
 std::array<uint8_t, 16> WriterBase::guid() const { return guidBytes(impl_->writer->guid()); }
@@ -943,6 +988,9 @@ bool GenericPublisher::publish(const std::vector<uint8_t>& cdr) {
 int GenericPublisher::matchedSubscriptions() const { return writer_->matchedReaders(); }
 bool GenericPublisher::waitForSubscriptions(int n, std::chrono::nanoseconds timeout) const {
   return writer_->waitForReaders(n, timeout);
+}
+bool GenericPublisher::waitForAcknowledgments(std::chrono::nanoseconds timeout) const {
+  return writer_->waitForAcknowledgments(timeout);
 }
 
 }  // namespace pronk::rt

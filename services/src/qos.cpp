@@ -1,25 +1,45 @@
 #include "pronk/runtime/qos.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace pronk::rt {
 
-Qos Qos::SensorData() {
-  return {Reliability::kBestEffort, Durability::kVolatile, History::kKeepLast, 5};
+namespace {
+Qos preset(Reliability r, Durability d, int32_t depth) {
+  Qos q;
+  q.reliability = r;
+  q.durability = d;
+  q.history = History::kKeepLast;
+  q.depth = depth;
+  return q;
 }
-Qos Qos::Default() {
-  return {Reliability::kReliable, Durability::kVolatile, History::kKeepLast, 10};
+
+std::string seconds(std::chrono::nanoseconds d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g s", 1e-9 * static_cast<double>(d.count()));
+  return buf;
 }
-Qos Qos::Latched() {
-  return {Reliability::kReliable, Durability::kTransientLocal, History::kKeepLast, 1};
-}
-Qos Qos::Services() {
-  return {Reliability::kReliable, Durability::kVolatile, History::kKeepLast, 10};
-}
+}  // namespace
+
+Qos Qos::SensorData() { return preset(Reliability::kBestEffort, Durability::kVolatile, 5); }
+Qos Qos::Default() { return preset(Reliability::kReliable, Durability::kVolatile, 10); }
+Qos Qos::Latched() { return preset(Reliability::kReliable, Durability::kTransientLocal, 1); }
+Qos Qos::Services() { return preset(Reliability::kReliable, Durability::kVolatile, 10); }
 
 void Qos::validate() const {
   if (history == History::kKeepLast && depth < 1) {
     throw std::invalid_argument("qos: keep_last depth must be >= 1, got " + std::to_string(depth));
+  }
+  const std::pair<const char*, std::chrono::nanoseconds> durations[] = {
+      {"deadline", deadline},
+      {"lifespan", lifespan},
+      {"liveliness_lease_duration", liveliness_lease_duration}};
+  for (const auto& [name, d] : durations) {
+    if (d.count() <= 0) {
+      throw std::invalid_argument(std::string("qos: ") + name + " must be > 0 (or infinite), got " +
+                                  std::to_string(d.count()) + " ns");
+    }
   }
 }
 
@@ -27,6 +47,11 @@ std::string Qos::toString() const {
   std::string s = reliability == Reliability::kReliable ? "reliable" : "best_effort";
   s += durability == Durability::kTransientLocal ? ", transient_local" : ", volatile";
   s += history == History::kKeepAll ? ", keep_all" : ", keep_last(" + std::to_string(depth) + ")";
+  if (deadline != kInfiniteDuration) s += ", deadline " + seconds(deadline);
+  if (lifespan != kInfiniteDuration) s += ", lifespan " + seconds(lifespan);
+  if (liveliness == Liveliness::kManualByTopic) s += ", liveliness manual_by_topic";
+  if (liveliness_lease_duration != kInfiniteDuration)
+    s += ", liveliness lease " + seconds(liveliness_lease_duration);
   return s;
 }
 

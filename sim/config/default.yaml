@@ -41,6 +41,8 @@ fall:
   min_trunk_height_m: 0.08
   max_abs_pitch_rad: 1.2
   max_abs_roll_rad: 1.2
+outputs:                       # sagittal state point: trunk_origin (midway between the hips) | com (whole body)
+  point: trunk_origin
 gains:                         # default PD used by the CLI: hips held (thesis HW gains), legs passive
   kp_Nm_per_rad: [60, 0, 0, 60, 0, 0, 60, 0, 0, 60, 0, 0]
   kd_Nms_per_rad: [1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0]

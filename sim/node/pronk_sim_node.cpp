@@ -3,14 +3,17 @@
 //       serves pronk_msgs/srv/Episode, one episode at a time per process; start
 //       several processes (e.g. --service /pronk/sim/episode_1) for parallel workers.
 //   pronk-sim-node realtime [--config FILE] [--rtf 1.0 | --rtf 0] [--rate-hz 500] [--duration S]
-//       steps the robot in (scaled) real time, or as fast as possible with --rtf 0
-//       (then publishes /clock with the simulated time), publishes /pronk/joint_states and
-//       /pronk/base_state at --rate-hz, accepts /pronk/joint_command and /pronk/feedforward.
+//       steps the robot in (scaled) real time, or as fast as possible with --rtf 0, publishes
+//       /pronk/joint_states and /pronk/base_state at --rate-hz, accepts /pronk/joint_command and
+//       /pronk/feedforward. Stamps: wall time of the state with --rtf 1, else the simulated time
+//       (also on /clock). Feedforward time origins as FeedforwardProfile.msg defines them
+//       (STAMP: t = now - stamp, past stamps honoured; docs/sim.md "DDS process").
 // Exit codes: 0 ok, 2 bad arguments/config.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -61,6 +64,40 @@ FeedforwardProfile toProfile(const pronk_msgs::msg::FeedforwardProfile& m) {
                             m.nominal_torque()[k + 2], m.nominal_torque()[k + 3]});
   p.validate();
   return p;
+}
+
+/// The profile as seen from `shift_s` seconds after its time origin (t' = t - shift_s), so a
+/// profile whose origin lies in the past can be started now. Gaussian means and the stance window
+/// move exactly; the ZOH nominal samples are dropped when the shift is a multiple of the grid,
+/// else resampled on a grid of at most 0.25 ms (each new sample takes the old value at its
+/// midpoint, so a torque step moves by at most 0.125 ms).
+FeedforwardProfile shiftedProfile(const FeedforwardProfile& p, double shift_s) {
+  FeedforwardProfile q = p;
+  if (shift_s <= 0.0) return q;
+  for (double& m : q.means_s) m -= shift_s;
+  q.t_touchdown_s -= shift_s;
+  q.t_takeoff_s -= shift_s;
+  if (q.nominal_dt_s > 0.0 && !q.nominal_Nm.empty()) {
+    const double h = q.nominal_dt_s;
+    const double k_real = shift_s / h;
+    const double k_round = std::round(k_real);
+    const double t_end = h * static_cast<double>(p.nominal_Nm.size());
+    q.nominal_Nm.clear();
+    if (std::abs(k_real - k_round) < 1e-9) {
+      for (std::size_t i = static_cast<std::size_t>(k_round); i < p.nominal_Nm.size(); ++i)
+        q.nominal_Nm.push_back(p.nominal_Nm[i]);
+    } else {
+      const int m = std::max(1, static_cast<int>(std::ceil(h / 0.25e-3 - 1e-9)));
+      const double hn = h / m;
+      q.nominal_dt_s = hn;
+      for (double t_old = shift_s + 0.5 * hn; t_old < t_end; t_old += hn) {
+        const auto i = static_cast<std::size_t>(std::floor(t_old / h));
+        if (i >= p.nominal_Nm.size()) break;
+        q.nominal_Nm.push_back(p.nominal_Nm[i]);
+      }
+    }
+  }
+  return q;
 }
 
 int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
@@ -180,9 +217,19 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
   return 0;
 }
 
+/// A feedforward profile waiting for its time origin (FeedforwardProfile.msg).
+struct PendingProfile {
+  FeedforwardProfile profile;
+  std::uint8_t origin = 0;
+  double origin_plant_s = 0.0;  ///< STAMP / EPISODE_START: the stamp in plant time
+  std::uint64_t id = 0;
+};
+
 int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duration) {
+  namespace FfC = pronk_msgs::msg::FeedforwardProfile_Constants;
+  const SagittalState standing{0.0, 0.321, 0.0, 0.0, 0.0, 0.0};
   Simulator sim(cfg);
-  sim.reset({0.0, 0.321, 0.0, 0.0, 0.0, 0.0});
+  sim.reset(standing);
   rt::Node node("sim");
   std::mutex mu;
   JointCommand cmd;
@@ -191,15 +238,23 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
     cmd.kp[i] = cfg.kp_default[i];
     cmd.kd[i] = cfg.kd_default[i];
   }
-  std::optional<FeedforwardProfile> pending_ff;
-  bool ff_at_touchdown = false;
-  long rejected = 0;
+  // Plant clock (docs/sim.md "DDS process"): T = simulated seconds since start, monotonic across
+  // the reset after a fall (the Simulator restarts its own time at 0). Stamps: --rtf 1 -> wall
+  // (ROS) time of the state, epoch + T; any other rtf -> T itself, also published on /clock.
+  const bool sim_clock = rtf != 1.0;
+  const std::int64_t epoch_ns = sim_clock ? 0 : rt::nowNs();
+  double clock_offset_s = 0.0;
+  auto plantTimeOfStamp = [&](const builtin_interfaces::msg::Time& st) {
+    return static_cast<double>(rt::toNs(st) - epoch_ns) * 1e-9;
+  };
+  std::optional<PendingProfile> pending_ff;
+  long rejected = 0, ff_rejected = 0, ff_started = 0;
   auto js_pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
                                                                   rt::Qos::SensorData());
   auto bs_pub =
       node.createPublisher<pronk_msgs::msg::BaseState>("/pronk/base_state", rt::Qos::SensorData());
   std::shared_ptr<rt::Publisher<rosgraph_msgs::msg::Clock>> clock_pub;
-  if (rtf == 0.0)
+  if (sim_clock)
     clock_pub = node.createPublisher<rosgraph_msgs::msg::Clock>("/clock", rt::Qos::Default());
   auto cmd_sub = node.createSubscription<pronk_msgs::msg::JointCommand>(
       "/pronk/joint_command", rt::Qos::Default(), [&](const pronk_msgs::msg::JointCommand& m) {
@@ -231,13 +286,22 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
   auto ff_sub = node.createSubscription<pronk_msgs::msg::FeedforwardProfile>(
       "/pronk/feedforward", rt::Qos::Latched(), [&](const pronk_msgs::msg::FeedforwardProfile& m) {
         try {
-          FeedforwardProfile p = toProfile(m);
+          PendingProfile p;
+          p.profile = toProfile(m);
+          p.origin = m.time_origin();
+          p.id = m.profile_id();
+          if (p.origin != FfC::TIME_ORIGIN_STAMP && p.origin != FfC::TIME_ORIGIN_EPISODE_START &&
+              p.origin != FfC::TIME_ORIGIN_NEXT_TOUCHDOWN && p.origin != FfC::TIME_ORIGIN_NEXT_APEX)
+            throw std::invalid_argument("time_origin: unknown value " +
+                                        std::to_string(int(p.origin)));
+          // EPISODE_START: a streaming plant has no episode; its start is the stamp.
+          p.origin_plant_s = plantTimeOfStamp(m.stamp());
+          if (!std::isfinite(p.origin_plant_s)) throw std::invalid_argument("stamp: not finite");
           std::lock_guard<std::mutex> lock(mu);
-          pending_ff = p;
-          ff_at_touchdown =
-              m.time_origin() ==
-              pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN;
+          pending_ff = std::move(p);
         } catch (const std::exception& e) {
+          std::lock_guard<std::mutex> lock(mu);
+          ++ff_rejected;
           node.logger().warn(std::string("rejected /pronk/feedforward: ") + e.what());
         }
       });
@@ -246,32 +310,58 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
   pronk_msgs::msg::JointState js;
   pronk_msgs::msg::BaseState bs;
   std::uint64_t seq = 0;
-  bool was_airborne = false;
+  bool prev_contact = true;
+  double prev_zd = 0.0;
+  bool touchdown_edge = false, apex_edge = false;  // detected on the last published sample
+  double t_sim = 0.0;                              // Simulator time of the last sample
   node.logger().info("real-time sim running, rtf " + std::to_string(rtf) + ", " +
-                     std::to_string(rate_hz) + " Hz");
+                     std::to_string(rate_hz) + " Hz, stamps in " +
+                     (sim_clock ? "simulated time (/clock)" : "wall time"));
   while (!rt::shutdownRequested()) {
     JointCommand c;
     {
       std::lock_guard<std::mutex> lock(mu);
       c = cmd;
-      if (pending_ff && (!ff_at_touchdown || was_airborne)) {
-        const JointStateOut now_state = sim.currentState();
-        const bool touching = now_state.contact[0] || now_state.contact[1] ||
-                              now_state.contact[2] || now_state.contact[3];
-        if (!ff_at_touchdown || touching) {
-          sim.setFeedforward(*pending_ff);
+      if (pending_ff) {
+        const double t_now = clock_offset_s + t_sim;
+        const std::uint8_t o = pending_ff->origin;
+        // Start at the time origin: a stamp in the past is honoured (t = now - stamp, the
+        // profile is shifted); a future stamp waits for the first step boundary at or after it.
+        // NEXT_TOUCHDOWN / NEXT_APEX start at the sample where the event was detected.
+        std::optional<double> shift;
+        if (o == FfC::TIME_ORIGIN_STAMP || o == FfC::TIME_ORIGIN_EPISODE_START) {
+          if (t_now >= pending_ff->origin_plant_s - 1e-9)
+            shift = t_now - pending_ff->origin_plant_s;
+        } else if ((o == FfC::TIME_ORIGIN_NEXT_TOUCHDOWN && touchdown_edge) ||
+                   (o == FfC::TIME_ORIGIN_NEXT_APEX && apex_edge)) {
+          shift = 0.0;
+        }
+        if (shift) {
+          try {
+            sim.setFeedforward(shiftedProfile(pending_ff->profile, *shift));
+            ++ff_started;
+          } catch (const std::exception& e) {
+            ++ff_rejected;
+            node.logger().warn(std::string("feedforward not started: ") + e.what());
+          }
           pending_ff.reset();
         }
       }
     }
     if (!sim.step(dt, c)) {
       node.logger().warn("robot fell / integrator failure: resetting to standing");
-      sim.reset({0.0, 0.321, 0.0, 0.0, 0.0, 0.0});
+      clock_offset_s += t_sim + dt;  // the reset restarts the Simulator's time at 0
+      sim.reset(standing);
     }
     const JointStateOut s = sim.currentState();
-    was_airborne = !(s.contact[0] || s.contact[1] || s.contact[2] || s.contact[3]);
-    const auto stamp =
-        rtf == 0.0 ? rt::toTimeMsg(static_cast<int64_t>(std::llround(s.t_s * 1e9))) : rt::now();
+    t_sim = s.t_s;
+    const double T = clock_offset_s + s.t_s;
+    const bool contact = s.contact[0] || s.contact[1] || s.contact[2] || s.contact[3];
+    touchdown_edge = contact && !prev_contact;
+    apex_edge = !contact && prev_zd > 0.0 && s.sagittal[4] <= 0.0;
+    prev_contact = contact;
+    prev_zd = s.sagittal[4];
+    const auto stamp = rt::toTimeMsg(epoch_ns + static_cast<std::int64_t>(std::llround(T * 1e9)));
     js.stamp(stamp);
     js.seq(++seq);
     js.position(s.q);
@@ -301,15 +391,16 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
       ck.clock(stamp);
       clock_pub->publish(ck);
     }
-    if (duration > 0.0 && s.t_s >= duration) break;
+    if (duration > 0.0 && T >= duration) break;
     if (rtf > 0.0) {
       const auto target = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                      std::chrono::duration<double>(s.t_s / rtf));
+                                      std::chrono::duration<double>(T / rtf));
       std::this_thread::sleep_until(target);
     }
   }
   node.logger().info("stopped; clamped commands " + std::to_string(sim.clampedCommandCount()) +
-                     ", rejected " + std::to_string(rejected));
+                     ", rejected commands " + std::to_string(rejected) + ", feedforward started " +
+                     std::to_string(ff_started) + ", rejected " + std::to_string(ff_rejected));
   return 0;
 }
 

@@ -103,6 +103,13 @@ SimConfig fromNode(const YAML::Node& root_in) {
     f->optionalDouble("max_abs_roll_rad", c.fall.max_abs_roll_rad, {0.01, M_PI});
     f->finish();
   }
+  if (auto o = optionalSection(m, root, "outputs")) {
+    std::string point = "trunk_origin";
+    o->optionalEnum("point", point, {"trunk_origin", "com"});
+    c.outputs.point =
+        point == "com" ? OutputConfig::Point::kCenterOfMass : OutputConfig::Point::kTrunkOrigin;
+    o->finish();
+  }
   if (auto g = optionalSection(m, root, "gains")) {
     g->optionalArray("kp_Nm_per_rad", c.kp_default, {0.0, 1e4});
     g->optionalArray("kd_Nms_per_rad", c.kd_default, {0.0, 1e3});

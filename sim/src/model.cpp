@@ -345,6 +345,21 @@ void Model::setSagittal(State& s, const SagittalState& x) const {
   system_.realize(s, Stage::Position);
   trunk_.setUToFitVelocity(s, SpatialVec(Vec3(0.0, x[5], 0.0), Vec3(x[3], 0.0, x[4])));
   for (int i = 0; i < kNumJoints; ++i) s.updQ()[q_index_[i]] = cfg_.joints.spring_rest_rad[i];
+  if (cfg_.outputs.point != OutputConfig::Point::kCenterOfMass) return;
+  // Whole-body CoM at (x, z): with the joints fixed, a trunk translation moves the CoM
+  // by the same amount, and (joint rates 0) a trunk linear-velocity change moves the CoM
+  // velocity by the same amount, so one correction each is exact.
+  system_.realize(s, Stage::Position);
+  const Vec3 c = matter_.calcSystemMassCenterLocationInGround(s);
+  const Vec3 p(2.0 * x[0] - c[0], 0.0, 2.0 * x[1] - c[2]);
+  trunk_.setQToFitTransform(s, Transform(Rotation(x[2], YAxis), p));
+  for (int i = 0; i < kNumJoints; ++i) s.updQ()[q_index_[i]] = cfg_.joints.spring_rest_rad[i];
+  system_.realize(s, Stage::Position);
+  trunk_.setUToFitVelocity(s, SpatialVec(Vec3(0.0, x[5], 0.0), Vec3(x[3], 0.0, x[4])));
+  system_.realize(s, Stage::Velocity);
+  const Vec3 vc = matter_.calcSystemMassCenterVelocityInGround(s);
+  trunk_.setUToFitVelocity(
+      s, SpatialVec(Vec3(0.0, x[5], 0.0), Vec3(2.0 * x[3] - vc[0], 0.0, 2.0 * x[4] - vc[2])));
 }
 
 SagittalState Model::sagittal(const State& s) const {
@@ -352,6 +367,11 @@ SagittalState Model::sagittal(const State& s) const {
   const SpatialVec& V = trunk_.getBodyVelocity(s);
   const Mat33 R = X.R().asMat33();
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  if (cfg_.outputs.point == OutputConfig::Point::kCenterOfMass) {
+    const Vec3 c = matter_.calcSystemMassCenterLocationInGround(s);
+    const Vec3 vc = matter_.calcSystemMassCenterVelocityInGround(s);
+    return {c[0], c[2], pitch, vc[0], vc[2], V[0][1]};
+  }
   return {X.p()[0], X.p()[2], pitch, V[1][0], V[1][2], V[0][1]};
 }
 

@@ -81,13 +81,16 @@ std::string defaultYaml() {
 }
 
 TEST(SimConfig, DefaultFilesLoad) {
-  for (const char* f : {"default.yaml", "ego_real.yaml", "rough.yaml"}) {
+  for (const char* f :
+       {"default.yaml", "ego_real.yaml", "rough.yaml", "stiff.yaml", "precise.yaml"}) {
     EXPECT_NO_THROW(loadSimConfig(std::string(PRONK_SIM_SOURCE_DIR "/config/") + f)) << f;
   }
   const SimConfig real = loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/ego_real.yaml");
   EXPECT_EQ(real.joints.spring_k_Nm_per_rad[jointIndex(kFL, kThigh)], 16.0);
   EXPECT_EQ(real.joints.spring_k_Nm_per_rad[jointIndex(kFL, kCalf)], 6.0);
   EXPECT_EQ(real.kp_default[0], 60.0);
+  const SimConfig stiff = loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/stiff.yaml");
+  for (double k : stiff.joints.spring_k_Nm_per_rad) EXPECT_EQ(k, 0.0);
 }
 
 TEST(SimConfig, BadValuesNameTheKey) {

@@ -15,7 +15,7 @@ using testing::losslessConfig;
 constexpr double kG = 9.81;
 
 JointArray someJointOffsets() {
-  JointArray dq{}, qd{};
+  JointArray dq{};
   for (int i = 0; i < kNumJoints; ++i) dq[i] = 0.05 * ((i % 3) - 1) + 0.02 * (i % 4);
   return dq;
 }

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <string>
 
+#include "pronk/common/cli_args.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/sim/episode.hpp"
 
@@ -31,22 +32,21 @@ using namespace pronk::sim;
 
 namespace {
 
+constexpr const char* kUsage =
+    "usage: pronk-sim [--config FILE.yaml] (--plan plan.json | --stand) --duration S "
+    "--out DIR\n"
+    "                 [--nodes 75,100,150] [--no-plot]\n";
+
 [[noreturn]] void usage(const std::string& msg) {
-  std::cerr << "pronk-sim: " << msg << "\n"
-            << "usage: pronk-sim [--config FILE.yaml] (--plan plan.json | --stand) --duration S "
-               "--out DIR\n"
-            << "                 [--nodes 75,100,150] [--no-plot]\n";
+  std::cerr << "pronk-sim: " << msg << "\n" << kUsage;
   std::exit(2);
 }
 
 double parseDouble(const std::string& key, const std::string& v) {
   try {
-    std::size_t pos = 0;
-    const double d = std::stod(v, &pos);
-    if (pos != v.size() || !std::isfinite(d)) throw std::invalid_argument("x");
-    return d;
-  } catch (...) {
-    usage(key + ": not a number: '" + v + "'");
+    return pronk::parseDoubleArg(key, v, -1e9, 1e9);
+  } catch (const pronk::UsageError& e) {
+    usage(e.what());
   }
 }
 
@@ -100,9 +100,10 @@ int main(int argc, char** argv) {
       stand = true;
     else if (a == "--no-plot")
       plot = false;
-    else if (a == "--help" || a == "-h")
-      usage("help");
-    else
+    else if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else
       usage("unknown argument '" + a + "'");
   }
   if (stand == !plan_file.empty()) usage("give exactly one of --plan or --stand");

@@ -19,3 +19,30 @@ if(TARGET pronk::runtime AND TARGET pronk-learner AND TARGET pronk-sim-node)
                    --iterations 10 --factor 0.4 --timeout-s 85)
   set_tests_properties(e2e_episodic_learning PROPERTIES TIMEOUT 120)
 endif()
+
+# Swap test (issue #6): continuous learning through the streaming topics with the committed
+# launch files learner/launch/continuous_{sim,hw}.yaml, once against pronk-sim-node realtime and
+# once against pronk-hw-bridge --backend sim (docs/learner.md, "DDS process").
+if(TARGET pronk::runtime AND TARGET pronk-learner AND TARGET pronk-sim-node AND TARGET pronk-hw-bridge
+   AND TARGET pronk-learn AND TARGET pronk_launch)
+  add_executable(e2e_swap e2e_swap.cpp)
+  target_link_libraries(e2e_swap PRIVATE pronk::runtime pronk::msgs nlohmann_json::nlohmann_json pronk::warnings)
+  add_dependencies(e2e_swap pronk-learner pronk-sim-node pronk-hw-bridge pronk-learn pronk_launch)
+  add_test(NAME e2e_continuous_swap
+           COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:e2e_swap>
+                   --bin $<TARGET_FILE_DIR:pronk-learner> --src ${CMAKE_SOURCE_DIR}
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/e2e_swap_work --strides 12)
+  set_tests_properties(e2e_continuous_swap PROPERTIES TIMEOUT 240)
+endif()
+
+# FeedforwardProfile time origins (TIME_ORIGIN_STAMP in the past / future) on both streaming plants.
+if(TARGET pronk::runtime AND TARGET pronk-sim-node AND TARGET pronk-hw-bridge)
+  add_executable(e2e_time_origin e2e_time_origin.cpp)
+  target_link_libraries(e2e_time_origin PRIVATE pronk::runtime pronk::msgs pronk::warnings)
+  add_dependencies(e2e_time_origin pronk-sim-node pronk-hw-bridge)
+  add_test(NAME e2e_feedforward_time_origin
+           COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:e2e_time_origin>
+                   --bin $<TARGET_FILE_DIR:pronk-sim-node> --src ${CMAKE_SOURCE_DIR}
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/e2e_time_origin_work)
+  set_tests_properties(e2e_feedforward_time_origin PROPERTIES TIMEOUT 120)
+endif()

@@ -6,7 +6,8 @@
 //   * the reference source: `pronk-planner --preload elastic` when DIR/pronk-planner exists
 //     (the learner then takes the latched /pronk/reference), else the learner gets --plan FILE;
 //   * two `pronk-sim-node episode` workers (/pronk/sim/episode, /pronk/sim/episode_1);
-//   * `pronk-learner --workers both --iterations N --out OUT`.
+//   * `pronk-learner --iterations N --out OUT` (workers: default auto = graph discovery of every
+//     /pronk/sim/episode* service; both must be found).
 // Subscribes to /pronk/learning_status and /pronk/feedforward and checks: one RUNNING status per
 // iteration with a finite MAE, a final CONVERGED status, last-iteration MAE < F x iteration-0 MAE,
 // the latched feedforward arrives with the learned weights, weights.json and learning.csv exist,
@@ -143,9 +144,8 @@ int main(int argc, char** argv) {
                           out + "/sim0.log"));
   helpers.push_back(spawn({bin + "/pronk-sim-node", "episode", "--service", "/pronk/sim/episode_1"},
                           out + "/sim1.log"));
+  // No --workers: the default "auto" discovers every /pronk/sim/episode* service (issue #5).
   std::vector<std::string> largs{bin + "/pronk-learner",
-                                 "--workers",
-                                 "/pronk/sim/episode,/pronk/sim/episode_1",
                                  "--iterations",
                                  std::to_string(iterations),
                                  "--out",
@@ -212,12 +212,17 @@ int main(int argc, char** argv) {
   check(std::filesystem::exists(out + "/learn/weights.json"), "weights.json written");
   // Open-loop baseline (plan torques) reported by the learner.
   double ol_mae = std::nan("");
+  std::vector<std::string> workers;
   try {
     std::ifstream sf(out + "/learn/summary.json");
-    ol_mae = nlohmann::json::parse(sf).at("open_loop_mae").get<double>();
+    const nlohmann::json sj = nlohmann::json::parse(sf);
+    ol_mae = sj.at("open_loop_mae").get<double>();
+    workers = sj.at("workers").get<std::vector<std::string>>();
   } catch (const std::exception& e) {
     std::printf("summary.json: %s\n", e.what());
   }
+  check(workers == std::vector<std::string>{"/pronk/sim/episode", "/pronk/sim/episode_1"},
+        "--workers auto discovered both episode workers (" + std::to_string(workers.size()) + ")");
   if (!mae.empty()) {
     char buf[160];
     std::snprintf(buf, sizeof buf,

@@ -13,18 +13,17 @@ target_link_libraries(pronk_bag PRIVATE SQLite::SQLite3 yaml-cpp pronk::warnings
 add_executable(pronk-bag app/bag_main.cpp)
 target_link_libraries(pronk-bag PRIVATE pronk::bag pronk::warnings)
 
-# DDS nodes: plain Fast DDS 2.9 with a type-agnostic (raw CDR) TopicDataType.
-find_package(fastrtps QUIET)
-if(fastrtps_FOUND)
-  add_library(pronk_bag_dds src/raw_dds.cpp)
-  add_library(pronk::bag_dds ALIAS pronk_bag_dds)
-  target_include_directories(pronk_bag_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(pronk_bag_dds PUBLIC pronk::bag fastrtps PRIVATE pronk::warnings)
+# DDS nodes: pronk::runtime's generic (serialized CDR) pub/sub and graph (services/).
+if(TARGET pronk::runtime)
+  add_library(pronk_bag_runtime src/runtime_bridge.cpp)
+  add_library(pronk::bag_runtime ALIAS pronk_bag_runtime)
+  target_include_directories(pronk_bag_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(pronk_bag_runtime PUBLIC pronk::bag pronk::runtime PRIVATE pronk::warnings)
 
   add_executable(pronk-record app/record_main.cpp)
-  target_link_libraries(pronk-record PRIVATE pronk::bag pronk::bag_dds Threads::Threads pronk::warnings)
+  target_link_libraries(pronk-record PRIVATE pronk::bag_runtime Threads::Threads pronk::warnings)
   add_executable(pronk-replay app/replay_main.cpp)
-  target_link_libraries(pronk-replay PRIVATE pronk::bag pronk::bag_dds Threads::Threads pronk::warnings)
+  target_link_libraries(pronk-replay PRIVATE pronk::bag_runtime Threads::Threads pronk::warnings)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/CMakeLists.txt)

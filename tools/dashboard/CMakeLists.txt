@@ -1,7 +1,7 @@
 # tools/dashboard: Python dashboard + pybind11 binding (pronk_py) of pronk's DDS
 # subscription API, for machines without ROS 2.
-if(NOT TARGET pronk::bag_dds OR NOT TARGET pronk::msgs)
-  message(STATUS "tools/dashboard: pronk_py needs pronk::bag_dds and pronk::msgs (component idl); skipped")
+if(NOT TARGET pronk::runtime OR NOT TARGET pronk::msgs)
+  message(STATUS "tools/dashboard: pronk_py needs pronk::runtime (component services) and pronk::msgs (idl); skipped")
   return()
 endif()
 
@@ -14,7 +14,7 @@ if(NOT pybind11_FOUND)
 endif()
 
 pybind11_add_module(pronk_py pronk_py.cpp)
-target_link_libraries(pronk_py PRIVATE pronk::bag_dds pronk::msgs pronk::warnings)
+target_link_libraries(pronk_py PRIVATE pronk::runtime pronk::msgs pronk::warnings)
 set_target_properties(pronk_py PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
 
 # build/bin/pronk-dashboard (so that `pronk dashboard ...` works through the dispatcher) finds the
@@ -26,7 +26,7 @@ file(GENERATE OUTPUT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/pronk-dashboard
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
 add_executable(pronk_dashboard_test_publisher test/test_publisher.cpp)
-target_link_libraries(pronk_dashboard_test_publisher PRIVATE pronk::bag_dds pronk::msgs pronk::warnings)
+target_link_libraries(pronk_dashboard_test_publisher PRIVATE pronk::runtime pronk::msgs pronk::warnings)
 
 # The dashboard, through pronk_py, subscribes to live topics and renders PNG frames.
 add_test(NAME pronk_dashboard_png
@@ -36,3 +36,18 @@ add_test(NAME pronk_dashboard_png
           --out ${CMAKE_CURRENT_BINARY_DIR}/dashboard_png)
 set_tests_properties(pronk_dashboard_png PROPERTIES TIMEOUT 90)
 
+
+# The same dashboard against the real sim: `pronk-sim-node realtime --rtf 0` (as fast as possible)
+# streams /pronk/joint_states and /pronk/base_state; the dashboard (pronk_py) must receive both,
+# with finite CoM heights near the standing height (starts at 0.321 m, settles at ~0.30 m; a fall
+# would drop it below 0.25 m before the sim resets it), and
+# render non-trivial frames.
+if(TARGET pronk-sim-node)
+  add_test(NAME pronk_dashboard_sim_png
+    COMMAND ${PRONK_NETNS_WRAPPER} ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_dashboard.py
+            --publisher $<TARGET_FILE:pronk-sim-node> --publisher-args "realtime --rtf 0"
+            --expect /pronk/joint_states /pronk/base_state --expect-z 0.25 0.34 --wait 20
+            --dashboard ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/pronk-dashboard
+            --out ${CMAKE_CURRENT_BINARY_DIR}/dashboard_sim_png)
+  set_tests_properties(pronk_dashboard_sim_png PROPERTIES TIMEOUT 120)
+endif()

@@ -16,6 +16,7 @@ Run with /usr/bin/python3 (Debian's numpy and matplotlib).
 """
 import argparse
 import collections
+import json
 import math
 import os
 import sys
@@ -38,12 +39,21 @@ class PronkPySource:
 
     name = "pronk_py"
 
+    # A fast publisher (the sim with --rtf 0 streams several kHz) must not stall the frames:
+    # decode at most POLL_MAX messages per poll, keep at most QUEUE_MAX undecoded (the oldest
+    # are dropped and counted in `dropped`).
+    POLL_MAX = 4000
+    QUEUE_MAX = 20000
+
     def __init__(self, topics):
         import pronk_py  # noqa: built in build/lib (PYTHONPATH set by build/bin/pronk-dashboard)
-        self._sub = pronk_py.Subscriber(list(topics))
+        self._sub = pronk_py.Subscriber(list(topics), max_queue=self.QUEUE_MAX)
 
     def poll(self):
-        return [(topic, msg) for topic, _type, _t, msg in self._sub.poll()]
+        return [(topic, msg) for topic, _type, _t, msg in self._sub.poll(self.POLL_MAX)]
+
+    def dropped(self):
+        return self._sub.dropped
 
     def close(self):
         self._sub.close()
@@ -86,6 +96,9 @@ class RclpySource:
         out, self._inbox = self._inbox, []
         return out
 
+    def dropped(self):
+        return 0
+
     def close(self):
         self._node.destroy_node()
         self._rclpy.shutdown()
@@ -124,12 +137,23 @@ class State:
         self.plan_xz = None
         self.status = None
         self._t0 = None
+        self.z_stats = {"n": 0, "finite": 0, "min": None, "max": None, "last": None}
+
+    def _z(self, z):
+        zs = self.z_stats
+        zs["n"] += 1
+        if isinstance(z, (int, float)) and math.isfinite(z):
+            zs["finite"] += 1
+            zs["min"] = z if zs["min"] is None else min(zs["min"], z)
+            zs["max"] = z if zs["max"] is None else max(zs["max"], z)
+            zs["last"] = z
 
     def add(self, topic, msg):
         self.counts[topic] += 1
         if topic == TOPICS["base_state"]:
             s = msg["sagittal_state"]
             self.com.append((s[0], s[1]))
+            self._z(s[1])
         elif topic == TOPICS["joint_states"]:
             t = msg["stamp"]["sec"] + 1e-9 * msg["stamp"]["nanosec"]
             if self._t0 is None:
@@ -173,11 +197,21 @@ class Figure:
         if ax.lines:
             ax.legend(fontsize=7, loc="best")
 
-        its = [i for i, _, _ in st.iterations]
-        self.ax_mae.plot(its, [m for _, m, _ in st.iterations], "C1o-", ms=3)
+        # One line per learning run: a new run starts when the iteration number goes down.
+        runs, run = [], []
+        for rec in st.iterations:
+            if run and rec[0] < run[-1][0]:
+                runs.append(run)
+                run = []
+            run.append(rec)
+        if run:
+            runs.append(run)
+        for k, r in enumerate(runs):
+            its = [i for i, _, _ in r]
+            self.ax_mae.plot(its, [m for _, m, _ in r], f"C{(1 + 2 * k) % 10}o-", ms=3)
+            self.ax_cot.plot(its, [c for _, _, c in r], f"C{(2 + 2 * k) % 10}o-", ms=3)
         self.ax_mae.set_title("MAE per iteration")
         self.ax_mae.set_xlabel("iteration")
-        self.ax_cot.plot(its, [c for _, _, c in st.iterations], "C2o-", ms=3)
         self.ax_cot.set_title("CoT per iteration")
         self.ax_cot.set_xlabel("iteration")
 
@@ -204,8 +238,10 @@ class Figure:
                       f"{s['message']}"]
         else:
             lines.append("learning status: (none yet)")
-        lines.append("messages: " + ", ".join(f"{k} {v}" for k, v in sorted(st.counts.items())))
-        ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9, wrap=True)
+        lines.append("messages:")
+        lines += [f"  {k} {v}" for k, v in sorted(st.counts.items())]
+        lines = [l if len(l) <= 48 else l[:45] + "..." for l in lines]  # keep the panel's width
+        ax.text(0.0, 1.0, "\n".join(lines), va="top", family="monospace", fontsize=9)
         ax.set_title("learning status")
         self.fig.tight_layout()
 
@@ -220,6 +256,9 @@ def parse_args(argv):
     p.add_argument("--wait", type=float, default=0.0,
                    help="with --png: wait up to S seconds for joint and base state data before the first frame")
     p.add_argument("--history", type=int, default=2000, help="samples kept per time series")
+    p.add_argument("--stats", metavar="FILE",
+                   help="at exit, write received message counts and base-state CoM height "
+                        "statistics as JSON to FILE")
     for key, default in TOPICS.items():
         p.add_argument(f"--{key.replace('_', '-')}-topic", default=default, metavar="TOPIC")
     a = p.parse_args(argv)
@@ -276,6 +315,14 @@ def main(argv=None):
         source.close()
     print("pronk dashboard: messages " +
           " ".join(f"{k}={v}" for k, v in sorted(st.counts.items())), flush=True)
+    if a.stats:
+        stats = {"source": source.name, "frames": frame, "counts": dict(st.counts),
+                 "dropped": source.dropped(), "base_state_z_m": st.z_stats,
+                 "iterations": len(st.iterations)}
+        tmp = a.stats + ".tmp"
+        with open(tmp, "w") as f:
+            json.dump(stats, f, indent=1, sort_keys=True)
+        os.replace(tmp, a.stats)
     return 0
 
 

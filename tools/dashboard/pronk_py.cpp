@@ -1,5 +1,6 @@
-// pronk_py: Python binding of pronk's type-agnostic subscription API (tools/bag
-// raw_dds + the generated pronk_msgs type registry) for machines without ROS 2.
+// pronk_py: Python binding of pronk's type-agnostic subscription API (pronk::runtime's
+// GenericSubscription and graph + the generated pronk_msgs type registry) for machines
+// without ROS 2.
 //
 //   import pronk_py
 //   sub = pronk_py.Subscriber(["/joint_states", "/base_state"])
@@ -12,6 +13,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <map>
@@ -22,11 +24,15 @@
 #include <string>
 #include <vector>
 
-#include "pronk/bag/raw_dds.hpp"
 #include "pronk/msgs/type_registry.hpp"
+#include "pronk/runtime/context.hpp"
+#include "pronk/runtime/generic.hpp"
+#include "pronk/runtime/graph.hpp"
+#include "pronk/runtime/node.hpp"
 
 namespace py = pybind11;
-using namespace pronk::bag;
+namespace rt = pronk::rt;
+using pronk::msgs::ddsToRosTypeName;
 
 namespace {
 
@@ -48,17 +54,13 @@ class Subscriber {
   explicit Subscriber(const std::vector<std::string>& topics, size_t max_queue)
       : max_queue_(max_queue) {
     for (const auto& t : topics) wanted_.insert(t.empty() || t[0] == '/' ? t : "/" + t);
-    participant_ =
-        std::make_unique<RawParticipant>("/pronk_dashboard", [this](const DiscoveredWriter& w) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          discovered_.push_back(w);
-        });
+    node_ = std::make_unique<rt::Node>("pronk_dashboard");
   }
   ~Subscriber() { close(); }
 
   // Returns [(topic, ros_type, receive_time_ns, dict)], oldest first.
   py::list poll(size_t max_messages) {
-    if (!participant_) throw std::runtime_error("pronk_py.Subscriber is closed");
+    if (!node_) throw std::runtime_error("pronk_py.Subscriber is closed");
     subscribeDiscovered();
     std::deque<Sample> batch;
     {
@@ -68,7 +70,11 @@ class Subscriber {
         queue_.pop_front();
       }
     }
-    py::object safe_load = py::module_::import("yaml").attr("safe_load");
+    // yaml.safe_load semantics; libyaml's CSafeLoader (much faster) when PyYAML has it.
+    py::module_ yaml = py::module_::import("yaml");
+    py::object loader =
+        py::hasattr(yaml, "CSafeLoader") ? yaml.attr("CSafeLoader") : yaml.attr("SafeLoader");
+    py::object load = yaml.attr("load");
     py::list out;
     for (const auto& s : batch) {
       const auto* type = pronk::msgs::findType(s.dds_type);
@@ -77,7 +83,7 @@ class Subscriber {
         std::ostringstream os;
         try {
           type->print_yaml(s.data.data(), s.data.size(), os);
-          msg = safe_load(os.str());
+          msg = load(os.str(), py::arg("Loader") = loader);
         } catch (const std::exception& e) {
           ++decode_errors_;
           continue;
@@ -87,7 +93,7 @@ class Subscriber {
         d["_raw_cdr"] = py::bytes(reinterpret_cast<const char*>(s.data.data()), s.data.size());
         msg = d;
       }
-      out.append(py::make_tuple(s.topic, ddsTypeToRos(s.dds_type), s.stamp_ns, msg));
+      out.append(py::make_tuple(s.topic, ddsToRosTypeName(s.dds_type), s.stamp_ns, msg));
     }
     return out;
   }
@@ -95,7 +101,7 @@ class Subscriber {
   std::map<std::string, std::string> subscribed() const {
     std::lock_guard<std::mutex> lock(mutex_);
     std::map<std::string, std::string> out;
-    for (const auto& [name, t] : readers_) out[name] = ddsTypeToRos(t.dds_type);
+    for (const auto& [name, t] : readers_) out[name] = ddsToRosTypeName(t.dds_type);
     return out;
   }
 
@@ -104,39 +110,46 @@ class Subscriber {
 
   void close() {
     readers_.clear();
-    participant_.reset();
+    node_.reset();
   }
 
  private:
   struct TopicReader {
     std::string dds_type;
-    std::unique_ptr<RawReader> reader;
+    std::unique_ptr<rt::GenericSubscription> reader;
   };
 
+  // Subscribes every wanted ROS topic whose first publisher appeared, with that publisher's
+  // reliability and durability (so best effort and latched writers both match).
   void subscribeDiscovered() {
-    std::deque<DiscoveredWriter> batch;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      batch.swap(discovered_);
-    }
-    for (const auto& w : batch) {
-      const std::string name = ddsTopicToRos(w.dds_topic);
-      if (!w.alive || name.empty() || (!wanted_.empty() && !wanted_.count(name))) continue;
+    rt::GraphCache& graph = node_->context().graph();
+    const uint64_t version = graph.version();
+    if (version == graph_seen_) return;
+    graph_seen_ = version;
+    for (const rt::EndpointInfo& w : graph.endpoints()) {
+      if (!w.is_writer || w.dds_topic.rfind("rt/", 0) != 0) continue;
+      const std::string name = w.dds_topic.substr(2);
+      if (!wanted_.empty() && !wanted_.count(name)) continue;
       if (readers_.count(name)) continue;
-      QosProfile q;
-      q.depth = 1000;
+      rt::Qos q = rt::Qos().keepLast(1000);
       q.reliability = w.qos.reliability;
       q.durability = w.qos.durability;
       const std::string dds_type = w.dds_type;
-      auto reader = participant_->createReader(
-          w.dds_topic, dds_type, q, [this, name, dds_type](const uint8_t* d, size_t n) {
+      auto reader = std::make_unique<rt::GenericSubscription>(
+          *node_, w.dds_topic, dds_type, q,
+          [this, name, dds_type](const rt::SerializedMessage& m) {
             std::lock_guard<std::mutex> lock(mutex_);
             if (queue_.size() >= max_queue_) {
-              queue_.pop_front();
+              // Full: drop this topic's oldest queued message (a fast stream must not push out
+              // the rare ones: the latched plan, stride results), else the oldest of all.
+              auto it = std::find_if(queue_.begin(), queue_.end(),
+                                     [&](const Sample& q) { return q.topic == name; });
+              queue_.erase(it != queue_.end() ? it : queue_.begin());
               ++dropped_;
             }
-            queue_.push_back({name, dds_type, nowNs(), std::vector<uint8_t>(d, d + n)});
-          });
+            queue_.push_back({name, dds_type, nowNs(), m.data});
+          },
+          /*raw_dds_topic=*/true);
       std::lock_guard<std::mutex> lock(mutex_);
       readers_[name] = {dds_type, std::move(reader)};
     }
@@ -145,12 +158,12 @@ class Subscriber {
   size_t max_queue_;
   std::set<std::string> wanted_;
   mutable std::mutex mutex_;
-  std::deque<DiscoveredWriter> discovered_;
+  uint64_t graph_seen_ = 0;
   std::deque<Sample> queue_;
   std::map<std::string, TopicReader> readers_;
   uint64_t dropped_ = 0;
   uint64_t decode_errors_ = 0;
-  std::unique_ptr<RawParticipant> participant_;  // last: destroyed first
+  std::unique_ptr<rt::Node> node_;  // last: destroyed first
 };
 
 }  // namespace
@@ -172,5 +185,5 @@ PYBIND11_MODULE(pronk_py, m) {
     for (const auto& t : pronk::msgs::allTypes()) out.push_back(t.ros_name);
     return out;
   });
-  m.def("domain_id", &RawParticipant::domainIdFromEnv);
+  m.def("domain_id", &rt::domainIdFromEnvironment);
 }

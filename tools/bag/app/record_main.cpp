@@ -1,7 +1,8 @@
 // pronk-record: records DDS/ROS 2 topics into a rosbag2 bag (sqlite3, schema 3,
 // metadata v5) that `ros2 bag` Humble and Jazzy read. Topics are found through
-// graph discovery; each is subscribed with its publisher's reliability and
-// durability (transient local publishers are recorded from their history).
+// graph discovery (pronk::runtime's graph); each is subscribed, with the runtime's
+// generic (serialized) subscription, with its publishers' reliability and durability
+// (transient local publishers are recorded from their history).
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -9,16 +10,18 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
-#include <deque>
 #include <iostream>
 #include <map>
-#include <mutex>
+#include <memory>
 #include <set>
 #include <string>
 #include <thread>
 
-#include "pronk/bag/raw_dds.hpp"
+#include "pronk/bag/runtime_bridge.hpp"
 #include "pronk/bag/writer.hpp"
+#include "pronk/runtime/generic.hpp"
+#include "pronk/runtime/graph.hpp"
+#include "pronk/runtime/node.hpp"
 
 namespace {
 
@@ -30,7 +33,7 @@ int usage(std::ostream& os, int code) {
         "  records every ROS 2 topic found by discovery, or only the TOPICs listed\n"
         "  -o DIR          output bag directory (default rosbag2_YYYY_MM_DD-HH_MM_SS)\n"
         "  --duration S    stop after S seconds (default: until SIGINT/SIGTERM)\n"
-        "  environment: ROS_DOMAIN_ID, FASTRTPS_DEFAULT_PROFILES_FILE\n";
+        "  environment: ROS_DOMAIN_ID, PRONK_LOCALHOST_ONLY, FASTRTPS_DEFAULT_PROFILES_FILE\n";
   return code;
 }
 
@@ -47,23 +50,19 @@ struct TopicState {
   std::string ros_name;
   std::string ros_type;
   std::string dds_type;
-  std::map<std::string, pronk::bag::QosProfile> writers;  // by remote guid
-  pronk::bag::QosProfile subscribed;
-  std::unique_ptr<pronk::bag::RawReader> reader;
+  std::map<std::string, pronk::rt::Qos> writers;  // by remote guid
+  pronk::rt::Qos subscribed;
+  std::unique_ptr<pronk::rt::GenericSubscription> reader;
 };
 
 // rosbag2's adaptive QoS: reliable only if every publisher is reliable,
 // transient local only if every publisher is transient local.
-pronk::bag::QosProfile adapt(const std::map<std::string, pronk::bag::QosProfile>& writers) {
-  pronk::bag::QosProfile q;
-  q.history = pronk::bag::QosProfile::kKeepLast;
-  q.depth = 1000;
-  q.reliability = pronk::bag::QosProfile::kReliable;
-  q.durability = pronk::bag::QosProfile::kTransientLocal;
+pronk::rt::Qos adapt(const std::map<std::string, pronk::rt::Qos>& writers) {
+  pronk::rt::Qos q = pronk::rt::Qos().keepLast(1000).reliable().transientLocal();
   for (const auto& [g, w] : writers) {
-    if (w.reliability == pronk::bag::QosProfile::kBestEffort) q.reliability = w.reliability;
-    if (w.durability != pronk::bag::QosProfile::kTransientLocal)
-      q.durability = pronk::bag::QosProfile::kVolatile;
+    if (w.reliability == pronk::rt::Reliability::kBestEffort) q.bestEffort();
+    if (w.durability != pronk::rt::Durability::kTransientLocal)
+      q.durability = pronk::rt::Durability::kVolatile;
   }
   return q;
 }
@@ -101,44 +100,48 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, onSignal);
 
   try {
+    pronk::rt::Node node("pronk_record");  // first: a bad ROS_DOMAIN_ID leaves no empty bag
     pronk::bag::Writer bag(out);
-    std::mutex mutex;
-    std::deque<pronk::bag::DiscoveredWriter> pending;
-    pronk::bag::RawParticipant participant("/pronk_record",
-                                           [&](const pronk::bag::DiscoveredWriter& w) {
-                                             std::lock_guard<std::mutex> lock(mutex);
-                                             pending.push_back(w);
-                                           });
+    pronk::rt::GraphCache& graph = node.context().graph();
     std::map<std::string, TopicState> topics;  // by DDS topic name
+    std::set<std::string> ignored;             // writer guids of a topic with another type
     std::cerr << "pronk record: writing " << bag.databasePath()
               << (wanted.empty() ? " (all topics)" : "") << "\n";
 
     const auto t_start = std::chrono::steady_clock::now();
+    uint64_t graph_seen = 0;
     while (!g_stop) {
-      std::deque<pronk::bag::DiscoveredWriter> batch;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        batch.swap(pending);
-      }
+      const uint64_t graph_now = graph.version();
       std::set<std::string> changed;
-      for (const auto& w : batch) {
-        const std::string ros_name = pronk::bag::ddsTopicToRos(w.dds_topic);
-        if (ros_name.empty() || (!wanted.empty() && !wanted.count(ros_name))) continue;
-        TopicState& t = topics[w.dds_topic];
-        if (t.ros_name.empty()) {
-          t.ros_name = ros_name;
-          t.dds_type = w.dds_type;
-          t.ros_type = pronk::bag::ddsTypeToRos(w.dds_type);
-        } else if (t.dds_type != w.dds_type) {
-          std::cerr << "pronk record: ignoring a publisher of " << ros_name << " with type "
-                    << w.dds_type << " (recording " << t.dds_type << ")\n";
-          continue;
+      if (graph_now != graph_seen) {
+        graph_seen = graph_now;
+        // Current writers of every wanted ROS topic (a topic keeps its first type).
+        std::map<std::string, std::map<std::string, pronk::rt::Qos>> current;
+        for (const pronk::rt::EndpointInfo& e : graph.endpoints()) {
+          if (!e.is_writer) continue;
+          const std::string ros_name = pronk::bag::ddsTopicToRos(e.dds_topic);
+          if (ros_name.empty() || (!wanted.empty() && !wanted.count(ros_name))) continue;
+          TopicState& t = topics[e.dds_topic];
+          if (t.ros_name.empty()) {
+            t.ros_name = ros_name;
+            t.dds_type = e.dds_type;
+            t.ros_type = e.ros_type;
+          } else if (t.dds_type != e.dds_type) {
+            if (ignored.insert(e.guid).second) {
+              std::cerr << "pronk record: ignoring a publisher of " << ros_name << " with type "
+                        << e.dds_type << " (recording " << t.dds_type << ")\n";
+            }
+            continue;
+          }
+          current[e.dds_topic][e.guid] = e.qos;
         }
-        if (w.alive)
-          t.writers[w.guid] = w.qos;
-        else
-          t.writers.erase(w.guid);
-        changed.insert(w.dds_topic);
+        for (auto& [name, t] : topics) {
+          auto& now = current[name];
+          if (now != t.writers) {
+            t.writers = now;
+            changed.insert(name);
+          }
+        }
       }
       for (const auto& name : changed) {
         TopicState& t = topics[name];
@@ -152,27 +155,30 @@ int main(int argc, char** argv) {
           pronk::bag::TopicInfo info;
           info.name = t.ros_name;
           info.type = t.ros_type;
-          for (const auto& [g, p] : t.writers) info.offered_qos.push_back(p);
+          for (const auto& [g, p] : t.writers)
+            info.offered_qos.push_back(pronk::bag::offeredProfile(p));
           bag.addTopic(info);
         }
         t.reader.reset();
         t.subscribed = q;
         const std::string ros_name = t.ros_name;
-        t.reader = participant.createReader(
-            name, t.dds_type, q, [&bag, ros_name](const uint8_t* d, size_t n) {
+        t.reader = std::make_unique<pronk::rt::GenericSubscription>(
+            node, name, t.dds_type, q,
+            [&bag, ros_name](const pronk::rt::SerializedMessage& m) {
               try {
-                bag.write(ros_name, pronk::bag::Writer::nowNs(), d, n);
+                bag.write(ros_name, pronk::bag::Writer::nowNs(), m.data.data(), m.data.size());
               } catch (const std::exception& e) {
                 std::cerr << "pronk record: dropped a message on " << ros_name << ": " << e.what()
                           << "\n";
               }
-            });
+            },
+            /*raw_dds_topic=*/true);
         std::cerr << "pronk record: subscribed " << t.ros_name << " [" << t.ros_type << "] "
-                  << (q.reliability == pronk::bag::QosProfile::kReliable ? "reliable"
+                  << (q.reliability == pronk::rt::Reliability::kReliable ? "reliable"
                                                                          : "best_effort")
                   << ", "
-                  << (q.durability == pronk::bag::QosProfile::kTransientLocal ? "transient_local"
-                                                                              : "volatile")
+                  << (q.durability == pronk::rt::Durability::kTransientLocal ? "transient_local"
+                                                                             : "volatile")
                   << "\n";
       }
       bag.poll();

@@ -1,18 +1,24 @@
 // pronk-replay: republishes a rosbag2 bag with its recorded timing and QoS
 // (transient local topics as latched writers) so that dashboards and the learner
-// consume a recording as if it were live.
+// consume a recording as if it were live. DDS through pronk::runtime's generic
+// (serialized) publisher.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
-#include "pronk/bag/raw_dds.hpp"
 #include "pronk/bag/reader.hpp"
+#include "pronk/bag/runtime_bridge.hpp"
+#include "pronk/runtime/generic.hpp"
+#include "pronk/runtime/node.hpp"
 
 namespace {
 
@@ -104,8 +110,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    pronk::bag::RawParticipant participant("/pronk_replay");
-    std::map<std::string, std::unique_ptr<pronk::bag::RawWriter>> writers;
+    pronk::rt::Node node("pronk_replay");
+    std::map<std::string, std::unique_ptr<pronk::rt::GenericPublisher>> writers;
     for (const auto& t : reader->topics()) {
       if (!topics.empty() && !topics.count(t.name)) continue;
       if (t.serialization_format != "cdr") {
@@ -114,7 +120,6 @@ int main(int argc, char** argv) {
         continue;
       }
       pronk::bag::QosProfile q;
-      q.depth = 0;
       if (!t.offered_qos.empty()) {
         q = t.offered_qos.front();
         // Reliable/transient local only if every recorded publisher offered it.
@@ -124,15 +129,21 @@ int main(int argc, char** argv) {
             q.durability = pronk::bag::QosProfile::kVolatile;
         }
       }
-      if (q.history == pronk::bag::QosProfile::kHistoryUnknown) q.depth = 0;
-      writers[t.name] = participant.createWriter(pronk::bag::rosTopicToDds(t.name),
-                                                 pronk::bag::rosTypeToDds(t.type), q);
+      // Latched topics: keep the last sample for late subscribers; others a deep history so a
+      // reliable subscriber that falls behind does not lose samples.
+      const bool latched = q.durability == pronk::bag::QosProfile::kTransientLocal;
+      const int32_t depth = q.history == pronk::bag::QosProfile::kKeepLast && q.depth > 0
+                                ? std::max<int32_t>(q.depth, latched ? 1 : 1000)
+                                : (latched ? 1 : 1000);
+      writers[t.name] = std::make_unique<pronk::rt::GenericPublisher>(
+          node, pronk::bag::rosTopicToDds(t.name), pronk::bag::rosTypeToDds(t.type),
+          pronk::bag::toRuntimeQos(q, depth), /*raw_dds_topic=*/true);
     }
     if (wait_subscribers) {
       const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
       auto all_matched = [&] {
         for (const auto& [n, w] : writers)
-          if (w->matchedSubscribers() < 1) return false;
+          if (w->matchedSubscriptions() < 1) return false;
         return true;
       };
       while (!g_stop && !all_matched() && std::chrono::steady_clock::now() < end) {
@@ -165,7 +176,7 @@ int main(int argc, char** argv) {
         if (g_stop) break;
         auto it = writers.find(m->topic);
         if (it == writers.end()) continue;
-        if (!it->second->write(m->data.data(), m->data.size())) {
+        if (!it->second->publish(m->data)) {
           std::cerr << "pronk replay: write failed on " << m->topic << "\n";
         }
         ++published;
@@ -182,9 +193,12 @@ int main(int argc, char** argv) {
         break;  // nothing to play (empty bag or no message on the selected topics)
       }
     } while (loop && !g_stop);
-    for (auto& [n, w] : writers) w->waitForAcknowledgments(2.0);
+    for (auto& [n, w] : writers) w->waitForAcknowledgments(std::chrono::seconds(2));
     std::cerr << "pronk replay: published " << published << " messages\n";
     return 0;
+  } catch (const std::invalid_argument& e) {  // e.g. a bad ROS_DOMAIN_ID
+    std::cerr << "pronk replay: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "pronk replay: " << e.what() << "\n";
     return 1;

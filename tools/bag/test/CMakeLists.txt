@@ -8,7 +8,7 @@ add_dependencies(pronk_bag_test pronk-bag)
 # Live DDS record/replay test: one process tree in its own network namespace.
 if(TARGET pronk-record AND TARGET pronk-replay)
   add_executable(pronk_bag_dds_test dds_record_replay_test.cpp)
-  target_link_libraries(pronk_bag_dds_test PRIVATE pronk::test_support pronk::bag pronk::bag_dds GTest::gtest Threads::Threads
+  target_link_libraries(pronk_bag_dds_test PRIVATE pronk::test_support pronk::bag_runtime GTest::gtest Threads::Threads
                         pronk::warnings)
   target_compile_definitions(pronk_bag_dds_test PRIVATE
     PRONK_RECORD_EXE="$<TARGET_FILE:pronk-record>" PRONK_REPLAY_EXE="$<TARGET_FILE:pronk-replay>")
@@ -28,4 +28,12 @@ if(TARGET pronk-record AND TARGET pronk::runtime)
   add_test(NAME pronk_bag_runtime_interop_test
            COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:pronk_bag_runtime_interop_test>)
   set_tests_properties(pronk_bag_runtime_interop_test PROPERTIES TIMEOUT 60)
+endif()
+
+# QoS / name conversions between the runtime and the bag (no DDS traffic).
+if(TARGET pronk::bag_runtime)
+  pronk_add_gtest(pronk_bag_runtime_bridge_test
+    SOURCES runtime_bridge_test.cpp
+    LIBS pronk::bag_runtime
+    TIMEOUT 30)
 endif()

@@ -2,6 +2,7 @@
 // traffic from publishers with different QoS, pronk-replay republishes it, and
 // the replayed messages equal the recorded and the published ones byte for byte
 // and in order. A bag whose recorder was killed with SIGKILL opens and replays.
+// The test's own publishers and subscribers are pronk::runtime generic endpoints.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -15,12 +16,14 @@
 #include <mutex>
 #include <thread>
 
-#include "pronk/bag/raw_dds.hpp"
 #include "pronk/bag/reader.hpp"
+#include "pronk/runtime/generic.hpp"
+#include "pronk/runtime/node.hpp"
 #include "pronk/testing/child_process.hpp"
 
 namespace fs = std::filesystem;
 using namespace pronk::bag;
+namespace rt = pronk::rt;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -70,24 +73,32 @@ bool waitFor(F cond, double timeout_s) {
   return cond();
 }
 
-QosProfile qos(int reliability, int durability, int depth = 10) {
-  QosProfile q;
-  q.history = QosProfile::kKeepLast;
-  q.depth = depth;
-  q.reliability = reliability;
-  q.durability = durability;
-  return q;
+const rt::Qos kReliable = rt::Qos::Default();
+const rt::Qos kBestEffort = rt::Qos::Default().bestEffort();
+const rt::Qos kLatched = rt::Qos::Latched();
+
+// Generic (serialized) endpoints on the ROS topic `topic` of the test process's node.
+std::unique_ptr<rt::GenericPublisher> writer(const rt::Node& node, const std::string& topic,
+                                             const std::string& type, const rt::Qos& qos) {
+  return std::make_unique<rt::GenericPublisher>(node, topic, type, qos);
 }
+
+bool write(rt::GenericPublisher& w, const std::vector<uint8_t>& data) { return w.publish(data); }
 
 // Collects what arrives on a topic, with arrival times.
 struct Sink {
   std::mutex mutex;
   std::vector<std::vector<uint8_t>> data;
   std::vector<Clock::time_point> when;
-  RawParticipant::DataCallback callback() {
-    return [this](const uint8_t* d, size_t n) {
+  std::unique_ptr<rt::GenericSubscription> reader;
+  void subscribe(const rt::Node& node, const std::string& topic, const std::string& type,
+                 const rt::Qos& qos) {
+    reader = std::make_unique<rt::GenericSubscription>(node, topic, type, qos, callback());
+  }
+  rt::GenericSubscription::Callback callback() {
+    return [this](const rt::SerializedMessage& m) {
       std::lock_guard<std::mutex> lock(mutex);
-      data.emplace_back(d, d + n);
+      data.push_back(m.data);
       when.push_back(Clock::now());
     };
   }
@@ -136,35 +147,31 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   std::vector<std::vector<uint8_t>> sent_joint, sent_base;
   const auto plan_msg = payload(3, 0, 300);
   {
-    RawParticipant pub("/test_publisher");
-    auto joint = pub.createWriter("rt/joint_states", kJointType,
-                                  qos(QosProfile::kReliable, QosProfile::kVolatile));
-    auto base = pub.createWriter("rt/base_state", kBaseType,
-                                 qos(QosProfile::kBestEffort, QosProfile::kVolatile));
-    auto plan = pub.createWriter("rt/plan", kPlanType,
-                                 qos(QosProfile::kReliable, QosProfile::kTransientLocal, 1));
-    ASSERT_TRUE(
-        plan->write(plan_msg.data(), plan_msg.size()));  // latched, before the recorder exists
+    rt::Node pub("test_publisher");
+    auto joint = writer(pub, "/joint_states", kJointType, rt::Qos(kReliable).keepLast(1000));
+    auto base = writer(pub, "/base_state", kBaseType, kBestEffort);
+    auto plan = writer(pub, "/plan", kPlanType, kLatched);
+    ASSERT_TRUE(write(*plan, plan_msg));  // latched, before the recorder exists
 
     const pid_t rec = spawnProcess({PRONK_RECORD_EXE, "-o", bag.string()});
     ASSERT_TRUE(waitFor(
         [&] {
-          return joint->matchedSubscribers() > 0 && base->matchedSubscribers() > 0 &&
-                 plan->matchedSubscribers() > 0;
+          return joint->matchedSubscriptions() > 0 && base->matchedSubscriptions() > 0 &&
+                 plan->matchedSubscriptions() > 0;
         },
         10.0))
         << "recorder did not subscribe";
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     for (uint32_t i = 0; i < 200; ++i) {
       sent_joint.push_back(payload(1, i, 100 + i % 50));
-      ASSERT_TRUE(joint->write(sent_joint.back().data(), sent_joint.back().size()));
+      ASSERT_TRUE(write(*joint, sent_joint.back()));
       if (i % 2 == 0) {
         sent_base.push_back(payload(2, i, 60));
-        base->write(sent_base.back().data(), sent_base.back().size());
+        write(*base, sent_base.back());
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(3));
     }
-    joint->waitForAcknowledgments(2.0);
+    joint->waitForAcknowledgments(std::chrono::seconds(2));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     kill(rec, SIGINT);
     ASSERT_EQ(waitExit(rec, 10.0), 0) << "recorder did not exit cleanly on SIGINT";
@@ -190,16 +197,10 @@ TEST(BagDds, RecordReplayMessageByMessage) {
 
   // Replay at twice the speed into fresh subscribers.
   Sink joint_sink, base_sink, plan_sink;
-  RawParticipant sub("/test_subscriber");
-  auto r1 =
-      sub.createReader("rt/joint_states", kJointType,
-                       qos(QosProfile::kReliable, QosProfile::kVolatile), joint_sink.callback());
-  auto r2 =
-      sub.createReader("rt/base_state", kBaseType,
-                       qos(QosProfile::kBestEffort, QosProfile::kVolatile), base_sink.callback());
-  auto r3 = sub.createReader("rt/plan", kPlanType,
-                             qos(QosProfile::kReliable, QosProfile::kTransientLocal),
-                             plan_sink.callback());
+  rt::Node sub("test_subscriber");
+  joint_sink.subscribe(sub, "/joint_states", kJointType, rt::Qos(kReliable).keepLast(1000));
+  base_sink.subscribe(sub, "/base_state", kBaseType, rt::Qos(kBestEffort).keepLast(1000));
+  plan_sink.subscribe(sub, "/plan", kPlanType, rt::Qos(kLatched).keepLast(10));
   const pid_t play = spawnProcess(
       {PRONK_REPLAY_EXE, bag.string(), "--rate", "2", "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);
@@ -231,9 +232,7 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   // Only the listed topics.
   Sink only_plan;
   // transient local: receives the latched sample even if it matches after the write
-  auto r4 = sub.createReader("rt/plan", kPlanType,
-                             qos(QosProfile::kReliable, QosProfile::kTransientLocal),
-                             only_plan.callback());
+  only_plan.subscribe(sub, "/plan", kPlanType, rt::Qos(kLatched).keepLast(10));
   const size_t joints_before = joint_sink.size();
   const pid_t play2 = spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers",
                                     "--delay", "0.3", "--topics", "/plan"});
@@ -266,15 +265,14 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
   std::atomic<bool> stop{false};
   std::atomic<uint32_t> count{0};
   {
-    RawParticipant pub("/test_publisher");
-    auto joint = pub.createWriter("rt/joint_states", kJointType,
-                                  qos(QosProfile::kReliable, QosProfile::kVolatile));
+    rt::Node pub("test_publisher");
+    auto joint = writer(pub, "/joint_states", kJointType, rt::Qos(kReliable).keepLast(1000));
     const pid_t rec = spawnProcess({PRONK_RECORD_EXE, "-o", bag.string(), "/joint_states"});
-    ASSERT_TRUE(waitFor([&] { return joint->matchedSubscribers() > 0; }, 10.0));
+    ASSERT_TRUE(waitFor([&] { return joint->matchedSubscriptions() > 0; }, 10.0));
     std::thread t([&] {
       for (uint32_t i = 0; !stop; ++i) {
         const auto p = payload(1, i, 200);
-        joint->write(p.data(), p.size());
+        write(*joint, p);
         count = i + 1;
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
       }
@@ -297,9 +295,8 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
   Reader reader(bag.string());
   const auto recorded = byTopic(reader.readAll())["/joint_states"];
   Sink sink;
-  RawParticipant sub("/test_subscriber");
-  auto r = sub.createReader("rt/joint_states", kJointType,
-                            qos(QosProfile::kReliable, QosProfile::kVolatile), sink.callback());
+  rt::Node sub("test_subscriber");
+  sink.subscribe(sub, "/joint_states", kJointType, rt::Qos(kReliable).keepLast(1000));
   const pid_t play = spawnProcess(
       {PRONK_REPLAY_EXE, bag.string(), "--rate", "4", "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);

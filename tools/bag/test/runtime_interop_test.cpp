@@ -144,3 +144,59 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
       << "replayed messages out of order or not from the bag";
   fs::remove_all(bag);
 }
+
+// The runtime's optional QoS policies survive a recording: a publisher's deadline, lifespan and
+// liveliness lease are stored in the bag (rmw {sec, nsec}) and the replayer offers them again
+// (seen in the subscriber's graph).
+TEST(BagRuntimeInterop, DeadlineLifespanLivelinessRecordedAndReplayed) {
+  const fs::path bag =
+      fs::temp_directory_path() / ("pronk_bag_interop_qos_" + std::to_string(::getpid()));
+  fs::remove_all(bag);
+  pronk::rt::Qos offered = pronk::rt::Qos::Default();
+  offered.deadline = 500ms;
+  offered.lifespan = 2500ms;
+  offered.liveliness_lease_duration = 3s;
+  {
+    pronk::rt::Node node("interop_qos_publisher");
+    auto pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/qos_probe", offered);
+    const pid_t rec = spawnProcess({PRONK_RECORD_EXE, "-o", bag.string(), "/pronk/qos_probe"});
+    ASSERT_TRUE(pub->waitForSubscriptions(1, 10s));
+    pronk_msgs::msg::JointState js;
+    for (uint64_t i = 0; i < 30; ++i) {
+      js.seq(i);
+      pub->publish(js);
+      std::this_thread::sleep_for(10ms);
+    }
+    std::this_thread::sleep_for(300ms);
+    kill(rec, SIGINT);
+    ASSERT_EQ(waitExit(rec, 10.0), 0);
+  }
+  pronk::bag::Reader reader(bag.string());
+  const auto* topic = reader.topic("/pronk/qos_probe");
+  ASSERT_NE(topic, nullptr);
+  ASSERT_EQ(topic->offered_qos.size(), 1u);
+  const auto& q = topic->offered_qos[0];
+  EXPECT_EQ(q.reliability, pronk::bag::QosProfile::kReliable);
+  EXPECT_EQ(q.deadline.sec, 0);
+  EXPECT_EQ(q.deadline.nsec, 500000000);
+  EXPECT_EQ(q.lifespan.sec, 2);
+  EXPECT_EQ(q.lifespan.nsec, 500000000);
+  EXPECT_EQ(q.liveliness_lease_duration.sec, 3);
+  EXPECT_EQ(q.liveliness_lease_duration.nsec, 0);
+  EXPECT_EQ(reader.readAll().size(), 30u);  // reliable: all of them
+
+  // The replayer's writer offers the recorded policies again.
+  pronk::rt::Node node("interop_qos_subscriber");
+  auto sub = node.createSubscription<pronk_msgs::msg::JointState>(
+      "/pronk/qos_probe", pronk::rt::Qos::Default(), nullptr);
+  const pid_t play = spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--delay", "1.0"});
+  pronk::rt::EndpointInfo writer;
+  const bool seen = node.context().graph().waitForWriter("rt/pronk/qos_probe", 10000ms, &writer);
+  EXPECT_EQ(waitExit(play, 20.0), 0);
+  ASSERT_TRUE(seen) << "the replayer's writer was not discovered";
+  EXPECT_EQ(writer.qos.deadline, offered.deadline);
+  EXPECT_EQ(writer.qos.lifespan, offered.lifespan);
+  EXPECT_EQ(writer.qos.liveliness_lease_duration, offered.liveliness_lease_duration);
+  EXPECT_EQ(writer.qos.reliability, pronk::rt::Reliability::kReliable);
+  fs::remove_all(bag);
+}

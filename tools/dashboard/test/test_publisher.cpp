@@ -1,8 +1,7 @@
 // Test fixture for the dashboard test: publishes synthetic pronk_msgs traffic
 // (joint states, base state, stride results, learning status, a latched plan)
-// with the generated types, so the dashboard can be checked without the sim.
-#include <fastdds/rtps/common/SerializedPayload.h>
-
+// with the generated types and pronk::runtime's typed publishers, so the dashboard can be
+// checked without the sim.
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -10,29 +9,12 @@
 #include <string>
 #include <thread>
 
-#include "pronk/bag/raw_dds.hpp"
 #include "pronk/msgs/all.hpp"
+#include "pronk/runtime/node.hpp"
 
-using namespace pronk::bag;
+namespace rt = pronk::rt;
 
 namespace {
-
-template <class PubSub, class Msg>
-std::vector<uint8_t> serialize(Msg& msg) {
-  PubSub type;
-  eprosima::fastrtps::rtps::SerializedPayload_t p(type.getSerializedSizeProvider(&msg)());
-  if (!type.serialize(&msg, &p)) throw std::runtime_error("serialize failed");
-  return std::vector<uint8_t>(p.data, p.data + p.length);
-}
-
-QosProfile qos(int reliability, int durability) {
-  QosProfile q;
-  q.history = QosProfile::kKeepLast;
-  q.depth = 10;
-  q.reliability = reliability;
-  q.durability = durability;
-  return q;
-}
 
 template <class M>
 void stamp(M& m, double t) {
@@ -44,18 +26,16 @@ void stamp(M& m, double t) {
 
 int main(int argc, char** argv) {
   const double duration_s = argc > 1 ? std::atof(argv[1]) : 10.0;
-  RawParticipant p("/dashboard_test_publisher");
-  auto w_joint = p.createWriter("rt/pronk/joint_states", "pronk_msgs::msg::dds_::JointState_",
-                                qos(QosProfile::kBestEffort, QosProfile::kVolatile));
-  auto w_base = p.createWriter("rt/pronk/base_state", "pronk_msgs::msg::dds_::BaseState_",
-                               qos(QosProfile::kBestEffort, QosProfile::kVolatile));
-  auto w_stride = p.createWriter("rt/pronk/stride_result", "pronk_msgs::msg::dds_::StrideResult_",
-                                 qos(QosProfile::kReliable, QosProfile::kVolatile));
-  auto w_status =
-      p.createWriter("rt/pronk/learning_status", "pronk_msgs::msg::dds_::LearningStatus_",
-                     qos(QosProfile::kReliable, QosProfile::kVolatile));
-  auto w_plan = p.createWriter("rt/pronk/reference", "pronk_msgs::msg::dds_::Plan_",
-                               qos(QosProfile::kReliable, QosProfile::kTransientLocal));
+  rt::Node node("dashboard_test_publisher");
+  auto w_joint = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
+                                                                   rt::Qos::SensorData());
+  auto w_base =
+      node.createPublisher<pronk_msgs::msg::BaseState>("/pronk/base_state", rt::Qos::SensorData());
+  auto w_stride = node.createPublisher<pronk_msgs::msg::StrideResult>("/pronk/stride_result",
+                                                                      rt::Qos::Default());
+  auto w_status = node.createPublisher<pronk_msgs::msg::LearningStatus>("/pronk/learning_status",
+                                                                        rt::Qos::Default());
+  auto w_plan = node.createPublisher<pronk_msgs::msg::Plan>("/pronk/reference", rt::Qos::Latched());
 
   // Reference: a hop of 0.4 m at 0.8 m/s with a 5 cm apex rise.
   const int n = 40;
@@ -76,8 +56,7 @@ int main(int argc, char** argv) {
     for (double v : {x, z, 0.0, 0.8, 0.0, 0.0}) plan.x().push_back(v);
   }
   plan.cot(0.42);
-  const auto plan_cdr = serialize<pronk_msgs::msg::PlanPubSubType>(plan);
-  w_plan->write(plan_cdr.data(), plan_cdr.size());
+  w_plan->publish(plan);
 
   const auto t0 = std::chrono::steady_clock::now();
   uint64_t seq = 0;
@@ -94,8 +73,7 @@ int main(int argc, char** argv) {
       js.effort()[j] = 10.0 * std::sin(2 * M_PI * 2 * t + 0.3 * j);
       js.spring_torque()[j] = -6.0 * std::sin(2 * M_PI * 2 * t + 0.3 * j + 0.5);
     }
-    const auto js_cdr = serialize<pronk_msgs::msg::JointStatePubSubType>(js);
-    w_joint->write(js_cdr.data(), js_cdr.size());
+    w_joint->publish(js);
 
     pronk_msgs::msg::BaseState bs;
     stamp(bs, t);
@@ -105,8 +83,7 @@ int main(int argc, char** argv) {
     bs.sagittal_state()[1] = z - 0.01;
     bs.position()[0] = bs.sagittal_state()[0];
     bs.position()[2] = bs.sagittal_state()[1];
-    const auto bs_cdr = serialize<pronk_msgs::msg::BaseStatePubSubType>(bs);
-    w_base->write(bs_cdr.data(), bs_cdr.size());
+    w_base->publish(bs);
 
     if (t >= next_stride) {
       next_stride += 0.5;
@@ -126,8 +103,7 @@ int main(int argc, char** argv) {
       }
       sr.mae(err);
       sr.cot(0.4 + 0.1 / iteration);
-      const auto sr_cdr = serialize<pronk_msgs::msg::StrideResultPubSubType>(sr);
-      w_stride->write(sr_cdr.data(), sr_cdr.size());
+      w_stride->publish(sr);
 
       pronk_msgs::msg::LearningStatus ls;
       stamp(ls, t);
@@ -139,8 +115,7 @@ int main(int argc, char** argv) {
       ls.best_mae(err);
       ls.cot(sr.cot());
       ls.message("test publisher");
-      const auto ls_cdr = serialize<pronk_msgs::msg::LearningStatusPubSubType>(ls);
-      w_status->write(ls_cdr.data(), ls_cdr.size());
+      w_status->publish(ls);
     }
     ++seq;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

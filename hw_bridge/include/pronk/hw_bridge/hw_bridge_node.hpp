@@ -74,8 +74,11 @@ class HwBridgeNode : public rt::LifecycleNode {
   void onBaseState(const pronk_msgs::msg::BaseState& msg);
   /// The bridge's clock: CLOCK_MONOTONIC, minus t0 with the virtual backend.
   int64_t bridgeNow() const;
-  /// A CLOCK_REALTIME stamp (DDS) in the bridge's clock.
+  /// A message stamp in the bridge's clock: CLOCK_REALTIME -> monotonic; with the sim backend
+  /// stamps are epoch + plant time, so this is stamp - epoch.
   int64_t bridgeTime(int64_t realtime_ns) const;
+  /// Stamp of the states published now: the wall clock, or epoch + plant time (sim backend).
+  int64_t stampNs() const;
   void loopThread();
   void publisherThread();
   void stopThreads();
@@ -91,6 +94,10 @@ class HwBridgeNode : public rt::LifecycleNode {
   std::thread loop_thread_, pub_thread_;
   std::atomic<bool> stop_{false};
   int64_t t0_ns_ = 0;  // virtual backend: monotonic time of virtual t = 0
+  // Sim backend plant clock: advanced by one period per executed loop tick; stamps = epoch + it.
+  bool sim_clock_ = false;
+  std::atomic<int64_t> sim_time_ns_{0};
+  int64_t epoch_ns_ = 0;
 
   // Feedforward waiting for its time origin (touchdown / apex).
   std::mutex ff_mu_;

@@ -47,6 +47,36 @@ struct FilcConfig {
   bool double_stride =
       false;  ///< App. B: reference repeated once, instances {50,100,150,225,250,300}
 
+  // ---- Extensions (not in the thesis; the thesis-exact variant is model_update
+  // kFixed, step_control kNone, output_point "trunk_origin" is the old plant point).
+  /// How H evolves during learning: kFixed = identified once (thesis);
+  /// kBroyden = rank-one secant ("good Broyden") update from every iteration's
+  /// (delta alpha, delta Y), no extra episodes; L is recomputed from the new H.
+  enum class ModelUpdate { kFixed, kBroyden };
+  ModelUpdate model_update = ModelUpdate::kFixed;
+  /// kNone = always apply alpha + L W E (thesis); kBacktrack = a trial whose error
+  /// metric is not below the best so far is rejected: the weights return to the
+  /// best ones and the step from there is scaled by step_shrink (grows back by
+  /// 1/step_shrink, up to 1, after every accepted trial).
+  enum class StepControl { kNone, kBacktrack };
+  StepControl step_control = StepControl::kNone;
+  double step_shrink = 0.5;  ///< in (0, 1)
+  /// Point of the plant's sagittal state (the sim's outputs.point): "com" (whole-body
+  /// centre of mass, what the reduced model's state means) or "trunk_origin".
+  std::string output_point = "trunk_origin";
+  /// Episodic: re-identify H around the current weights every this many iterations
+  /// (0 = never). Added to EpisodicOptions::reidentify_every by the CLI.
+  int reidentify_every = 0;
+  /// Extension, with step_control kBacktrack: re-identify H around the BEST weights after
+  /// this many consecutive rejected trials (0 = never); the step scale is reset to 1.
+  int reidentify_after_rejections = 0;
+  /// Continuous extension: touchdown-synchronised stance (StrideSpec::sync_touchdown).
+  bool sync_touchdown = false;
+  /// Plant configuration this tuning belongs to (a sim YAML, relative paths are relative
+  /// to the source tree); "" = the tool's default (sim/config/default.yaml). Used by
+  /// pronk-learn when no --sim-config is given.
+  std::string sim_config;
+
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -128,6 +158,12 @@ LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant
 void saveLiftedModel(const LiftedModel& model, const std::string& path);
 LiftedModel loadLiftedModel(const std::string& path);
 
+/// Good-Broyden rank-one secant update (extension): returns H + (dY - H da) da^T / (da^T da),
+/// which satisfies H_new da = dY and leaves H unchanged on the orthogonal complement of
+/// da (so n orthogonal steps on a linear plant reproduce its H exactly). da == 0 -> H.
+Eigen::MatrixXd broydenUpdate(const Eigen::MatrixXd& H, const Eigen::VectorXd& da,
+                              const Eigen::VectorXd& dY);
+
 /// L = (H^T Q H + S)^-1 H^T Q with diagonal Q, S (Eq. 25).
 Eigen::MatrixXd learningGain(const Eigen::MatrixXd& H, const Eigen::VectorXd& q_diag,
                              const Eigen::VectorXd& s_diag);
@@ -184,6 +220,23 @@ class FilcUpdater {
   /// Marks a plant failure: stops and restores the best weights.
   void failPlant();
 
+  /// Extension: backtracking step control (FilcConfig::StepControl::kBacktrack).
+  /// When enabled, observe() accepts a trial only if its metric is below the best
+  /// one; otherwise the next weights are best + scale L W E_best with the scale
+  /// multiplied by `shrink`. A rejected trial counts as a growth for the divergence
+  /// stop. Weights never continue from a trial worse than the best.
+  void enableStepControl(double shrink);
+  double stepScale() const { return scale_; }
+  /// Whether the last observed trial was accepted (always true without step control).
+  bool lastAccepted() const { return last_accepted_; }
+  /// Weights of the last observed trial (the ones whose outputs were passed to observe()).
+  const Eigen::VectorXd& lastTrialWeights() const { return last_trial_; }
+  /// Consecutive trials that did not improve on the best (step control) / grew (plain).
+  int growCount() const { return grow_count_; }
+  /// Step control: after setGain(), recompute the pending trial from the best weights
+  /// with the new gain and step scale `scale` (no-op without step control or history).
+  void replanFromBest(double scale);
+
  private:
   Eigen::MatrixXd L_;
   Eigen::VectorXd ybar_;
@@ -197,6 +250,13 @@ class FilcUpdater {
   double last_metric_;
   int grow_count_ = 0;
   std::int64_t clamp_count_ = 0;
+  bool step_control_ = false;
+  double shrink_ = 0.5;
+  double scale_ = 1.0;
+  bool last_accepted_ = true;
+  Eigen::VectorXd best_we_;
+  Eigen::VectorXd last_trial_;
+  Eigen::VectorXd clampStep(Eigen::VectorXd next, int* clamped);
   LearnStatus status_ = LearnStatus::kRunning;
 };
 

@@ -69,7 +69,10 @@ PlantResult runOpenLoop(const FilcProblem& problem, EpisodicPlant& plant, bool r
 struct ContinuousOptions {
   int iterations = 110;
   std::optional<Eigen::VectorXd> initial_weights;
-  bool from_standstill = true;     ///< else start at the plan's initial apex state
+  bool from_standstill = true;  ///< else start at the plan's initial apex state
+  /// Start from this complete plant state instead (overrides from_standstill), e.g. the
+  /// final state of a previous cycle (ContinuousPlant::resetToFullState must support it).
+  std::optional<std::vector<double>> initial_full_state;
   double max_stride_factor = 1.5;  ///< stride ends at the latest at factor x planned stride time
   bool record_trajectory = true;   ///< CoM path over all strides
   std::function<void(const IterationRecord&)> on_iteration;
@@ -87,6 +90,7 @@ struct ContinuousOutcome {
   std::vector<double> t_s;  ///< CoM path (plant time)
   std::vector<SagittalState> x;
   double wall_s = 0.0;
+  std::vector<double> final_full_state;  ///< plant state at the end (if the plant reports it)
 };
 
 /// Continuous learning (Eq. 28): each stride starts where the previous one

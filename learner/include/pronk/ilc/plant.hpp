@@ -87,6 +87,14 @@ struct StrideSpec {
   double max_end_s = 0.0;
   bool end_at_apex = true;
   bool record_trajectory = false;
+  /// Extension: touchdown-synchronised stance. When true, the plant lets the robot
+  /// fly with the profile's flight part (Gaussian weights zero) until the first foot
+  /// touchdown t_c (rounded up to the nominal grid), and from then on plays the
+  /// profile delayed by delta = t_c - planned_touchdown_s, so the stance basis starts
+  /// at the actual touchdown; output times and min_end_s are delayed by delta too.
+  /// (The hardware/real-time analogue is TIME_ORIGIN_NEXT_TOUCHDOWN.)
+  bool sync_touchdown = false;
+  double planned_touchdown_s = 0.0;  ///< touchdown time of the profile (relative to stride start)
 };
 
 /// Result of one stride: outputs are absolute sagittal states; the learner
@@ -105,6 +113,11 @@ class ContinuousPlant {
   virtual void resetStanding() = 0;
   virtual void resetTo(const SagittalState& x0) = 0;
   virtual StrideResult runStride(const StrideSpec& spec) = 0;
+  /// Optional: continue from a complete plant state (e.g. the end of a previous
+  /// learning cycle). Returns false if the plant cannot (default).
+  virtual bool resetToFullState(const std::vector<double>& /*full_state*/) { return false; }
+  /// Optional: the complete plant state now (empty if not available).
+  virtual std::vector<double> fullState() const { return {}; }
 };
 
 }  // namespace pronk::ilc

@@ -44,6 +44,9 @@ class SimContinuousPlant final : public ContinuousPlant {
   void resetStanding() override;
   void resetTo(const SagittalState& x0) override;
   StrideResult runStride(const StrideSpec& spec) override;
+  /// Continues from a sim full state (37 values, EpisodeResult::final_full_state layout).
+  bool resetToFullState(const std::vector<double>& full_state) override;
+  std::vector<double> fullState() const override { return full_; }
   sim::Simulator& simulator() { return *sim_; }
   double time() const { return t_; }
 

@@ -52,6 +52,8 @@ class GenericPublisher {
   bool publish(const std::vector<uint8_t>& cdr);
   int matchedSubscriptions() const;
   bool waitForSubscriptions(int n, std::chrono::nanoseconds timeout) const;
+  /// Blocks until every matched reliable subscription acknowledged everything published.
+  bool waitForAcknowledgments(std::chrono::nanoseconds timeout) const;
 
  private:
   std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type_;

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <string>
@@ -19,7 +20,8 @@ struct EndpointInfo {
   std::string dds_type;   //!< "pronk_msgs::msg::dds_::JointState_"
   std::string ros_type;   //!< "pronk_msgs/msg/JointState"
   bool is_writer = true;
-  Qos qos;           //!< reliability and durability as announced (depth is not announced)
+  Qos qos;  //!< as announced: reliability, durability, deadline, lifespan, liveliness (depth 0:
+            //!< the history depth is not announced)
   std::string guid;  //!< endpoint GUID as text
 };
 
@@ -43,11 +45,15 @@ class GraphCache {
   /// Waits until at least one remote writer of `dds_topic` is known; returns its info.
   bool waitForWriter(const std::string& dds_topic, std::chrono::milliseconds timeout,
                      EndpointInfo* out = nullptr) const;
+  /// Incremented on every discovery change (endpoint added, changed or removed): poll it to
+  /// react to new publishers without diffing endpoints() every time.
+  uint64_t version() const;
 
  private:
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;
   std::map<std::string, EndpointInfo> by_guid_;
+  uint64_t version_ = 0;
 };
 
 }  // namespace pronk::rt

@@ -68,6 +68,8 @@ class WriterBase {
   bool write(void* sample, const SampleId* related = nullptr, SampleId* assigned = nullptr);
   int matchedReaders() const;
   bool waitForReaders(int n, std::chrono::nanoseconds timeout) const;
+  /// Blocks until every matched reliable reader acknowledged every sample written (or timeout).
+  bool waitForAcknowledgments(std::chrono::nanoseconds timeout) const;
   /// True when the reader with this GUID (16 bytes) is matched.
   bool isMatched(const std::array<uint8_t, 16>& reader_guid) const;
   std::array<uint8_t, 16> guid() const;

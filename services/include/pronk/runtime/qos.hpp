@@ -1,6 +1,7 @@
 // QoS presets mirroring rmw_qos_profile_* of ROS 2.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -9,12 +10,23 @@ namespace pronk::rt {
 enum class Reliability { kBestEffort, kReliable };
 enum class Durability { kVolatile, kTransientLocal };
 enum class History { kKeepLast, kKeepAll };
+enum class Liveliness { kAutomatic, kManualByTopic };
+
+/// "No limit" for the deadline, lifespan and liveliness lease duration (rmw's infinite).
+inline constexpr std::chrono::nanoseconds kInfiniteDuration = std::chrono::nanoseconds::max();
 
 struct Qos {
   Reliability reliability = Reliability::kReliable;
   Durability durability = Durability::kVolatile;
   History history = History::kKeepLast;
   int32_t depth = 10;  //!< history depth for kKeepLast, >= 1
+  // Optional policies (rmw's deadline, lifespan, liveliness); infinite/automatic = DDS default.
+  // Writers offer them, readers request them. The graph reports them for remote endpoints
+  // (the recorder stores them in the bag, the replayer offers them again).
+  std::chrono::nanoseconds deadline = kInfiniteDuration;  //!< max period between samples
+  std::chrono::nanoseconds lifespan = kInfiniteDuration;  //!< writer: samples expire after
+  Liveliness liveliness = Liveliness::kAutomatic;
+  std::chrono::nanoseconds liveliness_lease_duration = kInfiniteDuration;
 
   /// Best effort, volatile, keep last 5 (rmw_qos_profile_sensor_data): joint states, base state.
   static Qos SensorData();
@@ -43,13 +55,14 @@ struct Qos {
     return *this;
   }
 
-  /// Throws std::invalid_argument when depth < 1 with keep-last.
+  /// Throws std::invalid_argument when depth < 1 with keep-last or a duration is <= 0.
   void validate() const;
-  /// "reliable, transient_local, keep_last(1)"
+  /// "reliable, transient_local, keep_last(1)" (+ ", deadline 0.1 s", ... when finite)
   std::string toString() const;
   bool operator==(const Qos& o) const {
     return reliability == o.reliability && durability == o.durability && history == o.history &&
-           depth == o.depth;
+           depth == o.depth && deadline == o.deadline && lifespan == o.lifespan &&
+           liveliness == o.liveliness && liveliness_lease_duration == o.liveliness_lease_duration;
   }
 };
 

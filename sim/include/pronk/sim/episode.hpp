@@ -10,8 +10,10 @@
 // FR, FL, RR, RL x (hip, thigh, calf). The sagittal state of the 3D robot is
 //   [x, z, pitch, xd, zd, pitch_rate]
 // of the TRUNK ORIGIN (the point midway between the four hip joints, at hip
-// height), pitch = rotation about world +y extracted from the trunk rotation
-// (asin(-R_zx)), pitch_rate = world y component of the trunk angular velocity.
+// height) -- or of the whole-body centre of mass with SimConfig::outputs.point =
+// kCenterOfMass (then also for EpisodeRequest::initial) --, pitch = rotation about world +y
+// extracted from the trunk rotation (asin(-R_zx)), pitch_rate = world y component of the trunk
+// angular velocity.
 //
 // Actuation per joint (continuous in time inside the ODE rhs by default):
 //   tau_motor = clamp(kp (q_ref - q) + kd (qd_ref - qd) + tau_ff(t), +-limit)
@@ -114,6 +116,17 @@ struct FallConfig {
   double max_abs_roll_rad = 1.2;
 };
 
+/// Which point the sagittal state [x, z, xd, zd] describes (pitch and pitch rate are
+/// always the trunk's). Applies to EpisodeResult outputs / final_state / trajectory
+/// samples / distance, JointStateOut::sagittal, and to EpisodeRequest::initial and
+/// reset(): with kCenterOfMass the trunk is placed so that the WHOLE-BODY centre of
+/// mass (joints at the rest posture, joint rates 0) has the requested x, z, xd, zd.
+/// Fall checks always use the trunk origin. YAML: `outputs: {point: trunk_origin|com}`.
+struct OutputConfig {
+  enum class Point { kTrunkOrigin, kCenterOfMass };
+  Point point = Point::kTrunkOrigin;
+};
+
 struct SimConfig {
   std::string model_file;  ///< URDF; empty = sim/models/ego.urdf (installed path)
   double gravity_mps2 = 9.81;
@@ -123,6 +136,7 @@ struct SimConfig {
   IntegratorConfig integrator;
   ControlConfig control;
   FallConfig fall;
+  OutputConfig outputs;  ///< sagittal point: trunk origin (default) or whole-body CoM
   /// Default episode gains (used by CLI/node when the request gives none).
   JointArray kp_default{};  ///< thesis simulation: 0 (springs only); E-Go HW: 60
   JointArray kd_default{};
