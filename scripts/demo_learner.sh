@@ -6,13 +6,18 @@ set -uo pipefail
 OUT=$1; ITER=$2; ROOT=$3
 rc=0
 for c in elastic stiff; do
-  # Elastic: the Gaussians replace the plan torques (converges monotonically here). Stiff: no
-  # springs carry the robot, so the learned torques go on top of the plan torques.
-  cfg=$ROOT/learner/config/episodic_replace.yaml
-  [ "$c" = stiff ] && cfg=$ROOT/learner/config/episodic.yaml
+  # The default configs of pronk-learn for each plan (docs/learner.md "Results"): elastic
+  # learner/config/episodic.yaml (CoM outputs, Gaussians replace the plan torques, H re-identified
+  # every 5 iterations), stiff episodic_stiff.yaml (spring-less plant, on top of the plan torques).
+  # Each case has its own pair of workers running the matching plant (scripts/demo.sh).
+  cfg=$ROOT/learner/config/episodic.yaml
+  workers=/pronk/sim/episode_0,/pronk/sim/episode_1
+  if [ "$c" = stiff ]; then
+    cfg=$ROOT/learner/config/episodic_stiff.yaml
+    workers=/pronk/sim/stiff/episode_0,/pronk/sim/stiff/episode_1
+  fi
   echo "episodic fILC over DDS, $c case, $ITER iterations ($(basename "$cfg"))"
   pronk-learner --plan "$OUT/plans/${c}_plan.json" --iterations "$ITER" \
-    --workers /pronk/sim/episode_0,/pronk/sim/episode_1 \
-    --config "$cfg" --out "$OUT/learn_dds_$c" || rc=1
+    --workers "$workers" --config "$cfg" --out "$OUT/learn_dds_$c" || rc=1
 done
 exit $rc

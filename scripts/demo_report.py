@@ -218,8 +218,9 @@ else:
     lines += ["", "Sweep theta_virt (Fig. 4): not run."]
 
 # learner over DDS
-lines += ["", "## Learner over DDS (pronk-learner + 2 pronk-sim-node episode workers, inside "
-          "`pronk launch`; elastic: Gaussians replace the plan torques, stiff: on top of them)", "",
+lines += ["", "## Learner over DDS (pronk-learner + 2 pronk-sim-node episode workers per case, inside "
+          "`pronk launch`; elastic: Gaussians replace the plan torques, stiff: on top of them; "
+          "CoM outputs, H re-identified every 5 / 3 iterations)", "",
           "| case | iteration-0 MAE | last MAE | best MAE | last CoT | iterations | status | wall [s] |",
           "|---|---|---|---|---|---|---|---|"]
 for c, s in dds.items():
@@ -234,8 +235,9 @@ for c, s in dds.items():
                  f"{s.get('status')} | {fmt(s.get('total_wall_s'))} |")
 
 # in-process learner details
-lines += ["", "## Learner in-process (`pronk learn`, thesis variant: learned torques on top of the "
-          "plan torques)", ""]
+lines += ["", "## Learner in-process (`pronk learn` with the default config for each plan: "
+          "learner/config/episodic.yaml for elastic, episodic_stiff.yaml for stiff; "
+          "docs/learner.md)", ""]
 for c, s in learn.items():
     if not s:
         lines.append(f"- {c}: not run.")
