@@ -163,16 +163,7 @@ void writeReference(const std::string& path, const FilcProblem& p) {
 
 void writeWeights(const std::string& path, const FilcProblem& p, const Eigen::VectorXd& alpha,
                   const std::string& mode, const std::string& note) {
-  WeightsFile w;
-  w.alpha = alpha;
-  w.variance_s2 = p.config().variance_s2;
-  w.instance_nodes = p.nodes();
-  w.t_touchdown_s = p.plan().touchdownTime();
-  w.t_takeoff_s = p.plan().takeoffTime();
-  w.add_nominal = p.config().add_nominal;
-  w.mode = mode;
-  w.note = note;
-  saveWeights(w, path);
+  saveWeights(weightsFileFor(p, alpha, mode, note), path);
 }
 
 /// Learned input for plots: the profile sampled at 2 ms.

@@ -414,16 +414,7 @@ std::vector<double> flatten(const std::vector<SagittalState>& v) {
 
 void writeWeights(const std::string& path, const FilcProblem& p, const Eigen::VectorXd& alpha,
                   const std::string& note) {
-  WeightsFile w;
-  w.alpha = alpha;
-  w.variance_s2 = p.config().variance_s2;
-  w.instance_nodes = p.nodes();
-  w.t_touchdown_s = p.plan().touchdownTime();
-  w.t_takeoff_s = p.plan().takeoffTime();
-  w.add_nominal = p.config().add_nominal;
-  w.mode = "episodic";
-  w.note = note;
-  saveWeights(w, path);
+  saveWeights(weightsFileFor(p, alpha, "episodic", note), path);
 }
 
 class Learner {
@@ -736,17 +727,7 @@ class Learner {
  private:
   static void atomicWeights(const std::string& path, const FilcProblem& p,
                             const Eigen::VectorXd& alpha, const std::string& note) {
-    WeightsFile w;
-    w.alpha = alpha;
-    w.variance_s2 = p.config().variance_s2;
-    w.instance_nodes = p.nodes();
-    w.t_touchdown_s = p.plan().touchdownTime();
-    w.t_takeoff_s = p.plan().takeoffTime();
-    w.add_nominal = p.config().add_nominal;
-    w.mode = "continuous";
-    w.note = note;
-    saveWeights(w, path + ".tmp");
-    std::filesystem::rename(path + ".tmp", path);  // never a half-written weights file
+    saveWeights(weightsFileFor(p, alpha, "continuous", note), path);  // atomic
   }
 
   /// Continuous learning through the streaming topics (DdsContinuousPlant + runContinuous).

@@ -567,6 +567,20 @@ void FilcUpdater::failPlant() {
 
 // ---------------------------------------------------------------- weights file
 
+WeightsFile weightsFileFor(const FilcProblem& problem, const Eigen::VectorXd& alpha,
+                           const std::string& mode, const std::string& note) {
+  WeightsFile w;
+  w.alpha = alpha;
+  w.variance_s2 = problem.config().variance_s2;
+  w.instance_nodes = problem.nodes();
+  w.t_touchdown_s = problem.plan().touchdownTime();
+  w.t_takeoff_s = problem.plan().takeoffTime();
+  w.add_nominal = problem.config().add_nominal;
+  w.mode = mode;
+  w.note = note;
+  return w;
+}
+
 void saveWeights(const WeightsFile& w, const std::string& path) {
   json j;
   j["format"] = "pronk.ilc_weights/1";

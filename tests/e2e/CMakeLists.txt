@@ -2,7 +2,7 @@
 # pronk-learner as separate processes over DDS in one network namespace (docs/learner.md).
 if(TARGET pronk::runtime AND TARGET pronk-learner AND TARGET pronk-sim-node)
   add_executable(e2e_episodic e2e_episodic.cpp)
-  target_link_libraries(e2e_episodic PRIVATE pronk::runtime pronk::msgs nlohmann_json::nlohmann_json pronk::warnings)
+  target_link_libraries(e2e_episodic PRIVATE pronk::test_support pronk::runtime pronk::msgs nlohmann_json::nlohmann_json pronk::warnings)
   add_dependencies(e2e_episodic pronk-learner pronk-sim-node)
   if(TARGET pronk-learn)
     add_dependencies(e2e_episodic pronk-learn)
@@ -26,7 +26,7 @@ endif()
 if(TARGET pronk::runtime AND TARGET pronk-learner AND TARGET pronk-sim-node AND TARGET pronk-hw-bridge
    AND TARGET pronk-learn AND TARGET pronk_launch)
   add_executable(e2e_swap e2e_swap.cpp)
-  target_link_libraries(e2e_swap PRIVATE pronk::runtime pronk::msgs nlohmann_json::nlohmann_json pronk::warnings)
+  target_link_libraries(e2e_swap PRIVATE pronk::test_support pronk::runtime pronk::msgs nlohmann_json::nlohmann_json pronk::warnings)
   add_dependencies(e2e_swap pronk-learner pronk-sim-node pronk-hw-bridge pronk-learn pronk_launch)
   add_test(NAME e2e_continuous_swap
            COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:e2e_swap>
@@ -38,7 +38,7 @@ endif()
 # FeedforwardProfile time origins (TIME_ORIGIN_STAMP in the past / future) on both streaming plants.
 if(TARGET pronk::runtime AND TARGET pronk-sim-node AND TARGET pronk-hw-bridge)
   add_executable(e2e_time_origin e2e_time_origin.cpp)
-  target_link_libraries(e2e_time_origin PRIVATE pronk::runtime pronk::msgs pronk::warnings)
+  target_link_libraries(e2e_time_origin PRIVATE pronk::test_support pronk::runtime pronk::msgs pronk::warnings)
   add_dependencies(e2e_time_origin pronk-sim-node pronk-hw-bridge)
   add_test(NAME e2e_feedforward_time_origin
            COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:e2e_time_origin>

@@ -31,6 +31,7 @@
 
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
+#include "pronk/testing/child_process.hpp"
 
 namespace {
 
@@ -38,45 +39,16 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
 
-int failures = 0;
-void check(bool ok, const std::string& what) {
-  std::printf("[%s] %s\n", ok ? "PASS" : "FAIL", what.c_str());
-  std::fflush(stdout);
-  if (!ok) ++failures;
-}
+pronk::testing::CheckLog check;
 
 pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      dup2(fileno(f), 1);
-      dup2(fileno(f), 2);
-    }
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    std::perror("execv");
-    _exit(127);
-  }
+  const pid_t pid = pronk::testing::spawnProcess(argv, {log, "", false});
   std::printf("started %s (pid %d, log %s)\n", argv[0].c_str(), pid, log.c_str());
+  std::fflush(stdout);
   return pid;
 }
 
-/// Waits for pid up to timeout; returns the exit code, or -1 (timeout, killed), or 128 + signal.
-int waitExit(pid_t pid, std::chrono::duration<double> timeout) {
-  const auto deadline = Clock::now() + timeout;
-  while (Clock::now() < deadline) {
-    int st = 0;
-    const pid_t r = waitpid(pid, &st, WNOHANG);
-    if (r == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    std::this_thread::sleep_for(20ms);
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
-  return -1;
-}
+using pronk::testing::waitExit;
 
 }  // namespace
 
@@ -277,6 +249,6 @@ int main(int argc, char** argv) {
     check(lines == iterations + 1, "learning.csv has a header and one row per iteration");
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::printf("e2e wall time %.1f s; %s\n", wall, failures == 0 ? "ALL PASSED" : "FAILED");
-  return failures == 0 ? 0 : 1;
+  std::printf("e2e wall time %.1f s; %s\n", wall, check.failures() == 0 ? "ALL PASSED" : "FAILED");
+  return check.failures() == 0 ? 0 : 1;
 }

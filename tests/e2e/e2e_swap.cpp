@@ -39,6 +39,7 @@
 
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
+#include "pronk/testing/child_process.hpp"
 
 namespace {
 
@@ -47,49 +48,17 @@ using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
 
-int failures = 0;
-void check(bool ok, const std::string& what) {
-  std::printf("[%s] %s\n", ok ? "PASS" : "FAIL", what.c_str());
-  std::fflush(stdout);
-  if (!ok) ++failures;
-}
+pronk::testing::CheckLog check;
 
+// Own process group: a test timeout never signals the driver.
 pid_t spawn(const std::vector<std::string>& argv, const std::string& log, const std::string& cwd) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(126);
-    setpgid(0, 0);  // own group: a test timeout never signals the driver
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      dup2(fileno(f), 1);
-      dup2(fileno(f), 2);
-    }
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    std::perror("execv");
-    _exit(127);
-  }
+  const pid_t pid = pronk::testing::spawnProcess(argv, {log, cwd, true});
   std::printf("started %s (pid %d, log %s)\n", argv[0].c_str(), pid, log.c_str());
   std::fflush(stdout);
   return pid;
 }
 
-/// Exit code, 128 + signal, or -1 if still running at the deadline (then killed).
-int waitExit(pid_t pid, std::chrono::duration<double> timeout) {
-  const auto deadline = Clock::now() + timeout;
-  while (Clock::now() < deadline) {
-    int st = 0;
-    const pid_t r = waitpid(pid, &st, WNOHANG);
-    if (r == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    std::this_thread::sleep_for(20ms);
-  }
-  kill(-pid, SIGKILL);
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
-  return -1;
-}
+using pronk::testing::waitExit;
 
 /// True while pid runs; once it has ended, *code gets its exit code (128 + signal).
 bool running(pid_t pid, int* code) {
@@ -535,7 +504,7 @@ int main(int argc, char** argv) {
       std::printf("first-stride MAE: in process %.4f, sim-node %.4f, hw-bridge %.4f\n",
                   inproc.mae[0], m0, m1);
   }
-  std::printf("e2e_swap: %d failure(s), %.1f s wall\n", failures,
+  std::printf("e2e_swap: %d failure(s), %.1f s wall\n", check.failures(),
               std::chrono::duration<double>(Clock::now() - t_all).count());
-  return failures == 0 ? 0 : 1;
+  return check.failures() == 0 ? 0 : 1;
 }

@@ -28,49 +28,22 @@
 
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
+#include "pronk/testing/child_process.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-int failures = 0;
-void check(bool ok, const std::string& what) {
-  std::printf("[%s] %s\n", ok ? "PASS" : "FAIL", what.c_str());
-  std::fflush(stdout);
-  if (!ok) ++failures;
-}
+pronk::testing::CheckLog check;
 
 pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      dup2(fileno(f), 1);
-      dup2(fileno(f), 2);
-    }
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  return pid;
+  return pronk::testing::spawnProcess(argv, {log, "", true});
 }
 
 int stopAndWait(pid_t pid) {
   kill(pid, SIGTERM);
-  const auto deadline = Clock::now() + 15s;
-  while (Clock::now() < deadline) {
-    int st = 0;
-    if (waitpid(pid, &st, WNOHANG) == pid)
-      return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    std::this_thread::sleep_for(20ms);
-  }
-  kill(-pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
-  return -1;
+  return pronk::testing::waitExit(pid, 15s);
 }
 
 struct Sample {
@@ -219,6 +192,6 @@ int main(int argc, char** argv) {
     const int rc = stopAndWait(pid);
     check(rc == 0, pc.name + ": exits 0 on SIGTERM (" + std::to_string(rc) + ")");
   }
-  std::printf("e2e_time_origin: %d failure(s)\n", failures);
-  return failures == 0 ? 0 : 1;
+  std::printf("e2e_time_origin: %d failure(s)\n", check.failures());
+  return check.failures() == 0 ? 0 : 1;
 }

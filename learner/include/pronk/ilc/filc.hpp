@@ -271,6 +271,10 @@ struct WeightsFile {
   std::string mode;  ///< "episodic" or "continuous"
   std::string note;
 };
+/// The weights file of `alpha` for `problem`'s basis (variance, instances, stance window).
+WeightsFile weightsFileFor(const FilcProblem& problem, const Eigen::VectorXd& alpha,
+                           const std::string& mode, const std::string& note);
+/// Written atomically (temporary file + rename): never a half-written weights file.
 void saveWeights(const WeightsFile& w, const std::string& path);
 WeightsFile loadWeights(const std::string& path);
 
