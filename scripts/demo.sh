@@ -128,12 +128,13 @@ run_logged "$OUT/logs/continuous_flat.log" '^(stride|continuous)' \
   --terrain flat --out "$OUT/continuous_flat" \
   || echo "  pronk learn --continuous exited non-zero (see $OUT/logs/continuous_flat.log)"
 
-step "continuous fILC on rough terrain (seed 3, 2 cm), starting from the flat weights"
+step "continuous fILC on rough terrain (seed 3, 2 cm, learner/config/continuous_rough.yaml), starting from the flat weights"
 weights_in=()
 [ -f "$OUT/continuous_flat/weights.json" ] && weights_in=(--weights-in "$OUT/continuous_flat/weights.json")
 run_logged "$OUT/logs/continuous_rough.log" '^(stride|continuous)' \
   pronk learn --continuous --plan "$OUT/plans/elastic_plan.json" --iterations "$CITER" \
-  --terrain rough --seed 3 --amplitude 0.02 "${weights_in[@]}" --out "$OUT/continuous_rough" \
+  --terrain rough --seed 3 --amplitude 0.02 "${weights_in[@]}" \
+  --config "$ROOT/learner/config/continuous_rough.yaml" --out "$OUT/continuous_rough" \
   || echo "  pronk learn --continuous exited non-zero (see $OUT/logs/continuous_rough.log)"
 
 # Continuous fILC as separate DDS processes (pronk-sim-node realtime streams the robot, pronk-learner
