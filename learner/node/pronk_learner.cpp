@@ -412,6 +412,15 @@ std::vector<double> flatten(const std::vector<SagittalState>& v) {
   return out;
 }
 
+/// LearningStatus state of a finished run: CONVERGED (completed), FAILED (plant failure),
+/// STOPPED (diverged / NaN stop, or interrupted by a signal).
+std::uint8_t finalState(LearnStatus status, bool interrupted) {
+  if (interrupted) return StatusC::STATE_STOPPED;
+  if (status == LearnStatus::kCompleted) return StatusC::STATE_CONVERGED;
+  if (status == LearnStatus::kPlantFailed) return StatusC::STATE_FAILED;
+  return StatusC::STATE_STOPPED;
+}
+
 void writeWeights(const std::string& path, const FilcProblem& p, const Eigen::VectorXd& alpha,
                   const std::string& note) {
   saveWeights(weightsFileFor(p, alpha, "episodic", note), path);
@@ -707,13 +716,7 @@ class Learner {
                   "%s after %zu iterations: last mae %.4e, best mae %.4e, %.2f s (%ld calls)",
                   interrupted ? "interrupted" : toString(out.status).c_str(), out.history.size(),
                   last.mae, out.best_mae, wall, plant.calls());
-    std::uint8_t st = StatusC::STATE_CONVERGED;
-    if (interrupted)
-      st = StatusC::STATE_STOPPED;
-    else if (out.status == LearnStatus::kPlantFailed)
-      st = StatusC::STATE_FAILED;
-    else if (out.status != LearnStatus::kCompleted)
-      st = StatusC::STATE_STOPPED;
+    const std::uint8_t st = finalState(out.status, interrupted);
     status(st, static_cast<std::uint32_t>(last.iteration), last.mae, out.best_mae, last.cot, wv,
            buf);
     std::printf("%s\n", buf);
@@ -962,13 +965,7 @@ class Learner {
                   "%.4e, %.1f s",
                   st_name.c_str(), out.history.size(), out.distance_m, falls,
                   last_ok ? last_ok->mae : std::nan(""), wall);
-    std::uint8_t st = StatusC::STATE_CONVERGED;
-    if (interrupted)
-      st = StatusC::STATE_STOPPED;
-    else if (out.status == LearnStatus::kPlantFailed)
-      st = StatusC::STATE_FAILED;
-    else if (out.status != LearnStatus::kCompleted)
-      st = StatusC::STATE_STOPPED;
+    const std::uint8_t st = finalState(out.status, interrupted);
     std::vector<double> wv(out.final_weights.data(),
                            out.final_weights.data() + out.final_weights.size());
     status(st, static_cast<std::uint32_t>(out.history.empty() ? 0 : out.history.back().iteration),

@@ -508,17 +508,19 @@ FilcUpdater::Step FilcUpdater::observe(const Eigen::VectorXd& Y) {
     best_alpha_ = alpha_;
     best_we_ = WE;
   }
+  // Diverged: stop with the best weights.
+  const auto stopDiverged = [&] {
+    status_ = LearnStatus::kDiverged;
+    alpha_ = best_alpha_;
+    st.status = status_;
+    return st;
+  };
   Eigen::VectorXd next;
   if (!step_control_) {
     last_accepted_ = true;
     grow_count_ = st.metric > last_metric_ ? grow_count_ + 1 : 0;
     last_metric_ = st.metric;
-    if (grow_count_ >= divergence_k_) {
-      status_ = LearnStatus::kDiverged;
-      alpha_ = best_alpha_;
-      st.status = status_;
-      return st;
-    }
+    if (grow_count_ >= divergence_k_) return stopDiverged();
     next = alpha_ + L_ * WE;
   } else {
     // Backtracking: continue only from the best weights; a worse trial shrinks the step.
@@ -531,12 +533,7 @@ FilcUpdater::Step FilcUpdater::observe(const Eigen::VectorXd& Y) {
       scale_ *= shrink_;
     }
     last_metric_ = st.metric;
-    if (grow_count_ >= divergence_k_) {
-      status_ = LearnStatus::kDiverged;
-      alpha_ = best_alpha_;
-      st.status = status_;
-      return st;
-    }
+    if (grow_count_ >= divergence_k_) return stopDiverged();
     next = best_alpha_ + scale_ * (L_ * best_we_);
   }
   if (!next.allFinite()) {
