@@ -256,9 +256,7 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
     }
   };
   {
-    const Eigen::MatrixXd L =
-        learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
-                     Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
+    const Eigen::MatrixXd L = learningGain(problem, model);
     printConvergence(convergenceReport(L, model.H, problem.wDiagonal()));
   }
   const EpisodicOutcome out = runEpisodic(problem, model, plant, opt, t_ident);
@@ -410,9 +408,7 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
     }
   };
   {
-    const Eigen::MatrixXd L =
-        learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
-                     Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
+    const Eigen::MatrixXd L = learningGain(problem, model);
     printConvergence(convergenceReport(L, model.H, problem.wDiagonal()));
   }
   const ContinuousOutcome out = runContinuous(problem, model, plant, opt);

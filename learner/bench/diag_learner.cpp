@@ -85,8 +85,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   const LiftedModel m = identifyLiftedModel(p, *plant);
-  const Eigen::MatrixXd L = learningGain(m.H, Eigen::VectorXd::Constant(p.numOutputs(), cfg.q),
-                                         Eigen::VectorXd::Constant(p.numColumns(), cfg.s));
+  const Eigen::MatrixXd L = learningGain(p, m);
   const Eigen::VectorXd E0 = p.reference() - m.d;
   const Eigen::VectorXd da = L * E0;
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(m.H);

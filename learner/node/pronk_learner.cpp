@@ -599,9 +599,7 @@ class Learner {
     model.source = "pronk-sim-node episode service (" + found_list + "), plan " + plan.case_name;
     saveLiftedModel(model, a_.out + "/H.json");
     const double t_ident = std::chrono::duration<double>(Clock::now() - t0).count();
-    const Eigen::MatrixXd L =
-        learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
-                     Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
+    const Eigen::MatrixXd L = learningGain(problem, model);
     const ConvergenceReport conv = convergenceReport(L, model.H, problem.wDiagonal());
     {
       char buf[256];
@@ -770,9 +768,7 @@ class Learner {
     std::filesystem::create_directories(a_.out);
     writePlanFile(plan, a_.out + "/reference_plan.json");
     saveLiftedModel(model, a_.out + "/H.json");
-    const Eigen::MatrixXd L =
-        learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), cfg.q),
-                     Eigen::VectorXd::Constant(problem.numColumns(), cfg.s));
+    const Eigen::MatrixXd L = learningGain(problem, model);
     const ConvergenceReport conv = convergenceReport(L, model.H, problem.wDiagonal());
 
     learner::DdsContinuousOptions po;

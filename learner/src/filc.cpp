@@ -384,6 +384,12 @@ Eigen::MatrixXd learningGain(const Eigen::MatrixXd& H, const Eigen::VectorXd& q_
   return ldlt.solve(HtQ);
 }
 
+Eigen::MatrixXd learningGain(const FilcProblem& problem, const LiftedModel& model) {
+  model.checkCompatible(problem);
+  return learningGain(model.H, Eigen::VectorXd::Constant(problem.numOutputs(), problem.config().q),
+                      Eigen::VectorXd::Constant(problem.numColumns(), problem.config().s));
+}
+
 ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::MatrixXd& H,
                                     const Eigen::VectorXd& w_diag) {
   const Eigen::Index n = L.rows();

@@ -13,13 +13,6 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-Eigen::MatrixXd gainFor(const FilcProblem& p, const LiftedModel& model) {
-  model.checkCompatible(p);
-  const Eigen::VectorXd q = Eigen::VectorXd::Constant(p.numOutputs(), p.config().q);
-  const Eigen::VectorXd s = Eigen::VectorXd::Constant(p.numColumns(), p.config().s);
-  return learningGain(model.H, q, s);
-}
-
 EpisodeSpec episodeFor(const FilcProblem& p, const FeedforwardProfile& profile, bool record) {
   EpisodeSpec spec;
   spec.x0 = p.initialState();
@@ -44,7 +37,7 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
   if (options.iterations < 1) throw std::invalid_argument("iterations: must be >= 1");
   const auto t0 = Clock::now();
   EpisodicOutcome out;
-  const Eigen::MatrixXd L = gainFor(problem, model);
+  const Eigen::MatrixXd L = learningGain(problem, model);
   out.convergence = convergenceReport(L, model.H, problem.wDiagonal());
   const FilcConfig& cfg = problem.config();
   FilcUpdater upd(L, problem.reference(), problem.wDiagonal(), cfg.weight_bound,
@@ -68,7 +61,7 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
     if (periodic || on_reject) {
       // With step control the model is refreshed where learning continues: the best weights.
       current = identifyLiftedModel(problem, plant, stepctl ? upd.bestWeights() : upd.weights());
-      upd.setGain(gainFor(problem, current));
+      upd.setGain(learningGain(problem, current));
       if (stepctl) upd.replanFromBest(1.0);
       ++out.reidentifications;
       prev_alpha.resize(0);
@@ -99,7 +92,7 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
     if (broyden && !last && prev_alpha.size() == alpha.size()) {
       // Secant information of this trial relative to the previous one (no extra episode).
       current.H = broydenUpdate(current.H, alpha - prev_alpha, Y - prev_Y);
-      upd.setGain(gainFor(problem, current));
+      upd.setGain(learningGain(problem, current));
     }
     prev_alpha = alpha;
     prev_Y = Y;
@@ -135,7 +128,7 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
   if (options.iterations < 1) throw std::invalid_argument("iterations: must be >= 1");
   const auto t0 = Clock::now();
   ContinuousOutcome out;
-  const Eigen::MatrixXd L = gainFor(problem, model);
+  const Eigen::MatrixXd L = learningGain(problem, model);
   out.convergence = convergenceReport(L, model.H, problem.wDiagonal());
   // Reference x is taken relative to the plan's start, outputs relative to the stride start.
   Eigen::VectorXd ybar = problem.reference();

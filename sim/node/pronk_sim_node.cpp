@@ -48,24 +48,6 @@ double number(const std::string& key, const char* v) {
   return d;
 }
 
-/// Message -> library profile; throws std::invalid_argument naming the field.
-FeedforwardProfile toProfile(const pronk_msgs::msg::FeedforwardProfile& m) {
-  FeedforwardProfile p;
-  p.t_touchdown_s = m.t_touchdown_s();
-  p.t_takeoff_s = m.t_takeoff_s();
-  p.variance_s2 = m.variance_s2();
-  p.means_s = m.means_s();
-  p.weights = m.weights();
-  p.nominal_dt_s = m.nominal_dt_s();
-  if (m.nominal_torque().size() % kNumSagittalInputs != 0)
-    throw std::invalid_argument("feedforward.nominal_torque: length must be a multiple of 4");
-  for (std::size_t k = 0; k + 3 < m.nominal_torque().size(); k += 4)
-    p.nominal_Nm.push_back({m.nominal_torque()[k], m.nominal_torque()[k + 1],
-                            m.nominal_torque()[k + 2], m.nominal_torque()[k + 3]});
-  p.validate();
-  return p;
-}
-
 /// The profile as seen from `shift_s` seconds after its time origin (t' = t - shift_s), so a
 /// profile whose origin lies in the past can be started now. Gaussian means and the stance window
 /// move exactly; the ZOH nominal samples are dropped when the shift is a multiple of the grid,
@@ -121,7 +103,7 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
     Simulator* plant = &sim;
     try {
       for (int k = 0; k < kNumSagittalStates; ++k) er.initial[k] = req.initial_state()[k];
-      er.feedforward = toProfile(req.feedforward());
+      er.feedforward = rt::fromMsg(req.feedforward());
       for (int i = 0; i < kNumJoints; ++i) {
         er.kp[i] = req.kp()[i];
         er.kd[i] = req.kd()[i];
@@ -287,7 +269,7 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
       "/pronk/feedforward", rt::Qos::Latched(), [&](const pronk_msgs::msg::FeedforwardProfile& m) {
         try {
           PendingProfile p;
-          p.profile = toProfile(m);
+          p.profile = rt::fromMsg(m);
           p.origin = m.time_origin();
           p.id = m.profile_id();
           if (p.origin != FfC::TIME_ORIGIN_STAMP && p.origin != FfC::TIME_ORIGIN_EPISODE_START &&

@@ -168,6 +168,10 @@ Eigen::MatrixXd broydenUpdate(const Eigen::MatrixXd& H, const Eigen::VectorXd& d
 Eigen::MatrixXd learningGain(const Eigen::MatrixXd& H, const Eigen::VectorXd& q_diag,
                              const Eigen::VectorXd& s_diag);
 
+/// The gain of `problem`'s config (Q = q I, S = s I) for `model`, which must fit the problem
+/// (LiftedModel::checkCompatible).
+Eigen::MatrixXd learningGain(const FilcProblem& problem, const LiftedModel& model);
+
 /// Convergence certificate of the weight iteration for the model H.
 struct ConvergenceReport {
   double spectral_radius = 0.0;     ///< rho(I - L W H); < 1 <=> asymptotic convergence (Eq. 21)
