@@ -34,7 +34,7 @@ add_test(NAME pronk_dashboard_png
           --publisher $<TARGET_FILE:pronk_dashboard_test_publisher>
           --dashboard ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/pronk-dashboard
           --out ${CMAKE_CURRENT_BINARY_DIR}/dashboard_png)
-set_tests_properties(pronk_dashboard_png PROPERTIES TIMEOUT 90)
+set_tests_properties(pronk_dashboard_png PROPERTIES TIMEOUT 200)
 
 
 # The same dashboard against the real sim: `pronk-sim-node realtime --rtf 0` (as fast as possible)

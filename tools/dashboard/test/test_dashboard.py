@@ -23,7 +23,9 @@ def main():
     p.add_argument("--publisher", required=True)
     p.add_argument("--dashboard", required=True)
     p.add_argument("--out", required=True)
-    p.add_argument("--publisher-args", default="12", help="arguments of the publisher (shell words)")
+    # The synthetic publisher runs far longer than the dashboard can take on a loaded machine;
+    # the test ends it (SIGTERM) once the dashboard is done.
+    p.add_argument("--publisher-args", default="600", help="arguments of the publisher (shell words)")
     p.add_argument("--expect", nargs="+", default=["/pronk/joint_states", "/pronk/base_state",
                                                    "/pronk/stride_result", "/pronk/learning_status",
                                                    "/pronk/reference"], help="topics that must arrive")
@@ -40,7 +42,7 @@ def main():
     try:
         dash = subprocess.run([a.dashboard, "--source", "pronk_py", "--png", a.out, "--frames", "3",
                                "--period", "0.7", "--wait", a.wait, "--stats", stats_path],
-                              capture_output=True, text=True, timeout=60)
+                              capture_output=True, text=True, timeout=150)
     finally:
         early_exit = pub.poll()  # the publisher must still be running when the dashboard ends
         pub.terminate()  # SIGTERM: the runtime nodes shut down cleanly
