@@ -12,7 +12,11 @@ build: deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
-test: build
+# Tests configure with PRONK_REQUIRE_ALL_TESTS=ON: a missing test dependency fails the configure
+# step instead of leaving a green suite with tests silently absent (docs/testing.md).
+test: deps
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPRONK_REQUIRE_ALL_TESTS=ON
+	cmake --build $(BUILD_DIR) -j $(JOBS)
 	bash scripts/run_tests.sh $(BUILD_DIR)
 
 demo: build

@@ -32,6 +32,7 @@ target_link_libraries(bench_hw_bridge PRIVATE pronk::hw_bridge pronk::warnings)
 pronk_add_gtest(test_hw_codec SOURCES test/test_codec.cpp LIBS pronk::can TIMEOUT 120)
 pronk_add_gtest(test_hw_bridge
   SOURCES test/test_virtual_bus.cpp test/test_emulator.cpp test/test_bridge.cpp test/test_calibration.cpp
+          test/test_bridge_faults.cpp
   LIBS pronk::hw_bridge TIMEOUT 300)
 target_compile_definitions(test_hw_bridge PRIVATE PRONK_HW_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
@@ -47,6 +48,8 @@ if(TARGET pronk::sim)
   add_library(pronk_hw_bridge_sim src/sim_plant.cpp)
   target_link_libraries(pronk_hw_bridge_sim PUBLIC pronk::hw_bridge pronk::sim PRIVATE pronk::warnings)
   pronk_add_gtest(test_hw_bridge_sim SOURCES test/test_hw_bridge_sim.cpp LIBS pronk_hw_bridge_sim TIMEOUT 300)
+else()
+  pronk_test_dependency_missing("hw_bridge: pronk::sim missing (test_hw_bridge_sim)")
 endif()
 
 # Phase 2: the DDS node (needs the runtime and messages).
@@ -67,4 +70,6 @@ if(TARGET pronk::runtime)
   endif()
   add_test(NAME hw_bridge_dds COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_hw_bridge_dds>)
   set_tests_properties(hw_bridge_dds PROPERTIES TIMEOUT 120)
+else()
+  pronk_test_dependency_missing("hw_bridge: pronk::runtime missing (hw_bridge_dds)")
 endif()

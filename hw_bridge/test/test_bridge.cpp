@@ -454,7 +454,8 @@ TEST(Bridge, PersistentEnobufsOnAnOverloadedBusFaults) {
   r.run(r.hold(), 300);
   EXPECT_GT(r.bridge->diagnostics().buses[0].tx_no_buffer, 0u);
   EXPECT_EQ(r.bridge->mode(), BridgeMode::kFault);
-  EXPECT_TRUE(r.bridge->diagnostics().faults & (kFaultTxQueue | kFaultReplyTimeout));
+  // The ENOBUFS streak itself must latch the queue fault (a reply timeout alone does not count).
+  EXPECT_TRUE(r.bridge->diagnostics().faults & kFaultTxQueue) << r.bridge->diagnostics().faults;
   // The same layout at 4 buses is fine.
   Rig ok(c.rate_Hz == 1000 ? quickConfig() : c);
   ok.enable();

@@ -253,3 +253,117 @@ TEST(CanCodec, ErrorCodeNames) {
   EXPECT_STREQ(errorCodeName(6), "phase_current_unbalance");
   EXPECT_STREQ(errorCodeName(99), "unknown");
 }
+
+// ---- Golden bytes written by hand from the MIT protocol definition (docs/hw_bridge.md):
+// command  [p15:8][p7:0][v11:4][v3:0|kp11:8][kp7:0][kd11:4][kd3:0|t11:8][t7:0]
+// reply    [id][p15:8][p7:0][v11:4][v3:0|i11:8][i7:0]([6] temp / voltage, [7] error)
+// code = (x - min) (2^bits - 1) / (max - min); the host rounds to nearest, the firmware (and so
+// packReply, which emulates it) truncates. The expected bytes below are NOT computed with the
+// codec.
+
+TEST(CanCodecGolden, CommandBytesFromTheProtocolDefinition) {
+  // AK80-9: p +-12.5, v +-50, kp 0..500, kd 0..5, t +-18.
+  //   p 1.0   -> 13.5 * 65535 / 25 = 35388.9 -> 35389 = 0x8A3D
+  //   v -10   -> 40 * 4095 / 100   = 1638    -> 0x666
+  //   kp 60   -> 60 * 4095 / 500   = 491.4   -> 491 = 0x1EB
+  //   kd 1    -> 1 * 4095 / 5      = 819     -> 0x333
+  //   t 0     -> 18 * 4095 / 36    = 2047.5  -> 2048 = 0x800 (nearest; firmware would truncate to
+  //   2047)
+  uint8_t d[8];
+  ASSERT_EQ(packCommand({1.0, -10.0, 60.0, 1.0, 0.0}, ak809(), d), PackStatus::kOk);
+  const uint8_t expect1[8] = {0x8A, 0x3D, 0x66, 0x61, 0xEB, 0x33, 0x38, 0x00};
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(d[i], expect1[i]) << "byte " << i;
+
+  //   p -0.5  -> 12 * 65535 / 25   = 31456.8 -> 31457 = 0x7AE1
+  //   v 25    -> 75 * 4095 / 100   = 3071.25 -> 3071 = 0xBFF
+  //   kp 500  -> 0xFFF; kd 0 -> 0x000
+  //   t -9    -> 9 * 4095 / 36     = 1023.75 -> 1024 = 0x400 (truncation would give 0x3FF)
+  ASSERT_EQ(packCommand({-0.5, 25.0, 500.0, 0.0, -9.0}, ak809(), d), PackStatus::kOk);
+  const uint8_t expect2[8] = {0x7A, 0xE1, 0xBF, 0xFF, 0xFF, 0x00, 0x04, 0x00};
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(d[i], expect2[i]) << "byte " << i;
+
+  // A model with a different torque range: AK10-9 t +-65; t 13 -> 78 * 4095 / 130 = 2457 = 0x999.
+  ASSERT_EQ(packCommand({0.0, 0.0, 0.0, 0.0, 13.0}, *findBuiltinModel("AK10-9"), d),
+            PackStatus::kOk);
+  EXPECT_EQ(d[6] & 0x0F, 0x9);
+  EXPECT_EQ(d[7], 0x99);
+}
+
+TEST(CanCodecGolden, CommandDecodeAsFirmware) {
+  // uint_to_float: x = code * span / (2^bits - 1) + min.
+  const uint8_t d[8] = {0x8A, 0x3D, 0x66, 0x61, 0xEB, 0x33, 0x37, 0xFF};
+  const MitCommand c = unpackCommand(d, ak809());
+  EXPECT_NEAR(c.p_rad, 35389.0 * 25.0 / 65535.0 - 12.5, 1e-12);
+  EXPECT_NEAR(c.v_rad_s, 1638.0 * 100.0 / 4095.0 - 50.0, 1e-12);
+  EXPECT_NEAR(c.kp_Nm_per_rad, 491.0 * 500.0 / 4095.0, 1e-12);
+  EXPECT_NEAR(c.kd_Nms_per_rad, 1.0, 1e-12);
+  // t code 0x7FF = 2047: the firmware's zero (-0.0044 Nm, reference note).
+  EXPECT_NEAR(c.t_ff_Nm, 2047.0 * 36.0 / 4095.0 - 18.0, 1e-12);
+  EXPECT_NEAR(c.t_ff_Nm, -0.0044, 1e-4);
+}
+
+TEST(CanCodecGolden, ReplyBytesUseFirmwareTruncation) {
+  // T-Motor DLC 8 reply of motor 5, AK80-9:
+  //   p 0     -> 12.5 * 65535 / 25 = 32767.5 -> truncated 32767 = 0x7FFF
+  //   v 0     -> 50 * 4095 / 100   = 2047.5  -> truncated 2047  = 0x7FF
+  //   t 0     -> 18 * 4095 / 36    = 2047.5  -> truncated 2047  = 0x7FF (zero torque -> 2047)
+  //   temp 41 C -> 0x29, error 0
+  MitReply r;
+  r.motor_id = 5;
+  r.temperature_C = 41.0;
+  uint8_t d[8];
+  ASSERT_EQ(packReply(r, ak809(), 8, d), 8);
+  const uint8_t expect0[8] = {0x05, 0x7F, 0xFF, 0x7F, 0xF7, 0xFF, 0x29, 0x00};
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(d[i], expect0[i]) << "byte " << i;
+
+  //   p 1.0   -> 35388.9 -> truncated 35388 = 0x8A3C (nearest would be 0x8A3D)
+  //   v 25    -> 3071.25 -> 3071 = 0xBFF
+  //   t -9    -> 1023.75 -> truncated 1023 = 0x3FF (nearest would be 0x400)
+  r.p_rad = 1.0;
+  r.v_rad_s = 25.0;
+  r.t_Nm = -9.0;
+  r.temperature_C = -3.0;  // signed byte 0xFD
+  r.error_code = 1;
+  ASSERT_EQ(packReply(r, ak809(), 8, d), 8);
+  const uint8_t expect1[8] = {0x05, 0x8A, 0x3C, 0xBF, 0xF3, 0xFF, 0xFD, 0x01};
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(d[i], expect1[i]) << "byte " << i;
+
+  // bgkatz DLC 7: bus voltage over 0..40 V in 8 bits, 24 V -> 24 * 255 / 40 = 153 = 0x99.
+  const ActuatorModel& mc = *findBuiltinModel("MiniCheetah");  // v +-65
+  MitReply b;
+  b.motor_id = 2;
+  b.v_rad_s = -65.0;  // code 0
+  b.v_bus_V = 24.0;
+  ASSERT_EQ(packReply(b, mc, 7, d), 7);
+  const uint8_t expect2[7] = {0x02, 0x7F, 0xFF, 0x00, 0x07, 0xFF, 0x99};
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(d[i], expect2[i]) << "byte " << i;
+}
+
+TEST(CanCodecGolden, ReplyDecodeUsesTheReplyTorqueScale) {
+  // A model whose reply current field spans +-40 Nm while commands span +-18 Nm
+  // (bgkatz: reply over +-(I_MAX + SENSE_BUFFER) KT GR).
+  ActuatorModel m = ak809();
+  m.reply_t_max_Nm = 40.0;
+  // i code 0xBFF = 3071 -> 3071 * 80 / 4095 - 40 = 19.9951 Nm (with the command scale: 8.998).
+  const uint8_t d[8] = {0x07, 0x80, 0x00, 0x80, 0x0B, 0xFF, 0x19, 0x00};
+  MitReply r;
+  ASSERT_EQ(unpackReply(d, 8, m, &r), UnpackStatus::kOk);
+  EXPECT_EQ(r.motor_id, 7);
+  EXPECT_NEAR(r.p_rad, 32768.0 * 25.0 / 65535.0 - 12.5, 1e-12);
+  EXPECT_NEAR(r.v_rad_s, 2048.0 * 100.0 / 4095.0 - 50.0, 1e-12);
+  EXPECT_NEAR(r.t_Nm, 3071.0 * 80.0 / 4095.0 - 40.0, 1e-12);
+  EXPECT_DOUBLE_EQ(r.temperature_C, 25.0);
+  // And packing a reply uses the reply scale too: 20 Nm -> 60 * 4095 / 80 = 3071.25 -> 3071.
+  MitReply in;
+  in.motor_id = 7;
+  in.t_Nm = 20.0;
+  uint8_t out[8];
+  packReply(in, m, 8, out);
+  EXPECT_EQ(out[4] & 0x0F, 0x0B);
+  EXPECT_EQ(out[5], 0xFF);
+  // Commands keep the command scale: t 9 -> 27 * 4095 / 36 = 3071.25 -> 3071 = 0xBFF.
+  uint8_t c[8];
+  ASSERT_EQ(packCommand({0.0, 0.0, 0.0, 0.0, 9.0}, m, c), PackStatus::kOk);
+  EXPECT_EQ(c[6] & 0x0F, 0x0B);
+  EXPECT_EQ(c[7], 0xFF);
+}

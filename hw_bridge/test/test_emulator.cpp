@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "pronk/hw_bridge/emulator.hpp"
 
@@ -191,16 +193,49 @@ TEST(Emulator, LateRepliesArriveLate) {
   EXPECT_EQ(r.advance(1000000), 1);
 }
 
+// Which of 200 commands got a reply (one tick late), for a drop probability and an RNG seed.
+static std::vector<bool> replyPattern(double drop_probability, uint64_t seed) {
+  VirtualCanNetwork net;
+  VirtualCanEndpoint* host = net.createEndpoint();
+  ActuatorEmulator emu(net.createEndpoint(), {motor(1)}, 25000, seed);
+  emu.faults(0).drop_probability = drop_probability;
+  std::vector<bool> replied;
+  int64_t t = 0;
+  for (int i = 0; i < 200; ++i) {
+    CanFrame f;
+    f.id = 1;
+    f.dlc = 8;
+    can::packCommand({}, emu.params(0).model, f.data);
+    EXPECT_EQ(host->send(0, f), TxStatus::kOk);
+    t += 1000000;
+    net.setTime(t);
+    emu.step(t);
+    RxFrame rx[8];
+    const int n = host->receive(rx, 8, 0);
+    EXPECT_LE(n, 1);
+    replied.push_back(n == 1);  // a reply is on the wire until the next step
+  }
+  t += 1000000;
+  net.setTime(t);
+  RxFrame rx[8];
+  replied.push_back(host->receive(rx, 8, 0) == 1);
+  return replied;
+}
+
+static int replyCount(const std::vector<bool>& v) {
+  return int(std::count(v.begin(), v.end(), true));
+}
+
 TEST(Emulator, DeterministicForSeed) {
-  auto run = [] {
-    Rig r({motor(1)});
-    r.emu.faults(0).drop_probability = 0.3;
-    int n = 0;
-    for (int i = 0; i < 200; ++i) {
-      r.command(1, {});
-      n += r.advance(1000000);
-    }
-    return n;
-  };
-  EXPECT_EQ(run(), run());
+  const std::vector<bool> a = replyPattern(0.3, 7);
+  // Same seed: the same replies dropped, frame by frame.
+  EXPECT_EQ(a, replyPattern(0.3, 7));
+  // Another seed: another pattern.
+  EXPECT_NE(a, replyPattern(0.3, 8));
+  // The drop rate is applied: some but not all replies (200 x 0.7 = 140, sigma 6.5).
+  EXPECT_GT(replyCount(a), 110);
+  EXPECT_LT(replyCount(a), 170);
+  // No drops without a drop probability, all dropped at 1.
+  EXPECT_EQ(replyCount(replyPattern(0.0, 7)), 200);
+  EXPECT_EQ(replyCount(replyPattern(1.0, 7)), 0);
 }

@@ -20,6 +20,8 @@ if(TARGET pronk::ilc_sim)
   add_test(NAME pronk_learner_rejects_missing_plan
            COMMAND ${PRONK_NETNS_WRAPPER} sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner>
                    --plan /nonexistent/plan.json --out ${CMAKE_CURRENT_BINARY_DIR}/rejects_out)
+else()
+  pronk_test_dependency_missing("learner/node: pronk::ilc_sim missing (pronk-learner tests)")
 endif()
 
 # DdsContinuousPlant against a synthetic stream with known apexes (DDS: own network namespace).

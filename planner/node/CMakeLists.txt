@@ -1,7 +1,7 @@
 # pronk-planner: the planner as a DDS service (/pronk/plan, latched /pronk/reference).
 # Needs the node runtime (services/); skipped when that component is not configured.
 if(NOT TARGET pronk::runtime)
-  message(STATUS "planner/node: pronk::runtime not available, pronk-planner not built")
+  pronk_test_dependency_missing("planner/node: pronk::runtime missing (pronk-planner, planner_node_dds)")
   return()
 endif()
 

@@ -1,6 +1,7 @@
 # Foundation DDS tests: runtime unit tests, two-process integration, Cyclone DDS interop, CLI bad input.
 # Every test that opens a participant runs in its own network namespace (PRONK_NETNS_WRAPPER).
 if(NOT TARGET pronk::runtime)
+  pronk_test_dependency_missing("tests/dds: pronk::runtime missing (every DDS foundation test)")
   return()
 endif()
 
@@ -28,12 +29,14 @@ add_test(NAME dds_integration_localhost_only
           --gtest_filter=Service.EpisodeRoundTripMatchesRequestIds)
 set_tests_properties(dds_integration_localhost_only PROPERTIES TIMEOUT 60)
 
-# Bad input: invalid ROS_DOMAIN_ID -> exit code 2 with a message naming the variable.
+# Bad input: invalid ROS_DOMAIN_ID -> exit code 2 AND a message naming the variable. Both are
+# checked by the shell (a PASS_REGULAR_EXPRESSION would make ctest ignore the exit code).
 foreach(bad abc 233 -1)
   add_test(NAME dds_bad_domain_id_${bad}
-    COMMAND ${PRONK_NETNS_WRAPPER} sh -c "ROS_DOMAIN_ID=${bad} \"$0\" 2>&1; test $? -eq 2" $<TARGET_FILE:dds_peer>)
-  set_tests_properties(dds_bad_domain_id_${bad} PROPERTIES
-    PASS_REGULAR_EXPRESSION "ROS_DOMAIN_ID" TIMEOUT 30)
+    COMMAND ${PRONK_NETNS_WRAPPER} sh -c
+            "out=$(ROS_DOMAIN_ID=${bad} \"$0\" 2>&1); rc=$?; echo \"$out\"; echo \"exit code $rc\"; test $rc -eq 2 && echo \"$out\" | grep -q ROS_DOMAIN_ID"
+            $<TARGET_FILE:dds_peer>)
+  set_tests_properties(dds_bad_domain_id_${bad} PROPERTIES TIMEOUT 30)
 endforeach()
 
 # CLI: dispatcher, launch, topic (needs tools/cli).
@@ -44,6 +47,8 @@ if(TARGET pronk_cli AND TARGET pronk_launch AND TARGET pronk_topic)
     COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
             $<TARGET_FILE_DIR:pronk_cli> $<TARGET_FILE:dds_talker>)
   set_tests_properties(cli_pronk_launch_topic PROPERTIES TIMEOUT 120)
+else()
+  pronk_test_dependency_missing("tests/dds: pronk, pronk-launch or pronk-topic missing (cli_pronk_launch_topic)")
 endif()
 
 # The loopback XML profile for rclpy users must load and give a working participant.
@@ -76,7 +81,7 @@ if(CycloneDDS_FOUND AND PRONK_IDLC AND PRONK_IDL_ROOT)
             $<TARGET_FILE:dds_talker> $<TARGET_FILE:cyclone_sub> ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_localhost.xml)
   set_tests_properties(dds_cyclone_interop PROPERTIES TIMEOUT 60)
 else()
-  message(STATUS "tests/dds: Cyclone DDS or idlc not found, interop test disabled")
+  pronk_test_dependency_missing("tests/dds: Cyclone DDS (cyclonedds-dev, cyclonedds-tools) or idlc not found (dds_cyclone_interop)")
 endif()
 
 # 1 s smoke run of the latency benchmark (the real run is >= 10 s per row, see docs/runtime.md).
@@ -84,4 +89,6 @@ if(TARGET bench_dds_latency)
   add_test(NAME dds_bench_latency_smoke
     COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:bench_dds_latency> --duration 1)
   set_tests_properties(dds_bench_latency_smoke PROPERTIES TIMEOUT 90)
+else()
+  pronk_test_dependency_missing("tests/dds: bench_dds_latency missing (dds_bench_latency_smoke)")
 endif()

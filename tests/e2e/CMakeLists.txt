@@ -4,11 +4,16 @@ if(TARGET pronk::runtime AND TARGET pronk-learner AND TARGET pronk-sim-node)
   add_executable(e2e_episodic e2e_episodic.cpp)
   target_link_libraries(e2e_episodic PRIVATE pronk::test_support pronk::runtime pronk::msgs nlohmann_json::nlohmann_json pronk::warnings)
   add_dependencies(e2e_episodic pronk-learner pronk-sim-node)
+  # Without these the test silently narrows (no in-process comparison, --plan instead of the node).
   if(TARGET pronk-learn)
     add_dependencies(e2e_episodic pronk-learn)
+  else()
+    pronk_test_dependency_missing("tests/e2e: pronk-learn missing (e2e_episodic_learning's in-process comparison)")
   endif()
   if(TARGET pronk-planner)
     add_dependencies(e2e_episodic pronk-planner)
+  else()
+    pronk_test_dependency_missing("tests/e2e: pronk-planner missing (e2e_episodic_learning's planner reference)")
   endif()
   add_test(NAME e2e_episodic_learning
            COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:e2e_episodic>
@@ -18,6 +23,8 @@ if(TARGET pronk::runtime AND TARGET pronk-learner AND TARGET pronk-sim-node)
                    --config ${CMAKE_CURRENT_SOURCE_DIR}/episodic_replace_nominal.yaml
                    --iterations 10 --factor 0.4 --timeout-s 85)
   set_tests_properties(e2e_episodic_learning PROPERTIES TIMEOUT 120)
+else()
+  pronk_test_dependency_missing("tests/e2e: pronk::runtime, pronk-learner or pronk-sim-node missing (e2e_episodic_learning)")
 endif()
 
 # Swap test (issue #6): continuous learning through the streaming topics with the committed
@@ -33,6 +40,8 @@ if(TARGET pronk::runtime AND TARGET pronk-learner AND TARGET pronk-sim-node AND 
                    --bin $<TARGET_FILE_DIR:pronk-learner> --src ${CMAKE_SOURCE_DIR}
                    --work ${CMAKE_CURRENT_BINARY_DIR}/e2e_swap_work --strides 12)
   set_tests_properties(e2e_continuous_swap PROPERTIES TIMEOUT 240)
+else()
+  pronk_test_dependency_missing("tests/e2e: learner, sim node, hw bridge, pronk-learn or pronk-launch missing (e2e_continuous_swap)")
 endif()
 
 # FeedforwardProfile time origins (TIME_ORIGIN_STAMP in the past / future) on both streaming plants.
@@ -45,4 +54,6 @@ if(TARGET pronk::runtime AND TARGET pronk-sim-node AND TARGET pronk-hw-bridge)
                    --bin $<TARGET_FILE_DIR:pronk-sim-node> --src ${CMAKE_SOURCE_DIR}
                    --work ${CMAKE_CURRENT_BINARY_DIR}/e2e_time_origin_work)
   set_tests_properties(e2e_feedforward_time_origin PROPERTIES TIMEOUT 120)
+else()
+  pronk_test_dependency_missing("tests/e2e: pronk::runtime, pronk-sim-node or pronk-hw-bridge missing (e2e_feedforward_time_origin)")
 endif()

@@ -35,6 +35,8 @@ find_program(PRONK_DOCKER_COMPOSE docker-compose)
 if(PRONK_DOCKER_COMPOSE)
   add_test(NAME pronk_compose_config COMMAND ${CMAKE_SOURCE_DIR}/docker/check_compose.sh)
   set_tests_properties(pronk_compose_config PROPERTIES TIMEOUT 60)
+else()
+  pronk_test_dependency_missing("tools/bag: docker-compose not found (pronk_compose_config)")
 endif()
 
 # Throughput benchmark (not a test): build/bin/pronk_bag_bench [N] [BYTES]

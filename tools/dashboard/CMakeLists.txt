@@ -1,7 +1,7 @@
 # tools/dashboard: Python dashboard + pybind11 binding (pronk_py) of pronk's DDS
 # subscription API, for machines without ROS 2.
 if(NOT TARGET pronk::runtime OR NOT TARGET pronk::msgs)
-  message(STATUS "tools/dashboard: pronk_py needs pronk::runtime (component services) and pronk::msgs (idl); skipped")
+  pronk_test_dependency_missing("tools/dashboard: pronk_py needs pronk::runtime and pronk::msgs (pronk_dashboard_png)")
   return()
 endif()
 
@@ -9,7 +9,7 @@ endif()
 set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for pronk_py and the dashboard")
 find_package(pybind11 CONFIG QUIET)
 if(NOT pybind11_FOUND)
-  message(STATUS "tools/dashboard: pybind11 not found; pronk_py skipped")
+  pronk_test_dependency_missing("tools/dashboard: pybind11 (pybind11-dev) not found (pronk_dashboard_png)")
   return()
 endif()
 
@@ -50,4 +50,6 @@ if(TARGET pronk-sim-node)
             --dashboard ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/pronk-dashboard
             --out ${CMAKE_CURRENT_BINARY_DIR}/dashboard_sim_png)
   set_tests_properties(pronk_dashboard_sim_png PROPERTIES TIMEOUT 120)
+else()
+  pronk_test_dependency_missing("tools/dashboard: pronk-sim-node missing (pronk_dashboard_sim_png)")
 endif()

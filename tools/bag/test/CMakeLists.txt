@@ -15,6 +15,8 @@ if(TARGET pronk-record AND TARGET pronk-replay)
   add_dependencies(pronk_bag_dds_test pronk-record pronk-replay)
   add_test(NAME pronk_bag_dds_test COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:pronk_bag_dds_test>)
   set_tests_properties(pronk_bag_dds_test PROPERTIES TIMEOUT 90)
+else()
+  pronk_test_dependency_missing("tools/bag: pronk-record/pronk-replay missing (pronk_bag_dds_test)")
 endif()
 
 # Interop with pronk::runtime nodes and the generated types (needs services + idl).
@@ -28,6 +30,8 @@ if(TARGET pronk-record AND TARGET pronk::runtime)
   add_test(NAME pronk_bag_runtime_interop_test
            COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:pronk_bag_runtime_interop_test>)
   set_tests_properties(pronk_bag_runtime_interop_test PROPERTIES TIMEOUT 60)
+else()
+  pronk_test_dependency_missing("tools/bag: pronk-record/pronk::runtime missing (pronk_bag_runtime_interop_test)")
 endif()
 
 # QoS / name conversions between the runtime and the bag (no DDS traffic).
@@ -36,4 +40,6 @@ if(TARGET pronk::bag_runtime)
     SOURCES runtime_bridge_test.cpp
     LIBS pronk::bag_runtime
     TIMEOUT 30)
+else()
+  pronk_test_dependency_missing("tools/bag: pronk::bag_runtime missing (pronk_bag_runtime_bridge_test)")
 endif()

@@ -352,7 +352,6 @@ TEST(BagCrash, KillNineLosesAtMostTheLastSecond) {
   munmap(shared, sizeof(std::atomic<uint64_t>));
 }
 
-#ifdef PRONK_BAG_EXE
 TEST(BagCli, InfoAndBadUsage) {
   const fs::path dir = freshDir("cli_bag");
   {
@@ -375,7 +374,6 @@ TEST(BagCli, InfoAndBadUsage) {
   out.clear();
   EXPECT_EQ(run(std::string(PRONK_BAG_EXE) + " frobnicate", &out), 2);
 }
-#endif
 
 namespace {
 // Removes this process's scratch directory after the run.
