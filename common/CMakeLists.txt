@@ -8,7 +8,7 @@ target_link_libraries(pronk_common PUBLIC yaml-cpp nlohmann_json::nlohmann_json 
 
 pronk_add_gtest(test_common
   SOURCES test/test_config.cpp test/test_feedforward.cpp test/test_robot_layout.cpp test/test_plan.cpp
-  LIBS pronk::common)
+  LIBS pronk::common pronk::test_support)
 
 # Header-only helpers shared by tests of every component.
 add_library(pronk_test_support INTERFACE)

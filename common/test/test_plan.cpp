@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
 
 #include "pronk/common/plan.hpp"
+#include "pronk/testing/interrupted_write.hpp"
 
 namespace pronk {
 namespace {
@@ -36,11 +38,37 @@ TEST(Plan, JsonRoundTrip) {
   EXPECT_EQ(q.solver.status, "converged");
 }
 
-TEST(Plan, FileWriteIsAtomic) {
+TEST(Plan, FileWriteReplacesTheFileAndLeavesNoTemporary) {
   const std::string path = ::testing::TempDir() + "/plan_test.json";
   writePlanFile(makePlan(), path);
   EXPECT_EQ(readPlanFile(path).u[3][3], 4.0);
+  Plan p = makePlan();
+  p.u[3][3] = 5.0;
+  writePlanFile(p, path);
+  EXPECT_EQ(readPlanFile(path).u[3][3], 5.0);
+  EXPECT_FALSE(std::ifstream(path + ".tmp").good());
   std::remove(path.c_str());
+}
+
+// A writer killed in the middle of the file (SIGXFSZ at a 256-byte file size limit) leaves the
+// previous plan intact, byte for byte.
+TEST(Plan, FileWriteIsAtomic) {
+  const std::string path = ::testing::TempDir() + "/plan_atomic_test.json";
+  std::remove((path + ".tmp").c_str());
+  writePlanFile(makePlan(), path);
+  const std::string before = testing::fileBytes(path);
+  ASSERT_GT(before.size(), 256u);
+  Plan bigger = makePlan();
+  bigger.case_name = "interrupted";
+  for (auto& u : bigger.u) u = {9, 9, 9, 9};
+  const int status = testing::runWithFileSizeLimit(
+      256, [] {}, [&] { writePlanFile(bigger, path); });
+  ASSERT_TRUE(testing::killedByFileSizeLimit(status)) << "status " << status;
+  EXPECT_EQ(testing::fileBytes(path + ".tmp").size(), 256u);  // really cut mid-write
+  EXPECT_EQ(testing::fileBytes(path), before);
+  EXPECT_EQ(readPlanFile(path).case_name, "elastic");
+  std::remove(path.c_str());
+  std::remove((path + ".tmp").c_str());
 }
 
 TEST(Plan, RejectsBadInput) {

@@ -6,6 +6,7 @@
 
 #include "linear_plant.hpp"
 #include "pronk/ilc/filc.hpp"
+#include "pronk/testing/interrupted_write.hpp"
 
 namespace pronk::ilc {
 namespace {
@@ -54,6 +55,33 @@ TEST(Files, WeightsRoundTripIsExact) {
   EXPECT_EQ(r.instance_nodes, w.instance_nodes);
   EXPECT_EQ(r.t_touchdown_s, w.t_touchdown_s);
   EXPECT_EQ(r.mode, "episodic");
+}
+
+// A save killed mid-file (SIGXFSZ at a 128-byte file size limit) keeps the previous weights.
+TEST(Files, WeightsSaveIsAtomic) {
+  WeightsFile w;
+  w.alpha = Eigen::VectorXd::LinSpaced(18, -1.0, 1.0);
+  w.variance_s2 = 4e-4;
+  w.instance_nodes = {75, 100, 150};
+  w.t_touchdown_s = 0.1;
+  w.t_takeoff_s = 0.3;
+  w.mode = "episodic";
+  const std::string path = tmpPath("w_atomic.json");
+  std::remove((path + ".tmp").c_str());
+  saveWeights(w, path);
+  const std::string before = pronk::testing::fileBytes(path);
+  ASSERT_GT(before.size(), 128u);
+  WeightsFile next = w;
+  next.alpha *= 2.0;
+  const int status = pronk::testing::runWithFileSizeLimit(
+      128, [] {}, [&] { saveWeights(next, path); });
+  ASSERT_TRUE(pronk::testing::killedByFileSizeLimit(status)) << "status " << status;
+  EXPECT_EQ(pronk::testing::fileBytes(path + ".tmp").size(), 128u);
+  EXPECT_EQ(pronk::testing::fileBytes(path), before);
+  EXPECT_EQ(loadWeights(path).alpha, w.alpha);
+  // An uninterrupted save replaces the file.
+  saveWeights(next, path);
+  EXPECT_EQ(loadWeights(path).alpha, next.alpha);
 }
 
 TEST(Files, BadFilesAreRejectedWithTheField) {

@@ -1,6 +1,6 @@
 pronk_add_gtest(pronk_bag_test
   SOURCES bag_test.cpp
-  LIBS pronk::bag SQLite::SQLite3 yaml-cpp
+  LIBS pronk::bag pronk::test_support SQLite::SQLite3 yaml-cpp
   TIMEOUT 60)
 target_compile_definitions(pronk_bag_test PRIVATE PRONK_BAG_EXE="$<TARGET_FILE:pronk-bag>")
 add_dependencies(pronk_bag_test pronk-bag)

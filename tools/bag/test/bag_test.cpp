@@ -17,6 +17,7 @@
 
 #include "pronk/bag/reader.hpp"
 #include "pronk/bag/writer.hpp"
+#include "pronk/testing/interrupted_write.hpp"
 
 namespace fs = std::filesystem;
 using namespace pronk::bag;
@@ -296,15 +297,19 @@ TEST(BagBadInput, ClearErrors) {
   EXPECT_THROW(Writer w(freshDir("bad2").string(), o), std::invalid_argument);
 }
 
-// A writer process killed with SIGKILL mid-write leaves a bag that opens, passes
-// integrity_check and holds every message committed up to ~1 s before the kill.
-TEST(BagCrash, KillNineLosesAtMostTheLastSecond) {
+// A writer process killed with SIGKILL mid-transaction leaves a bag that opens, passes
+// integrity_check and holds every message committed before the kill, with no hole. No sleeps:
+// the parent waits for the child's own commit counter (event), then kills it while it writes.
+TEST(BagCrash, KillNineKeepsEveryCommittedMessage) {
   const fs::path dir = freshDir("crash_bag");
-  auto* shared = static_cast<std::atomic<uint64_t>*>(mmap(nullptr, sizeof(std::atomic<uint64_t>),
-                                                          PROT_READ | PROT_WRITE,
-                                                          MAP_SHARED | MAP_ANONYMOUS, -1, 0));
+  struct Shared {
+    std::atomic<uint64_t> written{0};
+    std::atomic<uint64_t> committed{0};
+  };
+  auto* shared = static_cast<Shared*>(
+      mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0));
   ASSERT_NE(shared, MAP_FAILED);
-  new (shared) std::atomic<uint64_t>(0);
+  new (shared) Shared();
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -313,22 +318,25 @@ TEST(BagCrash, KillNineLosesAtMostTheLastSecond) {
       w.addTopic(topic("/joint_states", 1, 2));
       for (uint32_t i = 0;; ++i) {
         w.write("/joint_states", Writer::nowNs(), payload(i, 64));
-        shared->store(i + 1);
-        std::this_thread::sleep_for(std::chrono::microseconds(500));  // ~1-2 kHz
+        shared->written.store(i + 1);
+        shared->committed.store(w.committedCount());
       }
     } catch (...) {
       _exit(3);
     }
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  const uint64_t written_1s_before_kill = shared->load();
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  const uint64_t written_at_kill = shared->load();
+  // Wait (generously) until at least two transactions are committed and a third is open.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!(shared->committed.load() >= 2000 && shared->written.load() > shared->committed.load())) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "writer child made no progress";
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const uint64_t committed_before_kill = shared->committed.load();
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
-  ASSERT_GT(written_1s_before_kill, 100u);
+  const uint64_t written_at_kill = shared->written.load();
 
   const std::string db = (dir / "crash_bag_0.db3").string();
   EXPECT_TRUE(fs::exists(db + "-wal"));  // really crashed in WAL mode
@@ -337,19 +345,144 @@ TEST(BagCrash, KillNineLosesAtMostTheLastSecond) {
   {
     Reader r(dir.string());
     const auto all = r.readAll();
-    EXPECT_GE(all.size(), written_1s_before_kill);
+    EXPECT_GE(all.size(), committed_before_kill);
     EXPECT_LE(all.size(), written_at_kill + 1);
     for (size_t i = 0; i < all.size(); ++i) {
       ASSERT_EQ(indexOf(all[i].data), i) << "hole in the recovered bag";
       ASSERT_EQ(all[i].data, payload(static_cast<uint32_t>(i), 64));
     }
     EXPECT_EQ(r.summary().message_count, all.size());
-    std::printf("crash: %llu written at kill, %zu recovered, %llu written 1 s before\n",
+    std::printf("crash: %llu written at kill, %zu recovered, %llu committed before the kill\n",
                 static_cast<unsigned long long>(written_at_kill), all.size(),
-                static_cast<unsigned long long>(written_1s_before_kill));
+                static_cast<unsigned long long>(committed_before_kill));
   }
   EXPECT_EQ(sqlColumn(db, "PRAGMA integrity_check;"), std::vector<std::string>{"ok"});
-  munmap(shared, sizeof(std::atomic<uint64_t>));
+  munmap(shared, sizeof(Shared));
+}
+
+// metadata.yaml is rewritten with write + rename: a writer killed in the middle of the rewrite
+// (SIGXFSZ at a 512-byte file size limit) leaves the previous metadata.yaml intact.
+TEST(BagCrash, MetadataRewriteIsAtomic) {
+  const fs::path dir = freshDir("meta_atomic_bag");
+  const fs::path expected = freshDir("meta_atomic_expected.yaml");
+  Writer* w = nullptr;
+  const int status = pronk::testing::runWithFileSizeLimit(
+      512,
+      [&] {
+        w = new Writer(dir.string());  // never destroyed: the child dies
+        for (const char* name : {"/pronk/joint_states_with_a_long_name", "/pronk/base_state_too",
+                                 "/pronk/feedforward_profile_topic"}) {
+          w->addTopic(topic(name, 1, 2));
+          for (uint32_t i = 0; i < 10; ++i) w->write(name, 1000 + i, payload(i));
+        }
+        w->flush();
+        fs::copy_file(dir / "metadata.yaml", expected);
+      },
+      [&] { w->flush(); });
+  ASSERT_TRUE(pronk::testing::killedByFileSizeLimit(status)) << "status " << status;
+  EXPECT_EQ(fs::file_size(dir / ".metadata.yaml.tmp"), 512u);  // really cut mid-rewrite
+  const std::string before = pronk::testing::fileBytes(expected.string());
+  ASSERT_GT(before.size(), 512u);
+  EXPECT_EQ(pronk::testing::fileBytes((dir / "metadata.yaml").string()), before);
+  Reader r(dir.string());
+  EXPECT_TRUE(r.summary().has_metadata_yaml);
+  EXPECT_EQ(r.summary().message_count, 30u);
+}
+
+namespace {
+uint64_t metadataCount(const fs::path& dir) {
+  return YAML::LoadFile(
+             (dir / "metadata.yaml").string())["rosbag2_bagfile_information"]["message_count"]
+      .as<uint64_t>();
+}
+double since(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+}  // namespace
+
+// poll() commits the open transaction once it is commit_period_s old and rewrites metadata.yaml
+// once it is metadata_period_s old: never before, and at the first poll after. Judged from the
+// clock readings bracketing each event, so a loaded machine cannot make it fail.
+TEST(BagWriter, PollCommitsAndRewritesMetadataInTheirWindows) {
+  using Clock = std::chrono::steady_clock;
+  const fs::path dir = freshDir("poll_bag");
+  WriterOptions o;
+  o.commit_period_s = 0.2;
+  o.metadata_period_s = 0.5;
+  Writer w(dir.string(), o);
+  const auto a0 = Clock::now();
+  w.addTopic(topic("/a", 1, 2));  // rewrites metadata.yaml (0 messages)
+  const auto a1 = Clock::now();
+  const auto w0 = Clock::now();
+  w.write("/a", 1, payload(1));
+  const auto w1 = Clock::now();
+  if (w.committedCount() == 0) EXPECT_LT(since(w0, w1), o.commit_period_s);
+  bool committed = false, rewritten = false;
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (!(committed && rewritten)) {
+    ASSERT_LT(Clock::now(), deadline);
+    const auto s0 = Clock::now();
+    w.poll();
+    const auto s1 = Clock::now();
+    if (!committed) {
+      if (w.committedCount() == 1) {
+        committed = true;
+        EXPECT_GE(since(w0, s1), o.commit_period_s) << "committed early";
+      } else {
+        EXPECT_LT(since(w1, s0), o.commit_period_s) << "a due commit was not made";
+      }
+    }
+    if (!rewritten) {
+      if (metadataCount(dir) == 1) {
+        rewritten = true;
+        EXPECT_GE(since(a0, s1), o.metadata_period_s) << "metadata rewritten early";
+      } else {
+        EXPECT_LT(since(a1, s0), o.metadata_period_s) << "a due metadata rewrite was not made";
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));  // pacing only
+  }
+  EXPECT_EQ(w.messageCount(), 1u);
+}
+
+// A split bag (name_0.db3, name_1.db3, no metadata.yaml) reads as one: topics merged by name
+// (their ids differ per file), messages in timestamp order across files.
+TEST(BagReader, SplitFilesMergeInTimestampOrder) {
+  const fs::path a = freshDir("split_a"), b = freshDir("split_b"), dir = freshDir("split");
+  {
+    Writer w(a.string());
+    w.addTopic(topic("/x", 1, 2));  // id 1 here
+    w.addTopic(topic("/y", 1, 2));  // id 2 here
+    for (uint32_t i = 0; i < 20; i += 2) w.write(i % 4 ? "/y" : "/x", 100 + i, payload(i));
+  }
+  {
+    Writer w(b.string());
+    w.addTopic(topic("/y", 1, 2));  // id 1 in this file
+    w.addTopic(topic("/z", 1, 2));
+    for (uint32_t i = 1; i < 20; i += 2) w.write(i % 3 ? "/y" : "/z", 100 + i, payload(i));
+  }
+  fs::create_directories(dir);
+  fs::copy_file(b / "split_b_0.db3", dir / "split_1.db3");  // copied out of order on purpose
+  fs::copy_file(a / "split_a_0.db3", dir / "split_0.db3");
+  Reader r(dir.string());
+  EXPECT_EQ(r.summary().files, (std::vector<std::string>{"split_0.db3", "split_1.db3"}));
+  ASSERT_EQ(r.topics().size(), 3u);
+  const auto all = r.readAll();
+  ASSERT_EQ(all.size(), 20u);
+  for (uint32_t i = 0; i < 20; ++i) {
+    EXPECT_EQ(all[i].timestamp_ns, 100 + int64_t(i));
+    EXPECT_EQ(indexOf(all[i].data), i);
+    const std::string want = i % 2 == 0 ? (i % 4 ? "/y" : "/x") : (i % 3 ? "/y" : "/z");
+    EXPECT_EQ(all[i].topic, want) << i;
+  }
+  r.setTopicFilter({"/y"});
+  size_t n_y = 0;
+  while (auto m = r.next()) {
+    EXPECT_EQ(m->topic, "/y");
+    ++n_y;
+  }
+  EXPECT_EQ(n_y, 5u + 7u);  // even 2 6 10 14 18; odd 1 5 7 11 13 17 19
+  EXPECT_EQ(r.summary().message_count, 20u);
 }
 
 TEST(BagCli, InfoAndBadUsage) {
