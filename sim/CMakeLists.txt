@@ -52,6 +52,9 @@ set_source_files_properties(test/test_sim_kinematics.cpp PROPERTIES COMPILE_OPTI
 target_compile_definitions(test_sim PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PRONK_SIM_CLI="$<TARGET_FILE:pronk-sim>")
 add_dependencies(test_sim pronk-sim)
+# Statics (spring and contact sizes) through the public API only.
+pronk_add_gtest(test_sim_statics SOURCES test/test_sim_statics.cpp LIBS pronk::sim TIMEOUT 120)
+target_compile_definitions(test_sim_statics PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Phase 2: DDS process (needs the runtime and the generated messages).
 option(PRONK_SIM_BUILD_NODE "Build pronk-sim-node (DDS)" ON)
