@@ -94,10 +94,41 @@ TEST(SimCli, StandAndPlanWriteOutputs) {
       << readAll(dir + ".log2");
   const auto summary = nlohmann::json::parse(readAll(dir + "/plan/summary.json"));
   EXPECT_EQ(summary["status"], "ok");
-  EXPECT_GT(summary["mae"].get<double>(), 0.0);
-  EXPECT_GT(summary["cot"].get<double>(), 0.0);
-  EXPECT_TRUE(std::filesystem::exists(dir + "/plan/outputs.csv"));
-  EXPECT_TRUE(std::filesystem::exists(dir + "/plan/sim.png"));
+  // The CLI's figures are those of the same episode run in-process (results are bit-identical
+  // for identical config and request), not merely positive.
+  const Plan plan = readPlanFile(plan_file);
+  const std::vector<int> nodes = summary["output_nodes"].get<std::vector<int>>();
+  ASSERT_FALSE(nodes.empty());
+  Simulator sim(defaultConfig());
+  EpisodeRequest req = Simulator::requestFromPlan(plan, nodes, 0.4);
+  req.kp = sim.config().kp_default;
+  req.kd = sim.config().kd_default;
+  const EpisodeResult res = sim.run(req);
+  ASSERT_EQ(res.status, Status::kOk) << res.reason;
+  std::vector<SagittalState> ref;
+  for (int n : nodes) ref.push_back(plan.x[static_cast<std::size_t>(n)]);
+  const double mae = meanAbsoluteError(ref, res.outputs);
+  EXPECT_GT(mae, 0.0);
+  EXPECT_NEAR(summary["mae"].get<double>(), mae, 1e-12 * mae);
+  EXPECT_GT(res.cot, 0.0);
+  EXPECT_NEAR(summary["cot"].get<double>(), res.cot, 1e-12 * res.cot);
+  EXPECT_NEAR(summary["distance_m"].get<double>(), res.distance_m, 1e-12);
+  EXPECT_NEAR(summary["energy_J"].get<double>(), res.energy_J, 1e-12 * res.energy_J);
+  // outputs.csv: a header and one row per output node; the stand trajectory covers 0.3 s.
+  int rows = -1;
+  {
+    std::ifstream f(dir + "/plan/outputs.csv");
+    for (std::string l; std::getline(f, l);) ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<int>(nodes.size()));
+  std::string last_row;
+  {
+    std::ifstream f(dir + "/stand/trajectory.csv");
+    for (std::string l; std::getline(f, l);)
+      if (!l.empty()) last_row = l;
+  }
+  EXPECT_NEAR(std::stod(last_row.substr(0, last_row.find(','))), 0.3, 1e-9) << last_row;
+  EXPECT_GT(std::filesystem::file_size(dir + "/plan/sim.png"), 1000u);
 }
 
 TEST(SimCli, BadInputExitsTwoNamingTheField) {
