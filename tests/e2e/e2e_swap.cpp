@@ -45,6 +45,8 @@ namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
+// "No travel" threshold after all strides (observed: +0.11 to +0.15 m in 12 strides).
+constexpr double kMinTravel_m = 0.05;
 namespace fs = std::filesystem;
 namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
 
@@ -246,7 +248,7 @@ int main(int argc, char** argv) {
                           a.work + "/pronk_learn.log", "");
     const int rc = waitExit(p, 300s);
     inproc.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    check(rc == 0 || rc == 1, "pronk-learn --continuous ran (exit " + std::to_string(rc) + ")");
+    check(rc == 0, "pronk-learn --continuous ran and succeeded (exit " + std::to_string(rc) + ")");
     check(fs::exists(hdir + "/H.json"), "H.json identified in process");
     for (const auto& r : readCsv(hdir + "/strides.csv")) {
       if (r.at("plant_status") != "ok") {
@@ -259,6 +261,9 @@ int main(int argc, char** argv) {
       inproc.apex.push_back(1);
     }
     printFigures(inproc);
+    check(!inproc.fell && static_cast<int>(inproc.mae.size()) == a.strides,
+          "in process: every stride completed without a fall (" +
+              std::to_string(inproc.mae.size()) + " of " + std::to_string(a.strides) + ")");
   }
 
   std::vector<RunFigures> runs;
@@ -451,12 +456,15 @@ int main(int argc, char** argv) {
     check(flight >= std::max(2, n_ok / 2),
           fig.name + ": the robot takes off in the strides (" + std::to_string(flight) + " of " +
               std::to_string(n_ok) + "; " + std::to_string(apex) + " ended at an apex)");
-    // Falls: the learning itself (library, thesis tuning) is not this test's subject, and the
-    // in-process run on the same H falls too on the current plan. Required: no fall in the first
-    // 3 strides, and at least half of the strides the in-process run completed without a fall.
-    const int min_no_fall = std::min(target, std::max(3, static_cast<int>(inproc.mae.size()) / 2));
-    check(n_ok >= min_no_fall, fig.name + ": no fall in the first " + std::to_string(min_no_fall) +
-                                   " strides (" + std::to_string(n_ok) + " completed)");
+    // A fall, or a run that ended before its strides, fails the test.
+    check(!fig.fell && !ended_by_itself && n_ok >= target,
+          fig.name + ": every stride completed without a fall (" + std::to_string(n_ok) + " of " +
+              std::to_string(target) + (fig.fell ? ", fell" : "") + ")");
+    // And the robot travelled forward (the plan pronks forward; in process: +0.15 m in 12 strides).
+    const double travelled = fig.dist.empty() ? 0.0 : fig.dist.back();
+    check(travelled >= kMinTravel_m, fig.name +
+                                         ": travelled forward >= " + std::to_string(kMinTravel_m) +
+                                         " m (" + std::to_string(travelled) + " m)");
     for (const char* f : {"weights.json", "weights_best.json", "summary.json", "H.json"})
       check(fs::exists(out + "/" + f), fig.name + ": " + f + " written");
     try {
@@ -476,30 +484,31 @@ int main(int argc, char** argv) {
   }
   check(sigterm_tested, "the SIGTERM path was exercised");
 
-  // Same qualitative behaviour on both backends (and in process): the first stride runs the same
-  // profile from the same standstill, so its MAE must agree; the direction of travel too (when
-  // both travelled at least 0.1 m).
-  if (runs.size() >= 2 && !runs[0].mae.empty() && !runs[1].mae.empty()) {
+  // Same behaviour on both backends and in process: the first stride runs the same profile from
+  // the same standstill, so its MAE must agree; the mean over the strides too.
+  check(runs.size() >= 2 && !runs[0].mae.empty() && !runs[1].mae.empty() && !inproc.mae.empty(),
+        "both DDS runs and the in-process run completed strides");
+  if (runs.size() >= 2 && !runs[0].mae.empty() && !runs[1].mae.empty() && !inproc.mae.empty()) {
     const double m0 = runs[0].mae[0], m1 = runs[1].mae[0];
     // Stride 0 ends at a marginal apex or at max_end_s depending on a few mm/s of zd, which
-    // moves its MAE by ~25 %; the mean over the strides is the robust comparison.
-    check(std::abs(m0 - m1) <= 0.35 * std::max(m0, m1),
-          "first-stride MAE agrees between sim-node and hw-bridge within 35 % (" +
+    // can move its MAE (observed: 0.461 vs 0.452); the mean over the strides is tighter.
+    check(std::abs(m0 - m1) <= 0.15 * std::max(m0, m1),
+          "first-stride MAE agrees between sim-node and hw-bridge within 15 % (" +
               std::to_string(m0) + " vs " + std::to_string(m1) + ")");
     auto mean = [](const std::vector<double>& v) {
       double s = 0.0;
       for (double x : v) s += x;
       return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
     };
-    const double a0 = mean(runs[0].mae), a1 = mean(runs[1].mae);
-    check(std::abs(a0 - a1) <= 0.2 * std::max(a0, a1),
-          "mean MAE over the strides agrees within 20 % (" + std::to_string(a0) + " vs " +
-              std::to_string(a1) + ", in process " + std::to_string(mean(inproc.mae)) + ")");
-    const std::size_t k = std::min(runs[0].dist.size(), runs[1].dist.size()) - 1;
-    const double d0 = runs[0].dist[k], d1 = runs[1].dist[k];
-    check(std::abs(d0) < 0.1 || std::abs(d1) < 0.1 || (d0 > 0) == (d1 > 0),
-          "same direction of travel after " + std::to_string(k + 1) + " strides (" +
-              std::to_string(d0) + " m vs " + std::to_string(d1) + " m)");
+    const double a0 = mean(runs[0].mae), a1 = mean(runs[1].mae), ai = mean(inproc.mae);
+    check(std::abs(a0 - a1) <= 0.08 * std::max(a0, a1) &&
+              std::abs(a0 - ai) <= 0.08 * std::max(a0, ai) &&
+              std::abs(a1 - ai) <= 0.08 * std::max(a1, ai),
+          "mean MAE over the strides agrees within 8 % (sim-node " + std::to_string(a0) +
+              ", hw-bridge " + std::to_string(a1) + ", in process " + std::to_string(ai) + ")");
+    const double di = inproc.dist.empty() ? 0.0 : inproc.dist.back();
+    check(di >= kMinTravel_m, "in process: travelled forward >= " + std::to_string(kMinTravel_m) +
+                                  " m (" + std::to_string(di) + " m)");
     if (!inproc.mae.empty())
       std::printf("first-stride MAE: in process %.4f, sim-node %.4f, hw-bridge %.4f\n",
                   inproc.mae[0], m0, m1);
