@@ -150,11 +150,12 @@ run_tests() {
 
 # ---- baseline: the unmutated tests must pass, or every "killed" below would mean nothing ----
 echo "mutation_check: baseline build of $all_targets"
+baseline_done=""
 build "$all_targets" || { echo "baseline build failed, see $ROOT/build.log"; exit 2; }
 for n in $selected; do
   regex=$(field "$n" 4)
   case " $baseline_done " in *" $regex "*) continue ;; esac
-  baseline_done="${baseline_done:-} $regex"
+  baseline_done="$baseline_done $regex"
   n_tests=$(cd "$BUILD" && ctest -N -R "$regex" | awk '/Total Tests:/ {print $3}')
   [ "${n_tests:-0}" -gt 0 ] || { echo "baseline: no test matches '$regex'"; exit 2; }
   run_tests "$regex" || { echo "baseline: tests '$regex' fail unmutated, see $ROOT/ctest.log"; exit 2; }

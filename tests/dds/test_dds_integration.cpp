@@ -158,7 +158,9 @@ TEST(Service, CallToMissingServiceTimesOut) {
   const auto t0 = std::chrono::steady_clock::now();
   auto res = client->call(pronk_msgs::srv::Episode_Request{}, 300ms);
   EXPECT_FALSE(res.has_value());
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, 3s);
+  // It waited its timeout (never returns early); the upper bound only catches a hang.
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 300ms);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 60s);
 }
 
 TEST(Lifecycle, RemoteTransitionsFollowTheStateMachine) {

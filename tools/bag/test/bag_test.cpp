@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/mman.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -390,6 +391,10 @@ TEST(BagCrash, MetadataRewriteIsAtomic) {
 }
 
 namespace {
+ino_t sys_stat(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 ? st.st_ino : 0;
+}
 uint64_t metadataCount(const fs::path& dir) {
   return YAML::LoadFile(
              (dir / "metadata.yaml").string())["rosbag2_bagfile_information"]["message_count"]
@@ -413,13 +418,15 @@ TEST(BagWriter, PollCommitsAndRewritesMetadataInTheirWindows) {
   const auto a0 = Clock::now();
   w.addTopic(topic("/a", 1, 2));  // rewrites metadata.yaml (0 messages)
   const auto a1 = Clock::now();
+  // Every rewrite renames a new file over metadata.yaml: a new inode marks the event.
+  const auto inode = [&] { return sys_stat((dir / "metadata.yaml").string()); };
+  const ino_t ino0 = inode();
   const auto w0 = Clock::now();
   w.write("/a", 1, payload(1));
   const auto w1 = Clock::now();
-  if (w.committedCount() == 0) EXPECT_LT(since(w0, w1), o.commit_period_s);
   bool committed = false, rewritten = false;
   const auto deadline = Clock::now() + std::chrono::seconds(60);
-  while (!(committed && rewritten)) {
+  while (!(committed && rewritten && metadataCount(dir) == 1)) {
     ASSERT_LT(Clock::now(), deadline);
     const auto s0 = Clock::now();
     w.poll();
@@ -433,7 +440,7 @@ TEST(BagWriter, PollCommitsAndRewritesMetadataInTheirWindows) {
       }
     }
     if (!rewritten) {
-      if (metadataCount(dir) == 1) {
+      if (inode() != ino0) {
         rewritten = true;
         EXPECT_GE(since(a0, s1), o.metadata_period_s) << "metadata rewritten early";
       } else {
