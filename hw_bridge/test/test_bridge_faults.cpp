@@ -2,6 +2,7 @@
 // and replies decoded with a calibration whose reply scale differs from the command scale.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 
 #include "pronk/hw_bridge/bridge.hpp"
@@ -179,4 +180,31 @@ TEST(BridgeFaults, RepliesUseTheCalibrationsReplyTorqueScale) {
     EXPECT_EQ(rx[i].frame.data[7], 0x00);
   }
   EXPECT_TRUE(seen);
+}
+
+// The total predicted torque kp (q - q_m) + kd (qd - qd_m) + tau_ff is clamped, not only its
+// parts: a saturated position term plus a feedforward must not add up beyond tau_max.
+TEST(BridgeFaults, PredictedTorqueClampIncludesFeedforward) {
+  Rig r(quickConfig());
+  r.enable();
+  r.run(20);
+  JointCommand c;
+  for (int j = 0; j < kNumJoints; ++j) {
+    c.q_rad[j] = rest(j);
+    c.kp_Nm_per_rad[j] = 20.0;
+    c.kd_Nms_per_rad[j] = 0.5;
+  }
+  const int j = 1;  // FR_thigh, tau_max 23.7 Nm, direction +1, gear 1 (default config)
+  c.kp_Nm_per_rad[j] = 200.0;
+  c.q_rad[j] = rest(j) + 0.5;  // 100 Nm demanded by the PD term alone
+  c.tau_Nm[j] = 20.0;          // plus 20 Nm feedforward
+  ASSERT_TRUE(r.bridge->setJointCommand(c, r.t + r.cfg.periodNs()));
+  r.tick();
+  const can::MitCommand& mc = r.bridge->lastMotorCommand(j);
+  const double q = r.bridge->states().q_rad[j], qd = r.bridge->states().qd_rad_s[j];
+  const double pred =
+      mc.kp_Nm_per_rad * (mc.p_rad - q) + mc.kd_Nms_per_rad * (mc.v_rad_s - qd) + mc.t_ff_Nm;
+  EXPECT_LE(std::abs(pred), 23.7 + 1e-9) << "pred " << pred;
+  EXPECT_GT(pred, 23.7 - 1e-6);  // saturated, in the commanded direction
+  EXPECT_LT(mc.t_ff_Nm, 20.0);   // the feedforward gave way
 }
