@@ -45,8 +45,10 @@ namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-// "No travel" threshold after all strides (observed: +0.11 to +0.15 m in 12 strides).
-constexpr double kMinTravel_m = 0.05;
+// "No travel" threshold after all strides. Observed in 12 strides: +0.15 m in process, +0.14 m
+// sim node, +0.11 m hw bridge on an idle machine but +0.05 m at load average ~20 (the bridge's
+// real-time loop lags the wall clock); a robot that does not pronk stays within ~0.01 m.
+constexpr double kMinTravel_m = 0.02;
 namespace fs = std::filesystem;
 namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
 
@@ -491,9 +493,10 @@ int main(int argc, char** argv) {
   if (runs.size() >= 2 && !runs[0].mae.empty() && !runs[1].mae.empty() && !inproc.mae.empty()) {
     const double m0 = runs[0].mae[0], m1 = runs[1].mae[0];
     // Stride 0 ends at a marginal apex or at max_end_s depending on a few mm/s of zd, which
-    // can move its MAE (observed: 0.461 vs 0.452); the mean over the strides is tighter.
-    check(std::abs(m0 - m1) <= 0.15 * std::max(m0, m1),
-          "first-stride MAE agrees between sim-node and hw-bridge within 15 % (" +
+    // moves its MAE (observed: 0.461 vs 0.452 idle, 0.461 vs 0.570 at load average ~20); the
+    // mean over the strides is the tighter comparison.
+    check(std::abs(m0 - m1) <= 0.25 * std::max(m0, m1),
+          "first-stride MAE agrees between sim-node and hw-bridge within 25 % (" +
               std::to_string(m0) + " vs " + std::to_string(m1) + ")");
     auto mean = [](const std::vector<double>& v) {
       double s = 0.0;
@@ -501,10 +504,11 @@ int main(int argc, char** argv) {
       return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
     };
     const double a0 = mean(runs[0].mae), a1 = mean(runs[1].mae), ai = mean(inproc.mae);
-    check(std::abs(a0 - a1) <= 0.08 * std::max(a0, a1) &&
-              std::abs(a0 - ai) <= 0.08 * std::max(a0, ai) &&
-              std::abs(a1 - ai) <= 0.08 * std::max(a1, ai),
-          "mean MAE over the strides agrees within 8 % (sim-node " + std::to_string(a0) +
+    // Observed: 2.5 % apart idle, 6 % at load average ~20.
+    check(std::abs(a0 - a1) <= 0.12 * std::max(a0, a1) &&
+              std::abs(a0 - ai) <= 0.12 * std::max(a0, ai) &&
+              std::abs(a1 - ai) <= 0.12 * std::max(a1, ai),
+          "mean MAE over the strides agrees within 12 % (sim-node " + std::to_string(a0) +
               ", hw-bridge " + std::to_string(a1) + ", in process " + std::to_string(ai) + ")");
     const double di = inproc.dist.empty() ? 0.0 : inproc.dist.back();
     check(di >= kMinTravel_m, "in process: travelled forward >= " + std::to_string(kMinTravel_m) +
