@@ -14,7 +14,7 @@ target_link_libraries(pronk_ilc PUBLIC pronk::common Eigen3::Eigen Threads::Thre
 
 pronk_add_gtest(test_ilc
   SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp test/test_extensions.cpp
-  LIBS pronk::ilc
+  LIBS pronk::ilc pronk::test_support
   TIMEOUT 120)
 target_compile_definitions(test_ilc PRIVATE PRONK_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
@@ -61,8 +61,12 @@ if(TARGET pronk::sim)
       TIMEOUT 240)
     target_compile_definitions(test_ilc_sim PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
+else()
+  pronk_test_dependency_missing("learner: pronk::sim missing (test_ilc_sim, pronk-learn tests)")
 endif()
 
 if(TARGET pronk::runtime)
   add_subdirectory(node)
+else()
+  pronk_test_dependency_missing("learner: pronk::runtime missing (pronk-learner tests)")
 endif()
