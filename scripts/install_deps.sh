@@ -14,6 +14,8 @@ PACKAGES=(
   coinor-libipopt-dev
   # sim
   libsimbody-dev libsundials-dev liburdfdom-dev
+  # sim peer benchmark only (bench_sim_mujoco; the build works without it)
+  libmujoco-dev
   # middleware and message generation
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless
   python3-rosidl rosidl-tools python3-catkin-pkg python3-empy python3-lark

@@ -6,9 +6,11 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
 add_library(pronk_sim
   src/config.cpp
+  src/fixed_step.cpp
   src/model.cpp
   src/simulator.cpp
-  src/terrain.cpp)
+  src/terrain.cpp
+  src/tree_dynamics.cpp)
 add_library(pronk::sim ALIAS pronk_sim)
 target_include_directories(pronk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${Simbody_INCLUDE_DIR})
@@ -41,13 +43,15 @@ target_compile_definitions(sim_convergence PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE
 
 pronk_add_gtest(test_sim
   SOURCES test/test_sim_model.cpp test/test_sim_physics.cpp test/test_sim_api.cpp
-          test/test_sim_kinematics.cpp test/test_sim_com.cpp
+          test/test_sim_kinematics.cpp test/test_sim_tree.cpp test/test_sim_com.cpp
+          test/test_sim_smoothness.cpp
   LIBS pronk::sim
   TIMEOUT 300)
 # test_sim_kinematics.cpp checks internals (src/model.hpp) and includes Simbody:
 # compile it like the library sources (-UNDEBUG, see above).
 target_include_directories(test_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${Simbody_INCLUDE_DIR})
-set_source_files_properties(test/test_sim_kinematics.cpp PROPERTIES COMPILE_OPTIONS
+target_link_libraries(test_sim PRIVATE Eigen3::Eigen)
+set_source_files_properties(test/test_sim_kinematics.cpp test/test_sim_tree.cpp PROPERTIES COMPILE_OPTIONS
   "-UNDEBUG;-Wno-deprecated-declarations;-Wno-pedantic;-Wno-array-bounds")
 target_compile_definitions(test_sim PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   PRONK_SIM_CLI="$<TARGET_FILE:pronk-sim>")
@@ -65,4 +69,17 @@ if(PRONK_SIM_BUILD_NODE AND TARGET pronk::runtime AND TARGET pronk::msgs)
   add_dependencies(test_sim_node pronk-sim-node)
   add_test(NAME test_sim_node COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_sim_node>)
   set_tests_properties(test_sim_node PROPERTIES TIMEOUT 180)
+endif()
+
+# Peer benchmark against MuJoCo (optional: Debian libmujoco-dev; docs/sim.md). Found by
+# header + library: Debian's mujocoConfig.cmake names a missing qhull include directory.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  add_executable(bench_sim_mujoco bench/bench_sim_mujoco.cpp)
+  target_include_directories(bench_sim_mujoco PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(bench_sim_mujoco PRIVATE pronk::sim ${MUJOCO_LIBRARY} pronk::warnings)
+  target_compile_definitions(bench_sim_mujoco PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+else()
+  message(STATUS "MuJoCo not found: bench_sim_mujoco not built (optional, libmujoco-dev)")
 endif()

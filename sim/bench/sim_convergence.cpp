@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
       c.integrator.atol_quaternion *= f;
       c.integrator.atol_velocity *= f;
       c.integrator.atol_energy_J *= f;
+      c.integrator.fixed_step_s *= f;
+      c.integrator.stance_step_s *= f;  // fixed_step: the step is the tolerance
       Simulator sim(c);
       const auto t0 = std::chrono::steady_clock::now();
       results.push_back(sim.run(req));
@@ -51,10 +53,12 @@ int main(int argc, char** argv) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const EpisodeResult& r = results.back();
       std::printf(
-          "tolerances x%-5g rtol %.0e: status %s, steps %ld, rhs %ld, jac %ld, wall %.3f s, E %.4f "
+          "tolerances x%-5g rtol %.0e step %.0e: status %s, steps %ld, rhs %ld, jac %ld, wall %.3f "
+          "s, E %.4f "
           "J, CoT %.4f, TD %.5f s, TO %.5f s\n",
-          f, c.integrator.rtol, toString(r.status), r.steps, r.rhs_evals, r.jacobian_evals, wall,
-          r.energy_J, r.cot, r.touchdown_times_s.empty() ? -1.0 : r.touchdown_times_s[0],
+          f, c.integrator.rtol, c.integrator.fixed_step_s, toString(r.status), r.steps, r.rhs_evals,
+          r.jacobian_evals, wall, r.energy_J, r.cot,
+          r.touchdown_times_s.empty() ? -1.0 : r.touchdown_times_s[0],
           r.takeoff_times_s.empty() ? -1.0 : r.takeoff_times_s[0]);
       for (const auto& o : r.outputs)
         std::printf("    [% .6f % .6f % .6f % .6f % .6f % .6f]\n", o[0], o[1], o[2], o[3], o[4],

@@ -84,6 +84,13 @@ SimConfig fromNode(const YAML::Node& root_in) {
   }
   {
     StrictMap i = section(m, root, "integrator");
+    std::string method = "fixed_step";
+    i.optionalEnum("method", method, {"fixed_step", "cvode_bdf"});
+    c.integrator.method = method == "cvode_bdf" ? IntegratorConfig::Method::kCvodeBdf
+                                                : IntegratorConfig::Method::kFixedStep;
+    i.optionalDouble("fixed_step_s", c.integrator.fixed_step_s, {1e-6, 5e-3});
+    i.optionalDouble("stance_step_s", c.integrator.stance_step_s, {1e-6, 5e-3});
+    i.optionalDouble("stance_margin_s", c.integrator.stance_margin_s, {0.0, 1.0});
     i.optionalDouble("rtol", c.integrator.rtol, {1e-10, 1e-1});
     i.optionalDouble("atol_position_m", c.integrator.atol_position_m, {1e-12, 1e-1});
     i.optionalDouble("atol_quaternion", c.integrator.atol_quaternion, {1e-12, 1e-1});
@@ -155,6 +162,9 @@ void validateSimConfig(const SimConfig& c) {
     if (c.terrain.scale_m < 2.0 * c.contact.foot_radius_m)
       fail("terrain.scale_m", "must be >= 2 x contact.foot_radius_m");
   }
+  checkRange("integrator.fixed_step_s", c.integrator.fixed_step_s, 1e-6, 5e-3);
+  checkRange("integrator.stance_step_s", c.integrator.stance_step_s, 1e-6, 5e-3);
+  checkRange("integrator.stance_margin_s", c.integrator.stance_margin_s, 0.0, 1.0);
   checkRange("integrator.rtol", c.integrator.rtol, 1e-10, 1e-1);
   checkRange("integrator.atol_position_m", c.integrator.atol_position_m, 1e-12, 1e-1);
   checkRange("integrator.atol_quaternion", c.integrator.atol_quaternion, 1e-12, 1e-1);

@@ -93,75 +93,28 @@ class PlantForce : public Force::Custom::Implementation {
 
   void calcForce(const State& s, Vector_<SpatialVec>& body_forces, Vector_<Vec3>&,
                  Vector& mobility_forces) const override {
-    const SimConfig& cfg = model_.cfg();
-    const JointConfig& jc = cfg.joints;
     ForceReport& rep = model_.report();
-    JointArray q, qd;
+    JointArray q, qd, tau;
     model_.jointStates(s, q, qd);
-    bool clamped = false;
-    model_.motorTorques(s.getTime(), q, qd, rep.tau_motor, clamped);
-    rep.any_clamped = clamped;
-    double p_motor = 0.0, p_abs = 0.0, p_passive = 0.0;
-    for (int i = 0; i < kNumJoints; ++i) {
-      const int type = i % kJointsPerLeg;
-      // Passive: spring (conservative, energy in calcPotentialEnergy) ...
-      const double spring = -jc.spring_k_Nm_per_rad[i] * (q[i] - jc.spring_rest_rad[i]);
-      // ... damping, smooth Coulomb friction, compliant stops (non-conservative parts).
-      double diss = -jc.damping_Nms_per_rad * qd[i] -
-                    jc.friction_Nm * std::tanh(qd[i] / jc.friction_vel_rad_per_s);
-      double stop_elastic = 0.0;
-      const double lo = jc.q_min_rad[type], hi = jc.q_max_rad[type];
-      if (q[i] < lo) {
-        const double d = lo - q[i];
-        stop_elastic = jc.stop_stiffness_Nm_per_rad * d;
-        diss +=
-            std::max(-stop_elastic, -jc.stop_stiffness_Nm_per_rad * d * jc.stop_damping_s * qd[i]);
-      } else if (q[i] > hi) {
-        const double d = q[i] - hi;
-        stop_elastic = -jc.stop_stiffness_Nm_per_rad * d;
-        diss +=
-            std::min(-stop_elastic, -jc.stop_stiffness_Nm_per_rad * d * jc.stop_damping_s * qd[i]);
-      }
-      const double tau = rep.tau_motor[i];
-      mobility_forces[model_.uIndex(i)] += spring + stop_elastic + diss + tau;
-      p_motor += tau * qd[i];
-      p_abs += std::abs(tau * qd[i]);
-      p_passive += diss * qd[i];
-    }
-    // Foot contact: smooth Hunt-Crossley normal force + regularised Coulomb friction.
-    const ContactConfig& cc = cfg.contact;
-    const Terrain& terrain = model_.terrain();
+    model_.jointTorques(s.getTime(), q, qd, tau, rep, nullptr, nullptr);
+    for (int i = 0; i < kNumJoints; ++i) mobility_forces[model_.uIndex(i)] += tau[i];
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const MobilizedBody& body = model_.footBody(leg);
-      const Vec3& st = model_.footStation(leg);
-      const Vec3 p = body.findStationLocationInGround(s, st);
-      double hx = 0.0, hy = 0.0;
-      const double h = terrain.height(p[0], p[1], &hx, &hy);
-      const double inv_norm = 1.0 / std::sqrt(1.0 + hx * hx + hy * hy);
-      const Vec3 n(-hx * inv_norm, -hy * inv_norm, inv_norm);
-      const double gap = (p[2] - h) * inv_norm - cc.foot_radius_m;
-      rep.gap_m[leg] = gap;
+      const Vec3 p = body.findStationLocationInGround(s, model_.footStation(leg));
+      ContactGeom g;
+      model_.contactGeometry(&p[0], g);
+      rep.gap_m[leg] = g.gap;
       rep.force_z_N[leg] = 0.0;
-      if (gap >= 0.0) continue;
-      const Vec3 r_B =
-          st - (~body.getBodyRotation(s)) * (cc.foot_radius_m * n);  // contact point on body
+      if (g.gap >= 0.0) continue;
+      const Vec3 pc(g.point[0], g.point[1], g.point[2]);
+      const Vec3 r_B = ~body.getBodyRotation(s) * (pc - body.getBodyOriginLocation(s));
       const Vec3 v = body.findStationVelocityInGround(s, r_B);
-      const double d = -gap;
-      const double vn = dot(v, n);
-      const double fn = std::max(
-          0.0, cc.stiffness_N_per_m1p5 * d * std::sqrt(d) * (1.0 - cc.dissipation_s_per_m * vn));
-      const Vec3 vt = v - vn * n;
-      const double vt2 = dot(vt, vt);
-      const Vec3 ft =
-          (-cc.friction_mu * fn / std::sqrt(vt2 + cc.friction_vel_mps * cc.friction_vel_mps)) * vt;
-      const Vec3 f = fn * n + ft;
+      Vec3 f;
+      model_.contactForce(g, &v[0], &f[0], nullptr, nullptr);
       body.applyForceToBodyPoint(s, r_B, f, body_forces);
-      p_passive += dot(f, v);
+      rep.p_passive_W += dot(f, v);
       rep.force_z_N[leg] = f[2];
     }
-    rep.p_motor_W = p_motor;
-    rep.p_motor_abs_W = p_abs;
-    rep.p_passive_W = p_passive;
   }
 
   Real calcPotentialEnergy(const State& s) const override {
@@ -334,6 +287,115 @@ void Model::motorTorques(double t, const JointArray& q, const JointArray& qd, Jo
     const double c = std::clamp(raw, -lim, lim);
     if (c != raw) clamped = true;
     tau[i] = c;
+  }
+}
+
+void Model::jointTorques(double t, const JointArray& q, const JointArray& qd, JointArray& tau,
+                         ForceReport& rep, JointArray* dtau_dq, JointArray* dtau_dqd) const {
+  const JointConfig& jc = cfg_.joints;
+  bool clamped = false;
+  motorTorques(t, q, qd, rep.tau_motor, clamped);
+  rep.any_clamped = clamped;
+  double p_motor = 0.0, p_abs = 0.0, p_passive = 0.0;
+  const double ks = jc.stop_stiffness_Nm_per_rad, cs = jc.stop_damping_s;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const int type = i % kJointsPerLeg;
+    // Passive: spring (conservative, energy in calcPotentialEnergy) ...
+    const double spring = -jc.spring_k_Nm_per_rad[i] * (q[i] - jc.spring_rest_rad[i]);
+    // ... damping, smooth Coulomb friction, compliant stops (non-conservative parts).
+    const double th = std::tanh(qd[i] / jc.friction_vel_rad_per_s);
+    double diss = -jc.damping_Nms_per_rad * qd[i] - jc.friction_Nm * th;
+    // Springs, PD and stops in the implicit part: measured more accurate in stance (elastic
+    // plan: Eq. 29 MAE vs 10x finer 2.9e-3 vs 1.4e-2 with springs explicit); in flight it
+    // adds numerical damping (free-fall energy drift 0.14 J vs 8e-3 J at 1 ms, docs/sim.md).
+    double kq = -jc.spring_k_Nm_per_rad[i];
+    double kqd =
+        -jc.damping_Nms_per_rad - jc.friction_Nm * (1.0 - th * th) / jc.friction_vel_rad_per_s;
+    double stop_elastic = 0.0;
+    const double lo = jc.q_min_rad[type], hi = jc.q_max_rad[type];
+    if (q[i] < lo) {
+      const double d = lo - q[i];
+      stop_elastic = ks * d;
+      const double damp = -ks * d * cs * qd[i];
+      if (damp > -stop_elastic) {  // else the stop would pull: total stop torque 0
+        diss += damp;
+        kq += -ks + ks * cs * qd[i];
+        kqd += -ks * d * cs;
+      } else {
+        diss += -stop_elastic;
+      }
+    } else if (q[i] > hi) {
+      const double d = q[i] - hi;
+      stop_elastic = -ks * d;
+      const double damp = -ks * d * cs * qd[i];
+      if (damp < -stop_elastic) {
+        diss += damp;
+        kq += -ks - ks * cs * qd[i];
+        kqd += -ks * d * cs;
+      } else {
+        diss += -stop_elastic;
+      }
+    }
+    const double tm = rep.tau_motor[i];
+    tau[i] = spring + stop_elastic + diss + tm;
+    if (dtau_dq) {
+      // Motor partials (0 when saturated or held).
+      const double lim = jc.torque_limit_Nm[type];
+      const bool active = !controls_.zoh && std::abs(tm) < lim;
+      (*dtau_dq)[i] = kq - (active ? controls_.kp[i] : 0.0);
+      (*dtau_dqd)[i] = kqd - (active ? controls_.kd[i] : 0.0);
+    }
+    p_motor += tm * qd[i];
+    p_abs += std::abs(tm * qd[i]);
+    p_passive += diss * qd[i];
+  }
+  rep.p_motor_W = p_motor;
+  rep.p_motor_abs_W = p_abs;
+  rep.p_passive_W = p_passive;
+}
+
+void Model::contactGeometry(const double* p, ContactGeom& g) const {
+  double hx = 0.0, hy = 0.0;
+  const double h = terrain_->height(p[0], p[1], &hx, &hy);
+  const double inv_norm = 1.0 / std::sqrt(1.0 + hx * hx + hy * hy);
+  g.n = {-hx * inv_norm, -hy * inv_norm, inv_norm};
+  const double r = cfg_.contact.foot_radius_m;
+  g.gap = (p[2] - h) * inv_norm - r;
+  for (int k = 0; k < 3; ++k) g.point[k] = p[k] - r * g.n[k];
+}
+
+void Model::contactForce(const ContactGeom& g, const double* v, double* f, double* dfdv,
+                         double* dfdp) const {
+  const ContactConfig& cc = cfg_.contact;
+  f[0] = f[1] = f[2] = 0.0;
+  if (dfdv)
+    for (int k = 0; k < 9; ++k) dfdv[k] = dfdp[k] = 0.0;
+  if (g.gap >= 0.0) return;
+  const double* n = g.n.data();
+  const double d = -g.gap;
+  const double vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
+  const double kd15 = cc.stiffness_N_per_m1p5 * d * std::sqrt(d);
+  const double fn = kd15 * (1.0 - cc.dissipation_s_per_m * vn);
+  if (fn <= 0.0) return;
+  const double vt[3] = {v[0] - vn * n[0], v[1] - vn * n[1], v[2] - vn * n[2]};
+  const double vt2 = vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2];
+  const double s = std::sqrt(vt2 + cc.friction_vel_mps * cc.friction_vel_mps);
+  const double mu = cc.friction_mu;
+  for (int k = 0; k < 3; ++k) f[k] = fn * n[k] - mu * fn / s * vt[k];
+  if (!dfdv) return;
+  // fn(d, vn): dfn/dv = -k d^1.5 c n; dfn/dp = -1.5 k d^0.5 (1 - c vn) n (d = -gap, dgap/dp = n).
+  const double a_v = -kd15 * cc.dissipation_s_per_m;
+  const double a_p =
+      -1.5 * cc.stiffness_N_per_m1p5 * std::sqrt(d) * (1.0 - cc.dissipation_s_per_m * vn);
+  const double s3 = s * s * s;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const double P = (i == j ? 1.0 : 0.0) - n[i] * n[j];
+      // F = fn n - mu fn vt / s
+      const double coef_n = n[i] - mu * vt[i] / s;  // multiplies dfn
+      dfdv[3 * i + j] = coef_n * a_v * n[j] - mu * fn * (P / s - vt[i] * vt[j] / s3);
+      dfdp[3 * i + j] = coef_n * a_p * n[j];
+    }
   }
 }
 

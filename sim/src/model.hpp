@@ -35,6 +35,14 @@ struct ForceReport {
   std::array<double, kNumLegs> force_z_N{};
 };
 
+/// Foot contact at one evaluation (shared by the Simbody force element and the
+/// fixed-step dynamics, so both integrate exactly the same force law).
+struct ContactGeom {
+  double gap = 0.0;               ///< sphere clearance along the normal (< 0: touching)
+  std::array<double, 3> n{};      ///< terrain normal (unit)
+  std::array<double, 3> point{};  ///< contact point (sphere surface point along -n), world
+};
+
 class Model {
  public:
   Model(const SimConfig& cfg);
@@ -59,6 +67,17 @@ class Model {
   /// Joint motor torque law (PD + ff, clamped) for time t; counts saturation in report.
   void motorTorques(double t, const JointArray& q, const JointArray& qd, JointArray& tau,
                     bool& clamped) const;
+  /// Joint torques on the 12 pins: motor law + spring, damping, friction, stops. Fills
+  /// rep.tau_motor, rep.any_clamped and the joint parts of the three powers. Optional
+  /// diagonal partials of the total joint torque w.r.t. q and qd (stiff-part Jacobian).
+  void jointTorques(double t, const JointArray& q, const JointArray& qd, JointArray& tau,
+                    ForceReport& rep, JointArray* dtau_dq, JointArray* dtau_dqd) const;
+  /// Contact geometry for the foot sphere centre p (world).
+  void contactGeometry(const double* p, ContactGeom& g) const;
+  /// Contact force (world) for the contact point velocity v; zero if not touching.
+  /// Optional 3x3 row-major partials dF/dv and dF/dp (normal fixed).
+  void contactForce(const ContactGeom& g, const double* v, double* f, double* dfdv,
+                    double* dfdp) const;
   /// Sets the state to the sagittal pose (joints at spring rest, zero joint velocity).
   void setSagittal(SimTK::State& s, const SagittalState& x) const;
   SagittalState sagittal(const SimTK::State& s) const;  ///< needs Stage::Velocity

@@ -21,9 +21,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fixed_step.hpp"
 #include "model.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/sim/episode.hpp"
+#include "tree_dynamics.hpp"
 
 namespace pronk::sim {
 
@@ -101,6 +103,23 @@ SUNLinearSolver newEigenDenseSolver(int n, SUNContext ctx) {
   return S;
 }
 
+/// Times (offset + profile time) where the feedforward jumps: the nominal ZOH edges and
+/// the stance-window edges of the Gaussian basis, inside (offset, t_end].
+std::vector<double> feedforwardBreakpoints(const FeedforwardProfile& ff, double offset,
+                                           double t_end) {
+  std::vector<double> b;
+  if (ff.nominal_dt_s > 0.0)
+    for (std::size_t k = 1; k <= ff.nominal_Nm.size(); ++k) {
+      const double tk = offset + ff.nominal_dt_s * static_cast<double>(k);
+      if (tk > t_end) break;
+      b.push_back(tk);
+    }
+  if (!ff.weights.empty())
+    for (double tw : {ff.t_touchdown_s, ff.t_takeoff_s})
+      if (offset + tw > offset && offset + tw <= t_end) b.push_back(offset + tw);
+  return b;
+}
+
 std::string fmt(double v) {
   std::ostringstream o;
   o.precision(6);
@@ -110,7 +129,11 @@ std::string fmt(double v) {
 }  // namespace
 
 struct Simulator::Impl {
-  explicit Impl(const SimConfig& cfg) : model(cfg) {
+  explicit Impl(const SimConfig& cfg)
+      : model(cfg),
+        tree(model),
+        stepper(tree),
+        fixed(cfg.integrator.method == IntegratorConfig::Method::kFixedStep) {
     if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
     ny_mb = model.state().getNY();
     n = ny_mb + kNumQuadratures;
@@ -121,6 +144,10 @@ struct Simulator::Impl {
   }
 
   Model model;
+  detail::TreeDynamics tree;
+  detail::FixedStepper stepper;
+  bool fixed = true;  ///< integrator.method fixed_step (else CVODE BDF)
+  detail::TreeEval scratch;
   SUNContext ctx = nullptr;
   int ny_mb = 0, n = 0;
 
@@ -323,6 +350,18 @@ struct Simulator::Impl {
       else
         ap[i] = ic.atol_energy_J;
     }
+    if (fixed) {
+      stepper.init(t0, yp, ic.fixed_step_s);
+      t = t0;
+      clamped_evals = 0;
+      jac_calls = 0;
+      jac_rhs = 0;
+      saw_nonfinite = false;
+      last_error.clear();
+      const detail::TreeEval& e = stepper.current();
+      for (int leg = 0; leg < kNumLegs; ++leg) in_contact[leg] = e.rep.gap_m[leg] < 0.0;
+      return;
+    }
     cv = CVodeCreate(CV_BDF, ctx);
     CVodeSetErrHandlerFn(cv, &Impl::errHandler, this);
     CVodeInit(cv, &Impl::rhs, t0, y);
@@ -361,11 +400,12 @@ struct Simulator::Impl {
 
   /// Returns an empty string if the state at the last loadState is acceptable.
   std::string checkFall(double time) {
-    const FallConfig& fc = model.cfg().fall;
     const State& s = model.state();
     const Transform& X = model.trunk().getBodyTransform(s);
-    const Mat33 R = X.R().asMat33();
-    const double z = X.p()[2];
+    return fallReason(X.R().asMat33(), X.p()[2], time);
+  }
+  std::string fallReason(const Mat33& R, double z, double time) const {
+    const FallConfig& fc = model.cfg().fall;
     const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
     const double roll = std::atan2(R(2, 1), R(2, 2));
     if (z < fc.min_trunk_height_m)
@@ -383,6 +423,24 @@ struct Simulator::Impl {
   TrajectorySample sample(double time) {
     TrajectorySample ts;
     ts.t_s = time;
+    if (fixed) {
+      const detail::TreeEval& e = evalAt(time);
+      ts.sagittal = tree.sagittal(e);
+      const Eigen::Matrix3d& R = e.trunk_R;
+      ts.y_m = e.trunk_p[1];
+      ts.roll_rad = std::atan2(R(2, 1), R(2, 2));
+      ts.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+      for (int i = 0; i < kNumJoints; ++i) {
+        ts.q[i] = e.y[7 + i];
+        ts.qd[i] = e.y[detail::kTreeNq + 6 + i];
+      }
+      ts.tau_motor = e.rep.tau_motor;
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        ts.contact[leg] = e.rep.gap_m[leg] < 0.0;
+        ts.foot_force_z_N[leg] = e.rep.force_z_N[leg];
+      }
+      return ts;
+    }
     const double* yp = N_VGetArrayPointer(y);
     loadState(yp, time, Stage::Dynamics);
     const State& s = model.state();
@@ -414,6 +472,57 @@ struct Simulator::Impl {
     model.motorTorques(time, q, qd, c.tau_hold, clamped);
     if (clamped) ++clamped_evals;
     c.zoh = true;
+    if (fixed) stepper.refresh();  // the held torques changed at this stop
+  }
+
+  // --- integrator-independent driver calls (CVODE or the fixed-step ROS2) ---
+  int integrate(double tout, double* tret) {
+    if (!fixed) return CVode(cv, tout, y, tret, CV_NORMAL);
+    const int f = stepper.advance(tout, N_VGetArrayPointer(y), tret);
+    if (f == detail::FixedStepper::kFailure) {
+      saw_nonfinite = stepper.sawNonFinite();
+      last_error = "non-finite state in the fixed-step integrator";
+      return -1;
+    }
+    return f == detail::FixedStepper::kRoot ? CV_ROOT_RETURN : CV_SUCCESS;
+  }
+  void setStopTime(double ts) {
+    if (fixed)
+      stepper.setStopTime(ts);
+    else
+      CVodeSetStopTime(cv, ts);
+  }
+  void rootInfo(int* found) {
+    if (fixed)
+      stepper.rootInfo(found);
+    else
+      CVodeGetRootInfo(cv, found);
+  }
+  /// Evaluation of the recursive dynamics at the current (t, y): the stepper's own if it
+  /// is at that point, else a fresh one (fixed-step path only).
+  const detail::TreeEval& evalAt(double time) {
+    const double* yp = N_VGetArrayPointer(y);
+    const detail::TreeEval& c = stepper.current();
+    bool same = c.t == time;
+    for (int i = 0; i < n && same; ++i) same = c.y[i] == yp[i];
+    if (same) return c;
+    tree.evaluate(time, yp, scratch, false);
+    return scratch;
+  }
+  SagittalState sagittalNow(double time) {
+    if (fixed) return tree.sagittal(evalAt(time));
+    loadState(N_VGetArrayPointer(y), time, Stage::Velocity);
+    return model.sagittal(model.state());
+  }
+  /// Fall check from the trunk pose in y (no realization needed).
+  std::string checkFallNow(double time) {
+    if (!fixed) {
+      loadState(N_VGetArrayPointer(y), time, Stage::Velocity);
+      return checkFall(time);
+    }
+    const double* q = N_VGetArrayPointer(y);
+    const Rotation Rq(Quaternion(Vec4(q[0], q[1], q[2], q[3])));
+    return fallReason(Rq.asMat33(), q[6], time);
   }
 
   EpisodeResult run(const EpisodeRequest& req);
@@ -491,6 +600,14 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
   c.ff_time_origin_s = 0.0;
   const double rate = model.cfg().control.rate_hz;
   openSession(0.0);
+  if (fixed) {
+    stepper.setBreakpoints(feedforwardBreakpoints(req.feedforward, 0.0, req.duration_s));
+    const IntegratorConfig& ic = model.cfg().integrator;
+    const FeedforwardProfile& ff = req.feedforward;
+    if (ff.t_takeoff_s > ff.t_touchdown_s && ic.stance_step_s < ic.fixed_step_s)
+      stepper.setFineWindow(std::max(0.0, ff.t_touchdown_s - ic.stance_margin_s),
+                            ff.t_takeoff_s + ic.stance_margin_s, ic.stance_step_s);
+  }
   if (rate > 0.0) {
     c.zoh = true;
     updateHold(0.0);
@@ -505,8 +622,7 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
   int n_contact = 0;
   for (bool b : in_contact) n_contact += b ? 1 : 0;
 
-  loadState(N_VGetArrayPointer(y), 0.0, Stage::Velocity);
-  const double x0 = model.sagittal(s)[0];
+  const double x0 = sagittalNow(0.0)[0];
   if (dt_sample > 0.0) {
     res.trajectory.reserve(static_cast<std::size_t>(T / dt_sample) + 3);
     res.trajectory.push_back(sample(0.0));
@@ -518,14 +634,13 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
   auto nextOf = [&](double dt, long k) {
     return dt > 0.0 ? std::min(T, dt * static_cast<double>(k)) : T;
   };
-  CVodeSetStopTime(cv, rate > 0.0 ? std::min(T, dt_tick) : T);
+  setStopTime(rate > 0.0 ? std::min(T, dt_tick) : T);
   if (rate > 0.0) k_tick = 1;
   k_check = 1;
 
   // Outputs exactly at t = 0.
   while (k_out < req.output_times_s.size() && req.output_times_s[k_out] <= 0.0) {
-    loadState(N_VGetArrayPointer(y), 0.0, Stage::Velocity);
-    res.outputs.push_back(model.sagittal(s));
+    res.outputs.push_back(sagittalNow(0.0));
     ++k_out;
   }
 
@@ -538,7 +653,7 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
     if (rate > 0.0) tout = std::min(tout, nextOf(dt_tick, k_tick));
     double tret = t;
     if (tout > t) {
-      flag = CVode(cv, tout, y, &tret, CV_NORMAL);
+      flag = integrate(tout, &tret);
       if (flag < 0) break;
     } else {
       flag = CV_SUCCESS;  // several targets at the same instant
@@ -547,7 +662,7 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
     t = tret;
     if (flag == CV_ROOT_RETURN) {
       int found[kNumLegs] = {0, 0, 0, 0};
-      CVodeGetRootInfo(cv, found);
+      rootInfo(found);
       for (int leg = 0; leg < kNumLegs; ++leg) {
         if (found[leg] == 0) continue;
         const bool touch = found[leg] < 0;
@@ -566,11 +681,10 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
     if (rate > 0.0 && t >= nextOf(dt_tick, k_tick)) {
       ++k_tick;
       updateHold(t);
-      CVodeSetStopTime(cv, nextOf(dt_tick, k_tick));
+      setStopTime(nextOf(dt_tick, k_tick));
     }
     while (k_out < req.output_times_s.size() && req.output_times_s[k_out] <= t) {
-      loadState(N_VGetArrayPointer(y), t, Stage::Velocity);
-      res.outputs.push_back(model.sagittal(s));
+      res.outputs.push_back(sagittalNow(t));
       ++k_out;
     }
     if (dt_sample > 0.0 && t >= nextOf(dt_sample, k_sample)) {
@@ -578,9 +692,8 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
       ++k_sample;
     }
     if (t >= nextOf(dt_check, k_check)) ++k_check;
-    loadState(N_VGetArrayPointer(y), t, Stage::Velocity);
     if (fall_time < 0.0) {
-      fall_reason = checkFall(t);
+      fall_reason = checkFallNow(t);
       if (!fall_reason.empty()) {
         fall_time = t;
         if (req.stop_on_fall) break;
@@ -606,8 +719,7 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
     if (res.reason.empty()) res.reason = "non-finite state at t = " + fmt(t) + " s";
   }
   if (finite) {
-    loadState(yp, t, Stage::Velocity);
-    res.final_state = model.sagittal(s);
+    res.final_state = sagittalNow(t);
     res.final_full_state.assign(yp, yp + ny_mb);
     if (dt_sample > 0.0 && (res.trajectory.empty() || res.trajectory.back().t_s < t - 1e-9))
       res.trajectory.push_back(sample(t));
@@ -618,14 +730,21 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
   res.distance_m = res.final_state[0] - x0;
   const double mgd = model.totalMass() * model.cfg().gravity_mps2 * res.distance_m;
   res.cot = (res.distance_m > 0.0 && mgd > 0.0) ? res.energy_J / mgd : 0.0;
-  long nfe = 0, nje = 0, nfe_ls = 0, nst = 0;
-  CVodeGetNumRhsEvals(cv, &nfe);
-  CVodeGetNumLinRhsEvals(cv, &nfe_ls);
-  CVodeGetNumJacEvals(cv, &nje);
-  CVodeGetNumSteps(cv, &nst);
-  res.rhs_evals = nfe + nfe_ls + jac_rhs;
-  res.jacobian_evals = nje;
-  res.steps = nst;
+  if (fixed) {
+    // One analytic stiff-part Jacobian per step (part of each end-of-step evaluation).
+    res.rhs_evals = stepper.evaluations();
+    res.jacobian_evals = stepper.steps();
+    res.steps = stepper.steps();
+  } else {
+    long nfe = 0, nje = 0, nfe_ls = 0, nst = 0;
+    CVodeGetNumRhsEvals(cv, &nfe);
+    CVodeGetNumLinRhsEvals(cv, &nfe_ls);
+    CVodeGetNumJacEvals(cv, &nje);
+    CVodeGetNumSteps(cv, &nst);
+    res.rhs_evals = nfe + nfe_ls + jac_rhs;
+    res.jacobian_evals = nje;
+    res.steps = nst;
+  }
   res.clamped_torque_evals = clamped_evals;
   c.feedforward = nullptr;
   closeSession();
@@ -685,6 +804,10 @@ void Simulator::setFeedforward(const FeedforwardProfile& profile) {
   impl_->stream_has_ff = true;
   impl_->model.controls().feedforward = &impl_->stream_ff;
   impl_->model.controls().ff_time_origin_s = impl_->t;
+  if (impl_->fixed && impl_->stream_open) {
+    impl_->stepper.refresh();
+    impl_->stepper.setBreakpoints(feedforwardBreakpoints(profile, impl_->t, impl_->t + 3600.0));
+  }
 }
 
 bool Simulator::step(double dt_s, const JointCommand& cmd) {
@@ -719,10 +842,11 @@ bool Simulator::step(double dt_s, const JointCommand& cmd) {
   }
   if (clamped) ++im.clamped_commands;
   const double t_end = im.t + dt_s;
-  CVodeSetStopTime(im.cv, t_end);
+  if (im.fixed) im.stepper.refresh();  // new command from here on
+  im.setStopTime(t_end);
   while (im.t < t_end) {
     double tret = im.t;
-    const int flag = CVode(im.cv, t_end, im.y, &tret, CV_NORMAL);
+    const int flag = im.integrate(t_end, &tret);
     if (flag < 0) {
       im.stream_open = false;
       return false;
@@ -730,14 +854,13 @@ bool Simulator::step(double dt_s, const JointCommand& cmd) {
     im.t = tret;
     if (flag == CV_ROOT_RETURN) {
       int found[kNumLegs] = {0, 0, 0, 0};
-      CVodeGetRootInfo(im.cv, found);
+      im.rootInfo(found);
       for (int leg = 0; leg < kNumLegs; ++leg)
         if (found[leg] != 0) im.in_contact[leg] = found[leg] < 0;
     }
   }
   im.t = t_end;
-  im.loadState(N_VGetArrayPointer(im.y), im.t, Stage::Velocity);
-  if (!im.checkFall(im.t).empty()) {
+  if (!im.checkFallNow(im.t).empty()) {
     im.stream_open = false;
     return false;
   }

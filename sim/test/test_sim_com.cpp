@@ -65,6 +65,7 @@ TEST(SimCom, InitialPlacementRoundTrips) {
 TEST(SimCom, CentreOfMassIsBallisticWhileLegsSwing) {
   const SagittalState x0{0.0, 1.5, 0.05, 0.8, 1.2, 0.5};
   SimConfig cfg = comConfig();  // tight tolerances: "exactly" ballistic
+  cfg.integrator.method = IntegratorConfig::Method::kCvodeBdf;
   cfg.integrator.rtol = 1e-8;
   cfg.integrator.atol_position_m = 1e-10;
   cfg.integrator.atol_quaternion = 1e-10;
@@ -85,6 +86,26 @@ TEST(SimCom, CentreOfMassIsBallisticWhileLegsSwing) {
   }
   EXPECT_LT(max_err, 3e-7);
   EXPECT_LT(max_vel_err, 3e-6);
+
+  // The fixed-step integrator with its own CoM kinematics (the torque jumps drive the
+  // joints into their stops; measured error 4.2e-3 / 3.8e-4 m at 1 / 0.1 ms steps).
+  SimConfig cf = comConfig();
+  cf.integrator.fixed_step_s = 2e-5;
+  cf.integrator.stance_step_s = 2e-5;
+  Simulator sim_f(cf);
+  const EpisodeResult rf = sim_f.run(swingingFlight(x0));
+  ASSERT_EQ(rf.status, Status::kOk) << rf.reason;
+  ASSERT_EQ(rf.outputs.size(), 30u);
+  double f_err = 0.0, f_vel_err = 0.0;
+  for (std::size_t k = 0; k < rf.outputs.size(); ++k) {
+    const double t = 0.01 * static_cast<double>(k + 1);
+    const auto& o = rf.outputs[k];
+    f_err = std::max(f_err, std::abs(o[1] - (x0[1] + x0[4] * t - 0.5 * kG * t * t)));
+    f_vel_err = std::max(f_vel_err, std::abs(o[4] - (x0[4] - kG * t)));
+    f_vel_err = std::max(f_vel_err, std::abs(o[3] - x0[3]));
+  }
+  EXPECT_LT(f_err, 1e-4);
+  EXPECT_LT(f_vel_err, 1e-3);
 
   // Control: the trunk origin of the same motion is far from ballistic (the legs
   // swing), so the test above can tell the two points apart.

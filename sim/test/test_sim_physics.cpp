@@ -25,8 +25,17 @@ JointArray someJointRates() {
   return qd;
 }
 
+/// Fixed-step config with one step everywhere (flight and stance).
+SimConfig withStep(SimConfig c, double step_s) {
+  c.integrator.fixed_step_s = step_s;
+  c.integrator.stance_step_s = step_s;
+  return c;
+}
+
 TEST(SimPhysics, FreeFallConservesEnergy) {
-  Simulator sim(losslessConfig());
+  // Second-order fixed step: drift 7.8e-3 / 2.0e-3 / 5e-4 J at 1 / 0.5 / 0.25 ms without
+  // the springs in the implicit part; with them (default) 0.14 / 0.023 / 3.2e-3 J.
+  Simulator sim(withStep(losslessConfig(), 2.5e-4));
   EpisodeRequest r;
   r.continue_from = airborneState(sim, 2.0, someJointOffsets(), someJointRates());
   r.duration_s = 0.3;  // stays airborne (drop of ~0.6 m from z = 2)
@@ -35,7 +44,7 @@ TEST(SimPhysics, FreeFallConservesEnergy) {
   ASSERT_EQ(res.status, Status::kOk) << res.reason;
   EXPECT_TRUE(res.touchdown_times_s.empty());
   const double e1 = sim.mechanicalEnergy(res.final_full_state);
-  EXPECT_NEAR(e1, e0, 5e-3) << "E0 " << e0;  // rtol 1e-4: drift ~1e-5 of E0
+  EXPECT_NEAR(e1, e0, 5e-3) << "E0 " << e0;  // ~1e-5 of E0
   EXPECT_EQ(res.motor_work_J, 0.0);
   EXPECT_NEAR(res.passive_work_J, 0.0, 1e-9);
   // Centre of mass falls ballistically: zd(t) of the trunk oscillates with the
@@ -47,7 +56,7 @@ TEST(SimPhysics, PowerBalanceWithMotorsAndDamping) {
   SimConfig cfg = defaultConfig();
   cfg.joints.damping_Nms_per_rad = 0.2;
   cfg.joints.friction_Nm = 0.3;
-  Simulator sim(cfg);
+  Simulator sim(withStep(cfg, 2.5e-4));
   EpisodeRequest r;
   r.continue_from = airborneState(sim, 2.0, someJointOffsets(), someJointRates());
   r.duration_s = 0.3;
@@ -75,7 +84,7 @@ TEST(SimPhysics, PowerBalanceThroughContact) {
   SimConfig cfg = defaultConfig();
   cfg.integrator.rtol = 1e-6;
   cfg.integrator.max_step_s = 1e-4;
-  Simulator sim(cfg);
+  Simulator sim(withStep(cfg, 1e-4));
   EpisodeRequest r;
   r.initial = {0.0, 0.40, 0.0, 0.5, 0.0, 0.0};
   r.duration_s = 0.5;
@@ -198,9 +207,9 @@ TEST(SimPhysics, DeterministicBitIdentical) {
 }
 
 TEST(SimPhysics, ContinuationEqualsOneLongRunClosely) {
-  // Two strides with continue_from vs one run: the ODE restart changes the
-  // step sequence only, so the states agree to integration accuracy.
-  Simulator sim(defaultConfig());
+  // Two strides with continue_from vs one run: the restart changes the step sequence
+  // only (here: nothing but the restart, one uniform step), so the states agree closely.
+  Simulator sim(withStep(defaultConfig(), 5e-4));
   const Plan plan = syntheticPronkPlan();
   EpisodeRequest r = Simulator::requestFromPlan(plan, {150}, plan.strideTime());
   r.feedforward.nominal_Nm.clear();  // passive hops: no time-dependent input

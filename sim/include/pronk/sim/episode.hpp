@@ -95,6 +95,19 @@ struct TerrainConfig {
 };
 
 struct IntegratorConfig {
+  /// kFixedStep (default, YAML `fixed_step`): deterministic linearly implicit ROS2 on a
+  /// uniform grid of fixed_step_s with an analytic stiff-part Jacobian and the plant's own
+  /// recursive dynamics (smooth input-output map, fast). kCvodeBdf (`cvode_bdf`): CVODE
+  /// BDF with error control on Simbody realizations (rtol/atol/max_step below).
+  enum class Method { kFixedStep, kCvodeBdf };
+  Method method = Method::kFixedStep;
+  double fixed_step_s = 1e-3;  ///< kFixedStep: step of the uniform grid
+  /// kFixedStep, episodes with a stance window (feedforward t_touchdown_s < t_takeoff_s):
+  /// step inside [t_touchdown - margin, t_takeoff + margin] (the planned contact phase,
+  /// where the impacts and the stiff friction are). Timing only, so still input-independent.
+  double stance_step_s = 5e-4;
+  double stance_margin_s = 0.05;
+  // kCvodeBdf only:
   double rtol = 1e-5;
   double atol_position_m = 1e-6;  ///< base position and joint angles (rad)
   double atol_quaternion = 1e-6;

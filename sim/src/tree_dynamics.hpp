@@ -1,0 +1,88 @@
+// Internal: recursive rigid-body dynamics of the robot's tree (floating trunk + 12 pins),
+// written for the fixed-step integrator. The model data (mobilizer frames, masses,
+// centres of mass, inertias) are read from the Simbody model built from the URDF, which
+// stays the model of record (construction, validation, energy, the CVODE path); the
+// test SimTreeDynamics.* checks accelerations, qdot and positions against Simbody.
+//
+// Algorithms (Featherstone, spatial vectors in ground coordinates about the ground
+// origin): kinematics, recursive Newton-Euler for the bias forces C(q, u) (gravity as a
+// base acceleration), composite-rigid-body mass matrix M(q), udot = M^-1 (Q - C).
+// The force law is the one of the Simbody force element (Model::jointTorques,
+// Model::contactForce), with analytic partials of the generalized forces w.r.t. u and
+// (joints, contacts) q for the linearly implicit step.
+#pragma once
+
+// The sim sources are compiled with -UNDEBUG (Simbody layout): keep Eigen's asserts off.
+#ifndef EIGEN_NO_DEBUG
+#define EIGEN_NO_DEBUG
+#endif
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
+#include <array>
+
+#include "model.hpp"
+
+namespace pronk::sim::detail {
+
+constexpr int kTreeNq = 19, kTreeNu = 18, kTreeNy = 37;
+constexpr int kTreeNBodies = 13;  ///< trunk + 12 leg bodies
+
+using Mat18 = Eigen::Matrix<double, kTreeNu, kTreeNu>;
+using Vec18 = Eigen::Matrix<double, kTreeNu, 1>;
+
+/// One evaluation at (t, y).
+struct TreeEval {
+  double t = 0.0;
+  std::array<double, kTreeNy + 3> y{};     ///< the evaluated state (Simbody Y + 3 energies)
+  std::array<double, kTreeNy + 3> ydot{};  ///< qdot (19), udot (18), the three powers
+  Mat18 M;                                 ///< mass matrix
+  Eigen::LLT<Mat18> llt;                   ///< of M
+  Vec18 QmC;                               ///< applied generalized forces minus bias C
+  Mat18 D;  ///< dQ/du (damping, friction, PD, stop and contact damping)
+  Mat18 K;  ///< dQ/dq in u coordinates (springs, PD, stops, contact normal stiffness)
+  bool partials = false;
+  ForceReport rep;
+  std::array<double, 3> trunk_p{}, trunk_v{}, trunk_w{};
+  Eigen::Matrix3d trunk_R;
+  std::array<double, 3> com{}, com_v{};  ///< whole-body centre of mass
+};
+
+class TreeDynamics {
+ public:
+  /// Reads the tree from the (realized-Topology) Simbody model; throws if it is not a
+  /// Free trunk with 12 pins in Unitree order.
+  explicit TreeDynamics(const Model& model);
+
+  /// ydot, M, Q - C and (partials = true) D and K at (t, y); y has 40 values.
+  /// t_force: time for the inputs (feedforward), default t; the stepper passes the left /
+  /// right limit at an input discontinuity.
+  void evaluate(double t, const double* y, TreeEval& e, bool partials,
+                double t_force = -1e300) const;
+  /// Sagittal state (config point) from an evaluation.
+  SagittalState sagittal(const TreeEval& e) const;
+  /// Foot clearances from q alone (closed form), as Model::footGaps.
+  void footGaps(const double* y, std::array<double, kNumLegs>& gaps) const;
+  /// Quaternion rate -> angular velocity (N^+ of qdot = N(q) u), world frame.
+  static void quatRateToAngVel(const double* q, const double* qdot, double* w);
+  double totalMass() const { return total_mass_; }
+
+ private:
+  struct Body {
+    int parent = -1;  ///< index into bodies_ (-1: ground)
+    int dof = 0;      ///< u index (pins 6..17)
+    Eigen::Matrix3d R_PF, R_MB;
+    Eigen::Vector3d p_PF, p_MB;
+    double m = 0.0;
+    Eigen::Vector3d c_B;   ///< centre of mass in the body frame
+    Eigen::Matrix3d Ic_B;  ///< inertia about the centre of mass, body frame
+  };
+  const Model& model_;
+  std::array<Body, kTreeNBodies> b_;
+  std::array<int, kNumLegs> calf_{};               ///< body index of each calf
+  std::array<Eigen::Vector3d, kNumLegs> station_;  ///< foot sphere centre in the calf frame
+  double total_mass_ = 0.0;
+  double g_ = 9.81;
+};
+
+}  // namespace pronk::sim::detail
