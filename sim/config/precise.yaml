@@ -1,7 +1,6 @@
-# pronk-sim "precise": default.yaml (thesis simulation) with 10x tighter integrator tolerances.
-# For learning: at the default tolerances the outputs jump by up to 0.25 rad/s when the weights
-# change by 1e-3 N m s (step-size effects around foot contact events); here they are smooth
-# (docs/learner.md). ~2-3x the cost of default.yaml.
+# pronk-sim "precise": default.yaml (thesis simulation) with finer fixed steps (0.25 ms flight,
+# 0.1 ms stance; ~5x the cost) and 10x tighter CVODE tolerances (if method: cvode_bdf). The
+# learner no longer needs it: the default fixed-step plant is smooth (docs/sim.md).
 # Every key is checked strictly: unknown keys, missing sections and out-of-range
 # values are rejected with a message naming the key.
 model_file: ""                 # "" = sim/models/ego.urdf (Go1 geometry, 2022 inertias, 12.013 kg)
@@ -32,8 +31,8 @@ terrain:
   extent_m: 20.0
 integrator:                    # docs/sim.md "Integration" (convergence study there)
   method: fixed_step           # fixed_step (ROS2 on a fixed grid, smooth, fast) | cvode_bdf (adaptive, Simbody rhs)
-  fixed_step_s: 1.0e-3         # fixed_step: step of the grid
-  stance_step_s: 5.0e-4        # fixed_step: step in the planned stance window +- stance_margin_s
+  fixed_step_s: 2.5e-4         # fixed_step: step of the grid
+  stance_step_s: 1.0e-4        # fixed_step: step in the planned stance window +- stance_margin_s
   stance_margin_s: 0.05
   # cvode_bdf only:
   rtol: 1.0e-6

@@ -1,6 +1,5 @@
 #include "fixed_step.hpp"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -71,7 +70,11 @@ bool FixedStepper::step(double t_end, bool at_break) {
   const Eigen::Map<const Vec18> un(e.y.data() + kTreeNq);
   const double gh = kGamma * dt;
   const Mat18 W = e.M - gh * e.D - gh * gh * e.K;
-  const Eigen::PartialPivLU<Mat18> lu(W);
+  ArrowSolver lu;  // W has the tree's sparsity (legs couple only through the trunk)
+  if (!lu.compute(W)) {
+    non_finite_ = true;
+    return false;
+  }
   // Stage 1: M r_u = Q - C, N^+ r_q = u.
   std::array<double, kN> k1, k2, y2;
   Vec18 k1u = lu.solve(e.QmC + gh * e.K * un);

@@ -1,5 +1,6 @@
 #include "tree_dynamics.hpp"
 
+#include <Eigen/LU>  // 3 x 3 inverse
 #include <cmath>
 #include <stdexcept>
 
@@ -212,9 +213,20 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
     rep.p_passive_W += F.dot(vp);
     rep.force_z_N[leg] = f[2];
     if (partials && (f[0] != 0.0 || f[1] != 0.0 || f[2] != 0.0)) {
+      // J^T (dF/dv) J and J^T (dF/dp) J on the 9 non-zero columns (trunk + this leg).
       const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Fv(dfdv), Fp(dfdp);
-      e.D.noalias() += J.transpose() * Fv * J;
-      e.K.noalias() += J.transpose() * Fp * J;
+      Eigen::Matrix<double, 3, 9> Jc;
+      Jc.leftCols<6>() = J.leftCols<6>();
+      const int d0 = 6 + kJointsPerLeg * leg;
+      Jc.rightCols<3>() = J.block<3, 3>(0, d0);
+      const Eigen::Matrix<double, 9, 9> Gv = Jc.transpose() * (Fv * Jc);
+      const Eigen::Matrix<double, 9, 9> Gp = Jc.transpose() * (Fp * Jc);
+      int idx[9] = {0, 1, 2, 3, 4, 5, d0, d0 + 1, d0 + 2};
+      for (int a = 0; a < 9; ++a)
+        for (int b = 0; b < 9; ++b) {
+          e.D(idx[a], idx[b]) += Gv(a, b);
+          e.K(idx[a], idx[b]) += Gp(a, b);
+        }
     }
   }
 
@@ -253,9 +265,9 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
   }
   M.topLeftCorner<6, 6>() = S0.transpose() * Ic[0] * S0;
   e.QmC = Q - C;
-  e.llt.compute(M);
+  e.msolve.compute(M);
   Eigen::Map<Vec18> udot(e.ydot.data() + kTreeNq);
-  udot = e.llt.solve(e.QmC);
+  udot = e.msolve.solve(e.QmC);
   // qdot: quaternion 0.5 (0, w) (x) q (Simbody: unnormalised q as stored), position, pins.
   const double wx = u[0], wy = u[1], wz = u[2];
   e.ydot[0] = 0.5 * (-wx * q[1] - wy * q[2] - wz * q[3]);
@@ -269,6 +281,56 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
   e.ydot[kTreeNy] = rep.p_motor_abs_W;
   e.ydot[kTreeNy + 1] = rep.p_motor_W;
   e.ydot[kTreeNy + 2] = rep.p_passive_W;
+}
+
+bool ArrowSolver::compute(const Mat18& W) {
+  S_ = W.topLeftCorner<6, 6>();
+  for (int l = 0; l < kNumLegs; ++l) {
+    const int d0 = 6 + kJointsPerLeg * l;
+    const Eigen::Matrix3d Dl = W.block<3, 3>(d0, d0);
+    const double det = Dl.determinant();
+    if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
+    Dinv_[l] = Dl.inverse();
+    C_[l] = W.block<3, 6>(d0, 0);
+    BDinv_[l] = W.block<6, 3>(0, d0) * Dinv_[l];
+    S_.noalias() -= BDinv_[l] * C_[l];
+  }
+  // In-place 6 x 6 LU with partial pivoting (row swaps recorded in piv_).
+  for (int k = 0; k < 6; ++k) {
+    int p = k;
+    for (int i = k + 1; i < 6; ++i)
+      if (std::abs(S_(i, k)) > std::abs(S_(p, k))) p = i;
+    piv_[k] = p;
+    if (p != k) S_.row(k).swap(S_.row(p));
+    const double pivot = S_(k, k);
+    if (!(std::abs(pivot) > 0.0) || !std::isfinite(pivot)) return false;
+    for (int i = k + 1; i < 6; ++i) {
+      const double m = S_(i, k) / pivot;
+      S_(i, k) = m;
+      for (int j = k + 1; j < 6; ++j) S_(i, j) -= m * S_(k, j);
+    }
+  }
+  return true;
+}
+
+Vec18 ArrowSolver::solve(const Vec18& r) const {
+  Eigen::Matrix<double, 6, 1> y = r.head<6>();
+  for (int l = 0; l < kNumLegs; ++l) y.noalias() -= BDinv_[l] * r.segment<3>(6 + kJointsPerLeg * l);
+  for (int k = 0; k < 6; ++k)
+    if (piv_[k] != k) std::swap(y[k], y[piv_[k]]);
+  for (int i = 1; i < 6; ++i)
+    for (int j = 0; j < i; ++j) y[i] -= S_(i, j) * y[j];
+  for (int i = 5; i >= 0; --i) {
+    for (int j = i + 1; j < 6; ++j) y[i] -= S_(i, j) * y[j];
+    y[i] /= S_(i, i);
+  }
+  Vec18 x;
+  x.head<6>() = y;
+  for (int l = 0; l < kNumLegs; ++l) {
+    const int d0 = 6 + kJointsPerLeg * l;
+    x.segment<3>(d0) = Dinv_[l] * (r.segment<3>(d0) - C_[l] * y);
+  }
+  return x;
 }
 
 SagittalState TreeDynamics::sagittal(const TreeEval& e) const {

@@ -16,7 +16,6 @@
 #ifndef EIGEN_NO_DEBUG
 #define EIGEN_NO_DEBUG
 #endif
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
 #include <array>
@@ -31,13 +30,31 @@ constexpr int kTreeNBodies = 13;  ///< trunk + 12 leg bodies
 using Mat18 = Eigen::Matrix<double, kTreeNu, kTreeNu>;
 using Vec18 = Eigen::Matrix<double, kTreeNu, 1>;
 
+/// Direct solver for 18 x 18 matrices with the tree's sparsity (M, and the step matrix
+/// M - g h D - g^2 h^2 K): the trunk block (0..5) couples to everything, leg l (6 + 3l ..
+/// 8 + 3l) only to itself and the trunk. Block elimination of the four 3 x 3 leg blocks,
+/// then a 6 x 6 LU with partial pivoting of the trunk Schur complement (no fill-in).
+class ArrowSolver {
+ public:
+  /// False if a block is singular or not finite.
+  bool compute(const Mat18& W);
+  Vec18 solve(const Vec18& r) const;
+
+ private:
+  std::array<Eigen::Matrix3d, kNumLegs> Dinv_;
+  std::array<Eigen::Matrix<double, 6, 3>, kNumLegs> BDinv_;
+  std::array<Eigen::Matrix<double, 3, 6>, kNumLegs> C_;
+  Eigen::Matrix<double, 6, 6> S_;
+  std::array<int, 6> piv_{};
+};
+
 /// One evaluation at (t, y).
 struct TreeEval {
   double t = 0.0;
   std::array<double, kTreeNy + 3> y{};     ///< the evaluated state (Simbody Y + 3 energies)
   std::array<double, kTreeNy + 3> ydot{};  ///< qdot (19), udot (18), the three powers
   Mat18 M;                                 ///< mass matrix
-  Eigen::LLT<Mat18> llt;                   ///< of M
+  ArrowSolver msolve;                      ///< factorization of M
   Vec18 QmC;                               ///< applied generalized forces minus bias C
   Mat18 D;  ///< dQ/du (damping, friction, PD, stop and contact damping)
   Mat18 K;  ///< dQ/dq in u coordinates (springs, PD, stops, contact normal stiffness)
