@@ -1,7 +1,8 @@
 # Episodic fILC, default = the best measured variant (docs/learner.md "Results"): thesis
 # method (Gaussian basis, H by excitation, LQ gain) with the outputs of the whole-body centre of
 # mass, the Gaussians replacing the plan torques, Q = 10 I, H re-identified every 5 iterations
-# (extension, 19 extra episodes each) on the precise-tolerance plant (sim/config/precise.yaml). The thesis-exact
+# (extension, 19 extra episodes each) on the precise plant (sim/config/precise.yaml: fixed steps
+# 0.25 / 0.1 ms; on default.yaml, 1 / 0.5 ms, best MAE 9.5e-3 but 2.1e-2 after 150 it., docs/sim.md). The thesis-exact
 # variant is config/episodic_thesis.yaml. Thesis keys are required; the extension keys
 # (model_update ... sim_config) are optional (absent = thesis behaviour); unknown keys are rejected.
 filc:
