@@ -81,8 +81,8 @@ std::string defaultYaml() {
 }
 
 TEST(SimConfig, DefaultFilesLoad) {
-  for (const char* f :
-       {"default.yaml", "ego_real.yaml", "rough.yaml", "stiff.yaml", "precise.yaml", "cvode.yaml"}) {
+  for (const char* f : {"default.yaml", "ego_real.yaml", "rough.yaml", "stiff.yaml", "precise.yaml",
+                        "cvode.yaml"}) {
     EXPECT_NO_THROW(loadSimConfig(std::string(PRONK_SIM_SOURCE_DIR "/config/") + f)) << f;
   }
   const SimConfig real = loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/ego_real.yaml");
