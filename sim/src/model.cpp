@@ -306,8 +306,8 @@ void Model::jointTorques(double t, const JointArray& q, const JointArray& qd, Jo
     const double th = std::tanh(qd[i] / jc.friction_vel_rad_per_s);
     double diss = -jc.damping_Nms_per_rad * qd[i] - jc.friction_Nm * th;
     // Springs, PD and stops in the implicit part: measured more accurate in stance (elastic
-    // plan: Eq. 29 MAE vs 10x finer 2.9e-3 vs 1.4e-2 with springs explicit); in flight it
-    // adds numerical damping (free-fall energy drift 0.14 J vs 8e-3 J at 1 ms, docs/sim.md).
+    // plan, Eq. 29 MAE vs 10x finer, before the ZOH-edge fix: 2.9e-3 vs 1.4e-2 with springs
+    // explicit); in flight it adds numerical damping (free-fall drift 0.14 J vs 8e-3 J at 1 ms).
     double kq = -jc.spring_k_Nm_per_rad[i];
     double kqd =
         -jc.damping_Nms_per_rad - jc.friction_Nm * (1.0 - th * th) / jc.friction_vel_rad_per_s;
