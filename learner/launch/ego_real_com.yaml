@@ -33,7 +33,12 @@ terrain:
   amplitude_m: 0.02
   scale_m: 0.2
   extent_m: 20.0
-integrator:                    # CVODE BDF + dense DQ Jacobian (convergence study: docs/sim.md)
+integrator:                    # docs/sim.md "Integration" (convergence study there)
+  method: fixed_step           # fixed_step (ROS2 on a fixed grid, smooth, fast) | cvode_bdf (adaptive, Simbody rhs)
+  fixed_step_s: 1.0e-3         # fixed_step: step of the grid
+  stance_step_s: 5.0e-4        # fixed_step: step in the planned stance window +- stance_margin_s
+  stance_margin_s: 0.05
+  # cvode_bdf only:
   rtol: 1.0e-5
   atol_position_m: 1.0e-6
   atol_quaternion: 1.0e-6
