@@ -362,6 +362,16 @@ std::vector<double> PronkNlp::initialGuess(const Plan* warm) const {
   return v;
 }
 
+std::vector<double> PronkNlp::warmPoint(const std::vector<double>& x) const {
+  std::vector<double> v = x;
+  const ModelParams& mp = cfg_.model;
+  // Measured: moving the foot with the new angle (and leaving the trajectory) gives 15
+  // iterations for +1 deg, keeping the old foot 25 (docs/planner.md).
+  v[ip()] = v[ix(n_td_, 0)] + mp.l_virt_m * std::sin(mp.theta_virt_rad);
+  v[ih()] = std::clamp(v[ih()], cfg_.bounds.h_s.lo, cfg_.bounds.h_s.hi);
+  return v;
+}
+
 double PronkNlp::objective(const double* v) const {
   double S = 0.0;
   for (int k = 0; k < n_stance_; ++k) {

@@ -17,6 +17,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Primal-dual warm start (measured on elastic 13 -> 14 deg, docs/planner.md): push and
+// mu_init 1e-6 gave 15 iterations; pushes of 1e-9 or 1e-3 gave 30 / 26.
+constexpr double kWarmPush = 1e-6;
+constexpr double kWarmMuInit = 1e-6;
+
 class ScopedTimer {
  public:
   explicit ScopedTimer(double& acc) : acc_(acc), t0_(Clock::now()) {}
@@ -29,8 +34,9 @@ class ScopedTimer {
 
 class IpoptAdapter : public Ipopt::TNLP {
  public:
-  IpoptAdapter(const PronkNlp& nlp, std::vector<double> x0, SolveTiming& timing)
-      : nlp_(nlp), x0_(std::move(x0)), timing_(timing) {}
+  IpoptAdapter(const PronkNlp& nlp, std::vector<double> x0, const SolverState* duals,
+               SolveTiming& timing, SolverState& out)
+      : nlp_(nlp), x0_(std::move(x0)), duals_(duals), timing_(timing), out_(out) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -53,11 +59,16 @@ class IpoptAdapter : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
-                          Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool init_lambda,
-                          Ipopt::Number*) override {
-    if (init_z || init_lambda) return false;
+  bool get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index, bool init_lambda,
+                          Ipopt::Number* lambda) override {
+    if ((init_z || init_lambda) && duals_ == nullptr) return false;
     if (init_x) std::copy(x0_.begin(), x0_.end(), x);
+    if (init_z) {
+      std::copy(duals_->z_L.begin(), duals_->z_L.end(), z_L);
+      std::copy(duals_->z_U.begin(), duals_->z_U.end(), z_U);
+    }
+    if (init_lambda) std::copy(duals_->lambda.begin(), duals_->lambda.end(), lambda);
     return true;
   }
 
@@ -112,19 +123,21 @@ class IpoptAdapter : public Ipopt::TNLP {
   }
 
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+                         const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
+                         const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    solution_.assign(x, x + n);
+    out_.x.assign(x, x + n);
+    out_.z_L.assign(z_L, z_L + n);
+    out_.z_U.assign(z_U, z_U + n);
+    out_.lambda.assign(lambda, lambda + m);
   }
-
-  const std::vector<double>& solution() const { return solution_; }
 
  private:
   const PronkNlp& nlp_;
   std::vector<double> x0_;
+  const SolverState* duals_;
   SolveTiming& timing_;
-  std::vector<double> solution_;
+  SolverState& out_;
 };
 
 std::string statusName(Ipopt::ApplicationReturnStatus s) {
@@ -154,11 +167,17 @@ std::string statusName(Ipopt::ApplicationReturnStatus s) {
 
 }  // namespace
 
-SolveResult solveOnce(const PlannerConfig& config, const Plan* warm) {
+SolveResult solveOnce(const PlannerConfig& config, const Plan* warm,
+                      const SolverState* state = nullptr) {
   const PronkNlp nlp(config);
   SolveResult result;
+  if (state != nullptr && (static_cast<int>(state->x.size()) != nlp.numVariables() ||
+                           static_cast<int>(state->lambda.size()) != nlp.numConstraints())) {
+    state = nullptr;
+  }
+  std::vector<double> x0 = state ? nlp.warmPoint(state->x) : nlp.initialGuess(warm);
   Ipopt::SmartPtr<IpoptAdapter> adapter =
-      new IpoptAdapter(nlp, nlp.initialGuess(warm), result.timing);
+      new IpoptAdapter(nlp, std::move(x0), state, result.timing, result.state);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   const SolverConfig& sc = config.solver;
   app->Options()->SetStringValue("sb", "yes");
@@ -173,6 +192,17 @@ SolveResult solveOnce(const PlannerConfig& config, const Plan* warm) {
   // torques at their limit exceed it by ~1e-6; keep the relaxation far below
   // the feasibility tolerance so the reported violation is meaningful.
   app->Options()->SetNumericValue("bound_relax_factor", 1e-10);
+  if (state != nullptr) {
+    // Primal-dual warm start near a solution: start with a small barrier
+    // parameter and barely push the point off its bounds.
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    app->Options()->SetNumericValue("warm_start_bound_push", kWarmPush);
+    app->Options()->SetNumericValue("warm_start_bound_frac", kWarmPush);
+    app->Options()->SetNumericValue("warm_start_slack_bound_push", kWarmPush);
+    app->Options()->SetNumericValue("warm_start_slack_bound_frac", kWarmPush);
+    app->Options()->SetNumericValue("warm_start_mult_bound_push", kWarmPush);
+    app->Options()->SetNumericValue("mu_init", kWarmMuInit);
+  }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     throw std::runtime_error("Ipopt initialisation failed");
   }
@@ -186,7 +216,7 @@ SolveResult solveOnce(const PlannerConfig& config, const Plan* warm) {
   if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics(); IsValid(stats)) {
     result.plan.solver.iterations = stats->IterationCount();
   }
-  const std::vector<double>& x = adapter->solution();
+  const std::vector<double>& x = result.state.x;
   if (static_cast<int>(x.size()) == nlp.numVariables()) {
     SolverInfo info = result.plan.solver;
     result.plan = nlp.extractPlan(x.data());
@@ -249,6 +279,68 @@ SolveResult solvePlan(const PlannerConfig& config, const Plan* warm) {
   SolveResult r = solveOnce(config, nullptr);
   accumulate(r);
   return r;
+}
+
+SolveResult solvePlan(const PlannerConfig& config, const SolveResult& previous) {
+  if (previous.state.empty()) return solvePlan(config, &previous.plan);
+  constexpr int kWarmMaxIter = 250;
+  PlannerConfig first = config;
+  first.solver.max_iter = std::min(config.solver.max_iter, kWarmMaxIter);
+  SolveResult r = solveOnce(first, nullptr, &previous.state);
+  if (r.success) return r;
+  SolveResult again = solvePlan(config, &previous.plan);
+  again.timing.total_s += r.timing.total_s;
+  again.plan.solver.wall_s += r.timing.total_s;
+  again.plan.solver.iterations += r.plan.solver.iterations;
+  return again;
+}
+
+std::vector<SolveResult> solveSweep(const PlannerConfig& base, const std::vector<double>& theta_rad,
+                                    const std::vector<int>& seeds,
+                                    void (*on_solve)(const SweepSolve&, void*), void* user) {
+  const int n = static_cast<int>(theta_rad.size());
+  std::vector<SolveResult> best(n);
+  std::vector<char> have(n, 0);
+  auto config = [&](int i) {
+    PlannerConfig c = base;
+    c.model.theta_virt_rad = theta_rad[i];
+    return c;
+  };
+  // Accept r at i if it converged and is lower than the best there (relative margin so that
+  // rounding noise does not start chains).
+  auto offer = [&](int i, SolveResult&& r, bool cold) {
+    const bool better = r.success && (!have[i] || r.plan.cot < best[i].plan.cot * (1.0 - 1e-6));
+    if (on_solve) on_solve(SweepSolve{i, &r, better, cold}, user);
+    if (better) {
+      best[i] = std::move(r);
+      have[i] = 1;
+    } else if (!have[i] && !best[i].success) {
+      best[i] = std::move(r);  // keep the failure for the report
+    }
+    return better;
+  };
+  std::vector<std::pair<int, int>> work;  // (index whose best is to be propagated, direction)
+  for (int s : seeds) {
+    if (s < 0 || s >= n) throw std::invalid_argument("solveSweep: seed index out of range");
+    if (offer(s, solvePlan(config(s)), true)) {
+      work.push_back({s, -1});
+      work.push_back({s, +1});
+    }
+    // Propagate before the next seed: later seeds then only solve where they are needed.
+    while (!work.empty()) {
+      const auto [i, dir] = work.back();
+      work.pop_back();
+      const int j = i + dir;
+      if (j < 0 || j >= n || !have[i]) continue;
+      const SolveResult from = best[i];
+      if (offer(j, solvePlan(config(j), from), false)) work.push_back({j, dir});
+    }
+  }
+  // Angles no seed or chain reached (every attempt failed): one cold try each.
+  for (int i = 0; i < n; ++i) {
+    if (!have[i] && best[i].plan.solver.iterations == 0) offer(i, solvePlan(config(i)), true);
+  }
+  return best;
 }
 
 }  // namespace pronk::planner

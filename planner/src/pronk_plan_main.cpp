@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -90,41 +92,61 @@ std::string planFileName(double theta_deg) {
   return buf;
 }
 
-// Child process: solves its chunk in order, each point warm-started from the
-// previous converged one; cold retry on failure.
-int runChunk(const PlannerConfig& base, const std::vector<double>& thetas, const std::string& dir,
-             const std::string& part_file, const std::string& warm_mode) {
+// One sweep task, run in its own process: the angles in the given order,
+// either each from the cold guess or as a continuation chain (first point
+// cold, each next one warm-started from the previous converged primal-dual
+// point, which follows one branch of local minima; cold retry on failure).
+struct SweepTask {
+  std::vector<double> thetas;
+  bool chain = false;
+};
+
+int runTask(const PlannerConfig& base, const SweepTask& task, const std::string& dir,
+            const std::string& part_file) {
   std::ofstream out(part_file);
-  std::optional<pronk::Plan> previous;
-  for (double th : thetas) {
+  std::optional<pronk::planner::SolveResult> previous;
+  for (double th : task.thetas) {
     PlannerConfig cfg = base;
     cfg.model.theta_virt_rad = th * M_PI / 180.0;
-    const bool use_warm = warm_mode != "no" && previous.has_value();
-    pronk::planner::SolveResult r = pronk::planner::solvePlan(cfg, use_warm ? &*previous : nullptr);
-    double wall = r.plan.solver.wall_s;
-    int iters = r.plan.solver.iterations;
-    if (use_warm && warm_mode == "best") {
-      // Also solve from the cold guess and keep the lower-CoT converged
-      // plan: the NLP has several local minima and either start can land on
-      // the worse one (docs/planner.md).
-      pronk::planner::SolveResult cold = pronk::planner::solvePlan(cfg, nullptr);
-      wall += cold.plan.solver.wall_s;
-      iters += cold.plan.solver.iterations;
-      if (cold.success && (!r.success || cold.plan.cot < r.plan.cot)) r = cold;
-    }
-    r.plan.solver.wall_s = wall;
-    r.plan.solver.iterations = iters;
+    const pronk::planner::SolveResult r = (task.chain && previous)
+                                              ? pronk::planner::solvePlan(cfg, *previous)
+                                              : pronk::planner::solvePlan(cfg);
     if (r.success) {
       pronk::writePlanFile(r.plan, (std::filesystem::path(dir) / planFileName(th)).string());
-      previous = r.plan;
+      previous = r;
     }
     char buf[256];
     std::snprintf(buf, sizeof(buf), "%g,%.6f,%.6f,%s,%d,%.4f\n", th, r.plan.avg_speed_mps,
-                  r.plan.cot, r.plan.solver.status.c_str(), iters, wall);
+                  r.plan.cot, r.plan.solver.status.c_str(), r.plan.solver.iterations,
+                  r.plan.solver.wall_s);
     out << buf << std::flush;
     std::cout << summary(r, th) << "\n" << std::flush;
   }
   return 0;
+}
+
+std::vector<SweepRow> readRows(const std::string& part) {
+  std::vector<SweepRow> rows;
+  std::ifstream in(part);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    SweepRow r;
+    std::string f;
+    std::getline(ss, f, ',');
+    r.theta_deg = std::stod(f);
+    std::getline(ss, f, ',');
+    r.avg_speed_mps = std::stod(f);
+    std::getline(ss, f, ',');
+    r.cot = std::stod(f);
+    std::getline(ss, r.status, ',');
+    std::getline(ss, f, ',');
+    r.iterations = std::stoi(f);
+    std::getline(ss, f, ',');
+    r.wall_s = std::stod(f);
+    rows.push_back(r);
+  }
+  return rows;
 }
 
 int runSweep(const PlannerConfig& base, double a, double b, double step, const std::string& dir,
@@ -136,63 +158,94 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
     thetas.push_back(checkTheta("--sweep", th));
   }
   std::filesystem::create_directories(dir);
-  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(thetas.size())));
-  std::vector<pid_t> pids;
-  std::vector<std::string> parts;
+  std::vector<SweepTask> tasks;
+  if (warm_mode == "best") {
+    // Two continuation chains over all angles, upward and downward; the
+    // lower-CoT converged plan of the two is kept per angle. Each chain
+    // follows one branch; the two together catch the branch switches a single
+    // chain or a cold start misses (docs/planner.md, "Sweep").
+    tasks.push_back({thetas, true});
+    tasks.push_back({std::vector<double>(thetas.rbegin(), thetas.rend()), true});
+  } else {
+    const int chunks = std::max(1, std::min<int>(jobs, static_cast<int>(thetas.size())));
+    for (int j = 0; j < chunks; ++j) {
+      const std::size_t lo = thetas.size() * j / chunks, hi = thetas.size() * (j + 1) / chunks;
+      tasks.push_back(
+          {std::vector<double>(thetas.begin() + lo, thetas.begin() + hi), warm_mode == "yes"});
+    }
+  }
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(tasks.size())));
+  std::vector<std::string> parts, task_dirs;
   const auto t0 = std::chrono::steady_clock::now();
   std::cout.flush();
-  for (int j = 0; j < jobs; ++j) {
-    const std::size_t lo = thetas.size() * j / jobs, hi = thetas.size() * (j + 1) / jobs;
-    std::vector<double> chunk(thetas.begin() + lo, thetas.begin() + hi);
-    const std::string part =
-        (std::filesystem::path(dir) / (".sweep_part_" + std::to_string(j))).string();
-    parts.push_back(part);
+  bool workers_ok = true;
+  std::vector<pid_t> running;
+  auto reap = [&]() {
+    int st = 0;
+    const pid_t pid = waitpid(-1, &st, 0);
+    if (pid > 0) {
+      running.erase(std::remove(running.begin(), running.end(), pid), running.end());
+      workers_ok = workers_ok && WIFEXITED(st) && WEXITSTATUS(st) == 0;
+    }
+  };
+  for (std::size_t j = 0; j < tasks.size(); ++j) {
+    const std::string tdir =
+        (std::filesystem::path(dir) / (".sweep_task_" + std::to_string(j))).string();
+    std::filesystem::create_directories(tdir);
+    task_dirs.push_back(tdir);
+    parts.push_back((std::filesystem::path(tdir) / "rows.csv").string());
+    while (static_cast<int>(running.size()) >= jobs) reap();
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error("fork failed");
     if (pid == 0) {
       int rc = 1;
       try {
-        rc = runChunk(base, chunk, dir, part, warm_mode);
+        rc = runTask(base, tasks[j], tdir, parts.back());
       } catch (const std::exception& e) {
         std::cerr << "pronk-plan sweep worker: " << e.what() << "\n";
       }
       std::cout.flush();
       _exit(rc);
     }
-    pids.push_back(pid);
+    running.push_back(pid);
   }
-  bool workers_ok = true;
-  for (pid_t pid : pids) {
-    int st = 0;
-    waitpid(pid, &st, 0);
-    workers_ok = workers_ok && WIFEXITED(st) && WEXITSTATUS(st) == 0;
-  }
+  while (!running.empty()) reap();
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  std::vector<SweepRow> rows;
-  for (const std::string& part : parts) {
-    std::ifstream in(part);
-    std::string line;
-    while (std::getline(in, line)) {
-      std::stringstream ss(line);
-      SweepRow r;
-      std::string f;
-      std::getline(ss, f, ',');
-      r.theta_deg = std::stod(f);
-      std::getline(ss, f, ',');
-      r.avg_speed_mps = std::stod(f);
-      std::getline(ss, f, ',');
-      r.cot = std::stod(f);
-      std::getline(ss, r.status, ',');
-      std::getline(ss, f, ',');
-      r.iterations = std::stoi(f);
-      std::getline(ss, f, ',');
-      r.wall_s = std::stod(f);
-      rows.push_back(r);
+  // Per angle: the converged plan with the lowest CoT over all tasks;
+  // iterations and wall time summed over the tasks that solved the angle.
+  std::map<double, SweepRow> best;
+  std::map<double, std::size_t> best_task;
+  for (std::size_t j = 0; j < parts.size(); ++j) {
+    for (const SweepRow& r : readRows(parts[j])) {
+      auto it = best.find(r.theta_deg);
+      if (it == best.end()) {
+        best[r.theta_deg] = r;
+        best_task[r.theta_deg] = j;
+        continue;
+      }
+      SweepRow& cur = it->second;
+      const int iters = cur.iterations + r.iterations;
+      const double wall = cur.wall_s + r.wall_s;
+      const bool better = r.status == "converged" && (cur.status != "converged" || r.cot < cur.cot);
+      if (better) {
+        cur = r;
+        best_task[r.theta_deg] = j;
+      }
+      cur.iterations = iters;
+      cur.wall_s = wall;
     }
-    std::filesystem::remove(part);
   }
+  std::vector<SweepRow> rows;
+  for (const auto& [th, r] : best) {
+    rows.push_back(r);
+    if (r.status == "converged") {
+      std::filesystem::rename(std::filesystem::path(task_dirs[best_task[th]]) / planFileName(th),
+                              std::filesystem::path(dir) / planFileName(th));
+    }
+  }
+  for (const std::string& t : task_dirs) std::filesystem::remove_all(t);
   std::sort(rows.begin(), rows.end(), [](auto& x, auto& y) { return x.theta_deg < y.theta_deg; });
   const std::string csv = (std::filesystem::path(dir) / "sweep.csv").string();
   {

@@ -57,6 +57,23 @@ TEST(PlannerSolve, ElasticIsCheaperThanStiff) {
               stiff.plan.cot, stiff.plan.solver.wall_s, stiff.plan.solver.iterations);
 }
 
+TEST(PlannerSolve, PrimalDualWarmStartFollowsThetaInFewIterations) {
+  PlannerConfig cfg = loadPlannerConfig(kDir + "/elastic.yaml");
+  const SolveResult cold = solvePlan(cfg);
+  expectPeriodicFeasible(cold);
+  ASSERT_EQ(static_cast<int>(cold.state.x.size()), static_cast<int>(cold.state.z_L.size()));
+  cfg.model.theta_virt_rad += M_PI / 180.0;
+  const SolveResult warm = solvePlan(cfg, cold);
+  expectPeriodicFeasible(warm);  // also checks the touchdown height of the new angle
+  EXPECT_NEAR(warm.plan.params.theta_virt_rad, cfg.model.theta_virt_rad, 1e-15);
+  EXPECT_LT(warm.plan.solver.iterations, cold.plan.solver.iterations / 2);
+  // Same branch: a 1 deg step moves the CoT by a few per cent, not onto another family.
+  EXPECT_NEAR(warm.plan.cot, cold.plan.cot, 0.1 * cold.plan.cot);
+  std::printf("cold %d it, CoT %.5f; +1 deg primal-dual warm %d it, CoT %.5f\n",
+              cold.plan.solver.iterations, cold.plan.cot, warm.plan.solver.iterations,
+              warm.plan.cot);
+}
+
 TEST(PlannerConfigLoad, ShippedCasesLoad) {
   const PlannerConfig e = loadPlannerConfig(kDir + "/elastic.yaml");
   const PlannerConfig s = loadPlannerConfig(kDir + "/stiff.yaml");

@@ -178,7 +178,12 @@ TEST(PlannerNode, ServesCachesLatchesAndRejectsBadRequests) {
   ASSERT_TRUE(wres->ok()) << wres->status() << ": " << wres->message();
   EXPECT_NE(wres->message().find("warm start from theta_virt 13"), std::string::npos)
       << wres->message();
-  EXPECT_NEAR(wres->plan().params().theta_virt_rad(), 14.0 * M_PI / 180.0, 1e-12);
+  // The kept worker still holds the 13 deg solver state: a primal-dual warm start, and far
+  // fewer iterations than the cold solve.
+  EXPECT_NE(wres->message().find("[primal-dual]"), std::string::npos) << wres->message();
+  EXPECT_LT(wres->plan().solver().iterations(), plan.solver().iterations());
+  // theta_virt arrives exactly (no degree text round trip): the touchdown height matches it.
+  EXPECT_EQ(wres->plan().params().theta_virt_rad(), 14.0 * M_PI / 180.0);
   EXPECT_LE(wres->plan().solver().constraint_violation(), 1e-6);
   EXPECT_NE(wres->plan().cot(), plan.cot());
   std::printf("warm-started solve (14 deg from 13 deg): %.2f s, %d iterations (cold: %d)\n", t_warm,

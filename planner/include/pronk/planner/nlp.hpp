@@ -48,6 +48,9 @@ class PronkNlp {
               std::vector<double>& gu) const;
   /// Documented initial guess (docs/planner.md) or, with `warm`, a previous plan.
   std::vector<double> initialGuess(const Plan* warm = nullptr) const;
+  /// A previous solution `x` of an NLP with the same layout, adapted to this
+  /// one's theta_virt: the virtual foot moved with the touchdown angle.
+  std::vector<double> warmPoint(const std::vector<double>& x) const;
 
   double objective(const double* v) const;
   void gradient(const double* v, double* grad) const;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "pronk/common/plan.hpp"
 #include "pronk/planner/config.hpp"
@@ -20,15 +21,44 @@ struct SolveTiming {
   double ipopt_s() const { return total_s - callbacks_s(); }  // Ipopt + MUMPS
 };
 
+/// Ipopt's primal-dual point at the end of a solve (same NLP layout): a warm
+/// start from it skips the barrier's approach phase (docs/planner.md).
+struct SolverState {
+  std::vector<double> x, z_L, z_U, lambda;
+  bool empty() const { return x.empty(); }
+};
+
 struct SolveResult {
   bool success = false;  // converged (Ipopt Solve_Succeeded) and feasible
   int ipopt_status = 0;  // Ipopt::ApplicationReturnStatus
   Plan plan;             // filled whenever Ipopt returned a point
   SolveTiming timing;
+  SolverState state;  // filled whenever Ipopt returned a point
 };
 
 /// Solves one stride. `warm` (optional) is a previous plan used as the
 /// primal initial guess (same grid); otherwise the documented cold guess.
 SolveResult solvePlan(const PlannerConfig& config, const Plan* warm = nullptr);
+
+/// Warm start from a previous solve's primal-dual point (same grid; theta_virt,
+/// springs or bounds may differ). Falls back like solvePlan(config, &plan).
+SolveResult solvePlan(const PlannerConfig& config, const SolveResult& previous);
+
+/// Lowest-CoT plans over a grid of theta_virt values (rad): a cold solve at every angle in
+/// `seeds` (indices into theta_rad), then from every plan that became the best at its angle a
+/// continuation step to each neighbour (primal-dual warm start), kept and continued while it
+/// beats the best plan known there. Each chain follows one branch of local minima; the seeds
+/// give the branches. Result per angle: the best converged plan, or the last failure.
+/// `on_solve` (optional) sees every solve: angle index, result, whether it became the best.
+struct SweepSolve {
+  int index;
+  const SolveResult* result;
+  bool improved;
+  bool cold;
+};
+std::vector<SolveResult> solveSweep(const PlannerConfig& base, const std::vector<double>& theta_rad,
+                                    const std::vector<int>& seeds,
+                                    void (*on_solve)(const SweepSolve&, void*) = nullptr,
+                                    void* user = nullptr);
 
 }  // namespace pronk::planner
