@@ -50,10 +50,10 @@ done
 for p in "${pids[@]}"; do wait "$p" || echo "  a plan failed (see $OUT/logs)"; done
 sed 's/^/  /' "$OUT"/logs/plan_*.log
 
-step "theta_virt sweep 5:30:1 (Fig. 4; h >= 2 ms, see docs/planner.md), one line per point"
+step "theta_virt sweep 5:30:1 (Fig. 4, thesis bounds; seeds + continuation, see docs/planner.md)"
 run_logged "$OUT/logs/sweep.log" '^status=' \
-  pronk plan --sweep 5:30:1 --config "$ROOT/planner/config/elastic_sweep.yaml" --out "$OUT/sweep" \
-  --jobs "$(nproc)" --warm-start no || echo "  sweep failed (see $OUT/logs/sweep.log)"
+  pronk plan --sweep 5:30:1 --config "$ROOT/planner/config/elastic.yaml" --out "$OUT/sweep" \
+  --jobs 2 || echo "  sweep failed (see $OUT/logs/sweep.log)"
 
 step "pronk launch: recorder, planner service, 4 sim episode workers, sim real-time, learner"
 # The episode workers run the plants the learner configs name (learner/config/episodic.yaml:

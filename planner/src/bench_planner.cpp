@@ -2,9 +2,10 @@
 //   cold   3 cold solves per case (elastic, stiff): CPU and wall median, iterations
 //   warm   re-plan at theta_virt + 1 deg after a cold 13 deg solve, from the primal-dual
 //          solver state (what pronk-planner's worker does) and from the plan's primal only
-//   sweep  the `pronk-plan --sweep 5:30:1` default strategy (two continuation chains, up and
-//          down, lowest CoT per angle) run here one chain after the other; pronk-plan runs the
-//          chains in two processes, so its wall time is about the larger chain's CPU time
+//   sweep  the `pronk-plan --sweep 5:30:1` default strategy (cold seeds at every second angle,
+//          split alternately into two halves, each propagated by continuation with solveSweep;
+//          lowest CoT per angle) run here one half after the other; pronk-plan runs the halves
+//          in two processes, so its wall time is about the larger half's CPU time
 // CPU time (CLOCK_PROCESS_CPUTIME_ID) is the figure to compare on a loaded machine.
 #include <time.h>
 
@@ -12,7 +13,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,24 +38,17 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-struct Chain {
-  std::vector<SolveResult> results;
+struct Half {
+  std::vector<SolveResult> best;
   double cpu_s = 0.0;
+  int iterations = 0;
+  int solves = 0;
 };
 
-/// First angle cold, each next one warm-started from the previous converged point.
-Chain runChain(PlannerConfig cfg, const std::vector<int>& degrees) {
-  Chain c;
-  const double c0 = cpuSeconds();
-  std::optional<SolveResult> prev;
-  for (int d : degrees) {
-    cfg.model.theta_virt_rad = d * M_PI / 180.0;
-    SolveResult r = prev ? solvePlan(cfg, *prev) : solvePlan(cfg);
-    if (r.success) prev = r;
-    c.results.push_back(std::move(r));
-  }
-  c.cpu_s = cpuSeconds() - c0;
-  return c;
+void count(const SweepSolve& s, void* user) {
+  auto* h = static_cast<Half*>(user);
+  h->iterations += s.result->plan.solver.iterations;
+  ++h->solves;
 }
 
 }  // namespace
@@ -101,39 +94,48 @@ int main(int argc, char** argv) {
         p.success ? 1 : 0, p.plan.solver.iterations, p.plan.cot, 1e3 * median(pcpu));
   }
 
-  // The pronk-plan --sweep 5:30:1 default: two chains, lowest CoT per angle.
+  // The pronk-plan --sweep 5:30:1 default: seeds at every second angle and the last, split
+  // alternately over two halves; lowest CoT per angle over the halves.
   const PlannerConfig cfg = loadPlannerConfig(dir + "/elastic.yaml");
-  std::vector<int> up, down;
-  for (int d = 5; d <= 30; ++d) up.push_back(d);
-  down.assign(up.rbegin(), up.rend());
+  std::vector<double> rad;
+  for (int d = 5; d <= 30; ++d) rad.push_back(d * M_PI / 180.0);
+  const int n = static_cast<int>(rad.size());
+  std::vector<int> seeds;
+  for (int i = 0; i < n; i += 2) seeds.push_back(i);
+  if (seeds.back() != n - 1) seeds.push_back(n - 1);
+  std::vector<int> sa, sb;
+  for (std::size_t k = 0; k < seeds.size(); ++k) (k % 2 ? sb : sa).push_back(seeds[k]);
   const auto t0 = std::chrono::steady_clock::now();
-  const Chain a = runChain(cfg, up);
-  const Chain b = runChain(cfg, down);
+  Half a, b;
+  double c0 = cpuSeconds();
+  a.best = solveSweep(cfg, rad, sa, count, &a);
+  a.cpu_s = cpuSeconds() - c0;
+  c0 = cpuSeconds();
+  b.best = solveSweep(cfg, rad, sb, count, &b);
+  b.cpu_s = cpuSeconds() - c0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  int converged = 0, iterations = 0;
+  int converged = 0;
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-  for (std::size_t i = 0; i < up.size(); ++i) {
-    const SolveResult& ra = a.results[i];
-    const SolveResult& rb = b.results[up.size() - 1 - i];
-    iterations += ra.plan.solver.iterations + rb.plan.solver.iterations;
+  for (int i = 0; i < n; ++i) {
     const SolveResult* best = nullptr;
-    if (ra.success) best = &ra;
-    if (rb.success && (!best || rb.plan.cot < best->plan.cot)) best = &rb;
+    if (a.best[i].success) best = &a.best[i];
+    if (b.best[i].success && (!best || b.best[i].plan.cot < best->plan.cot)) best = &b.best[i];
     if (!best) continue;
     ++converged;
-    const double x = up[i], y = best->plan.avg_speed_mps;
+    const double x = 5 + i, y = best->plan.avg_speed_mps;
     sx += x;
     sy += y;
     sxx += x * x;
     sxy += x * y;
     syy += y * y;
   }
-  const double n = converged;
-  const double cov = sxy - sx * sy / n, vx = sxx - sx * sx / n, vy = syy - sy * sy / n;
+  const double m = converged;
+  const double cov = sxy - sx * sy / m, vx = sxx - sx * sx / m, vy = syy - sy * sy / m;
   std::printf(
-      "sweep  elastic 5:30:1 points=26 converged=%d R2=%.4f iterations=%d cpu_s up=%.2f "
-      "down=%.2f total=%.2f wall_s=%.2f (one process; pronk-plan runs the two chains in two "
-      "processes: wall ~ max(up, down) on 2 idle cores)\n",
-      converged, cov * cov / (vx * vy), iterations, a.cpu_s, b.cpu_s, a.cpu_s + b.cpu_s, wall);
+      "sweep  elastic 5:30:1 points=26 converged=%d R2=%.4f solves=%d iterations=%d cpu_s "
+      "half_a=%.2f half_b=%.2f total=%.2f wall_s=%.2f (one process; pronk-plan runs the halves in "
+      "two processes: wall ~ max(half_a, half_b) on 2 idle cores)\n",
+      converged, cov * cov / (vx * vy), a.solves + b.solves, a.iterations + b.iterations, a.cpu_s,
+      b.cpu_s, a.cpu_s + b.cpu_s, wall);
   return 0;
 }

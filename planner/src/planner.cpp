@@ -306,10 +306,12 @@ std::vector<SolveResult> solveSweep(const PlannerConfig& base, const std::vector
     c.model.theta_virt_rad = theta_rad[i];
     return c;
   };
-  // Accept r at i if it converged and is lower than the best there (relative margin so that
-  // rounding noise does not start chains).
+  // Accept r at i if it converged and is lower than the best there by a relative margin:
+  // continuing a chain for a 0.01 % gain costs iterations and does not change Fig. 4.
+  constexpr double kImproveMargin = 1e-3;
   auto offer = [&](int i, SolveResult&& r, bool cold) {
-    const bool better = r.success && (!have[i] || r.plan.cot < best[i].plan.cot * (1.0 - 1e-6));
+    const bool better =
+        r.success && (!have[i] || r.plan.cot < best[i].plan.cot * (1.0 - kImproveMargin));
     if (on_solve) on_solve(SweepSolve{i, &r, better, cold}, user);
     if (better) {
       best[i] = std::move(r);

@@ -99,11 +99,46 @@ std::string planFileName(double theta_deg) {
 struct SweepTask {
   std::vector<double> thetas;
   bool chain = false;
+  std::vector<int> seeds;  // non-empty: solveSweep over all thetas from these cold seeds
 };
+
+struct SolveTally {
+  std::vector<int> iterations;
+  std::vector<double> wall_s;
+};
+
+void tally(const pronk::planner::SweepSolve& s, void* user) {
+  auto* t = static_cast<SolveTally*>(user);
+  t->iterations[s.index] += s.result->plan.solver.iterations;
+  t->wall_s[s.index] += s.result->plan.solver.wall_s;
+}
 
 int runTask(const PlannerConfig& base, const SweepTask& task, const std::string& dir,
             const std::string& part_file) {
   std::ofstream out(part_file);
+  if (!task.seeds.empty()) {
+    std::vector<double> rad;
+    for (double th : task.thetas) rad.push_back(th * M_PI / 180.0);
+    SolveTally t{std::vector<int>(rad.size(), 0), std::vector<double>(rad.size(), 0.0)};
+    const std::vector<pronk::planner::SolveResult> best =
+        pronk::planner::solveSweep(base, rad, task.seeds, tally, &t);
+    for (std::size_t i = 0; i < best.size(); ++i) {
+      const double th = task.thetas[i];
+      const pronk::planner::SolveResult& r = best[i];
+      if (r.success) {
+        pronk::writePlanFile(r.plan, (std::filesystem::path(dir) / planFileName(th)).string());
+      }
+      char buf[256];
+      std::snprintf(buf, sizeof(buf), "%g,%.6f,%.6f,%s,%d,%.4f\n", th, r.plan.avg_speed_mps,
+                    r.plan.cot, r.success ? "converged" : r.plan.solver.status.c_str(),
+                    t.iterations[i], t.wall_s[i]);
+      out << buf;
+      std::cout << summary(r, th) << "\n";
+    }
+    out.flush();
+    std::cout.flush();
+    return 0;
+  }
   std::optional<pronk::planner::SolveResult> previous;
   for (double th : task.thetas) {
     PlannerConfig cfg = base;
@@ -160,18 +195,26 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
   std::filesystem::create_directories(dir);
   std::vector<SweepTask> tasks;
   if (warm_mode == "best") {
-    // Two continuation chains over all angles, upward and downward; the
-    // lower-CoT converged plan of the two is kept per angle. Each chain
-    // follows one branch; the two together catch the branch switches a single
-    // chain or a cold start misses (docs/planner.md, "Sweep").
-    tasks.push_back({thetas, true});
-    tasks.push_back({std::vector<double>(thetas.rbegin(), thetas.rend()), true});
+    // Cold seeds at every kSeedEvery-th angle and both ends, split over two tasks
+    // (alternating); each task propagates its seeds' plans along the whole range by
+    // continuation while they beat what it has (solveSweep); the lowest CoT per angle over
+    // the two tasks is kept (docs/planner.md, "Sweep").
+    constexpr int kSeedEvery = 2;
+    std::vector<int> seeds;
+    for (int i = 0; i < static_cast<int>(thetas.size()); i += kSeedEvery) seeds.push_back(i);
+    if (seeds.back() != static_cast<int>(thetas.size()) - 1) {
+      seeds.push_back(static_cast<int>(thetas.size()) - 1);
+    }
+    SweepTask t0{thetas, false, {}}, t1{thetas, false, {}};
+    for (std::size_t k = 0; k < seeds.size(); ++k) (k % 2 ? t1 : t0).seeds.push_back(seeds[k]);
+    tasks.push_back(t0);
+    if (!t1.seeds.empty()) tasks.push_back(t1);
   } else {
     const int chunks = std::max(1, std::min<int>(jobs, static_cast<int>(thetas.size())));
     for (int j = 0; j < chunks; ++j) {
       const std::size_t lo = thetas.size() * j / chunks, hi = thetas.size() * (j + 1) / chunks;
       tasks.push_back(
-          {std::vector<double>(thetas.begin() + lo, thetas.begin() + hi), warm_mode == "yes"});
+          {std::vector<double>(thetas.begin() + lo, thetas.begin() + hi), warm_mode == "yes", {}});
     }
   }
   jobs = std::max(1, std::min<int>(jobs, static_cast<int>(tasks.size())));
