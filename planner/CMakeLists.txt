@@ -38,6 +38,11 @@ add_test(NAME planner_cli_bad_input
           ${CMAKE_CURRENT_SOURCE_DIR}/config)
 set_tests_properties(planner_cli_bad_input PROPERTIES TIMEOUT 120)
 
+add_test(NAME planner_cli_sweep
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/test_cli_sweep.sh $<TARGET_FILE:pronk-plan>
+          ${CMAKE_CURRENT_SOURCE_DIR}/config)
+set_tests_properties(planner_cli_sweep PROPERTIES TIMEOUT 600)
+
 add_executable(bench_planner src/bench_planner.cpp)
 target_compile_definitions(bench_planner PRIVATE
   PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
