@@ -311,6 +311,13 @@ Context::Context(const ContextOptions& options) {
   listener_ = std::make_unique<Listener>(graph_.get());
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // Fast DDS reads FASTRTPS_DEFAULT_PROFILES_FILE (or ./DEFAULT_FASTRTPS_PROFILES.xml) lazily, in
+  // create_participant(); the QoS passed there explicitly would be the built-in default and the
+  // XML transports, discovery and security properties would be ignored. Load it first.
+  if (factory->load_profiles() != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(
+        "cannot load the Fast DDS XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE)");
+  }
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();  // XML default profile
   if (localhost_only_) applyLocalhostOnly(qos, options.shared_memory);
   const std::string user_data = "enclave=" + options.enclave + ";";
@@ -384,6 +391,7 @@ struct NodeImpl {
   std::unordered_map<uint64_t, std::function<void()>> handlers;
   uint64_t next_id = 1;
   bool stop = false;
+  bool inline_dispatch = false;  // NodeOptions::dispatch == Dispatch::kInline
   std::thread thread;
 
   uint64_t addHandler(std::function<void()> fn) {
@@ -406,6 +414,35 @@ struct NodeImpl {
     }
     queue_cv.notify_one();
   }
+  // Runs handler `id` on the calling (Fast DDS receive) thread when inline dispatch is on and no
+  // callback of this node is running; false = the caller queues it for the executor instead.
+  // Never nests: a callback that publishes to a reader of this process (intra-process delivery
+  // runs on the writing thread) queues instead of recursing into dispatch_mutex.
+  bool tryRunInline(uint64_t id) {
+    if (!inline_dispatch || t_dispatching) return false;
+    std::unique_lock<std::recursive_mutex> d(dispatch_mutex, std::try_to_lock);
+    if (!d.owns_lock()) return false;
+    std::function<void()>* fn = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex);
+      auto it = handlers.find(id);
+      if (it == handlers.end()) return true;  // removed meanwhile
+      fn = &it->second;                       // stable: handlers change only under dispatch_mutex
+    }
+    invoke(*fn);
+    return true;
+  }
+  void invoke(const std::function<void()>& fn) {
+    t_dispatching = true;
+    try {
+      fn();
+    } catch (const std::exception& e) {
+      logger.error(std::string("callback failed: ") + e.what());
+    }
+    t_dispatching = false;
+  }
+  static thread_local bool t_dispatching;
+
   void run() {
     for (;;) {
       uint64_t id;
@@ -418,18 +455,14 @@ struct NodeImpl {
         queued.erase(id);
       }
       std::lock_guard<std::recursive_mutex> d(dispatch_mutex);
-      std::function<void()> fn;
+      const std::function<void()>* fn = nullptr;
       {
         std::lock_guard<std::mutex> lock(queue_mutex);
         auto it = handlers.find(id);
         if (it == handlers.end()) continue;
-        fn = it->second;
+        fn = &it->second;  // stable: handlers change only under dispatch_mutex
       }
-      try {
-        fn();
-      } catch (const std::exception& e) {
-        logger.error(std::string("callback failed: ") + e.what());
-      }
+      invoke(*fn);
     }
   }
 
@@ -502,15 +535,22 @@ struct NodeImpl {
   }
 };
 
+thread_local bool NodeImpl::t_dispatching = false;
+
 std::shared_ptr<NodeImpl> nodeImpl(const Node& node) { return node.impl_; }
 void logCallbackError(const std::shared_ptr<NodeImpl>& node, const std::string& what) {
   node->logger.error(what);
 }
 
 namespace {
-fdds::DataWriterQos writerQos(const Qos& q) {
+// Writer and reader QoS start from the XML default profile (FASTRTPS_DEFAULT_PROFILES_FILE, via
+// the publisher's / subscriber's defaults). Reliability, durability and history always come from
+// `q` (as in rmw); pronk's own transport-level choices (publish mode, data sharing, memory policy,
+// heartbeat) apply only where the XML left Fast DDS's built-in default.
+fdds::DataWriterQos writerQos(const Qos& q, const fdds::DataWriterQos& xml) {
   q.validate();
-  fdds::DataWriterQos w = fdds::DATAWRITER_QOS_DEFAULT;
+  const fdds::DataWriterQos& builtin = fdds::DATAWRITER_QOS_DEFAULT;
+  fdds::DataWriterQos w = xml;
   w.reliability().kind = q.reliability == Reliability::kReliable
                              ? fdds::RELIABLE_RELIABILITY_QOS
                              : fdds::BEST_EFFORT_RELIABILITY_QOS;
@@ -520,16 +560,29 @@ fdds::DataWriterQos writerQos(const Qos& q) {
   w.history().kind =
       q.history == History::kKeepAll ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
   w.history().depth = q.history == History::kKeepAll ? 1 : q.depth;
-  w.endpoint().history_memory_policy = frtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  w.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-  w.data_sharing().off();
-  w.reliable_writer_qos().times.heartbeatPeriod = {0, 100000000};  // 100 ms
+  if (xml.endpoint().history_memory_policy == builtin.endpoint().history_memory_policy)
+    w.endpoint().history_memory_policy = frtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (xml.publish_mode().kind == builtin.publish_mode().kind)
+    w.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  if (xml.data_sharing() == builtin.data_sharing()) w.data_sharing().off();
+  if (xml.reliable_writer_qos().times.heartbeatPeriod ==
+      builtin.reliable_writer_qos().times.heartbeatPeriod)
+    w.reliable_writer_qos().times.heartbeatPeriod = {0, 100000000};  // 100 ms
+  // A KEEP_LAST writer's history is "full" once it holds `depth` samples, and Fast DDS then
+  // piggybacks a HEARTBEAT on every DATA: every sample costs an ACKNACK back (two more thread
+  // wake-ups per sample on each side, docs/runtime.md "Latency"). The periodic heartbeat still
+  // drives repairs. KEEP_ALL writers keep it: their write() waits for acknowledgements.
+  if (q.history == History::kKeepLast &&
+      xml.reliable_writer_qos().disable_heartbeat_piggyback ==
+          builtin.reliable_writer_qos().disable_heartbeat_piggyback)
+    w.reliable_writer_qos().disable_heartbeat_piggyback = true;
   applyOptionalPolicies(q, w);
   return w;
 }
-fdds::DataReaderQos readerQos(const Qos& q) {
+fdds::DataReaderQos readerQos(const Qos& q, const fdds::DataReaderQos& xml) {
   q.validate();
-  fdds::DataReaderQos r = fdds::DATAREADER_QOS_DEFAULT;
+  const fdds::DataReaderQos& builtin = fdds::DATAREADER_QOS_DEFAULT;
+  fdds::DataReaderQos r = xml;
   r.reliability().kind = q.reliability == Reliability::kReliable
                              ? fdds::RELIABLE_RELIABILITY_QOS
                              : fdds::BEST_EFFORT_RELIABILITY_QOS;
@@ -539,8 +592,9 @@ fdds::DataReaderQos readerQos(const Qos& q) {
   r.history().kind =
       q.history == History::kKeepAll ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
   r.history().depth = q.history == History::kKeepAll ? 1 : q.depth;
-  r.endpoint().history_memory_policy = frtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  r.data_sharing().off();
+  if (xml.endpoint().history_memory_policy == builtin.endpoint().history_memory_policy)
+    r.endpoint().history_memory_policy = frtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (xml.data_sharing() == builtin.data_sharing()) r.data_sharing().off();
   applyOptionalPolicies(q, r);
   return r;
 }
@@ -578,7 +632,8 @@ WriterBase::WriterBase(std::shared_ptr<NodeImpl> node, const std::string& dds_to
   impl_->dds_topic = dds_topic;
   impl_->topic = impl_->node->acquireTopic(dds_topic, type, generic);
   impl_->writer = impl_->node->publisher->create_datawriter(
-      impl_->topic, writerQos(qos), impl_.get(), fdds::StatusMask::publication_matched());
+      impl_->topic, writerQos(qos, impl_->node->publisher->get_default_datawriter_qos()),
+      impl_.get(), fdds::StatusMask::publication_matched());
   if (impl_->writer == nullptr) {
     impl_->node->releaseTopic(impl_->topic);
     throw std::runtime_error("cannot create writer on " + dds_topic);
@@ -650,7 +705,7 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
     if (!enabled.load()) return;  // enable() dispatches whatever arrived before
     if (on_listener) {
       on_listener();
-    } else if (handler_id != 0) {
+    } else if (handler_id != 0 && !node->tryRunInline(handler_id)) {
       node->notify(handler_id);
     }
   }
@@ -679,8 +734,8 @@ ReaderBase::ReaderBase(std::shared_ptr<NodeImpl> node, const std::string& dds_to
   }
   impl_->topic = impl_->node->acquireTopic(dds_topic, type, generic);
   impl_->reader = impl_->node->subscriber->create_datareader(
-      impl_->topic, readerQos(qos), impl_.get(),
-      fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+      impl_->topic, readerQos(qos, impl_->node->subscriber->get_default_datareader_qos()),
+      impl_.get(), fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
   if (impl_->reader == nullptr) {
     impl_->node->releaseTopic(impl_->topic);
     if (impl_->handler_id != 0) impl_->node->removeHandler(impl_->handler_id);
@@ -869,6 +924,7 @@ Node::Node(const std::string& name, const NodeOptions& options)
   impl_->ns = ns;
   impl_->fq_name = (ns == "/" ? "" : ns) + "/" + name;
   impl_->logger = Logger(name);
+  impl_->inline_dispatch = options.dispatch == Dispatch::kInline;
   impl_->context = Context::global(options.context);
   {
     std::lock_guard<std::mutex> lock(detail::g_registry_mutex);

@@ -8,8 +8,9 @@
 //       [](const pronk_msgs::msg::JointCommand& cmd) { ... });
 //
 // Threading: callbacks (subscriptions, service handlers) of one Node run one at a time on that
-// node's executor thread, started by the constructor. publish() and Client::call() are
-// thread-safe and may be called from any thread, including from callbacks.
+// node's executor thread, started by the constructor (or, with NodeOptions::dispatch =
+// Dispatch::kInline, on Fast DDS's receive thread when the node is idle). publish() and
+// Client::call() are thread-safe and may be called from any thread, including from callbacks.
 // Entities keep the node's DDS objects alive; destroy them before the Node when possible.
 #pragma once
 
@@ -38,9 +39,22 @@ namespace pronk::rt {
 
 class Node;
 
+/// Where a node's subscription and service callbacks run (docs/runtime.md, "Latency").
+enum class Dispatch {
+  /// On the node's executor thread: Fast DDS's receive thread wakes it (one extra thread
+  /// wake-up, tens of microseconds on a loaded VM, per sample).
+  kExecutor,
+  /// Directly on Fast DDS's receive thread when the node runs no other callback (else as
+  /// kExecutor). Still one callback of the node at a time. Callbacks must not block: while one
+  /// runs, no other sample of the process's participant is received on that transport, and a
+  /// Client::call() from such a callback would wait for a reply that thread has to deliver.
+  kInline,
+};
+
 struct NodeOptions {
   std::string namespace_ = "/";  //!< node namespace, e.g. "/robot1"
   ContextOptions context;        //!< used only if this node creates the process context
+  Dispatch dispatch = Dispatch::kExecutor;
 };
 
 /// Metadata of a received sample.
