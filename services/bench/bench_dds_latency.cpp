@@ -16,11 +16,13 @@
 // Rows run interleaved (pronk shm, pronk udp, cyclone udp, repeated --repeat times) so that the
 // load of this shared machine hits all of them alike; the load average is printed.
 //
-// Usage: bench_dds_latency [--duration S] [--rate HZ] [--repeat N] [--dispatch executor|inline]
-//                          [--best-effort] [--no-cyclone]
+// Usage: bench_dds_latency [--duration S] [--rate HZ] [--repeat N]
+//          [--dispatch executor|inline|both] [--transport shm|udp|both] [--best-effort]
+//          [--no-cyclone]
 // Run it inside tests/netns_run.sh (private network namespace, loopback only).
 #include <dirent.h>
 #include <execinfo.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -122,6 +124,22 @@ long udpOutDatagrams() {
   return -1;
 }
 
+// CPU time [ns] of every thread of process `pid` (/proc/PID/task/*/schedstat, first field).
+long long cpuTimeNs(pid_t pid) {
+  const std::string dir = "/proc/" + std::to_string(pid) + "/task";
+  long long total = 0;
+  DIR* d = opendir(dir.c_str());
+  if (d == nullptr) return -1;
+  while (dirent* e = readdir(d)) {
+    if (e->d_name[0] == '.') continue;
+    std::ifstream f(dir + "/" + e->d_name + "/schedstat");
+    long long ns = 0;
+    if (f >> ns) total += ns;
+  }
+  closedir(d);
+  return total;
+}
+
 double loadAverage1() {
   std::ifstream f("/proc/loadavg");
   double l = NAN;
@@ -169,6 +187,7 @@ struct Row {
   // (reception ts -> callback); ping->pong hop and pong->ping hop.
   double stage[2][3] = {{NAN, NAN, NAN}, {NAN, NAN, NAN}};
   double csw_ping = NAN, csw_pong = NAN, allocs_ping = NAN, udp = NAN;  // per round trip
+  double cpu_ping_us = NAN, cpu_pong_us = NAN;                          // CPU time per round trip
   double load = NAN;
   double publish_p50 = NAN;  // duration of Publisher::publish() in the ping's main thread
   bool ok = false;
@@ -245,6 +264,7 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
       seen.assign(static_cast<std::size_t>(n), 0);
     }
     const long csw0_ping = contextSwitches(getpid()), csw0_pong = contextSwitches(pid);
+    const long long cpu0_ping = cpuTimeNs(getpid()), cpu0_pong = cpuTimeNs(pid);
     const long alloc0 = g_allocations.load();
     g_trace_allocations = std::getenv("BENCH_ALLOC_TRACE") != nullptr;
     const long udp0 = udpOutDatagrams();
@@ -266,6 +286,7 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
     }
     std::this_thread::sleep_for(300ms);  // late echoes
     const long csw1_ping = contextSwitches(getpid()), csw1_pong = contextSwitches(pid);
+    const long long cpu1_ping = cpuTimeNs(getpid()), cpu1_pong = cpuTimeNs(pid);
     const long alloc1 = g_allocations.load();
     g_trace_allocations = false;
     const long udp1 = udpOutDatagrams();
@@ -287,6 +308,8 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
     row.csw_pong = static_cast<double>(csw1_pong - csw0_pong) / trips;
     row.allocs_ping = static_cast<double>(alloc1 - alloc0) / trips;
     row.udp = static_cast<double>(udp1 - udp0) / trips;
+    row.cpu_ping_us = 1e-3 * static_cast<double>(cpu1_ping - cpu0_ping) / trips;
+    row.cpu_pong_us = 1e-3 * static_cast<double>(cpu1_pong - cpu0_pong) / trips;
     row.load = load0;
     row.publish_p50 = percentile(publish_us, 0.5);
     row.ok = row.received > 0;
@@ -324,7 +347,7 @@ Row runCyclone(double duration_s, double rate_hz) {
   const int run_s = static_cast<int>(std::ceil(duration_s)) + 1;  // + 1 s warm-up window
   char pong_cmd[128], ping_cmd[160];
   std::snprintf(pong_cmd, sizeof pong_cmd, "exec ddsperf -D %d pong >/dev/null 2>&1", run_s + 2);
-  std::snprintf(ping_cmd, sizeof ping_cmd, "ddsperf -D %d ping %.0fHz size %d 2>&1", run_s, rate_hz,
+  std::snprintf(ping_cmd, sizeof ping_cmd, "exec ddsperf -D %d ping %.0fHz size %d", run_s, rate_hz,
                 kJointStateCdrBytes - 4);
   const pid_t pong = fork();
   if (pong == 0) {
@@ -332,9 +355,22 @@ Row runCyclone(double duration_s, double rate_hz) {
     _exit(127);
   }
   const long csw0_pong = contextSwitches(pong);
+  const long long cpu0_pong = cpuTimeNs(pong);
   const long udp0 = udpOutDatagrams();
   row.load = loadAverage1();
-  FILE* p = popen(ping_cmd, "r");
+  int fds[2];
+  if (pipe(fds) != 0) return row;
+  const pid_t ping = fork();
+  if (ping == 0) {
+    dup2(fds[1], 1);
+    dup2(fds[1], 2);
+    close(fds[0]);
+    close(fds[1]);
+    execl("/bin/sh", "sh", "-c", ping_cmd, static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fds[1]);
+  FILE* p = fdopen(fds[0], "r");
   std::vector<double> p50, p99, maxes;
   char line[512];
   long windows = 0;
@@ -359,8 +395,11 @@ Row runCyclone(double duration_s, double rate_hz) {
     maxes.push_back(vmax);
     row.received += cnt;
   }
-  if (p != nullptr) pclose(p);
   const long csw1_pong = contextSwitches(pong);
+  const long long cpu1_pong = cpuTimeNs(pong);
+  if (p != nullptr) fclose(p);
+  rusage ru{};
+  wait4(ping, nullptr, 0, &ru);  // whole ping run (incl. ~1 s warm-up window and discovery)
   const long udp1 = udpOutDatagrams();
   kill(pong, SIGTERM);
   waitpid(pong, nullptr, 0);
@@ -371,6 +410,14 @@ Row runCyclone(double duration_s, double rate_hz) {
   row.rtt_max = maxes.empty() ? NAN : *std::max_element(maxes.begin(), maxes.end());
   if (row.received > 0)
     row.udp = static_cast<double>(udp1 - udp0) / static_cast<double>(row.received);
+  if (row.received > 0) {
+    const double all = static_cast<double>(row.received) * (1.0 + 1.0 / duration_s);  // + warm-up
+    row.csw_ping = static_cast<double>(ru.ru_nvcsw + ru.ru_nivcsw) / all;
+    row.cpu_ping_us = (1e6 * static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                       static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec)) /
+                      all;
+    row.cpu_pong_us = 1e-3 * static_cast<double>(cpu1_pong - cpu0_pong) / all;
+  }
   if (csw0_pong >= 0 && csw1_pong >= 0 && row.received > 0)
     row.csw_pong = static_cast<double>(csw1_pong - csw0_pong) / static_cast<double>(row.received);
   row.ok = !p50.empty();
@@ -386,10 +433,10 @@ void printRows(const std::vector<Row>& rows) {
   for (const Row& r : rows) {
     std::printf(
         "| %s | %s | %s | %ld | %ld | %ld | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f "
-        "+ %.1f | %.1f | %.1f | %.2f |\n",
+        "+ %.1f | %.1f + %.1f | %.1f | %.1f | %.2f |\n",
         r.impl.c_str(), r.transport.c_str(), r.qos.c_str(), r.sent, r.received, r.sent - r.received,
         r.rtt_p50, r.rtt_p99, r.rtt_max, r.win_p50, r.win_p99, r.one_way_p50, r.one_way_p99,
-        r.csw_ping, r.csw_pong, r.allocs_ping, r.udp, r.load);
+        r.csw_ping, r.csw_pong, r.cpu_ping_us, r.cpu_pong_us, r.allocs_ping, r.udp, r.load);
   }
 }
 
@@ -405,6 +452,7 @@ int main(int argc, char** argv) {
   int repeat = 1;
   bool best_effort = false, cyclone = true;
   std::vector<Dispatch> dispatches = {Dispatch::kInline};
+  std::vector<bool> transports = {true, false};  // shm, udp
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--duration" && i + 1 < argc) {
@@ -425,14 +473,27 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "bench_dds_latency: --dispatch executor|inline|both\n");
         return 2;
       }
+    } else if (a == "--transport" && i + 1 < argc) {
+      const std::string t = argv[++i];
+      if (t == "shm") {
+        transports = {true};
+      } else if (t == "udp") {
+        transports = {false};
+      } else if (t == "both") {
+        transports = {true, false};
+      } else {
+        std::fprintf(stderr, "bench_dds_latency: --transport shm|udp|both\n");
+        return 2;
+      }
     } else if (a == "--best-effort") {
       best_effort = true;
     } else if (a == "--no-cyclone") {
       cyclone = false;
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_dds_latency [--duration S] [--rate HZ] [--repeat N] [--dispatch "
-                   "executor|inline|both] [--best-effort] [--no-cyclone]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_dds_latency [--duration S] [--rate HZ] [--repeat N] [--dispatch "
+          "executor|inline|both] [--transport shm|udp|both] [--best-effort] [--no-cyclone]\n");
       return 2;
     }
   }
@@ -451,7 +512,7 @@ int main(int argc, char** argv) {
   }
   std::vector<Row> rows;
   for (int r = 0; r < repeat; ++r) {
-    for (bool shm : {true, false}) {
+    for (bool shm : transports) {
       for (Dispatch d : dispatches) {
         rows.push_back(runPing(argv[0], shm, false, d, duration_s, rate_hz));
         if (best_effort) rows.push_back(runPing(argv[0], shm, true, d, duration_s, rate_hz));

@@ -568,14 +568,6 @@ fdds::DataWriterQos writerQos(const Qos& q, const fdds::DataWriterQos& xml) {
   if (xml.reliable_writer_qos().times.heartbeatPeriod ==
       builtin.reliable_writer_qos().times.heartbeatPeriod)
     w.reliable_writer_qos().times.heartbeatPeriod = {0, 100000000};  // 100 ms
-  // A KEEP_LAST writer's history is "full" once it holds `depth` samples, and Fast DDS then
-  // piggybacks a HEARTBEAT on every DATA: every sample costs an ACKNACK back (two more thread
-  // wake-ups per sample on each side, docs/runtime.md "Latency"). The periodic heartbeat still
-  // drives repairs. KEEP_ALL writers keep it: their write() waits for acknowledgements.
-  if (q.history == History::kKeepLast &&
-      xml.reliable_writer_qos().disable_heartbeat_piggyback ==
-          builtin.reliable_writer_qos().disable_heartbeat_piggyback)
-    w.reliable_writer_qos().disable_heartbeat_piggyback = true;
   applyOptionalPolicies(q, w);
   return w;
 }

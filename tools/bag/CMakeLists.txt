@@ -40,3 +40,10 @@ endif()
 # Throughput benchmark (not a test): build/bin/pronk_bag_bench [N] [BYTES]
 add_executable(pronk_bag_bench bench/bag_bench.cpp)
 target_link_libraries(pronk_bag_bench PRIVATE pronk::bag pronk::warnings)
+
+# Recorder throughput over DDS (not a test):
+# tests/netns_run.sh build/bin/pronk_record_bench build/bin/pronk-record [--duration S] [RATE...]
+if(TARGET pronk::runtime)
+  add_executable(pronk_record_bench bench/record_bench.cpp)
+  target_link_libraries(pronk_record_bench PRIVATE pronk::bag_runtime pronk::warnings)
+endif()
