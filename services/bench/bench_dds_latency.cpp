@@ -1,7 +1,7 @@
 // Joint-state round-trip latency between two processes, pronk's runtime next to Cyclone DDS's own
 // `ddsperf` ping/pong in the same run (issue #20; docs/runtime.md, "Latency").
 //
-// pronk rows: the ping process publishes JointState on /bench/ping (reliable, keep last 100;
+// pronk rows: the ping process publishes JointState on /bench/ping (reliable, keep last 1000;
 // --best-effort adds sensor-data rows) stamped with CLOCK_REALTIME; the pong process (this
 // executable, forked with --pong) echoes it on /bench/pong with its own stage timestamps in
 // effort[0..2]. Both run pronk's loopback-only transports: shared memory, or UDP on 127.0.0.1.
@@ -79,10 +79,12 @@ pronk::rt::NodeOptions options(bool shm, pronk::rt::Dispatch dispatch) {
   return o;
 }
 
-// Reliable with a 100-sample history (100 ms at 1 kHz), so that a briefly descheduled reader
-// does not lose samples to history overwrite (Qos::Default() keeps only 10).
+// Reliable with a 1000-sample history (1 s at 1 kHz): a KEEP_LAST writer drops samples its reader
+// has not acknowledged once `depth` newer ones exist, so the history must outlast the longest
+// stall of a descheduled peer. 100 samples lost 75-138 of 5000 at load average 17 on the shared
+// 2-core VM (stalls up to 240 ms); Qos::Default() keeps only 10.
 pronk::rt::Qos benchQos(bool best_effort) {
-  pronk::rt::Qos q = pronk::rt::Qos::Default().keepLast(100);
+  pronk::rt::Qos q = pronk::rt::Qos::Default().keepLast(1000);
   if (best_effort) q = pronk::rt::Qos::SensorData();
   return q;
 }
@@ -210,7 +212,7 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
   Row row;
   row.impl = dispatch == pronk::rt::Dispatch::kInline ? "pronk (inline)" : "pronk (executor)";
   row.transport = shm ? "shm" : "udp 127.0.0.1";
-  row.qos = best_effort ? "best_effort, keep_last(5)" : "reliable, keep_last(100)";
+  row.qos = best_effort ? "best_effort, keep_last(5)" : "reliable, keep_last(1000)";
   const pid_t pid = fork();
   if (pid == 0) {
     execl(self, self, "--pong", shm ? "shm" : "udp", best_effort ? "be" : "rel",
