@@ -227,11 +227,13 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
     std::vector<std::pair<long, double>> rtt_us;  // (window, value)
     std::vector<double> one_way_us, st[2][3];
     std::vector<char> seen;
+    long warmup_echoes = 0;
     auto sub = node.createSubscriptionWithInfo<JointState>(
         "/bench/pong", benchQos(best_effort),
         [&](const JointState& r, const pronk::rt::MessageInfo& info) {
           const int64_t now = pronk::rt::nowNs();
           std::lock_guard<std::mutex> lock(m);
+          if (r.seq() == 0) ++warmup_echoes;
           if (r.seq() == 0 || r.seq() > seen.size() || seen[r.seq() - 1])
             return;  // warm-up / duplicate
           seen[r.seq() - 1] = 1;
@@ -253,12 +255,20 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
       waitpid(pid, nullptr, 0);
       return row;
     }
-    // Warm-up: 200 ms of seq 0 messages (ignored), so discovery of both directions settles.
+    // Warm-up: seq 0 messages (not measured) until 100 came back, at least 200 ms: matching
+    // can be satisfied by a stale endpoint of the previous row's pong, so only an echo proves
+    // that both directions are up.
     JointState js;
-    for (int i = 0; i < 200; ++i) {
+    for (int i = 0;; ++i) {
       js.stamp(pronk::rt::now());
       pub->publish(js);
       std::this_thread::sleep_for(1ms);
+      std::lock_guard<std::mutex> lock(m);
+      if (i >= 200 && warmup_echoes >= 100) break;
+      if (i >= 20000) {
+        std::fprintf(stderr, "bench: %s: no echo within 20 s\n", row.transport.c_str());
+        break;
+      }
     }
     const long n = static_cast<long>(duration_s * rate_hz);
     {
@@ -286,7 +296,11 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
       next += period;
       std::this_thread::sleep_until(next);
     }
-    std::this_thread::sleep_for(300ms);  // late echoes
+    for (int k = 0; k < 300; ++k) {  // late echoes: up to 3 s
+      std::this_thread::sleep_for(10ms);
+      std::lock_guard<std::mutex> lock(m);
+      if (static_cast<long>(rtt_us.size()) >= n) break;
+    }
     const long csw1_ping = contextSwitches(getpid()), csw1_pong = contextSwitches(pid);
     const long long cpu1_ping = cpuTimeNs(getpid()), cpu1_pong = cpuTimeNs(pid);
     const long alloc1 = g_allocations.load();
