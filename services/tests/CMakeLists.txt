@@ -10,3 +10,9 @@ add_test(NAME dds_runtime_xml_profile_builtin_default
           $<TARGET_FILE:test_runtime_xml_profile> --gtest_filter=XmlProfile.BuiltinDefault*)
 set_tests_properties(dds_runtime_xml_profile_udp_only dds_runtime_xml_profile_builtin_default
   PROPERTIES TIMEOUT 90)
+
+add_executable(test_runtime_dispatch test_runtime_dispatch.cpp)
+target_link_libraries(test_runtime_dispatch PRIVATE pronk::runtime GTest::gtest GTest::gtest_main pronk::warnings)
+add_test(NAME dds_runtime_dispatch
+  COMMAND ${PRONK_NETNS_WRAPPER} env PRONK_LOCALHOST_ONLY=1 $<TARGET_FILE:test_runtime_dispatch>)
+set_tests_properties(dds_runtime_dispatch PROPERTIES TIMEOUT 60)

@@ -47,7 +47,9 @@ enum class Dispatch {
   /// Directly on Fast DDS's receive thread when the node runs no other callback (else as
   /// kExecutor). Still one callback of the node at a time. Callbacks must not block: while one
   /// runs, no other sample of the process's participant is received on that transport, and a
-  /// Client::call() from such a callback would wait for a reply that thread has to deliver.
+  /// Client::call() from such a callback would wait for a reply that thread has to deliver. Nor
+  /// may such a callback destroy a subscription of its node (Fast DDS forbids deleting a reader
+  /// from its listener).
   kInline,
 };
 
