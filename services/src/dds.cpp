@@ -44,6 +44,7 @@
 #include "pronk/runtime/graph.hpp"
 #include "pronk/runtime/names.hpp"
 #include "pronk/runtime/node.hpp"
+#include "pronk/runtime/security.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 namespace frtps = eprosima::fastrtps::rtps;
@@ -316,6 +317,11 @@ Context::Context(const ContextOptions& options) {
   const std::string user_data = "enclave=" + options.enclave + ";";
   qos.user_data().data_vec(std::vector<frtps::octet>(user_data.begin(), user_data.end()));
   qos.name(options.enclave);
+  // DDS-Security from ROS_SECURITY_* (security.cpp); throws on Enforce without valid artifacts.
+  for (const auto& [name, value] :
+       securityPropertiesFor(securityOptionsFromEnvironment(), options.enclave)) {
+    qos.properties().properties().emplace_back(name, value);
+  }
   fdds::StatusMask mask = fdds::StatusMask::none();
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id_), qos,
                                              listener_.get(), mask);
