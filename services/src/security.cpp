@@ -185,8 +185,7 @@ PropertyList securityPropertiesFor(const SecurityOptions& options, const std::st
   }
   if (!missing.empty()) {
     if (options.enforce) {
-      throw std::runtime_error("SECURITY ERROR: " + missing +
-                               " (ROS_SECURITY_STRATEGY=Enforce)");
+      throw std::runtime_error("SECURITY ERROR: " + missing + " (ROS_SECURITY_STRATEGY=Enforce)");
     }
     std::fprintf(stderr, "[pronk security] WARNING: %s; running unsecured (Permissive)\n",
                  missing.c_str());

@@ -148,8 +148,8 @@ std::pair<Cert, Key> buildKeyAndCert(const std::string& common_name, bool ca, X5
   BN_free(bn);
   X509_NAME* name = X509_get_subject_name(cert.get());
   check(X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_UTF8,
-                                   reinterpret_cast<const unsigned char*>(common_name.c_str()),
-                                   -1, -1, 0) == 1,
+                                   reinterpret_cast<const unsigned char*>(common_name.c_str()), -1,
+                                   -1, 0) == 1,
         "subject CN");
   X509_set_issuer_name(cert.get(), issuer ? X509_get_subject_name(issuer) : name);
   X509_gmtime_adj(X509_getm_notBefore(cert.get()), -24L * 3600);
@@ -158,9 +158,8 @@ std::pair<Cert, Key> buildKeyAndCert(const std::string& common_name, bool ca, X5
   X509V3_CTX ctx;
   X509V3_set_ctx_nodb(&ctx);
   X509V3_set_ctx(&ctx, issuer ? issuer : cert.get(), cert.get(), nullptr, nullptr, 0);
-  X509_EXTENSION* ext = X509V3_EXT_conf_nid(
-      nullptr, &ctx, NID_basic_constraints,
-      ca ? "critical,CA:TRUE,pathlen:1" : "CA:FALSE");
+  X509_EXTENSION* ext = X509V3_EXT_conf_nid(nullptr, &ctx, NID_basic_constraints,
+                                            ca ? "critical,CA:TRUE,pathlen:1" : "CA:FALSE");
   check(ext != nullptr, "basicConstraints");
   X509_add_ext(cert.get(), ext, -1);
   X509_EXTENSION_free(ext);
@@ -400,8 +399,7 @@ std::string permissionsXml(const fs::path& policy_file, const std::string& encla
     if (p == nullptr) throw std::runtime_error(policy_file.string() + ": enclave without path");
   }
   if (found == nullptr)
-    throw std::runtime_error(policy_file.string() + ": unable to find enclave \"" + enclave +
-                             "\"");
+    throw std::runtime_error(policy_file.string() + ": unable to find enclave \"" + enclave + "\"");
   const Cert cert = loadCert(cert_path);
   const std::string not_before = asn1TimeIso(X509_get0_notBefore(cert.get()));
   const std::string not_after = asn1TimeIso(X509_get0_notAfter(cert.get()));
@@ -600,8 +598,8 @@ int run(std::vector<std::string> a) {
         createPermission(ks, e, p);
       }
     }
+  } else {
     throw UsageError("unknown verb '" + verb + "'");
-    throw UsageError("unknown verb '" + a[0] + "'");
   }
   return 0;
 }

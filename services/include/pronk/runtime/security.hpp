@@ -16,9 +16,9 @@
 namespace pronk::rt {
 
 struct SecurityOptions {
-  bool enable = false;   //!< ROS_SECURITY_ENABLE == "true"
-  bool enforce = false;  //!< ROS_SECURITY_STRATEGY == "Enforce"
-  std::string keystore;  //!< ROS_SECURITY_KEYSTORE
+  bool enable = false;           //!< ROS_SECURITY_ENABLE == "true"
+  bool enforce = false;          //!< ROS_SECURITY_STRATEGY == "Enforce"
+  std::string keystore;          //!< ROS_SECURITY_KEYSTORE
   std::string enclave_override;  //!< ROS_SECURITY_ENCLAVE_OVERRIDE
 };
 

@@ -1,0 +1,99 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- pronk's SROS2 access policy (docs/security.md). Turn it into signed permissions with
+       pronk security generate-artifacts -k KEYSTORE -p config/security/policy.xml \
+         --governance config/security/governance.xml
+     (or `ros2 security generate_artifacts -k KEYSTORE -p policy.xml` with sros2).
+     Command topics: /pronk/joint_command, /pronk/feedforward (learner, controller only),
+     /pronk/estop (operator only); bridge lifecycle services /hw_bridge/* (learner,
+     controller only). Everyone may read every topic. A deny rule is checked before the allow
+     rules, so "DENY ... ALLOW /*" means "everything but". -->
+<policy version="0.2.0">
+  <enclaves>
+    <!-- The learner (pronk-learner) and the controller (planner/tracking side) command the robot. -->
+    <enclave path="/pronk/learner">
+      <profiles>
+        <profile ns="/" node="learner">
+          <topics publish="DENY"><topic>/pronk/estop</topic></topics>
+          <topics publish="ALLOW" subscribe="ALLOW"><topic>/*</topic></topics>
+          <services request="ALLOW"><service>/*</service></services>
+          <services reply="DENY"><service>/hw_bridge/*</service></services>
+          <services reply="ALLOW"><service>/*</service></services>
+        </profile>
+      </profiles>
+    </enclave>
+    <enclave path="/pronk/controller">
+      <profiles>
+        <profile ns="/" node="controller">
+          <topics publish="DENY"><topic>/pronk/estop</topic></topics>
+          <topics publish="ALLOW" subscribe="ALLOW"><topic>/*</topic></topics>
+          <services request="ALLOW"><service>/*</service></services>
+          <services reply="DENY"><service>/hw_bridge/*</service></services>
+          <services reply="ALLOW"><service>/*</service></services>
+        </profile>
+      </profiles>
+    </enclave>
+    <!-- The only enclave that may publish the e-stop. -->
+    <enclave path="/pronk/operator">
+      <profiles>
+        <profile ns="/" node="operator">
+          <topics publish="ALLOW" subscribe="ALLOW"><topic>/pronk/estop</topic></topics>
+          <topics subscribe="ALLOW"><topic>/*</topic></topics>
+          <services request="ALLOW"><service>/hw_bridge/get_state</service></services>
+        </profile>
+      </profiles>
+    </enclave>
+    <!-- The hardware bridge: executes commands, serves its lifecycle, publishes states. -->
+    <enclave path="/pronk/hw_bridge">
+      <profiles>
+        <profile ns="/" node="hw_bridge">
+          <topics publish="DENY">
+            <topic>/pronk/joint_command</topic>
+            <topic>/pronk/feedforward</topic>
+            <topic>/pronk/estop</topic>
+          </topics>
+          <topics publish="ALLOW" subscribe="ALLOW"><topic>/*</topic></topics>
+          <services reply="ALLOW"><service>/hw_bridge/*</service></services>
+        </profile>
+      </profiles>
+    </enclave>
+    <!-- The simulator (pronk-sim-node): same rights as the bridge for its own services. -->
+    <enclave path="/pronk/sim">
+      <profiles>
+        <profile ns="/" node="sim">
+          <topics publish="DENY">
+            <topic>/pronk/joint_command</topic>
+            <topic>/pronk/feedforward</topic>
+            <topic>/pronk/estop</topic>
+          </topics>
+          <topics publish="ALLOW" subscribe="ALLOW"><topic>/*</topic></topics>
+          <services reply="DENY"><service>/hw_bridge/*</service></services>
+          <services reply="ALLOW"><service>/*</service></services>
+        </profile>
+      </profiles>
+    </enclave>
+    <!-- Planner, estimator and other producers of non-command data. -->
+    <enclave path="/pronk/planner">
+      <profiles>
+        <profile ns="/" node="planner">
+          <topics publish="DENY">
+            <topic>/pronk/joint_command</topic>
+            <topic>/pronk/feedforward</topic>
+            <topic>/pronk/estop</topic>
+          </topics>
+          <topics publish="ALLOW" subscribe="ALLOW"><topic>/*</topic></topics>
+          <services request="DENY" reply="DENY"><service>/hw_bridge/*</service></services>
+          <services request="ALLOW" reply="ALLOW"><service>/*</service></services>
+        </profile>
+      </profiles>
+    </enclave>
+    <!-- Read-only observers: dashboard, recorder, `pronk topic echo`. -->
+    <enclave path="/pronk/monitor">
+      <profiles>
+        <profile ns="/" node="monitor">
+          <topics subscribe="ALLOW"><topic>/*</topic></topics>
+          <services request="ALLOW"><service>/hw_bridge/get_state</service></services>
+        </profile>
+      </profiles>
+    </enclave>
+  </enclaves>
+</policy>

@@ -1,0 +1,34 @@
+# DDS-Security end to end (docs/security.md): keystore from config/security, enforcement,
+# tampered artifacts, strategies, Cyclone interop on unprotected states. Network namespace.
+if(NOT TARGET pronk::runtime OR NOT TARGET pronk_security)
+  return()
+endif()
+add_executable(security_probe security_probe.cpp)
+target_link_libraries(security_probe PRIVATE pronk::runtime pronk::warnings)
+
+set(sec_script ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh)
+set(sec_bin $<TARGET_FILE_DIR:security_probe>)
+foreach(scenario keystore tampered strategy)
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/${scenario})
+  file(MAKE_DIRECTORY ${work})
+  add_test(NAME security_${scenario}
+    COMMAND ${PRONK_NETNS_WRAPPER} ${sec_script} ${scenario} ${work} ${CMAKE_SOURCE_DIR} ${sec_bin})
+  set_tests_properties(security_${scenario} PROPERTIES TIMEOUT 120)
+endforeach()
+
+if(TARGET pronk-hw-bridge AND TARGET pronk-sim-node)
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/enforce)
+  file(MAKE_DIRECTORY ${work})
+  add_test(NAME security_enforce
+    COMMAND ${PRONK_NETNS_WRAPPER} ${sec_script} enforce ${work} ${CMAKE_SOURCE_DIR} ${sec_bin})
+  set_tests_properties(security_enforce PROPERTIES TIMEOUT 300)
+endif()
+
+if(TARGET cyclone_sub AND TARGET dds_talker)
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/cyclone)
+  file(MAKE_DIRECTORY ${work})
+  add_test(NAME security_cyclone_interop
+    COMMAND ${PRONK_NETNS_WRAPPER} ${sec_script} cyclone ${work} ${CMAKE_SOURCE_DIR} ${sec_bin}
+            $<TARGET_FILE:dds_talker> $<TARGET_FILE:cyclone_sub> ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_localhost.xml)
+  set_tests_properties(security_cyclone_interop PROPERTIES TIMEOUT 120)
+endif()
