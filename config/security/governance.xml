@@ -8,10 +8,12 @@
        control, discovery and liveliness protected (endpoints announced only to permitted
        participants), payload encrypted (AES-GCM), submessages signed (GMAC).
      - Everything else (states, diagnostics, plans): any authenticated participant may read,
-       only permitted writers may publish; payload encrypted (AES-GCM also authenticates it,
-       so a forged packet with a sniffed writer GUID is dropped). Payload SIGN alone would do
-       for integrity, but Debian's Fast DDS 2.9.1 fails to decode signed variable-size samples
-       ("Error decoding encoded payload" on /pronk/diagnostics), so ENCRYPT it is. -->
+       only permitted writers may publish; submessages signed (GMAC: no forged heartbeat or
+       gap) and payload encrypted (AES-GCM also authenticates it, so a forged sample with a
+       sniffed writer GUID is dropped). Payload SIGN alone would do for integrity, but Debian's
+       Fast DDS 2.9.1 fails to decode signed variable-size samples ("Error decoding encoded
+       payload" on /pronk/diagnostics); metadata NONE with payload ENCRYPT does not interoperate
+       with Cyclone DDS 0.10 (no sample delivered). Both seen here, so SIGN + ENCRYPT. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
@@ -75,7 +77,7 @@
           <enable_liveliness_protection>false</enable_liveliness_protection>
           <enable_read_access_control>false</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>NONE</metadata_protection_kind>
+          <metadata_protection_kind>SIGN</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
       </topic_access_rules>

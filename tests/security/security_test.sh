@@ -6,7 +6,8 @@
 #               identity without permission; the learner checks the bridge accepted nothing else
 #   tampered    (d) a permissions.p7s changed after signing is refused at start-up
 #   strategy    Enforce without an enclave fails; Permissive without one runs unsecured
-#   cyclone     (e) Cyclone DDS (no security) reads the unprotected joint states: TALKER SUB XML
+#   cyclone     (e) Cyclone DDS with the DDS-Security plugins and a keystore enclave reads the
+#               joint states of a secured pronk publisher; without credentials it reads none
 # Test keys are generated here, under WORKDIR (the build tree), never committed.
 set -u
 SCENARIO=$1; WORK=$2; SRC=$3; BIN=$4; shift 4
@@ -123,14 +124,41 @@ strategy)
   echo "security_test: strategy OK"
   ;;
 cyclone)
+  # Fast DDS 2.9.1 ignores allow_unauthenticated_participants, so an unsecured Cyclone reader
+  # gets nothing from a secured pronk; a Cyclone reader with the DDS-Security plugins and the
+  # /pronk/monitor enclave of the same keystore (what rmw_cyclonedds would load) reads states.
   TALKER=$1; SUB=$2; XML=$3
   make_keystore "$KS"
-  secure /pronk/test/talker env PRONK_LOCALHOST_ONLY=1 "$TALKER" 200 &
+  E=$KS/enclaves/pronk/monitor
+  L=/usr/lib/x86_64-linux-gnu/libddsc0debian
+  [ -e "$L/libdds_security_auth.so" ] || L=$(dirname "$(find /usr/lib -name libdds_security_auth.so | head -1)")
+  SEC=$WORK/cyclone_security.xml
+  cat > "$SEC" <<XML
+<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any"><Security>
+  <Authentication>
+    <Library path="$L/libdds_security_auth.so" initFunction="init_authentication" finalizeFunction="finalize_authentication"/>
+    <IdentityCA>file:$E/identity_ca.cert.pem</IdentityCA>
+    <IdentityCertificate>file:$E/cert.pem</IdentityCertificate>
+    <PrivateKey>file:$E/key.pem</PrivateKey>
+  </Authentication>
+  <AccessControl>
+    <Library path="$L/libdds_security_ac.so" initFunction="init_access_control" finalizeFunction="finalize_access_control"/>
+    <PermissionsCA>file:$E/permissions_ca.cert.pem</PermissionsCA>
+    <Governance>file:$E/governance.p7s</Governance>
+    <Permissions>file:$E/permissions.p7s</Permissions>
+  </AccessControl>
+  <Cryptographic>
+    <Library path="$L/libdds_security_crypto.so" initFunction="init_crypto" finalizeFunction="finalize_crypto"/>
+  </Cryptographic>
+</Security></Domain></CycloneDDS>
+XML
+  secure /pronk/test/talker env PRONK_LOCALHOST_ONLY=1 "$TALKER" 200 > "$WORK/talker.log" 2>&1 &
   talker=$!
-  CYCLONEDDS_URI=file://$XML "$SUB" 5 30
-  rc=$?
-  kill -TERM $talker; wait $talker
-  [ $rc -eq 0 ] || fail "Cyclone (no security) did not receive the unprotected joint states"
+  trap 'kill -TERM $talker 2>/dev/null; wait $talker 2>/dev/null' EXIT
+  echo "--- Cyclone with the /pronk/monitor identity"
+  CYCLONEDDS_URI="file://$XML,file://$SEC" "$SUB" 5 30 || fail "secured Cyclone did not receive the joint states"
+  echo "--- Cyclone without credentials"
+  CYCLONEDDS_URI="file://$XML" "$SUB" 1 5 && fail "an unsecured Cyclone reader received joint states"
   echo "security_test: cyclone OK"
   ;;
 *) fail "unknown scenario $SCENARIO" ;;
