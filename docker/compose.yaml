@@ -4,9 +4,21 @@
 #   docker compose -f docker/compose.yaml --profile dashboard up  # ... plus the rclpy dashboard
 #   docker compose -f docker/compose.yaml --profile hardware up hw_bridge planner learner recorder
 #
+# DDS-Security (docs/security.md): the hardware bridge runs secured by default (Enforce: it
+# refuses to start without its enclave), so the stack that drives it must be secured too:
+#   docker compose -f docker/compose.yaml --profile secure run --rm keystore   # once: keys
+#   PRONK_SECURE=true docker compose -f docker/compose.yaml --profile hardware up \
+#       hw_bridge planner learner recorder
+# The `secure` profile's `keystore` service writes the SROS2 keystore (pronk security
+# generate-artifacts with config/security/{policy,governance}.xml) into PRONK_KEYSTORE; every
+# other service mounts it read-only at /keystore and uses its own enclave.
+#
 # Environment (from the shell or a .env file next to this file):
 #   ROS_DOMAIN_ID         DDS domain of every container (default 0)
-#   PRONK_LOCALHOST_ONLY  1 = loopback-only Fast DDS profile (host network, single machine)
+#   PRONK_LOCALHOST_ONLY  1 (default) = loopback-only Fast DDS (host network, single machine);
+#                         0 = reach other hosts (then use PRONK_SECURE=true on a shared LAN)
+#   PRONK_SECURE          true = DDS-Security on every service (default false; hw_bridge: true)
+#   PRONK_KEYSTORE        host directory of the SROS2 keystore (default ./keystore)
 #   PRONK_DATA            host directory for plans, weights and bags (default ./data)
 #   CAN_IFACES            CAN interfaces of the hw_bridge (default can0)
 #
@@ -20,16 +32,25 @@ x-pronk: &pronk
   network_mode: host
   ipc: host            # Fast DDS shared-memory transport between containers
   restart: "no"
-  environment:
+  environment: &pronk-env
     ROS_DOMAIN_ID: "${ROS_DOMAIN_ID:-0}"
-    PRONK_LOCALHOST_ONLY: "${PRONK_LOCALHOST_ONLY:-0}"
+    PRONK_LOCALHOST_ONLY: "${PRONK_LOCALHOST_ONLY:-1}"
+    ROS_LOCALHOST_ONLY: "${PRONK_LOCALHOST_ONLY:-1}"         # rclpy (Humble)
+    ROS_AUTOMATIC_DISCOVERY_RANGE: "${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"  # rclpy (Jazzy)
+    ROS_SECURITY_ENABLE: "${PRONK_SECURE:-false}"
+    ROS_SECURITY_STRATEGY: Enforce
+    ROS_SECURITY_KEYSTORE: /keystore
   volumes:
     - "${PRONK_DATA:-./data}:/data"
     - "../config:/config:ro"
+    - "${PRONK_KEYSTORE:-./keystore}:/keystore:ro"
 
 services:
   sim:
     <<: *pronk
+    environment:
+      <<: *pronk-env
+      ROS_SECURITY_ENCLAVE_OVERRIDE: /pronk/sim
     image: localhost/pronk/sim
     build: {context: .., dockerfile: docker/Dockerfile, target: sim}
     # the simulator's DDS node as an episode worker for the learner (/pronk/sim/episode); for the
@@ -40,6 +61,9 @@ services:
 
   planner:
     <<: *pronk
+    environment:
+      <<: *pronk-env
+      ROS_SECURITY_ENCLAVE_OVERRIDE: /pronk/planner
     image: localhost/pronk/planner
     build: {context: .., dockerfile: docker/Dockerfile, target: planner}
     # the planner's DDS node: serves /pronk/plan, solves the elastic case at start and latches it on
@@ -50,6 +74,9 @@ services:
 
   learner:
     <<: *pronk
+    environment:
+      <<: *pronk-env
+      ROS_SECURITY_ENCLAVE_OVERRIDE: /pronk/learner
     image: localhost/pronk/learner
     build: {context: .., dockerfile: docker/Dockerfile, target: learner}
     # the learner's DDS node: waits for the latched /pronk/reference, learns through the sim
@@ -61,6 +88,9 @@ services:
 
   recorder:
     <<: *pronk
+    environment:
+      <<: *pronk-env
+      ROS_SECURITY_ENCLAVE_OVERRIDE: /pronk/monitor
     image: localhost/pronk/tools
     build: {context: .., dockerfile: docker/Dockerfile, target: tools}
     command: ["record", "-o", "/data/recording"]
@@ -77,8 +107,10 @@ services:
     # SocketCAN interfaces (can0, ...) are network devices: the host network gives access.
     cap_add: [NET_ADMIN, SYS_NICE]   # bring CAN links up, real-time scheduling
     environment:
-      ROS_DOMAIN_ID: "${ROS_DOMAIN_ID:-0}"
-      PRONK_LOCALHOST_ONLY: "${PRONK_LOCALHOST_ONLY:-0}"
+      <<: *pronk-env
+      ROS_SECURITY_ENABLE: "${PRONK_SECURE:-true}"   # secured unless explicitly turned off
+      PRONK_LOCALHOST_ONLY: "${PRONK_LOCALHOST_ONLY:-0}"  # the robot's LAN: secured
+      ROS_SECURITY_ENCLAVE_OVERRIDE: /pronk/hw_bridge
       CAN_IFACES: "${CAN_IFACES:-can0}"
     ulimits:
       rtprio: 99
@@ -86,7 +118,26 @@ services:
 
   dashboard:
     <<: *pronk
+    environment:
+      <<: *pronk-env
+      ROS_SECURITY_ENCLAVE_OVERRIDE: /pronk/monitor
     profiles: ["dashboard"]
     image: localhost/pronk/dashboard
     build: {context: .., dockerfile: docker/Dockerfile.dashboard}
     command: ["--source", "rclpy", "--png", "/data/dashboard"]
+
+  # One-shot: creates (or completes) the SROS2 keystore in PRONK_KEYSTORE from the shipped
+  # policy; the only service that mounts it writable. Private keys stay on the host.
+  keystore:
+    image: localhost/pronk/tools
+    build: {context: .., dockerfile: docker/Dockerfile, target: tools}
+    profiles: ["secure"]
+    network_mode: none
+    restart: "no"
+    environment:
+      ROS_DOMAIN_ID: "${ROS_DOMAIN_ID:-0}"
+    volumes:
+      - "${PRONK_KEYSTORE:-./keystore}:/keystore"
+    command: ["security", "generate-artifacts", "-k", "/keystore",
+              "-p", "/src/config/security/policy.xml",
+              "--governance", "/src/config/security/governance.xml"]

@@ -19,6 +19,8 @@ PACKAGES=(
   python3-rosidl rosidl-tools python3-catkin-pkg python3-empy python3-lark
   # interop test (Cyclone DDS subscriber, types through idlc)
   cyclonedds-dev cyclonedds-tools
+  # DDS-Security keystore tools and artifact checks (pronk security), openssl CLI in the tests
+  libssl-dev openssl libtinyxml2-dev
   # recorder
   libsqlite3-dev sqlite3
   # dashboards and plots

@@ -32,3 +32,11 @@ if(TARGET cyclone_sub AND TARGET dds_talker)
             $<TARGET_FILE:dds_talker> $<TARGET_FILE:cyclone_sub> ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_localhost.xml)
   set_tests_properties(security_cyclone_interop PROPERTIES TIMEOUT 120)
 endif()
+
+# 1 s smoke run of the security latency comparison (real run: docs/security.md).
+if(TARGET bench_dds_latency)
+  add_test(NAME security_bench_latency_smoke
+    COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/bench_security_latency.sh
+            ${sec_bin} ${CMAKE_SOURCE_DIR} 1)
+  set_tests_properties(security_bench_latency_smoke PROPERTIES TIMEOUT 120)
+endif()

@@ -476,9 +476,15 @@ void createEnclave(const Keystore& ks, const std::string& enclave) {
   validateEnclave(enclave);
   const fs::path dir = ks.enclaveDir(enclave);
   fs::create_directories(dir);
+  // Relative targets without resolving links (os.path.relpath in sros2): the enclave's
+  // identity_ca.cert.pem points at public/identity_ca.cert.pem, not at the file behind it.
+  auto rel = [&](const fs::path& target) {
+    return fs::absolute(target).lexically_normal().lexically_relative(
+        fs::absolute(dir).lexically_normal());
+  };
   for (const char* f : {"identity_ca.cert.pem", "permissions_ca.cert.pem"})
-    symlink(fs::relative(ks.pub() / f, dir), dir / f);
-  symlink(fs::relative(ks.enclaves() / "governance.p7s", dir), dir / "governance.p7s");
+    symlink(rel(ks.pub() / f), dir / f);
+  symlink(rel(ks.enclaves() / "governance.p7s"), dir / "governance.p7s");
   if (!fs::is_regular_file(dir / "cert.pem") || !fs::is_regular_file(dir / "key.pem")) {
     const Cert ca = loadCert(ks.pub() / "identity_ca.cert.pem");
     const Key ca_key = loadKey(ks.priv() / "identity_ca.key.pem");
