@@ -39,6 +39,17 @@
           <topics publish="ALLOW" subscribe="ALLOW"><topic>/pronk/estop</topic></topics>
           <topics subscribe="ALLOW"><topic>/*</topic></topics>
           <services request="ALLOW"><service>/hw_bridge/get_state</service></services>
+          <!-- what every rclcpp/rclpy node (e.g. the dashboard) publishes and serves: logging, parameters -->
+          <topics publish="ALLOW"><topic>/rosout</topic><topic>/parameter_events</topic></topics>
+          <services reply="ALLOW">
+            <service>/*/describe_parameters</service>
+            <service>/*/get_parameter_types</service>
+            <service>/*/get_parameters</service>
+            <service>/*/get_type_description</service>
+            <service>/*/list_parameters</service>
+            <service>/*/set_parameters</service>
+            <service>/*/set_parameters_atomically</service>
+          </services>
         </profile>
       </profiles>
     </enclave>
@@ -92,6 +103,17 @@
         <profile ns="/" node="monitor">
           <topics subscribe="ALLOW"><topic>/*</topic></topics>
           <services request="ALLOW"><service>/hw_bridge/get_state</service></services>
+          <!-- what every rclcpp/rclpy node (e.g. the dashboard) publishes and serves: logging, parameters -->
+          <topics publish="ALLOW"><topic>/rosout</topic><topic>/parameter_events</topic></topics>
+          <services reply="ALLOW">
+            <service>/*/describe_parameters</service>
+            <service>/*/get_parameter_types</service>
+            <service>/*/get_parameters</service>
+            <service>/*/get_type_description</service>
+            <service>/*/list_parameters</service>
+            <service>/*/set_parameters</service>
+            <service>/*/set_parameters_atomically</service>
+          </services>
         </profile>
       </profiles>
     </enclave>

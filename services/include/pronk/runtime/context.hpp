@@ -21,7 +21,9 @@ struct ContextOptions {
   std::optional<bool> localhost_only;
   /// In loopback-only mode: also use shared memory (default) or UDP on 127.0.0.1 only.
   bool shared_memory = true;
-  /// Participant USER_DATA "enclave=<enclave>;" as rmw does.
+  /// Participant USER_DATA "enclave=<enclave>;" as rmw does, and the SROS2 enclave whose
+  /// artifacts are loaded when ROS_SECURITY_ENABLE=true (security.hpp;
+  /// ROS_SECURITY_ENCLAVE_OVERRIDE wins).
   std::string enclave = "/";
 };
 
