@@ -1,8 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- pronk's SROS2 access policy (docs/security.md). Turn it into signed permissions with
-       pronk security generate-artifacts -k KEYSTORE -p config/security/policy.xml \
-         --governance config/security/governance.xml
-     (or `ros2 security generate_artifacts -k KEYSTORE -p policy.xml` with sros2).
+<!-- pronk's SROS2 access policy (docs/security.md). `pronk security generate-artifacts` with
+     this file (-p) and config/security/governance.xml turns it into signed permissions, as
+     `ros2 security generate_artifacts -k KEYSTORE -p policy.xml` does with sros2.
      Command topics: /pronk/joint_command, /pronk/feedforward (learner, controller only),
      /pronk/estop (operator only); bridge lifecycle services /hw_bridge/* (learner,
      controller only). Everyone may read every topic. A deny rule is checked before the allow
