@@ -20,7 +20,7 @@ PACKAGES=(
   # interop test (Cyclone DDS subscriber, types through idlc)
   cyclonedds-dev cyclonedds-tools
   # DDS-Security keystore tools and artifact checks (pronk security), openssl CLI in the tests
-  libssl-dev openssl libtinyxml2-dev
+  libssl-dev openssl libtinyxml2-dev libxml2-utils
   # recorder
   libsqlite3-dev sqlite3
   # dashboards and plots

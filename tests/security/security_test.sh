@@ -35,7 +35,12 @@ secure() {  # secure ENCLAVE cmd...: run with Enforce and that enclave
 
 case $SCENARIO in
 keystore)
+  # Shipped files are strict XML (lxml in sros2 rejects e.g. "--" inside comments; tinyxml2 not).
+  xmllint --noout "$SRC/config/security/policy.xml" "$SRC/config/security/governance.xml" \
+    || fail "config/security XML is not well-formed"
   make_keystore "$KS"
+  xmllint --noout "$KS"/enclaves/governance.xml "$KS"/enclaves/pronk/*/permissions.xml \
+    || fail "generated XML is not well-formed"
   for e in /pronk/learner /pronk/controller /pronk/operator /pronk/hw_bridge /pronk/sim \
            /pronk/planner /pronk/monitor /pronk/test/talker; do
     d=$KS/enclaves${e}
