@@ -3,6 +3,7 @@
 // pronk-security (PRONK_SECURITY_TOOL) in a temporary directory.
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -21,7 +22,8 @@ namespace {
 struct Keystores : ::testing::Test {
   static fs::path root;
   static void SetUpTestSuite() {
-    root = fs::path(::testing::TempDir()) / "pronk_security_unit";
+    // One directory per process: ctest -j runs the tests of this file in parallel processes.
+    root = fs::path(::testing::TempDir()) / ("pronk_security_unit_" + std::to_string(::getpid()));
     fs::remove_all(root);
     fs::create_directories(root);
     for (const char* ks : {"a", "b"}) {
@@ -30,6 +32,7 @@ struct Keystores : ::testing::Test {
       ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     }
   }
+  static void TearDownTestSuite() { fs::remove_all(root); }
   static std::string enclave(const char* ks, const char* e) {
     return (root / ks / "enclaves" / e).string();
   }
