@@ -31,7 +31,13 @@ PACKAGES=(
   podman runc debootstrap docker-compose
   # hardware-bridge VM test: decompress .ko.xz modules of newer Debian kernels
   xz-utils
+  # pronk foxglove (WebSocket server) and its Node.js test client (npm packages: tests/foxglove)
+  libwebsocketpp-dev libasio-dev nodejs
 )
+
+# Debian ships npm as its own package; NodeSource's nodejs (which some machines have instead)
+# bundles npm and conflicts with it, so ask for npm only when no npm is on PATH.
+if ! command -v npm > /dev/null; then PACKAGES+=(npm); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -40,8 +46,14 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
+# The foxglove test client's npm packages (exact versions from tests/foxglove/package-lock.json).
+npm_setup() {
+  "$(dirname "$0")/../tests/foxglove/npm_setup.sh" || echo "install_deps: npm ci in tests/foxglove failed (foxglove tests will retry)"
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install_deps: all ${#PACKAGES[@]} packages present"
+  npm_setup
   exit 0
 fi
 
@@ -51,3 +63,4 @@ echo "install_deps: installing ${#missing[@]} packages: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+npm_setup

@@ -1,6 +1,7 @@
 # tools/cli: the `pronk` dispatcher, launch, topic (foundation)
 # tools/bag: record / replay / bag info; tools/dashboard: Python dashboards and binding
-foreach(sub cli bag dashboard)
+# tools/foxglove: `pronk foxglove`, Foxglove WebSocket server
+foreach(sub cli bag dashboard foxglove)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
