@@ -31,7 +31,7 @@ target_link_libraries(pronk-foxglove PRIVATE pronk::foxglove pronk::warnings)
 add_executable(bench_foxglove bench/bench_foxglove.cpp)
 target_include_directories(bench_foxglove PRIVATE ${PRONK_ASIO_INCLUDE} ${PRONK_WEBSOCKETPP_INCLUDE})
 target_compile_definitions(bench_foxglove PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
-target_link_libraries(bench_foxglove PRIVATE pronk::foxglove Threads::Threads pronk::warnings)
+target_link_libraries(bench_foxglove PRIVATE pronk::foxglove nlohmann_json::nlohmann_json Threads::Threads pronk::warnings)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/CMakeLists.txt)
   add_subdirectory(test)
