@@ -25,3 +25,8 @@ add_test(NAME foxglove_slow_client
           $<TARGET_FILE_DIR:pronk-foxglove> slow --queue-size 100 --send-buffer-kib 64)
 set_tests_properties(foxglove_live_sim foxglove_slow_client PROPERTIES
   TIMEOUT 120 FIXTURES_REQUIRED foxglove_npm RUN_SERIAL TRUE)
+
+# The shipped layout (tools/foxglove/pronk_layout.json) only refers to fields that exist.
+add_test(NAME foxglove_layout_check
+  COMMAND ${PRONK_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/layout_check.js ${CMAKE_SOURCE_DIR})
+set_tests_properties(foxglove_layout_check PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED foxglove_npm)

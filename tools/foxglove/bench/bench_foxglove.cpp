@@ -103,7 +103,8 @@ double cpuSeconds(pid_t pid) {
   }
   // fields[0] = state (field 3); utime = field 14, stime = field 15
   if (fields.size() < 13) return 0;
-  return (std::stod(fields[11]) + std::stod(fields[12])) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  return (std::stod(fields[11]) + std::stod(fields[12])) /
+         static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 using WsClient = websocketpp::client<websocketpp::config::asio_client>;
@@ -260,9 +261,10 @@ int main(int argc, char** argv) {
     return 3;
   }
   std::this_thread::sleep_for(1s);  // DDS discovery: the channel exists before clients connect
-  std::printf("bench_foxglove: JointState at %.0f Hz -> pronk foxglove -> N WebSocket clients, "
-              "%.0f s per row, loopback (machine shared: figures are indicative)\n",
-              rate, duration);
+  std::printf(
+      "bench_foxglove: JointState at %.0f Hz -> pronk foxglove -> N WebSocket clients, "
+      "%.0f s per row, loopback (machine shared: figures are indicative)\n",
+      rate, duration);
   std::printf("%7s %12s %10s %11s %11s %11s %12s %12s %13s\n", "clients", "msg/s/client",
               "forwarded", "p50 tot us", "p99 tot us", "max tot us", "p50 brg us", "p99 brg us",
               "bridge cpu %");
