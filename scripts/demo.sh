@@ -9,6 +9,7 @@
 #     continuously on flat and on rough terrain;
 #  5. when pronk-learner has --continuous: continuous learning as DDS processes (sim real time);
 #  6. writes out/demo/report.md (measured numbers beside the thesis' Table III).
+# Live view: the demo prints how to watch it with `pronk foxglove` + Foxglove/Lichtblick.
 # Progress: one line per iteration / stride / sweep point on the terminal; full logs in logs/.
 # Environment: PRONK_DEMO_ITERATIONS (150), PRONK_DEMO_CONTINUOUS_ITERATIONS (110),
 # PRONK_DEMO_OUT (out/demo), PRONK_DEMO_CONTINUOUS_DDS (1; 0 skips step 5).
@@ -26,6 +27,13 @@ rm -rf "$OUT"
 mkdir -p "$OUT"/plans "$OUT"/logs
 step() { printf '\n\033[1m[demo %s, +%ds] %s\033[0m\n' "$(date +%H:%M:%S)" "$(( $(date +%s) - T0 ))" "$*"; }
 T0=$(date +%s)
+# How to watch the DDS steps live (launch, continuous over DDS) in Foxglove or Lichtblick.
+live_hint() {
+  echo "  watch live: in another terminal run"
+  echo "    PRONK_LOCALHOST_ONLY=$PRONK_LOCALHOST_ONLY $BIN/pronk foxglove"
+  echo "  then open Foxglove or Lichtblick -> Open connection -> Foxglove WebSocket -> ws://localhost:8765"
+  echo "  and import the layout $ROOT/tools/foxglove/pronk_layout.json (docs/tools.md, \"Live view\")"
+}
 # Progress: runs a command with its whole output in LOG and shows the lines matching the ERE
 # FILTER on the terminal as they come (one line per iteration / stride / sweep point).
 # stdbuf makes the C/C++ programs line-buffer their stdout into the pipe. Returns the command's
@@ -39,6 +47,9 @@ run_logged() {
   set -e
   return "$rc"
 }
+
+step "live view (optional): pronk foxglove"
+live_hint
 
 step "planning the elastic and the stiff stride (Ipopt)"
 pids=()
@@ -166,3 +177,4 @@ fi
 step "writing report (Table III: measured beside the thesis)"
 /usr/bin/python3 "$ROOT/scripts/demo_report.py" "$OUT" "$(( $(date +%s) - T0 ))" --summary
 echo "report: $OUT/report.md"
+echo "live view next time: $BIN/pronk foxglove (ws://localhost:8765, layout tools/foxglove/pronk_layout.json)"
