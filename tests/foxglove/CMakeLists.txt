@@ -30,3 +30,12 @@ set_tests_properties(foxglove_live_sim foxglove_slow_client PROPERTIES
 add_test(NAME foxglove_layout_check
   COMMAND ${PRONK_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/layout_check.js ${CMAKE_SOURCE_DIR})
 set_tests_properties(foxglove_layout_check PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED foxglove_npm)
+
+# --sim-time and --client-publish against the sim at half real time (it publishes /clock then):
+# Time frames and message stamps in sim time; a passive JointCommand published by the client
+# reaches the sim, non-finite ones are rejected by the sim itself (its log counts them).
+add_test(NAME foxglove_sim_time_client_publish
+  COMMAND ${PRONK_NETNS_WRAPPER} env SIM_ARGS=--rtf\ 0.5 ${CMAKE_CURRENT_SOURCE_DIR}/run_live.sh
+          $<TARGET_FILE_DIR:pronk-foxglove> publish --sim-time --client-publish)
+set_tests_properties(foxglove_sim_time_client_publish PROPERTIES
+  TIMEOUT 120 FIXTURES_REQUIRED foxglove_npm RUN_SERIAL TRUE)

@@ -5,6 +5,9 @@
 //
 //   node foxglove_client.js live URL   values, rates, unsubscribe
 //   node foxglove_client.js slow URL   one stalled client: drops counted, others and the sim unaffected
+//   node foxglove_client.js publish URL   --sim-time and --client-publish (sim at --rtf 0.5):
+//                                      Time frames from /clock, commands published through the
+//                                      bridge reach the sim, which still rejects non-finite ones
 //
 // Rates are judged against what the sim actually published (JointState.seq span), not against
 // 500 Hz: the machine is shared, so the sim may run slower than real time, and the bridge must
@@ -14,7 +17,9 @@
 const WebSocket = require("ws");
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const { parse } = require("@foxglove/rosmsg");
-const { MessageReader } = require("@foxglove/rosmsg2-serialization");
+const { MessageReader, MessageWriter } = require("@foxglove/rosmsg2-serialization");
+const fs = require("fs");
+const path = require("path");
 
 const [mode, url] = process.argv.slice(2);
 const STANDING_Z_M = 0.321; // sim's standing sagittal height (pronk_sim_node.cpp)
@@ -190,10 +195,69 @@ async function slow() {
   slowc.client.close();
 }
 
+// ros2msg text for a pronk message from idl/ (the client writes JointCommand, which nobody
+// advertises in this test), in the same form the server sends.
+function definitionFromIdl(type) {
+  const idl = path.join(__dirname, "..", "..", "idl");
+  return fs.readFileSync(path.join(idl, "pronk_msgs/msg", `${type}.msg`), "utf8") + "\n" + "=".repeat(80) +
+    "\nMSG: builtin_interfaces/Time\n" + fs.readFileSync(path.join(idl, "builtin_interfaces/msg/Time.msg"), "utf8");
+}
+
+async function publish() {
+  const c = connect("publish");
+  const times = [];
+  c.client.on("time", ({ timestamp }) => times.push(Number(timestamp)));
+  check(await c.waitFor(["/pronk/joint_states", "/clock"], 20000), `channels: ${[...c.channels.keys()].join(" ")}`);
+  if (failures) return;
+  const caps = c.info.capabilities;
+  check(caps.includes("time") && caps.includes("clientPublish"), `capabilities [${caps}] with --sim-time --client-publish`);
+  check(JSON.stringify(c.info.supportedEncodings) === JSON.stringify(["cdr"]), `supportedEncodings ${JSON.stringify(c.info.supportedEncodings)}`);
+  const js = c.subscribe("/pronk/joint_states").s;
+  await sleep(2000);
+  // Sim time: /clock starts at 0 with the sim, so Time frames and message stamps are small and
+  // follow each other; the sim runs at half real time.
+  check(times.length > 50, `${times.length} Time frames in 2 s`);
+  let inc = true;
+  for (let i = 1; i < times.length; i++) if (times[i] < times[i - 1]) inc = false;
+  check(inc && times[times.length - 1] < 600e9, `Time frames non-decreasing, in sim time (last ${(times[times.length - 1] / 1e9).toFixed(3)} s)`);
+  const last = js.msgs[js.msgs.length - 1];
+  const stamp = Number(last.msg.stamp.sec) * 1e9 + last.msg.stamp.nanosec;
+  check(Math.abs(Number(last.t_ns) - stamp) < 0.1e9, `message timestamp ${(Number(last.t_ns) / 1e9).toFixed(3)} s = sim clock (JointState stamp ${(stamp / 1e9).toFixed(3)} s)`);
+
+  const defs = parse(definitionFromIdl("JointCommand"), { ros2: true });
+  const writer = new MessageWriter(defs);
+  const chan = c.client.advertise({ topic: "/pronk/joint_command", encoding: "cdr", schemaName: "pronk_msgs/msg/JointCommand" });
+  await sleep(1500); // DDS writer created and matched with the sim's reader
+  const zeros = () => new Float64Array(12);
+  const cmd = (mode, q_ref) => writer.writeMessage({ stamp: { sec: 0, nanosec: 0 }, seq: 1n, mode, q_ref, qd_ref: zeros(), kp: zeros(), kd: zeros(), tau_ff: zeros() });
+  // A non-finite command goes through the bridge (it is a valid JointCommand) and the sim rejects
+  // it: the standing PD keeps holding the robot (finite, non-zero torques).
+  const nan = zeros().fill(NaN);
+  for (let i = 0; i < 5; i++) { c.client.sendMessage(chan, cmd(1, nan)); await sleep(50); }
+  await sleep(700);
+  const after_nan = js.msgs.slice(-100).map((m) => Array.from(m.msg.effort));
+  const max_nan = Math.max(...after_nan.flat().map(Math.abs));
+  check(after_nan.flat().every(Number.isFinite) && max_nan > 0.5, `after NaN commands: torques finite, max |effort| ${max_nan.toFixed(2)} N m (the sim rejected them)`);
+  // A valid passive command (mode 0: zero torque) through the bridge reaches the sim.
+  for (let i = 0; i < 5; i++) { c.client.sendMessage(chan, cmd(0, zeros())); await sleep(50); }
+  await sleep(700);
+  const passive = js.msgs.slice(-50).map((m) => Array.from(m.msg.effort)).flat();
+  const max_passive = Math.max(...passive.map(Math.abs));
+  check(max_passive < 1e-6, `after a passive command published by the client: max |effort| ${max_passive.toExponential(2)} N m (0)`);
+  // Garbage is refused by the bridge itself, and so is a type that is not a pronk message.
+  c.client.sendMessage(chan, new Uint8Array([0, 1, 0]));
+  c.client.advertise({ topic: "/pronk/joint_command", encoding: "cdr", schemaName: "geometry_msgs/msg/Twist" });
+  await sleep(500);
+  check(c.statuses.some((s) => s.level === 2 && /not a valid pronk_msgs\/msg\/JointCommand/.test(s.message)), "truncated payload -> error status");
+  check(c.statuses.some((s) => s.level === 2 && /not a pronk message type/.test(s.message)), "unknown schemaName -> error status");
+  c.client.close();
+}
+
 (async () => {
   if (mode === "live") await live();
   else if (mode === "slow") await slow();
-  else throw new Error("usage: foxglove_client.js live|slow URL");
+  else if (mode === "publish") await publish();
+  else throw new Error("usage: foxglove_client.js live|slow|publish URL");
   console.log(failures ? `${failures} check(s) failed` : "all checks passed");
   process.exit(failures ? 1 : 0);
 })().catch((e) => {
