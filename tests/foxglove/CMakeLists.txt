@@ -39,3 +39,22 @@ add_test(NAME foxglove_sim_time_client_publish
           $<TARGET_FILE_DIR:pronk-foxglove> publish --sim-time --client-publish)
 set_tests_properties(foxglove_sim_time_client_publish PROPERTIES
   TIMEOUT 120 FIXTURES_REQUIRED foxglove_npm RUN_SERIAL TRUE)
+
+# Bad arguments: exit code 2 and a message naming the option.
+foreach(case "topics;(;invalid regular expression" "port;70000;--port" "address;10.1.2.3;cannot listen on 10.1.2.3"
+        "address;not-an-ip;address: not an IP address")
+  list(GET case 0 opt)
+  list(GET case 1 val)
+  list(GET case 2 msg)
+  string(MAKE_C_IDENTIFIER "${opt}_${val}" id)
+  add_test(NAME foxglove_bad_${id}
+    COMMAND ${PRONK_NETNS_WRAPPER} sh -c "out=$(\"$0\" --$1 \"$2\" 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q -- \"$3\""
+            $<TARGET_FILE:pronk-foxglove> ${opt} ${val} ${msg})
+  set_tests_properties(foxglove_bad_${id} PROPERTIES TIMEOUT 30)
+endforeach()
+
+# `pronk foxglove` through the dispatcher: listed by `pronk --help`, its own help exits 0.
+add_test(NAME foxglove_cli_help
+  COMMAND sh -c "\"$0\" --help | grep -qx '  foxglove' && \"$0\" foxglove --help | grep -q 'ws://localhost'"
+          $<TARGET_FILE:pronk_cli>)
+set_tests_properties(foxglove_cli_help PROPERTIES TIMEOUT 30)

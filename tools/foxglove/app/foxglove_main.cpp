@@ -24,6 +24,7 @@ int usage(std::ostream& os, int code) {
         "  --send-buffer-kib K per connection: websocketpp buffer limit and socket send buffer\n"
         "                      (default 1024); beyond it messages wait in the queue\n"
         "  --sim-time          capability time: Time frames and message stamps from /clock\n"
+        "                      (/clock is then always bridged, whatever --topics says)\n"
         "  --client-publish    capability clientPublish: clients may publish pronk message\n"
         "                      types (through the runtime publisher, plants validate them)\n"
         "  --stats-s S         print forwarded/dropped counts every S seconds (0 = at exit only)\n"

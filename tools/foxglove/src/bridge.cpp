@@ -101,7 +101,9 @@ void Bridge::updateGraph() {
   for (const rt::EndpointInfo& e : graph.endpoints()) {
     if (!e.is_writer || rt::ddsTopicKind(e.dds_topic) != 't') continue;
     const std::string ros_name = rt::ddsToRosName(e.dds_topic);
-    if (ros_name.empty() || !std::regex_match(ros_name, topics_)) continue;
+    // With --sim-time /clock is always taken (it drives the Time frames), whatever --topics says.
+    const bool clock = options_.sim_time && ros_name == "/clock";
+    if (ros_name.empty() || (!clock && !std::regex_match(ros_name, topics_))) continue;
     current[{e.dds_topic, e.dds_type}][e.guid] = e.qos;
   }
   // New channels (one per topic and type, as foxglove_bridge).
@@ -172,7 +174,8 @@ void Bridge::updateSubscriptions() {
           uint64_t ts = m.info.reception_timestamp_ns > 0
                             ? static_cast<uint64_t>(m.info.reception_timestamp_ns)
                             : static_cast<uint64_t>(rt::nowNs());
-          if (sim_time && clock_ns_.load() > 0) ts = clock_ns_.load();  // same clock as Time
+          // Sim time: the same clock as the Time frames (0 before the first /clock, as rclcpp).
+          if (sim_time) ts = clock_ns_.load();
           server->publish(channel, ts, std::make_shared<const std::vector<uint8_t>>(m.data));
         },
         /*raw_dds_topic=*/true);
