@@ -1,5 +1,6 @@
 #include "pronk/common/feedforward.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -27,8 +28,10 @@ double FeedforwardProfile::basis(int column, double t) const {
 std::array<double, kNumSagittalInputs> FeedforwardProfile::evaluate(double t) const {
   std::array<double, kNumSagittalInputs> u{};
   if (nominal_dt_s > 0.0 && t >= 0.0) {
-    const auto k = static_cast<std::size_t>(t / nominal_dt_s);
-    if (k < nominal_Nm.size()) u = nominal_Nm[k];
+    // Compare in double before converting: t / dt may be huge or infinite (tiny dt), and a
+    // double -> size_t conversion out of range is undefined behaviour.
+    const double x = t / nominal_dt_s;
+    if (x < static_cast<double>(nominal_Nm.size())) u = nominal_Nm[static_cast<std::size_t>(x)];
   }
   if (t >= t_touchdown_s && t <= t_takeoff_s) {
     for (std::size_t i = 0; i < weights.size(); ++i) {
@@ -46,16 +49,147 @@ void FeedforwardProfile::validate() const {
   if (!std::isfinite(t_touchdown_s) || !std::isfinite(t_takeoff_s))
     bad("t_touchdown_s", "not finite");
   if (t_takeoff_s < t_touchdown_s) bad("t_takeoff_s", "must not precede t_touchdown_s");
-  if (!(variance_s2 > 0.0) || !std::isfinite(variance_s2)) bad("variance_s2", "must be > 0");
+  if (!(variance_s2 >= kMinVariance_s2) || !std::isfinite(variance_s2))
+    bad("variance_s2", "must be >= 1e-12 (finite Gaussian peak)");
   if (means_s.size() != weights.size()) bad("weights", "length must equal means_s length");
   for (double m : means_s)
     if (!std::isfinite(m)) bad("means_s", "not finite");
   for (double w : weights)
     if (!std::isfinite(w)) bad("weights", "not finite");
   if (!(nominal_dt_s >= 0.0) || !std::isfinite(nominal_dt_s)) bad("nominal_dt_s", "must be >= 0");
+  if (nominal_dt_s > 0.0 && nominal_dt_s < kMinNominalDt_s)
+    bad("nominal_dt_s", "must be 0 (no nominal part) or >= 1e-6");
+  if (!std::isfinite(nominal_dt_s * static_cast<double>(nominal_Nm.size())))
+    bad("nominal_dt_s", "grid end not finite");
   for (const auto& row : nominal_Nm)
     for (double v : row)
       if (!std::isfinite(v)) bad("nominal_Nm", "not finite");
+}
+
+const char* feedforwardRejectName(FeedforwardReject r) {
+  switch (r) {
+    case FeedforwardReject::kNone:
+      return "none";
+    case FeedforwardReject::kShape:
+      return "shape";
+    case FeedforwardReject::kColumns:
+      return "columns";
+    case FeedforwardReject::kSamples:
+      return "samples";
+    case FeedforwardReject::kNonFinite:
+      return "non_finite";
+    case FeedforwardReject::kTimeStep:
+      return "time_step";
+    case FeedforwardReject::kVariance:
+      return "variance";
+    case FeedforwardReject::kWindow:
+      return "window";
+    case FeedforwardReject::kTorque:
+      return "torque";
+    case FeedforwardReject::kTimeOrigin:
+      return "time_origin";
+    case FeedforwardReject::kStartTime:
+      return "start_time";
+    case FeedforwardReject::kMalformed:
+      return "malformed";
+    case FeedforwardReject::kExpired:
+      return "expired";
+    case FeedforwardReject::kCount:
+      break;
+  }
+  return "?";
+}
+
+FeedforwardCheck checkFeedforward(const FeedforwardProfile& p, const FeedforwardLimits& lim) {
+  FeedforwardCheck c;
+  auto reject = [&](FeedforwardReject r, std::string detail) {
+    c.reason = r;
+    c.detail = std::move(detail);
+    return c;
+  };
+  // Sizes first: everything below is O(size) only once the sizes are bounded.
+  if (p.means_s.size() != p.weights.size())
+    return reject(FeedforwardReject::kShape, "weights: length must equal means_s length");
+  if (p.weights.size() > static_cast<std::size_t>(lim.max_columns))
+    return reject(
+        FeedforwardReject::kColumns,
+        std::to_string(p.weights.size()) + " basis columns > " + std::to_string(lim.max_columns));
+  if (p.nominal_Nm.size() > static_cast<std::size_t>(lim.max_samples))
+    return reject(FeedforwardReject::kSamples, std::to_string(p.nominal_Nm.size()) +
+                                                   " nominal samples > " +
+                                                   std::to_string(lim.max_samples));
+  bool finite = std::isfinite(p.t_touchdown_s) && std::isfinite(p.t_takeoff_s) &&
+                std::isfinite(p.variance_s2) && std::isfinite(p.nominal_dt_s);
+  for (double m : p.means_s) finite = finite && std::isfinite(m);
+  for (double w : p.weights) finite = finite && std::isfinite(w);
+  std::array<double, kNumSagittalInputs> nom_max{};
+  for (const auto& row : p.nominal_Nm) {
+    for (int i = 0; i < kNumSagittalInputs; ++i) {
+      const double v = row[static_cast<std::size_t>(i)];
+      finite = finite && std::isfinite(v);
+      nom_max[static_cast<std::size_t>(i)] =
+          std::max(nom_max[static_cast<std::size_t>(i)], std::abs(v));
+    }
+  }
+  if (!finite) return reject(FeedforwardReject::kNonFinite, "a field is NaN or infinite");
+  if (!p.nominal_Nm.empty() && !(p.nominal_dt_s >= lim.dt_min_s && p.nominal_dt_s <= lim.dt_max_s))
+    return reject(FeedforwardReject::kTimeStep, "nominal_dt_s " + std::to_string(p.nominal_dt_s) +
+                                                    " outside [" + std::to_string(lim.dt_min_s) +
+                                                    ", " + std::to_string(lim.dt_max_s) + "]");
+  if (p.t_takeoff_s < p.t_touchdown_s)
+    return reject(FeedforwardReject::kWindow, "t_takeoff_s precedes t_touchdown_s");
+  const double nominal_end =
+      p.nominal_Nm.empty() ? 0.0 : p.nominal_dt_s * static_cast<double>(p.nominal_Nm.size());
+  const bool has_basis = !p.weights.empty();
+  c.window_end_s = std::max(nominal_end, has_basis ? p.t_takeoff_s : 0.0);
+  if (c.window_end_s > lim.max_window_s || (has_basis && p.t_touchdown_s < -lim.max_window_s))
+    return reject(FeedforwardReject::kWindow, "execution window " + std::to_string(c.window_end_s) +
+                                                  " s > " + std::to_string(lim.max_window_s) +
+                                                  " s");
+  std::array<double, kNumSagittalInputs> gauss{};
+  if (has_basis) {
+    if (!(p.variance_s2 >= FeedforwardProfile::kMinVariance_s2))
+      return reject(FeedforwardReject::kVariance, "variance_s2 must be >= 1e-12");
+    const double sigma = std::sqrt(p.variance_s2);
+    const double peak = 1.0 / (sigma * std::sqrt(2.0 * M_PI));
+    std::array<double, kNumSagittalInputs> slope{};
+    for (std::size_t k = 0; k < p.weights.size(); ++k) {
+      const auto i = static_cast<std::size_t>(FeedforwardProfile::inputOfColumn(int(k)));
+      const double a = std::abs(p.weights[k]) * peak;
+      if (a > lim.max_abs_torque_Nm[i])
+        return reject(FeedforwardReject::kTorque, "column " + std::to_string(k) + " peak " +
+                                                      std::to_string(a) + " N m > " +
+                                                      std::to_string(lim.max_abs_torque_Nm[i]));
+      slope[i] += a * std::exp(-0.5) / sigma;
+    }
+    // Gaussian sum on a bounded grid over the stance window, plus the slope bound between
+    // grid points: cost <= 2048 x columns exp() calls whatever the profile.
+    const double w = p.t_takeoff_s - p.t_touchdown_s;
+    const int n =
+        w > 0.0 ? static_cast<int>(std::min(2048.0, std::ceil(16.0 * w / sigma) + 1.0)) : 1;
+    const double h = n > 1 ? w / (n - 1) : 0.0;
+    std::array<double, kNumSagittalInputs> grid_max{};
+    for (int g = 0; g < n; ++g) {
+      const double t = p.t_touchdown_s + h * g;
+      std::array<double, kNumSagittalInputs> s{};
+      for (std::size_t k = 0; k < p.weights.size(); ++k) {
+        const double d = (t - p.means_s[k]) / sigma;
+        s[static_cast<std::size_t>(FeedforwardProfile::inputOfColumn(int(k)))] +=
+            std::abs(p.weights[k]) * peak * std::exp(-0.5 * d * d);
+      }
+      for (std::size_t i = 0; i < s.size(); ++i) grid_max[i] = std::max(grid_max[i], s[i]);
+    }
+    for (std::size_t i = 0; i < gauss.size(); ++i) gauss[i] = grid_max[i] + slope[i] * h / 2.0;
+  }
+  for (std::size_t i = 0; i < gauss.size(); ++i) {
+    c.torque_bound_Nm[i] = nom_max[i] + gauss[i];
+    if (!(c.torque_bound_Nm[i] <= lim.max_abs_torque_Nm[i]))
+      return reject(FeedforwardReject::kTorque, "sagittal input " + std::to_string(i) + " bound " +
+                                                    std::to_string(c.torque_bound_Nm[i]) +
+                                                    " N m > " +
+                                                    std::to_string(lim.max_abs_torque_Nm[i]));
+  }
+  return c;
 }
 
 }  // namespace pronk

@@ -29,6 +29,15 @@ safety:
   max_command_kp_Nm_per_rad: 200
   max_command_kd_Nms_per_rad: 10
   max_command_qd_rad_s: 30
+  estop_wait_s: 1.0            # activate waits this long for the latched /pronk/estop state
+feedforward:                   # hard profile limits (docs/hw_bridge.md "Safety guarantees")
+  max_columns: 64              # Gaussian basis columns (a stride uses 12..36)
+  max_samples: 4096            # nominal samples (a plan has 150)
+  dt_min_s: 0.0001             # nominal grid step range
+  dt_max_s: 0.05
+  max_window_s: 2.0            # execution window, stride-sized (a pronking stride is < 1 s)
+  max_start_delay_s: 1.0       # time origin at most this far ahead
+  torque_limit_factor: 2.0     # analytic profile bound <= factor x tau_max_Nm per joint
 spring_compensation:   # thesis Eq. 30; off: the simulated robot has its own springs
   enabled: false
   kp_Nm_per_rad: 60

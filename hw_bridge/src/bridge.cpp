@@ -60,6 +60,19 @@ void BridgeConfig::validate() const {
       "disabled_poll_Hz must be in [0, rate_Hz]");
   req(enobufs_fault_ticks >= 1, "enobufs_fault_ticks must be >= 1");
   req(spring.kp_Nm_per_rad >= 0 && spring.kd_Nms_per_rad >= 0, "spring gains must be >= 0");
+  const FeedforwardLimits& f = feedforward;
+  req(f.max_columns >= 1 && f.max_columns <= 1024, "feedforward.max_columns must be in [1, 1024]");
+  req(f.max_samples >= 1 && f.max_samples <= 100000,
+      "feedforward.max_samples must be in [1, 100000]");
+  req(f.dt_min_s >= FeedforwardProfile::kMinNominalDt_s && f.dt_min_s <= f.dt_max_s &&
+          f.dt_max_s <= 1.0,
+      "feedforward.dt_min_s / dt_max_s must satisfy 1e-6 <= dt_min_s <= dt_max_s <= 1");
+  req(f.max_window_s > 0 && f.max_window_s <= 10.0, "feedforward.max_window_s must be in (0, 10]");
+  req(feedforward_torque_limit_factor > 0 && feedforward_torque_limit_factor <= 10.0,
+      "feedforward.torque_limit_factor must be in (0, 10]");
+  req(feedforward_max_start_delay_s >= 0 && feedforward_max_start_delay_s <= 10.0,
+      "feedforward.max_start_delay_s must be in [0, 10]");
+  req(estop_wait_s >= 0 && estop_wait_s <= 10.0, "estop_wait_s must be in [0, 10]");
   for (int j = 0; j < kNumJoints; ++j) {
     const JointCalibration& c = joints[j];
     const std::string n = "joints." + jointNames()[j] + ".";
@@ -77,6 +90,19 @@ void BridgeConfig::validate() const {
           n + "motor_id duplicates " + jointNames()[k] + " on the same bus");
     }
   }
+}
+
+FeedforwardLimits BridgeConfig::feedforwardLimits() const {
+  FeedforwardLimits l = feedforward;
+  l.max_abs_torque_Nm.fill(1e300);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int i = sagittalInputForJoint(j);
+    if (i < 0) continue;
+    l.max_abs_torque_Nm[size_t(i)] =
+        std::min(l.max_abs_torque_Nm[size_t(i)],
+                 feedforward_torque_limit_factor * joints[j].tau_max_Nm / kSagittalTorqueShare);
+  }
+  return l;
 }
 
 BridgeConfig defaultBridgeConfig(int num_buses) {
@@ -123,6 +149,7 @@ Bridge::Bridge(const BridgeConfig& config, CanTransport* transport)
     joint_of_[c.bus][c.motor_id] = int8_t(j);
   }
   diag_.num_buses = transport_->numBuses();
+  ff_limits_ = config_.feedforwardLimits();
   // Reserve feedforward storage so swapping never has to grow in the loop.
 }
 
@@ -151,33 +178,40 @@ bool Bridge::setJointCommand(const JointCommand& cmd, int64_t stamp_ns) {
   return true;
 }
 
-bool Bridge::setFeedforward(const FeedforwardProfile& profile, int64_t start_ns) {
-  try {
-    profile.validate();
-  } catch (const std::exception&) {
-    rejected_ff_.fetch_add(1, std::memory_order_relaxed);
-    return false;
-  }
-  double end = profile.t_takeoff_s;
-  end = std::max(end, profile.nominal_dt_s * double(profile.nominal_Nm.size()));
-  // Torque sanity: sampled profile must stay within twice the joint clamp
-  // (the clamp then limits what is sent).
-  for (int k = 0; k <= 200; ++k) {
-    const auto u = sagittalToJointTorques(profile.evaluate(end * k / 200.0));
-    for (int j = 0; j < kNumJoints; ++j) {
-      if (!std::isfinite(u[j]) || std::abs(u[j]) > 2.0 * config_.joints[j].tau_max_Nm) {
-        rejected_ff_.fetch_add(1, std::memory_order_relaxed);
-        return false;
-      }
+bool Bridge::setFeedforward(const FeedforwardProfile& profile, int64_t start_ns,
+                            FeedforwardCheck* check) {
+  FeedforwardCheck c = checkFeedforward(profile, ff_limits_);
+  if (c.ok()) {
+    // Lifetime: the profile must start within the start-delay limit and not be over already.
+    const int64_t now = last_tick_ns_.load(std::memory_order_relaxed);
+    const double ahead_s = double(start_ns - now) * 1e-9;
+    if (ahead_s > config_.feedforward_max_start_delay_s) {
+      c.reason = FeedforwardReject::kStartTime;
+      c.detail = "time origin " + std::to_string(ahead_s) + " s ahead > " +
+                 std::to_string(config_.feedforward_max_start_delay_s) + " s";
+    } else if (ahead_s + c.window_end_s < 0.0) {
+      c.reason = FeedforwardReject::kStartTime;
+      c.detail = "window ended " + std::to_string(-(ahead_s + c.window_end_s)) + " s ago";
     }
+  }
+  if (check) *check = c;
+  if (!c.ok()) {
+    countFeedforwardRejection(c.reason);
+    return false;
   }
   std::lock_guard<std::mutex> lk(mailbox_mu_);
   mailbox_.ff = profile;  // allocation happens here, in the caller's thread
   mailbox_.ff_start_ns = start_ns;
-  mailbox_.ff_end_s = end;
+  mailbox_.ff_end_s = c.window_end_s;  // <= feedforward.max_window_s
   mailbox_.has_ff = true;
   mailbox_.ff_changed = true;
   return true;
+}
+
+void Bridge::countFeedforwardRejection(FeedforwardReject reason) {
+  const int i = int(reason);
+  if (i <= 0 || i >= int(FeedforwardReject::kCount)) return;
+  rejected_ff_[size_t(i)].fetch_add(1, std::memory_order_relaxed);
 }
 
 void Bridge::clearFeedforward() {
@@ -277,7 +311,11 @@ void Bridge::checkFaults(int64_t now) {
 
 void Bridge::takeInputs() {
   diag_.commands_rejected = rejected_commands_.load(std::memory_order_relaxed);
-  diag_.feedforward_rejected = rejected_ff_.load(std::memory_order_relaxed);
+  diag_.feedforward_rejected = 0;
+  for (size_t i = 0; i < rejected_ff_.size(); ++i) {
+    diag_.feedforward_rejected_by[i] = rejected_ff_[i].load(std::memory_order_relaxed);
+    diag_.feedforward_rejected += diag_.feedforward_rejected_by[i];
+  }
   std::unique_lock<std::mutex> lk(mailbox_mu_, std::try_to_lock);
   if (!lk.owns_lock()) return;  // writer busy: use last inputs, retry next tick
   if (mailbox_.has_command &&
@@ -300,16 +338,12 @@ void Bridge::takeInputs() {
   }
 }
 
+// Only a joint command younger than the watchdog keeps the bridge RUNNING: a feedforward profile
+// is executed while RUNNING (inside its bounded window) but never counts as input by itself, so
+// without fresh commands the bridge is in damping within watchdog_timeout_s whatever is loaded.
 bool Bridge::inputsFresh(int64_t now) const {
   const int64_t wd = int64_t(config_.watchdog_timeout_s * 1e9);
-  if (active_.has_command && now - active_.command_stamp_ns <= wd) return true;
-  if (active_.has_ff) {
-    const double t = double(now - active_.ff_start_ns) * 1e-9;
-    if (t >= -config_.watchdog_timeout_s && t <= active_.ff_end_s + config_.watchdog_timeout_s) {
-      return true;
-    }
-  }
-  return false;
+  return active_.has_command && now - active_.command_stamp_ns <= wd;
 }
 
 void Bridge::jointToMotor(int j, double q, double qd, double kp, double kd, double tau,
@@ -324,6 +358,7 @@ void Bridge::jointToMotor(int j, double q, double qd, double kp, double kd, doub
 }
 
 void Bridge::sendSpecial(can::Special which) {
+  if (which == can::Special::kEnterMotorMode) diag_.motor_mode_requests += kNumJoints;
   for (int j = 0; j < kNumJoints; ++j) {
     CanFrame f;
     f.id = uint32_t(config_.joints[j].motor_id);
@@ -483,6 +518,7 @@ void Bridge::sendCommands(int64_t now) {
         if (now > mode_since_ns_ && (now - mode_since_ns_) % 10000000 < config_.periodNs()) {
           can::specialFrame(can::Special::kEnterMotorMode, f.data);  // retry FC every 10 ms
           transport_->send(c.bus, f);
+          ++diag_.motor_mode_requests;
         }
         continue;
       }
@@ -561,6 +597,7 @@ void Bridge::sendCommands(int64_t now) {
     }
     if (mask) ++diag_.joints[j].clamped_fields;
     last_motor_cmd_[j] = mc;
+    ++diag_.enabled_command_frames;
     const TxStatus st = transport_->send(c.bus, f);
     if (st == TxStatus::kOk) {
       tx_fail_streak_[j] = 0;
@@ -579,6 +616,7 @@ TickStatus Bridge::tick(int64_t now_ns) {
     if (period * 2 > config_.periodNs() * 3) ++diag_.overruns;
   }
   prev_tick_ns_ = now_ns;
+  last_tick_ns_.store(now_ns, std::memory_order_relaxed);
   ++diag_.ticks;
   readReplies(now_ns);
   takeInputs();

@@ -65,7 +65,23 @@ HardwareSetup hardwareSetupFromYaml(const YAML::Node& root_in, const std::string
   safety.optionalDouble("max_command_kp_Nm_per_rad", c.max_command_kp_Nm_per_rad, {0.0, 1000.0});
   safety.optionalDouble("max_command_kd_Nms_per_rad", c.max_command_kd_Nms_per_rad, {0.0, 100.0});
   safety.optionalDouble("max_command_qd_rad_s", c.max_command_qd_rad_s, {0.0, 200.0});
+  safety.optionalDouble("estop_wait_s", c.estop_wait_s, {0.0, 10.0});
   safety.finish();
+
+  if (top.has("feedforward")) {  // profile limits (docs/hw_bridge.md "Safety guarantees")
+    Section ff_s = section(top, root, "feedforward");
+    StrictMap& ff = ff_s.map;
+    ff.optionalInt("max_columns", c.feedforward.max_columns, {1, 1024});
+    ff.optionalInt("max_samples", c.feedforward.max_samples, {1, 100000});
+    ff.optionalDouble("dt_min_s", c.feedforward.dt_min_s, {1e-6, 1.0});
+    ff.optionalDouble("dt_max_s", c.feedforward.dt_max_s, {1e-6, 1.0});
+    if (c.feedforward.dt_max_s < c.feedforward.dt_min_s)
+      throw ConfigError(ff.keyPath("dt_max_s") + ": must be >= dt_min_s");
+    ff.optionalDouble("max_window_s", c.feedforward.max_window_s, {0.01, 10.0});
+    ff.optionalDouble("max_start_delay_s", c.feedforward_max_start_delay_s, {0.0, 10.0});
+    ff.optionalDouble("torque_limit_factor", c.feedforward_torque_limit_factor, {0.1, 10.0});
+    ff.finish();
+  }
 
   if (top.has("spring_compensation")) {
     Section sp_s = section(top, root, "spring_compensation");

@@ -10,6 +10,7 @@
 #include "pronk/hw_bridge/socketcan.hpp"
 #include "pronk/hw_bridge/virtual_bus.hpp"
 #include "pronk/msgs/all.hpp"
+#include "pronk/runtime/malformed.hpp"
 #include "pronk/runtime/runtime.hpp"
 #ifdef PRONK_HW_HAVE_SIM
 #include "pronk/hw_bridge/sim_plant.hpp"
@@ -159,8 +160,12 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
   t.feedforward =
       createSubscription<MsgFeedforward>("/pronk/feedforward", rt::Qos::Latched(),
                                          [this](const MsgFeedforward& m) { onFeedforward(m); });
-  t.estop = createSubscription<EStop>("/pronk/estop", rt::Qos::Latched(),
-                                      [this](const EStop& m) { bridge_->setEstop(m.engaged()); });
+  estop_sources_.clear();
+  estop_samples_ = 0;
+  t.estop = createSubscriptionWithInfo<EStop>("/pronk/estop", rt::Qos::Latched(),
+                                              [this](const EStop& m, const rt::MessageInfo& info) {
+                                                onEstop(m, info.source_timestamp_ns);
+                                              });
   if (!options_.base_state_input.empty() &&
       !sim_) {  // the sim backend publishes its own base state
     t.base_state_in =
@@ -207,6 +212,34 @@ bool HwBridgeNode::waitForMode(BridgeMode wanted, double timeout_s) {
 }
 
 rt::CallbackReturn HwBridgeNode::onActivate() {
+  // The latched /pronk/estop state first (bounded wait): every matched publisher's latest sample
+  // must have arrived (one source per publisher assumed) or estop_wait_s must have passed.
+  const int64_t wait_end = monotonicNs() + int64_t(setup_.bridge.estop_wait_s * 1e9);
+  for (;;) {
+    size_t sources = 0;
+    std::string engaged_by;
+    {
+      std::lock_guard<std::mutex> lk(estop_mu_);
+      sources = estop_sources_.size();
+      for (const auto& [src, on] : estop_sources_) {
+        if (on) engaged_by += (engaged_by.empty() ? "'" : ", '") + src + "'";
+      }
+    }
+    if (!engaged_by.empty()) {
+      logger().error("activate refused: /pronk/estop engaged by " + engaged_by +
+                     " (release it, then activate)");
+      return rt::CallbackReturn::kFailure;
+    }
+    const int writers = topics_->estop->matchedPublishers();
+    if (writers > 0 && sources >= size_t(writers)) break;
+    if (monotonicNs() >= wait_end) {
+      if (writers == 0)
+        logger().warn("activate: no /pronk/estop publisher within " +
+                      std::to_string(setup_.bridge.estop_wait_s) + " s");
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
   bridge_->requestEnable();
   if (!waitForMode(BridgeMode::kDamping, setup_.bridge.enable_timeout_s + 0.5)) {
     pronk::hw::Diagnostics d;
@@ -296,12 +329,86 @@ void HwBridgeNode::onJointCommand(const MsgJointCommand& m) {
     c.tau_Nm[j] = m.tau_ff()[j];
   }
   if (!bridge_->setJointCommand(c, bridgeNow())) {
-    logger().warn("joint_command " + std::to_string(m.seq()) + " rejected (NaN or out of range)");
+    warnLimited("joint_command", "joint_command " + std::to_string(m.seq()) +
+                                     " rejected (unknown mode, NaN or out of range)");
   }
+}
+
+void HwBridgeNode::warnLimited(const std::string& key, const std::string& msg) {
+  const int64_t now = monotonicNs();
+  std::string line;
+  {
+    std::lock_guard<std::mutex> lk(log_mu_);
+    RateLimit& r = log_limits_[key];
+    if (r.logged && now - r.last_ns < 1000000000) {
+      ++r.suppressed;
+      return;
+    }
+    line = msg;
+    if (r.suppressed > 0) line += " (" + std::to_string(r.suppressed) + " similar suppressed)";
+    r.logged = true;
+    r.last_ns = now;
+    r.suppressed = 0;
+  }
+  logger().warn(line);
+}
+
+void HwBridgeNode::rejectFeedforward(FeedforwardReject reason, const std::string& what) {
+  bridge_->countFeedforwardRejection(reason);
+  warnLimited(std::string("feedforward.") + feedforwardRejectName(reason),
+              "feedforward rejected (" + std::string(feedforwardRejectName(reason)) + "): " + what);
+}
+
+void HwBridgeNode::onEstop(const EStop& m, int64_t source_timestamp_ns) {
+  if (!bridge_) return;
+  bool any = false, was = false;
+  {
+    std::lock_guard<std::mutex> lk(estop_mu_);
+    for (const auto& kv : estop_sources_) was = was || kv.second;
+    estop_sources_[m.source()] = m.engaged();
+    for (const auto& kv : estop_sources_) any = any || kv.second;
+  }
+  if (any && !was) {
+    estop_engaged_src_ns_.store(source_timestamp_ns > 0 ? source_timestamp_ns : rt::nowNs());
+    logger().warn("e-stop engaged by '" + m.source() + "': " + m.reason());
+  } else if (!any && was) {
+    logger().info("e-stop released by '" + m.source() + "'");
+  }
+  bridge_->setEstop(any);
+  estop_samples_.fetch_add(1);
 }
 
 void HwBridgeNode::onFeedforward(const MsgFeedforward& m) {
   if (!bridge_) return;
+  namespace FfC = pronk_msgs::msg::FeedforwardProfile_Constants;
+  const std::string id = "profile " + std::to_string(m.profile_id());
+  // Sizes before any copy: an oversized profile costs nothing beyond its deserialization.
+  const FeedforwardLimits& lim = setup_.bridge.feedforward;
+  const auto& nom = m.nominal_torque();
+  if (nom.size() % kNumSagittalInputs != 0 || m.means_s().size() != m.weights().size()) {
+    rejectFeedforward(FeedforwardReject::kShape,
+                      id + ": nominal_torque length not a multiple of 4 or means/weights differ");
+    return;
+  }
+  if (m.weights().size() > size_t(lim.max_columns)) {
+    rejectFeedforward(FeedforwardReject::kColumns, id + ": " + std::to_string(m.weights().size()) +
+                                                       " columns > " +
+                                                       std::to_string(lim.max_columns));
+    return;
+  }
+  if (nom.size() / kNumSagittalInputs > size_t(lim.max_samples)) {
+    rejectFeedforward(FeedforwardReject::kSamples,
+                      id + ": " + std::to_string(nom.size() / kNumSagittalInputs) + " samples > " +
+                          std::to_string(lim.max_samples));
+    return;
+  }
+  const uint8_t origin = m.time_origin();
+  if (origin != FfC::TIME_ORIGIN_STAMP && origin != FfC::TIME_ORIGIN_EPISODE_START &&
+      origin != FfC::TIME_ORIGIN_NEXT_TOUCHDOWN && origin != FfC::TIME_ORIGIN_NEXT_APEX) {
+    rejectFeedforward(FeedforwardReject::kTimeOrigin,
+                      id + ": unknown time_origin " + std::to_string(origin));
+    return;
+  }
   auto p = std::make_unique<FeedforwardProfile>();
   p->t_touchdown_s = m.t_touchdown_s();
   p->t_takeoff_s = m.t_takeoff_s();
@@ -309,36 +416,29 @@ void HwBridgeNode::onFeedforward(const MsgFeedforward& m) {
   p->means_s = m.means_s();
   p->weights = m.weights();
   p->nominal_dt_s = m.nominal_dt_s();
-  const auto& nom = m.nominal_torque();
-  if (nom.size() % kNumSagittalInputs != 0) {
-    logger().warn("feedforward rejected: nominal_torque length not a multiple of 4");
-    return;
-  }
+  p->nominal_Nm.reserve(nom.size() / kNumSagittalInputs);
   for (std::size_t k = 0; k + 3 < nom.size(); k += 4)
     p->nominal_Nm.push_back({nom[k], nom[k + 1], nom[k + 2], nom[k + 3]});
-  const uint8_t origin = m.time_origin();
-  if (origin == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_STAMP ||
-      origin == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START) {
+  if (origin == FfC::TIME_ORIGIN_STAMP || origin == FfC::TIME_ORIGIN_EPISODE_START) {
     // The hardware has no episode service: episode start = the message stamp.
-    if (!bridge_->setFeedforward(*p, bridgeTime(rt::toNs(m.stamp())))) {
-      logger().warn("feedforward " + std::to_string(m.profile_id()) + " rejected");
+    FeedforwardCheck c;
+    if (!bridge_->setFeedforward(*p, bridgeTime(rt::toNs(m.stamp())), &c)) {
+      warnLimited(std::string("feedforward.") + feedforwardRejectName(c.reason),
+                  "feedforward rejected (" + std::string(feedforwardRejectName(c.reason)) +
+                      "): " + id + ": " + c.detail);
     }
     return;
   }
-  if (origin != pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN &&
-      origin != pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_APEX) {
-    logger().warn("feedforward rejected: unknown time_origin " + std::to_string(origin));
-    return;
-  }
-  try {
-    p->validate();
-  } catch (const std::exception& e) {
-    logger().warn(std::string("feedforward rejected: ") + e.what());
+  // Waits for its touchdown / apex: the same checks now, the start-time bound at the event.
+  const FeedforwardCheck c = checkFeedforward(*p, setup_.bridge.feedforwardLimits());
+  if (!c.ok()) {
+    rejectFeedforward(c.reason, id + ": " + c.detail);
     return;
   }
   std::lock_guard<std::mutex> lk(ff_mu_);
   pending_ff_ = std::move(p);
   pending_origin_ = origin;
+  pending_since_ns_ = bridgeNow();
 }
 
 void HwBridgeNode::onBaseState(const BaseState& m) {
@@ -347,6 +447,11 @@ void HwBridgeNode::onBaseState(const BaseState& m) {
   for (bool c : m.foot_contact()) contact = contact || c;
   const double zd = m.sagittal_state()[4];
   std::lock_guard<std::mutex> lk(ff_mu_);
+  if (pending_ff_ && bridgeNow() - pending_since_ns_ >
+                         int64_t(setup_.bridge.feedforward_max_start_delay_s * 1e9)) {
+    pending_ff_.reset();  // its touchdown / apex never came: the input's lifetime is over
+    rejectFeedforward(FeedforwardReject::kExpired, "no time origin event within max_start_delay_s");
+  }
   if (pending_ff_ && have_prev_base_) {
     const bool touchdown = contact && !prev_contact_;
     const bool apex = !contact && prev_zd_ > 0.0 && zd <= 0.0;
@@ -355,8 +460,11 @@ void HwBridgeNode::onBaseState(const BaseState& m) {
          touchdown) ||
         (pending_origin_ == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_APEX &&
          apex)) {
-      if (!bridge_->setFeedforward(*pending_ff_, bridgeTime(rt::toNs(m.stamp())))) {
-        logger().warn("feedforward rejected at its time origin");
+      FeedforwardCheck c;
+      if (!bridge_->setFeedforward(*pending_ff_, bridgeTime(rt::toNs(m.stamp())), &c)) {
+        warnLimited(std::string("feedforward.") + feedforwardRejectName(c.reason),
+                    "feedforward rejected at its time origin (" +
+                        std::string(feedforwardRejectName(c.reason)) + "): " + c.detail);
       }
       pending_ff_.reset();
     }
@@ -418,6 +526,15 @@ void HwBridgeNode::loopThread() {
           bridge_->tick(now);
         }
         bridge_->setLastTickCpu(threadCpuNs() - c0);
+        const int64_t src = estop_engaged_src_ns_.load();
+        if (src != 0 && (bridge_->diagnostics().faults & kFaultEStop)) {
+          // This tick sent the damping frames (FAULT = damping): publisher write -> frames out.
+          const int64_t lat = rt::nowNs() - src;
+          estop_engaged_src_ns_.store(0);
+          estop_latency_last_ns_.store(lat);
+          if (lat > estop_latency_max_ns_.load()) estop_latency_max_ns_.store(lat);
+          estop_events_.fetch_add(1);
+        }
         return !stop_.load();
       },
       stop_, &stats);
@@ -436,7 +553,7 @@ void HwBridgeNode::publisherThread() {
   JointState js;
   pronk::hw::JointStates s;
   pronk::hw::Diagnostics d;
-  uint64_t seq = 0, diag_seq = 0;
+  uint64_t seq = 0, diag_seq = 0, logged_malformed = 0;
   while (!stop_.load()) {
     next += period;
     std::this_thread::sleep_for(
@@ -519,7 +636,34 @@ void HwBridgeNode::publisherThread() {
       v.push_back(kv("commands_accepted", std::to_string(d.commands_accepted)));
       v.push_back(kv("commands_rejected", std::to_string(d.commands_rejected)));
       v.push_back(kv("feedforward_accepted", std::to_string(d.feedforward_accepted)));
-      v.push_back(kv("feedforward_rejected", std::to_string(d.feedforward_rejected)));
+      const uint64_t malformed_ff = rt::malformedSamples<MsgFeedforward>();
+      v.push_back(
+          kv("feedforward_rejected", std::to_string(d.feedforward_rejected + malformed_ff)));
+      for (int r = 1; r < int(FeedforwardReject::kCount); ++r) {
+        uint64_t n = d.feedforward_rejected_by[size_t(r)];
+        if (FeedforwardReject(r) == FeedforwardReject::kMalformed) n += malformed_ff;
+        v.push_back(
+            kv(std::string("feedforward_rejected.") + feedforwardRejectName(FeedforwardReject(r)),
+               std::to_string(n)));
+      }
+      const uint64_t mal_cmd = rt::malformedSamples<MsgJointCommand>();
+      const uint64_t mal_estop = rt::malformedSamples<EStop>();
+      v.push_back(kv("malformed.joint_command", std::to_string(mal_cmd)));
+      v.push_back(kv("malformed.feedforward", std::to_string(malformed_ff)));
+      v.push_back(kv("malformed.estop", std::to_string(mal_estop)));
+      if (mal_cmd + malformed_ff + mal_estop > logged_malformed) {
+        warnLimited("malformed", "malformed CDR payloads dropped: joint_command " +
+                                     std::to_string(mal_cmd) + ", feedforward " +
+                                     std::to_string(malformed_ff) + ", estop " +
+                                     std::to_string(mal_estop));
+        logged_malformed = mal_cmd + malformed_ff + mal_estop;
+      }
+      v.push_back(kv("motor_mode_requests", std::to_string(d.motor_mode_requests)));
+      v.push_back(kv("enabled_command_frames", std::to_string(d.enabled_command_frames)));
+      v.push_back(kv("estop_events", std::to_string(estop_events_.load())));
+      v.push_back(kv("estop_to_damping_us", std::to_string(estop_latency_last_ns_.load() / 1000)));
+      v.push_back(
+          kv("estop_to_damping_max_us", std::to_string(estop_latency_max_ns_.load() / 1000)));
       v.push_back(kv("ticks", std::to_string(d.ticks)));
       v.push_back(kv("overruns", std::to_string(d.overruns)));
       v.push_back(kv("last_period_us", std::to_string(d.last_period_ns / 1000)));

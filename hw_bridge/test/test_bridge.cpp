@@ -473,15 +473,20 @@ TEST(Bridge, FeedforwardProfileExecutedLocallyInItsWindow) {
   ff.t_takeoff_s = 0.0;
   ASSERT_TRUE(r.bridge->setFeedforward(ff, r.t + 10000000));  // starts in 10 ms
   r.tick(5);
-  EXPECT_EQ(r.bridge->mode(), BridgeMode::kRunning);  // a pending profile counts as input
+  EXPECT_EQ(r.bridge->mode(), BridgeMode::kDamping);  // a profile alone is no input
+  const JointCommand zero_gains = r.hold(0.0, 1.0);   // damping only: motor torque = profile
+  r.run(zero_gains, 3);
+  EXPECT_EQ(r.bridge->mode(), BridgeMode::kRunning);
   EXPECT_DOUBLE_EQ(r.bridge->lastMotorCommand(1).t_ff_Nm, 0.0);
-  r.tick(50);
+  r.run(zero_gains, 52);
   // Each 3D joint gets half of its sagittal pair: front thigh 3, hind thigh 2, hind calf -1.
   EXPECT_NEAR(r.bridge->lastMotorCommand(jointIndex(kFR, kThigh)).t_ff_Nm, 3.0, 1e-9);
   EXPECT_NEAR(r.bridge->lastMotorCommand(jointIndex(kRL, kThigh)).t_ff_Nm, 2.0, 1e-9);
   EXPECT_NEAR(r.bridge->lastMotorCommand(jointIndex(kRR, kCalf)).t_ff_Nm, -1.0, 1e-9);
   EXPECT_DOUBLE_EQ(r.bridge->lastMotorCommand(jointIndex(kFL, kHip)).t_ff_Nm, 0.0);
-  r.tick(210);  // past the end (+ watchdog 50 ms): no torque, damping
+  r.run(zero_gains, 200);  // past the end: no torque
+  EXPECT_DOUBLE_EQ(r.bridge->lastMotorCommand(1).t_ff_Nm, 0.0);
+  r.tick(60);  // commands stop: watchdog 50 ms -> damping
   EXPECT_EQ(r.bridge->mode(), BridgeMode::kDamping);
   EXPECT_DOUBLE_EQ(r.bridge->lastMotorCommand(1).t_ff_Nm, 0.0);
   // Invalid profile rejected.

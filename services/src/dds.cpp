@@ -42,6 +42,7 @@
 #include "pronk/msgs/type_registry.hpp"
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/graph.hpp"
+#include "pronk/runtime/malformed.hpp"
 #include "pronk/runtime/names.hpp"
 #include "pronk/runtime/node.hpp"
 
@@ -102,6 +103,73 @@ void applyLocalhostOnly(fdds::DomainParticipantQos& qos, bool shared_memory) {
   builtin.initialPeersList.push_back(loopback);
   builtin.avoid_builtin_multicast = true;
   // User traffic: default unicast locators of each transport (127.0.0.1 for UDP, SHM segment).
+}
+
+// ------------------------------------------------------------------ malformed payloads
+
+namespace {
+std::mutex g_malformed_mutex;
+std::map<std::string, std::shared_ptr<std::atomic<uint64_t>>>& malformedCounters() {
+  static std::map<std::string, std::shared_ptr<std::atomic<uint64_t>>> m;
+  return m;
+}
+std::shared_ptr<std::atomic<uint64_t>> malformedCounter(const std::string& type_name) {
+  std::lock_guard<std::mutex> lock(g_malformed_mutex);
+  auto& p = malformedCounters()[type_name];
+  if (!p) p = std::make_shared<std::atomic<uint64_t>>(0);
+  return p;
+}
+
+/// Delegates to the generated type; counts payloads that do not deserialize (a throw counts too:
+/// a hostile length field must not escape into Fast DDS' receive thread).
+class CountingType : public fdds::TopicDataType {
+ public:
+  explicit CountingType(fdds::TopicDataType* inner)
+      : inner_(inner), count_(malformedCounter(inner->getName())) {
+    setName(inner->getName());
+    m_typeSize = inner->m_typeSize;
+    m_isGetKeyDefined = inner->m_isGetKeyDefined;
+    auto_fill_type_object(inner->auto_fill_type_object());
+    auto_fill_type_information(inner->auto_fill_type_information());
+    if (inner->type_identifier()) type_identifier(inner->type_identifier());
+    if (inner->type_object()) type_object(inner->type_object());
+    if (inner->type_information()) type_information(inner->type_information());
+  }
+  bool serialize(void* data, frtps::SerializedPayload_t* payload) override {
+    return inner_->serialize(data, payload);
+  }
+  bool deserialize(frtps::SerializedPayload_t* payload, void* data) override {
+    bool ok = false;
+    try {
+      ok = inner_->deserialize(payload, data);
+    } catch (...) {
+      ok = false;
+    }
+    if (!ok) count_->fetch_add(1, std::memory_order_relaxed);
+    return ok;
+  }
+  std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
+    return inner_->getSerializedSizeProvider(data);
+  }
+  void* createData() override { return inner_->createData(); }
+  void deleteData(void* data) override { inner_->deleteData(data); }
+  bool getKey(void* data, frtps::InstanceHandle_t* handle, bool force_md5) override {
+    return inner_->getKey(data, handle, force_md5);
+  }
+  bool is_bounded() const override { return inner_->is_bounded(); }
+  bool is_plain() const override { return inner_->is_plain(); }
+  bool construct_sample(void* memory) const override { return inner_->construct_sample(memory); }
+
+ private:
+  std::unique_ptr<fdds::TopicDataType> inner_;
+  std::shared_ptr<std::atomic<uint64_t>> count_;
+};
+}  // namespace
+
+uint64_t malformedSamples(const std::string& dds_type_name) {
+  std::lock_guard<std::mutex> lock(g_malformed_mutex);
+  auto it = malformedCounters().find(dds_type_name);
+  return it == malformedCounters().end() ? 0 : it->second->load();
 }
 
 // ------------------------------------------------------------------ graph cache
@@ -443,7 +511,7 @@ struct NodeImpl {
       if (generic) {
         copy = makeSerializedType(type_name);
       } else if (const msgs::TypeInfo* info = msgs::findType(type_name)) {
-        copy = info->create_type_support();
+        copy = new CountingType(info->create_type_support());
       } else {
         throw std::logic_error("type " + type_name + " is not a pronk message type");
       }

@@ -41,8 +41,62 @@ struct FeedforwardProfile {
   /// Sagittal torques at time t since the profile origin. No allocation.
   std::array<double, kNumSagittalInputs> evaluate(double t) const;
 
-  /// Throws std::invalid_argument naming the field when sizes/values are inconsistent or NaN.
+  /// Throws std::invalid_argument naming the field when sizes/values are inconsistent or NaN,
+  /// or when evaluate() could not index the nominal grid exactly (nominal_dt_s below
+  /// kMinNominalDt_s, grid end not finite) or a Gaussian's peak is not finite.
   void validate() const;
+
+  static constexpr double kMinNominalDt_s = 1e-6;
+  static constexpr double kMinVariance_s2 = 1e-12;
 };
+
+/// Why a plant refuses a profile; each reason is counted separately (/pronk/diagnostics keys
+/// feedforward_rejected.<name>).
+enum class FeedforwardReject : int {
+  kNone = 0,
+  kShape,       ///< means/weights lengths differ, nominal_torque not a multiple of 4
+  kColumns,     ///< more basis columns than FeedforwardLimits::max_columns
+  kSamples,     ///< more nominal samples than FeedforwardLimits::max_samples
+  kNonFinite,   ///< NaN / infinity in any field
+  kTimeStep,    ///< nominal_dt_s outside [dt_min_s, dt_max_s]
+  kVariance,    ///< variance_s2 <= 0 or below kMinVariance_s2
+  kWindow,      ///< execution window longer than max_window_s, or takeoff before touchdown
+  kTorque,      ///< analytic torque bound above the limit
+  kTimeOrigin,  ///< unknown time_origin
+  kStartTime,   ///< time origin too far in the future / the window already over
+  kMalformed,   ///< CDR payload that does not deserialize
+  kExpired,     ///< waited for its touchdown / apex longer than the start-delay limit
+  kCount
+};
+const char* feedforwardRejectName(FeedforwardReject r);
+
+/// Hard limits a plant applies to every received profile (stride-sized defaults).
+struct FeedforwardLimits {
+  int max_columns = 64;    ///< basis columns (a stride uses 12..36)
+  int max_samples = 4096;  ///< nominal samples (a plan has 150)
+  double dt_min_s = 1e-4;  ///< nominal grid step range
+  double dt_max_s = 0.05;
+  double max_window_s = 2.0;  ///< execution window [0, max(t_takeoff, dt x samples)]
+  /// Bound on |u_i(t)| per sagittal input (e.g. 2 x joint clamp / kSagittalTorqueShare).
+  std::array<double, kNumSagittalInputs> max_abs_torque_Nm{{100.0, 100.0, 100.0, 100.0}};
+};
+
+struct FeedforwardCheck {
+  FeedforwardReject reason = FeedforwardReject::kNone;
+  std::string detail;         ///< human-readable, names the field
+  double window_end_s = 0.0;  ///< max(t_takeoff, dt x samples) when accepted
+  /// Proven bound on |u_i(t)| over all t (conservative, see checkFeedforward).
+  std::array<double, kNumSagittalInputs> torque_bound_Nm{};
+  bool ok() const { return reason == FeedforwardReject::kNone; }
+};
+
+/// Exact and cheap acceptance test, O(columns + samples) plus a fixed-size grid over the stance
+/// window: sizes, finiteness, grid step and window against `limits`, then the torque bound
+///   |u_i(t)| <= max_k |nominal_k,i| + B_i,   B_i >= sup_t sum_{c -> i} |w_c| g_c(t),
+/// where B_i is the Gaussian sum's maximum on a grid of <= 2048 points over [t_td, t_to] plus
+/// L_i h / 2 (L_i = sum |w_c| peak e^-1/2 / sigma bounds its slope), and each single Gaussian's
+/// peak |w_c| / (sigma sqrt(2 pi)) is checked too. Conservative: the nominal maximum and the
+/// Gaussian maximum are added even if they never coincide. Never throws.
+FeedforwardCheck checkFeedforward(const FeedforwardProfile& p, const FeedforwardLimits& limits);
 
 }  // namespace pronk

@@ -68,11 +68,20 @@ struct BridgeConfig {
   double max_command_kd_Nms_per_rad = 10.0;
   double max_command_qd_rad_s = 30.0;
   SpringCompensation spring;
+  /// Feedforward profile limits (YAML section `feedforward`); max_abs_torque_Nm is derived from
+  /// the joint clamps: torque_limit_factor x tau_max_Nm per 3D joint.
+  FeedforwardLimits feedforward;
+  double feedforward_torque_limit_factor = 2.0;
+  double feedforward_max_start_delay_s = 1.0;  ///< time origin at most this far ahead
+  double estop_wait_s = 1.0;  ///< activate: wait this long for the latched /pronk/estop state
   std::array<JointCalibration, kNumJoints> joints;
   std::vector<can::ActuatorModel> models;  ///< models referenced by joints (built-ins + file)
 
   /// Throws std::invalid_argument naming the field on inconsistent values.
   void validate() const;
+  /// feedforward with max_abs_torque_Nm filled from the joint clamps (sagittal input i limit =
+  /// min over its joints of factor x tau_max / kSagittalTorqueShare).
+  FeedforwardLimits feedforwardLimits() const;
   /// Period in ns.
   int64_t periodNs() const { return int64_t(1e9 / rate_Hz + 0.5); }
 };
@@ -146,7 +155,10 @@ struct Diagnostics {
   uint64_t commands_accepted = 0;
   uint64_t commands_rejected = 0;  ///< NaN / out of range
   uint64_t feedforward_accepted = 0;
-  uint64_t feedforward_rejected = 0;
+  uint64_t feedforward_rejected = 0;  ///< sum of feedforward_rejected_by
+  std::array<uint64_t, size_t(FeedforwardReject::kCount)> feedforward_rejected_by{};
+  uint64_t motor_mode_requests = 0;     ///< enter-motor-mode (FC) frames sent
+  uint64_t enabled_command_frames = 0;  ///< command frames sent outside DISABLED
   uint64_t watchdog_trips = 0;
   uint64_t unknown_frames = 0;  ///< replies with an unknown motor id / bad DLC
   int64_t last_period_ns = 0;
@@ -163,8 +175,15 @@ class Bridge {
   // ---- inputs (any thread; copied into mailboxes, never blocks tick()) ----
   /// Rejected (false, counted) when a field is NaN or out of range.
   bool setJointCommand(const JointCommand& cmd, int64_t stamp_ns);
-  /// Profile starts at start_ns (plant clock). Rejected (false) when invalid.
-  bool setFeedforward(const FeedforwardProfile& profile, int64_t start_ns);
+  /// Profile starts at start_ns (plant clock). Rejected (false, counted by reason, *check says
+  /// why) when checkFeedforward() refuses it or its start lies more than
+  /// feedforward_max_start_delay_s ahead of the last tick (or its window already ended).
+  /// O(size); call it off the loop thread.
+  bool setFeedforward(const FeedforwardProfile& profile, int64_t start_ns,
+                      FeedforwardCheck* check = nullptr);
+  /// Counts a rejection found before the profile reached the bridge (node: shape, time origin,
+  /// malformed payload, expired).
+  void countFeedforwardRejection(FeedforwardReject reason);
   void clearFeedforward();
   void setEstop(bool engaged);
   void requestEnable();
@@ -221,7 +240,10 @@ class Bridge {
   Inputs mailbox_;
   std::atomic<bool> estop_{false};
   std::atomic<bool> enable_req_{false}, disable_req_{false}, reset_req_{false};
-  std::atomic<uint64_t> rejected_commands_{0}, rejected_ff_{0};
+  std::atomic<uint64_t> rejected_commands_{0};
+  std::array<std::atomic<uint64_t>, size_t(FeedforwardReject::kCount)> rejected_ff_{};
+  FeedforwardLimits ff_limits_;
+  std::atomic<int64_t> last_tick_ns_{0};
 
   // Loop-owned state.
   Inputs active_;

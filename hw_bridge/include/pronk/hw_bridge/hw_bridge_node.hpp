@@ -15,6 +15,7 @@
 #pragma once
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -59,6 +60,10 @@ class HwBridgeNode : public rt::LifecycleNode {
 
   /// Bridge access for tests (nullptr unless configured).
   Bridge* bridge() { return bridge_.get(); }
+  /// Last / largest e-stop-to-damping time seen (ns, 0 = none): from the e-stop sample's source
+  /// timestamp (publisher's CLOCK_REALTIME) to the end of the loop tick that sent damping frames.
+  int64_t lastEstopToDampingNs() const { return estop_latency_last_ns_.load(); }
+  int64_t maxEstopToDampingNs() const { return estop_latency_max_ns_.load(); }
 
  protected:
   rt::CallbackReturn onConfigure() override;
@@ -72,6 +77,10 @@ class HwBridgeNode : public rt::LifecycleNode {
   void onJointCommand(const pronk_msgs::msg::JointCommand& msg);
   void onFeedforward(const pronk_msgs::msg::FeedforwardProfile& msg);
   void onBaseState(const pronk_msgs::msg::BaseState& msg);
+  void onEstop(const pronk_msgs::msg::EStop& msg, int64_t source_timestamp_ns);
+  /// Counts a rejection and logs it at most once per second per reason (suppressed count shown).
+  void rejectFeedforward(FeedforwardReject reason, const std::string& what);
+  void warnLimited(const std::string& key, const std::string& msg);
   /// The bridge's clock: CLOCK_MONOTONIC, minus t0 with the virtual backend.
   int64_t bridgeNow() const;
   /// A message stamp in the bridge's clock: CLOCK_REALTIME -> monotonic; with the sim backend
@@ -103,9 +112,26 @@ class HwBridgeNode : public rt::LifecycleNode {
   std::mutex ff_mu_;
   std::unique_ptr<FeedforwardProfile> pending_ff_;
   uint8_t pending_origin_ = 0;
+  int64_t pending_since_ns_ = 0;  // bridge clock; expires after feedforward.max_start_delay_s
   bool prev_contact_ = false;
   double prev_zd_ = 0.0;
   bool have_prev_base_ = false;
+
+  // E-stop: the latest state per source; engaged while any source is engaged.
+  std::mutex estop_mu_;
+  std::map<std::string, bool> estop_sources_;
+  std::atomic<uint64_t> estop_samples_{0};
+  std::atomic<int64_t> estop_engaged_src_ns_{0};  // source stamp of the engage awaiting damping
+  std::atomic<int64_t> estop_latency_last_ns_{0}, estop_latency_max_ns_{0};
+  std::atomic<uint64_t> estop_events_{0};
+
+  struct RateLimit {
+    int64_t last_ns = 0;
+    uint64_t suppressed = 0;
+    bool logged = false;
+  };
+  std::mutex log_mu_;
+  std::map<std::string, RateLimit> log_limits_;
 
   struct Topics;
   std::unique_ptr<Topics> topics_;
