@@ -122,15 +122,8 @@ FeedforwardCheck checkFeedforward(const FeedforwardProfile& p, const Feedforward
                 std::isfinite(p.variance_s2) && std::isfinite(p.nominal_dt_s);
   for (double m : p.means_s) finite = finite && std::isfinite(m);
   for (double w : p.weights) finite = finite && std::isfinite(w);
-  std::array<double, kNumSagittalInputs> nom_max{};
-  for (const auto& row : p.nominal_Nm) {
-    for (int i = 0; i < kNumSagittalInputs; ++i) {
-      const double v = row[static_cast<std::size_t>(i)];
-      finite = finite && std::isfinite(v);
-      nom_max[static_cast<std::size_t>(i)] =
-          std::max(nom_max[static_cast<std::size_t>(i)], std::abs(v));
-    }
-  }
+  for (const auto& row : p.nominal_Nm)
+    for (double v : row) finite = finite && std::isfinite(v);
   if (!finite) return reject(FeedforwardReject::kNonFinite, "a field is NaN or infinite");
   if (!p.nominal_Nm.empty() && !(p.nominal_dt_s >= lim.dt_min_s && p.nominal_dt_s <= lim.dt_max_s))
     return reject(FeedforwardReject::kTimeStep, "nominal_dt_s " + std::to_string(p.nominal_dt_s) +
@@ -146,7 +139,17 @@ FeedforwardCheck checkFeedforward(const FeedforwardProfile& p, const Feedforward
     return reject(FeedforwardReject::kWindow, "execution window " + std::to_string(c.window_end_s) +
                                                   " s > " + std::to_string(lim.max_window_s) +
                                                   " s");
-  std::array<double, kNumSagittalInputs> gauss{};
+  // Torque bound per sagittal input over all t. Outside the stance window (and without basis)
+  // u is the nominal part alone: the largest sample whose ZOH interval reaches out there.
+  const std::size_t n_nom = p.nominal_Nm.size();
+  const double dt = p.nominal_dt_s;
+  std::array<double, kNumSagittalInputs>& bound = c.torque_bound_Nm;
+  for (std::size_t k = 0; k < n_nom; ++k) {
+    const double t0 = dt * static_cast<double>(k), t1 = t0 + dt;
+    if (has_basis && t0 >= p.t_touchdown_s && t1 <= p.t_takeoff_s) continue;
+    for (std::size_t i = 0; i < bound.size(); ++i)
+      bound[i] = std::max(bound[i], std::abs(p.nominal_Nm[k][i]));
+  }
   if (has_basis) {
     if (!(p.variance_s2 >= FeedforwardProfile::kMinVariance_s2))
       return reject(FeedforwardReject::kVariance, "variance_s2 must be >= 1e-12");
@@ -162,31 +165,46 @@ FeedforwardCheck checkFeedforward(const FeedforwardProfile& p, const Feedforward
                                                       std::to_string(lim.max_abs_torque_Nm[i]));
       slope[i] += a * std::exp(-0.5) / sigma;
     }
-    // Gaussian sum on a bounded grid over the stance window, plus the slope bound between
-    // grid points: cost <= 2048 x columns exp() calls whatever the profile.
+    // Inside the window: cells of width h around grid points t_g (<= 2048 of them). In a cell
+    // |u(t)| <= max_k |nominal_k + S(t_g)| + L h / 2 over the nominal samples k (or 0 beyond the
+    // grid) the cell touches, S the signed Gaussian sum, L its slope bound. Cost: <= 2048 x
+    // columns exp() plus <= 2 x (2048 + samples) sample visits, whatever the profile.
     const double w = p.t_takeoff_s - p.t_touchdown_s;
     const int n =
         w > 0.0 ? static_cast<int>(std::min(2048.0, std::ceil(16.0 * w / sigma) + 1.0)) : 1;
     const double h = n > 1 ? w / (n - 1) : 0.0;
-    std::array<double, kNumSagittalInputs> grid_max{};
+    const double nominal_end = dt * static_cast<double>(n_nom);
     for (int g = 0; g < n; ++g) {
       const double t = p.t_touchdown_s + h * g;
-      std::array<double, kNumSagittalInputs> s{};
+      std::array<double, kNumSagittalInputs> sum{};
       for (std::size_t k = 0; k < p.weights.size(); ++k) {
         const double d = (t - p.means_s[k]) / sigma;
-        s[static_cast<std::size_t>(FeedforwardProfile::inputOfColumn(int(k)))] +=
-            std::abs(p.weights[k]) * peak * std::exp(-0.5 * d * d);
+        sum[static_cast<std::size_t>(FeedforwardProfile::inputOfColumn(int(k)))] +=
+            p.weights[k] * peak * std::exp(-0.5 * d * d);
       }
-      for (std::size_t i = 0; i < s.size(); ++i) grid_max[i] = std::max(grid_max[i], s[i]);
+      const double lo = std::max(t - 0.5 * h, p.t_touchdown_s);
+      const double hi = std::min(t + 0.5 * h, p.t_takeoff_s);
+      std::array<double, kNumSagittalInputs> m{};
+      if (n_nom == 0 || lo < 0.0 || hi >= nominal_end) {  // the cell reaches where nominal = 0
+        for (std::size_t i = 0; i < m.size(); ++i) m[i] = std::abs(sum[i]);
+      }
+      if (n_nom > 0 && hi >= 0.0 && lo < nominal_end) {
+        const double last = static_cast<double>(n_nom - 1);
+        const auto k0 =
+            static_cast<std::size_t>(std::min(last, std::floor(std::max(lo, 0.0) / dt)));
+        const auto k1 = static_cast<std::size_t>(std::min(last, std::floor(hi / dt)));
+        for (std::size_t k = k0; k <= k1; ++k)
+          for (std::size_t i = 0; i < m.size(); ++i)
+            m[i] = std::max(m[i], std::abs(p.nominal_Nm[k][i] + sum[i]));
+      }
+      for (std::size_t i = 0; i < m.size(); ++i)
+        bound[i] = std::max(bound[i], m[i] + slope[i] * h / 2.0);
     }
-    for (std::size_t i = 0; i < gauss.size(); ++i) gauss[i] = grid_max[i] + slope[i] * h / 2.0;
   }
-  for (std::size_t i = 0; i < gauss.size(); ++i) {
-    c.torque_bound_Nm[i] = nom_max[i] + gauss[i];
-    if (!(c.torque_bound_Nm[i] <= lim.max_abs_torque_Nm[i]))
+  for (std::size_t i = 0; i < bound.size(); ++i) {
+    if (!(bound[i] <= lim.max_abs_torque_Nm[i]))
       return reject(FeedforwardReject::kTorque, "sagittal input " + std::to_string(i) + " bound " +
-                                                    std::to_string(c.torque_bound_Nm[i]) +
-                                                    " N m > " +
+                                                    std::to_string(bound[i]) + " N m > " +
                                                     std::to_string(lim.max_abs_torque_Nm[i]));
   }
   return c;

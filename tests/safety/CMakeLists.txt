@@ -10,6 +10,10 @@ endif()
 pronk_add_gtest(test_safety_unit SOURCES test_safety_unit.cpp LIBS pronk::hw_bridge TIMEOUT 120)
 target_compile_definitions(test_safety_unit PRIVATE PRONK_HW_CONFIG_DIR="${CMAKE_SOURCE_DIR}/hw_bridge/config")
 
+# Benchmark (make bench): cost of the profile acceptance test at the limits.
+add_executable(bench_feedforward_check bench_feedforward_check.cpp)
+target_link_libraries(bench_feedforward_check PRIVATE pronk::common pronk::warnings)
+
 if(NOT TARGET pronk_hw_bridge_node OR NOT TARGET pronk-hw-bridge)
   return()
 endif()

@@ -46,6 +46,8 @@ struct Plant {
   bool bridge;
 };
 
+void PrintTo(const Plant& p, std::ostream* os) { *os << p.name; }
+
 std::vector<Plant> plants() {
   const std::string src = PRONK_SOURCE_DIR;
   const std::string sim_cfg = src + "/sim/config/default.yaml";

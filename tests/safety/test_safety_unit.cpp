@@ -203,13 +203,14 @@ TEST(CheckFeedforward, TorqueBoundHoldsOnADenseGridAndIsNotLoose) {
       const auto u = p.evaluate(t);
       for (int i = 0; i < 4; ++i) seen[i] = std::max(seen[i], std::abs(u[i]));
     }
-    // Upper bound on every input; conservative by at most the nominal + Gaussian maxima sum.
+    // Upper bound on every input, and close to the true maximum (slope margin only).
     for (int i = 0; i < 4; ++i) {
       EXPECT_LE(seen[i], c.torque_bound_Nm[i] + 1e-9) << "input " << i;
-      EXPECT_LE(c.torque_bound_Nm[i], 3.0 * seen[i] + 1.0) << "input " << i;
+      EXPECT_LE(c.torque_bound_Nm[i], 1.1 * seen[i] + 0.5) << "input " << i;
     }
   }
-  // Gaussians only: the bound is the grid maximum plus a small slope margin (near exact).
+  // Gaussians only: the grid maximum plus a small slope margin. A nominal torque cancelling the
+  // Gaussians is not refused (the old sum-of-maxima bound would have).
   FeedforwardProfile g = strideProfile();
   g.nominal_Nm.clear();
   g.weights.assign(24, 0.5);
@@ -218,6 +219,21 @@ TEST(CheckFeedforward, TorqueBoundHoldsOnADenseGridAndIsNotLoose) {
   for (double t = 0.1; t <= 0.35; t += 1e-6) seen = std::max(seen, std::abs(g.evaluate(t)[0]));
   EXPECT_LE(seen, c.torque_bound_Nm[0]);
   EXPECT_LE(c.torque_bound_Nm[0], 1.1 * seen);
+  FeedforwardLimits tight = testLimits();
+  FeedforwardProfile cancel = g;
+  cancel.weights.assign(24, 4.0);  // Gaussian sums near the 100 N m limit on every input
+  cancel.nominal_dt_s = 1e-3;
+  cancel.nominal_Nm.resize(600);
+  for (std::size_t k = 0; k < cancel.nominal_Nm.size(); ++k) {
+    const double t = (double(k) + 0.5) * 1e-3;
+    const auto u = cancel.evaluate(t);
+    for (int i = 0; i < 4; ++i) cancel.nominal_Nm[k][i] = -u[i];  // nominal = -Gaussians
+  }
+  double net = 0.0;
+  for (double t = 0.0; t <= 0.6; t += 1e-5) net = std::max(net, std::abs(cancel.evaluate(t)[0]));
+  const FeedforwardCheck cc = checkFeedforward(cancel, tight);
+  EXPECT_TRUE(cc.ok()) << cc.detail << " (net torque at most " << net << " N m)";
+  EXPECT_GE(cc.torque_bound_Nm[0], net);
 }
 
 TEST(BridgeSafety, LimitsFromJointClamps) {

@@ -90,13 +90,16 @@ struct FeedforwardCheck {
   bool ok() const { return reason == FeedforwardReject::kNone; }
 };
 
-/// Exact and cheap acceptance test, O(columns + samples) plus a fixed-size grid over the stance
-/// window: sizes, finiteness, grid step and window against `limits`, then the torque bound
-///   |u_i(t)| <= max_k |nominal_k,i| + B_i,   B_i >= sup_t sum_{c -> i} |w_c| g_c(t),
-/// where B_i is the Gaussian sum's maximum on a grid of <= 2048 points over [t_td, t_to] plus
-/// L_i h / 2 (L_i = sum |w_c| peak e^-1/2 / sigma bounds its slope), and each single Gaussian's
-/// peak |w_c| / (sigma sqrt(2 pi)) is checked too. Conservative: the nominal maximum and the
-/// Gaussian maximum are added even if they never coincide. Never throws.
+/// Exact and cheap acceptance test: sizes, finiteness, grid step and window against `limits`,
+/// then an analytic bound on |u_i(t)| over all t, checked against max_abs_torque_Nm:
+///   outside the stance window: the largest nominal sample whose ZOH interval reaches there;
+///   inside: on cells of width h around <= 2048 grid points t_g,
+///     max over the cell's nominal samples (or 0 beyond the grid) of |nominal_k,i + S_i(t_g)|
+///     + L_i h / 2,
+/// S_i the signed Gaussian sum, L_i = sum |w_c| peak e^-1/2 / sigma a bound on its slope; plus
+/// each single Gaussian's peak |w_c| / (sigma sqrt(2 pi)). Conservative by at most L_i h / 2
+/// (h <= sigma / 16 unless the 2048-point cap applies) and the ZOH steps inside one cell.
+/// Cost O(columns + samples) plus <= 2048 x columns exp(). Never throws.
 FeedforwardCheck checkFeedforward(const FeedforwardProfile& p, const FeedforwardLimits& limits);
 
 }  // namespace pronk
