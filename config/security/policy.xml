@@ -1,8 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- pronk's SROS2 access policy (docs/security.md). Turn it into signed permissions with
-       pronk security generate-artifacts -k KEYSTORE -p config/security/policy.xml \
-         --governance config/security/governance.xml
-     (or `ros2 security generate_artifacts -k KEYSTORE -p policy.xml` with sros2).
+<!-- pronk's SROS2 access policy (docs/security.md). `pronk security generate-artifacts` with
+     this file (-p) and config/security/governance.xml turns it into signed permissions, as
+     `ros2 security generate_artifacts -k KEYSTORE -p policy.xml` does with sros2.
      Command topics: /pronk/joint_command, /pronk/feedforward (learner, controller only),
      /pronk/estop (operator only); bridge lifecycle services /hw_bridge/* (learner,
      controller only). Everyone may read every topic. A deny rule is checked before the allow
@@ -39,6 +38,17 @@
           <topics publish="ALLOW" subscribe="ALLOW"><topic>/pronk/estop</topic></topics>
           <topics subscribe="ALLOW"><topic>/*</topic></topics>
           <services request="ALLOW"><service>/hw_bridge/get_state</service></services>
+          <!-- what every rclcpp/rclpy node (e.g. the dashboard) publishes and serves: logging, parameters -->
+          <topics publish="ALLOW"><topic>/rosout</topic><topic>/parameter_events</topic></topics>
+          <services reply="ALLOW">
+            <service>/*/describe_parameters</service>
+            <service>/*/get_parameter_types</service>
+            <service>/*/get_parameters</service>
+            <service>/*/get_type_description</service>
+            <service>/*/list_parameters</service>
+            <service>/*/set_parameters</service>
+            <service>/*/set_parameters_atomically</service>
+          </services>
         </profile>
       </profiles>
     </enclave>
@@ -92,6 +102,17 @@
         <profile ns="/" node="monitor">
           <topics subscribe="ALLOW"><topic>/*</topic></topics>
           <services request="ALLOW"><service>/hw_bridge/get_state</service></services>
+          <!-- what every rclcpp/rclpy node (e.g. the dashboard) publishes and serves: logging, parameters -->
+          <topics publish="ALLOW"><topic>/rosout</topic><topic>/parameter_events</topic></topics>
+          <services reply="ALLOW">
+            <service>/*/describe_parameters</service>
+            <service>/*/get_parameter_types</service>
+            <service>/*/get_parameters</service>
+            <service>/*/get_type_description</service>
+            <service>/*/list_parameters</service>
+            <service>/*/set_parameters</service>
+            <service>/*/set_parameters_atomically</service>
+          </services>
         </profile>
       </profiles>
     </enclave>
