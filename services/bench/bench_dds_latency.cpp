@@ -1,7 +1,7 @@
 // Joint-state round-trip latency between two processes, pronk's runtime next to Cyclone DDS's own
 // `ddsperf` ping/pong in the same run (issue #20; docs/runtime.md, "Latency").
 //
-// pronk rows: the ping process publishes JointState on /bench/ping (reliable, keep last 100;
+// pronk rows: the ping process publishes JointState on /bench/ping (reliable, keep last 1000;
 // --best-effort adds sensor-data rows) stamped with CLOCK_REALTIME; the pong process (this
 // executable, forked with --pong) echoes it on /bench/pong with its own stage timestamps in
 // effort[0..2]. Both run pronk's loopback-only transports: shared memory, or UDP on 127.0.0.1.
@@ -79,10 +79,12 @@ pronk::rt::NodeOptions options(bool shm, pronk::rt::Dispatch dispatch) {
   return o;
 }
 
-// Reliable with a 100-sample history (100 ms at 1 kHz), so that a briefly descheduled reader
-// does not lose samples to history overwrite (Qos::Default() keeps only 10).
+// Reliable with a 1000-sample history (1 s at 1 kHz): a KEEP_LAST writer drops samples its reader
+// has not acknowledged once `depth` newer ones exist, so the history must outlast the longest
+// stall of a descheduled peer. 100 samples lost 75-138 of 5000 at load average 17 on the shared
+// 2-core VM (stalls up to 240 ms); Qos::Default() keeps only 10.
 pronk::rt::Qos benchQos(bool best_effort) {
-  pronk::rt::Qos q = pronk::rt::Qos::Default().keepLast(100);
+  pronk::rt::Qos q = pronk::rt::Qos::Default().keepLast(1000);
   if (best_effort) q = pronk::rt::Qos::SensorData();
   return q;
 }
@@ -210,7 +212,7 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
   Row row;
   row.impl = dispatch == pronk::rt::Dispatch::kInline ? "pronk (inline)" : "pronk (executor)";
   row.transport = shm ? "shm" : "udp 127.0.0.1";
-  row.qos = best_effort ? "best_effort, keep_last(5)" : "reliable, keep_last(100)";
+  row.qos = best_effort ? "best_effort, keep_last(5)" : "reliable, keep_last(1000)";
   const pid_t pid = fork();
   if (pid == 0) {
     execl(self, self, "--pong", shm ? "shm" : "udp", best_effort ? "be" : "rel",
@@ -225,11 +227,13 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
     std::vector<std::pair<long, double>> rtt_us;  // (window, value)
     std::vector<double> one_way_us, st[2][3];
     std::vector<char> seen;
+    long warmup_echoes = 0;
     auto sub = node.createSubscriptionWithInfo<JointState>(
         "/bench/pong", benchQos(best_effort),
         [&](const JointState& r, const pronk::rt::MessageInfo& info) {
           const int64_t now = pronk::rt::nowNs();
           std::lock_guard<std::mutex> lock(m);
+          if (r.seq() == 0) ++warmup_echoes;
           if (r.seq() == 0 || r.seq() > seen.size() || seen[r.seq() - 1])
             return;  // warm-up / duplicate
           seen[r.seq() - 1] = 1;
@@ -251,12 +255,20 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
       waitpid(pid, nullptr, 0);
       return row;
     }
-    // Warm-up: 200 ms of seq 0 messages (ignored), so discovery of both directions settles.
+    // Warm-up: seq 0 messages (not measured) until 100 came back, at least 200 ms: matching
+    // can be satisfied by a stale endpoint of the previous row's pong, so only an echo proves
+    // that both directions are up.
     JointState js;
-    for (int i = 0; i < 200; ++i) {
+    for (int i = 0;; ++i) {
       js.stamp(pronk::rt::now());
       pub->publish(js);
       std::this_thread::sleep_for(1ms);
+      std::lock_guard<std::mutex> lock(m);
+      if (i >= 200 && warmup_echoes >= 100) break;
+      if (i >= 20000) {
+        std::fprintf(stderr, "bench: %s: no echo within 20 s\n", row.transport.c_str());
+        break;
+      }
     }
     const long n = static_cast<long>(duration_s * rate_hz);
     {
@@ -284,7 +296,11 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
       next += period;
       std::this_thread::sleep_until(next);
     }
-    std::this_thread::sleep_for(300ms);  // late echoes
+    for (int k = 0; k < 300; ++k) {  // late echoes: up to 3 s
+      std::this_thread::sleep_for(10ms);
+      std::lock_guard<std::mutex> lock(m);
+      if (static_cast<long>(rtt_us.size()) >= n) break;
+    }
     const long csw1_ping = contextSwitches(getpid()), csw1_pong = contextSwitches(pid);
     const long long cpu1_ping = cpuTimeNs(getpid()), cpu1_pong = cpuTimeNs(pid);
     const long alloc1 = g_allocations.load();
