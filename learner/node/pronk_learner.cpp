@@ -13,11 +13,13 @@
 // implements ilc::ContinuousPlant and the library's runContinuous drives it.
 //
 // The plant is the sim's episode service: one Client per worker service
-// (`pronk-sim-node episode --service NAME`), H identification spread over the
-// workers in threads (one outstanding call per worker), learning iterations on
-// worker 0. Publishes /pronk/learning_status (every iteration),
-// /pronk/feedforward (latched, current profile) and /pronk/stride_result.
-// Exit codes: 0 completed or interrupted (SIGINT/SIGTERM, best weights kept),
+// (`pronk-sim-node episode --service NAME`), one simulation per episode, H identification
+// spread over the live workers in threads (one outstanding call per worker), learning
+// iterations on the first free live worker. Workers are watched through graph discovery:
+// a lost worker (e.g. kill -9) is detected within ~1 s, its episode re-dispatched, and it
+// rejoins when it comes back; summary.json lists the live set and the events. Publishes
+// /pronk/learning_status (every iteration), /pronk/feedforward (latched, current profile) and
+// /pronk/stride_result. Exit codes: 0 completed or interrupted (SIGINT/SIGTERM, best weights kept),
 // 1 learning stopped / plant failure / no worker, 2 bad input.
 #include <nlohmann/json.hpp>
 
@@ -79,7 +81,8 @@ const char* kUsage =
     "  --sim-config FILE       sim YAML for the joint PD gains (default: the learner config's\n"
     "                          sim_config, else sim/config/default.yaml)\n"
     "  --call-timeout-s S      timeout of one episode call (default 30)\n"
-    "  --wait-s S              wait for the reference and the workers (default 60)\n"
+    "  --wait-s S              wait for the reference, once for the whole worker set, and\n"
+    "                          for a live worker when all are lost (default 60)\n"
     "continuous mode (streaming topics of pronk-sim-node realtime / pronk-hw-bridge):\n"
     "  --continuous            learn stride by stride on the running robot (default 110 strides)\n"
     "  --h-in FILE             H.json (pronk.ilc_model/1, e.g. from pronk-learn --continuous)\n"
@@ -174,32 +177,57 @@ Args parseArgs(int argc, char** argv) {
   return a;
 }
 
-/// EpisodicPlant on the sim's episode service. Episode.srv defines output
-/// times "since touchdown" (the server probes the touchdown, then samples
-/// t_td + tau), the library uses times since the episode start. We request
-/// tau = t - t_td_guess, check the touchdown the server reports, and repeat the
-/// call with the reported touchdown when it differs (the server's touchdown is
-/// deterministic for the same request), so outputs are exactly at the requested
-/// episode times. The guess is shared and updated (usually one extra call in total).
+/// EpisodicPlant on the sim's episode services (one Client per worker). Episode.srv output times
+/// are since the episode start, as the library's: one simulation per episode, outputs exactly at
+/// the requested times, the detected touchdown comes back in the reply.
+///
+/// Workers are watched through the runtime's graph discovery (a worker leaves the graph when its
+/// participant lease expires: `pronk-sim-node episode` announces 1 s). A lost worker's in-flight
+/// call is abandoned at once and its episode re-dispatched to a live worker; a worker that
+/// reappears rejoins. Episodes are deterministic, so the result does not depend on which worker
+/// ran which episode.
 class DdsEpisodicPlant final : public EpisodicPlant {
  public:
-  DdsEpisodicPlant(std::vector<std::shared_ptr<EpisodeClient>> clients,
-                   std::vector<std::string> service_names, const sim::SimConfig& sim_cfg,
-                   double t_td_guess, std::chrono::nanoseconds timeout)
-      : clients_(std::move(clients)),
+  struct WorkerEvent {
+    std::string worker, event;  // "lost" | "rejoined" | "timeout"
+    double t_s;                 // since the plant was created (wall)
+    double t_monotonic_s;       // CLOCK_MONOTONIC (steady_clock), comparable across processes
+  };
+
+  DdsEpisodicPlant(rt::Node& node, std::vector<std::shared_ptr<EpisodeClient>> clients,
+                   std::vector<std::string> service_names, std::vector<bool> live,
+                   const sim::SimConfig& sim_cfg, std::chrono::nanoseconds timeout,
+                   std::chrono::nanoseconds no_worker_wait)
+      : node_(node),
+        clients_(std::move(clients)),
         service_names_(std::move(service_names)),
         mu_(clients_.size()),
-        dead_(clients_.size()),
+        live_(clients_.size()),
+        timed_out_(clients_.size()),
         timeout_(timeout),
-        td_guess_(t_td_guess) {
-    for (auto& d : dead_) d = false;
+        no_worker_wait_(no_worker_wait),
+        t0_(Clock::now()) {
+    for (std::size_t w = 0; w < clients_.size(); ++w) {
+      live_[w] = live[w];
+      timed_out_[w] = false;
+    }
     kp_ = sim_cfg.kp_default;
     kd_ = sim_cfg.kd_default;
     q_ref_ = sim::EpisodeRequest{}.q_ref;
+    monitor_ = std::thread([this] { monitor(); });
+  }
+
+  ~DdsEpisodicPlant() override {
+    {
+      std::lock_guard<std::mutex> lock(state_mu_);
+      stop_ = true;
+    }
+    state_cv_.notify_all();
+    monitor_.join();
   }
 
   PlantResult run(const EpisodeSpec& spec) override {
-    PlantResult r = runOnLive(spec);
+    PlantResult r = std::move(dispatch({spec}).front());
     std::lock_guard<std::mutex> lock(last_mu_);
     last_profile_ = spec.profile;
     last_result_ = r;
@@ -207,43 +235,7 @@ class DdsEpisodicPlant final : public EpisodicPlant {
   }
 
   std::vector<PlantResult> runBatch(const std::vector<EpisodeSpec>& specs) override {
-    // One thread per live worker, each takes the next episode; an episode whose worker timed
-    // out is requeued for the remaining workers (the timed-out worker is not used again).
-    std::vector<PlantResult> out(specs.size());
-    std::mutex qmu;
-    std::vector<std::size_t> queue;
-    for (std::size_t i = specs.size(); i-- > 0;) queue.push_back(i);
-    std::vector<std::thread> threads;
-    for (std::size_t w = 0; w < clients_.size(); ++w) {
-      if (dead_[w]) continue;
-      threads.emplace_back([&, w] {
-        for (;;) {
-          std::size_t i;
-          {
-            std::lock_guard<std::mutex> lock(qmu);
-            if (queue.empty()) return;
-            i = queue.back();
-            queue.pop_back();
-          }
-          out[i] = callOn(w, specs[i]);
-          if (dead_[w]) {
-            bool others = false;
-            for (std::size_t k = 0; k < clients_.size(); ++k) others = others || !dead_[k];
-            if (others) {
-              std::lock_guard<std::mutex> lock(qmu);
-              queue.push_back(i);
-            }
-            return;
-          }
-        }
-      });
-    }
-    for (auto& t : threads) t.join();
-    // Episodes lost to a worker that timed out after the others had finished: rerun them.
-    for (std::size_t i = 0; i < specs.size(); ++i) {
-      if (!out[i].ok && out[i].status.rfind("timeout", 0) == 0) out[i] = runOnLive(specs[i]);
-    }
-    return out;
+    return dispatch(specs);
   }
 
   int concurrency() const override { return static_cast<int>(clients_.size()); }
@@ -259,18 +251,136 @@ class DdsEpisodicPlant final : public EpisodicPlant {
   double lastTouchdown() const { return last_td_.load(); }
   double lastTakeoff() const { return last_to_.load(); }
   long calls() const { return calls_.load(); }
-  long retries() const { return retries_.load(); }
+  long redispatched() const { return redispatched_.load(); }
+  std::vector<std::string> liveWorkers() const {
+    std::vector<std::string> out;
+    for (std::size_t w = 0; w < clients_.size(); ++w)
+      if (live_[w]) out.push_back(service_names_[w]);
+    return out;
+  }
+  std::vector<WorkerEvent> events() const {
+    std::lock_guard<std::mutex> lock(state_mu_);
+    return events_;
+  }
 
  private:
-  /// On the first live worker; a worker that times out is dropped and the episode goes to the next.
-  PlantResult runOnLive(const EpisodeSpec& spec) {
-    PlantResult r = failed("no live episode worker (all timed out)");
-    for (std::size_t w = 0; w < clients_.size(); ++w) {
-      if (dead_[w]) continue;
-      r = callOn(w, spec);
-      if (!dead_[w]) break;
+  /// GUIDs of each worker's reply writers (rr/<name>Reply, Episode_Response) in the DDS graph.
+  std::vector<std::set<std::string>> inGraph() const {
+    std::vector<std::set<std::string>> present(clients_.size());
+    for (const rt::EndpointInfo& e : node_.context().graph().endpoints()) {
+      if (!e.is_writer || rt::ddsTopicKind(e.dds_topic) != 'r') continue;
+      if (e.dds_type.find("Episode_Response") == std::string::npos) continue;
+      for (std::size_t w = 0; w < clients_.size(); ++w)
+        if (e.ros_name == service_names_[w]) present[w].insert(e.guid);
     }
-    return r;
+    return present;
+  }
+
+  void event(std::size_t w, const std::string& what) {
+    const auto now = Clock::now();
+    WorkerEvent ev{service_names_[w], what, std::chrono::duration<double>(now - t0_).count(),
+                   std::chrono::duration<double>(now.time_since_epoch()).count()};
+    {
+      std::lock_guard<std::mutex> lock(state_mu_);
+      events_.push_back(ev);
+    }
+    state_cv_.notify_all();
+    const std::string msg = names(w) + " " + what + " at t = " + std::to_string(ev.t_s) + " s";
+    if (what == "rejoined")
+      node_.logger().info(msg);
+    else
+      node_.logger().warn(msg);
+  }
+
+  /// Polls the graph every 50 ms: a live worker whose reply writer (by GUID, so a restarted
+  /// process under the same name is told apart) left it is lost; a lost one that is back (and
+  /// matched) rejoins. A worker that timed out while in the graph is not used again.
+  void monitor() {
+    std::vector<std::string> guid(clients_.size());  // the reply writer a live worker uses
+    std::unique_lock<std::mutex> lock(state_mu_);
+    while (!stop_) {
+      lock.unlock();
+      const std::vector<std::set<std::string>> present = inGraph();
+      for (std::size_t w = 0; w < clients_.size(); ++w) {
+        if (live_[w] && guid[w].empty() && !present[w].empty()) guid[w] = *present[w].begin();
+        if (live_[w] && !guid[w].empty() && present[w].count(guid[w]) == 0) {
+          live_[w] = false;
+          guid[w].clear();
+          event(w, "lost");
+        } else if (!live_[w] && !timed_out_[w] && !present[w].empty() &&
+                   clients_[w]->waitForService(0ns)) {
+          guid[w] = *present[w].rbegin();
+          live_[w] = true;
+          event(w, "rejoined");
+        }
+      }
+      lock.lock();
+      state_cv_.wait_for(lock, 50ms, [&] { return stop_; });
+    }
+  }
+
+  /// One thread per worker takes the next queued episode while its worker is live; an episode
+  /// whose worker was lost mid-call goes back to the queue. Results in input order.
+  std::vector<PlantResult> dispatch(const std::vector<EpisodeSpec>& specs) {
+    std::vector<PlantResult> out(specs.size());
+    std::mutex qmu;
+    std::condition_variable qcv;
+    std::vector<std::size_t> queue;
+    for (std::size_t i = specs.size(); i-- > 0;) queue.push_back(i);
+    std::size_t done = 0;
+    auto no_worker_since = Clock::now();
+    bool give_up = false;
+    std::vector<std::thread> threads;
+    for (std::size_t w = 0; w < clients_.size(); ++w) {
+      threads.emplace_back([&, w] {
+        for (;;) {
+          std::size_t i;
+          {
+            std::unique_lock<std::mutex> lock(qmu);
+            for (;;) {
+              if (done == specs.size() || give_up) return;
+              if (rt::shutdownRequested()) {
+                give_up = true;
+                qcv.notify_all();
+                return;
+              }
+              bool any_live = false;
+              for (std::size_t k = 0; k < clients_.size(); ++k) any_live = any_live || live_[k];
+              if (any_live) {
+                no_worker_since = Clock::now();
+              } else if (Clock::now() - no_worker_since > no_worker_wait_) {
+                give_up = true;  // no live worker for --wait-s: fail the remaining episodes
+                qcv.notify_all();
+                return;
+              }
+              if (live_[w] && !queue.empty()) break;
+              qcv.wait_for(lock, 50ms);
+            }
+            i = queue.back();
+            queue.pop_back();
+          }
+          bool lost = false;
+          PlantResult r = callOn(w, specs[i], &lost);
+          std::lock_guard<std::mutex> lock(qmu);
+          if (lost) {
+            queue.push_back(i);  // re-dispatch to a live worker
+            ++redispatched_;
+          } else {
+            out[i] = std::move(r);
+            ++done;
+          }
+          qcv.notify_all();
+        }
+      });
+    }
+    for (auto& t : threads) t.join();
+    if (done < specs.size()) {
+      const std::string why = rt::shutdownRequested()
+                                  ? "interrupted"
+                                  : "no live episode worker (all lost or timed out)";
+      for (std::size_t i : queue) out[i] = failed(why);
+    }
+    return out;
   }
 
   static PlantResult failed(const std::string& why) {
@@ -280,130 +390,120 @@ class DdsEpisodicPlant final : public EpisodicPlant {
     return r;
   }
 
-  PlantResult callOn(std::size_t w, const EpisodeSpec& spec) {
+  /// One call on worker w. *lost: the worker left the graph or timed out; the episode must be
+  /// re-dispatched (the result is then meaningless).
+  PlantResult callOn(std::size_t w, const EpisodeSpec& spec, bool* lost) {
     std::lock_guard<std::mutex> worker_lock(mu_[w]);  // one outstanding call per worker
-    double td;
-    {
-      std::lock_guard<std::mutex> lock(td_mu_);
-      td = td_guess_;
+    *lost = false;
+    if (rt::shutdownRequested()) return failed("interrupted");
+    EpisodeReq req;
+    req.episode_id(next_id_++);
+    for (int k = 0; k < kNumSagittalStates; ++k) req.initial_state()[k] = spec.x0[k];
+    req.feedforward(rt::toMsg(spec.profile));
+    req.feedforward().time_origin(
+        pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START);
+    for (int i = 0; i < kNumJoints; ++i) {
+      req.kp()[i] = kp_[i];
+      req.kd()[i] = kd_[i];
+      req.q_ref()[i] = q_ref_[i];
     }
-    for (int attempt = 0; attempt < 3; ++attempt) {
+    req.duration_s(spec.duration_s);
+    req.output_times_s(spec.output_times_s);  // since episode start, as the library's
+    req.sample_dt_s(spec.record_trajectory ? 0.002 : 0.0);
+    req.terrain_type(pronk_msgs::srv::Episode_Request_Constants::TERRAIN_FLAT);
+    ++calls_;
+    const std::optional<EpisodeRes> res =
+        clients_[w]->call(req, timeout_, [&] { return !live_[w] || rt::shutdownRequested(); });
+    if (!res) {
       if (rt::shutdownRequested()) return failed("interrupted");
-      EpisodeReq req;
-      req.episode_id(next_id_++);
-      for (int k = 0; k < kNumSagittalStates; ++k) req.initial_state()[k] = spec.x0[k];
-      req.feedforward(rt::toMsg(spec.profile));
-      req.feedforward().time_origin(
-          pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START);
-      for (int i = 0; i < kNumJoints; ++i) {
-        req.kp()[i] = kp_[i];
-        req.kd()[i] = kd_[i];
-        req.q_ref()[i] = q_ref_[i];
+      *lost = true;
+      if (live_[w]) {  // still in the graph but silent for the whole call timeout
+        timed_out_[w] = true;
+        live_[w] = false;
+        event(w, "timeout");
       }
-      req.duration_s(spec.duration_s);
-      std::vector<double> taus;
-      for (double t : spec.output_times_s) {
-        double tau = t - td;
-        while (td + tau > t) tau = std::nextafter(tau, -std::numeric_limits<double>::infinity());
-        taus.push_back(tau);
-      }
-      req.output_times_s(taus);
-      req.sample_dt_s(spec.record_trajectory ? 0.002 : 0.0);
-      req.terrain_type(pronk_msgs::srv::Episode_Request_Constants::TERRAIN_FLAT);
-      ++calls_;
-      const std::optional<EpisodeRes> res = clients_[w]->call(req, timeout_);
-      if (!res) {
-        dead_[w] = true;
-        return failed("timeout: no reply from " + names(w) + " within the call timeout");
-      }
-      if (res->episode_id() != req.episode_id())
-        return failed("wrong episode_id in reply from " + names(w));
-      if (res->status() == ResC::STATUS_INVALID_REQUEST)
-        return failed("invalid_request: " + res->reason());
-      if (res->status() == ResC::STATUS_NO_TOUCHDOWN)
-        return failed("no_touchdown: " + res->reason());
-      const double td_res = res->t_touchdown_s();
-      last_td_ = td_res;
-      last_to_ = res->t_takeoff_s();
-      const bool ok = res->status() == ResC::STATUS_OK;
-      if (td_res >= 0.0 && std::abs(td_res - td) > 1e-12) {
-        // Touchdown differs from the guess: the samples are not at the requested times.
-        {
-          std::lock_guard<std::mutex> lock(td_mu_);
-          td_guess_ = td_res;
-        }
-        td = td_res;
-        ++retries_;
-        continue;
-      }
-      PlantResult r;
-      r.ok = ok && res->outputs().size() == 6 * spec.output_times_s.size();
-      r.status =
-          ok ? "ok"
-             : (res->status() == ResC::STATUS_FELL ? "fell: " : "sim_failure: ") + res->reason();
-      if (ok && !r.ok) r.status = "incomplete outputs from " + names(w);
-      const auto& o = res->outputs();
-      for (std::size_t k = 0; k + 5 < o.size(); k += 6) {
-        SagittalState s{};
-        for (int j = 0; j < 6; ++j) s[j] = o[k + j];
-        for (double v : s) {
-          if (!std::isfinite(v)) {
-            r.ok = false;
-            r.status = "non-finite output from " + names(w);
-          }
-        }
-        r.outputs.push_back(s);
-      }
-      for (std::size_t i = 0; i < res->output_times_s().size() && i < spec.output_times_s.size();
-           ++i) {
-        if (std::abs(td_res + res->output_times_s()[i] - spec.output_times_s[i]) > 1e-9) {
-          r.ok = false;
-          r.status = "output time mismatch from " + names(w);
-        }
-      }
-      r.energy_J = res->energy_j();
-      r.cot = res->cot();
-      r.distance_m = res->distance_m();
-      r.duration_s = spec.duration_s;
-      if (!r.outputs.empty()) r.final_state = r.outputs.back();
-      const auto& st = res->sample_times_s();
-      const auto& ss = res->sample_states();
-      const auto& tq = res->sample_torques();
-      if (ss.size() == 6 * st.size() && tq.size() == 4 * st.size()) {
-        for (std::size_t i = 0; i < st.size(); ++i) {
-          r.t_s.push_back(st[i]);
-          SagittalState x{};
-          SagittalInput u{};
-          for (int j = 0; j < 6; ++j) x[j] = ss[6 * i + j];
-          for (int j = 0; j < 4; ++j) u[j] = tq[4 * i + j];
-          r.x.push_back(x);
-          r.u_Nm.push_back(u);
-        }
-        if (!r.x.empty()) r.final_state = r.x.back();
-      }
-      return r;
+      return failed("lost: " + names(w));
     }
-    return failed("touchdown time not reproducible on " + names(w));
+    if (res->episode_id() != req.episode_id())
+      return failed("wrong episode_id in reply from " + names(w));
+    if (res->status() == ResC::STATUS_INVALID_REQUEST)
+      return failed("invalid_request: " + res->reason());
+    if (res->status() == ResC::STATUS_NO_TOUCHDOWN) return failed("no_touchdown: " + res->reason());
+    last_td_ = res->t_touchdown_s();
+    last_to_ = res->t_takeoff_s();
+    const bool ok = res->status() == ResC::STATUS_OK;
+    PlantResult r;
+    r.ok = ok && res->outputs().size() == 6 * spec.output_times_s.size();
+    r.status =
+        ok ? "ok"
+           : (res->status() == ResC::STATUS_FELL ? "fell: " : "sim_failure: ") + res->reason();
+    if (ok && !r.ok) r.status = "incomplete outputs from " + names(w);
+    const auto& o = res->outputs();
+    for (std::size_t k = 0; k + 5 < o.size(); k += 6) {
+      SagittalState s{};
+      for (int j = 0; j < 6; ++j) s[j] = o[k + j];
+      for (double v : s) {
+        if (!std::isfinite(v)) {
+          r.ok = false;
+          r.status = "non-finite output from " + names(w);
+        }
+      }
+      r.outputs.push_back(s);
+    }
+    for (std::size_t i = 0; i < res->output_times_s().size() && i < spec.output_times_s.size();
+         ++i) {
+      if (res->output_times_s()[i] != spec.output_times_s[i]) {
+        r.ok = false;
+        r.status = "output time mismatch from " + names(w);
+      }
+    }
+    r.energy_J = res->energy_j();
+    r.cot = res->cot();
+    r.distance_m = res->distance_m();
+    r.duration_s = spec.duration_s;
+    if (!r.outputs.empty()) r.final_state = r.outputs.back();
+    const auto& st = res->sample_times_s();
+    const auto& ss = res->sample_states();
+    const auto& tq = res->sample_torques();
+    if (ss.size() == 6 * st.size() && tq.size() == 4 * st.size()) {
+      for (std::size_t i = 0; i < st.size(); ++i) {
+        r.t_s.push_back(st[i]);
+        SagittalState x{};
+        SagittalInput u{};
+        for (int j = 0; j < 6; ++j) x[j] = ss[6 * i + j];
+        for (int j = 0; j < 4; ++j) u[j] = tq[4 * i + j];
+        r.x.push_back(x);
+        r.u_Nm.push_back(u);
+      }
+      if (!r.x.empty()) r.final_state = r.x.back();
+    }
+    return r;
   }
 
   std::string names(std::size_t w) const {
     return "worker " + std::to_string(w) + " (" + service_names_[w] + ")";
   }
 
+  rt::Node& node_;
   std::vector<std::shared_ptr<EpisodeClient>> clients_;
   std::vector<std::string> service_names_;
   std::vector<std::mutex> mu_;
-  std::vector<std::atomic<bool>> dead_;  // timed out once: not used again
-  std::chrono::nanoseconds timeout_;
+  std::vector<std::atomic<bool>> live_;       // in the graph and not timed out
+  std::vector<std::atomic<bool>> timed_out_;  // silent for a whole call timeout: not used again
+  std::chrono::nanoseconds timeout_, no_worker_wait_;
+  Clock::time_point t0_;
   sim::JointArray kp_{}, kd_{}, q_ref_{};
-  std::mutex td_mu_;
-  double td_guess_;
   std::atomic<std::uint64_t> next_id_{1};
-  std::atomic<long> calls_{0}, retries_{0};
+  std::atomic<long> calls_{0}, redispatched_{0};
   std::atomic<double> last_td_{-1.0}, last_to_{-1.0};
   mutable std::mutex last_mu_;
   FeedforwardProfile last_profile_;
   PlantResult last_result_;
+  mutable std::mutex state_mu_;
+  std::condition_variable state_cv_;
+  std::vector<WorkerEvent> events_;
+  bool stop_ = false;
+  std::thread monitor_;
 };
 
 std::vector<double> flatten(const std::vector<SagittalState>& v) {
@@ -550,38 +650,51 @@ class Learner {
           "output_point com: the episode workers must run a sim config with outputs.point com "
           "(Episode.srv does not carry the point)");
 
-    // Workers: keep the services that answer discovery within --wait-s.
+    // Workers: one wait (--wait-s) for the whole set; a worker missing then may still join
+    // later (the plant watches the graph), a run starts with at least one.
     std::vector<std::shared_ptr<EpisodeClient>> clients;
-    std::vector<std::string> found;
     std::vector<std::string> wanted = a_.workers;
     if (wanted.size() == 1 && wanted[0] == "auto") wanted = discoverWorkers();
-    for (const auto& w : wanted) {
-      auto c = node_.createClient<pronk::srv::Episode>(w);
+    for (const auto& w : wanted) clients.push_back(node_.createClient<pronk::srv::Episode>(w));
+    std::vector<bool> live(wanted.size(), false);
+    {
       const auto deadline = Clock::now() + std::chrono::duration<double>(a_.wait_s);
-      bool ok = false;
-      while (!ok && Clock::now() < deadline && !rt::shutdownRequested())
-        ok = c->waitForService(200ms);
-      if (ok) {
-        clients.push_back(c);
-        found.push_back(w);
-      } else {
-        node_.logger().warn("episode service " + w + " not found; not using it");
+      std::size_t n_live = 0;
+      while (n_live < wanted.size() && Clock::now() < deadline && !rt::shutdownRequested()) {
+        for (std::size_t w = 0; w < wanted.size(); ++w) {
+          if (!live[w] && clients[w]->waitForService(0ns)) {
+            live[w] = true;
+            ++n_live;
+          }
+        }
+        if (n_live < wanted.size()) rt::waitForShutdown(50ms);
       }
     }
-    if (clients.empty()) {
+    std::vector<std::string> found;
+    for (std::size_t w = 0; w < wanted.size(); ++w) {
+      if (live[w])
+        found.push_back(wanted[w]);
+      else
+        node_.logger().warn("episode service " + wanted[w] +
+                            " not found within --wait-s; it may join later");
+    }
+    if (found.empty()) {
       status(StatusC::STATE_FAILED, 0, 0, 0, 0, {}, "no episode service found");
       std::fprintf(stderr, "pronk-learner: no episode service found\n");
       return rt::shutdownRequested() ? 0 : 1;
     }
     std::string found_list;
     for (const auto& f : found) found_list += (found_list.empty() ? "" : ",") + f;
-    node_.logger().info("using " + std::to_string(clients.size()) + " worker(s): " + found_list);
+    node_.logger().info("using " + std::to_string(found.size()) + " of " +
+                        std::to_string(wanted.size()) + " worker(s): " + found_list);
 
     std::filesystem::create_directories(a_.out);
     writePlanFile(plan, a_.out + "/reference_plan.json");  // the reference actually used
-    DdsEpisodicPlant plant(clients, found, sim_cfg, plan.touchdownTime(),
-                           std::chrono::duration_cast<std::chrono::nanoseconds>(
-                               std::chrono::duration<double>(a_.call_timeout_s)));
+    auto seconds = [](double s) {
+      return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
+    };
+    DdsEpisodicPlant plant(node_, clients, wanted, live, sim_cfg, seconds(a_.call_timeout_s),
+                           seconds(a_.wait_s));
 
     const auto t0 = Clock::now();
     status(StatusC::STATE_RUNNING, 0, 0, 0, 0, {},
@@ -689,7 +802,17 @@ class Learner {
     nlohmann::json s;
     s["mode"] = "episodic";
     s["transport"] = "dds";
-    s["workers"] = found;
+    s["workers"] = plant.liveWorkers();  // live at the end
+    s["workers_configured"] = wanted;
+    s["workers_at_start"] = found;
+    nlohmann::json ev = nlohmann::json::array();
+    for (const auto& e : plant.events())
+      ev.push_back({{"worker", e.worker},
+                    {"event", e.event},
+                    {"t_s", e.t_s},
+                    {"t_monotonic_s", e.t_monotonic_s}});
+    s["worker_events"] = ev;
+    s["episodes_redispatched"] = plant.redispatched();
     s["plan_case"] = plan.case_name;
     s["iterations_run"] = out.history.size();
     s["status"] = interrupted ? std::string("interrupted") : toString(out.status);
@@ -704,7 +827,6 @@ class Learner {
     s["h_identification_wall_s"] = t_ident;
     s["total_wall_s"] = wall;
     s["episode_calls"] = plant.calls();
-    s["touchdown_retries"] = plant.retries();
     std::ofstream(a_.out + "/summary.json") << s.dump(1) << '\n';
 
     std::vector<double> wv(out.final_weights.data(),

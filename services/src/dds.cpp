@@ -270,6 +270,18 @@ void GraphCache::update(const EndpointInfo& e, bool alive) {
   cv_.notify_all();
 }
 
+void GraphCache::removeParticipant(const std::string& guid_prefix) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string key = guid_prefix + "|";
+    for (auto it = by_guid_.begin(); it != by_guid_.end();) {
+      it = it->first.compare(0, key.size(), key) == 0 ? by_guid_.erase(it) : std::next(it);
+    }
+    ++version_;
+  }
+  cv_.notify_all();
+}
+
 uint64_t GraphCache::version() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return version_;
@@ -345,6 +357,16 @@ struct Context::Listener : public fdds::DomainParticipantListener {
     e.guid = guidToString(info.info.guid());
     graph->update(e, info.status != frtps::ReaderDiscoveryInfo::REMOVED_READER);
   }
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                frtps::ParticipantDiscoveryInfo&& info) override {
+    // A dropped participant (lease expired, e.g. kill -9) takes its endpoints with it.
+    if (info.status == frtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT ||
+        info.status == frtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
+      std::ostringstream os;
+      os << info.info.m_guid.guidPrefix;
+      graph->removeParticipant(os.str());
+    }
+  }
   GraphCache* graph;
 };
 
@@ -389,6 +411,11 @@ Context::Context(const ContextOptions& options) {
   }
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();  // XML default profile
   if (localhost_only_) applyLocalhostOnly(qos, options.shared_memory);
+  if (options.lease_duration) {
+    auto& disc = qos.wire_protocol().builtin.discovery_config;
+    disc.leaseDuration = toDuration(*options.lease_duration);
+    disc.leaseDuration_announcementperiod = toDuration(*options.lease_duration / 4);
+  }
   const std::string user_data = "enclave=" + options.enclave + ";";
   qos.user_data().data_vec(std::vector<frtps::octet>(user_data.begin(), user_data.end()));
   qos.name(options.enclave);
@@ -950,7 +977,7 @@ bool ClientCore::waitForService(std::chrono::nanoseconds timeout) const {
 }
 
 bool ClientCore::call(void* request, void* out, std::function<void(void*, void*)> move_into,
-                      std::chrono::nanoseconds timeout) {
+                      std::chrono::nanoseconds timeout, const std::function<bool()>& abort) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   if (!waitForService(timeout)) return false;
   Impl::Pending p;
@@ -964,7 +991,17 @@ bool ClientCore::call(void* request, void* out, std::function<void(void*, void*)
     SampleId assigned;
     if (!impl_->writer->write(request, &related, &assigned)) return false;
     impl_->pending[assigned.sequence_number] = &p;
-    const bool ok = impl_->cv.wait_until(lock, deadline, [&] { return p.done; });
+    bool ok = false;
+    if (!abort) {
+      ok = impl_->cv.wait_until(lock, deadline, [&] { return p.done; });
+    } else {  // poll `abort` every 20 ms while waiting
+      while (!(ok = p.done) && std::chrono::steady_clock::now() < deadline && !abort()) {
+        impl_->cv.wait_until(
+            lock,
+            std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(20)),
+            [&] { return p.done; });
+      }
+    }
     impl_->pending.erase(assigned.sequence_number);
     if (!ok) return false;
   }

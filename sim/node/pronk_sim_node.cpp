@@ -93,7 +93,10 @@ FeedforwardProfile shiftedProfile(const FeedforwardProfile& p, double shift_s) {
 int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
   Simulator sim(cfg);
   std::mutex mu;
-  rt::Node node("sim_episode");
+  // Short participant lease: a killed worker leaves the learner's graph within ~1 s.
+  rt::NodeOptions node_opt;
+  node_opt.context.lease_duration = std::chrono::milliseconds(1000);
+  rt::Node node("sim_episode", node_opt);
   using Req = pronk_msgs::srv::Episode_Request;
   using Res = pronk_msgs::srv::Episode_Response;
   namespace C = pronk_msgs::srv::Episode_Response_Constants;
@@ -138,29 +141,10 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
       res.reason(e.what());
       return;
     }
-    // Output instances are given since touchdown (Episode.srv): a probe run without
-    // outputs finds the touchdown (deterministic), the second run samples t_td + tau.
+    // Output instances are given since the episode start (Episode.srv): one simulation per
+    // call; the touchdown the run detects comes back in t_touchdown_s.
+    er.output_times_s = req.output_times_s();
     EpisodeResult r;
-    if (!req.output_times_s().empty()) {
-      EpisodeRequest probe = er;
-      probe.sample_rate_hz = 0.0;
-      const EpisodeResult pr = plant->run(probe);
-      if (pr.status == Status::kInvalidRequest) {
-        res.status(C::STATUS_INVALID_REQUEST);
-        res.reason(pr.reason);
-        return;
-      }
-      if (pr.touchdown_times_s.empty()) {
-        res.status(C::STATUS_NO_TOUCHDOWN);
-        res.reason("no touchdown within duration_s");
-        return;
-      }
-      const double t_td = pr.touchdown_times_s.front();
-      for (double tau : req.output_times_s()) {
-        const double t = t_td + tau;
-        if (t <= er.duration_s) er.output_times_s.push_back(t);
-      }
-    }
     r = plant->run(er);
     switch (r.status) {
       case Status::kOk:
@@ -182,7 +166,7 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
     res.t_takeoff_s(r.takeoff_times_s.empty() ? -1.0 : r.takeoff_times_s.front());
     std::vector<double> times, outs;
     for (std::size_t i = 0; i < r.outputs.size(); ++i) {
-      times.push_back(er.output_times_s[i] - t_td);
+      times.push_back(er.output_times_s[i]);
       outs.insert(outs.end(), r.outputs[i].begin(), r.outputs[i].end());
     }
     res.output_times_s(times);

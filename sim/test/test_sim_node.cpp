@@ -58,7 +58,20 @@ TEST(SimNode, EpisodeServiceAnswers) {
   EXPECT_EQ(res->status(), pronk_msgs::srv::Episode_Response_Constants::STATUS_OK) << res->reason();
   EXPECT_EQ(res->outputs().size(), 12u);
   EXPECT_GT(res->t_touchdown_s(), 0.05);
-  EXPECT_NEAR(res->outputs()[1], 0.321, 0.01);  // z at touchdown: feet just on the ground
+  // Output times are since the episode start (Episode.srv): echoed exactly; the state at
+  // t = 0 is the initial one, and z has fallen by 0.05 s.
+  ASSERT_EQ(res->output_times_s().size(), 2u);
+  EXPECT_EQ(res->output_times_s()[1], 0.05);
+  EXPECT_NEAR(res->outputs()[1], 0.36, 0.03);
+  EXPECT_LT(res->outputs()[6 + 1], res->outputs()[1]);
+  // Sampling at the reported touchdown, in the same single run: feet just on the ground.
+  const double t_td = res->t_touchdown_s();
+  req.output_times_s({t_td});
+  res = client->call(req, 60s);
+  ASSERT_TRUE(res.has_value());
+  ASSERT_EQ(res->outputs().size(), 6u);
+  EXPECT_EQ(res->t_touchdown_s(), t_td);  // deterministic
+  EXPECT_NEAR(res->outputs()[1], 0.321, 0.01);
   EXPECT_GE(res->sample_times_s().size(), 30u);
   EXPECT_EQ(res->sample_torques().size(), 4 * res->sample_times_s().size());
 

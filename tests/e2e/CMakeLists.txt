@@ -23,6 +23,19 @@ if(TARGET pronk::runtime AND TARGET pronk-learner AND TARGET pronk-sim-node)
                    --config ${CMAKE_CURRENT_SOURCE_DIR}/episodic_replace_nominal.yaml
                    --iterations 10 --factor 0.4 --timeout-s 85)
   set_tests_properties(e2e_episodic_learning PROPERTIES TIMEOUT 120)
+  # Worker loss (issue #21): kill -9 of one of two workers mid-identification, detected within
+  # 2 s, episode re-dispatched, worker restarted and rejoining, result bit-identical.
+  add_executable(e2e_worker_loss e2e_worker_loss.cpp)
+  target_link_libraries(e2e_worker_loss PRIVATE pronk::test_support pronk::runtime pronk::msgs nlohmann_json::nlohmann_json pronk::warnings)
+  add_dependencies(e2e_worker_loss pronk-learner pronk-sim-node)
+  add_test(NAME e2e_worker_loss
+           COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:e2e_worker_loss>
+                   --bin $<TARGET_FILE_DIR:pronk-learner>
+                   --plan ${CMAKE_SOURCE_DIR}/planner/examples/elastic_plan.json
+                   --config ${CMAKE_CURRENT_SOURCE_DIR}/episodic_replace_nominal.yaml
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_worker_loss_out
+                   --iterations 40)
+  set_tests_properties(e2e_worker_loss PROPERTIES TIMEOUT 400)
 else()
   pronk_test_dependency_missing("tests/e2e: pronk::runtime, pronk-learner or pronk-sim-node missing (e2e_episodic_learning)")
 endif()

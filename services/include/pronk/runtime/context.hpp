@@ -1,6 +1,7 @@
 // One DDS DomainParticipant per process, shared by every Node of the process.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,6 +26,10 @@ struct ContextOptions {
   /// artifacts are loaded when ROS_SECURITY_ENABLE=true (security.hpp;
   /// ROS_SECURITY_ENCLAVE_OVERRIDE wins).
   std::string enclave = "/";
+  /// Participant lease duration announced to the peers: they drop this participant (and its
+  /// endpoints leave their graph) this long after its last announcement, e.g. after kill -9.
+  /// Unset = the XML profile's / Fast DDS default (20 s). Announcements every lease / 4.
+  std::optional<std::chrono::nanoseconds> lease_duration;
 };
 
 /// Parses a ROS_DOMAIN_ID value: decimal integer in [0, 232]; throws std::invalid_argument

@@ -39,6 +39,9 @@ class GraphCache {
  public:
   /// Called by the participant listener.
   void update(const EndpointInfo& e, bool alive);
+  /// Called by the participant listener when a remote participant is removed or dropped
+  /// (lease expired): forgets every endpoint whose GUID starts with `guid_prefix` + "|".
+  void removeParticipant(const std::string& guid_prefix);
   std::vector<EndpointInfo> endpoints() const;
   /// One entry per (DDS topic, type), sorted by topic.
   std::vector<TopicInfo> topics() const;

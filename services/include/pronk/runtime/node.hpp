@@ -203,8 +203,9 @@ class ClientCore {
   ~ClientCore();
   bool waitForService(std::chrono::nanoseconds timeout) const;
   /// Sends and waits; on success the reply sample is moved into *out (a Response*).
+  /// A non-empty `abort` is polled while waiting: true gives up early (returns false).
   bool call(void* request, void* out, std::function<void(void*, void*)> move_into,
-            std::chrono::nanoseconds timeout);
+            std::chrono::nanoseconds timeout, const std::function<bool()>& abort = {});
 
  private:
   struct Impl;
@@ -225,6 +226,10 @@ class Client {
   /// Synchronous call: waits for the service (within `timeout`), sends, waits for the reply.
   /// Returns std::nullopt on timeout. Thread-safe; concurrent calls are matched by request id.
   std::optional<Response> call(const Request& request, std::chrono::nanoseconds timeout);
+  /// As call(), but gives up (std::nullopt) as soon as `abort()` returns true (polled every
+  /// 20 ms), e.g. when the server left the graph.
+  std::optional<Response> call(const Request& request, std::chrono::nanoseconds timeout,
+                               const std::function<bool()>& abort);
   const std::string& name() const { return name_; }
 
  private:
@@ -361,13 +366,19 @@ Client<Srv>::Client(const Node& node, const std::string& name) : name_(node.reso
 template <typename Srv>
 std::optional<typename Client<Srv>::Response> Client<Srv>::call(const Request& request,
                                                                 std::chrono::nanoseconds timeout) {
+  return call(request, timeout, {});
+}
+
+template <typename Srv>
+std::optional<typename Client<Srv>::Response> Client<Srv>::call(
+    const Request& request, std::chrono::nanoseconds timeout, const std::function<bool()>& abort) {
   Response out;
   const bool ok = core_->call(
       const_cast<Request*>(&request), &out,
       [](void* dst, void* src) {
         *static_cast<Response*>(dst) = std::move(*static_cast<Response*>(src));
       },
-      timeout);
+      timeout, abort);
   if (!ok) return std::nullopt;
   return out;
 }
