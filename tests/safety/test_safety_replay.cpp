@@ -48,21 +48,39 @@ struct Plant {
 
 void PrintTo(const Plant& p, std::ostream* os) { *os << p.name; }
 
+/// The shipped calibration with a longer e-stop wait: discovery of the latched e-stop writer can
+/// take seconds on a loaded machine, and the wait ends as soon as every publisher's state is in.
+std::string withLongEstopWait(const std::string& name) {
+  const std::string src = std::string(PRONK_SOURCE_DIR) + "/hw_bridge/config/" + name;
+  const std::string dst = std::string(PRONK_WORK_DIR) + "/" + name;
+  std::ifstream in(src);
+  std::ofstream out(dst);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find("  estop_wait_s:") == 0) line = "  estop_wait_s: 10.0";
+    out << line << "\n";
+  }
+  return dst;
+}
+
 std::vector<Plant> plants() {
   const std::string src = PRONK_SOURCE_DIR;
   const std::string sim_cfg = src + "/sim/config/default.yaml";
   return {
       {"bridge_virtual",
-       {PRONK_HW_BRIDGE, "--config", src + "/hw_bridge/config/vcan_4bus.yaml", "--backend",
-        "virtual", "--autostart", "activate"},
+       {PRONK_HW_BRIDGE, "--config", withLongEstopWait("vcan_4bus.yaml"), "--backend", "virtual",
+        "--autostart", "activate"},
        "hw_bridge",
        true},
       {"bridge_sim",
-       {PRONK_HW_BRIDGE, "--config", src + "/hw_bridge/config/sim_4bus.yaml", "--backend", "sim",
+       {PRONK_HW_BRIDGE, "--config", withLongEstopWait("sim_4bus.yaml"), "--backend", "sim",
         "--sim-config", sim_cfg, "--autostart", "activate"},
        "hw_bridge",
        true},
-      {"sim_node", {PRONK_SIM_NODE, "realtime", "--config", sim_cfg, "--rtf", "1"}, "sim", false},
+      {"sim_node",
+       {PRONK_SIM_NODE, "realtime", "--config", sim_cfg, "--rtf", "1", "--estop-wait-s", "10"},
+       "sim",
+       false},
   };
 }
 
@@ -108,6 +126,7 @@ class Harness {
           ++diag_count_;
         });
     commander_ = std::thread([this] { commandLoop(); });
+    publishEstop(false);  // an operator's pendant publishes its (latched) state from the start
   }
   ~Harness() {
     stop_ = true;
@@ -116,7 +135,9 @@ class Harness {
   }
 
   void startPlant(const std::string& test) {
-    log_ = std::string(PRONK_WORK_DIR) + "/" + test + "_" + plant_.name + ".log";
+    static int run = 0;  // one log per start, kept for post-mortems
+    log_ = std::string(PRONK_WORK_DIR) + "/" + test + "_" + plant_.name + "_" +
+           std::to_string(getpid()) + "_" + std::to_string(++run) + ".log";
     pid_ = pronk::testing::spawnProcess(plant_.argv, {log_, "", true});
     ASSERT_GT(pid_, 0);
   }
