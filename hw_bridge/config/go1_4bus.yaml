@@ -24,7 +24,7 @@ safety:
   max_command_kp_Nm_per_rad: 200
   max_command_kd_Nms_per_rad: 10
   max_command_qd_rad_s: 30
-  estop_wait_s: 2.0            # activate waits up to this long for the latched /pronk/estop state
+  estop_wait_s: 1.0            # activate waits up to this long (from configure) for the latched /pronk/estop state
 feedforward:                   # hard profile limits (docs/hw_bridge.md "Safety guarantees")
   max_columns: 64              # Gaussian basis columns (a stride uses 12..36)
   max_samples: 4096            # nominal samples (a plan has 150)

@@ -162,6 +162,7 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
                                          [this](const MsgFeedforward& m) { onFeedforward(m); });
   estop_sources_.clear();
   estop_samples_ = 0;
+  estop_sub_created_ns_ = monotonicNs();
   t.estop = createSubscriptionWithInfo<EStop>("/pronk/estop", rt::Qos::Latched(),
                                               [this](const EStop& m, const rt::MessageInfo& info) {
                                                 onEstop(m, info.source_timestamp_ns);
@@ -214,7 +215,8 @@ bool HwBridgeNode::waitForMode(BridgeMode wanted, double timeout_s) {
 rt::CallbackReturn HwBridgeNode::onActivate() {
   // The latched /pronk/estop state first (bounded wait): every matched publisher's latest sample
   // must have arrived (one source per publisher assumed) or estop_wait_s must have passed.
-  const int64_t wait_end = monotonicNs() + int64_t(setup_.bridge.estop_wait_s * 1e9);
+  // Counted from the e-stop subscription's creation (configure): discovery starts there.
+  const int64_t wait_end = estop_sub_created_ns_ + int64_t(setup_.bridge.estop_wait_s * 1e9);
   for (;;) {
     size_t sources = 0;
     std::string engaged_by;

@@ -222,6 +222,7 @@ TEST(HwBridgeDds, SimBackendStandsAndPublishesBaseState) {
   cfg["loop"]["reply_timeout_s"] = 0.3;
   cfg["loop"]["rate_Hz"] = 500;
   cfg["loop"]["ramp_s"] = 0.1;
+  cfg["safety"]["estop_wait_s"] = 0.0;  // no e-stop publisher here: enable at once, robot standing
   const std::string path = ::testing::TempDir() + "/hw_bridge_dds_sim.yaml";
   {
     std::ofstream f(path);

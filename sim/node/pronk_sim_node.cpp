@@ -219,10 +219,10 @@ struct PendingProfile {
 
 /// Safety settings of the realtime plant (command line; defaults = the bridge's).
 struct RealtimeSafety {
-  double watchdog_s = 0.05;        ///< command age (plant time) -> damping
+  double watchdog_s = 0.1;         ///< command age (plant time) -> damping (= sim_4bus.yaml)
   double damping_kd = 1.0;         ///< N m s / rad, joint side
   double max_start_delay_s = 1.0;  ///< a profile's time origin at most this far ahead
-  double estop_wait_s = 2.0;       ///< before the first step: wait for the latched e-stop state
+  double estop_wait_s = 1.0;       ///< before the first step: wait for the latched e-stop state
   FeedforwardLimits limits;        ///< max_abs_torque_Nm from the sim's joint torque limits
 };
 

@@ -83,6 +83,8 @@ int main(int argc, char** argv) {
     auto js_sub = node.createSubscription<pronk_msgs::msg::JointState>(
         "/pronk/joint_states", pronk::rt::Qos::SensorData(),
         [&](const pronk_msgs::msg::JointState& m) {
+          // The bridge publishes states while DISABLED (before the e-stop wait and enabling).
+          if (m.status()[2] & pronk_msgs::msg::JointState_Constants::STATUS_DISABLED) return;
           std::lock_guard<std::mutex> lock(mu);
           js.push_back({pronk::rt::toNs(m.stamp()), m.effort()[2]});  // FR_calf
         });

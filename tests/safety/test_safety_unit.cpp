@@ -317,7 +317,7 @@ TEST(BridgeSafety, CalibrationKeysOfTheLimitsAreStrict) {
   const HardwareSetup s = loadHardwareSetup(dir + "/vcan_4bus.yaml");
   EXPECT_EQ(s.bridge.feedforward.max_columns, 64);
   EXPECT_DOUBLE_EQ(s.bridge.feedforward.max_window_s, 2.0);
-  EXPECT_DOUBLE_EQ(s.bridge.estop_wait_s, 2.0);
+  EXPECT_DOUBLE_EQ(s.bridge.estop_wait_s, 1.0);
   const YAML::Node base = YAML::LoadFile(dir + "/vcan_4bus.yaml");
   auto expectError = [&](const YAML::Node& n, const std::string& key) {
     try {

@@ -73,7 +73,8 @@ struct BridgeConfig {
   FeedforwardLimits feedforward;
   double feedforward_torque_limit_factor = 2.0;
   double feedforward_max_start_delay_s = 1.0;  ///< time origin at most this far ahead
-  double estop_wait_s = 2.0;  ///< activate: wait up to this long for the latched /pronk/estop state
+  double estop_wait_s =
+      1.0;  ///< activate: wait up to this long (from configure) for the latched e-stop
   std::array<JointCalibration, kNumJoints> joints;
   std::vector<can::ActuatorModel> models;  ///< models referenced by joints (built-ins + file)
 

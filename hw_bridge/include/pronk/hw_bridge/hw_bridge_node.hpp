@@ -121,6 +121,7 @@ class HwBridgeNode : public rt::LifecycleNode {
   std::mutex estop_mu_;
   std::map<std::string, bool> estop_sources_;
   std::atomic<uint64_t> estop_samples_{0};
+  int64_t estop_sub_created_ns_ = 0;              // monotonic; the activation wait counts from here
   std::atomic<int64_t> estop_engaged_src_ns_{0};  // source stamp of the engage awaiting damping
   std::atomic<int64_t> estop_latency_last_ns_{0}, estop_latency_max_ns_{0};
   std::atomic<uint64_t> estop_events_{0};
