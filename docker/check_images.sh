@@ -2,7 +2,7 @@
 # Builds the component images for real on a machine without a Docker engine or registry
 # (Debian podman + runc, base image from debootstrap) and checks each image: its entrypoint
 # answers --help, and a short functional run works inside it (run with chroot in the mounted
-# image: podman run cannot set rlimits in this VM; see ../shared/reference/containers.md).
+# image: podman run cannot set rlimits in this VM: its container runtime lacks the privileges).
 # The functional runs also start the DDS nodes that docker/compose.yaml uses (pronk-planner and
 # pronk-learner --help, pronk-sim-node realtime for 0.5 s simulated).
 # Slow: a full project build inside the image. Not part of ctest; run by hand or once per CI run:
