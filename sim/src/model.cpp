@@ -303,7 +303,8 @@ void Model::jointTorques(double t, const JointArray& q, const JointArray& qd, Jo
     // Passive: spring (conservative, energy in calcPotentialEnergy) ...
     const double spring = -jc.spring_k_Nm_per_rad[i] * (q[i] - jc.spring_rest_rad[i]);
     // ... damping, smooth Coulomb friction, compliant stops (non-conservative parts).
-    const double th = std::tanh(qd[i] / jc.friction_vel_rad_per_s);
+    // tanh only when friction is on (default off; it was ~2 % of the fixed-step stride).
+    const double th = jc.friction_Nm != 0.0 ? std::tanh(qd[i] / jc.friction_vel_rad_per_s) : 0.0;
     double diss = -jc.damping_Nms_per_rad * qd[i] - jc.friction_Nm * th;
     // Springs, PD and stops in the implicit part: measured more accurate in stance (elastic
     // plan, Eq. 29 MAE vs 10x finer, before the ZOH-edge fix: 2.9e-3 vs 1.4e-2 with springs

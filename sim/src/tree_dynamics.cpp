@@ -130,9 +130,10 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
     const Matrix3d R_F = R[P] * b.R_PF;
     const Vector3d o = p[P] + R[P] * b.p_PF;
     const double c = std::cos(th), sn = std::sin(th);
-    Matrix3d Rz;
-    Rz << c, -sn, 0, sn, c, 0, 0, 0, 1;
-    const Matrix3d R_FM = R_F * Rz;
+    Matrix3d R_FM;  // R_F * Rz(th): only the first two columns rotate
+    R_FM.col(0) = c * R_F.col(0) + sn * R_F.col(1);
+    R_FM.col(1) = c * R_F.col(1) - sn * R_F.col(0);
+    R_FM.col(2) = R_F.col(2);
     R[k] = R_FM * b.R_MB;
     p[k] = o + R_FM * b.p_MB;
     const Vector3d a = R_F.col(2);
@@ -219,8 +220,11 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
       Jc.leftCols<6>() = J.leftCols<6>();
       const int d0 = 6 + kJointsPerLeg * leg;
       Jc.rightCols<3>() = J.block<3, 3>(0, d0);
-      const Eigen::Matrix<double, 9, 9> Gv = Jc.transpose() * (Fv * Jc);
-      const Eigen::Matrix<double, 9, 9> Gp = Jc.transpose() * (Fp * Jc);
+      // lazyProduct: 9 x 3 x 9 is above Eigen's small-product threshold and would go
+      // through the blocked GEMM kernel (16 % of the stepper's instructions).
+      const Eigen::Matrix<double, 3, 9> FvJ = Fv * Jc, FpJ = Fp * Jc;
+      const Eigen::Matrix<double, 9, 9> Gv = Jc.transpose().lazyProduct(FvJ);
+      const Eigen::Matrix<double, 9, 9> Gp = Jc.transpose().lazyProduct(FpJ);
       int idx[9] = {0, 1, 2, 3, 4, 5, d0, d0 + 1, d0 + 2};
       for (int a = 0; a < 9; ++a)
         for (int b = 0; b < 9; ++b) {
