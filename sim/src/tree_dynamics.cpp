@@ -214,23 +214,28 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
     rep.p_passive_W += F.dot(vp);
     rep.force_z_N[leg] = f[2];
     if (partials && (f[0] != 0.0 || f[1] != 0.0 || f[2] != 0.0)) {
-      // J^T (dF/dv) J and J^T (dF/dp) J on the 9 non-zero columns (trunk + this leg).
-      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Fv(dfdv), Fp(dfdp);
-      Eigen::Matrix<double, 3, 9> Jc;
-      Jc.leftCols<6>() = J.leftCols<6>();
+      // J^T G J on the trunk + this leg's columns, with the trunk part of J = [-[d]x, I]
+      // (d = r - p0) used in closed form and the blocks added in place (these products were
+      // ~16 % of the stepper's instructions through Eigen's blocked GEMM kernel).
       const int d0 = 6 + kJointsPerLeg * leg;
-      Jc.rightCols<3>() = J.block<3, 3>(0, d0);
-      // lazyProduct: 9 x 3 x 9 is above Eigen's small-product threshold and would go
-      // through the blocked GEMM kernel (16 % of the stepper's instructions).
-      const Eigen::Matrix<double, 3, 9> FvJ = Fv * Jc, FpJ = Fp * Jc;
-      const Eigen::Matrix<double, 9, 9> Gv = Jc.transpose().lazyProduct(FvJ);
-      const Eigen::Matrix<double, 9, 9> Gp = Jc.transpose().lazyProduct(FpJ);
-      int idx[9] = {0, 1, 2, 3, 4, 5, d0, d0 + 1, d0 + 2};
-      for (int a = 0; a < 9; ++a)
-        for (int b = 0; b < 9; ++b) {
-          e.D(idx[a], idx[b]) += Gv(a, b);
-          e.K(idx[a], idx[b]) += Gp(a, b);
-        }
+      const Matrix3d dx = skew(r - p[0]);
+      const Matrix3d Jl = J.block<3, 3>(0, d0);
+      auto addJtGJ = [&](Mat18& T, const Matrix3d& G) {
+        Eigen::Matrix<double, 3, 9> X;  // G J
+        X.leftCols<3>().noalias() = -G * dx;
+        X.middleCols<3>(3) = G;
+        X.rightCols<3>().noalias() = G * Jl;
+        Eigen::Matrix<double, 9, 9> P;  // J^T G J, rows (-[d]x)^T = [d]x, I, Jl^T
+        P.topRows<3>().noalias() = dx * X;
+        P.middleRows<3>(3) = X;
+        P.bottomRows<3>().noalias() = Jl.transpose() * X;
+        T.topLeftCorner<6, 6>() += P.topLeftCorner<6, 6>();
+        T.block<6, 3>(0, d0) += P.topRightCorner<6, 3>();
+        T.block<3, 6>(d0, 0) += P.bottomLeftCorner<3, 6>();
+        T.block<3, 3>(d0, d0) += P.bottomRightCorner<3, 3>();
+      };
+      addJtGJ(e.D, Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(dfdv));
+      addJtGJ(e.K, Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(dfdp));
     }
   }
 
