@@ -1,6 +1,7 @@
 // End-to-end test of worker loss in episodic learning over DDS (docs/learner.md, "Failures").
 //
-//   e2e_worker_loss --bin DIR --plan FILE --config FILE --out DIR [--iterations N]
+//   e2e_worker_loss --bin DIR --plan FILE --config FILE --sim-config FILE --out DIR [--iterations
+//   N]
 //
 // Two `pronk-sim-node episode` workers (/pronk/sim/episode, /pronk/sim/episode_1) and
 // `pronk-learner --workers <both>`, as separate processes in the current (network) namespace:
@@ -71,7 +72,7 @@ nlohmann::json readJson(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string bin, plan, config, out;
+  std::string bin, plan, config, out, sim_config;
   int iterations = 40;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string f = argv[i], v = argv[i + 1];
@@ -83,6 +84,8 @@ int main(int argc, char** argv) {
       config = v;
     else if (f == "--out")
       out = v;
+    else if (f == "--sim-config")
+      sim_config = v;
     else if (f == "--iterations")
       iterations = std::stoi(v);
     else {
@@ -90,17 +93,20 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (bin.empty() || plan.empty() || config.empty() || out.empty()) {
+  if (bin.empty() || plan.empty() || config.empty() || out.empty() || sim_config.empty()) {
     std::fprintf(stderr,
-                 "usage: e2e_worker_loss --bin DIR --plan FILE --config FILE --out DIR "
-                 "[--iterations N]\n");
+                 "usage: e2e_worker_loss --bin DIR --plan FILE --config FILE --sim-config FILE "
+                 "--out DIR [--iterations N]\n");
     return 2;
   }
   std::filesystem::remove_all(out);
   std::filesystem::create_directories(out);
   const std::string w0 = "/pronk/sim/episode", w1 = "/pronk/sim/episode_1";
   auto worker = [&](const std::string& name, const std::string& log) {
-    return spawn({bin + "/pronk-sim-node", "episode", "--service", name}, out + "/" + log);
+    // The precise plant (~5x the default cost) keeps run B going well past the restarted worker's
+    // start-up and discovery, so its rejoin happens inside the run on a fast or a loaded machine.
+    return spawn({bin + "/pronk-sim-node", "episode", "--service", name, "--config", sim_config},
+                 out + "/" + log);
   };
   auto learner = [&](const std::string& dir) {
     return spawn({bin + "/pronk-learner", "--plan", plan, "--config", config, "--iterations",

@@ -238,9 +238,10 @@ async function publish() {
   const after_nan = js.msgs.slice(-100).map((m) => Array.from(m.msg.effort));
   const max_nan = Math.max(...after_nan.flat().map(Math.abs));
   check(after_nan.flat().every(Number.isFinite) && max_nan > 0.5, `after NaN commands: torques finite, max |effort| ${max_nan.toFixed(2)} N m (the sim rejected them)`);
-  // A valid passive command (mode 0: zero torque) through the bridge reaches the sim.
-  for (let i = 0; i < 5; i++) { c.client.sendMessage(chan, cmd(0, zeros())); await sleep(50); }
-  await sleep(700);
+  // A valid passive command (mode 0: zero torque) through the bridge reaches the sim. Streamed
+  // (every 20 ms wall = 10 ms sim time) and sampled while streaming: the sim's command watchdog
+  // (0.1 s sim time) switches to damping when commands stop.
+  for (let i = 0; i < 35; i++) { c.client.sendMessage(chan, cmd(0, zeros())); await sleep(20); }
   const passive = js.msgs.slice(-50).map((m) => Array.from(m.msg.effort)).flat();
   const max_passive = Math.max(...passive.map(Math.abs));
   check(max_passive < 1e-6, `after a passive command published by the client: max |effort| ${max_passive.toExponential(2)} N m (0)`);
