@@ -32,6 +32,11 @@ secure() {  # secure ENCLAVE cmd...: run with Enforce and that enclave
   env ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce ROS_SECURITY_KEYSTORE="$KS" \
     ROS_SECURITY_ENCLAVE_OVERRIDE="$enclave" "$@"
 }
+secure_bg() {  # secure_bg ENCLAVE cmd... &: the same, exec'd in the background subshell, so $! is
+  local enclave=$1; shift  # the program itself and the cleanup's kill reaches it
+  exec env ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce ROS_SECURITY_KEYSTORE="$KS" \
+    ROS_SECURITY_ENCLAVE_OVERRIDE="$enclave" "$@"
+}
 
 case $SCENARIO in
 keystore)
@@ -64,14 +69,14 @@ c["loop"].update(reply_timeout_s=0.3, watchdog_timeout_s=0.1, ramp_s=0.1, rate_H
 yaml.safe_dump(c, open(sys.argv[2], "w"))
 PY
   rm -f "$WORK/ready" "$WORK/go"
-  secure /pronk/hw_bridge "$BIN/pronk-hw-bridge" --config "$cfg" --backend virtual \
+  secure_bg /pronk/hw_bridge "$BIN/pronk-hw-bridge" --config "$cfg" --backend virtual \
     --autostart none --diagnostics-rate-Hz 20 > "$WORK/bridge.log" 2>&1 &
   bridge=$!
-  secure /pronk/sim "$BIN/pronk-sim-node" episode > "$WORK/sim.log" 2>&1 &
+  secure_bg /pronk/sim "$BIN/pronk-sim-node" episode > "$WORK/sim.log" 2>&1 &
   sim=$!
   cleanup() { kill -TERM $bridge $sim 2>/dev/null; wait $bridge $sim 2>/dev/null; }
   trap cleanup EXIT
-  secure /pronk/learner "$PROBE" learner "$WORK/ready" "$WORK/go" &
+  secure_bg /pronk/learner "$PROBE" learner "$WORK/ready" "$WORK/go" &
   learner=$!
   for _ in $(seq 600); do [ -e "$WORK/ready" ] && break; kill -0 $learner 2>/dev/null || break; sleep 0.1; done
   [ -e "$WORK/ready" ] || { wait $learner; fail "learner did not get ready (bridge log: $(tail -5 "$WORK/bridge.log"))"; }
@@ -157,7 +162,7 @@ cyclone)
   </Cryptographic>
 </Security></Domain></CycloneDDS>
 XML
-  secure /pronk/test/talker env PRONK_LOCALHOST_ONLY=1 "$TALKER" 200 > "$WORK/talker.log" 2>&1 &
+  secure_bg /pronk/test/talker env PRONK_LOCALHOST_ONLY=1 "$TALKER" 200 > "$WORK/talker.log" 2>&1 &
   talker=$!
   trap 'kill -TERM $talker 2>/dev/null; wait $talker 2>/dev/null' EXIT
   echo "--- Cyclone with the /pronk/monitor identity"
