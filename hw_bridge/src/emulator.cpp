@@ -1,5 +1,7 @@
 #include "pronk/hw_bridge/emulator.hpp"
 
+#include "pronk/hw_bridge/bridge.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -199,6 +201,24 @@ void ActuatorEmulator::step(int64_t now_ns) {
       pending_.push(pr);
     }
   }
+}
+
+std::vector<EmulatedMotorParams> emulatedMotors(const BridgeConfig& calib) {
+  std::vector<EmulatedMotorParams> motors;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const JointCalibration& c = calib.joints[j];
+    EmulatedMotorParams p;
+    p.motor_id = uint8_t(c.motor_id);
+    p.bus = c.bus;
+    for (const auto& m : calib.models) {
+      if (m.name == c.model) p.model = m;
+    }
+    const int k = j % kJointsPerLeg;
+    const double rest = k == kThigh ? kRestThighRad : k == kCalf ? kRestCalfRad : kRestHipRad;
+    p.initial_p_rad = c.zero_offset_rad + c.direction * c.gear_ratio * rest;
+    motors.push_back(p);
+  }
+  return motors;
 }
 
 }  // namespace pronk::hw

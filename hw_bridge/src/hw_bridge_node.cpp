@@ -108,7 +108,6 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
       o.num_buses = int(setup_.interfaces.size());
       vnet_ = std::make_unique<VirtualCanNetwork>(o);
       transport = vnet_->createEndpoint();
-      std::vector<EmulatedMotorParams> motors;
 #ifdef PRONK_HW_HAVE_SIM
       if (options_.backend == "sim") {
         sim_ = std::make_unique<SimBackend>();
@@ -119,21 +118,9 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
             std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), plantMotors(setup_.bridge));
       }
 #endif
-      for (int j = 0; !sim_ && j < kNumJoints; ++j) {
-        const JointCalibration& c = setup_.bridge.joints[j];
-        EmulatedMotorParams p;
-        p.motor_id = uint8_t(c.motor_id);
-        p.bus = c.bus;
-        for (const auto& m : setup_.bridge.models) {
-          if (m.name == c.model) p.model = m;
-        }
-        const int k = j % kJointsPerLeg;
-        const double rest = k == kThigh ? kRestThighRad : k == kCalf ? kRestCalfRad : 0.0;
-        p.initial_p_rad = c.zero_offset_rad + c.direction * c.gear_ratio * rest;
-        motors.push_back(p);
-      }
       if (!sim_)
-        emulator_ = std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(), motors, 100000);
+        emulator_ = std::make_unique<ActuatorEmulator>(vnet_->createEndpoint(),
+                                                       emulatedMotors(setup_.bridge), 100000);
     }
     bridge_ = std::make_unique<Bridge>(setup_.bridge, transport);
   } catch (const std::exception& e) {

@@ -5,21 +5,8 @@
 namespace pronk::hw {
 
 std::vector<EmulatedMotorParams> plantMotors(const BridgeConfig& calib) {
-  std::vector<EmulatedMotorParams> motors;
-  for (int j = 0; j < kNumJoints; ++j) {
-    const JointCalibration& c = calib.joints[j];
-    EmulatedMotorParams p;
-    p.motor_id = uint8_t(c.motor_id);
-    p.bus = c.bus;
-    for (const auto& m : calib.models) {
-      if (m.name == c.model) p.model = m;
-    }
-    const int k = j % kJointsPerLeg;
-    const double rest = k == kThigh ? kRestThighRad : k == kCalf ? kRestCalfRad : kRestHipRad;
-    p.initial_p_rad = c.zero_offset_rad + c.direction * c.gear_ratio * rest;
-    p.external_dynamics = true;
-    motors.push_back(p);
-  }
+  std::vector<EmulatedMotorParams> motors = emulatedMotors(calib);
+  for (EmulatedMotorParams& p : motors) p.external_dynamics = true;
   return motors;
 }
 

@@ -53,19 +53,7 @@ struct Rig {
   }
   explicit Rig(BridgeConfig c) : cfg(std::move(c)) {
     transport = std::make_unique<FailingTransport>(net.createEndpoint());
-    std::vector<EmulatedMotorParams> motors;
-    for (int j = 0; j < kNumJoints; ++j) {
-      const JointCalibration& jc = cfg.joints[j];
-      EmulatedMotorParams p;
-      p.motor_id = uint8_t(jc.motor_id);
-      p.bus = jc.bus;
-      for (const auto& m : cfg.models) {
-        if (m.name == jc.model) p.model = m;
-      }
-      p.initial_p_rad = jc.zero_offset_rad + jc.direction * jc.gear_ratio * rest(j);
-      motors.push_back(p);
-    }
-    emu = std::make_unique<ActuatorEmulator>(net.createEndpoint(), motors);
+    emu = std::make_unique<ActuatorEmulator>(net.createEndpoint(), emulatedMotors(cfg));
     bridge = std::make_unique<Bridge>(cfg, transport.get());
   }
   TickStatus tick() {

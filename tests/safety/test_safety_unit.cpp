@@ -57,17 +57,7 @@ struct Rig {
   }
   explicit Rig(BridgeConfig c) : cfg(c), net(opts()) {
     VirtualCanEndpoint* ep = net.createEndpoint();
-    std::vector<EmulatedMotorParams> motors;
-    for (int j = 0; j < kNumJoints; ++j) {
-      EmulatedMotorParams p;
-      p.motor_id = uint8_t(cfg.joints[j].motor_id);
-      p.bus = cfg.joints[j].bus;
-      for (const auto& m : cfg.models)
-        if (m.name == cfg.joints[j].model) p.model = m;
-      p.initial_p_rad = restAngle(j);
-      motors.push_back(p);
-    }
-    emu = std::make_unique<ActuatorEmulator>(net.createEndpoint(), motors);
+    emu = std::make_unique<ActuatorEmulator>(net.createEndpoint(), emulatedMotors(cfg));
     bridge = std::make_unique<Bridge>(cfg, ep);
   }
   void tick(int n = 1) {

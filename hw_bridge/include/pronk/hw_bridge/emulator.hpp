@@ -23,6 +23,8 @@
 
 namespace pronk::hw {
 
+struct BridgeConfig;
+
 struct EmulatedMotorParams {
   uint8_t motor_id = 1;
   int bus = 0;
@@ -114,5 +116,10 @@ class ActuatorEmulator {
   uint64_t rng_;
   uint64_t unknown_frames_ = 0;
 };
+
+/// One emulated drive per joint of `calib`, in joint order (motor i = joint i): its bus, id and
+/// actuator model, at the robot's rest posture in motor coordinates (zero offset, direction,
+/// gear). Internal dynamics; the sim-backed plant sets external_dynamics itself.
+std::vector<EmulatedMotorParams> emulatedMotors(const BridgeConfig& calib);
 
 }  // namespace pronk::hw
