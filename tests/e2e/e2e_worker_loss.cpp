@@ -134,7 +134,18 @@ int main(int argc, char** argv) {
   identifying = false;
   const pid_t lb = learner("b");
   const auto wait_deadline = Clock::now() + 90s;
-  while (!identifying && Clock::now() < wait_deadline) std::this_thread::sleep_for(5ms);
+  // The learner's own log line comes without a DDS delivery: under load the status sample can
+  // arrive after the identification (and the whole run) is over, and the kill would miss it.
+  auto logSaysIdentifying = [&] {
+    std::ifstream log(out + "/b.log");
+    std::string line;
+    while (std::getline(log, line))
+      if (line.find("identifying H") != std::string::npos) return true;
+    return false;
+  };
+  while (!identifying && !logSaysIdentifying() && Clock::now() < wait_deadline)
+    std::this_thread::sleep_for(5ms);
+  if (logSaysIdentifying()) identifying = true;
   check(identifying.load(), "run B reached the H identification");
   std::this_thread::sleep_for(100ms);  // both workers busy
   kill(p1, SIGKILL);
