@@ -1,13 +1,14 @@
 add_library(pronk_common
   src/config.cpp
   src/feedforward.cpp
-  src/plan.cpp)
+  src/plan.cpp
+  src/plant.cpp)
 add_library(pronk::common ALIAS pronk_common)
 target_include_directories(pronk_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pronk_common PUBLIC yaml-cpp nlohmann_json::nlohmann_json PRIVATE pronk::warnings)
 
 pronk_add_gtest(test_common
-  SOURCES test/test_config.cpp test/test_feedforward.cpp test/test_robot_layout.cpp test/test_plan.cpp
+  SOURCES test/test_config.cpp test/test_feedforward.cpp test/test_robot_layout.cpp test/test_plan.cpp test/test_plant.cpp
   LIBS pronk::common pronk::test_support)
 
 # Header-only helpers shared by tests of every component.

@@ -63,8 +63,13 @@ target_compile_definitions(test_sim_statics PRIVATE PRONK_SIM_SOURCE_DIR="${CMAK
 # Phase 2: DDS process (needs the runtime and the generated messages).
 option(PRONK_SIM_BUILD_NODE "Build pronk-sim-node (DDS)" ON)
 if(PRONK_SIM_BUILD_NODE AND TARGET pronk::runtime AND TARGET pronk::msgs)
+  # The realtime plant's lifecycle node, also used by the cross-plant contract test.
+  add_library(pronk_sim_plant_node STATIC node/sim_plant_node.cpp)
+  add_library(pronk::sim_plant_node ALIAS pronk_sim_plant_node)
+  target_include_directories(pronk_sim_plant_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+  target_link_libraries(pronk_sim_plant_node PUBLIC pronk::sim pronk::runtime pronk::msgs PRIVATE pronk::warnings)
   add_executable(pronk-sim-node node/pronk_sim_node.cpp)
-  target_link_libraries(pronk-sim-node PRIVATE pronk::sim pronk::runtime pronk::msgs pronk::warnings)
+  target_link_libraries(pronk-sim-node PRIVATE pronk::sim_plant_node pronk::warnings)
   target_compile_definitions(pronk-sim-node PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_executable(test_sim_node test/test_sim_node.cpp)
   target_link_libraries(test_sim_node PRIVATE pronk::test_support pronk::runtime pronk::msgs GTest::gtest GTest::gtest_main pronk::warnings)

@@ -11,7 +11,9 @@
 #include "pronk/hw_bridge/virtual_bus.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/malformed.hpp"
+#include "pronk/runtime/plant_msgs.hpp"
 #include "pronk/runtime/runtime.hpp"
+#include "pronk/runtime/topics.hpp"
 #ifdef PRONK_HW_HAVE_SIM
 #include "pronk/hw_bridge/sim_plant.hpp"
 #endif
@@ -123,6 +125,9 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
                                                        emulatedMotors(setup_.bridge), 100000);
     }
     bridge_ = std::make_unique<Bridge>(setup_.bridge, transport);
+    scheduler_ = std::make_unique<ProfileScheduler>(
+        ProfileScheduler::Options{setup_.bridge.feedforward_max_start_delay_s, true});
+    gait_.reset();
   } catch (const std::exception& e) {
     logger().error(std::string("configure: ") + e.what());
     bridge_.reset();
@@ -138,19 +143,19 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
   sim_time_ns_ = 0;
   epoch_ns_ = rt::nowNs();
   Topics& t = *topics_;
-  t.joint_states = createPublisher<JointState>("/pronk/joint_states", rt::Qos::SensorData());
-  t.diagnostics = createPublisher<MsgDiagnostics>("/pronk/diagnostics", rt::Qos::Default());
-  t.base_state = createPublisher<BaseState>("/pronk/base_state", rt::Qos::SensorData());
+  t.joint_states = createPublisher<JointState>(rt::topic::kJointStates, rt::Qos::SensorData());
+  t.diagnostics = createPublisher<MsgDiagnostics>(rt::topic::kDiagnostics, rt::Qos::Default());
+  t.base_state = createPublisher<BaseState>(rt::topic::kBaseState, rt::Qos::SensorData());
   t.joint_command =
-      createSubscription<MsgJointCommand>("/pronk/joint_command", rt::Qos::Default(),
+      createSubscription<MsgJointCommand>(rt::topic::kJointCommand, rt::Qos::Default(),
                                           [this](const MsgJointCommand& m) { onJointCommand(m); });
   t.feedforward =
-      createSubscription<MsgFeedforward>("/pronk/feedforward", rt::Qos::Latched(),
+      createSubscription<MsgFeedforward>(rt::topic::kFeedforward, rt::Qos::Latched(),
                                          [this](const MsgFeedforward& m) { onFeedforward(m); });
   estop_sources_.clear();
   estop_samples_ = 0;
   estop_sub_created_ns_ = monotonicNs();
-  t.estop = createSubscriptionWithInfo<EStop>("/pronk/estop", rt::Qos::Latched(),
+  t.estop = createSubscriptionWithInfo<EStop>(rt::topic::kEstop, rt::Qos::Latched(),
                                               [this](const EStop& m, const rt::MessageInfo& info) {
                                                 onEstop(m, info.source_timestamp_ns);
                                               });
@@ -308,16 +313,7 @@ int64_t HwBridgeNode::stampNs() const {
 
 void HwBridgeNode::onJointCommand(const MsgJointCommand& m) {
   if (!bridge_) return;
-  pronk::hw::JointCommand c;
-  c.mode = static_cast<CommandMode>(m.mode());
-  for (int j = 0; j < kNumJoints; ++j) {
-    c.q_rad[j] = m.q_ref()[j];
-    c.qd_rad_s[j] = m.qd_ref()[j];
-    c.kp_Nm_per_rad[j] = m.kp()[j];
-    c.kd_Nms_per_rad[j] = m.kd()[j];
-    c.tau_Nm[j] = m.tau_ff()[j];
-  }
-  if (!bridge_->setJointCommand(c, bridgeNow())) {
+  if (!bridge_->setJointCommand(rt::fromMsg(m), bridgeNow())) {
     warnLimited("joint_command", "joint_command " + std::to_string(m.seq()) +
                                      " rejected (unknown mode, NaN or out of range)");
   }
@@ -369,98 +365,57 @@ void HwBridgeNode::onEstop(const EStop& m, int64_t source_timestamp_ns) {
 
 void HwBridgeNode::onFeedforward(const MsgFeedforward& m) {
   if (!bridge_) return;
-  namespace FfC = pronk_msgs::msg::FeedforwardProfile_Constants;
-  const std::string id = "profile " + std::to_string(m.profile_id());
-  // Sizes before any copy: an oversized profile costs nothing beyond its deserialization.
-  const FeedforwardLimits& lim = setup_.bridge.feedforward;
-  const auto& nom = m.nominal_torque();
-  if (nom.size() % kNumSagittalInputs != 0 || m.means_s().size() != m.weights().size()) {
-    rejectFeedforward(FeedforwardReject::kShape,
-                      id + ": nominal_torque length not a multiple of 4 or means/weights differ");
+  rt::FeedforwardDecode d = rt::decodeFeedforward(m, setup_.bridge.feedforwardLimits());
+  if (!d.ok()) {
+    rejectFeedforward(d.reason, d.detail);
     return;
   }
-  if (m.weights().size() > size_t(lim.max_columns)) {
-    rejectFeedforward(FeedforwardReject::kColumns, id + ": " + std::to_string(m.weights().size()) +
-                                                       " columns > " +
-                                                       std::to_string(lim.max_columns));
-    return;
-  }
-  if (nom.size() / kNumSagittalInputs > size_t(lim.max_samples)) {
-    rejectFeedforward(FeedforwardReject::kSamples,
-                      id + ": " + std::to_string(nom.size() / kNumSagittalInputs) + " samples > " +
-                          std::to_string(lim.max_samples));
-    return;
-  }
-  const uint8_t origin = m.time_origin();
-  if (origin != FfC::TIME_ORIGIN_STAMP && origin != FfC::TIME_ORIGIN_EPISODE_START &&
-      origin != FfC::TIME_ORIGIN_NEXT_TOUCHDOWN && origin != FfC::TIME_ORIGIN_NEXT_APEX) {
-    rejectFeedforward(FeedforwardReject::kTimeOrigin,
-                      id + ": unknown time_origin " + std::to_string(origin));
-    return;
-  }
-  auto p = std::make_unique<FeedforwardProfile>();
-  p->t_touchdown_s = m.t_touchdown_s();
-  p->t_takeoff_s = m.t_takeoff_s();
-  p->variance_s2 = m.variance_s2();
-  p->means_s = m.means_s();
-  p->weights = m.weights();
-  p->nominal_dt_s = m.nominal_dt_s();
-  p->nominal_Nm.reserve(nom.size() / kNumSagittalInputs);
-  for (std::size_t k = 0; k + 3 < nom.size(); k += 4)
-    p->nominal_Nm.push_back({nom[k], nom[k + 1], nom[k + 2], nom[k + 3]});
-  if (origin == FfC::TIME_ORIGIN_STAMP || origin == FfC::TIME_ORIGIN_EPISODE_START) {
-    // The hardware has no episode service: episode start = the message stamp.
-    FeedforwardCheck c;
-    if (!bridge_->setFeedforward(*p, bridgeTime(rt::toNs(m.stamp())), &c)) {
-      warnLimited(std::string("feedforward.") + feedforwardRejectName(c.reason),
-                  "feedforward rejected (" + std::string(feedforwardRejectName(c.reason)) +
-                      "): " + id + ": " + c.detail);
-    }
-    return;
-  }
-  // Waits for its touchdown / apex: the same checks now, the start-time bound at the event.
-  const FeedforwardCheck c = checkFeedforward(*p, setup_.bridge.feedforwardLimits());
-  if (!c.ok()) {
-    rejectFeedforward(c.reason, id + ": " + c.detail);
-    return;
-  }
+  // The hardware has no episode service: episode start = the message stamp.
+  const double now_s = double(bridgeNow()) * 1e-9;
+  const double origin_s = double(bridgeTime(d.stamp_ns)) * 1e-9;
   std::lock_guard<std::mutex> lk(ff_mu_);
-  pending_ff_ = std::move(p);
-  pending_origin_ = origin;
-  pending_since_ns_ = bridgeNow();
+  std::string why;
+  const FeedforwardReject r =
+      scheduler_->offer(std::move(d.profile), d.origin, origin_s, now_s, &why);
+  if (r != FeedforwardReject::kNone) {
+    rejectFeedforward(r, "profile " + std::to_string(m.profile_id()) + ": " + why);
+    return;
+  }
+  ProfileStart p;
+  if (scheduler_->poll(now_s, GaitEvents{}, true, &p) == ProfileScheduler::Outcome::kStart)
+    startProfile(p);  // a stamp origin: the Bridge starts it at start_s itself
+}
+
+void HwBridgeNode::startProfile(const ProfileStart& p) {
+  FeedforwardCheck c;
+  if (!bridge_->setFeedforward(p.profile, std::llround(p.start_s * 1e9), &c)) {
+    warnLimited(std::string("feedforward.") + feedforwardRejectName(c.reason),
+                "feedforward rejected at its time origin (" +
+                    std::string(feedforwardRejectName(c.reason)) + "): profile " +
+                    std::to_string(p.id) + ": " + c.detail);
+  }
 }
 
 void HwBridgeNode::onBaseState(const BaseState& m) {
   if (topics_->base_state) topics_->base_state->publish(m);  // passthrough
-  bool contact = false;
-  for (bool c : m.foot_contact()) contact = contact || c;
-  const double zd = m.sagittal_state()[4];
+  std::int64_t stamp_ns = 0;
+  const PlantBaseState b = rt::fromMsg(m, &stamp_ns);
   std::lock_guard<std::mutex> lk(ff_mu_);
-  if (pending_ff_ && bridgeNow() - pending_since_ns_ >
-                         int64_t(setup_.bridge.feedforward_max_start_delay_s * 1e9)) {
-    pending_ff_.reset();  // its touchdown / apex never came: the input's lifetime is over
-    rejectFeedforward(FeedforwardReject::kExpired, "no time origin event within max_start_delay_s");
+  const GaitEvents ev =
+      gait_.update(double(bridgeTime(stamp_ns)) * 1e-9, b.anyContact(), b.sagittal[4]);
+  ProfileStart p;
+  switch (scheduler_->poll(double(bridgeNow()) * 1e-9, ev, true, &p)) {
+    case ProfileScheduler::Outcome::kStart:
+      startProfile(p);
+      break;
+    case ProfileScheduler::Outcome::kExpired:  // its touchdown / apex never came
+      rejectFeedforward(
+          FeedforwardReject::kExpired,
+          "profile " + std::to_string(p.id) + ": no time origin event within max_start_delay_s");
+      break;
+    case ProfileScheduler::Outcome::kNone:
+      break;
   }
-  if (pending_ff_ && have_prev_base_) {
-    const bool touchdown = contact && !prev_contact_;
-    const bool apex = !contact && prev_zd_ > 0.0 && zd <= 0.0;
-    if ((pending_origin_ ==
-             pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_TOUCHDOWN &&
-         touchdown) ||
-        (pending_origin_ == pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_NEXT_APEX &&
-         apex)) {
-      FeedforwardCheck c;
-      if (!bridge_->setFeedforward(*pending_ff_, bridgeTime(rt::toNs(m.stamp())), &c)) {
-        warnLimited(std::string("feedforward.") + feedforwardRejectName(c.reason),
-                    "feedforward rejected at its time origin (" +
-                        std::string(feedforwardRejectName(c.reason)) + "): " + c.detail);
-      }
-      pending_ff_.reset();
-    }
-  }
-  prev_contact_ = contact;
-  prev_zd_ = zd;
-  have_prev_base_ = true;
 }
 
 void HwBridgeNode::loopThread() {
@@ -551,14 +506,13 @@ void HwBridgeNode::publisherThread() {
     if (d.mode == BridgeMode::kDisabled && !s.valid[0]) {
       // nothing measured yet
     } else {
-      js.stamp(rt::toTimeMsg(stampNs()));
-      js.seq(++seq);
+      PlantJointState ps;
       for (int j = 0; j < kNumJoints; ++j) {
-        js.position()[j] = s.q_rad[j];
-        js.velocity()[j] = s.qd_rad_s[j];
-        js.effort()[j] = s.tau_Nm[j];
-        js.spring_torque()[j] = 0.0;  // not measured on hardware
-        js.temperature()[j] = float(s.temperature_C[j]);
+        ps.q_rad[j] = s.q_rad[j];
+        ps.qd_rad_s[j] = s.qd_rad_s[j];
+        ps.tau_Nm[j] = s.tau_Nm[j];
+        ps.spring_torque_Nm[j] = 0.0;  // not measured on hardware
+        ps.temperature_C[j] = float(s.temperature_C[j]);
         uint32_t st = 0;
         const uint8_t ec = d.joints[j].error_code;
         if (ec == 1 || d.joints[j].temperature_C > setup_.bridge.max_temperature_C)
@@ -572,8 +526,9 @@ void HwBridgeNode::publisherThread() {
           st |= pronk_msgs::msg::JointState_Constants::STATUS_POSITION_LIMIT;
         if (d.mode == BridgeMode::kDisabled || d.mode == BridgeMode::kEnabling)
           st |= pronk_msgs::msg::JointState_Constants::STATUS_DISABLED;
-        js.status()[j] = st;
+        ps.status[j] = st;
       }
+      rt::toMsg(ps, stampNs(), ++seq, &js);
       topics_->joint_states->publish(js);
     }
 #ifdef PRONK_HW_HAVE_SIM
@@ -582,27 +537,25 @@ void HwBridgeNode::publisherThread() {
       {
         std::lock_guard<std::mutex> lk(sim_->mu);
         const sim::JointStateOut& p = sim_->state;
-        bs.stamp(rt::toTimeMsg(epoch_ns_ + sim_->state_time_ns));
-        bs.position({p.base_pose[0], p.base_pose[1], p.base_pose[2]});
-        bs.orientation(
-            {p.base_pose[4], p.base_pose[5], p.base_pose[6], p.base_pose[3]});  // x y z w
-        bs.linear_velocity({p.base_twist[0], p.base_twist[1], p.base_twist[2]});
-        // BaseState wants the trunk-frame angular velocity: w_trunk = R^T w_world.
-        const double w = p.base_pose[3], x = p.base_pose[4], y = p.base_pose[5], z = p.base_pose[6];
-        const double R[3][3] = {
-            {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
-            {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
-            {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
-        for (int r = 0; r < 3; ++r) {
-          bs.angular_velocity()[r] =
-              R[0][r] * p.base_twist[3] + R[1][r] * p.base_twist[4] + R[2][r] * p.base_twist[5];
-        }
-        for (int k = 0; k < kNumLegs; ++k) bs.foot_contact()[k] = p.contact[k];
-        for (int k = 0; k < 6; ++k) bs.sagittal_state()[k] = p.sagittal[k];
+        PlantBaseState b = baseStateFromPose(p.base_pose, p.base_twist);
+        b.foot_contact = p.contact;
+        b.foot_force_z_N = p.foot_force_z_N;
+        b.sagittal = p.sagittal;
+        rt::toMsg(b, epoch_ns_ + sim_->state_time_ns, &bs);
       }
       onBaseState(bs);  // publishes /pronk/base_state and detects touchdown / apex
     }
 #endif
+    {
+      // A waiting profile expires even when no base state comes (no estimator input).
+      std::lock_guard<std::mutex> lk(ff_mu_);
+      ProfileStart p;
+      if (scheduler_->poll(double(bridgeNow()) * 1e-9, GaitEvents{}, true, &p) ==
+          ProfileScheduler::Outcome::kExpired)
+        rejectFeedforward(
+            FeedforwardReject::kExpired,
+            "profile " + std::to_string(p.id) + ": no time origin event within max_start_delay_s");
+    }
     const int64_t now = monotonicNs();
     if (now >= next_diag) {
       next_diag += diag_period;

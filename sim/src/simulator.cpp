@@ -799,14 +799,20 @@ void Simulator::resetFull(const std::vector<double>& full) {
 }
 
 void Simulator::setFeedforward(const FeedforwardProfile& profile) {
+  setFeedforward(profile, impl_->t);
+}
+
+void Simulator::setFeedforward(const FeedforwardProfile& profile, double start_s) {
+  if (!std::isfinite(start_s)) throw std::invalid_argument("start_s: not finite");
   profile.validate();
   impl_->stream_ff = profile;
   impl_->stream_has_ff = true;
   impl_->model.controls().feedforward = &impl_->stream_ff;
-  impl_->model.controls().ff_time_origin_s = impl_->t;
+  impl_->model.controls().ff_time_origin_s = start_s;
   if (impl_->fixed && impl_->stream_open) {
     impl_->stepper.refresh();
-    impl_->stepper.setBreakpoints(feedforwardBreakpoints(profile, impl_->t, impl_->t + 3600.0));
+    // Breakpoints at or before the current time are skipped by the stepper.
+    impl_->stepper.setBreakpoints(feedforwardBreakpoints(profile, start_s, impl_->t + 3600.0));
   }
 }
 

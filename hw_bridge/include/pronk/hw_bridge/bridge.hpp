@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "pronk/common/feedforward.hpp"
+#include "pronk/common/plant.hpp"
 #include "pronk/common/robot_layout.hpp"
 #include "pronk/hw_bridge/can_codec.hpp"
 #include "pronk/hw_bridge/transport.hpp"
@@ -87,21 +88,10 @@ struct BridgeConfig {
   int64_t periodNs() const { return int64_t(1e9 / rate_Hz + 0.5); }
 };
 
-/// Joint command (joint frame, SI); same fields as pronk_msgs/JointCommand.
-enum class CommandMode : uint8_t {
-  kPassive = 0,  ///< zero torque (no impedance, no spring compensation, no feedforward)
-  kPd = 1,       ///< impedance law + feedforward + spring compensation
-  kDamping = 2,  ///< kd only (damping mode), safe stop requested by the caller
-};
-
-struct JointCommand {
-  CommandMode mode = CommandMode::kPd;
-  std::array<double, kNumJoints> q_rad{};
-  std::array<double, kNumJoints> qd_rad_s{};
-  std::array<double, kNumJoints> kp_Nm_per_rad{};
-  std::array<double, kNumJoints> kd_Nms_per_rad{};
-  std::array<double, kNumJoints> tau_Nm{};
-};
+/// Joint command (joint frame, SI): the plant contract's (pronk/common/plant.hpp), shared with
+/// the sim node.
+using pronk::CommandMode;
+using pronk::JointCommand;
 
 struct JointStates {
   int64_t stamp_ns = 0;

@@ -21,6 +21,7 @@
 #include <string>
 #include <thread>
 
+#include "pronk/common/plant.hpp"
 #include "pronk/hw_bridge/bridge.hpp"
 #include "pronk/hw_bridge/calibration.hpp"
 #include "pronk/runtime/lifecycle.hpp"
@@ -77,6 +78,8 @@ class HwBridgeNode : public rt::LifecycleNode {
   void onJointCommand(const pronk_msgs::msg::JointCommand& msg);
   void onFeedforward(const pronk_msgs::msg::FeedforwardProfile& msg);
   void onBaseState(const pronk_msgs::msg::BaseState& msg);
+  /// Hands a profile the scheduler released to the Bridge (caller holds ff_mu_).
+  void startProfile(const ProfileStart& p);
   void onEstop(const pronk_msgs::msg::EStop& msg, int64_t source_timestamp_ns);
   /// Counts a rejection and logs it at most once per second per reason (suppressed count shown).
   void rejectFeedforward(FeedforwardReject reason, const std::string& what);
@@ -108,14 +111,11 @@ class HwBridgeNode : public rt::LifecycleNode {
   std::atomic<int64_t> sim_time_ns_{0};
   int64_t epoch_ns_ = 0;
 
-  // Feedforward waiting for its time origin (touchdown / apex).
+  // The plant contract (pronk/common/plant.hpp) on the bridge clock in seconds: stamp origins
+  // go to the Bridge at once (it holds a future start), touchdown / apex wait for the detector.
   std::mutex ff_mu_;
-  std::unique_ptr<FeedforwardProfile> pending_ff_;
-  uint8_t pending_origin_ = 0;
-  int64_t pending_since_ns_ = 0;  // bridge clock; expires after feedforward.max_start_delay_s
-  bool prev_contact_ = false;
-  double prev_zd_ = 0.0;
-  bool have_prev_base_ = false;
+  std::unique_ptr<ProfileScheduler> scheduler_;
+  GaitEventDetector gait_;
 
   // E-stop: the latest state per source; engaged while any source is engaged.
   std::mutex estop_mu_;

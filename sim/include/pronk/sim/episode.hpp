@@ -266,7 +266,11 @@ class Simulator {
   /// std::invalid_argument; out-of-range gains/refs are clamped and counted.
   /// Returns false on fall / integrator failure (then reset).
   bool step(double dt_s, const JointCommand& cmd);
+  /// The profile's t = 0 at the current time.
   void setFeedforward(const FeedforwardProfile& profile);
+  /// The profile's t = 0 at Simulator time start_s (may lie in the past: the profile is entered
+  /// part way, exactly, without resampling; or ahead: nothing acts before it).
+  void setFeedforward(const FeedforwardProfile& profile, double start_s);
   JointStateOut currentState() const;
   std::vector<double> fullState() const;
   long clampedCommandCount() const;
