@@ -8,7 +8,9 @@ find_program(PRONK_FASTDDSGEN fastddsgen REQUIRED)
 set(PRONK_PYTHON3 /usr/bin/python3 CACHE FILEPATH "Python with Debian's rosidl")
 
 # Order matters only for readability; dependencies are resolved through the include root.
-set(PRONK_MSG_PACKAGES builtin_interfaces rosgraph_msgs lifecycle_msgs pronk_msgs)
+set(PRONK_MSG_PACKAGES
+  builtin_interfaces std_msgs geometry_msgs sensor_msgs tf2_msgs diagnostic_msgs rosgraph_msgs
+  lifecycle_msgs rmw_dds_common pronk_msgs)
 
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(gen_sources)

@@ -5,8 +5,10 @@ Pipeline (the single source of truth are the .msg/.srv files):
   1. `rosidl translate --to idl` (Debian rosidl 3.3.1) -> <out>/idl/<pkg>/{msg,srv}/<Name>.idl,
      byte-identical to what a ROS 2 install ships under share/<pkg>/.
   2. Each .idl is wrapped in an include guard (rosidl IDL has none; fastddsgen fails on
-     diamond includes such as builtin_interfaces/msg/Time.idl).
-  3. `fastddsgen -cs -replace -typeros2` once over all files (-cs: case-sensitive identifiers,
+     diamond includes such as builtin_interfaces/msg/Time.idl), and escaped quotes in comment
+     strings become ' (fastddsgen 2.3 rejects them).
+  3. `fastddsgen -cs -replace -typeros2` over all files, one run per group of packages without
+     duplicate interface names (-cs: case-sensitive identifiers,
      -typeros2: registered names pkg::msg::dds_::Name_), then the flat output is moved into
      <out>/cpp/<pkg>/<msg|srv>/ so that the generated `#include "pkg/msg/Name.h"` resolve.
   4. A type registry (<out>/cpp/pronk_msgs_registry.cpp): for every message type its ROS name,
@@ -145,7 +147,6 @@ def main():
 
     # 1 + 2: translate and guard
     idl_files = []
-    basenames = {}
     for name, src in pkgs:
         files = interface_files(src)
         if not files:
@@ -154,27 +155,40 @@ def main():
         run([a.rosidl, "translate", "--to", "idl", "-o", os.path.join(idl_root, name), name] + args,
             cwd=out)
         for sub, n in files:
-            if n in basenames:
-                sys.exit(f"pronk_idl_gen: interface name {n} used by {basenames[n]} and {name}; "
-                         "fastddsgen output is flat, names must be unique")
-            basenames[n] = name
             p = os.path.join(idl_root, name, sub, n + ".idl")
             guard = f"{name}_{sub}_{n}_IDL".upper()
             with open(p) as fh:
-                text = fh.read()
+                # fastddsgen 2.3 cannot parse an escaped quote in a string literal (the
+                # <a href=\"...\"> of geometry_msgs/TransformStamped's comment): make it a '
+                text = fh.read().replace('\\"', "'")
             with open(p, "w") as fh:
                 fh.write(f"#ifndef {guard}\n#define {guard}\n{text}#endif  // {guard}\n")
             idl_files.append((name, sub, n, p))
 
-    # 3: fastddsgen, then relocate
-    run([a.fastddsgen, "-cs", "-replace", "-typeros2", "-I", idl_root, "-d", flat]
-        + [p for _, _, _, p in idl_files])
-    for name, sub, n, _ in idl_files:
-        dst = os.path.join(cpp_root, name, sub)
-        os.makedirs(dst, exist_ok=True)
-        for suffix in (".h", ".cxx", "PubSubTypes.h", "PubSubTypes.cxx"):
-            shutil.move(os.path.join(flat, n + suffix), os.path.join(dst, n + suffix))
-    shutil.rmtree(flat)
+    # 3: fastddsgen, then relocate. Its output is flat (Name.h, not pkg/msg/Name.h), so packages
+    # are grouped such that no interface name occurs twice in a group (sensor_msgs/JointState
+    # and pronk_msgs/JointState go to different runs); one JVM start per group.
+    groups = []  # [(set of names, [idl entries])]
+    for name, _ in pkgs:
+        entries = [e for e in idl_files if e[0] == name]
+        names = {e[2] for e in entries}
+        for used, members in groups:
+            if not used & names:
+                used |= names
+                members.extend(entries)
+                break
+        else:
+            groups.append((set(names), list(entries)))
+    for _, members in groups:
+        os.makedirs(flat, exist_ok=True)
+        run([a.fastddsgen, "-cs", "-replace", "-typeros2", "-I", idl_root, "-d", flat]
+            + [p for _, _, _, p in members])
+        for name, sub, n, _ in members:
+            dst = os.path.join(cpp_root, name, sub)
+            os.makedirs(dst, exist_ok=True)
+            for suffix in (".h", ".cxx", "PubSubTypes.h", "PubSubTypes.cxx"):
+                shutil.move(os.path.join(flat, n + suffix), os.path.join(dst, n + suffix))
+        shutil.rmtree(flat)
 
     # 4: registry
     structs = []

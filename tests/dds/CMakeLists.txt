@@ -62,15 +62,23 @@ find_package(CycloneDDS QUIET)
 find_program(PRONK_IDLC idlc)
 if(CycloneDDS_FOUND AND PRONK_IDLC AND PRONK_IDL_ROOT)
   set(cy_dir ${CMAKE_CURRENT_BINARY_DIR}/cyclone_gen)
-  set(cy_src ${cy_dir}/pronk_msgs/msg/JointState.c ${cy_dir}/builtin_interfaces/msg/Time.c)
+  # pronk_msgs/JointState (pronk's own topic) and sensor_msgs/JointState (/joint_states).
+  set(cy_idl pronk_msgs/msg/JointState builtin_interfaces/msg/Time std_msgs/msg/Header
+             sensor_msgs/msg/JointState)
+  set(cy_src)
+  set(cy_cmds)
+  set(cy_deps)
+  foreach(t IN LISTS cy_idl)
+    list(APPEND cy_src ${cy_dir}/${t}.c)
+    list(APPEND cy_deps ${PRONK_MSG_SOURCE_DIR}/${t}.msg)
+    list(APPEND cy_cmds COMMAND ${PRONK_IDLC} -t -Wno-implicit-extensibility -I ${PRONK_IDL_ROOT}
+         -b ${PRONK_IDL_ROOT} -o ${cy_dir} ${PRONK_IDL_ROOT}/${t}.idl)
+  endforeach()
   add_custom_command(
     OUTPUT ${cy_src}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${cy_dir}
-    COMMAND ${PRONK_IDLC} -t -Wno-implicit-extensibility -I ${PRONK_IDL_ROOT} -b ${PRONK_IDL_ROOT} -o ${cy_dir}
-            ${PRONK_IDL_ROOT}/pronk_msgs/msg/JointState.idl
-    COMMAND ${PRONK_IDLC} -t -Wno-implicit-extensibility -I ${PRONK_IDL_ROOT} -b ${PRONK_IDL_ROOT} -o ${cy_dir}
-            ${PRONK_IDL_ROOT}/builtin_interfaces/msg/Time.idl
-    DEPENDS pronk_msgs_generate ${PRONK_MSG_SOURCE_DIR}/pronk_msgs/msg/JointState.msg
+    ${cy_cmds}
+    DEPENDS pronk_msgs_generate ${cy_deps}
     COMMENT "idlc: Cyclone DDS C types for the interop test"
     VERBATIM)
   add_executable(cyclone_sub cyclone_sub.c ${cy_src})

@@ -1,5 +1,6 @@
 // Test publisher: JointState on /pronk/joint_states (sensor-data QoS) at RATE Hz until SIGTERM,
-// and a latched EStop on /pronk/estop. Usage: dds_talker [RATE_HZ]
+// a latched EStop on /pronk/estop, and sensor_msgs/JointState on /joint_states (ROS 2 tools'
+// topic, 12 URDF joint names) at the same rate. Usage: dds_talker [RATE_HZ]
 #include <cstdio>
 #include <cstdlib>
 
@@ -23,6 +24,14 @@ int main(int argc, char** argv) {
     e.engaged(false);
     e.source("dds_talker");
     estop->publish(e);
+    auto ros_js = node.createPublisher<sensor_msgs::msg::JointState>("/joint_states",
+                                                                     pronk::rt::Qos::SensorData());
+    sensor_msgs::msg::JointState sj;
+    for (const char* leg : {"FR", "FL", "RR", "RL"})
+      for (const char* j : {"hip", "thigh", "calf"})
+        sj.name().push_back(std::string(leg) + "_" + j + "_joint");
+    sj.header().frame_id("");
+    sj.position().resize(12);
     pronk_msgs::msg::JointState js;
     const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate));
     auto next = std::chrono::steady_clock::now();
@@ -32,6 +41,9 @@ int main(int argc, char** argv) {
       for (int i = 0; i < 12; ++i)
         js.position()[i] = 0.01 * i + 1e-3 * static_cast<double>(js.seq() % 100);
       pub->publish(js);
+      sj.header().stamp(js.stamp());
+      for (int i = 0; i < 12; ++i) sj.position()[static_cast<std::size_t>(i)] = js.position()[i];
+      ros_js->publish(sj);
       next += period;
       std::this_thread::sleep_until(next);
     }

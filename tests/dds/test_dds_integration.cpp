@@ -102,7 +102,8 @@ TEST(TypedRoundTrip, EveryMessageTypeCrossesTwoProcesses) {
   for (auto& c : cases) {
     EXPECT_TRUE(c->received()) << c->name << " never echoed";
     EXPECT_TRUE(c->equal()) << c->name << " echoed with different content";
-    if (c->name != "lifecycle_msgs/srv/GetState_Request") {
+    // Field-less types (only the implicit structure_needs_at_least_one_member) stay default.
+    if (c->name != "lifecycle_msgs/srv/GetState_Request" && c->name != "std_msgs/msg/Empty") {
       EXPECT_TRUE(c->nonTrivial()) << c->name << " test sample equals a default message";
     }
   }

@@ -205,6 +205,41 @@ TEST(Messages, RegisteredNamesFollowRos2) {
   EXPECT_EQ(pronk::msgs::findType("pronk_msgs/msg/Nope"), nullptr);
 }
 
+// The vendored ROS 2 packages (idl/std_msgs, sensor_msgs, ...) give ROS's own type names and
+// wire bytes, and coexist with pronk_msgs types of the same short name.
+TEST(Messages, VendoredRosInterfacesHaveRosNamesAndWireFormat) {
+  EXPECT_STREQ(pronk::msgs::MsgTraits<sensor_msgs::msg::JointState>::kDdsName,
+               "sensor_msgs::msg::dds_::JointState_");
+  EXPECT_STREQ(pronk::msgs::MsgTraits<pronk_msgs::msg::JointState>::kDdsName,
+               "pronk_msgs::msg::dds_::JointState_");
+  EXPECT_STREQ(pronk::msgs::MsgTraits<diagnostic_msgs::msg::KeyValue>::kRosName,
+               "diagnostic_msgs/msg/KeyValue");
+  for (const char* n :
+       {"std_msgs/msg/Header", "std_msgs/msg/String", "geometry_msgs/msg/TransformStamped",
+        "tf2_msgs/msg/TFMessage", "diagnostic_msgs/msg/DiagnosticArray",
+        "rmw_dds_common/msg/ParticipantEntitiesInfo"}) {
+    EXPECT_NE(pronk::msgs::findType(n), nullptr) << n;
+  }
+  // std_msgs/String "hi": CDR little-endian header, uint32 length 3 (with NUL), "hi\0".
+  std_msgs::msg::String str;
+  str.data("hi");
+  EXPECT_EQ(pronk::msgs::toCdr(str), (std::vector<uint8_t>{0, 1, 0, 0, 3, 0, 0, 0, 'h', 'i', 0}));
+  // Jazzy Gid: 16 bytes, no length prefix.
+  rmw_dds_common::msg::Gid gid;
+  EXPECT_EQ(pronk::msgs::toCdr(gid).size(), 4u + 16u);
+  tf2_msgs::msg::TFMessage tf;
+  tf.transforms().resize(1);
+  tf.transforms()[0].header().frame_id("odom");
+  tf.transforms()[0].child_frame_id("trunk");
+  tf.transforms()[0].transform().translation().z(0.3);
+  tf.transforms()[0].transform().rotation().w(1.0);
+  EXPECT_TRUE(pronk::msgs::fromCdr<tf2_msgs::msg::TFMessage>(pronk::msgs::toCdr(tf)) == tf);
+  // The definition text (rosbag2 / MCAP) carries the nested ROS types.
+  const std::string def = pronk::msgs::findType("tf2_msgs/msg/TFMessage")->definition;
+  EXPECT_NE(def.find("MSG: geometry_msgs/TransformStamped"), std::string::npos);
+  EXPECT_NE(def.find("MSG: std_msgs/Header"), std::string::npos);
+}
+
 TEST(Messages, CdrRoundTripAndYaml) {
   pronk_msgs::msg::JointState js;
   js.stamp(toTimeMsg(3'000'000'001LL));

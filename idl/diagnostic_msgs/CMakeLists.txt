@@ -1,0 +1,18 @@
+# ament/colcon build of the vendored diagnostic_msgs subset (only for a workspace without ROS's own
+# diagnostic_msgs: remove COLCON_IGNORE first). pronk's own build does not use this file; see idl/CMakeLists.txt.
+cmake_minimum_required(VERSION 3.8)
+project(diagnostic_msgs)
+
+find_package(ament_cmake REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(std_msgs REQUIRED)
+
+rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/DiagnosticArray.msg"
+  "msg/DiagnosticStatus.msg"
+  "msg/KeyValue.msg"
+  DEPENDENCIES std_msgs 
+)
+
+ament_export_dependencies(rosidl_default_runtime)
+ament_package()

@@ -1,0 +1,18 @@
+# ament/colcon build of the vendored sensor_msgs subset (only for a workspace without ROS's own
+# sensor_msgs: remove COLCON_IGNORE first). pronk's own build does not use this file; see idl/CMakeLists.txt.
+cmake_minimum_required(VERSION 3.8)
+project(sensor_msgs)
+
+find_package(ament_cmake REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(std_msgs REQUIRED)
+find_package(geometry_msgs REQUIRED)
+
+rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/Imu.msg"
+  "msg/JointState.msg"
+  DEPENDENCIES std_msgs geometry_msgs 
+)
+
+ament_export_dependencies(rosidl_default_runtime)
+ament_package()
