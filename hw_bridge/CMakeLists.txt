@@ -55,7 +55,7 @@ endif()
 # Phase 2: the DDS node (needs the runtime and messages).
 if(TARGET pronk::runtime)
   add_library(pronk_hw_bridge_node src/hw_bridge_node.cpp)
-  target_link_libraries(pronk_hw_bridge_node PUBLIC pronk::hw_bridge pronk::runtime PRIVATE pronk::warnings)
+  target_link_libraries(pronk_hw_bridge_node PUBLIC pronk::hw_bridge pronk::runtime PRIVATE pronk::ros_topics pronk::warnings)
   if(TARGET pronk_hw_bridge_sim)
     target_link_libraries(pronk_hw_bridge_node PRIVATE pronk_hw_bridge_sim)
     target_compile_definitions(pronk_hw_bridge_node PRIVATE PRONK_HW_HAVE_SIM=1)

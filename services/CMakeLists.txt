@@ -21,6 +21,16 @@ target_link_libraries(pronk_runtime
   PUBLIC pronk::msgs pronk::common fastrtps fastcdr Threads::Threads
   PRIVATE OpenSSL::Crypto pronk::warnings)
 
+# ROS 2's standard robot topics of the plant nodes (/joint_states, /tf, /tf_static,
+# /robot_description, /diagnostics); parses the URDF with urdfdom like pronk::sim.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+add_library(pronk_ros_topics STATIC src/ros_topics.cpp)
+add_library(pronk::ros_topics ALIAS pronk_ros_topics)
+target_link_libraries(pronk_ros_topics PUBLIC pronk::runtime PRIVATE PkgConfig::URDFDOM pronk::warnings)
+target_compile_definitions(pronk_ros_topics PRIVATE
+  PRONK_DEFAULT_URDF="${CMAKE_SOURCE_DIR}/sim/models/ego.urdf")
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
       "usage: pronk-hw-bridge --config CALIB.yaml [--backend socketcan|virtual|sim] [--sim-config "
       "SIM.yaml]\n"
       "         [--base-state-input TOPIC] [--autostart none|configure|activate] [--fifo PRIO]\n"
-      "         [--cpu N] [--joint-state-decimation N] [--diagnostics-rate-Hz R]\n"
+      "         [--cpu N] [--joint-state-decimation N] [--diagnostics-rate-Hz R] [--urdf FILE]\n"
       "  --autostart configure (default): buses up, states published, zero torque; the operator\n"
       "  activates through hw_bridge/change_state. activate: also enables the motors.\n"
       "  SIGINT/SIGTERM: orderly disable (damping, zero command, exit motor mode), then exit.";
@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
                                      {"fifo", "0"},
                                      {"cpu", "-1"},
                                      {"joint-state-decimation", "1"},
-                                     {"diagnostics-rate-Hz", "10"}},
+                                     {"diagnostics-rate-Hz", "10"},
+                                     {"urdf", ""}},
                                     usage);
   if (args["config"].empty()) {
     std::fprintf(stderr, "error: --config is required\n%s\n", usage);
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   o.backend = args["backend"];
   o.sim_config = args["sim-config"];
   o.base_state_input = args["base-state-input"];
+  o.urdf_file = args["urdf"];
   o.fifo_priority = int(pronk::hw::cli::number(args, "fifo", 0, 99));
   o.cpu = int(pronk::hw::cli::number(args, "cpu", -1, 1023));
   o.joint_state_decimation = int(pronk::hw::cli::number(args, "joint-state-decimation", 1, 1000));

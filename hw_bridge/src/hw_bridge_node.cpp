@@ -12,6 +12,7 @@
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/malformed.hpp"
 #include "pronk/runtime/plant_msgs.hpp"
+#include "pronk/runtime/ros_topics.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/runtime/topics.hpp"
 #ifdef PRONK_HW_HAVE_SIM
@@ -142,6 +143,19 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
   sim_clock_ = sim_ != nullptr;
   sim_time_ns_ = 0;
   epoch_ns_ = rt::nowNs();
+  try {
+    rt::RosTopicsOptions ro;
+    ro.urdf_file = options_.urdf_file;
+    ros_ = std::make_unique<rt::RosTopics>(*this, ro);
+  } catch (const std::exception& e) {
+    logger().error(std::string("configure: ") + e.what());
+    bridge_.reset();
+    sim_.reset();
+    emulator_.reset();
+    vnet_.reset();
+    socketcan_.reset();
+    return rt::CallbackReturn::kFailure;
+  }
   Topics& t = *topics_;
   t.joint_states = createPublisher<JointState>(rt::topic::kJointStates, rt::Qos::SensorData());
   t.diagnostics = createPublisher<MsgDiagnostics>(rt::topic::kDiagnostics, rt::Qos::Default());
@@ -179,6 +193,7 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
       emulator_.reset();
       vnet_.reset();
       t = Topics{};
+      ros_.reset();
       return rt::CallbackReturn::kFailure;
     }
   }
@@ -268,6 +283,7 @@ rt::CallbackReturn HwBridgeNode::onCleanup() {
   stopThreads();
   Topics& t = *topics_;
   t = Topics{};
+  ros_.reset();
   bridge_.reset();
   sim_.reset();
   emulator_.reset();
@@ -400,6 +416,7 @@ void HwBridgeNode::onBaseState(const BaseState& m) {
   if (topics_->base_state) topics_->base_state->publish(m);  // passthrough
   std::int64_t stamp_ns = 0;
   const PlantBaseState b = rt::fromMsg(m, &stamp_ns);
+  if (ros_) ros_->publishBase(b, stamp_ns);  // /tf odom -> trunk
   std::lock_guard<std::mutex> lk(ff_mu_);
   const GaitEvents ev =
       gait_.update(double(bridgeTime(stamp_ns)) * 1e-9, b.anyContact(), b.sagittal[4]);
@@ -528,8 +545,10 @@ void HwBridgeNode::publisherThread() {
           st |= pronk_msgs::msg::JointState_Constants::STATUS_DISABLED;
         ps.status[j] = st;
       }
-      rt::toMsg(ps, stampNs(), ++seq, &js);
+      const int64_t stamp = stampNs();
+      rt::toMsg(ps, stamp, ++seq, &js);
       topics_->joint_states->publish(js);
+      ros_->publishJointState(ps, stamp);
     }
 #ifdef PRONK_HW_HAVE_SIM
     if (sim_) {  // base state of the simulated robot (stands in for the estimator)
@@ -638,6 +657,7 @@ void HwBridgeNode::publisherThread() {
         v.push_back(kv(n + "bus_off", bc.bus_off ? "1" : "0"));
       }
       topics_->diagnostics->publish(msg);
+      ros_->publishDiagnostics(msg);
     }
   }
 }

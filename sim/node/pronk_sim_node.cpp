@@ -49,7 +49,7 @@ namespace {
       "pronk-sim-node: %s\nusage: pronk-sim-node episode [--config FILE] [--service NAME]\n"
       "       pronk-sim-node realtime [--config FILE] [--rtf R] [--rate-hz HZ] [--duration S]\n"
       "                               [--watchdog-s S] [--damping-kd KD] [--estop-wait-s S]\n"
-      "                               [--autostart none|configure|activate]\n",
+      "                               [--autostart none|configure|activate] [--urdf FILE]\n",
       msg.c_str());
   std::exit(2);
 }
@@ -212,6 +212,8 @@ int main(int argc, char** argv) {
       o.estop_wait_s = number(a, argv[++i]);
     else if (a == "--autostart")
       autostart = argv[++i];
+    else if (a == "--urdf")
+      o.urdf_file = argv[++i];
     else
       usage("unknown argument '" + a + "'");
   }

@@ -7,6 +7,7 @@
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/malformed.hpp"
 #include "pronk/runtime/plant_msgs.hpp"
+#include "pronk/runtime/ros_topics.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/runtime/topics.hpp"
 
@@ -62,6 +63,7 @@ SimPlantNode::SimPlantNode(const SimConfig& config, const SimPlantOptions& optio
 SimPlantNode::~SimPlantNode() {
   stopLoop();
   topics_.reset();
+  ros_.reset();
 }
 
 std::string SimPlantNode::mode() const {
@@ -99,9 +101,13 @@ rt::CallbackReturn SimPlantNode::onConfigure() {
   try {
     sim_ = std::make_unique<Simulator>(config_);
     sim_->reset(kStanding);
+    rt::RosTopicsOptions ro;
+    ro.urdf_file = !options_.urdf_file.empty() ? options_.urdf_file : config_.model_file;
+    ros_ = std::make_unique<rt::RosTopics>(*this, ro);
   } catch (const std::exception& e) {
     logger().error(std::string("configure: ") + e.what());
     sim_.reset();
+    ros_.reset();
     return rt::CallbackReturn::kFailure;
   }
   {
@@ -169,6 +175,7 @@ void SimPlantNode::stopLoop() {
 rt::CallbackReturn SimPlantNode::onCleanup() {
   stopLoop();
   *topics_ = Topics{};
+  ros_.reset();
   sim_.reset();
   return rt::CallbackReturn::kSuccess;
 }
@@ -382,6 +389,8 @@ void SimPlantNode::loop() {
     topics_->joint_states->publish(js);
     rt::toMsg(b, stamp_ns, &bs);
     topics_->base_state->publish(bs);
+    ros_->publishJointState(j, stamp_ns);
+    ros_->publishBase(b, stamp_ns);
     if (topics_->clock) {
       rosgraph_msgs::msg::Clock ck;
       ck.clock(rt::toTimeMsg(stamp_ns));
@@ -469,6 +478,7 @@ void SimPlantNode::publishDiagnostics(double T, double wall_s) {
                                  std::to_string(mal_cmd) + ", feedforward " +
                                  std::to_string(mal_ff) + ", estop " + std::to_string(mal_estop));
   topics_->diagnostics->publish(d);
+  ros_->publishDiagnostics(d);
 }
 
 }  // namespace pronk::sim

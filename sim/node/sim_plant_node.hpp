@@ -4,7 +4,8 @@
 // layer (pronk/runtime/plant_msgs.hpp):
 //   sub /pronk/joint_command (Default), /pronk/feedforward (Latched), /pronk/estop (Latched)
 //   pub /pronk/joint_states, /pronk/base_state (SensorData), /pronk/diagnostics (Default, 10 Hz
-//       wall clock), /clock (rtf != 1)
+//       wall clock), /clock (rtf != 1); ROS 2's /joint_states, /tf, /tf_static,
+//       /robot_description, /diagnostics (pronk/runtime/ros_topics.hpp)
 // Lifecycle (as the bridge's): configure = build the plant standing, create the topics, start
 // the stepping loop in standby (the config's PD; states published, commands received but not
 // executed); activate = execute fresh commands and feedforward; deactivate = damping (kd only)
@@ -33,6 +34,10 @@ class FeedforwardProfile;
 class EStop;
 }  // namespace pronk_msgs::msg
 
+namespace pronk::rt {
+class RosTopics;
+}
+
 namespace pronk::sim {
 
 /// Settings of the realtime plant (command line; safety defaults = the bridge's).
@@ -44,6 +49,9 @@ struct SimPlantOptions {
   double damping_kd = 1.0;         ///< N m s / rad, joint side
   double max_start_delay_s = 1.0;  ///< a profile's time origin at most this far ahead
   double estop_wait_s = 1.0;       ///< before the first step: wait for the latched e-stop state
+  /// URDF on /robot_description and for /tf_static; empty = the config's model_file (the robot
+  /// simulated), else sim/models/ego.urdf.
+  std::string urdf_file;
 };
 
 class SimPlantNode : public rt::LifecycleNode {
@@ -110,6 +118,7 @@ class SimPlantNode : public rt::LifecycleNode {
 
   struct Topics;
   std::unique_ptr<Topics> topics_;
+  std::unique_ptr<rt::RosTopics> ros_;  // ROS 2's standard topics
 };
 
 }  // namespace pronk::sim

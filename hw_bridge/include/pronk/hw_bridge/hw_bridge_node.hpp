@@ -9,6 +9,8 @@
 //                                             sagittal zd give touchdown / apex for the profile
 //   pub /pronk/joint_states   (SensorData) at the loop rate / joint_state_decimation
 //   pub /pronk/diagnostics    (Default)    at diagnostics_rate_Hz
+//   pub ROS 2's /joint_states, /tf (odom -> trunk from the base state), /tf_static,
+//       /robot_description, /diagnostics (pronk/runtime/ros_topics.hpp)
 // Lifecycle: configure = load calibration, open buses, start the loop
 // (motors disabled); activate = enable (zero command, FC, ramp); deactivate =
 // orderly disable (damping, zero command, FD); cleanup = stop loop, close buses.
@@ -35,6 +37,10 @@ class JointState;
 class Diagnostics;
 }  // namespace pronk_msgs::msg
 
+namespace pronk::rt {
+class RosTopics;
+}
+
 namespace pronk::hw {
 
 class VirtualCanNetwork;
@@ -52,6 +58,8 @@ struct HwBridgeNodeOptions {
   double diagnostics_rate_Hz = 10.0;
   int fifo_priority = 0;  ///< SCHED_FIFO priority of the loop thread, 0 = none
   int cpu = -1;           ///< pin the loop thread, -1 = no
+  /// URDF on /robot_description and for /tf_static; empty = sim/models/ego.urdf (the E-Go).
+  std::string urdf_file;
 };
 
 class HwBridgeNode : public rt::LifecycleNode {
@@ -136,6 +144,7 @@ class HwBridgeNode : public rt::LifecycleNode {
 
   struct Topics;
   std::unique_ptr<Topics> topics_;
+  std::unique_ptr<rt::RosTopics> ros_;  // ROS 2's standard topics
 };
 
 }  // namespace pronk::hw
