@@ -62,6 +62,39 @@ TEST(SimApi, StreamingRejectsNanAndClampsOutOfRange) {
   EXPECT_EQ(static_cast<int>(sim.fullState().size()), sim.numStates());
 }
 
+// setFeedforward(profile, start_s): a start in the past enters the profile part way, exactly as
+// the same profile with its first samples dropped (no resampling); a start now does not.
+TEST(SimApi, FeedforwardStartInThePastEntersTheProfilePartWay) {
+  FeedforwardProfile p;
+  p.nominal_dt_s = 0.01;
+  for (int k = 0; k < 20; ++k) {
+    const double u = k < 10 ? 0.0 : 3.0;
+    p.nominal_Nm.push_back({u, u, u, u});
+  }
+  FeedforwardProfile tail = p;
+  tail.nominal_Nm.erase(tail.nominal_Nm.begin(), tail.nominal_Nm.begin() + 10);
+  JointCommand cmd;
+  cmd.q_ref = testing::restPosture();
+  cmd.kp.fill(20.0);
+  cmd.kd.fill(0.5);
+  Simulator a(defaultConfig()), b(defaultConfig()), c(defaultConfig());
+  for (Simulator* s : {&a, &b, &c}) s->reset({0.0, 0.321, 0.0, 0.0, 0.0, 0.0});
+  a.setFeedforward(p, -0.1);  // started 0.1 s ago: in its 3 N m part now
+  b.setFeedforward(tail);
+  c.setFeedforward(p);  // starts now: zero torque for 0.1 s
+  for (int k = 0; k < 25; ++k)
+    for (Simulator* s : {&a, &b, &c}) ASSERT_TRUE(s->step(0.002, cmd));
+  const JointStateOut sa = a.currentState(), sb = b.currentState(), sc = c.currentState();
+  const int calf = jointIndex(kFR, kCalf);
+  for (int j = 0; j < kNumJoints; ++j) {
+    EXPECT_NEAR(sa.q[j], sb.q[j], 1e-9) << j;
+    EXPECT_NEAR(sa.tau_motor[j], sb.tau_motor[j], 1e-7) << j;
+  }
+  // The profile's torque acts on a (and b) but not yet on c: a different calf torque.
+  EXPECT_GT(std::abs(sa.tau_motor[calf] - sc.tau_motor[calf]), 0.5);
+  EXPECT_THROW(a.setFeedforward(p, std::nan("")), std::invalid_argument);
+}
+
 TEST(SimApi, MeanAbsoluteErrorIsThesisEq29) {
   std::vector<SagittalState> a(2), b(2);
   b[0][1] = 0.6;
