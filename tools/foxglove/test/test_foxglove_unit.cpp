@@ -115,10 +115,12 @@ TEST(FoxgloveSchema, NestedDependenciesAppearOnceEach) {
 TEST(FoxgloveSchema, EveryRegisteredMessageHasASchemaAndUnknownTypesGetNone) {
   for (const auto& t : pronk::msgs::allTypes()) {
     if (t.ros_name.find("/msg/") == std::string::npos) continue;
-    EXPECT_FALSE(schemaFor(t.dds_name).text.empty()) << t.ros_name;
+    // Empty text only for a message without fields (std_msgs/Empty, vendored from ROS 2).
+    EXPECT_EQ(schemaFor(t.dds_name).text.empty(), t.definition.empty()) << t.ros_name;
   }
-  const Schema u = schemaFor("geometry_msgs::msg::dds_::Twist_");
-  EXPECT_EQ(u.name, "geometry_msgs/msg/Twist");
+  // geometry_msgs/Twist is vendored now (idl/geometry_msgs): a type nobody registers instead.
+  const Schema u = schemaFor("nonexistent_msgs::msg::dds_::Nope_");
+  EXPECT_EQ(u.name, "nonexistent_msgs/msg/Nope");
   EXPECT_TRUE(u.text.empty());
   EXPECT_TRUE(u.encoding.empty());
 }
