@@ -19,3 +19,31 @@ find_package(tinyxml2 REQUIRED)
 add_executable(pronk_security security.cpp)
 set_target_properties(pronk_security PROPERTIES OUTPUT_NAME pronk-security)
 target_link_libraries(pronk_security PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2 pronk::warnings)
+
+# YAML -> CDR for any registered type (pronk topic pub, service call, estop).
+if(TARGET pronk::runtime)
+  add_library(pronk_cli_msgyaml STATIC msg_yaml.cpp)
+  target_include_directories(pronk_cli_msgyaml PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(pronk_cli_msgyaml PUBLIC pronk::msgs yaml-cpp PRIVATE pronk::warnings)
+  target_link_libraries(pronk_topic PRIVATE pronk_cli_msgyaml)
+  if(TARGET GTest::gtest)
+    pronk_add_gtest(test_msg_yaml SOURCES test/test_msg_yaml.cpp LIBS pronk_cli_msgyaml)
+  endif()
+endif()
+
+# Operator tools without ROS 2: pronk lifecycle, pronk estop, pronk service (docs/tools.md).
+if(TARGET pronk::runtime)
+  foreach(tool lifecycle estop service)
+    add_executable(pronk_${tool} ${tool}.cpp)
+    set_target_properties(pronk_${tool} PROPERTIES OUTPUT_NAME pronk-${tool})
+    target_link_libraries(pronk_${tool} PRIVATE pronk::runtime pronk_cli_msgyaml pronk::warnings)
+  endforeach()
+endif()
+if(TARGET pronk_lifecycle AND TARGET pronk-hw-bridge)
+  add_test(NAME cli_operator_tools
+    COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/test/operator_tools_test.sh
+            $<TARGET_FILE_DIR:pronk_cli> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_operator_tools PROPERTIES TIMEOUT 240)
+else()
+  pronk_test_dependency_missing("tools/cli: pronk-hw-bridge missing (cli_operator_tools)")
+endif()

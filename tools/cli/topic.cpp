@@ -1,4 +1,5 @@
-// pronk-topic list | echo NAME | hz NAME  -- like `ros2 topic`, over the same DDS graph.
+// pronk-topic list | echo NAME | hz NAME | pub NAME TYPE [YAML]  -- like `ros2 topic`, over the
+// same DDS graph.
 #include <unistd.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "msg_yaml.hpp"
 #include "pronk/msgs/type_registry.hpp"
 #include "pronk/runtime/runtime.hpp"
 
@@ -24,9 +26,18 @@ void usage(FILE* f) {
       "usage: pronk topic list [-t] [--wait S]\n"
       "       pronk topic echo NAME [-n COUNT] [--timeout S]\n"
       "       pronk topic hz NAME [--duration S] [--timeout S]\n"
+      "       pronk topic pub NAME TYPE [YAML] [--once | --rate HZ | --times N] [-w N]\n"
+      "                 [--timeout S] [--qos-durability transient_local|volatile]\n"
+      "                 [--qos-reliability reliable|best_effort]\n"
       "  list: ROS topics seen within --wait seconds (default 1.5); -t adds types and QoS\n"
       "  echo: print each message as YAML, separated by '---'\n"
       "  hz:   print the receive rate once per second\n"
+      "  pub:  publish YAML (e.g. '{engaged: true}'; missing fields = defaults, a Time given as\n"
+      "        `now` = wall clock) as TYPE (pkg/msg/Name) at --rate HZ (default 1) until Ctrl-C,\n"
+      "        --times N messages or --once (= --times 1). First waits for -w N matched\n"
+      "        subscriptions (default 1 with --once/--times, else 0) within --timeout; with\n"
+      "        --once/--times it waits for their acknowledgments before exiting. QoS: reliable,\n"
+      "        transient local (matches every subscriber, also latched ones), keep last 1.\n"
       "  A topic without publisher after --timeout (default 5 s) is an error (exit 2).\n");
 }
 
@@ -35,7 +46,23 @@ struct Args {
   bool types = false;
   double wait_s = 1.5, timeout_s = 5.0, duration_s = 0.0;
   long count = 0;
+  // pub
+  std::string type, yaml;
+  double rate_hz = 1.0;
+  long times = 0;           //!< 0 = until Ctrl-C
+  long wait_matching = -1;  //!< -1 = default (1 when --times, else 0)
+  pronk::rt::Qos qos = pronk::rt::Qos::Latched();
 };
+
+long parseCount(const std::string& opt, const char* v, long min) {
+  char* end = nullptr;
+  const long n = std::strtol(v, &end, 10);
+  if (end == v || *end != '\0' || n < min) {
+    throw std::invalid_argument(opt + ": expected an integer >= " + std::to_string(min) +
+                                ", got '" + v + "'");
+  }
+  return n;
+}
 
 double parsePositive(const std::string& opt, const char* v) {
   char* end = nullptr;
@@ -50,14 +77,20 @@ Args parseArgs(int argc, char** argv) {
   Args a;
   if (argc < 2) throw std::invalid_argument("missing command (list, echo, hz)");
   a.cmd = argv[1];
-  if (a.cmd != "list" && a.cmd != "echo" && a.cmd != "hz") {
-    throw std::invalid_argument("unknown command '" + a.cmd + "' (list, echo, hz)");
+  if (a.cmd != "list" && a.cmd != "echo" && a.cmd != "hz" && a.cmd != "pub") {
+    throw std::invalid_argument("unknown command '" + a.cmd + "' (list, echo, hz, pub)");
   }
   int i = 2;
   if (a.cmd != "list") {
     if (argc < 3 || argv[2][0] == '-') throw std::invalid_argument(a.cmd + ": missing topic NAME");
     a.name = argv[2];
     i = 3;
+  }
+  if (a.cmd == "pub") {
+    if (argc < 4 || argv[3][0] == '-') throw std::invalid_argument("pub: missing message TYPE");
+    a.type = argv[3];
+    i = 4;
+    if (i < argc && (argv[i][0] != '-' || argv[i][1] == '\0')) a.yaml = argv[i++];
   }
   for (; i < argc; ++i) {
     const std::string o = argv[i];
@@ -69,6 +102,26 @@ Args parseArgs(int argc, char** argv) {
       a.types = true;
     } else if (o == "--wait" && a.cmd == "list") {
       a.wait_s = parsePositive(o, value());
+    } else if ((o == "--once" || o == "-1") && a.cmd == "pub") {
+      a.times = 1;
+    } else if ((o == "--times" || o == "-t") && a.cmd == "pub") {
+      a.times = parseCount(o, value(), 1);
+    } else if ((o == "--rate" || o == "-r") && a.cmd == "pub") {
+      a.rate_hz = parsePositive(o, value());
+    } else if ((o == "-w" || o == "--wait-matching-subscriptions") && a.cmd == "pub") {
+      a.wait_matching = parseCount(o, value(), 0);
+    } else if (o == "--qos-durability" && a.cmd == "pub") {
+      const std::string v = value();
+      if (v != "transient_local" && v != "volatile")
+        throw std::invalid_argument(o + ": expected transient_local or volatile, got '" + v + "'");
+      a.qos.durability = v == "volatile" ? pronk::rt::Durability::kVolatile
+                                         : pronk::rt::Durability::kTransientLocal;
+    } else if (o == "--qos-reliability" && a.cmd == "pub") {
+      const std::string v = value();
+      if (v != "reliable" && v != "best_effort")
+        throw std::invalid_argument(o + ": expected reliable or best_effort, got '" + v + "'");
+      a.qos.reliability =
+          v == "reliable" ? pronk::rt::Reliability::kReliable : pronk::rt::Reliability::kBestEffort;
     } else if (o == "--timeout" && a.cmd != "list") {
       a.timeout_s = parsePositive(o, value());
     } else if (o == "--duration" && a.cmd == "hz") {
@@ -214,6 +267,47 @@ int cmdHz(pronk::rt::Node& node, const Args& a) {
   return total > 0 || a.duration_s == 0 ? 0 : 1;
 }
 
+int cmdPub(pronk::rt::Node& node, const Args& a) {
+  const std::string fq = pronk::rt::resolveName(a.name);
+  const pronk::msgs::TypeInfo& info = pronk::cli::findTypeOrThrow(a.type);
+  std::vector<uint8_t> cdr = pronk::cli::yamlToCdr(info, a.yaml);  // bad YAML: exit 2 here
+  pronk::rt::GenericPublisher pub(node, fq, info.dds_name, a.qos);
+  const long wait_n = a.wait_matching >= 0 ? a.wait_matching : (a.times > 0 ? 1 : 0);
+  const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(a.timeout_s));
+  if (wait_n > 0 && !pub.waitForSubscriptions(static_cast<int>(wait_n), timeout)) {
+    std::fprintf(stderr,
+                 "pronk topic: error: %ld matching subscription(s) of %s not found within %g s "
+                 "(-w 0 publishes anyway)\n",
+                 wait_n, fq.c_str(), a.timeout_s);
+    return 1;
+  }
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / a.rate_hz));
+  auto next = std::chrono::steady_clock::now();
+  for (long k = 1; a.times == 0 || k <= a.times; ++k) {
+    if (k > 1) cdr = pronk::cli::yamlToCdr(info, a.yaml);  // fresh `now` stamps
+    if (!pub.publish(cdr)) {
+      std::fprintf(stderr, "pronk topic: error: publish #%ld on %s rejected\n", k, fq.c_str());
+      return 1;
+    }
+    std::printf("publishing #%ld: %s on %s (%zu bytes)\n", k, info.ros_name.c_str(), fq.c_str(),
+                cdr.size());
+    std::fflush(stdout);
+    if (a.times > 0 && k == a.times) break;
+    next += period;
+    if (pronk::rt::waitForShutdown(std::chrono::duration_cast<std::chrono::nanoseconds>(
+            next - std::chrono::steady_clock::now())))
+      return 0;
+  }
+  if (!pub.waitForAcknowledgments(timeout)) {
+    std::fprintf(stderr, "pronk topic: error: not acknowledged by every subscription within %g s\n",
+                 a.timeout_s);
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -232,9 +326,11 @@ int main(int argc, char** argv) {
   }
   try {
     if (a.cmd != "list") pronk::rt::resolveName(a.name);  // name errors before any DDS work
+    if (a.cmd == "pub") pronk::cli::yamlToCdr(pronk::cli::findTypeOrThrow(a.type), a.yaml);
     pronk::rt::Node node("pronk_topic_" + std::to_string(getpid()));
     if (a.cmd == "list") return cmdList(node, a);
     if (a.cmd == "echo") return cmdEcho(node, a);
+    if (a.cmd == "pub") return cmdPub(node, a);
     return cmdHz(node, a);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "pronk topic: error: %s\n", e.what());

@@ -1,0 +1,207 @@
+// pronk-lifecycle nodes | get NODE | set NODE TRANSITION  -- like `ros2 lifecycle`, through the
+// lifecycle_msgs services every managed pronk node offers (<node>/get_state, <node>/change_state).
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "pronk/msgs/all.hpp"
+#include "pronk/runtime/runtime.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+namespace rt = pronk::rt;
+
+void usage(FILE* f) {
+  std::fprintf(
+      f,
+      "usage: pronk lifecycle nodes [--wait S]\n"
+      "       pronk lifecycle get NODE [--timeout S]\n"
+      "       pronk lifecycle set NODE TRANSITION [--timeout S]\n"
+      "  nodes: managed nodes seen within --wait seconds (default 1.5)\n"
+      "  get:   prints the node's state, e.g. `inactive [2]`\n"
+      "  set:   TRANSITION is configure, cleanup, activate, deactivate, shutdown or an id;\n"
+      "         exit 0 when the node reports success, 1 when it refuses or does not answer\n"
+      "  NODE is a fully qualified name (/pronk/hw_bridge) or a unique last part (hw_bridge).\n"
+      "  --timeout (default 10 s) bounds discovery and the reply.\n");
+}
+
+double parsePositive(const std::string& opt, const char* v) {
+  char* end = nullptr;
+  const double d = std::strtod(v, &end);
+  if (end == v || *end != '\0' || !(d > 0.0) || !std::isfinite(d)) {
+    throw std::invalid_argument(opt + ": expected a positive number, got '" + v + "'");
+  }
+  return d;
+}
+
+std::set<std::string> managedNodes(rt::Node& node) {
+  std::set<std::string> out;
+  const std::string suffix = "/change_state";
+  for (const auto& t : node.context().graph().topics()) {
+    if (rt::ddsTopicKind(t.dds_topic) != 'q' || t.writers + t.readers == 0) continue;
+    const std::string& n = t.ros_name;
+    if (n.size() > suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
+      out.insert(n.substr(0, n.size() - suffix.size()));
+  }
+  return out;
+}
+
+/// Resolves NODE against the managed nodes on the graph, waiting up to `timeout`.
+std::string findNode(rt::Node& node, const std::string& wanted, std::chrono::nanoseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const bool absolute = !wanted.empty() && wanted[0] == '/';
+  for (;;) {
+    std::vector<std::string> hits;
+    for (const auto& n : managedNodes(node)) {
+      if (absolute ? n == wanted
+                   : (n == "/" + wanted || (n.size() > wanted.size() + 1 &&
+                                            n.compare(n.size() - wanted.size() - 1,
+                                                      std::string::npos, "/" + wanted) == 0)))
+        hits.push_back(n);
+    }
+    if (hits.size() == 1) return hits[0];
+    if (hits.size() > 1) {
+      std::string list;
+      for (const auto& h : hits) list += " " + h;
+      throw std::invalid_argument("node '" + wanted + "' is ambiguous:" + list);
+    }
+    if (std::chrono::steady_clock::now() >= deadline || rt::shutdownRequested()) break;
+    std::this_thread::sleep_for(50ms);
+  }
+  throw std::invalid_argument("managed node '" + wanted +
+                              "' not found (no <node>/change_state service; see `pronk lifecycle "
+                              "nodes`)");
+}
+
+std::optional<lifecycle_msgs::msg::State> getState(rt::Node& node, const std::string& fq,
+                                                   std::chrono::nanoseconds timeout) {
+  rt::Client<pronk::srv::GetState> c(node, fq + "/get_state");
+  auto r = c.call(lifecycle_msgs::srv::GetState_Request{}, timeout, rt::shutdownRequested);
+  if (!r) return std::nullopt;
+  return r->current_state();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    usage(stdout);
+    return 0;
+  }
+  rt::installSignalHandlers();
+  std::string cmd, target, transition;
+  double wait_s = 1.5, timeout_s = 10.0;
+  try {
+    if (argc < 2) throw std::invalid_argument("missing command (nodes, get, set)");
+    cmd = argv[1];
+    int i = 2;
+    if (cmd == "get" || cmd == "set") {
+      if (argc < 3 || argv[2][0] == '-') throw std::invalid_argument(cmd + ": missing NODE");
+      target = argv[2];
+      i = 3;
+      if (cmd == "set") {
+        if (argc < 4 || argv[3][0] == '-')
+          throw std::invalid_argument(
+              "set: missing TRANSITION (configure, cleanup, activate, "
+              "deactivate, shutdown)");
+        transition = argv[3];
+        i = 4;
+      }
+    } else if (cmd != "nodes") {
+      throw std::invalid_argument("unknown command '" + cmd + "' (nodes, get, set)");
+    }
+    for (; i < argc; ++i) {
+      const std::string o = argv[i];
+      auto value = [&]() -> const char* {
+        if (i + 1 >= argc) throw std::invalid_argument(o + ": missing value");
+        return argv[++i];
+      };
+      if (o == "--wait" && cmd == "nodes")
+        wait_s = parsePositive(o, value());
+      else if (o == "--timeout" && cmd != "nodes")
+        timeout_s = parsePositive(o, value());
+      else
+        throw std::invalid_argument("unknown option '" + o + "' for " + cmd);
+    }
+    if (cmd == "set") {  // transition check before any DDS work (shutdown is resolved later)
+      char* end = nullptr;
+      const long id = std::strtol(transition.c_str(), &end, 10);
+      if (*end == '\0') {
+        if (id < 1 || id > 7)
+          throw std::invalid_argument("transition id " + transition + " out of range 1..7");
+      } else {
+        rt::parseTransition(transition, rt::LifecycleState::kActive);  // throws on unknown label
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "pronk lifecycle: error: %s\n", e.what());
+    usage(stderr);
+    return 2;
+  }
+  const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(timeout_s));
+  try {
+    rt::Node node("pronk_lifecycle_" + std::to_string(getpid()));
+    if (cmd == "nodes") {
+      rt::waitForShutdown(std::chrono::duration_cast<std::chrono::nanoseconds>(
+          std::chrono::duration<double>(wait_s)));
+      for (const auto& n : managedNodes(node)) std::printf("%s\n", n.c_str());
+      std::fflush(stdout);
+      return 0;
+    }
+    const std::string fq = findNode(node, target, timeout);
+    const auto state = getState(node, fq, timeout);
+    if (!state) {
+      std::fprintf(stderr, "pronk lifecycle: error: %s/get_state: no reply within %g s\n",
+                   fq.c_str(), timeout_s);
+      return 1;
+    }
+    if (cmd == "get") {
+      std::printf("%s [%u]\n", state->label().c_str(), static_cast<unsigned>(state->id()));
+      std::fflush(stdout);
+      return 0;
+    }
+    uint8_t id = 0;
+    char* end = nullptr;
+    const long num = std::strtol(transition.c_str(), &end, 10);
+    if (*end == '\0' && !transition.empty()) {
+      id = static_cast<uint8_t>(num);
+    } else {
+      id = static_cast<uint8_t>(
+          rt::parseTransition(transition, static_cast<rt::LifecycleState>(state->id())));
+    }
+    rt::Client<pronk::srv::ChangeState> c(node, fq + "/change_state");
+    lifecycle_msgs::srv::ChangeState_Request req;
+    req.transition().id(id);
+    req.transition().label(transition);
+    const auto r = c.call(req, timeout, rt::shutdownRequested);
+    if (!r) {
+      std::fprintf(stderr, "pronk lifecycle: error: %s/change_state: no reply within %g s\n",
+                   fq.c_str(), timeout_s);
+      return 1;
+    }
+    if (!r->success()) {
+      std::fprintf(stderr, "Transitioning failed: %s refused '%s' in state %s\n", fq.c_str(),
+                   transition.c_str(), state->label().c_str());
+      return 1;
+    }
+    const auto after = getState(node, fq, timeout);
+    std::printf("Transitioning successful: %s %s -> %s\n", fq.c_str(), state->label().c_str(),
+                after ? after->label().c_str() : "?");
+    std::fflush(stdout);
+    return 0;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "pronk lifecycle: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pronk lifecycle: error: %s\n", e.what());
+    return 1;
+  }
+}
