@@ -69,3 +69,6 @@ foreach(component IN LISTS PRONK_ALL_COMPONENTS)
     add_subdirectory(${component})
   endif()
 endforeach()
+
+# cmake --install rules (cmake/pronk_install.cmake): programs, libraries, headers, data.
+include(cmake/pronk_install.cmake)

@@ -3,12 +3,19 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: deps build test demo bench format clean
+.PHONY: deps deps-demo deps-bench build test demo bench format clean
 
+# scripts/install_deps.sh installs per profile: demo (build + demo), bench, test (everything).
 deps:
-	bash scripts/install_deps.sh
+	bash scripts/install_deps.sh test
 
-build: deps
+deps-demo:
+	bash scripts/install_deps.sh demo
+
+deps-bench:
+	bash scripts/install_deps.sh bench
+
+build: deps-demo
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
@@ -22,7 +29,7 @@ test: deps
 demo: build
 	bash scripts/demo.sh $(BUILD_DIR)
 
-bench: build
+bench: deps-bench build
 	bash scripts/bench.sh $(BUILD_DIR)
 
 format:

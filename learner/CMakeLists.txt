@@ -26,9 +26,6 @@ if(TARGET pronk::sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/pronk_learn.cpp)
     add_executable(pronk-learn app/pronk_learn.cpp)
     target_link_libraries(pronk-learn PRIVATE pronk::ilc_sim nlohmann_json::nlohmann_json pronk::warnings)
-    target_compile_definitions(pronk-learn PRIVATE
-      PRONK_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-      PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     # Bad input must exit with code 2 and a message.
     set(_bad_yaml ${CMAKE_CURRENT_BINARY_DIR}/bad_filc.yaml)
     file(WRITE ${_bad_yaml} "filc:\n  unknown_key: 1\n")

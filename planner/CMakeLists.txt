@@ -12,8 +12,6 @@ target_link_libraries(pronk_planner
   PRIVATE PkgConfig::IPOPT pronk::warnings)
 
 add_executable(pronk-plan src/pronk_plan_main.cpp)
-target_compile_definitions(pronk-plan PRIVATE
-  PRONK_PLANNER_SCRIPT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 target_link_libraries(pronk-plan PRIVATE pronk::planner pronk::warnings)
 
 pronk_add_gtest(test_planner_model

@@ -14,7 +14,6 @@ add_library(pronk_sim
 add_library(pronk::sim ALIAS pronk_sim)
 target_include_directories(pronk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${Simbody_INCLUDE_DIR})
-target_compile_definitions(pronk_sim PRIVATE PRONK_SIM_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 # Simbody's libSimTKmath exports SUNDIALS-2.3 N_V*/dense* symbols that clash with
 # SUNDIALS 6 (docs/sim.md): link the static SUNDIALS archives first, hide their
 # symbols, then SimTK.
@@ -31,7 +30,6 @@ target_compile_options(pronk_sim PRIVATE -UNDEBUG -Wno-deprecated-declarations -
 
 add_executable(pronk-sim tools/pronk_sim_cli.cpp)
 target_link_libraries(pronk-sim PRIVATE pronk::sim pronk::warnings)
-target_compile_definitions(pronk-sim PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(bench_sim bench/bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE pronk::sim pronk::warnings)
@@ -65,7 +63,6 @@ option(PRONK_SIM_BUILD_NODE "Build pronk-sim-node (DDS)" ON)
 if(PRONK_SIM_BUILD_NODE AND TARGET pronk::runtime AND TARGET pronk::msgs)
   add_executable(pronk-sim-node node/pronk_sim_node.cpp)
   target_link_libraries(pronk-sim-node PRIVATE pronk::sim pronk::runtime pronk::msgs pronk::warnings)
-  target_compile_definitions(pronk-sim-node PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_executable(test_sim_node test/test_sim_node.cpp)
   target_link_libraries(test_sim_node PRIVATE pronk::test_support pronk::runtime pronk::msgs GTest::gtest GTest::gtest_main pronk::warnings)
   target_compile_definitions(test_sim_node PRIVATE PRONK_SIM_NODE="$<TARGET_FILE:pronk-sim-node>")

@@ -22,7 +22,9 @@
 
 #include "pronk/common/cli_args.hpp"
 #include "pronk/common/config.hpp"
+#include "pronk/common/data_dir.hpp"
 #include "pronk/common/plan.hpp"
+#include "pronk/common/progress.hpp"
 #include "pronk/ilc/config.hpp"
 #include "pronk/ilc/filc.hpp"
 #include "pronk/ilc/learning.hpp"
@@ -179,8 +181,9 @@ void writeProfile(const std::string& path, const FeedforwardProfile& prof, doubl
 
 void runPlots(const Args& a, const std::string& mode) {
   if (!a.plots) return;
-  const std::string cmd = "/usr/bin/python3 " + std::string(PRONK_LEARNER_SOURCE_DIR) +
-                          "/scripts/plot_learning.py --mode " + mode + " '" + a.out + "'";
+  const std::string cmd = "/usr/bin/python3 " +
+                          pronk::dataPath("learner/scripts/plot_learning.py") + " --mode " + mode +
+                          " '" + a.out + "'";
   if (std::system(cmd.c_str()) != 0) std::cerr << "warning: plotting failed (" << cmd << ")\n";
 }
 
@@ -241,16 +244,17 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   std::ofstream csv(a.out + "/learning.csv");
   csv << "iteration,mae,cot,wall_s,weighted_mae,clamped,plant_status\n";
   csv.precision(10);
+  const pronk::Progress progress(a.iterations);
   opt.on_iteration = [&](const IterationRecord& r) {
     csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae
         << ',' << r.clamped << ',' << r.plant_status << '\n';
     if (!a.quiet) {
       if (r.plant_ok) {
-        std::printf("iter %4d  mae %.4e  cot %7.3f  wall %7.3f s\n", r.iteration, r.mae, r.cot,
-                    r.wall_s);
+        std::printf("iter %4d  mae %.4e  cot %7.3f  wall %7.3f s  %s\n", r.iteration, r.mae, r.cot,
+                    r.wall_s, progress.tag(r.iteration + 1).c_str());
       } else {
-        std::printf("iter %4d  plant failed: %s  wall %7.3f s\n", r.iteration,
-                    r.plant_status.c_str(), r.wall_s);
+        std::printf("iter %4d  plant failed: %s  wall %7.3f s  %s\n", r.iteration,
+                    r.plant_status.c_str(), r.wall_s, progress.tag(r.iteration + 1).c_str());
       }
       std::fflush(stdout);
     }
@@ -390,20 +394,22 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
   csv << "iteration,mae,weighted_mae,distance_m,stride_time_s,cot,wall_s,z_end_m,xd_end_mps,plant_"
          "status\n";
   csv.precision(10);
+  const pronk::Progress progress(a.iterations);
   opt.on_iteration = [&](const IterationRecord& r) {
     csv << r.iteration << ',' << r.mae << ',' << r.weighted_mae << ',' << r.distance_m << ','
         << r.stride_time_s << ',' << r.cot << ',' << r.wall_s << ',' << r.end_state[1] << ','
         << r.end_state[3] << ',' << r.plant_status << '\n';
     if (!a.quiet) {
       if (!r.plant_ok) {
-        std::printf("stride %4d  %s  dist %7.3f m  wall %7.2f s\n", r.iteration,
-                    r.plant_status.c_str(), r.distance_m, r.wall_s);
+        std::printf("stride %4d  %s  dist %7.3f m  wall %7.2f s  %s\n", r.iteration,
+                    r.plant_status.c_str(), r.distance_m, r.wall_s,
+                    progress.tag(r.iteration + 1).c_str());
         std::fflush(stdout);
         return;
       }
-      std::printf("stride %4d  mae %.4e  wmae %.4e  dist %7.3f m  T %.3f s  wall %7.2f s %s\n",
+      std::printf("stride %4d  mae %.4e  wmae %.4e  dist %7.3f m  T %.3f s  wall %7.2f s  %s\n",
                   r.iteration, r.mae, r.weighted_mae, r.distance_m, r.stride_time_s, r.wall_s,
-                  r.plant_ok ? "" : r.plant_status.c_str());
+                  progress.tag(r.iteration + 1).c_str());
       std::fflush(stdout);
     }
   };
@@ -486,16 +492,16 @@ int main(int argc, char** argv) {
       // whose plant is the sim without parallel springs (config/episodic_stiff.yaml).
       bool rigid = true;
       for (double k : plan.params.k_Nm_per_rad) rigid = rigid && k == 0.0;
-      a.config = std::string(PRONK_LEARNER_SOURCE_DIR) + (a.continuous ? "/config/continuous.yaml"
-                                                          : rigid ? "/config/episodic_stiff.yaml"
-                                                                  : "/config/episodic.yaml");
+      a.config = pronk::dataPath(a.continuous ? "learner/config/continuous.yaml"
+                                 : rigid      ? "learner/config/episodic_stiff.yaml"
+                                              : "learner/config/episodic.yaml");
     }
     std::printf("learner config: %s\n", a.config.c_str());
     cfg = loadFilcConfig(a.config);
     if (a.sim_config.empty()) {
       // The learner config may name the plant configuration its tuning belongs to.
       const std::string rel = cfg.sim_config.empty() ? "sim/config/default.yaml" : cfg.sim_config;
-      a.sim_config = rel.front() == '/' ? rel : std::string(PRONK_SOURCE_DIR) + "/" + rel;
+      a.sim_config = rel.front() == '/' ? rel : pronk::dataPath(rel);
     }
     std::printf("plant: %s (outputs at the %s)\n", a.sim_config.c_str(),
                 cfg.output_point == "com" ? "whole-body CoM" : "trunk origin");

@@ -44,7 +44,9 @@
 
 #include "pronk/common/cli_args.hpp"
 #include "pronk/common/config.hpp"
+#include "pronk/common/data_dir.hpp"
 #include "pronk/common/plan.hpp"
+#include "pronk/common/progress.hpp"
 #include "pronk/ilc/config.hpp"
 #include "pronk/ilc/filc.hpp"
 #include "pronk/ilc/learning.hpp"
@@ -172,8 +174,8 @@ Args parseArgs(int argc, char** argv) {
     throw UsageError("--h-in / --weights-in: only with --continuous");
   if (a.iterations < 0) a.iterations = a.continuous ? 110 : 150;
   if (a.config.empty())
-    a.config = std::string(PRONK_LEARNER_SOURCE_DIR) +
-               (a.continuous ? "/config/continuous.yaml" : "/config/episodic.yaml");
+    a.config = pronk::dataPath(a.continuous ? "learner/config/continuous.yaml"
+                                            : "learner/config/episodic.yaml");
   return a;
 }
 
@@ -636,7 +638,7 @@ class Learner {
     std::string sim_path = a_.sim_config;
     if (sim_path.empty()) {
       const std::string rel = cfg.sim_config.empty() ? "sim/config/default.yaml" : cfg.sim_config;
-      sim_path = rel.front() == '/' ? rel : std::string(PRONK_SOURCE_DIR) + "/" + rel;
+      sim_path = rel.front() == '/' ? rel : pronk::dataPath(rel);
     }
     sim::SimConfig sim_cfg = sim::loadSimConfig(sim_path);
     sim_cfg.outputs.point = cfg.output_point == "com" ? sim::OutputConfig::Point::kCenterOfMass
@@ -737,6 +739,7 @@ class Learner {
     EpisodicOptions opt;
     opt.iterations = a_.iterations;
     opt.record_final_trajectory = false;
+    const pronk::Progress progress(a_.iterations);
     opt.on_iteration = [&](const IterationRecord& r) {
       csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae
           << ',' << r.clamped << ',' << r.plant_status << '\n';
@@ -771,11 +774,11 @@ class Learner {
       stride_pub_->publish(sr);
       char buf[160];
       if (r.plant_ok) {
-        std::snprintf(buf, sizeof buf, "iteration %d: mae %.4e cot %.3f wall %.2f s", r.iteration,
-                      r.mae, r.cot, r.wall_s);
+        std::snprintf(buf, sizeof buf, "iteration %d: mae %.4e cot %.3f wall %.2f s %s",
+                      r.iteration, r.mae, r.cot, r.wall_s, progress.tag(r.iteration + 1).c_str());
       } else {
-        std::snprintf(buf, sizeof buf, "iteration %d: episode failed: %s", r.iteration,
-                      r.plant_status.c_str());
+        std::snprintf(buf, sizeof buf, "iteration %d: episode failed: %s %s", r.iteration,
+                      r.plant_status.c_str(), progress.tag(r.iteration + 1).c_str());
       }
       status(StatusC::STATE_RUNNING, static_cast<std::uint32_t>(r.iteration), r.mae,
              std::isfinite(best) ? best : 0.0, r.cot, prof.weights, buf);
@@ -951,6 +954,7 @@ class Learner {
         if (wstop && !pending_w) return;
       }
     });
+    const pronk::Progress progress(a_.iterations);
     opt.on_iteration = [&](const IterationRecord& r) {
       const learner::StrideInfo& si = plant.lastStride();
       if (si.ended_at_apex) ++apex_strides;
@@ -997,12 +1001,12 @@ class Learner {
       char buf[256];
       if (r.plant_ok) {
         std::snprintf(buf, sizeof buf,
-                      "stride %d: mae %.4e wmae %.4e dist %.3f m T %.3f s (%s) wall %.2f s",
+                      "stride %d: mae %.4e wmae %.4e dist %.3f m T %.3f s (%s) wall %.2f s %s",
                       r.iteration, r.mae, r.weighted_mae, r.distance_m, r.stride_time_s,
-                      si.end_reason.c_str(), r.wall_s);
+                      si.end_reason.c_str(), r.wall_s, progress.tag(r.iteration + 1).c_str());
       } else {
-        std::snprintf(buf, sizeof buf, "stride %d: %s (dist %.3f m)", r.iteration,
-                      r.plant_status.c_str(), r.distance_m);
+        std::snprintf(buf, sizeof buf, "stride %d: %s (dist %.3f m) %s", r.iteration,
+                      r.plant_status.c_str(), r.distance_m, progress.tag(r.iteration + 1).c_str());
       }
       status(StatusC::STATE_RUNNING, static_cast<std::uint32_t>(r.iteration), r.mae,
              std::isfinite(best) ? best : 0.0, r.cot, si.weights, buf);

@@ -6,8 +6,6 @@ if(NOT TARGET pronk::runtime)
 endif()
 
 add_executable(pronk-planner pronk_planner_main.cpp)
-target_compile_definitions(pronk-planner PRIVATE
-  PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config")
 target_link_libraries(pronk-planner PRIVATE pronk::planner pronk::runtime pronk::msgs pronk::warnings)
 
 add_executable(test_planner_node test/test_planner_node.cpp)

@@ -38,16 +38,13 @@
 #include <vector>
 
 #include "pronk/common/config.hpp"
+#include "pronk/common/data_dir.hpp"
 #include "pronk/common/plan.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/planner/config.hpp"
 #include "pronk/planner/planner.hpp"
 #include "pronk/runtime/convert.hpp"
 #include "pronk/runtime/runtime.hpp"
-
-#ifndef PRONK_PLANNER_CONFIG_DIR
-#define PRONK_PLANNER_CONFIG_DIR "planner/config"
-#endif
 
 namespace pronk::planner {
 namespace {
@@ -69,7 +66,7 @@ using Response = pronk_msgs::srv::PlanRequest_Response;
 }
 
 struct NodeParams {
-  std::string config_dir = PRONK_PLANNER_CONFIG_DIR;
+  std::string config_dir = pronk::dataPath("planner/config");
   std::string default_case = "elastic";
   double solve_timeout_s = 120.0;
   int max_cache_entries = 64;

@@ -23,13 +23,11 @@
 #include <vector>
 
 #include "pronk/common/config.hpp"
+#include "pronk/common/data_dir.hpp"
 #include "pronk/common/plan.hpp"
+#include "pronk/common/progress.hpp"
 #include "pronk/planner/config.hpp"
 #include "pronk/planner/planner.hpp"
-
-#ifndef PRONK_PLANNER_SCRIPT_DIR
-#define PRONK_PLANNER_SCRIPT_DIR "."
-#endif
 
 namespace {
 
@@ -105,12 +103,26 @@ struct SweepTask {
 struct SolveTally {
   std::vector<int> iterations;
   std::vector<double> wall_s;
+  std::vector<double> theta_deg;  // progress: a line when a point is first solved
+  std::vector<bool> seen;
+  long seen_count = 0;
+  pronk::Progress progress{0};
 };
+
+void printProgress(const pronk::Progress& p, long done, double theta_deg, const std::string& st) {
+  std::printf("sweep %s theta_deg=%g %s\n", p.tag(done).c_str(), theta_deg, st.c_str());
+  std::fflush(stdout);
+}
 
 void tally(const pronk::planner::SweepSolve& s, void* user) {
   auto* t = static_cast<SolveTally*>(user);
   t->iterations[s.index] += s.result->plan.solver.iterations;
   t->wall_s[s.index] += s.result->plan.solver.wall_s;
+  if (!t->seen.empty() && !t->seen[s.index]) {
+    t->seen[s.index] = true;
+    printProgress(t->progress, ++t->seen_count, t->theta_deg[s.index],
+                  s.result->plan.solver.status);
+  }
 }
 
 int runTask(const PlannerConfig& base, const SweepTask& task, const std::string& dir,
@@ -120,6 +132,9 @@ int runTask(const PlannerConfig& base, const SweepTask& task, const std::string&
     std::vector<double> rad;
     for (double th : task.thetas) rad.push_back(th * M_PI / 180.0);
     SolveTally t{std::vector<int>(rad.size(), 0), std::vector<double>(rad.size(), 0.0)};
+    t.theta_deg = task.thetas;
+    t.seen.assign(rad.size(), false);
+    t.progress = pronk::Progress(static_cast<long>(rad.size()));
     const std::vector<pronk::planner::SolveResult> best =
         pronk::planner::solveSweep(base, rad, task.seeds, tally, &t);
     for (std::size_t i = 0; i < best.size(); ++i) {
@@ -140,6 +155,8 @@ int runTask(const PlannerConfig& base, const SweepTask& task, const std::string&
     return 0;
   }
   std::optional<pronk::planner::SolveResult> previous;
+  const pronk::Progress progress(static_cast<long>(task.thetas.size()));
+  long done = 0;
   for (double th : task.thetas) {
     PlannerConfig cfg = base;
     cfg.model.theta_virt_rad = th * M_PI / 180.0;
@@ -156,6 +173,7 @@ int runTask(const PlannerConfig& base, const SweepTask& task, const std::string&
                   r.plan.solver.wall_s);
     out << buf << std::flush;
     std::cout << summary(r, th) << "\n" << std::flush;
+    printProgress(progress, ++done, th, r.plan.solver.status);
   }
   return 0;
 }
@@ -322,8 +340,8 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
     r2 = cov * cov / (vx * vy);
   }
   const std::string png = (std::filesystem::path(dir) / "sweep.png").string();
-  const std::string cmd = "/usr/bin/python3 '" + std::string(PRONK_PLANNER_SCRIPT_DIR) +
-                          "/plot_sweep.py' '" + csv + "' '" + png + "'";
+  const std::string cmd = "/usr/bin/python3 '" + pronk::dataPath("planner/scripts/plot_sweep.py") +
+                          "' '" + csv + "' '" + png + "'";
   const int plot_rc = std::system(cmd.c_str());
   std::printf(
       "sweep: points=%zu converged=%d total_wall_s=%.2f jobs=%d fit avg_speed_mps = %.5f * "

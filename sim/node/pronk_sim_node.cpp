@@ -24,14 +24,11 @@
 #include <thread>
 
 #include "pronk/common/config.hpp"
+#include "pronk/common/data_dir.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/malformed.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/sim/episode.hpp"
-
-#ifndef PRONK_SIM_SOURCE_DIR
-#define PRONK_SIM_SOURCE_DIR "sim"
-#endif
 
 using namespace pronk;
 using namespace pronk::sim;
@@ -661,7 +658,7 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
 int main(int argc, char** argv) {
   if (argc < 2) usage("missing mode (episode | realtime)");
   const std::string mode = argv[1];
-  std::string config_file = std::string(PRONK_SIM_SOURCE_DIR) + "/config/default.yaml";
+  std::string config_file = pronk::dataPath("sim/config/default.yaml");
   std::string service = "/pronk/sim/episode";
   double rtf = 1.0, rate = 500.0, duration = 0.0;
   RealtimeSafety safety;

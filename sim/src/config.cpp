@@ -4,15 +4,12 @@
 #include <sstream>
 
 #include "pronk/common/config.hpp"
+#include "pronk/common/data_dir.hpp"
 #include "pronk/sim/episode.hpp"
-
-#ifndef PRONK_SIM_MODEL_DIR
-#define PRONK_SIM_MODEL_DIR "sim/models"
-#endif
 
 namespace pronk::sim {
 
-std::string defaultModelFile() { return std::string(PRONK_SIM_MODEL_DIR) + "/ego.urdf"; }
+std::string defaultModelFile() { return pronk::dataPath("sim/models/ego.urdf"); }
 
 namespace {
 

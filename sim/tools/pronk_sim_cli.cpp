@@ -21,11 +21,8 @@
 
 #include "pronk/common/cli_args.hpp"
 #include "pronk/common/config.hpp"
+#include "pronk/common/data_dir.hpp"
 #include "pronk/sim/episode.hpp"
-
-#ifndef PRONK_SIM_SOURCE_DIR
-#define PRONK_SIM_SOURCE_DIR "sim"
-#endif
 
 using namespace pronk;
 using namespace pronk::sim;
@@ -76,7 +73,7 @@ void writeTrajectory(const std::string& path, const EpisodeResult& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config_file = std::string(PRONK_SIM_SOURCE_DIR) + "/config/default.yaml";
+  std::string config_file = pronk::dataPath("sim/config/default.yaml");
   std::string plan_file, out_dir, nodes_arg = "75,100,150";
   double duration = -1.0;
   bool stand = false, plot = true;
@@ -215,7 +212,7 @@ int main(int argc, char** argv) {
   std::cout << summary.dump(2) << "\n";
 
   if (plot) {
-    const std::string script = std::string(PRONK_SIM_SOURCE_DIR) + "/tools/plot_sim.py";
+    const std::string script = pronk::dataPath("sim/tools/plot_sim.py");
     const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out_dir + "'" +
                             (stand ? std::string() : " '" + plan_file + "'");
     if (std::system(cmd.c_str()) != 0)

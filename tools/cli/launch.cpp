@@ -1,18 +1,6 @@
-// pronk-launch FILE.yaml: start a set of processes, prefix and forward their output, stop them
-// all on Ctrl-C (SIGINT/SIGTERM), exit non-zero if a required process dies.
-//
-// Launch file (strict: unknown keys are errors):
-//   grace_period_s: 5.0            # optional, SIGTERM -> SIGKILL delay, (0, 60]
-//   processes:
-//     - name: sim                  # required, [A-Za-z0-9_-]+, unique
-//       executable: pronk-sim      # required; absolute, relative to the launch file (contains
-//       '/'),
-//                                  # else looked up next to pronk-launch (build/bin), then in PATH
-//       args: ["--rate", "1000"]   # optional list of strings
-//       env: {PRONK_LOCALHOST_ONLY: "1"}   # optional map of strings
-//       parameters: sim_params.yaml # optional, relative to the launch file; exported as
-//                                  # PRONK_PARAMS_FILE (absolute path) to the process
-//       required: true             # optional (default true): when it exits, everything stops
+// pronk-launch FILE.yaml [name:=value ...]: start a set of processes, prefix and forward their
+// output, stop them all on Ctrl-C (SIGINT/SIGTERM), exit non-zero if a required process dies.
+// File formats (ROS 2 YAML launch subset, and the older `processes:` schema): launch_file.hpp.
 //
 // Exit codes: 0 all required processes exited 0 (or stopped by a signal we forwarded after the
 // user's Ctrl-C: 130 for SIGINT, 143 for SIGTERM); 1 a required process died (non-zero exit or
@@ -37,25 +25,13 @@
 #include <string>
 #include <vector>
 
+#include "launch_file.hpp"
+
 namespace {
 
-struct ProcessSpec {
-  std::string name;
-  std::string executable;  // resolved absolute path
-  std::vector<std::string> args;
-  std::vector<std::pair<std::string, std::string>> env;
-  std::string parameters;  // absolute path or empty
-  bool required = true;
-};
-
-struct LaunchSpec {
-  double grace_period_s = 5.0;
-  std::vector<ProcessSpec> processes;
-};
-
-struct LaunchError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using pronk::launch::LaunchError;
+using pronk::launch::LaunchSpec;
+using pronk::launch::ProcessSpec;
 
 std::string dirOf(const std::string& p) {
   const auto i = p.find_last_of('/');
@@ -68,144 +44,6 @@ std::string selfDir() {
   if (n <= 0) return ".";
   buf[n] = '\0';
   return dirOf(buf);
-}
-
-bool isExecutable(const std::string& p) {
-  struct stat st {};
-  return stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode) && access(p.c_str(), X_OK) == 0;
-}
-
-std::string absolute(const std::string& base_dir, const std::string& p) {
-  if (!p.empty() && p[0] == '/') return p;
-  std::string b = base_dir;
-  if (b.empty() || b[0] != '/') {
-    char cwd[4096];
-    if (getcwd(cwd, sizeof(cwd)) != nullptr) b = std::string(cwd) + "/" + b;
-  }
-  return b + "/" + p;
-}
-
-std::string resolveExecutable(const std::string& exe, const std::string& launch_dir,
-                              const std::string& key) {
-  if (exe.find('/') != std::string::npos) {
-    const std::string p = absolute(launch_dir, exe);
-    if (isExecutable(p)) return p;
-    throw LaunchError(key + ": '" + exe + "' is not an executable file (" + p + ")");
-  }
-  const std::string local = selfDir() + "/" + exe;
-  if (isExecutable(local)) return local;
-  if (const char* path = std::getenv("PATH")) {
-    std::string s = path;
-    std::size_t start = 0;
-    while (start <= s.size()) {
-      const std::size_t end = s.find(':', start);
-      const std::string dir =
-          s.substr(start, end == std::string::npos ? std::string::npos : end - start);
-      if (!dir.empty() && isExecutable(dir + "/" + exe)) return dir + "/" + exe;
-      if (end == std::string::npos) break;
-      start = end + 1;
-    }
-  }
-  throw LaunchError(key + ": executable '" + exe + "' not found next to pronk-launch (" +
-                    selfDir() + ") nor in PATH");
-}
-
-std::string scalarString(const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) throw LaunchError(key + ": expected a string");
-  return n.as<std::string>();
-}
-
-void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed,
-               const std::string& prefix) {
-  for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
-    if (!allowed.count(k)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw LaunchError(prefix + k + ": unknown key (allowed: " + list + ")");
-    }
-  }
-}
-
-LaunchSpec parseLaunchFile(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw LaunchError(path + ": cannot read file");
-  } catch (const YAML::Exception& e) {
-    throw LaunchError(path + ": invalid YAML: " + e.what());
-  }
-  if (!root.IsMap()) throw LaunchError(path + ": top level must be a mapping with key 'processes'");
-  checkKeys(root, {"processes", "grace_period_s"}, "");
-  LaunchSpec spec;
-  const std::string dir = dirOf(path);
-  if (root["grace_period_s"]) {
-    try {
-      spec.grace_period_s = root["grace_period_s"].as<double>();
-    } catch (const YAML::Exception&) {
-      throw LaunchError("grace_period_s: expected a number");
-    }
-    if (!(spec.grace_period_s > 0.0 && spec.grace_period_s <= 60.0)) {
-      throw LaunchError("grace_period_s: must be in (0, 60]");
-    }
-  }
-  const YAML::Node procs = root["processes"];
-  if (!procs) throw LaunchError("processes: missing required key");
-  if (!procs.IsSequence() || procs.size() == 0)
-    throw LaunchError("processes: expected a non-empty list");
-  std::set<std::string> names;
-  for (std::size_t i = 0; i < procs.size(); ++i) {
-    const std::string pre = "processes[" + std::to_string(i) + "].";
-    const YAML::Node p = procs[i];
-    if (!p.IsMap()) throw LaunchError("processes[" + std::to_string(i) + "]: expected a mapping");
-    checkKeys(p, {"name", "executable", "args", "env", "parameters", "required"}, pre);
-    ProcessSpec ps;
-    if (!p["name"]) throw LaunchError(pre + "name: missing required key");
-    ps.name = scalarString(p["name"], pre + "name");
-    if (ps.name.empty() ||
-        ps.name.find_first_not_of(
-            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
-            std::string::npos) {
-      throw LaunchError(pre + "name: '" + ps.name + "' must be non-empty [A-Za-z0-9_-]");
-    }
-    if (!names.insert(ps.name).second)
-      throw LaunchError(pre + "name: duplicate name '" + ps.name + "'");
-    if (!p["executable"]) throw LaunchError(pre + "executable: missing required key");
-    const std::string exe = scalarString(p["executable"], pre + "executable");
-    if (exe.empty()) throw LaunchError(pre + "executable: empty");
-    ps.executable = resolveExecutable(exe, dir, pre + "executable");
-    if (p["args"]) {
-      if (!p["args"].IsSequence()) throw LaunchError(pre + "args: expected a list of strings");
-      for (std::size_t j = 0; j < p["args"].size(); ++j) {
-        ps.args.push_back(scalarString(p["args"][j], pre + "args[" + std::to_string(j) + "]"));
-      }
-    }
-    if (p["env"]) {
-      if (!p["env"].IsMap()) throw LaunchError(pre + "env: expected a mapping of strings");
-      for (const auto& kv : p["env"]) {
-        const std::string k = kv.first.as<std::string>();
-        if (k.empty() || k.find('=') != std::string::npos)
-          throw LaunchError(pre + "env." + k + ": invalid name");
-        ps.env.emplace_back(k, scalarString(kv.second, pre + "env." + k));
-      }
-    }
-    if (p["parameters"]) {
-      const std::string f = absolute(dir, scalarString(p["parameters"], pre + "parameters"));
-      if (access(f.c_str(), R_OK) != 0)
-        throw LaunchError(pre + "parameters: cannot read '" + f + "'");
-      ps.parameters = f;
-    }
-    if (p["required"]) {
-      try {
-        ps.required = p["required"].as<bool>();
-      } catch (const YAML::Exception&) {
-        throw LaunchError(pre + "required: expected true or false");
-      }
-    }
-    spec.processes.push_back(std::move(ps));
-  }
-  return spec;
 }
 
 // ------------------------------------------------------------------ running
@@ -283,6 +121,10 @@ bool start(Child& c) {
     close(err[1]);
     for (const auto& kv : c.spec.env) setenv(kv.first.c_str(), kv.second.c_str(), 1);
     if (!c.spec.parameters.empty()) setenv("PRONK_PARAMS_FILE", c.spec.parameters.c_str(), 1);
+    if (!c.spec.cwd.empty() && chdir(c.spec.cwd.c_str()) != 0) {
+      std::fprintf(stderr, "cannot chdir to %s: %s\n", c.spec.cwd.c_str(), std::strerror(errno));
+      _exit(127);
+    }
     setenv("PRONK_PROCESS_NAME", c.spec.name.c_str(), 1);
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(c.spec.executable.c_str()));
@@ -448,25 +290,114 @@ int run(const LaunchSpec& spec) {
 
 }  // namespace
 
+void usage(FILE* f) {
+  std::fprintf(
+      f,
+      "usage: pronk launch FILE.yaml [name:=value ...] [--show-args] [--print]\n"
+      "                    [--grace-period-s S]\n"
+      "  Starts the processes of FILE.yaml, prefixes their output with [name], stops all on\n"
+      "  Ctrl-C. Exit 1 if a required process fails, 2 on a bad file (nothing started).\n"
+      "  Formats: the ROS 2 YAML launch format (launch: arg, let, set_env, node, executable,\n"
+      "  include, group; $(var), $(env), $(dirname), $(find-pkg-share pronk)) and pronk's\n"
+      "  older processes: schema (docs/tools.md, \"pronk launch\").\n"
+      "  name:=value  sets a declared launch argument\n"
+      "  --show-args  lists the declared arguments and exits\n"
+      "  --print      prints each process's command line and exits\n"
+      "  --grace-period-s S  SIGTERM -> SIGKILL delay (default 5; processes: files set their "
+      "own)\n");
+}
+
 int main(int argc, char** argv) {
-  if (argc != 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::fprintf(
-        argc == 2 ? stdout : stderr,
-        "usage: pronk launch FILE.yaml\n"
-        "  Starts the processes of FILE.yaml (keys: grace_period_s, processes[].{name,\n"
-        "  executable, args, env, parameters, required}), prefixes their output with\n"
-        "  [name], stops all on Ctrl-C. Exit 1 if a required process fails, 2 on a bad file.\n");
-    return argc == 2 ? 0 : 2;
+  std::string file;
+  std::map<std::string, std::string> cli_args;
+  bool show_args = false, print_only = false;
+  double grace = -1.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      return 0;
+    } else if (a == "--show-args" || a == "-s") {
+      show_args = true;
+    } else if (a == "--print" || a == "-p") {
+      print_only = true;
+    } else if (a == "--grace-period-s" && i + 1 < argc) {
+      char* end = nullptr;
+      grace = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(grace > 0.0 && grace <= 60.0)) {
+        std::fprintf(stderr,
+                     "pronk launch: error: --grace-period-s: expected a number in (0, 60]\n");
+        return 2;
+      }
+    } else if (a.find(":=") != std::string::npos && a[0] != '-') {
+      const auto k = a.find(":=");
+      cli_args[a.substr(0, k)] = a.substr(k + 2);
+    } else if (file.empty() && !a.empty() && a[0] != '-') {
+      file = a;
+    } else {
+      std::fprintf(stderr, "pronk launch: error: unexpected argument '%s'\n", a.c_str());
+      usage(stderr);
+      return 2;
+    }
   }
+  if (file.empty()) {
+    usage(stderr);
+    return 2;
+  }
+  char tmpl[] = "/tmp/pronk_launch_XXXXXX";
+  const char* tmp = mkdtemp(tmpl);
+  if (tmp == nullptr) {
+    std::fprintf(stderr, "pronk launch: error: cannot create a temporary folder: %s\n",
+                 std::strerror(errno));
+    return 1;
+  }
+  const std::string temp_dir = tmp;
+  struct RemoveTemp {
+    std::string dir;
+    std::vector<std::string> files;
+    ~RemoveTemp() {
+      for (const auto& f : files) unlink(f.c_str());
+      rmdir(dir.c_str());
+    }
+  } cleanup{temp_dir, {}};
   LaunchSpec spec;
   try {
-    spec = parseLaunchFile(argv[1]);
+    spec = pronk::launch::parseLaunchFile(file, cli_args, temp_dir, selfDir(), show_args);
   } catch (const LaunchError& e) {
-    std::fprintf(stderr, "pronk launch: error: %s: %s\n", argv[1], e.what());
+    std::fprintf(stderr, "pronk launch: error: %s\n", e.what());
     return 2;
   } catch (const YAML::Exception& e) {
-    std::fprintf(stderr, "pronk launch: error: %s: %s\n", argv[1], e.what());
+    std::fprintf(stderr, "pronk launch: error: %s: %s\n", file.c_str(), e.what());
     return 2;
+  }
+  if (grace > 0) spec.grace_period_s = grace;
+  if (show_args) {
+    for (const auto& a : spec.args) {
+      std::printf("'%s':\n    %s\n    (default: %s)\n", a.name.c_str(),
+                  a.description.empty() ? "no description given" : a.description.c_str(),
+                  a.has_default ? ("'" + a.default_value + "'").c_str() : "none, required");
+    }
+    return 0;
+  }
+  for (const auto& [path, text] : spec.param_files) {
+    FILE* f = std::fopen(path.c_str(), "w");
+    if (f == nullptr || std::fwrite(text.data(), 1, text.size(), f) != text.size()) {
+      std::fprintf(stderr, "pronk launch: error: cannot write %s\n", path.c_str());
+      if (f != nullptr) std::fclose(f);
+      return 1;
+    }
+    std::fclose(f);
+    cleanup.files.push_back(path);
+  }
+  if (print_only) {
+    for (const auto& p : spec.processes) {
+      std::printf("%s:", p.name.c_str());
+      for (const auto& e : p.env) std::printf(" %s=%s", e.first.c_str(), e.second.c_str());
+      std::printf(" %s", p.executable.c_str());
+      for (const auto& a : p.args) std::printf(" %s", a.c_str());
+      std::printf("%s\n", p.required ? "  (on_exit: shutdown)" : "");
+    }
+    return 0;
   }
   return run(spec);
 }
