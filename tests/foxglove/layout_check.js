@@ -55,5 +55,33 @@ for (const p of new Set(paths)) {
   const okIndex = index === undefined ? !f.isArray : f.isArray && (f.arrayLength === undefined || Number(index) < f.arrayLength);
   check(okIndex && NUMERIC.has(f.type), `${p}: ${f.type}${f.isArray ? `[${f.arrayLength ?? ""}]` : ""} of ${type}`);
 }
+// 3D panels: the URDF comes from the plants' latched /robot_description (std_msgs/msg/String),
+// the frames from /tf (odom -> trunk) and /tf_static; every frame the panel names is odom or a
+// link of the model the plants publish (sim/models/ego.urdf).
+const STANDARD = { "/robot_description": "std_msgs/msg/String", "/tf": "tf2_msgs/msg/TFMessage", "/tf_static": "tf2_msgs/msg/TFMessage" };
+const urdf = fs.readFileSync(path.join(root, "sim/models/ego.urdf"), "utf8");
+const frames = new Set(["odom", ...[...urdf.matchAll(/<link\s+name="([^"]+)"/g)].map((m) => m[1])]);
+const panels3d = Object.keys(layout.configById).filter((id) => id.startsWith("3D!"));
+check(panels3d.length > 0, `${panels3d.length} 3D panel(s)`);
+for (const id of panels3d) {
+  const c = layout.configById[id];
+  check(frames.has(c.followTf), `${id}: followTf '${c.followTf}' is a frame of ego.urdf or odom`);
+  const layers = Object.values(c.layers || {});
+  const urdfLayers = layers.filter((l) => l.layerId === "foxglove.Urdf");
+  check(urdfLayers.length === 1 && urdfLayers[0].sourceType === "topic" && urdfLayers[0].topic === "/robot_description" && urdfLayers[0].visible,
+    `${id}: one visible URDF layer from topic /robot_description`);
+  for (const l of layers.filter((x) => x.frameId !== undefined))
+    check(frames.has(l.frameId), `${id}: layer ${l.instanceId} frame '${l.frameId}' exists`);
+  for (const t of Object.keys(c.topics || {})) check(t in STANDARD, `${id}: topic ${t} (${STANDARD[t]}) is a standard topic the plants publish`);
+  check("/tf" in (c.topics || {}), `${id}: shows /tf`);
+  for (const f of Object.keys(c.transforms || {}))
+    check(f.startsWith("frame:") && frames.has(f.slice(6)), `${id}: transform ${f} exists`);
+  // With the vendored std_msgs (ROS 2 ecosystem issue), String has the one `string data` field.
+  const stringMsg = path.join(root, "idl/std_msgs/msg/String.msg");
+  if (fs.existsSync(stringMsg)) {
+    const def = parse(fs.readFileSync(stringMsg, "utf8"), { ros2: true })[0];
+    check(def.definitions.some((f) => f.name === "data" && f.type === "string" && !f.isConstant), `${id}: std_msgs/msg/String.data is a string`);
+  }
+}
 console.log(failures ? `${failures} check(s) failed` : "all checks passed");
 process.exit(failures ? 1 : 0);
