@@ -43,6 +43,13 @@ if(TARGET pronk::runtime)
     target_link_libraries(pronk_${tool} PRIVATE pronk::runtime pronk_cli_msgyaml pronk::warnings)
   endforeach()
 endif()
+# `pronk node list|info` reads ros_discovery_info (the runtime's discovery_info.hpp, #15 goal 2):
+# built once the runtime has it.
+if(TARGET pronk::runtime AND EXISTS ${CMAKE_SOURCE_DIR}/services/include/pronk/runtime/discovery_info.hpp)
+  add_executable(pronk_node node.cpp)
+  set_target_properties(pronk_node PROPERTIES OUTPUT_NAME pronk-node)
+  target_link_libraries(pronk_node PRIVATE pronk::runtime pronk::warnings)
+endif()
 if(TARGET pronk_lifecycle AND TARGET pronk-hw-bridge)
   add_test(NAME cli_operator_tools
     COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/test/operator_tools_test.sh

@@ -131,6 +131,21 @@ contains "echo seq" "$T/echo" "^seq: 42\$"
 contains "echo mode" "$T/echo" "^mode: 2\$"
 contains "echo kd" "$T/echo" "^kd: \[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, -12.5\]\$"
 
+# --- node list / info (ros_discovery_info), when this build has pronk-node.
+if [ -x "$BIN/pronk-node" ]; then
+  "$BIN/pronk" node list --wait 3 >"$T/o" 2>"$T/e"; check "node list" 0 $?
+  contains "node list shows the bridge" "$T/o" "hw_bridge\$"
+  NODE=$(grep 'hw_bridge$' "$T/o" | head -1)
+  if grep -q "pronk_topic_\|pronk_node_" "$T/o"; then echo "FAIL: CLI nodes listed"; cat "$T/o"; fail=1; else echo "ok: CLI nodes hidden"; fi
+  "$BIN/pronk" node info "$NODE" --wait 3 >"$T/o" 2>"$T/e"; check "node info" 0 $?
+  contains "info: lifecycle service server" "$T/o" "^    $BRIDGE/get_state \[lifecycle_msgs/srv/GetState\]\$"
+  contains "info: diagnostics publisher" "$T/o" "/pronk/diagnostics \[pronk_msgs/msg/Diagnostics\]\$"
+  contains "info: e-stop subscriber" "$T/o" "/pronk/estop \[pronk_msgs/msg/EStop\]\$"
+  "$BIN/pronk" node info /no/such_node --wait 1 >"$T/o" 2>"$T/e"; check "node info unknown node" 2 $?
+else
+  echo "skip: pronk-node not built (the runtime has no ros_discovery_info yet)"
+fi
+
 # --- deactivate, and the bridge's exit is orderly.
 "$BIN/pronk" lifecycle set "$BRIDGE" deactivate >"$T/o" 2>"$T/e"; check "lifecycle set deactivate" 0 $?
 kill -INT "$BR"; wait "$BR"; check "bridge exits cleanly" 0 $?
