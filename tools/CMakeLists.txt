@@ -1,4 +1,5 @@
-# tools/cli: the `pronk` dispatcher, launch, topic (foundation)
+# tools/cli: the `pronk` dispatcher, launch (ROS 2 YAML launch format), topic, lifecycle, estop,
+# service, node (operator tools)
 # tools/bag: record / replay / bag info; tools/dashboard: Python dashboards and binding
 # tools/foxglove: `pronk foxglove`, Foxglove WebSocket server
 foreach(sub cli bag dashboard foxglove)
