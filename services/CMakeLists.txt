@@ -28,8 +28,6 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 add_library(pronk_ros_topics STATIC src/ros_topics.cpp)
 add_library(pronk::ros_topics ALIAS pronk_ros_topics)
 target_link_libraries(pronk_ros_topics PUBLIC pronk::runtime PRIVATE PkgConfig::URDFDOM pronk::warnings)
-target_compile_definitions(pronk_ros_topics PRIVATE
-  PRONK_DEFAULT_URDF="${CMAKE_SOURCE_DIR}/sim/models/ego.urdf")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

@@ -8,16 +8,14 @@
 #include <stdexcept>
 #include <vector>
 
+#include "pronk/common/data_dir.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/time.hpp"
 
-#ifndef PRONK_DEFAULT_URDF
-#define PRONK_DEFAULT_URDF "sim/models/ego.urdf"
-#endif
-
 namespace pronk::rt {
 
-std::string defaultUrdfFile() { return PRONK_DEFAULT_URDF; }
+// Relative to the data root, so an installed node finds the model next to itself.
+std::string defaultUrdfFile() { return pronk::dataPath("sim/models/ego.urdf"); }
 
 const std::array<std::string, kNumJoints>& urdfJointNames() {
   static const std::array<std::string, kNumJoints> names = [] {
