@@ -6,6 +6,7 @@
 //          split alternately into two halves, each propagated by continuation with solveSweep;
 //          lowest CoT per angle) run here one half after the other; pronk-plan runs the halves
 //          in two processes, so its wall time is about the larger half's CPU time
+// Usage: bench_planner [CONFIG_DIR] [all|solves|sweep] ("solves" = cold + warm only).
 // CPU time (CLOCK_PROCESS_CPUTIME_ID) is the figure to compare on a loaded machine.
 #include <time.h>
 
@@ -43,20 +44,44 @@ struct Half {
   double cpu_s = 0.0;
   int iterations = 0;
   int solves = 0;
+  // Where the sweep's iterations go: cold seeds, continuation steps that became the best at
+  // their angle, and steps that did not (converged higher, or failed).
+  int cold_solves = 0, cold_iterations = 0;
+  int kept_steps = 0, kept_iterations = 0;
+  int dropped_steps = 0, dropped_iterations = 0, failed_steps = 0;
 };
 
 void count(const SweepSolve& s, void* user) {
   auto* h = static_cast<Half*>(user);
-  h->iterations += s.result->plan.solver.iterations;
+  const int it = s.result->plan.solver.iterations;
+  h->iterations += it;
   ++h->solves;
+  if (s.cold) {
+    ++h->cold_solves;
+    h->cold_iterations += it;
+  } else if (s.improved) {
+    ++h->kept_steps;
+    h->kept_iterations += it;
+  } else {
+    ++h->dropped_steps;
+    h->dropped_iterations += it;
+    if (!s.result->success) ++h->failed_steps;
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : PRONK_PLANNER_CONFIG_DIR;
+  // Optional second argument: "solves" (cold + warm only) or "sweep" (sweep only).
+  const std::string what = argc > 2 ? argv[2] : "all";
+  if (what != "all" && what != "solves" && what != "sweep") {
+    std::fprintf(stderr, "usage: bench_planner [CONFIG_DIR] [all|solves|sweep]\n");
+    return 2;
+  }
   const int reps = 3;
   for (const std::string c : {"elastic", "stiff"}) {
+    if (what == "sweep") break;
     const PlannerConfig cfg = loadPlannerConfig(dir + "/" + c + ".yaml");
     std::vector<double> wall, cpu;
     bool ok = true;
@@ -70,9 +95,10 @@ int main(int argc, char** argv) {
     }
     std::printf(
         "cold   %-8s solves=%d all_converged=%d cot=%.5f iterations=%d cpu_s median=%.3f "
-        "wall_s median=%.3f (callbacks %.0f%% of wall)\n",
+        "wall_s median=%.3f (callbacks %.0f%% of wall) cpu_ms per iteration %.2f\n",
         c.c_str(), reps, ok ? 1 : 0, last.plan.cot, last.plan.solver.iterations, median(cpu),
-        median(wall), 100.0 * last.timing.callbacks_s() / last.timing.total_s);
+        median(wall), 100.0 * last.timing.callbacks_s() / last.timing.total_s,
+        1e3 * median(cpu) / last.plan.solver.iterations);
 
     // Re-plan at +1 deg after the 13 deg solve (the service's warm path).
     PlannerConfig next = cfg;
@@ -94,6 +120,7 @@ int main(int argc, char** argv) {
         p.success ? 1 : 0, p.plan.solver.iterations, p.plan.cot, 1e3 * median(pcpu));
   }
 
+  if (what == "solves") return 0;
   // The pronk-plan --sweep 5:30:1 default: seeds at every second angle and the last, split
   // alternately over two halves; lowest CoT per angle over the halves.
   const PlannerConfig cfg = loadPlannerConfig(dir + "/elastic.yaml");
@@ -137,5 +164,13 @@ int main(int argc, char** argv) {
       "two processes: wall ~ max(half_a, half_b) on 2 idle cores)\n",
       converged, cov * cov / (vx * vy), a.solves + b.solves, a.iterations + b.iterations, a.cpu_s,
       b.cpu_s, a.cpu_s + b.cpu_s, wall);
+  const double it_all = a.iterations + b.iterations;
+  std::printf(
+      "sweep  where: cold seeds %d solves / %d iterations | continuation kept %d steps / %d "
+      "iterations | not kept %d steps (%d failed) / %d iterations | cpu_ms per iteration %.2f\n",
+      a.cold_solves + b.cold_solves, a.cold_iterations + b.cold_iterations,
+      a.kept_steps + b.kept_steps, a.kept_iterations + b.kept_iterations,
+      a.dropped_steps + b.dropped_steps, a.failed_steps + b.failed_steps,
+      a.dropped_iterations + b.dropped_iterations, 1e3 * (a.cpu_s + b.cpu_s) / it_all);
   return 0;
 }

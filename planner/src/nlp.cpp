@@ -18,9 +18,9 @@ namespace pronk::planner {
 
 // The stance kinematics (joint angles and J_h: two inverse-kinematics legs with atan2, sqrt
 // and trig) depend on 4 of a block's 11-12 variables (x, z, pitch, virtual foot). Evaluated
-// in HyperDual<4> and lifted by the chain rule they take 45 % fewer instructions than the
-// direct HyperDual<12>/<11> evaluation, the whole derivative pass 32 % fewer (callgrind,
-// docs/planner.md); same derivatives to rounding (test_planner_derivatives).
+// in HyperDual<4> and lifted by the chain rule they take ~45 % fewer instructions than the
+// direct HyperDual<12>/<11> evaluation (callgrind, docs/planner.md); same derivatives to
+// rounding (test_planner_derivatives).
 namespace {
 template <int N>
 void liftedStanceKinematics(const ModelParams& p, const Vec3<hd::HyperDual<N>>& q,
@@ -63,22 +63,19 @@ void liftedStanceKinematics(const ModelParams& p, const Vec3<hd::HyperDual<N>>& 
       }
     }
   }
-  Eigen::Matrix<double, 14, 16> C = Eigen::Matrix<double, 14, 16>::Zero();
+  Eigen::Matrix<double, 14, 16> C;
+  if (n_out < 16) C.setZero();
   for (int m = 0; m < n_out; ++m) {
     for (int k = 0; k < 4; ++k) C(k, m) = o[m]->g[k];
     for (int h = 0; h < H4::kH; ++h) C(4 + h, m) = o[m]->H[h];
   }
   const Eigen::Matrix<double, N, 16> g_out = G.lazyProduct(C.template topRows<4>());
   const Eigen::Matrix<double, kH, 16> H_out = B.lazyProduct(C);
-  std::array<HN, 16> out;
   for (int m = 0; m < n_out; ++m) {
-    out[m].v = o[m]->v;
-    for (int i = 0; i < N; ++i) out[m].g[i] = g_out(i, m);
-    for (int h = 0; h < kH; ++h) out[m].H[h] = H_out(h, m);
-  }
-  for (int i = 0; i < 4; ++i) theta(i) = out[i];
-  for (int r = 0; r < 4 && Jh; ++r) {
-    for (int c = 0; c < 3; ++c) (*Jh)(r, c) = out[4 + 3 * r + c];
+    HN& out = m < 4 ? theta(m) : (*Jh)((m - 4) / 3, (m - 4) % 3);
+    out.v = o[m]->v;
+    for (int i = 0; i < N; ++i) out.g[i] = g_out(i, m);
+    for (int h = 0; h < kH; ++h) out.H[h] = H_out(h, m);
   }
 }
 }  // namespace
