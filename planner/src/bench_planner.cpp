@@ -1,7 +1,8 @@
 // bench_planner: the planner's speed figures, in this process on one core.
 //   cold   3 cold solves per case (elastic, stiff): CPU and wall median, iterations
 //   warm   re-plan at theta_virt + 1 deg after a cold 13 deg solve, from the primal-dual
-//          solver state (what pronk-planner's worker does) and from the plan's primal only
+//          solver state (what pronk-planner's worker does) and from the plan's primal only;
+//          then the primal-dual re-plan +1 deg after cold solves at 9, 13, 17, 21 deg (median)
 //   sweep  the `pronk-plan --sweep 5:30:1` default strategy (cold seeds at every second angle,
 //          split alternately into two halves, each propagated by continuation with solveSweep;
 //          lowest CoT per angle) run here one half after the other; pronk-plan runs the halves
@@ -120,6 +121,33 @@ int main(int argc, char** argv) {
         p.success ? 1 : 0, p.plan.solver.iterations, p.plan.cot, 1e3 * median(pcpu));
   }
 
+  if (what != "sweep") {
+    // One re-plan is one sample of a path that rounding can change (15 or 25 iterations for
+    // the same request after tiny changes in the derivatives): +1 deg after cold solves at
+    // several angles, elastic.
+    const PlannerConfig cfg = loadPlannerConfig(dir + "/elastic.yaml");
+    std::vector<double> its, cpus;
+    std::string each;
+    for (const int deg : {9, 13, 17, 21}) {
+      PlannerConfig from = cfg;
+      from.model.theta_virt_rad = deg * M_PI / 180.0;
+      const SolveResult base = solvePlan(from);
+      PlannerConfig next = from;
+      next.model.theta_virt_rad = (deg + 1) * M_PI / 180.0;
+      const double c0 = cpuSeconds();
+      const SolveResult w = solvePlan(next, base);
+      cpus.push_back(cpuSeconds() - c0);
+      its.push_back(w.plan.solver.iterations);
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), " %d->%d:%s%d it/%.0f ms", deg, deg + 1,
+                    base.success && w.success ? "" : "FAILED ", w.plan.solver.iterations,
+                    1e3 * cpus.back());
+      each += buf;
+    }
+    std::printf(
+        "warm   elastic +1 deg at 4 angles (primal-dual):%s | median %.0f it, %.0f ms CPU\n",
+        each.c_str(), median(its), 1e3 * median(cpus));
+  }
   if (what == "solves") return 0;
   // The pronk-plan --sweep 5:30:1 default: seeds at every second angle and the last, split
   // alternately over two halves; lowest CoT per angle over the halves.
