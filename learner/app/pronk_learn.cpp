@@ -375,6 +375,7 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
   ContinuousOptions opt;
   opt.iterations = a.iterations;
   opt.from_standstill = !a.from_apex;
+  opt.actuator_limit_Nm = sagittalTorqueLimits(flat_cfg.joints.torque_limit_Nm);
   if (!state_in.empty()) opt.initial_full_state = state_in;
   if (!a.weights_in.empty()) {
     const WeightsFile w = loadWeights(a.weights_in);
@@ -387,13 +388,17 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
     opt.initial_weights = w.alpha;
   }
   std::ofstream csv(a.out + "/strides.csv");
-  csv << "iteration,mae,weighted_mae,distance_m,stride_time_s,cot,wall_s,z_end_m,xd_end_mps,plant_"
-         "status\n";
+  // plant_status last: a fall reason may contain commas.
+  csv << "iteration,mae,weighted_mae,distance_m,stride_time_s,cot,wall_s,z_end_m,xd_end_mps";
+  for (const auto& nm : sagittalInputNames()) csv << ",ff_peak_" << nm << "_Nm";
+  csv << ",ff_projected,plant_status\n";
   csv.precision(10);
   opt.on_iteration = [&](const IterationRecord& r) {
     csv << r.iteration << ',' << r.mae << ',' << r.weighted_mae << ',' << r.distance_m << ','
         << r.stride_time_s << ',' << r.cot << ',' << r.wall_s << ',' << r.end_state[1] << ','
-        << r.end_state[3] << ',' << r.plant_status << '\n';
+        << r.end_state[3];
+    for (double v : r.ff_peak_Nm) csv << ',' << v;
+    csv << ',' << r.ff_projected << ',' << r.plant_status << '\n';
     if (!a.quiet) {
       if (!r.plant_ok) {
         std::printf("stride %4d  %s  dist %7.3f m  wall %7.2f s\n", r.iteration,

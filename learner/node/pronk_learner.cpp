@@ -871,6 +871,7 @@ class Learner {
     opt.iterations = a_.iterations;
     opt.from_standstill = true;  // a streaming robot starts standing
     opt.record_trajectory = true;
+    opt.actuator_limit_Nm = sagittalTorqueLimits(sim_cfg.joints.torque_limit_Nm);
     if (!a_.weights_in.empty()) {
       WeightsFile w;
       try {

@@ -52,6 +52,9 @@ FilcConfig fromNode(const YAML::Node& root) {
   m.optionalEnum("output_point", c.output_point, {"com", "trunk_origin"});
   m.optionalInt("reidentify_every", c.reidentify_every, Range{0.0, 1e6});
   m.optionalBool("sync_touchdown", c.sync_touchdown);
+  std::string fl = "none";
+  m.optionalEnum("feedforward_limit", fl, {"none", "actuator"});
+  c.limit_feedforward = fl == "actuator";
   m.optionalString("sim_config", c.sim_config);
   m.optionalInt("reidentify_after_rejections", c.reidentify_after_rejections, Range{0.0, 1e6});
   m.finish();

@@ -467,6 +467,13 @@ void FilcUpdater::setWeights(const Eigen::VectorXd& alpha) {
   best_alpha_ = alpha;
 }
 
+void FilcUpdater::setNextWeights(const Eigen::VectorXd& alpha) {
+  if (alpha.size() != L_.rows())
+    bad("weights", "expected " + std::to_string(L_.rows()) + " entries");
+  if (!alpha.allFinite()) bad("weights", "not finite");
+  alpha_ = alpha;
+}
+
 void FilcUpdater::enableStepControl(double shrink) {
   if (!(shrink > 0.0 && shrink < 1.0)) bad("step_shrink", "must be in (0, 1)");
   step_control_ = true;

@@ -136,7 +136,16 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
   for (int k = 0; k < problem.numInstances(); ++k) ybar(kNumOutputs * k) -= x_ref0;
   FilcUpdater upd(L, ybar, problem.wDiagonal(), problem.config().weight_bound,
                   problem.config().divergence_iterations);
-  if (options.initial_weights) upd.setWeights(*options.initial_weights);
+  std::optional<FeedforwardLimiter> limiter;
+  if (options.actuator_limit_Nm) limiter.emplace(problem, *options.actuator_limit_Nm);
+  const bool project = limiter && problem.config().limit_feedforward;
+  if (problem.config().limit_feedforward && !limiter)
+    throw std::invalid_argument("feedforward_limit: actuator needs the plant's actuator limits");
+  if (options.initial_weights) {
+    Eigen::VectorXd a = *options.initial_weights;
+    if (project) limiter->project(a);
+    upd.setWeights(a);
+  }
 
   if (options.initial_full_state) {
     if (!plant.resetToFullState(*options.initial_full_state))
@@ -163,6 +172,8 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
     spec.sync_touchdown = problem.config().sync_touchdown;
     spec.planned_touchdown_s = problem.plan().touchdownTime();
     StrideResult r = plant.runStride(spec);
+    IterationRecord rec;
+    if (limiter) rec.ff_peak_Nm = limiter->peak(upd.weights());
     if (!have_start) {
       x_start = r.start_state[0];
       have_start = true;
@@ -171,7 +182,6 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
       out.t_s.insert(out.t_s.end(), r.t_s.begin(), r.t_s.end());
       out.x.insert(out.x.end(), r.x.begin(), r.x.end());
     }
-    IterationRecord rec;
     rec.iteration = j;
     rec.plant_ok = r.ok;
     rec.plant_status = r.status;
@@ -195,6 +205,11 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
       outputs[k][0] -= r.start_state[0];
     }
     const FilcUpdater::Step st = upd.observe(problem.stack(outputs));
+    if (project && st.status == LearnStatus::kRunning) {
+      Eigen::VectorXd next = upd.weights();
+      rec.ff_projected = limiter->project(next);
+      if (rec.ff_projected > 0) upd.setNextWeights(next);
+    }
     rec.mae = st.mae;
     rec.weighted_mae = st.metric;
     rec.clamped = st.clamped;

@@ -70,6 +70,10 @@ struct FilcConfig {
   /// Extension, with step_control kBacktrack: re-identify H around the BEST weights after
   /// this many consecutive rejected trials (0 = never); the step scale is reset to 1.
   int reidentify_after_rejections = 0;
+  /// Continuous extension: keep the learned feedforward within the plant's actuator limits
+  /// (FeedforwardLimiter: weights projected after every update). Config key
+  /// `feedforward_limit: actuator | none` (absent = none, thesis).
+  bool limit_feedforward = false;
   /// Continuous extension: touchdown-synchronised stance (StrideSpec::sync_touchdown).
   bool sync_touchdown = false;
   /// Plant configuration this tuning belongs to (a sim YAML, relative paths are relative
@@ -202,6 +206,9 @@ class FilcUpdater {
               double weight_bound, int divergence_iterations);
 
   void setWeights(const Eigen::VectorXd& alpha);
+  /// Replaces the weights of the next trial (e.g. projected onto the actuator limits) without
+  /// touching the best weights or the history.
+  void setNextWeights(const Eigen::VectorXd& alpha);
   /// Replaces the gain (e.g. after re-identifying H); keeps weights and history.
   void setGain(const Eigen::MatrixXd& L);
   const Eigen::VectorXd& weights() const { return alpha_; }

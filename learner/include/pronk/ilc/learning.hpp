@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "pronk/ilc/continuous_limits.hpp"
 #include "pronk/ilc/filc.hpp"
 #include "pronk/ilc/plant.hpp"
 
@@ -27,6 +28,10 @@ struct IterationRecord {
   bool plant_ok = true;
   std::string plant_status;
   SagittalState end_state{};
+  /// Continuous, with ContinuousOptions::actuator_limit_Nm: max_t |u_i| of the feedforward this
+  /// stride ran with, and how many weights the actuator-limit projection changed after it.
+  SagittalLimits ff_peak_Nm{};
+  int ff_projected = 0;
 };
 
 struct EpisodicOptions {
@@ -75,6 +80,10 @@ struct ContinuousOptions {
   std::optional<std::vector<double>> initial_full_state;
   double max_stride_factor = 1.5;  ///< stride ends at the latest at factor x planned stride time
   bool record_trajectory = true;   ///< CoM path over all strides
+  /// The plant's sagittal actuator limits (sagittalTorqueLimits of its joint limits): reported
+  /// per stride (IterationRecord::ff_peak_Nm) and, with the config's limit_feedforward, the
+  /// learned weights are projected so the feedforward stays within them (FeedforwardLimiter).
+  std::optional<SagittalLimits> actuator_limit_Nm;
   std::function<void(const IterationRecord&)> on_iteration;
 };
 
