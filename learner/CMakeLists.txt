@@ -57,7 +57,7 @@ if(TARGET pronk::sim)
 
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_sim_learning.cpp)
     pronk_add_gtest(test_ilc_sim
-      SOURCES test/test_sim_learning.cpp
+      SOURCES test/test_sim_learning.cpp test/test_continuous_learning.cpp
       LIBS pronk::ilc_sim
       TIMEOUT 240)
     target_compile_definitions(test_ilc_sim PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

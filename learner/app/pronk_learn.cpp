@@ -432,7 +432,13 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
   writeWeights(
       a.out + "/weights.json", problem, out.final_weights, "continuous",
       "pronk-learn continuous, terrain " + a.terrain + ", plan case '" + plan.case_name + "'");
-  writeProfile(a.out + "/input.csv", problem.profile(out.final_weights), problem.duration());
+  // The feedforward the plant receives for the final weights (saturated with feedforward_limit:
+  // clip).
+  writeProfile(a.out + "/input.csv",
+               cfg.feedforward_limit == FilcConfig::FeedforwardLimit::kClip
+                   ? FeedforwardLimiter(problem, *opt.actuator_limit_Nm).clipped(out.final_weights)
+                   : problem.profile(out.final_weights),
+               problem.duration());
   if (!out.final_full_state.empty()) {
     nlohmann::json st;
     st["format"] = "pronk.sim_state/1";
@@ -462,6 +468,17 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
   s["learned_subspace_radius"] = out.convergence.learned_radius;
   s["unlearned_directions"] = out.convergence.unlearned_directions;
   s["clamped_total"] = out.clamp_count;
+  s["actuator_limit_Nm"] = *opt.actuator_limit_Nm;
+  s["feedforward_limit"] = cfg.feedforward_limit == FilcConfig::FeedforwardLimit::kProject
+                               ? "project"
+                           : cfg.feedforward_limit == FilcConfig::FeedforwardLimit::kClip ? "clip"
+                                                                                          : "none";
+  {
+    SagittalLimits pk{};
+    for (const auto& r : out.history)
+      for (int i = 0; i < kNumSagittalInputs; ++i) pk[i] = std::max(pk[i], r.ff_peak_Nm[i]);
+    s["feedforward_peak_Nm"] = pk;
+  }
   s["sim_time_s"] = out.t_s.empty() ? 0.0 : out.t_s.back();
   s["wall_s"] = wall;
   s["weights_in"] = a.weights_in;

@@ -111,7 +111,10 @@ def continuous(d):
     ref = load(os.path.join(d, "reference.csv"))
     inp = load(os.path.join(d, "input.csv"))
     summary = json.load(open(os.path.join(d, "summary.json")))
-    fig, (a0, a1, a2) = plt.subplots(3, 1, figsize=(9, 9))
+    peaks = [k for k in (st.dtype.names or ()) if k.startswith("ff_peak_")]
+    limits = summary.get("actuator_limit_Nm")
+    fig, axes = plt.subplots(4 if peaks else 3, 1, figsize=(9, 12 if peaks else 9))
+    a0, a1, a2 = axes[0], axes[1], axes[2]
     if com is not None and len(com) > 1:
         a0.plot(com["x_m"], com["z_m"], "r", lw=0.8, label="CoM (trunk origin)")
         a0.plot(com["x_m"], com["terrain_z_m"], "g", lw=0.8, label="terrain")
@@ -128,6 +131,15 @@ def continuous(d):
                  f"falls {summary['falls']}")
     a1.semilogy(st["iteration"], st["mae"], "b", label="MAE (Eq. 29, x rel. to stride start)")
     a1.semilogy(st["iteration"], st["weighted_mae"], "m", label="mean |W E|")
+    mae = np.asarray(st["mae"], dtype=float)
+    ok = np.isfinite(mae) & (mae > 0)
+    if ok.sum() >= 20:
+        it = np.asarray(st["iteration"])[ok]
+        m = mae[ok]
+        f10, l10 = m[:10].mean(), m[-10:].mean()
+        a1.hlines(f10, it[0], it[9], colors="k", lw=2, label=f"first 10: {f10:.3f}")
+        a1.hlines(l10, it[-10], it[-1], colors="g", lw=2,
+                  label=f"last 10: {l10:.3f} ({l10 / f10:.2f} x first 10)")
     a1.set_xlabel("stride")
     a1.legend(fontsize=7)
     a1.grid(True, which="both", alpha=0.3)
@@ -136,7 +148,23 @@ def continuous(d):
             a2.plot(inp["t_s"], inp[k], lw=1, label=k.replace("tau_", "").replace("_Nm", ""))
         a2.set_xlabel("t since stride start [s]")
         a2.set_ylabel("feedforward [N m]")
+        if limits:
+            for v in sorted(set(limits)):
+                a2.axhline(v, color="r", ls=":", lw=0.8)
+                a2.axhline(-v, color="r", ls=":", lw=0.8)
+        a2.set_title("final learned feedforward (dotted: sagittal actuator limits)", fontsize=9)
         a2.legend(fontsize=7)
+    if peaks:
+        a3 = axes[3]
+        for i, k in enumerate(peaks):
+            line, = a3.plot(st["iteration"], st[k], lw=1,
+                            label=k.replace("ff_peak_", "").replace("_Nm", ""))
+            if limits:
+                a3.axhline(limits[i], color=line.get_color(), ls=":", lw=1)
+        a3.set_xlabel("stride")
+        a3.set_ylabel("max |feedforward| [N m]")
+        a3.set_title("feedforward peak per stride vs actuator limit (dotted)", fontsize=9)
+        a3.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(d, "continuous.png"), dpi=100)
     plt.close(fig)

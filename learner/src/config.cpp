@@ -53,8 +53,10 @@ FilcConfig fromNode(const YAML::Node& root) {
   m.optionalInt("reidentify_every", c.reidentify_every, Range{0.0, 1e6});
   m.optionalBool("sync_touchdown", c.sync_touchdown);
   std::string fl = "none";
-  m.optionalEnum("feedforward_limit", fl, {"none", "actuator"});
-  c.limit_feedforward = fl == "actuator";
+  m.optionalEnum("feedforward_limit", fl, {"none", "project", "clip"});
+  c.feedforward_limit = fl == "project" ? FilcConfig::FeedforwardLimit::kProject
+                        : fl == "clip"  ? FilcConfig::FeedforwardLimit::kClip
+                                        : FilcConfig::FeedforwardLimit::kNone;
   m.optionalString("sim_config", c.sim_config);
   m.optionalInt("reidentify_after_rejections", c.reidentify_after_rejections, Range{0.0, 1e6});
   m.finish();

@@ -74,6 +74,42 @@ SagittalLimits FeedforwardLimiter::peak(const Eigen::VectorXd& alpha) const {
   return pk;
 }
 
+FeedforwardProfile FeedforwardLimiter::clipped(const Eigen::VectorXd& alpha,
+                                               int subdivisions) const {
+  if (subdivisions < 1) throw std::invalid_argument("subdivisions: must be >= 1");
+  const FeedforwardProfile p = problem_.profile(alpha);
+  if (!(p.nominal_dt_s > 0.0))
+    throw std::invalid_argument("clipped: the profile has no nominal grid");
+  FeedforwardProfile q = p;
+  std::fill(q.weights.begin(), q.weights.end(), 0.0);
+  q.nominal_dt_s = p.nominal_dt_s / subdivisions;
+  const auto n = static_cast<std::size_t>(std::ceil(problem_.duration() / q.nominal_dt_s - 1e-9));
+  q.nominal_Nm.assign(n, {});
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto u = p.evaluate((static_cast<double>(k) + 0.5) * q.nominal_dt_s);
+    for (int i = 0; i < kNumSagittalInputs; ++i)
+      q.nominal_Nm[k][static_cast<std::size_t>(i)] = std::clamp(u[i], -limit_[i], limit_[i]);
+  }
+  return q;
+}
+
+int FeedforwardLimiter::backCalculate(Eigen::VectorXd& alpha) const {
+  int clipped_inputs = 0;
+  for (int i = 0; i < kNumSagittalInputs; ++i) {
+    const Input& in = inputs_[i];
+    const auto m = static_cast<Eigen::Index>(in.columns.size());
+    Eigen::VectorXd a(m);
+    for (Eigen::Index k = 0; k < m; ++k) a(k) = alpha(in.columns[static_cast<std::size_t>(k)]);
+    const Eigen::VectorXd g = in.G * a;
+    const Eigen::VectorXd target = g.cwiseMin(in.upper).cwiseMax(in.lower);
+    if ((target - g).cwiseAbs().maxCoeff() <= 1e-9) continue;
+    ++clipped_inputs;
+    a = in.G.colPivHouseholderQr().solve(target);
+    for (Eigen::Index k = 0; k < m; ++k) alpha(in.columns[static_cast<std::size_t>(k)]) = a(k);
+  }
+  return clipped_inputs;
+}
+
 int FeedforwardLimiter::project(Eigen::VectorXd& alpha) const {
   if (alpha.size() != problem_.numColumns())
     throw std::invalid_argument("weights: expected " + std::to_string(problem_.numColumns()) +

@@ -138,9 +138,12 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
                   problem.config().divergence_iterations);
   std::optional<FeedforwardLimiter> limiter;
   if (options.actuator_limit_Nm) limiter.emplace(problem, *options.actuator_limit_Nm);
-  const bool project = limiter && problem.config().limit_feedforward;
-  if (problem.config().limit_feedforward && !limiter)
-    throw std::invalid_argument("feedforward_limit: actuator needs the plant's actuator limits");
+  using FL = FilcConfig::FeedforwardLimit;
+  const FL mode = problem.config().feedforward_limit;
+  if (mode != FL::kNone && !limiter)
+    throw std::invalid_argument("feedforward_limit: needs the plant's actuator limits");
+  const bool project = mode == FL::kProject;
+  const bool clip = mode == FL::kClip;
   if (options.initial_weights) {
     Eigen::VectorXd a = *options.initial_weights;
     if (project) limiter->project(a);
@@ -161,7 +164,7 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
   bool have_start = false;
   for (int j = 0; j < options.iterations; ++j) {
     StrideSpec spec;
-    spec.profile = problem.profile(upd.weights());
+    spec.profile = clip ? limiter->clipped(upd.weights()) : problem.profile(upd.weights());
     spec.output_times_s = problem.outputTimes();
     spec.min_end_s = problem.config().double_stride
                          ? problem.plan().takeoffTime() + problem.plan().strideTime()
@@ -173,7 +176,12 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
     spec.planned_touchdown_s = problem.plan().touchdownTime();
     StrideResult r = plant.runStride(spec);
     IterationRecord rec;
-    if (limiter) rec.ff_peak_Nm = limiter->peak(upd.weights());
+    if (limiter) {
+      rec.ff_peak_Nm = limiter->peak(upd.weights());
+      if (clip)  // what the plant received
+        for (int i = 0; i < kNumSagittalInputs; ++i)
+          rec.ff_peak_Nm[i] = std::min(rec.ff_peak_Nm[i], limiter->limits()[i]);
+    }
     if (!have_start) {
       x_start = r.start_state[0];
       have_start = true;

@@ -36,6 +36,15 @@ class FeedforwardLimiter {
   /// Projects alpha onto the feasible set (Dykstra's alternating projections, exact to ~1e-9
   /// N m). Returns how many columns changed; alpha is left unchanged when already feasible.
   int project(Eigen::VectorXd& alpha) const;
+  /// The profile of `alpha` saturated at the limits sample by sample: a ZOH profile on the
+  /// nominal grid / `subdivisions` (Gaussian weights zero, stance window kept), each sample the
+  /// value at its cell's midpoint clamped to +-limit.
+  /// Back-calculation (anti-windup) for the clipped profile: replaces alpha by the weights whose
+  /// Gaussians best fit (least squares on the stance grid) what the clipped profile adds to the
+  /// nominal, so the weights do not keep growing where the saturation absorbs them. Returns the
+  /// number of inputs whose profile was clipped (alpha unchanged for the others).
+  int backCalculate(Eigen::VectorXd& alpha) const;
+  FeedforwardProfile clipped(const Eigen::VectorXd& alpha, int subdivisions = 5) const;
 
  private:
   struct Input {

@@ -70,10 +70,13 @@ struct FilcConfig {
   /// Extension, with step_control kBacktrack: re-identify H around the BEST weights after
   /// this many consecutive rejected trials (0 = never); the step scale is reset to 1.
   int reidentify_after_rejections = 0;
-  /// Continuous extension: keep the learned feedforward within the plant's actuator limits
-  /// (FeedforwardLimiter: weights projected after every update). Config key
-  /// `feedforward_limit: actuator | none` (absent = none, thesis).
-  bool limit_feedforward = false;
+  /// Continuous extension: keep the feedforward within the plant's actuator limits
+  /// (FeedforwardLimiter). kProject: the weights are projected after every update so the
+  /// smooth profile stays within the limits; kClip: the profile sent to the plant is saturated
+  /// sample by sample (a ZOH profile on a 5x finer grid), as the motors would. Config key
+  /// `feedforward_limit: none | project | clip` (absent = none, thesis).
+  enum class FeedforwardLimit { kNone, kProject, kClip };
+  FeedforwardLimit feedforward_limit = FeedforwardLimit::kNone;
   /// Continuous extension: touchdown-synchronised stance (StrideSpec::sync_touchdown).
   bool sync_touchdown = false;
   /// Plant configuration this tuning belongs to (a sim YAML, relative paths are relative
