@@ -164,7 +164,10 @@ grace_period_s: 10.0
 processes:
   - name: plant
     executable: pronk-sim-node
-    args: ["realtime", "--rtf", "1", "--rate-hz", "500"]
+    # the plant learner/config/continuous.yaml is tuned on (ego_real, CoM outputs), as
+    # learner/launch/continuous_sim.yaml; the sim default (50 N m/rad passive legs, trunk origin)
+    # does not match the H identified on ego_real
+    args: ["realtime", "--config", "$ROOT/learner/launch/ego_real_com.yaml", "--rtf", "1", "--rate-hz", "500"]
   - name: learner
     executable: pronk-learner
     args: ["--continuous", "--plan", "$OUT/plans/elastic_plan.json", "--h-in",
