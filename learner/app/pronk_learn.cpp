@@ -379,6 +379,7 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
   ContinuousOptions opt;
   opt.iterations = a.iterations;
   opt.from_standstill = !a.from_apex;
+  opt.actuator_limit_Nm = sagittalTorqueLimits(flat_cfg.joints.torque_limit_Nm);
   if (!state_in.empty()) opt.initial_full_state = state_in;
   if (!a.weights_in.empty()) {
     const WeightsFile w = loadWeights(a.weights_in);
@@ -391,14 +392,18 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
     opt.initial_weights = w.alpha;
   }
   std::ofstream csv(a.out + "/strides.csv");
-  csv << "iteration,mae,weighted_mae,distance_m,stride_time_s,cot,wall_s,z_end_m,xd_end_mps,plant_"
-         "status\n";
+  // plant_status last: a fall reason may contain commas.
+  csv << "iteration,mae,weighted_mae,distance_m,stride_time_s,cot,wall_s,z_end_m,xd_end_mps";
+  for (const auto& nm : sagittalInputNames()) csv << ",ff_peak_" << nm << "_Nm";
+  csv << ",ff_projected,plant_status\n";
   csv.precision(10);
   const pronk::Progress progress(a.iterations);
   opt.on_iteration = [&](const IterationRecord& r) {
     csv << r.iteration << ',' << r.mae << ',' << r.weighted_mae << ',' << r.distance_m << ','
         << r.stride_time_s << ',' << r.cot << ',' << r.wall_s << ',' << r.end_state[1] << ','
-        << r.end_state[3] << ',' << r.plant_status << '\n';
+        << r.end_state[3];
+    for (double v : r.ff_peak_Nm) csv << ',' << v;
+    csv << ',' << r.ff_projected << ',' << r.plant_status << '\n';
     if (!a.quiet) {
       if (!r.plant_ok) {
         std::printf("stride %4d  %s  dist %7.3f m  wall %7.2f s  %s\n", r.iteration,
@@ -433,7 +438,13 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
   writeWeights(
       a.out + "/weights.json", problem, out.final_weights, "continuous",
       "pronk-learn continuous, terrain " + a.terrain + ", plan case '" + plan.case_name + "'");
-  writeProfile(a.out + "/input.csv", problem.profile(out.final_weights), problem.duration());
+  // The feedforward the plant receives for the final weights (saturated with feedforward_limit:
+  // clip).
+  writeProfile(a.out + "/input.csv",
+               cfg.feedforward_limit == FilcConfig::FeedforwardLimit::kClip
+                   ? FeedforwardLimiter(problem, *opt.actuator_limit_Nm).clipped(out.final_weights)
+                   : problem.profile(out.final_weights),
+               problem.duration());
   if (!out.final_full_state.empty()) {
     nlohmann::json st;
     st["format"] = "pronk.sim_state/1";
@@ -463,6 +474,17 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
   s["learned_subspace_radius"] = out.convergence.learned_radius;
   s["unlearned_directions"] = out.convergence.unlearned_directions;
   s["clamped_total"] = out.clamp_count;
+  s["actuator_limit_Nm"] = *opt.actuator_limit_Nm;
+  s["feedforward_limit"] = cfg.feedforward_limit == FilcConfig::FeedforwardLimit::kProject
+                               ? "project"
+                           : cfg.feedforward_limit == FilcConfig::FeedforwardLimit::kClip ? "clip"
+                                                                                          : "none";
+  {
+    SagittalLimits pk{};
+    for (const auto& r : out.history)
+      for (int i = 0; i < kNumSagittalInputs; ++i) pk[i] = std::max(pk[i], r.ff_peak_Nm[i]);
+    s["feedforward_peak_Nm"] = pk;
+  }
   s["sim_time_s"] = out.t_s.empty() ? 0.0 : out.t_s.back();
   s["wall_s"] = wall;
   s["weights_in"] = a.weights_in;
