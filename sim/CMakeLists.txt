@@ -6,6 +6,7 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
 add_library(pronk_sim
   src/config.cpp
+  src/energy_audit.cpp
   src/fixed_step.cpp
   src/model.cpp
   src/simulator.cpp
@@ -44,7 +45,7 @@ target_compile_definitions(sim_convergence PRIVATE PRONK_SIM_SOURCE_DIR="${CMAKE
 pronk_add_gtest(test_sim
   SOURCES test/test_sim_model.cpp test/test_sim_physics.cpp test/test_sim_api.cpp
           test/test_sim_kinematics.cpp test/test_sim_tree.cpp test/test_sim_com.cpp
-          test/test_sim_smoothness.cpp
+          test/test_sim_smoothness.cpp test/test_sim_energy.cpp
   LIBS pronk::sim
   TIMEOUT 300)
 # test_sim_kinematics.cpp checks internals (src/model.hpp) and includes Simbody:

@@ -114,6 +114,7 @@ bool FixedStepper::step(double t_end, bool at_break) {
   dyn_.evaluate(t_end, yn1.data(), *cur_, true, at_break ? t_end + eps : t_end);
   ++evals_;
   ++steps_;
+  if (observer_) observer_->onStep(*prev_, stage_, *cur_);
   // Foot events between the two step ends.
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const double g0 = prev_->rep.gap_m[leg], g1 = cur_->rep.gap_m[leg];

@@ -28,6 +28,14 @@
 
 namespace pronk::sim::detail {
 
+/// Called after every step (energy audit, energy_audit.cpp): the step's first stage, its
+/// predictor-end stage (the explicit quadratures are the trapezoid of these two) and the
+/// new step end.
+struct StepObserver {
+  virtual ~StepObserver() = default;
+  virtual void onStep(const TreeEval& start, const TreeEval& stage_end, const TreeEval& end) = 0;
+};
+
 class FixedStepper {
  public:
   static constexpr int kN = kTreeNy + 3;
@@ -60,6 +68,7 @@ class FixedStepper {
   long steps() const { return steps_; }
   long evaluations() const { return evals_; }
   bool sawNonFinite() const { return non_finite_; }
+  void setObserver(StepObserver* o) { observer_ = o; }
 
  private:
   bool step(double t_end, bool at_break);
@@ -76,6 +85,7 @@ class FixedStepper {
   std::size_t k_break_ = 0;
   long steps_ = 0, evals_ = 0;
   bool non_finite_ = false;
+  StepObserver* observer_ = nullptr;
   struct Root {
     double t;
     int leg, dir;

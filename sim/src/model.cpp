@@ -113,6 +113,7 @@ class PlantForce : public Force::Custom::Implementation {
       model_.contactForce(g, &v[0], &f[0], nullptr, nullptr);
       body.applyForceToBodyPoint(s, r_B, f, body_forces);
       rep.p_passive_W += dot(f, v);
+      addContactPower(model_.cfg().contact, g, &v[0], &f[0], rep);
       rep.force_z_N[leg] = f[2];
     }
   }
@@ -268,10 +269,11 @@ void Model::jointStates(const State& s, JointArray& q, JointArray& qd) const {
 }
 
 void Model::motorTorques(double t, const JointArray& q, const JointArray& qd, JointArray& tau,
-                         bool& clamped) const {
+                         bool& clamped, JointArray* tau_ff) const {
   clamped = false;
   if (controls_.zoh) {
     tau = controls_.tau_hold;
+    if (tau_ff) *tau_ff = controls_.ff_hold;
     return;
   }
   JointArray ff = controls_.tau_const;
@@ -280,6 +282,7 @@ void Model::motorTorques(double t, const JointArray& q, const JointArray& qd, Jo
     const JointArray f3 = sagittalToJointTorques(u);
     for (int i = 0; i < kNumJoints; ++i) ff[i] += f3[i];
   }
+  if (tau_ff) *tau_ff = ff;
   for (int i = 0; i < kNumJoints; ++i) {
     const double lim = cfg_.joints.torque_limit_Nm[i % kJointsPerLeg];
     const double raw = controls_.kp[i] * (controls_.q_ref[i] - q[i]) +
@@ -294,7 +297,9 @@ void Model::jointTorques(double t, const JointArray& q, const JointArray& qd, Jo
                          ForceReport& rep, JointArray* dtau_dq, JointArray* dtau_dqd) const {
   const JointConfig& jc = cfg_.joints;
   bool clamped = false;
-  motorTorques(t, q, qd, rep.tau_motor, clamped);
+  ForceReport::Split& sp = rep.split;
+  sp = ForceReport::Split{};  // contact parts are added after this call
+  motorTorques(t, q, qd, rep.tau_motor, clamped, &sp.ff);
   rep.any_clamped = clamped;
   double p_motor = 0.0, p_abs = 0.0, p_passive = 0.0;
   const double ks = jc.stop_stiffness_Nm_per_rad, cs = jc.stop_damping_s;
@@ -349,6 +354,16 @@ void Model::jointTorques(double t, const JointArray& q, const JointArray& qd, Jo
     p_motor += tm * qd[i];
     p_abs += std::abs(tm * qd[i]);
     p_passive += diss * qd[i];
+    // Energy audit split (diss = damping + friction + stop dissipation).
+    const double p_damp = -jc.damping_Nms_per_rad * qd[i] * qd[i];
+    const double p_fric = -jc.friction_Nm * th * qd[i];
+    sp.motor[i] = tm * qd[i];
+    sp.ff[i] *= qd[i];
+    sp.spring[i] = spring * qd[i];
+    sp.damping += p_damp;
+    sp.friction += p_fric;
+    sp.stop_elastic += stop_elastic * qd[i];
+    sp.stop_diss += diss * qd[i] - p_damp - p_fric;
   }
   rep.p_motor_W = p_motor;
   rep.p_motor_abs_W = p_abs;

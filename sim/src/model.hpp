@@ -22,6 +22,7 @@ struct Controls {
   double ff_time_origin_s = 0.0;                          ///< ff evaluated at t - origin
   bool zoh = false;                                       ///< use tau_hold instead of the PD law
   JointArray tau_hold{};
+  JointArray ff_hold{};  ///< feedforward part of tau_hold (energy audit split)
 };
 
 /// Quantities computed in the last force evaluation (power, torques, contact).
@@ -33,6 +34,14 @@ struct ForceReport {
   bool any_clamped = false;
   std::array<double, kNumLegs> gap_m{};  ///< foot sphere clearance above terrain
   std::array<double, kNumLegs> force_z_N{};
+  /// Power per term for the energy audit (W; energy_audit.hpp). Joint parts are set by
+  /// jointTorques, contact parts added by addContactPower in each contact loop.
+  struct Split {
+    JointArray motor{}, ff{}, spring{};
+    double damping = 0.0, friction = 0.0, stop_elastic = 0.0, stop_diss = 0.0;
+    double contact_elastic = 0.0, contact_damping = 0.0, contact_friction = 0.0;
+    double contact_pe = 0.0;  ///< Hunt-Crossley elastic energy 0.4 k d^2.5 (J, not W)
+  } split;
 };
 
 /// Foot contact at one evaluation (shared by the Simbody force element and the
@@ -42,6 +51,11 @@ struct ContactGeom {
   std::array<double, 3> n{};      ///< terrain normal (unit)
   std::array<double, 3> point{};  ///< contact point (sphere surface point along -n), world
 };
+
+/// Adds one foot's contact power (elastic, damping, friction parts of F.v; they sum to F.v
+/// exactly) and elastic energy to rep.split (energy_audit.cpp).
+void addContactPower(const ContactConfig& cc, const ContactGeom& g, const double* v,
+                     const double* f, ForceReport& rep);
 
 class Model {
  public:
@@ -66,7 +80,7 @@ class Model {
 
   /// Joint motor torque law (PD + ff, clamped) for time t; counts saturation in report.
   void motorTorques(double t, const JointArray& q, const JointArray& qd, JointArray& tau,
-                    bool& clamped) const;
+                    bool& clamped, JointArray* tau_ff = nullptr) const;
   /// Joint torques on the 12 pins: motor law + spring, damping, friction, stops. Fills
   /// rep.tau_motor, rep.any_clamped and the joint parts of the three powers. Optional
   /// diagonal partials of the total joint torque w.r.t. q and qd (stiff-part Jacobian).

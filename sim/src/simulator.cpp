@@ -21,6 +21,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "energy_audit.hpp"
 #include "fixed_step.hpp"
 #include "model.hpp"
 #include "pronk/common/config.hpp"
@@ -133,6 +134,7 @@ struct Simulator::Impl {
       : model(cfg),
         tree(model),
         stepper(tree),
+        audit(model.cfg(), model.totalMass()),
         fixed(cfg.integrator.method == IntegratorConfig::Method::kFixedStep) {
     if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
     ny_mb = model.state().getNY();
@@ -146,6 +148,7 @@ struct Simulator::Impl {
   Model model;
   detail::TreeDynamics tree;
   detail::FixedStepper stepper;
+  detail::EnergyAccumulator audit;  ///< energy audit of run() (fixed-step path)
   bool fixed = true;  ///< integrator.method fixed_step (else CVODE BDF)
   detail::TreeEval scratch;
   SUNContext ctx = nullptr;
@@ -351,6 +354,7 @@ struct Simulator::Impl {
         ap[i] = ic.atol_energy_J;
     }
     if (fixed) {
+      stepper.setObserver(nullptr);  // run() attaches the energy audit
       stepper.init(t0, yp, ic.fixed_step_s);
       t = t0;
       clamped_evals = 0;
@@ -469,7 +473,7 @@ struct Simulator::Impl {
     detail::Controls& c = model.controls();
     c.zoh = false;
     bool clamped = false;
-    model.motorTorques(time, q, qd, c.tau_hold, clamped);
+    model.motorTorques(time, q, qd, c.tau_hold, clamped, &c.ff_hold);
     if (clamped) ++clamped_evals;
     c.zoh = true;
     if (fixed) stepper.refresh();  // the held torques changed at this stop
@@ -607,6 +611,8 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
     if (ff.t_takeoff_s > ff.t_touchdown_s && ic.stance_step_s < ic.fixed_step_s)
       stepper.setFineWindow(std::max(0.0, ff.t_touchdown_s - ic.stance_margin_s),
                             ff.t_takeoff_s + ic.stance_margin_s, ic.stance_step_s);
+    audit.begin(stepper.current(), ff.t_touchdown_s, ff.t_takeoff_s);
+    stepper.setObserver(&audit);
   }
   if (rate > 0.0) {
     c.zoh = true;
@@ -731,6 +737,8 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
   const double mgd = model.totalMass() * model.cfg().gravity_mps2 * res.distance_m;
   res.cot = (res.distance_m > 0.0 && mgd > 0.0) ? res.energy_J / mgd : 0.0;
   if (fixed) {
+    res.energy_audit = audit.result();
+    stepper.setObserver(nullptr);
     // One analytic stiff-part Jacobian per step (part of each end-of-step evaluation).
     res.rhs_evals = stepper.evaluations();
     res.jacobian_evals = stepper.steps();

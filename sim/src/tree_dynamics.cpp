@@ -212,6 +212,7 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
     const Vector3d F(f[0], f[1], f[2]);
     Q += J.transpose() * F;
     rep.p_passive_W += F.dot(vp);
+    addContactPower(model_.cfg().contact, g, vp.data(), f, rep);
     rep.force_z_N[leg] = f[2];
     if (partials && (f[0] != 0.0 || f[1] != 0.0 || f[2] != 0.0)) {
       // J^T G J on the trunk + this leg's columns, with the trunk part of J = [-[d]x, I]

@@ -179,6 +179,11 @@ int main(int argc, char** argv) {
   summary["passive_work_J"] = res.passive_work_J;
   summary["distance_m"] = res.distance_m;
   summary["cot"] = res.cot;
+  {  // issue 13: where the energy went (docs/energy.md)
+    nlohmann::json audit = nlohmann::json::object();
+    for (const auto& [name, value] : energyAuditTerms(res.energy_audit)) audit[name] = value;
+    summary["energy_audit"] = audit;
+  }
   summary["touchdown_times_s"] = res.touchdown_times_s;
   summary["takeoff_times_s"] = res.takeoff_times_s;
   summary["rhs_evals"] = res.rhs_evals;

@@ -45,6 +45,7 @@
 #include "pronk/common/feedforward.hpp"
 #include "pronk/common/plan.hpp"
 #include "pronk/common/robot_layout.hpp"
+#include "pronk/sim/energy_audit.hpp"
 
 namespace pronk::sim {
 
@@ -226,6 +227,9 @@ struct EpisodeResult {
   ///   [22..24] trunk origin velocity (m/s), world
   ///   [25..36] joint rates (rad/s), Unitree order
   std::vector<double> final_full_state;
+  /// Where the energy went (per joint, phase, term; energy_audit.hpp, docs/energy.md).
+  /// Fixed-step integrator only (available == false with cvode_bdf).
+  EnergyAudit energy_audit;
 };
 
 /// Command for the streaming / real-time interface (hardware-bridge semantics).
