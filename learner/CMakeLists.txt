@@ -60,6 +60,15 @@ if(TARGET pronk::sim)
       LIBS pronk::ilc_sim
       TIMEOUT 240)
     target_compile_definitions(test_ilc_sim PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    # Energy audit on learned / open-loop / planned strides (issue 13, docs/energy.md).
+    pronk_add_gtest(test_ilc_energy
+      SOURCES test/test_energy_audit.cpp
+      LIBS pronk::ilc_sim pronk::planner
+      TIMEOUT 240)
+    target_compile_definitions(test_ilc_energy PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    add_executable(energy_table bench/energy_table.cpp)
+    target_link_libraries(energy_table PRIVATE pronk::ilc_sim pronk::planner pronk::warnings)
+    target_compile_definitions(energy_table PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 else()
   pronk_test_dependency_missing("learner: pronk::sim missing (test_ilc_sim, pronk-learn tests)")

@@ -3,6 +3,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(pronk_planner
   src/config.cpp
+  src/energy_audit.cpp
   src/nlp.cpp
   src/planner.cpp)
 add_library(pronk::planner ALIAS pronk_planner)

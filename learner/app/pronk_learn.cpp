@@ -133,6 +133,13 @@ Args parseArgs(int argc, char** argv) {
 
 std::string stateHeader() { return "x_m,z_m,pitch_rad,xd_mps,zd_mps,pitch_rate_radps"; }
 
+/// The plant's energy audit as a JSON object (empty when the plant has none).
+nlohmann::json auditJson(const PlantResult& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, value] : r.energy_audit) j[name] = value;
+  return j;
+}
+
 void writeTrajectory(const std::string& path, const PlantResult& r) {
   std::ofstream f(path);
   f << "t_s," << stateHeader()
@@ -318,6 +325,8 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   s["variance_s2"] = cfg.variance_s2;
   s["q"] = cfg.q;
   s["s"] = cfg.s;
+  s["final_energy_audit"] = auditJson(out.final_run);  // docs/energy.md
+  s["open_loop_energy_audit"] = auditJson(ol);
   std::ofstream(a.out + "/summary.json") << s.dump(1) << '\n';
 
   std::printf("open loop (plan torques, no learning): mae %.4f  cot %.3f  (%s)\n", ol_mae, ol.cot,

@@ -53,6 +53,7 @@ PlantResult SimEpisodicPlant::run(const EpisodeSpec& spec) {
   out.distance_m = r.distance_m;
   out.duration_s = r.t_end_s;
   out.final_state = r.final_state;
+  out.energy_audit = sim::energyAuditTerms(r.energy_audit);
   if (spec.record_trajectory) appendTrajectory(r, 0.0, &out);
   return out;
 }
@@ -148,6 +149,7 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
   // One segment [elapsed, elapsed + dur] with `profile` (time origin = segment start).
   // Returns false when the stride must end (plant failure).
   sim::EpisodeResult last;
+  sim::EnergyAudit audit;  // the stride's segments in sequence
   auto segment = [&](const FeedforwardProfile& profile, double dur) {
     sim::EpisodeRequest req = request();
     req.feedforward = profile;
@@ -169,6 +171,7 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
       first = false;
     }
     out.energy_J += r.energy_J;
+    sim::appendEnergyAudit(audit, r.energy_audit);
     out.distance_m += r.distance_m;
     if (spec.record_trajectory) appendTrajectory(r, t_ + elapsed, &out);
     for (std::size_t k = 0; k < r.outputs.size() && k < idx.size(); ++k) {
@@ -236,6 +239,7 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
   x0_ = out.final_state;
   const double w = sim_->totalMass() * g * out.distance_m;
   out.cot = w > 0.0 ? out.energy_J / w : 0.0;
+  out.energy_audit = sim::energyAuditTerms(audit);
   return out;
 }
 

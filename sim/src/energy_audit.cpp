@@ -60,6 +60,7 @@ void appendEnergyAudit(EnergyAudit& into, const EnergyAudit& n) {
   into.spring_stored_J += n.spring_stored_J;
   into.spring_returned_J += n.spring_returned_J;
   into.damping_J += n.damping_J;
+  into.damping_flight_J += n.damping_flight_J;
   into.friction_J += n.friction_J;
   into.stop_dissipation_J += n.stop_dissipation_J;
   into.stop_elastic_J += n.stop_elastic_J;
@@ -114,6 +115,7 @@ std::vector<std::pair<std::string, double>> energyAuditTerms(const EnergyAudit& 
   t.emplace_back("spring_stored_J", a.spring_stored_J);
   t.emplace_back("spring_returned_J", a.spring_returned_J);
   t.emplace_back("damping_J", a.damping_J);
+  t.emplace_back("damping_flight_J", a.damping_flight_J);
   t.emplace_back("friction_J", a.friction_J);
   t.emplace_back("stop_dissipation_J", a.stop_dissipation_J);
   t.emplace_back("stop_elastic_J", a.stop_elastic_J);
@@ -229,6 +231,7 @@ void EnergyAccumulator::addPoint(const TreeEval& e, double w, double w_window) {
     a_.motor_abs_planned_stance_J += w_window * std::abs(pm);
   }
   a_.damping_J += w * s.damping;
+  if (!stance) a_.damping_flight_J += w * s.damping;
   a_.friction_J += w * s.friction;
   a_.stop_dissipation_J += w * s.stop_diss;
   a_.stop_elastic_J += w * s.stop_elastic;

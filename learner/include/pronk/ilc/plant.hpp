@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pronk/common/feedforward.hpp"
@@ -30,6 +31,9 @@ struct PlantResult {
   std::vector<double> t_s;
   std::vector<SagittalState> x;
   std::vector<SagittalInput> u_Nm;  ///< sagittal feedforward torques actually applied
+  /// Energy audit of the run, (name, value) as pronk::sim::energyAuditTerms (docs/energy.md);
+  /// empty when the plant does not provide one.
+  std::vector<std::pair<std::string, double>> energy_audit;
 };
 
 /// One reset-based episode: start at x0, apply `profile` for `duration_s`.
