@@ -280,6 +280,39 @@ lines.append("Thesis (Fig. 9, 10): after 110 iterations a stable forward pronkin
              "rough terrain.")
 
 # figures
+# energy audit (issue 13, docs/energy.md): the learner's open-loop and learned strides by term
+lines += ["", "## Energy audit (where the motor energy goes; docs/energy.md)", ""]
+audit_keys = (("motor sum \\|tau qd\\|", "motor_abs_J"), ("  in flight", "motor_abs_flight_J"),
+              ("motor negative work, stance", "motor_neg_stance_J"),
+              ("joint damping", "damping_J"), ("  of which in flight", "damping_flight_J"),
+              ("contact damping", "contact_damping_J"), ("contact friction", "contact_friction_J"),
+              ("mechanical energy change", None), ("leg kinetic energy, peak in flight",
+                                                    "leg_ke_peak_flight_J"),
+              ("balance residual", "balance_residual_J"))
+audits = []
+for c in ("elastic", "stiff"):
+    s = learn[c] or {}
+    for label, key in (("open loop", "open_loop_energy_audit"), ("learned", "final_energy_audit")):
+        audits.append((f"{c} {label}", s.get(key) or {}))
+if any(a for _, a in audits):
+    lines.append("| term (J) | " + " | ".join(n for n, _ in audits) + " |")
+    lines.append("|---" * (len(audits) + 1) + "|")
+    for label, key in audit_keys:
+        cells = []
+        for _, a in audits:
+            if key is None:
+                v = (num(a.get("energy_end_J")) - num(a.get("energy_start_J"))
+                     if a.get("energy_end_J") is not None else None)
+            else:
+                v = num(a.get(key))
+            cells.append(fmt(v, ".2f"))
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    lines.append("")
+    lines.append("The plan's own split (planner model) and the explanation of the plan-to-robot "
+                 "CoT factor are in docs/energy.md (`build/bin/energy_table`).")
+else:
+    lines.append("No energy audit in the learner summaries (not run).")
+
 lines += ["", "## Figures", ""]
 figs = [("Fig. 4 sweep", "sweep/sweep.png"),
         ("Fig. 7 learning curve (elastic)", "learn_elastic/learning_curve.png"),

@@ -102,6 +102,8 @@ int main(int argc, char** argv) {
       {"losses, total", "dissipated_J"},
       {"mechanical energy change (end - start)", "delta_energy_J"},
       {"leg kinetic energy, peak in flight", "leg_ke_peak_flight_J"},
+      {"plan: spring energy at touchdown (free: massless legs)", "spring_pe_touchdown_J"},
+      {"plan: spring energy left at take-off (vanishes in flight)", "spring_pe_takeoff_J"},
       {"balance residual", "balance_residual_J"},
       {"stance time (s)", "stance_time_s"},
   };

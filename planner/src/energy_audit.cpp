@@ -122,6 +122,8 @@ std::vector<std::pair<std::string, double>> planEnergyAuditTerms(const PlanEnerg
   t.emplace_back("leg_ke_peak_flight_J", 0.0);
   t.emplace_back("trunk_energy_touchdown_J", a.trunk_energy_touchdown_J);
   t.emplace_back("trunk_energy_takeoff_J", a.trunk_energy_takeoff_J);
+  t.emplace_back("spring_pe_touchdown_J", a.spring_pe_touchdown_J);
+  t.emplace_back("spring_pe_takeoff_J", a.spring_pe_takeoff_J);
   t.emplace_back("stance_time_s", a.stance_time_s);
   t.emplace_back("flight_time_s", a.flight_time_s);
   t.emplace_back("distance_m", a.distance_m);
