@@ -134,6 +134,23 @@ Args parseArgs(int argc, char** argv) {
 std::string stateHeader() { return "x_m,z_m,pitch_rad,xd_mps,zd_mps,pitch_rate_radps"; }
 
 /// The plant's energy audit as a JSON object (empty when the plant has none).
+// Energy audit columns of learning.csv / strides.csv (docs/energy.md; empty without audit).
+const char* const kAuditColumns[] = {"motor_abs_stance_J", "motor_abs_flight_J",
+                                     "motor_neg_stance_J", "dissipated_J",
+                                     "damping_flight_J",   "balance_residual_J"};
+std::string auditCsvHeader() {
+  std::string h;
+  for (const char* c : kAuditColumns) h += std::string(",") + c;
+  return h;
+}
+void writeAuditCsv(std::ostream& o, const std::vector<std::pair<std::string, double>>& audit) {
+  for (const char* c : kAuditColumns) {
+    o << ',';
+    for (const auto& [name, value] : audit)
+      if (name == c) o << value;
+  }
+}
+
 nlohmann::json auditJson(const PlantResult& r) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [name, value] : r.energy_audit) j[name] = value;
@@ -246,11 +263,13 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
     opt.initial_weights = w.alpha;
   }
   std::ofstream csv(a.out + "/learning.csv");
-  csv << "iteration,mae,cot,wall_s,weighted_mae,clamped,plant_status\n";
+  csv << "iteration,mae,cot,wall_s,weighted_mae,clamped,plant_status" << auditCsvHeader() << "\n";
   csv.precision(10);
   opt.on_iteration = [&](const IterationRecord& r) {
     csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae
-        << ',' << r.clamped << ',' << r.plant_status << '\n';
+        << ',' << r.clamped << ',' << r.plant_status;
+    writeAuditCsv(csv, r.energy_audit);
+    csv << '\n';
     if (!a.quiet) {
       if (r.plant_ok) {
         std::printf("iter %4d  mae %.4e  cot %7.3f  wall %7.3f s\n", r.iteration, r.mae, r.cot,
@@ -397,12 +416,15 @@ int runContinuousCli(const Args& a, const Plan& plan, FilcConfig cfg,
   }
   std::ofstream csv(a.out + "/strides.csv");
   csv << "iteration,mae,weighted_mae,distance_m,stride_time_s,cot,wall_s,z_end_m,xd_end_mps,plant_"
-         "status\n";
+         "status"
+      << auditCsvHeader() << "\n";
   csv.precision(10);
   opt.on_iteration = [&](const IterationRecord& r) {
     csv << r.iteration << ',' << r.mae << ',' << r.weighted_mae << ',' << r.distance_m << ','
         << r.stride_time_s << ',' << r.cot << ',' << r.wall_s << ',' << r.end_state[1] << ','
-        << r.end_state[3] << ',' << r.plant_status << '\n';
+        << r.end_state[3] << ',' << r.plant_status;
+    writeAuditCsv(csv, r.energy_audit);
+    csv << '\n';
     if (!a.quiet) {
       if (!r.plant_ok) {
         std::printf("stride %4d  %s  dist %7.3f m  wall %7.2f s\n", r.iteration,

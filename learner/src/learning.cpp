@@ -78,6 +78,7 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
     rec.plant_status = r.status;
     rec.cot = r.cot;
     rec.energy_J = r.energy_J;
+    rec.energy_audit = r.energy_audit;
     rec.distance_m = r.distance_m;
     rec.stride_time_s = r.duration_s;
     rec.end_state = r.final_state;
@@ -177,6 +178,7 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
     rec.plant_status = r.status;
     rec.cot = r.cot;
     rec.energy_J = r.energy_J;
+    rec.energy_audit = r.energy_audit;
     rec.stride_time_s = r.duration_s;
     rec.end_state = r.final_state;
     rec.distance_m = r.final_state[0] - x_start;

@@ -27,6 +27,7 @@ struct IterationRecord {
   bool plant_ok = true;
   std::string plant_status;
   SagittalState end_state{};
+  std::vector<std::pair<std::string, double>> energy_audit;  ///< PlantResult::energy_audit
 };
 
 struct EpisodicOptions {
