@@ -35,7 +35,9 @@ TEST(EnergyAudit, LearnedElasticStrideBalanceCloses) {
   ASSERT_EQ(static_cast<std::size_t>(w.alpha.size()), problem.numColumns());
   const Stride s = runStride(c.plant, problem, problem.profile(w.alpha), 0.0);
   ASSERT_EQ(s.result.status, sim::Status::kOk) << s.result.reason;
-  EXPECT_LT(s.mae, 1e-2) << "the learned stride tracks the plan";
+  // Measured 8.75e-3 when the weights were learned; looser here so that an integrator change
+  // (docs/sim.md) does not turn this balance test into a tracking test.
+  EXPECT_LT(s.mae, 2e-2) << "the learned stride tracks the plan";
   const sim::EnergyAudit& a = s.result.energy_audit;
   ASSERT_TRUE(a.available);
   EXPECT_LT(std::abs(a.residual()), 0.02 * a.motorAbs())
