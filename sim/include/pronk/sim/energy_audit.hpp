@@ -36,7 +36,7 @@ struct EnergyAudit {
   // Losses (<= 0) and conservative exchanges.
   double damping_J = 0.0, friction_J = 0.0, stop_dissipation_J = 0.0;
   double damping_flight_J = 0.0;  ///< flight part of damping_J (leg oscillation after take-off)
-  double stop_elastic_J = 0.0;  ///< work of the stop springs (= -delta V_stop)
+  double stop_elastic_J = 0.0;    ///< work of the stop springs (= -delta V_stop)
   double contact_elastic_J = 0.0, contact_damping_J = 0.0, contact_friction_J = 0.0;
   // Motor |work| inside the request's planned stance window [t_touchdown_s, t_takeoff_s] of
   // the feedforward (the planner's definition integrates over this window only).
