@@ -32,6 +32,7 @@ struct IterationRecord {
   /// stride ran with, and how many weights the actuator-limit projection changed after it.
   SagittalLimits ff_peak_Nm{};
   int ff_projected = 0;
+  std::vector<std::pair<std::string, double>> energy_audit;  ///< PlantResult::energy_audit
 };
 
 struct EpisodicOptions {
