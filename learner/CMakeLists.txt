@@ -6,14 +6,15 @@ add_library(pronk_ilc
   src/config.cpp
   src/filc.cpp
   src/learning.cpp
-  src/plant.cpp)
+  src/plant.cpp
+  src/metered_plant.cpp)
 add_library(pronk::ilc ALIAS pronk_ilc)
 target_include_directories(pronk_ilc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pronk_ilc PUBLIC pronk::common Eigen3::Eigen Threads::Threads
                                 PRIVATE nlohmann_json::nlohmann_json pronk::warnings)
 
 pronk_add_gtest(test_ilc
-  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp test/test_extensions.cpp
+  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp test/test_extensions.cpp test/test_metered.cpp
   LIBS pronk::ilc pronk::test_support
   TIMEOUT 120)
 target_compile_definitions(test_ilc PRIVATE PRONK_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -47,7 +48,7 @@ if(TARGET pronk::sim)
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_learner.cpp)
     add_executable(bench_learner bench/bench_learner.cpp)
-    target_link_libraries(bench_learner PRIVATE pronk::ilc_sim pronk::warnings)
+    target_link_libraries(bench_learner PRIVATE pronk::ilc_sim pronk::test_support nlohmann_json::nlohmann_json pronk::warnings)
     target_compile_definitions(bench_learner PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     add_executable(diag_learner bench/diag_learner.cpp)
     target_link_libraries(diag_learner PRIVATE pronk::ilc_sim pronk::warnings)

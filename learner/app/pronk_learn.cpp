@@ -26,6 +26,7 @@
 #include "pronk/ilc/config.hpp"
 #include "pronk/ilc/filc.hpp"
 #include "pronk/ilc/learning.hpp"
+#include "pronk/ilc/metered_plant.hpp"
 #include "pronk/ilc/sim_plant.hpp"
 
 namespace {
@@ -185,15 +186,19 @@ void runPlots(const Args& a, const std::string& mode) {
 }
 
 LiftedModel obtainModel(const Args& a, const FilcProblem& problem, const sim::SimConfig& flat_cfg,
-                        int workers) {
+                        int workers, EpisodicPlant* use_plant = nullptr) {
   if (!a.h_in.empty()) {
     LiftedModel m = loadLiftedModel(a.h_in);
     m.checkCompatible(problem);
     std::printf("H loaded from %s (%s)\n", a.h_in.c_str(), m.source.c_str());
     return m;
   }
-  auto plant = makeSimEpisodicPlant(flat_cfg, workers);
-  LiftedModel m = identifyLiftedModel(problem, *plant);
+  std::unique_ptr<EpisodicPlant> own;
+  if (use_plant == nullptr) {
+    own = makeSimEpisodicPlant(flat_cfg, workers);
+    use_plant = own.get();
+  }
+  LiftedModel m = identifyLiftedModel(problem, *use_plant);
   std::printf("H identified: %d episodes (a = %.3g N m s) on %d worker(s) in %.3f s\n", m.episodes,
               m.excitation_amplitude, workers, m.identification_wall_s);
   return m;
@@ -217,15 +222,16 @@ void printConvergence(const ConvergenceReport& c) {
 
 int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::SimConfig& sim_cfg) {
   const auto t0 = Clock::now();
+  const double cpu0 = processCpuSeconds();
   if (a.replace_nominal) cfg.add_nominal = false;
   const FilcProblem problem(plan, cfg);
-  const LiftedModel model = obtainModel(a, problem, sim_cfg, a.workers);
+  // One plant for identification and learning (single episodes run on its first simulator),
+  // metered per phase (summary.json "phases").
+  auto plant_ptr = makeSimEpisodicPlant(sim_cfg, a.workers);
+  MeteredEpisodicPlant plant(*plant_ptr, "H identification");
+  const LiftedModel model = obtainModel(a, problem, sim_cfg, a.workers, &plant);
   saveLiftedModel(model, a.out + "/H.json");
   const double t_ident = std::chrono::duration<double>(Clock::now() - t0).count();
-
-  auto plant_ptr =
-      makeSimEpisodicPlant(sim_cfg, (a.reidentify > 0 || cfg.reidentify_every > 0) ? a.workers : 1);
-  EpisodicPlant& plant = *plant_ptr;
   EpisodicOptions opt;
   opt.iterations = a.iterations;
   opt.reidentify_every = a.reidentify;
@@ -241,6 +247,7 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   std::ofstream csv(a.out + "/learning.csv");
   csv << "iteration,mae,cot,wall_s,weighted_mae,clamped,plant_status\n";
   csv.precision(10);
+  opt.on_phase = [&](const std::string& name) { plant.setPhase(name); };
   opt.on_iteration = [&](const IterationRecord& r) {
     csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae
         << ',' << r.clamped << ',' << r.plant_status << '\n';
@@ -262,9 +269,11 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   const EpisodicOutcome out = runEpisodic(problem, model, plant, opt, t_ident);
   csv.close();
   const double total_wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double total_cpu = processCpuSeconds() - cpu0;
+  const std::vector<PhaseStats> phases = plant.phases();
 
   // Open-loop baseline (not timed): plan torques only.
-  const PlantResult ol = runOpenLoop(problem, plant, true);
+  const PlantResult ol = runOpenLoop(problem, *plant_ptr, true);
   double ol_mae = std::nan("");
   if (ol.outputs.size() == problem.outputTimes().size()) {
     ol_mae = meanAbsoluteError(problem.reference() - problem.stack(ol.outputs));
@@ -305,7 +314,20 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
   s["h_condition"] = out.convergence.h_condition;
   s["h_identification_wall_s"] = t_ident;
   s["total_wall_s"] = total_wall;
+  s["total_cpu_s"] = total_cpu;
   s["workers"] = a.workers;
+  {
+    nlohmann::json ph = nlohmann::json::array();
+    for (const PhaseStats& p : phases)
+      ph.push_back({{"phase", p.name},
+                    {"calls", p.calls},
+                    {"episodes", p.episodes},
+                    {"wall_s", p.wall_s},
+                    {"cpu_s", p.cpu_s},
+                    {"episodes_per_s", p.episodesPerSecond()}});
+    s["phases"] = ph;
+    s["reused_episodes"] = out.reused_episodes;
+  }
   s["clamped_total"] = out.clamp_count;
   s["reidentify_every"] = a.reidentify > 0 ? a.reidentify : cfg.reidentify_every;
   s["model_update"] = cfg.model_update == FilcConfig::ModelUpdate::kBroyden ? "broyden" : "fixed";
@@ -326,8 +348,12 @@ int runEpisodicCli(const Args& a, const Plan& plan, FilcConfig cfg, const sim::S
               out.history.size(), final_mae, out.final_run.cot, plan.cot,
               toString(out.status).c_str(),
               out.status == LearnStatus::kCompleted ? "" : " (reported: best weights)");
-  std::printf("total wall time (H identification + %zu iterations): %.3f s\n", out.history.size(),
-              total_wall);
+  std::printf("total wall time (H identification + %zu iterations): %.3f s, CPU %.3f s\n",
+              out.history.size(), total_wall, total_cpu);
+  std::printf("%s", formatPhaseTable(phases, total_wall, total_cpu).c_str());
+  if (out.reused_episodes > 0)
+    std::printf("(%d iterations used the d episode of an identification at the same weights)\n",
+                out.reused_episodes);
   runPlots(a, "episodic");
   return out.status == LearnStatus::kCompleted ? 0 : 1;
 }

@@ -1,24 +1,41 @@
-// bench_learner: wall time of H identification (serial vs thread-parallel
-// simulators) and of a full episodic learning run on pronk::sim.
+// bench_learner: where the time of an episodic learning run goes, per phase (H identification,
+// iterations, H re-identifications): episodes, wall, CPU, episodes per second, in process and
+// over DDS (pronk-learner with `pronk-sim-node episode` workers), and the scaling of the H
+// identification with the number of workers (docs/learner.md "Speed").
 //
-//   bench_learner [--plan plan.json] [--iterations 150] [--workers 2] [--repeat 1]
-//                 [--sim-config FILE] [--write-plan FILE]
+//   bench_learner [--plan FILE] [--config FILE] [--sim-config FILE] [--iterations 150]
+//                 [--workers 2] [--h-scaling 1,2,4] [--dds 1,2,4] [--bin DIR] [--out DIR]
 //
-// Without --plan it uses a "reachable" plan: an open-loop push-off stride whose
-// reference is the sim's own response to its torques, with the plan torques
-// then scaled by 0.85 (so the open loop misses the reference and learning has
-// to recover it). --write-plan saves that plan (pronk.plan/1) and exits.
+// Defaults: planner/examples/elastic_plan.json, the learner config pronk-learn picks for the plan
+// (episodic.yaml, or episodic_stiff.yaml for a rigid-leg plan) and the plant it names.
+// --dds starts the worker processes and pronk-learner itself (binaries from --bin, default the
+// directory of this executable): run it inside a network namespace, e.g.
+//   tests/netns_run.sh build/bin/bench_learner --dds 1,2,4
+// CPU times: in process = this process (all threads); DDS = the learner process and the sum of
+// the workers' CPU during the run (/proc/PID/stat). The machine may be shared: compare CPU times
+// and ratios, not absolute walls.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "pronk/common/plan.hpp"
+#include "pronk/ilc/config.hpp"
 #include "pronk/ilc/learning.hpp"
+#include "pronk/ilc/metered_plant.hpp"
 #include "pronk/ilc/sim_plant.hpp"
+#include "pronk/testing/child_process.hpp"
 
 namespace {
 
@@ -30,121 +47,299 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-Plan reachablePlan(sim::Simulator& sim) {
-  Plan p;
-  p.case_name = "reachable";
-  p.N = 150;
-  p.n_td = 50;
-  p.n_to = 100;
-  p.h = 0.4 / 150;
-  p.params.k_Nm_per_rad = {100, 100, 100, 100};
-  p.params.theta0_rad = {M_PI / 4, -M_PI / 2, M_PI / 4, -M_PI / 2};
-  for (int k = 0; k <= p.N; ++k) p.t.push_back(k * p.h);
-  for (int k = 0; k < p.N; ++k) {
-    const bool stance = k >= p.n_td && k < p.n_to;
-    p.u.push_back(stance ? SagittalInput{-6.0, 14.0, -6.0, 14.0} : SagittalInput{0, 0, 0, 0});
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr,
+               "bench_learner: %s\nusage: bench_learner [--plan FILE] [--config FILE] "
+               "[--sim-config FILE] [--iterations N] [--workers N] [--h-scaling 1,2,4] "
+               "[--dds 1,2,4] [--bin DIR] [--out DIR]\n",
+               why.c_str());
+  std::exit(2);
+}
+
+std::vector<int> intList(const std::string& flag, const std::string& v) {
+  std::vector<int> out;
+  std::stringstream ss(v);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const long n = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || n < 1 || n > 64) usage(flag + ": expected a list of 1..64");
+    out.push_back(static_cast<int>(n));
   }
-  sim::EpisodeRequest req;
-  req.initial = {0.0, 0.36, 0.0, 0.4, 0.0, 0.0};
-  req.feedforward.nominal_dt_s = p.h;
-  req.feedforward.nominal_Nm.assign(p.u.begin(), p.u.end());
-  req.duration_s = p.t.back();
-  req.output_times_s = p.t;
-  const sim::EpisodeResult r = sim.run(req);
-  if (r.status != sim::Status::kOk || r.outputs.size() != p.t.size()) {
-    std::fprintf(stderr, "reference episode failed: %s\n", r.reason.c_str());
-    std::exit(1);
+  if (out.empty()) usage(flag + ": empty list");
+  return out;
+}
+
+/// utime + stime of a live process, s (0 if it cannot be read).
+double processCpuOf(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) return 0.0;
+  std::stringstream ss(text.substr(close + 2));
+  std::string field;
+  std::vector<std::string> fields;
+  while (ss >> field) fields.push_back(field);
+  if (fields.size() < 13) return 0.0;  // fields[11] = utime, [12] = stime (stat fields 14, 15)
+  return (std::stod(fields[11]) + std::stod(fields[12])) /
+         static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+std::vector<double> maeColumn(const std::string& csv) {
+  std::ifstream f(csv);
+  std::string line;
+  std::vector<double> out;
+  std::getline(f, line);  // header
+  while (std::getline(f, line)) {
+    const auto a = line.find(','), b = line.find(',', a + 1);
+    if (a == std::string::npos) continue;
+    out.push_back(std::stod(line.substr(a + 1, b - a - 1)));
   }
-  p.x = r.outputs;
-  p.joint_angles.assign(p.t.size(), std::nullopt);
-  p.energy_J = r.energy_J;
-  p.distance_m = r.distance_m;
-  p.cot = r.cot;
-  p.avg_speed_mps = r.distance_m / p.t.back();
-  p.solver.status = "sim_reference";
-  for (auto& u : p.u)
-    for (double& v : u) v *= 0.85;
-  return p;
+  return out;
+}
+
+struct InProcess {
+  std::vector<PhaseStats> phases;
+  double wall_s = 0.0, cpu_s = 0.0;
+  std::vector<double> mae;
+  int reused = 0;
+  LearnStatus status = LearnStatus::kCompleted;
+};
+
+InProcess runInProcess(const FilcProblem& problem, const sim::SimConfig& sim_cfg, int workers,
+                       int iterations) {
+  auto sim_plant = makeSimEpisodicPlant(sim_cfg, workers);
+  MeteredEpisodicPlant plant(*sim_plant, "H identification");
+  InProcess r;
+  const auto t0 = Clock::now();
+  const double c0 = processCpuSeconds();
+  const LiftedModel model = identifyLiftedModel(problem, plant);
+  EpisodicOptions opt;
+  opt.iterations = iterations;
+  opt.record_final_trajectory = false;
+  opt.on_phase = [&](const std::string& name) { plant.setPhase(name); };
+  opt.on_iteration = [&](const IterationRecord& rec) { r.mae.push_back(rec.mae); };
+  const EpisodicOutcome out = runEpisodic(problem, model, plant, opt);
+  r.wall_s = since(t0);
+  r.cpu_s = processCpuSeconds() - c0;
+  r.phases = plant.phases();
+  r.reused = out.reused_episodes;
+  r.status = out.status;
+  return r;
+}
+
+struct DdsRun {
+  int workers = 0;
+  nlohmann::json summary;
+  double worker_cpu_s = 0.0;
+  double max_mae_diff = NAN;
+  bool ok = false;
+};
+
+DdsRun runDds(const std::string& bin, const std::string& out_dir, int n, const std::string& plan,
+              const std::string& config, const std::string& sim_config_file, int iterations,
+              const std::vector<double>& mae_ref) {
+  DdsRun r;
+  r.workers = n;
+  const std::string dir = out_dir + "/dds_" + std::to_string(n);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::vector<pid_t> workers;
+  std::string list;
+  for (int k = 0; k < n; ++k) {
+    const std::string name = "/pronk/sim/episode_bench_" + std::to_string(k);
+    list += (list.empty() ? "" : ",") + name;
+    workers.push_back(pronk::testing::spawnProcess(
+        {bin + "/pronk-sim-node", "episode", "--service", name, "--config", sim_config_file},
+        {dir + "/worker_" + std::to_string(k) + ".log", "", false}));
+  }
+  // Worker CPU before the run (start-up, model loading) is not the learner's.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const pid_t learner = pronk::testing::spawnProcess(
+      {bin + "/pronk-learner", "--plan", plan, "--config", config, "--sim-config", sim_config_file,
+       "--iterations", std::to_string(iterations), "--out", dir, "--workers", list, "--wait-s",
+       "60", "--call-timeout-s", "60"},
+      {dir + "/learner.log", "", false});
+  // The learner waits for every worker before it starts: worker CPU from then on is the run's.
+  std::vector<double> cpu0(workers.size(), 0.0);
+  for (std::size_t k = 0; k < workers.size(); ++k) cpu0[k] = processCpuOf(workers[k]);
+  std::vector<double> cpu1 = cpu0;
+  int status = 0;
+  while (waitpid(learner, &status, WNOHANG) == 0) {
+    for (std::size_t k = 0; k < workers.size(); ++k) {
+      const double c = processCpuOf(workers[k]);
+      if (c > 0.0) cpu1[k] = c;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (pid_t p : workers) kill(p, SIGTERM);
+  for (pid_t p : workers) pronk::testing::waitExit(p, std::chrono::seconds(15));
+  for (std::size_t k = 0; k < workers.size(); ++k) r.worker_cpu_s += cpu1[k] - cpu0[k];
+  const bool exited0 = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  std::ifstream sf(dir + "/summary.json");
+  if (!sf) {
+    std::fprintf(stderr, "bench_learner: DDS run with %d worker(s) wrote no summary (see %s)\n", n,
+                 (dir + "/learner.log").c_str());
+    return r;
+  }
+  r.summary = nlohmann::json::parse(sf);
+  const std::vector<double> mae = maeColumn(dir + "/learning.csv");
+  if (mae.size() == mae_ref.size()) {
+    r.max_mae_diff = 0.0;
+    for (std::size_t i = 0; i < mae.size(); ++i)
+      r.max_mae_diff = std::max(r.max_mae_diff, std::abs(mae[i] - mae_ref[i]));
+  }
+  r.ok = exited0;
+  return r;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string plan_file, write_plan,
-      sim_cfg_file = std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml";
-  int iterations = 150,
-      workers = static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
-  int repeat = 1;
+  std::string plan_file = std::string(PRONK_SOURCE_DIR) + "/planner/examples/elastic_plan.json";
+  std::string config_file, sim_cfg_file, out_dir = "/tmp/bench_learner", bin;
+  int iterations = 150, workers = 2;
+  std::vector<int> h_scaling, dds;
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
     auto val = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "%s: missing value\n", f.c_str());
-        std::exit(2);
-      }
+      if (i + 1 >= argc) usage(f + ": missing value");
       return argv[++i];
     };
     if (f == "--plan")
       plan_file = val();
-    else if (f == "--iterations")
-      iterations = std::atoi(val().c_str());
-    else if (f == "--workers")
-      workers = std::atoi(val().c_str());
-    else if (f == "--repeat")
-      repeat = std::atoi(val().c_str());
+    else if (f == "--config")
+      config_file = val();
     else if (f == "--sim-config")
       sim_cfg_file = val();
-    else if (f == "--write-plan")
-      write_plan = val();
-    else {
-      std::fprintf(stderr, "unknown argument %s\n", f.c_str());
-      return 2;
-    }
+    else if (f == "--iterations")
+      iterations = intList(f, val()).front();
+    else if (f == "--workers")
+      workers = intList(f, val()).front();
+    else if (f == "--h-scaling")
+      h_scaling = intList(f, val());
+    else if (f == "--dds")
+      dds = intList(f, val());
+    else if (f == "--bin")
+      bin = val();
+    else if (f == "--out")
+      out_dir = val();
+    else
+      usage("unknown argument " + f);
   }
-  if (iterations < 1 || workers < 1 || repeat < 1) {
-    std::fprintf(stderr, "--iterations, --workers, --repeat must be >= 1\n");
-    return 2;
-  }
+  if (bin.empty()) bin = std::filesystem::canonical("/proc/self/exe").parent_path().string();
   try {
-    const sim::SimConfig cfg = sim::loadSimConfig(sim_cfg_file);
-    SimEpisodicPlant serial(cfg);
-    const Plan plan =
-        plan_file.empty() ? reachablePlan(serial.simulator()) : readPlanFile(plan_file);
-    if (!write_plan.empty()) {
-      writePlanFile(plan, write_plan);
-      std::printf("wrote %s\n", write_plan.c_str());
-      return 0;
+    const Plan plan = readPlanFile(plan_file);
+    if (config_file.empty()) {
+      bool rigid = true;
+      for (double k : plan.params.k_Nm_per_rad) rigid = rigid && k == 0.0;
+      config_file = std::string(PRONK_SOURCE_DIR) + "/learner/config/" +
+                    (rigid ? "episodic_stiff.yaml" : "episodic.yaml");
     }
-    const FilcProblem problem(plan, FilcConfig{});
-    std::printf("plan '%s': stride %.3f s, %d basis columns, %u hardware threads\n",
-                plan.case_name.c_str(), plan.strideTime(), problem.numColumns(),
-                std::thread::hardware_concurrency());
-    for (int rep = 0; rep < repeat; ++rep) {
-      auto t0 = Clock::now();
-      const LiftedModel m1 = identifyLiftedModel(problem, serial);
-      const double t_serial = since(t0);
-      auto par = makeSimEpisodicPlant(cfg, workers);
-      t0 = Clock::now();
-      const LiftedModel m2 = identifyLiftedModel(problem, *par);
-      const double t_par = since(t0);
-      std::printf(
-          "H identification (%d episodes): serial %.3f s (%.1f ms/episode), %d threads %.3f s, "
-          "speed-up %.2fx, "
-          "identical %s\n",
-          m1.episodes, t_serial, 1e3 * t_serial / m1.episodes, workers, t_par, t_serial / t_par,
-          (m1.H == m2.H && m1.d == m2.d) ? "yes" : "NO");
-      EpisodicOptions opt;
-      opt.iterations = iterations;
-      opt.record_final_trajectory = false;
-      t0 = Clock::now();
-      const EpisodicOutcome out = runEpisodic(problem, m2, serial, opt, t_par);
-      const double t_learn = since(t0);
-      std::printf(
-          "learning %zu iterations: %.3f s (%.1f ms/iteration); total incl. parallel H %.3f s; "
-          "mae %.3e -> %.3e, status %s\n",
-          out.history.size(), t_learn, 1e3 * t_learn / out.history.size(), t_learn + t_par,
-          out.history.front().mae, out.history.back().mae, toString(out.status).c_str());
-      std::printf("sim rhs evaluations (serial plant, cumulative): %ld\n", serial.rhsEvals());
+    const FilcConfig cfg = loadFilcConfig(config_file);
+    if (sim_cfg_file.empty()) {
+      const std::string rel = cfg.sim_config.empty() ? "sim/config/default.yaml" : cfg.sim_config;
+      sim_cfg_file = rel.front() == '/' ? rel : std::string(PRONK_SOURCE_DIR) + "/" + rel;
+    }
+    sim::SimConfig sim_cfg = sim::loadSimConfig(sim_cfg_file);
+    const bool com = cfg.output_point == "com";
+    sim_cfg.outputs.point =
+        com ? sim::OutputConfig::Point::kCenterOfMass : sim::OutputConfig::Point::kTrunkOrigin;
+    const FilcProblem problem(plan, cfg);
+    std::printf(
+        "plan '%s' (stride %.3f s), config %s, plant %s (outputs %s), %d basis columns, "
+        "%d iterations, %u hardware threads\n",
+        plan.case_name.c_str(), plan.strideTime(), config_file.c_str(), sim_cfg_file.c_str(),
+        cfg.output_point.c_str(), problem.numColumns(), iterations,
+        std::thread::hardware_concurrency());
+
+    // In process: the whole run, per phase.
+    const InProcess ip = runInProcess(problem, sim_cfg, workers, iterations);
+    std::printf(
+        "\nin process, %d worker thread(s): final MAE %.4e (%s), %d iterations reused an "
+        "identification's d episode\n",
+        workers, ip.mae.empty() ? NAN : ip.mae.back(), toString(ip.status).c_str(), ip.reused);
+    std::printf("%s", formatPhaseTable(ip.phases, ip.wall_s, ip.cpu_s).c_str());
+
+    // H identification alone with 1, 2, 4 ... threads.
+    if (!h_scaling.empty()) {
+      std::printf("\nH identification in process (%d episodes):\n%8s %9s %9s %9s\n",
+                  problem.numColumns() + 1, "threads", "wall_s", "cpu_s", "speed-up");
+      double first = 0.0;  // speed-up relative to the first entry of the list
+      for (int n : h_scaling) {
+        auto p = makeSimEpisodicPlant(sim_cfg, n);
+        const auto t0 = Clock::now();
+        const double c0 = processCpuSeconds();
+        identifyLiftedModel(problem, *p);
+        const double w = since(t0), c = processCpuSeconds() - c0;
+        if (first == 0.0) first = w;
+        std::printf("%8d %9.3f %9.3f %9.2f\n", n, w, c, first / w);
+      }
+    }
+
+    if (!dds.empty()) {
+      // The workers must report the point the learner config learns on.
+      std::filesystem::create_directories(out_dir);
+      const std::string worker_cfg = out_dir + "/worker_sim.yaml";
+      {
+        std::ifstream in(sim_cfg_file);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        std::string text = ss.str();
+        const std::string from = com ? "\n  point: trunk_origin" : "\n  point: com";
+        const std::string to = com ? "\n  point: com" : "\n  point: trunk_origin";
+        const auto pos = text.find(from);
+        if (pos != std::string::npos) text.replace(pos, from.size(), to);
+        if (text.find(to) == std::string::npos)
+          throw std::runtime_error(sim_cfg_file + ": no outputs.point line to set");
+        std::ofstream(worker_cfg) << text;
+      }
+      std::printf("\nover DDS (pronk-learner + N pronk-sim-node episode workers, %s):\n",
+                  worker_cfg.c_str());
+      std::vector<DdsRun> runs;
+      for (int n : dds) {
+        runs.push_back(
+            runDds(bin, out_dir, n, plan_file, config_file, worker_cfg, iterations, ip.mae));
+        const DdsRun& r = runs.back();
+        if (r.summary.is_null()) continue;
+        std::vector<PhaseStats> phases;
+        for (const auto& p : r.summary.value("phases", nlohmann::json::array())) {
+          PhaseStats s{p.value("phase", std::string())};
+          s.calls = p.value("calls", 0);
+          s.episodes = p.value("episodes", 0);
+          s.wall_s = p.value("wall_s", 0.0);
+          s.cpu_s = p.value("cpu_s", 0.0);
+          phases.push_back(s);
+        }
+        const double wall = r.summary.value("total_wall_s", 0.0);
+        std::printf(
+            "\n%d worker(s): status %s, final MAE %.4e, max |MAE - in-process MAE| over the "
+            "iterations %.2e, workers' CPU %.3f s, learner CPU %.3f s\n",
+            n, r.summary.value("status", std::string("?")).c_str(),
+            r.summary.value("last_iteration_mae", NAN), r.max_mae_diff, r.worker_cpu_s,
+            r.summary.value("total_cpu_s", 0.0));
+        std::printf("%s",
+                    formatPhaseTable(phases, wall, r.summary.value("total_cpu_s", 0.0)).c_str());
+      }
+      // Scaling table: H identification and the whole run vs in process.
+      double h_first = 0.0;  // speed-up relative to the first entry of --dds
+      std::printf("\n%8s %10s %10s %12s %10s %13s %12s\n", "workers", "H_wall_s", "H_speedup",
+                  "run_wall_s", "vs_inproc", "worker_cpu_s", "max_dMAE");
+      for (const DdsRun& r : runs) {
+        if (r.summary.is_null()) continue;
+        double h = 0.0, open_loop = 0.0;
+        for (const auto& p : r.summary.value("phases", nlohmann::json::array())) {
+          const std::string name = p.value("phase", std::string());
+          if (name == "H identification") h = p.value("wall_s", 0.0);
+          if (name == "open loop") open_loop = p.value("wall_s", 0.0);
+        }
+        // Identification + iterations + re-identifications (the open loop is not in process).
+        const double run_wall = r.summary.value("total_wall_s", 0.0) - open_loop;
+        if (h_first == 0.0) h_first = h;
+        std::printf("%8d %10.3f %10.2f %12.3f %10.2f %13.3f %12.2e\n", r.workers, h,
+                    h > 0 ? h_first / h : 0.0, run_wall, ip.wall_s > 0 ? run_wall / ip.wall_s : 0.0,
+                    r.worker_cpu_s, r.max_mae_diff);
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_learner: %s\n", e.what());

@@ -48,6 +48,7 @@
 #include "pronk/ilc/config.hpp"
 #include "pronk/ilc/filc.hpp"
 #include "pronk/ilc/learning.hpp"
+#include "pronk/ilc/metered_plant.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/convert.hpp"
 #include "pronk/runtime/runtime.hpp"
@@ -235,7 +236,15 @@ class DdsEpisodicPlant final : public EpisodicPlant {
   }
 
   std::vector<PlantResult> runBatch(const std::vector<EpisodeSpec>& specs) override {
-    return dispatch(specs);
+    std::vector<PlantResult> r = dispatch(specs);
+    if (!specs.empty() && !r.empty()) {
+      // specs[0] is an identification's d episode; the next iteration may reuse it
+      // (LiftedModel::d_run) without calling run(), so it is the "last" episode then.
+      std::lock_guard<std::mutex> lock(last_mu_);
+      last_profile_ = specs.front().profile;
+      last_result_ = r.front();
+    }
+    return r;
   }
 
   int concurrency() const override { return static_cast<int>(clients_.size()); }
@@ -693,15 +702,18 @@ class Learner {
     auto seconds = [](double s) {
       return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
     };
-    DdsEpisodicPlant plant(node_, clients, wanted, live, sim_cfg, seconds(a_.call_timeout_s),
-                           seconds(a_.wait_s));
+    DdsEpisodicPlant dds_plant(node_, clients, wanted, live, sim_cfg, seconds(a_.call_timeout_s),
+                               seconds(a_.wait_s));
+    DdsEpisodicPlant& plant = dds_plant;
+    MeteredEpisodicPlant metered(dds_plant, "H identification");
 
     const auto t0 = Clock::now();
+    const double cpu0 = processCpuSeconds();
     status(StatusC::STATE_RUNNING, 0, 0, 0, 0, {},
            "identifying H on " + std::to_string(clients.size()) + " worker(s)");
     LiftedModel model;
     try {
-      model = identifyLiftedModel(problem, plant);
+      model = identifyLiftedModel(problem, metered);
     } catch (const std::exception& e) {
       const bool intr = rt::shutdownRequested();
       status(intr ? StatusC::STATE_STOPPED : StatusC::STATE_FAILED, 0, 0, 0, 0, {},
@@ -724,7 +736,8 @@ class Learner {
 
     // Open-loop baseline (plan torques, no learning), one episode; not part of the learning.
     double ol_mae = std::nan("");
-    const PlantResult ol = runOpenLoop(problem, plant, false);
+    metered.setPhase("open loop");
+    const PlantResult ol = runOpenLoop(problem, metered, false);
     if (ol.outputs.size() == problem.outputTimes().size())
       ol_mae = meanAbsoluteError(problem.reference() - problem.stack(ol.outputs));
     status(StatusC::STATE_RUNNING, 0, std::isfinite(ol_mae) ? ol_mae : 0.0, 0, ol.cot, {},
@@ -737,6 +750,7 @@ class Learner {
     EpisodicOptions opt;
     opt.iterations = a_.iterations;
     opt.record_final_trajectory = false;
+    opt.on_phase = [&](const std::string& name) { metered.setPhase(name); };
     opt.on_iteration = [&](const IterationRecord& r) {
       csv << r.iteration << ',' << r.mae << ',' << r.cot << ',' << r.wall_s << ',' << r.weighted_mae
           << ',' << r.clamped << ',' << r.plant_status << '\n';
@@ -780,9 +794,10 @@ class Learner {
       status(StatusC::STATE_RUNNING, static_cast<std::uint32_t>(r.iteration), r.mae,
              std::isfinite(best) ? best : 0.0, r.cot, prof.weights, buf);
     };
-    const EpisodicOutcome out = runEpisodic(problem, model, plant, opt, t_ident);
+    const EpisodicOutcome out = runEpisodic(problem, model, metered, opt, t_ident);
     csv.close();
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double cpu = processCpuSeconds() - cpu0;
     const bool interrupted = rt::shutdownRequested();
 
     writeWeights(a_.out + "/weights.json", problem, out.final_weights,
@@ -827,6 +842,19 @@ class Learner {
     s["h_identification_wall_s"] = t_ident;
     s["total_wall_s"] = wall;
     s["episode_calls"] = plant.calls();
+    s["total_cpu_s"] = cpu;  // this process only; the workers' CPU is theirs
+    s["reused_episodes"] = out.reused_episodes;
+    {
+      nlohmann::json ph = nlohmann::json::array();
+      for (const PhaseStats& p : metered.phases())
+        ph.push_back({{"phase", p.name},
+                      {"calls", p.calls},
+                      {"episodes", p.episodes},
+                      {"wall_s", p.wall_s},
+                      {"cpu_s", p.cpu_s},
+                      {"episodes_per_s", p.episodesPerSecond()}});
+      s["phases"] = ph;
+    }
     std::ofstream(a_.out + "/summary.json") << s.dump(1) << '\n';
 
     std::vector<double> wv(out.final_weights.data(),
@@ -840,6 +868,7 @@ class Learner {
     status(st, static_cast<std::uint32_t>(last.iteration), last.mae, out.best_mae, last.cot, wv,
            buf);
     std::printf("%s\n", buf);
+    std::printf("%s", formatPhaseTable(metered.phases(), wall, cpu).c_str());
     // Give reliable readers a moment to receive the final samples.
     status_pub_->waitForSubscriptions(1, 100ms);
     std::this_thread::sleep_for(300ms);

@@ -276,6 +276,8 @@ LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant
   m.t_takeoff_s = problem.plan().takeoffTime();
   m.add_nominal = problem.config().add_nominal;
   m.episodes = static_cast<int>(specs.size());
+  m.d_run = std::make_shared<const PlantResult>(results[0]);
+  m.d_weights = alpha0;
   m.source = std::string(central ? "central" : "forward") + "-difference excitation, plan case '" +
              problem.plan().case_name + "'";
   m.identification_wall_s =

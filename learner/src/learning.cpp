@@ -50,6 +50,10 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
   const bool broyden = cfg.model_update == FilcConfig::ModelUpdate::kBroyden;
   LiftedModel current = model;  // H as updated by Broyden / re-identification
   Eigen::VectorXd prev_alpha, prev_Y;
+  auto phase = [&](const char* name) {
+    if (options.on_phase) options.on_phase(name);
+  };
+  phase("iterations");
 
   for (int j = 0; j < options.iterations; ++j) {
     const bool last = j + 1 == options.iterations;
@@ -60,7 +64,9 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
                            upd.growCount() % cfg.reidentify_after_rejections == 0;
     if (periodic || on_reject) {
       // With step control the model is refreshed where learning continues: the best weights.
+      phase("H re-identification");
       current = identifyLiftedModel(problem, plant, stepctl ? upd.bestWeights() : upd.weights());
+      phase("iterations");
       upd.setGain(learningGain(problem, current));
       if (stepctl) upd.replanFromBest(1.0);
       ++out.reidentifications;
@@ -69,8 +75,17 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
     const Eigen::VectorXd alpha = upd.weights();
     const bool keep = std::find(options.record_iterations.begin(), options.record_iterations.end(),
                                 j) != options.record_iterations.end();
-    PlantResult r = plant.run(episodeFor(problem, problem.profile(alpha),
-                                         keep || (last && options.record_final_trajectory)));
+    const bool record = keep || (last && options.record_final_trajectory);
+    PlantResult r;
+    if (!record && options.reuse_identification_episode && current.d_run &&
+        current.d_weights.size() == alpha.size() && current.d_weights == alpha) {
+      // The identification already ran this very episode (same spec, deterministic plant).
+      r = *current.d_run;
+      ++out.reused_episodes;
+    } else {
+      r = plant.run(episodeFor(problem, problem.profile(alpha), record));
+    }
+    current.d_run.reset();
     if (keep) out.recorded.emplace_back(j, r);
     IterationRecord rec;
     rec.iteration = j;
@@ -116,6 +131,7 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
   if (out.status != LearnStatus::kCompleted) {
     // Stopped early: report a run with the best weights.
     out.final_weights = upd.bestWeights();
+    phase("final run");
     out.final_run = plant.run(
         episodeFor(problem, problem.profile(out.final_weights), options.record_final_trajectory));
   }

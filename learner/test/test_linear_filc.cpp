@@ -95,7 +95,9 @@ TEST(LinearFilc, ReidentificationKeepsLinearConvergence) {
   const int runs_before = plant.runs;
   const EpisodicOutcome b = runEpisodic(p, m, plant, opt);
   EXPECT_EQ(b.reidentifications, 2);
-  EXPECT_EQ(plant.runs - runs_before, 12 + 2 * 19);
+  // Iteration 0 and the iterations after the two re-identifications use their d episodes.
+  EXPECT_EQ(b.reused_episodes, 3);
+  EXPECT_EQ(plant.runs - runs_before, 12 + 2 * 19 - 3);
   const LiftedModel local = identifyLiftedModel(p, plant, a.final_weights);
   EXPECT_LT((local.H - m.H).cwiseAbs().maxCoeff(), 1e-8 * m.H.cwiseAbs().maxCoeff());
   EXPECT_LT(b.history.back().mae, 1e-10);
@@ -128,6 +130,7 @@ TEST(LinearFilc, NaNOutputsStop) {
   const LiftedModel m = identifyLiftedModel(p, plant);
   plant.inject_nan = true;
   EpisodicOptions opt;
+  opt.reuse_identification_episode = false;  // the plant changed since the identification
   opt.iterations = 10;
   opt.record_final_trajectory = false;
   const EpisodicOutcome out = runEpisodic(p, m, plant, opt);

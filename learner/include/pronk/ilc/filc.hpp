@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -139,6 +140,11 @@ struct LiftedModel {
   bool add_nominal = true;
   double identification_wall_s = 0.0;
   int episodes = 0;
+  /// The episode that gave d, at the weights d_weights (in memory only, not in H.json): the
+  /// plant is deterministic, so runEpisodic uses it for an iteration at exactly these weights
+  /// instead of running the same episode again. Empty for a model loaded from a file.
+  std::shared_ptr<const PlantResult> d_run;
+  Eigen::VectorXd d_weights;
 
   /// Throws std::invalid_argument if H/d do not fit `problem` (dims, basis).
   void checkCompatible(const FilcProblem& problem) const;

@@ -39,6 +39,13 @@ struct EpisodicOptions {
   /// Iterations whose trajectory is kept (Fig. 7 top panel).
   std::vector<int> record_iterations;
   std::function<void(const IterationRecord&)> on_iteration;
+  /// Called with "iterations" before the first iteration and after every re-identification,
+  /// "H re-identification" before one, "final run" before the best-weights run after a stop
+  /// (MeteredEpisodicPlant::setPhase books the episodes per phase).
+  std::function<void(const std::string& phase)> on_phase;
+  /// An iteration at exactly the weights of an identification's d episode uses that episode's
+  /// result (the plant is deterministic) instead of running it again. false: always run.
+  bool reuse_identification_episode = true;
 };
 
 struct EpisodicOutcome {
@@ -53,6 +60,9 @@ struct EpisodicOutcome {
   std::int64_t clamp_count = 0;
   double wall_s = 0.0;
   int reidentifications = 0;
+  /// Iterations whose weights were exactly those of an identification's d episode: its
+  /// result was used instead of running the episode again (LiftedModel::d_run).
+  int reused_episodes = 0;
 };
 
 /// Runs `iterations` episodes, updating the weights after each one with the
