@@ -34,6 +34,11 @@ TEST(Config, ShippedFilesLoad) {
   EXPECT_EQ(ct.output_point, "trunk_origin");
   const FilcConfig d = loadFilcConfig(kDir + "double_stride.yaml");
   EXPECT_TRUE(d.double_stride);
+  const FilcConfig dc = loadFilcConfig(kDir + "double_stride_com.yaml");
+  EXPECT_TRUE(dc.double_stride);
+  EXPECT_FALSE(dc.add_nominal);
+  EXPECT_EQ(dc.output_point, "com");
+  EXPECT_EQ(dc.instance_nodes.size(), 6u);
 }
 
 std::string valid() {
