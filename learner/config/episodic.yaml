@@ -1,6 +1,6 @@
 # Episodic fILC, default = the best measured variant (docs/learner.md "Results"): thesis
 # method (Gaussian basis, H by excitation, LQ gain) with the outputs of the whole-body centre of
-# mass, the Gaussians replacing the plan torques, Q = 10 I, H re-identified every 5 iterations
+# mass, the Gaussians replacing the plan torques, Q = 10 I, H re-identified every 10 iterations
 # (extension, 19 extra episodes each) on the precise plant (sim/config/precise.yaml: fixed steps
 # 0.25 / 0.1 ms; on default.yaml, 1 / 0.5 ms, best MAE 9.5e-3 but 2.1e-2 after 150 it., docs/sim.md). The thesis-exact
 # variant is config/episodic_thesis.yaml. Thesis keys are required; the extension keys
@@ -22,7 +22,8 @@ filc:
   model_update: fixed                # fixed (thesis) | broyden (rank-one secant update every iteration)
   step_control: none                 # none (thesis) | backtrack (reject worse trials, shrink the step)
   step_shrink: 0.5                   # backtrack: step scale factor after a rejected trial
-  reidentify_every: 5                # re-identify H at the current weights every N iterations (0 = never)
+  reidentify_every: 10               # re-identify H at the current weights every N iterations (0 = never)
+                                     # (10: 425 episodes, MAE 9.5e-3 precise / 9.4e-3 default.yaml; 5: 690, 8.7e-3 / 2.1e-2)
   reidentify_after_rejections: 0     # backtrack: re-identify at the best weights after N rejections
   sync_touchdown: false              # continuous only
   sim_config: sim/config/precise.yaml  # plant: thesis simulation (50 Nm/rad springs), 10x tighter tolerances
