@@ -8,7 +8,7 @@ rc=0
 for c in elastic stiff; do
   # The default configs of pronk-learn for each plan (docs/learner.md "Results"): elastic
   # learner/config/episodic.yaml (CoM outputs, Gaussians replace the plan torques, H re-identified
-  # every 5 iterations), stiff episodic_stiff.yaml (spring-less plant, on top of the plan torques).
+  # every 10 iterations), stiff episodic_stiff.yaml (spring-less plant, on top of the plan torques).
   # Each case has its own pair of workers running the matching plant (scripts/demo.sh).
   cfg=$ROOT/learner/config/episodic.yaml
   workers=/pronk/sim/episode_0,/pronk/sim/episode_1

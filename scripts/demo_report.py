@@ -220,7 +220,7 @@ else:
 # learner over DDS
 lines += ["", "## Learner over DDS (pronk-learner + 2 pronk-sim-node episode workers per case, inside "
           "`pronk launch`; elastic: Gaussians replace the plan torques, stiff: on top of them; "
-          "CoM outputs, H re-identified every 5 / 3 iterations)", "",
+          "CoM outputs, H re-identified every 10 / 3 iterations)", "",
           "| case | iteration-0 MAE | last MAE | best MAE | last CoT | iterations | status | wall [s] |",
           "|---|---|---|---|---|---|---|---|"]
 for c, s in dds.items():
