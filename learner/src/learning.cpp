@@ -65,7 +65,21 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
     if (periodic || on_reject) {
       // With step control the model is refreshed where learning continues: the best weights.
       phase("H re-identification");
-      current = identifyLiftedModel(problem, plant, stepctl ? upd.bestWeights() : upd.weights());
+      try {
+        current = identifyLiftedModel(problem, plant, stepctl ? upd.bestWeights() : upd.weights());
+      } catch (const std::runtime_error& e) {
+        // An excitation episode failed (e.g. the robot fell at the current weights): stop like
+        // a failed iteration, keeping the best weights, instead of losing the whole run.
+        upd.failPlant();
+        IterationRecord rec;
+        rec.iteration = j;
+        rec.plant_ok = false;
+        rec.plant_status = e.what();
+        rec.wall_s = wall_offset_s + since(t0);
+        out.history.push_back(rec);
+        if (options.on_iteration) options.on_iteration(rec);
+        break;
+      }
       phase("iterations");
       upd.setGain(learningGain(problem, current));
       if (stepctl) upd.replanFromBest(1.0);

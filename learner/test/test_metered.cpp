@@ -91,6 +91,27 @@ TEST(EpisodicReuse, NoReuseWhenTheWeightsDiffer) {
   EXPECT_EQ(lin.runs, 19 + 3);
 }
 
+TEST(EpisodicReidentification, AFailedReidentificationStopsWithTheBestWeights) {
+  test::LinearPlant lin;
+  const FilcProblem p(test::linearTestPlan(), squareConfig());
+  const LiftedModel m = identifyLiftedModel(p, lin);
+  EpisodicOptions opt;
+  opt.iterations = 10;
+  opt.reidentify_every = 3;
+  opt.record_final_trajectory = false;
+  // The plant breaks when the first re-identification starts (its H is not finite).
+  opt.on_phase = [&](const std::string& name) {
+    if (name == "H re-identification") lin.inject_nan = true;
+  };
+  const EpisodicOutcome out = runEpisodic(p, m, lin, opt);
+  EXPECT_EQ(out.status, LearnStatus::kPlantFailed);
+  ASSERT_EQ(out.history.size(), 4u);  // iterations 0-2, then the failed re-identification
+  EXPECT_FALSE(out.history.back().plant_ok);
+  EXPECT_NE(out.history.back().plant_status.find("non-finite"), std::string::npos);
+  EXPECT_EQ(out.final_weights, out.best_weights);
+  EXPECT_LT(out.best_mae, out.history.front().mae);  // learning had improved before the failure
+}
+
 TEST(PhaseTable, NamesEveryPhaseAndTheTotal) {
   std::vector<PhaseStats> ph{{"H identification", 1, 19, 0.5, 0.9},
                              {"iterations", 10, 10, 1.0, 1.0}};
