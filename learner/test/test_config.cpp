@@ -15,7 +15,7 @@ TEST(Config, ShippedFilesLoad) {
   EXPECT_DOUBLE_EQ(e.variance_s2, 2e-4);
   EXPECT_FALSE(e.add_nominal);
   EXPECT_EQ(e.output_point, "com");
-  EXPECT_EQ(e.reidentify_every, 5);
+  EXPECT_EQ(e.reidentify_every, 10);
   EXPECT_EQ(e.sim_config, "sim/config/precise.yaml");
   const FilcConfig t = loadFilcConfig(kDir + "episodic_thesis.yaml");
   EXPECT_DOUBLE_EQ(t.variance_s2, 4e-4);
@@ -34,6 +34,11 @@ TEST(Config, ShippedFilesLoad) {
   EXPECT_EQ(ct.output_point, "trunk_origin");
   const FilcConfig d = loadFilcConfig(kDir + "double_stride.yaml");
   EXPECT_TRUE(d.double_stride);
+  const FilcConfig dc = loadFilcConfig(kDir + "double_stride_com.yaml");
+  EXPECT_TRUE(dc.double_stride);
+  EXPECT_FALSE(dc.add_nominal);
+  EXPECT_EQ(dc.output_point, "com");
+  EXPECT_EQ(dc.instance_nodes.size(), 6u);
 }
 
 std::string valid() {
