@@ -146,6 +146,32 @@ async function live() {
   c.client.subscribe(999999);
   await sleep(300);
   check(c.statuses.some((s) => s.level === 2 && /unknown channel/.test(s.message)), "subscribe to an unknown channel -> error status");
+
+  // The standard ROS 2 topics the layout's 3D panel uses: the latched URDF (subscribed long after
+  // it was published, so it must come from the transient-local history) and odom -> trunk on /tf.
+  const std = ["/robot_description", "/tf", "/tf_static", "/joint_states"];
+  check(await c.waitFor(std, 10000), `standard topics advertised: ${std.filter((t) => c.channels.has(t)).join(" ")}`);
+  if (std.every((t) => c.channels.has(t))) {
+    check(c.channels.get("/robot_description").schemaName === "std_msgs/msg/String" &&
+      c.channels.get("/tf").schemaName === "tf2_msgs/msg/TFMessage" &&
+      c.channels.get("/joint_states").schemaName === "sensor_msgs/msg/JointState",
+      "standard topics carry ROS 2's own types (std_msgs/String, tf2_msgs/TFMessage, sensor_msgs/JointState)");
+    const rd = c.subscribe("/robot_description").s;
+    const tf = c.subscribe("/tf").s;
+    const sj = c.subscribe("/joint_states").s;
+    const end = Date.now() + 5000;
+    while (Date.now() < end && (rd.msgs.length === 0 || tf.msgs.length < 10 || sj.msgs.length < 10)) await sleep(50);
+    const urdf = rd.msgs.length ? rd.msgs[0].msg.data : "";
+    const joints = (urdf.match(/<joint [^>]*type="revolute"/g) || []).length;
+    check(/<robot name=/.test(urdf) && joints === 12, `/robot_description (latched, late subscriber): URDF with ${joints} revolute joints (12)`);
+    const tr = tf.msgs.length ? tf.msgs[tf.msgs.length - 1].msg.transforms : [];
+    const odom = tr.find((x) => x.header.frame_id === "odom" && x.child_frame_id === "trunk");
+    check(odom !== undefined && Math.abs(odom.transform.translation.z - STANDING_Z_M) < 0.05,
+      `/tf odom -> trunk at z ${odom ? odom.transform.translation.z.toFixed(4) : "?"} m (standing ${STANDING_Z_M} m +- 5 cm)`);
+    const jsm = sj.msgs.length ? sj.msgs[sj.msgs.length - 1].msg : { name: [], position: [] };
+    check(jsm.name.length === 12 && jsm.name.every((n) => urdf.includes(`<joint name="${n}"`)) && finite(jsm.position),
+      `/joint_states: 12 named joints of the URDF (${jsm.name.slice(0, 3).join(", ")}, ...), finite positions`);
+  }
   c.client.close();
 }
 
