@@ -11,6 +11,7 @@ add_library(pronk_runtime STATIC
   src/params.cpp
   src/time.cpp
   src/dds.cpp
+  src/discovery_info.cpp
   src/security.cpp
   src/lifecycle.cpp
   src/convert.cpp)

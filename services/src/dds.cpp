@@ -39,7 +39,9 @@
 #include <thread>
 #include <unordered_map>
 
+#include "dds_internal.hpp"
 #include "pronk/msgs/type_registry.hpp"
+#include "pronk/runtime/discovery_info.hpp"
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/graph.hpp"
 #include "pronk/runtime/malformed.hpp"
@@ -431,6 +433,15 @@ Context::Context(const ContextOptions& options) {
     throw std::runtime_error("cannot create DDS participant on domain " +
                              std::to_string(domain_id_));
   }
+  try {
+    discovery_ = std::make_unique<detail::DiscoveryInfoWriter>(
+        participant_, options.gid_size ? *options.gid_size : gidSizeFromEnvironment());
+  } catch (...) {
+    detail::forgetRegistry(participant_);
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw;
+  }
 }
 
 namespace detail {
@@ -438,6 +449,7 @@ void forgetRegistry(fdds::DomainParticipant* p);
 }
 
 Context::~Context() {
+  discovery_.reset();
   detail::forgetRegistry(participant_);
   if (participant_ != nullptr) {
     participant_->set_listener(nullptr);
@@ -475,6 +487,65 @@ void forgetRegistry(fdds::DomainParticipant* p) {
   g_registries.erase(p);
 }
 
+std::shared_ptr<TopicRegistry> registryFor(fdds::DomainParticipant* p) {
+  std::lock_guard<std::mutex> lock(g_registry_mutex);
+  auto& reg = g_registries[p];
+  if (!reg) reg = std::make_shared<TopicRegistry>();
+  return reg;
+}
+
+fdds::Topic* acquireTopicIn(TopicRegistry& reg, fdds::DomainParticipant* participant,
+                            const std::string& dds_topic, fdds::TopicDataType* type, bool generic) {
+  std::lock_guard<std::mutex> lock(reg.mutex);
+  const std::string type_name = type->getName();
+  auto t = reg.types.find(type_name);
+  if (t == reg.types.end()) {
+    // TypeSupport takes ownership: give it a fresh instance of the same type.
+    fdds::TopicDataType* copy = nullptr;
+    if (generic) {
+      copy = makeSerializedType(type_name);
+    } else if (const msgs::TypeInfo* info = msgs::findType(type_name)) {
+      copy = new CountingType(info->create_type_support());
+    } else {
+      throw std::logic_error("type " + type_name + " is not a pronk message type");
+    }
+    fdds::TypeSupport support(copy);
+    if (support.register_type(participant) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot register type " + type_name);
+    }
+    t = reg.types.emplace(type_name, TopicRegistry::TypeEntry{support, generic}).first;
+  } else if (t->second.generic != generic) {
+    throw std::logic_error("type " + type_name +
+                           " is used both typed and generic (serialized) in one process");
+  }
+  auto it = reg.topics.find(dds_topic);
+  if (it != reg.topics.end()) {
+    if (it->second.topic->get_type_name() != type_name) {
+      throw std::invalid_argument("topic " + dds_topic + " already exists with type " +
+                                  it->second.topic->get_type_name() + ", not " + type_name);
+    }
+    ++it->second.refs;
+    return it->second.topic;
+  }
+  fdds::Topic* topic = participant->create_topic(dds_topic, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw std::runtime_error("cannot create topic " + dds_topic);
+  reg.topics[dds_topic] = {topic, 1};
+  return topic;
+}
+
+void releaseTopicIn(TopicRegistry& reg, fdds::DomainParticipant* participant, fdds::Topic* topic) {
+  std::lock_guard<std::mutex> lock(reg.mutex);
+  for (auto it = reg.topics.begin(); it != reg.topics.end(); ++it) {
+    if (it->second.topic == topic) {
+      if (--it->second.refs == 0) {
+        participant->delete_topic(topic);
+        reg.topics.erase(it);
+      }
+      return;
+    }
+  }
+}
+
 struct NodeImpl {
   std::string name, ns, fq_name;
   Logger logger{""};
@@ -493,6 +564,7 @@ struct NodeImpl {
   uint64_t next_id = 1;
   bool stop = false;
   bool inline_dispatch = false;  // NodeOptions::dispatch == Dispatch::kInline
+  uint64_t discovery_id = 0;     // this node in the context's ros_discovery_info
   std::thread thread;
 
   uint64_t addHandler(std::function<void()> fn) {
@@ -568,54 +640,17 @@ struct NodeImpl {
   }
 
   fdds::Topic* acquireTopic(const std::string& dds_topic, fdds::TopicDataType* type, bool generic) {
-    std::lock_guard<std::mutex> lock(registry->mutex);
-    const std::string type_name = type->getName();
-    auto t = registry->types.find(type_name);
-    if (t == registry->types.end()) {
-      // TypeSupport takes ownership: give it a fresh instance of the same type.
-      fdds::TopicDataType* copy = nullptr;
-      if (generic) {
-        copy = makeSerializedType(type_name);
-      } else if (const msgs::TypeInfo* info = msgs::findType(type_name)) {
-        copy = new CountingType(info->create_type_support());
-      } else {
-        throw std::logic_error("type " + type_name + " is not a pronk message type");
-      }
-      fdds::TypeSupport support(copy);
-      if (support.register_type(context->participant()) != ReturnCode_t::RETCODE_OK) {
-        throw std::runtime_error("cannot register type " + type_name);
-      }
-      t = registry->types.emplace(type_name, TopicRegistry::TypeEntry{support, generic}).first;
-    } else if (t->second.generic != generic) {
-      throw std::logic_error("type " + type_name +
-                             " is used both typed and generic (serialized) in one process");
-    }
-    auto it = registry->topics.find(dds_topic);
-    if (it != registry->topics.end()) {
-      if (it->second.topic->get_type_name() != type_name) {
-        throw std::invalid_argument("topic " + dds_topic + " already exists with type " +
-                                    it->second.topic->get_type_name() + ", not " + type_name);
-      }
-      ++it->second.refs;
-      return it->second.topic;
-    }
-    fdds::Topic* topic =
-        context->participant()->create_topic(dds_topic, type_name, fdds::TOPIC_QOS_DEFAULT);
-    if (topic == nullptr) throw std::runtime_error("cannot create topic " + dds_topic);
-    registry->topics[dds_topic] = {topic, 1};
-    return topic;
+    return acquireTopicIn(*registry, context->participant(), dds_topic, type, generic);
   }
   void releaseTopic(fdds::Topic* topic) {
-    std::lock_guard<std::mutex> lock(registry->mutex);
-    for (auto it = registry->topics.begin(); it != registry->topics.end(); ++it) {
-      if (it->second.topic == topic) {
-        if (--it->second.refs == 0) {
-          context->participant()->delete_topic(topic);
-          registry->topics.erase(it);
-        }
-        return;
-      }
-    }
+    releaseTopicIn(*registry, context->participant(), topic);
+  }
+  // ros_discovery_info bookkeeping of this node's readers and writers
+  void addEndpoint(const std::array<uint8_t, 16>& guid, bool is_writer) {
+    if (auto* d = context->discoveryInfo()) d->addEndpoint(discovery_id, guid, is_writer);
+  }
+  void removeEndpoint(const std::array<uint8_t, 16>& guid, bool is_writer) {
+    if (auto* d = context->discoveryInfo()) d->removeEndpoint(discovery_id, guid, is_writer);
   }
 
   ~NodeImpl() {
@@ -631,6 +666,7 @@ struct NodeImpl {
         thread.join();
       }
     }
+    if (discovery_id != 0) context->discoveryInfo()->removeNode(discovery_id);
     if (publisher != nullptr) context->participant()->delete_publisher(publisher);
     if (subscriber != nullptr) context->participant()->delete_subscriber(subscriber);
   }
@@ -731,9 +767,11 @@ WriterBase::WriterBase(std::shared_ptr<NodeImpl> node, const std::string& dds_to
     impl_->node->releaseTopic(impl_->topic);
     throw std::runtime_error("cannot create writer on " + dds_topic);
   }
+  impl_->node->addEndpoint(guidBytes(impl_->writer->guid()), true);
 }
 
 WriterBase::~WriterBase() {
+  impl_->node->removeEndpoint(guidBytes(impl_->writer->guid()), true);
   impl_->writer->set_listener(nullptr);
   impl_->node->publisher->delete_datawriter(impl_->writer);
   impl_->node->releaseTopic(impl_->topic);
@@ -834,6 +872,7 @@ ReaderBase::ReaderBase(std::shared_ptr<NodeImpl> node, const std::string& dds_to
     if (impl_->handler_id != 0) impl_->node->removeHandler(impl_->handler_id);
     throw std::runtime_error("cannot create reader on " + dds_topic);
   }
+  impl_->node->addEndpoint(guidBytes(impl_->reader->guid()), false);
 }
 
 void ReaderBase::disable() {
@@ -854,6 +893,7 @@ void ReaderBase::enable() {
 
 ReaderBase::~ReaderBase() {
   disable();
+  impl_->node->removeEndpoint(guidBytes(impl_->reader->guid()), false);
   impl_->reader->set_listener(nullptr);
   if (impl_->handler_id != 0) impl_->node->removeHandler(impl_->handler_id);
   impl_->node->subscriber->delete_datareader(impl_->reader);
@@ -1029,18 +1069,14 @@ Node::Node(const std::string& name, const NodeOptions& options)
   impl_->logger = Logger(name);
   impl_->inline_dispatch = options.dispatch == Dispatch::kInline;
   impl_->context = Context::global(options.context);
-  {
-    std::lock_guard<std::mutex> lock(detail::g_registry_mutex);
-    auto& reg = detail::g_registries[impl_->context->participant()];
-    if (!reg) reg = std::make_shared<detail::TopicRegistry>();
-    impl_->registry = reg;
-  }
+  impl_->registry = detail::registryFor(impl_->context->participant());
   impl_->publisher = impl_->context->participant()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber =
       impl_->context->participant()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (impl_->publisher == nullptr || impl_->subscriber == nullptr) {
     throw std::runtime_error("cannot create DDS publisher/subscriber for node " + name);
   }
+  impl_->discovery_id = impl_->context->discoveryInfo()->addNode(impl_->ns, impl_->name);
   detail::NodeImpl* raw = impl_.get();
   impl_->thread = std::thread([raw] { raw->run(); });
 }

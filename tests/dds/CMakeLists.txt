@@ -88,6 +88,58 @@ if(CycloneDDS_FOUND AND PRONK_IDLC AND PRONK_IDL_ROOT)
     COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_interop.sh
             $<TARGET_FILE:dds_talker> $<TARGET_FILE:cyclone_sub> ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_localhost.xml)
   set_tests_properties(dds_cyclone_interop PROPERTIES TIMEOUT 60)
+
+  # ros_discovery_info read by Cyclone (idlc types): Jazzy's 16-byte Gid as translated, and a
+  # copy of the IDL with Humble's 24-byte Gid.
+  set(rdc_idl rmw_dds_common/msg/Gid rmw_dds_common/msg/NodeEntitiesInfo
+              rmw_dds_common/msg/ParticipantEntitiesInfo)
+  set(h24_root ${CMAKE_CURRENT_BINARY_DIR}/idl_gid24)
+  set(h24_idl)
+  foreach(t IN LISTS rdc_idl)
+    list(APPEND h24_idl ${h24_root}/${t}.idl)
+  endforeach()
+  add_custom_command(
+    OUTPUT ${h24_idl}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${h24_root}/rmw_dds_common/msg
+    COMMAND sed -e s/16/24/g ${PRONK_IDL_ROOT}/rmw_dds_common/msg/Gid.idl > ${h24_root}/rmw_dds_common/msg/Gid.idl
+    COMMAND ${CMAKE_COMMAND} -E copy ${PRONK_IDL_ROOT}/rmw_dds_common/msg/NodeEntitiesInfo.idl
+            ${PRONK_IDL_ROOT}/rmw_dds_common/msg/ParticipantEntitiesInfo.idl ${h24_root}/rmw_dds_common/msg/
+    DEPENDS pronk_msgs_generate ${PRONK_MSG_SOURCE_DIR}/rmw_dds_common/msg/Gid.msg
+    COMMENT "Humble (24-byte Gid) copy of rmw_dds_common IDL")
+  foreach(g 16 24)
+    if(g EQUAL 16)
+      set(root ${PRONK_IDL_ROOT})
+    else()
+      set(root ${h24_root})
+    endif()
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/cyclone_gid${g})
+    set(src)
+    set(cmds)
+    foreach(t IN LISTS rdc_idl)
+      list(APPEND src ${out}/${t}.c)
+      list(APPEND cmds COMMAND ${PRONK_IDLC} -t -Wno-implicit-extensibility -I ${root} -b ${root}
+           -o ${out} ${root}/${t}.idl)
+    endforeach()
+    add_custom_command(
+      OUTPUT ${src}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
+      ${cmds}
+      DEPENDS pronk_msgs_generate ${h24_idl}
+      COMMENT "idlc: rmw_dds_common C types (${g}-byte Gid)"
+      VERBATIM)
+    add_executable(cyclone_discovery_gid${g} cyclone_discovery.c ${src})
+    target_include_directories(cyclone_discovery_gid${g} PRIVATE ${out})
+    target_compile_definitions(cyclone_discovery_gid${g} PRIVATE GID_SIZE=${g})
+    target_link_libraries(cyclone_discovery_gid${g} PRIVATE CycloneDDS::ddsc)
+  endforeach()
+  add_executable(dds_graph_peer dds_graph_peer.cpp)
+  target_link_libraries(dds_graph_peer PRIVATE pronk::runtime pronk::warnings)
+  add_test(NAME dds_discovery_info
+    COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/discovery_info.sh
+            $<TARGET_FILE:dds_graph_peer> $<TARGET_FILE:dds_talker>
+            $<TARGET_FILE:cyclone_discovery_gid16> $<TARGET_FILE:cyclone_discovery_gid24>
+            ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_localhost.xml)
+  set_tests_properties(dds_discovery_info PROPERTIES TIMEOUT 120)
 else()
   pronk_test_dependency_missing("tests/dds: Cyclone DDS (cyclonedds-dev, cyclonedds-tools) or idlc not found (dds_cyclone_interop)")
 endif()

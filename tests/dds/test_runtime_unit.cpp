@@ -397,3 +397,73 @@ TEST(Convert, FeedforwardRoundTripEvaluatesIdentically) {
   m.variance_s2(-1.0);
   EXPECT_THROW(fromMsg(m), std::invalid_argument);
 }
+
+#include "pronk/runtime/discovery_info.hpp"
+
+// ros_discovery_info CDR: the hand-written encoder matches the fastddsgen type of the vendored
+// (Jazzy, 16-byte Gid) rmw_dds_common message byte for byte, and the Humble layout differs.
+TEST(DiscoveryInfo, EncodingMatchesGeneratedTypeAndGidSizeIsASetting) {
+  ParticipantEntities info;
+  info.gid.assign(16, 0);
+  info.gid[0] = 1;
+  info.gid[15] = 0xc1;
+  NodeEntities n;
+  n.node_namespace = "/pronk";
+  n.node_name = "sim";
+  n.writer_gids.push_back(std::vector<uint8_t>(16, 7));
+  n.reader_gids.push_back(std::vector<uint8_t>(16, 9));
+  n.reader_gids.push_back(std::vector<uint8_t>(16, 10));
+  info.nodes.push_back(n);
+  const std::vector<uint8_t> mine = encodeParticipantEntities(info, kGidSizeJazzy);
+
+  rmw_dds_common::msg::ParticipantEntitiesInfo gen;
+  std::copy(info.gid.begin(), info.gid.end(), gen.gid().data().begin());
+  gen.node_entities_info_seq().resize(1);
+  auto& g = gen.node_entities_info_seq()[0];
+  g.node_namespace("/pronk");
+  g.node_name("sim");
+  g.writer_gid_seq().resize(1);
+  g.writer_gid_seq()[0].data().fill(7);
+  g.reader_gid_seq().resize(2);
+  g.reader_gid_seq()[0].data().fill(9);
+  g.reader_gid_seq()[1].data().fill(10);
+  std::vector<uint8_t> theirs = pronk::msgs::toCdr(gen);
+  // fastcdr may pad the payload to a multiple of 4; the message bytes must be identical.
+  ASSERT_GE(theirs.size(), mine.size());
+  EXPECT_TRUE(std::equal(mine.begin(), mine.end(), theirs.begin()));
+
+  auto back = decodeParticipantEntities(theirs, kGidSizeJazzy);
+  ASSERT_TRUE(back.has_value());
+  ASSERT_EQ(back->nodes.size(), 1u);
+  EXPECT_EQ(back->nodes[0].node_namespace, "/pronk");
+  EXPECT_EQ(back->nodes[0].node_name, "sim");
+  EXPECT_EQ(back->nodes[0].reader_gids.size(), 2u);
+  EXPECT_EQ(back->nodes[0].writer_gids[0], std::vector<uint8_t>(16, 7));
+
+  // Humble: 24-byte gids, zero padded; decodable only with the right size.
+  ParticipantEntities h = info;
+  for (auto* g24 :
+       {&h.gid, &h.nodes[0].writer_gids[0], &h.nodes[0].reader_gids[0], &h.nodes[0].reader_gids[1]})
+    g24->resize(24, 0);
+  const std::vector<uint8_t> humble = encodeParticipantEntities(h, kGidSizeHumble);
+  EXPECT_EQ(humble.size(), mine.size() + 8 + 3 * 8);
+  EXPECT_FALSE(decodeParticipantEntities(humble, kGidSizeJazzy).has_value());
+  std::size_t size = 0;
+  auto any = decodeParticipantEntitiesAnyGid(humble, &size);
+  ASSERT_TRUE(any.has_value());
+  EXPECT_EQ(size, kGidSizeHumble);
+  EXPECT_EQ(any->nodes[0].node_name, "sim");
+  EXPECT_THROW(encodeParticipantEntities(info, kGidSizeHumble), std::invalid_argument);
+
+  // Truncated or garbage bytes are rejected, not read past the end.
+  for (std::size_t cut = 0; cut + 4 < mine.size(); ++cut) {
+    std::vector<uint8_t> t(mine.begin(), mine.begin() + static_cast<std::ptrdiff_t>(cut));
+    EXPECT_FALSE(decodeParticipantEntities(t, kGidSizeJazzy).has_value()) << cut;
+  }
+
+  EXPECT_EQ(gidSizeForDistro("humble"), 24u);
+  EXPECT_EQ(gidSizeForDistro("jazzy"), 16u);
+  EXPECT_THROW(gidSizeForDistro("foxy"), std::invalid_argument);
+  // Fast DDS GUID_t text, as in EndpointInfo::guid
+  EXPECT_EQ(gidToGuidString(info.gid), "01.00.00.00.00.00.00.00.00.00.00.00|0.0.0.c1");
+}

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,6 +15,9 @@ class DomainParticipantQos;
 namespace pronk::rt {
 
 class GraphCache;
+namespace detail {
+class DiscoveryInfoWriter;
+}
 
 struct ContextOptions {
   /// DDS domain; unset = ROS_DOMAIN_ID (default 0). Must be in [0, 232].
@@ -30,6 +34,9 @@ struct ContextOptions {
   /// endpoints leave their graph) this long after its last announcement, e.g. after kill -9.
   /// Unset = the XML profile's / Fast DDS default (20 s). Announcements every lease / 4.
   std::optional<std::chrono::nanoseconds> lease_duration;
+  /// Bytes per rmw_dds_common/Gid in ros_discovery_info: 16 (Iron and later, default) or 24
+  /// (Humble). Unset = PRONK_ROS_DISTRO (humble -> 24; default jazzy -> 16).
+  std::optional<std::size_t> gid_size;
 };
 
 /// Parses a ROS_DOMAIN_ID value: decimal integer in [0, 232]; throws std::invalid_argument
@@ -63,6 +70,8 @@ class Context {
   bool localhostOnly() const { return localhost_only_; }
   eprosima::fastdds::dds::DomainParticipant* participant() const { return participant_; }
   GraphCache& graph() { return *graph_; }
+  /// This participant's ros_discovery_info writer (discovery_info.hpp), used by Node.
+  detail::DiscoveryInfoWriter* discoveryInfo() const { return discovery_.get(); }
 
  private:
   struct Listener;
@@ -71,6 +80,7 @@ class Context {
   std::unique_ptr<GraphCache> graph_;
   std::unique_ptr<Listener> listener_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  std::unique_ptr<detail::DiscoveryInfoWriter> discovery_;
 };
 
 }  // namespace pronk::rt
