@@ -12,6 +12,7 @@ add_library(pronk_runtime STATIC
   src/time.cpp
   src/dds.cpp
   src/discovery_info.cpp
+  src/ros_args.cpp
   src/security.cpp
   src/lifecycle.cpp
   src/convert.cpp)

@@ -33,6 +33,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -42,11 +43,13 @@
 #include "dds_internal.hpp"
 #include "pronk/msgs/type_registry.hpp"
 #include "pronk/runtime/discovery_info.hpp"
+#include "pronk/runtime/discovery_range.hpp"
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/graph.hpp"
 #include "pronk/runtime/malformed.hpp"
 #include "pronk/runtime/names.hpp"
 #include "pronk/runtime/node.hpp"
+#include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/security.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
@@ -75,12 +78,28 @@ int domainIdFromEnvironment() {
   return parseDomainId(env);
 }
 
-bool localhostOnlyFromEnvironment() {
-  for (const char* name : {"PRONK_LOCALHOST_ONLY", "ROS_LOCALHOST_ONLY"}) {
+std::optional<DiscoveryRange> parseDiscoveryRange(const std::string& v) {
+  if (v.empty()) return std::nullopt;
+  if (v == "LOCALHOST") return DiscoveryRange::kLocalhost;
+  if (v == "SUBNET" || v == "SYSTEM_DEFAULT") return DiscoveryRange::kSubnet;
+  if (v == "OFF") return DiscoveryRange::kOff;
+  throw std::invalid_argument("ROS_AUTOMATIC_DISCOVERY_RANGE: '" + v +
+                              "' is not LOCALHOST, SUBNET, OFF or SYSTEM_DEFAULT");
+}
+
+DiscoveryRange discoveryRangeFromEnvironment() {
+  auto is1 = [](const char* name) {
     const char* env = std::getenv(name);
-    if (env != nullptr && std::string(env) == "1") return true;
-  }
-  return false;
+    return env != nullptr && std::string(env) == "1";
+  };
+  if (is1("PRONK_LOCALHOST_ONLY")) return DiscoveryRange::kLocalhost;
+  const char* range = std::getenv("ROS_AUTOMATIC_DISCOVERY_RANGE");
+  if (auto r = parseDiscoveryRange(range == nullptr ? "" : range)) return *r;
+  return is1("ROS_LOCALHOST_ONLY") ? DiscoveryRange::kLocalhost : DiscoveryRange::kSubnet;
+}
+
+bool localhostOnlyFromEnvironment() {
+  return discoveryRangeFromEnvironment() == DiscoveryRange::kLocalhost;
 }
 
 void applyLocalhostOnly(fdds::DomainParticipantQos& qos, bool shared_memory) {
@@ -398,8 +417,11 @@ Context::Context(const ContextOptions& options) {
     throw std::invalid_argument("domain id " + std::to_string(domain_id_) +
                                 " is out of range [0, 232]");
   }
-  localhost_only_ =
-      options.localhost_only ? *options.localhost_only : localhostOnlyFromEnvironment();
+  const DiscoveryRange range =
+      options.localhost_only
+          ? (*options.localhost_only ? DiscoveryRange::kLocalhost : DiscoveryRange::kSubnet)
+          : discoveryRangeFromEnvironment();
+  localhost_only_ = range == DiscoveryRange::kLocalhost;
   graph_ = std::make_unique<GraphCache>();
   listener_ = std::make_unique<Listener>(graph_.get());
 
@@ -413,6 +435,15 @@ Context::Context(const ContextOptions& options) {
   }
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();  // XML default profile
   if (localhost_only_) applyLocalhostOnly(qos, options.shared_memory);
+  if (range == DiscoveryRange::kOff) {
+    // rmw_fastrtps (participant.cpp): room for the local participant only, no multicast
+    // metatraffic; nodes of this process still talk to each other.
+    qos.allocation().participants.initial = 1;
+    qos.allocation().participants.maximum = 1;
+    qos.allocation().participants.increment = 0;
+    qos.wire_protocol().builtin.metatrafficMulticastLocatorList.clear();
+    qos.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(frtps::Locator_t());
+  }
   if (options.lease_duration) {
     auto& disc = qos.wire_protocol().builtin.discovery_config;
     disc.leaseDuration = toDuration(*options.lease_duration);
@@ -1058,17 +1089,26 @@ Node::Node(const std::string& name, const NodeOptions& options)
     : impl_(std::make_shared<detail::NodeImpl>()) {
   const std::string err = validateNodeName(name);
   if (!err.empty()) throw std::invalid_argument("invalid node name '" + name + "': " + err);
+  // --ros-args of init(): the process default namespace for nodes left in "/", then the
+  // __ns / __node rules (ros_args.hpp). Without init() nothing changes.
+  const RosArgs& ros_args = globalRosArgs();
   std::string ns = options.namespace_.empty() ? "/" : options.namespace_;
+  if (ns == "/") ns = processDefaultNamespace();
+  ns = remappedNamespace(ros_args, name, ns);
+  const std::string final_name = remappedNodeName(ros_args, name);
   if (ns != "/") {
     const std::string nerr = validateFullName(ns);
     if (!nerr.empty()) throw std::invalid_argument("invalid namespace '" + ns + "': " + nerr);
   }
-  impl_->name = name;
+  impl_->name = final_name;
   impl_->ns = ns;
-  impl_->fq_name = (ns == "/" ? "" : ns) + "/" + name;
-  impl_->logger = Logger(name);
+  impl_->fq_name = (ns == "/" ? "" : ns) + "/" + final_name;
+  impl_->logger = Logger(final_name);
   impl_->inline_dispatch = options.dispatch == Dispatch::kInline;
-  impl_->context = Context::global(options.context);
+  ContextOptions context_options = options.context;
+  if (ros_args.enclave && context_options.enclave == "/")
+    context_options.enclave = *ros_args.enclave;
+  impl_->context = Context::global(context_options);
   impl_->registry = detail::registryFor(impl_->context->participant());
   impl_->publisher = impl_->context->participant()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber =
@@ -1089,7 +1129,8 @@ const std::string& Node::namespace_() const { return impl_->ns; }
 const Logger& Node::logger() const { return impl_->logger; }
 Context& Node::context() const { return *impl_->context; }
 std::string Node::resolve(const std::string& name) const {
-  return resolveName(name, impl_->name, impl_->ns);
+  return remapName(globalRosArgs(), resolveName(name, impl_->name, impl_->ns), impl_->name,
+                   impl_->ns);
 }
 
 // ------------------------------------------------------------------ generic

@@ -1,17 +1,37 @@
-// A small pronk node graph for the ros_discovery_info test (cyclone_discovery.c): three nodes in
-// namespace /pronk in one process, with relative topic and service names. Runs until SIGTERM.
+// A small pronk node graph for the ros_discovery_info and --ros-args tests (cyclone_discovery.c):
+// three nodes in the process default namespace (/pronk, from pronk::rt::init) with relative topic
+// and service names. Runs until SIGTERM. With --params-file, prints each node's `rate_hz`.
 //   /pronk/sim       pub joint_states, sub joint_command, service sim/episode
 //   /pronk/learner   sub joint_states, client sim/episode
 //   /pronk/hw_bridge lifecycle node (services hw_bridge/change_state, hw_bridge/get_state)
 #include <cstdio>
+#include <cstdlib>
 
+#include "pronk/common/config.hpp"
+#include "pronk/runtime/params.hpp"
+#include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 
-int main() {
+namespace {
+void printParams(const pronk::rt::Node& n) {
+  const char* f = std::getenv("PRONK_PARAMS_FILE");
+  if (f == nullptr) return;
+  pronk::StrictMap m(pronk::rt::loadNodeParameters(f, n.name()), n.name() + ".ros__parameters");
+  const double rate_hz = m.requiredDouble("rate_hz");
+  m.finish();
+  std::printf("dds_graph_peer: %s rate_hz %.1f\n", n.fullyQualifiedName().c_str(), rate_hz);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
   pronk::rt::installSignalHandlers();
   try {
+    pronk::rt::init(argc, argv);
+    if (argc != 1) {
+      std::fprintf(stderr, "dds_graph_peer: unexpected argument '%s'\n", argv[1]);
+      return 2;
+    }
     pronk::rt::NodeOptions o;
-    o.namespace_ = "/pronk";
     pronk::rt::Node sim("sim", o);
     auto js = sim.createPublisher<pronk_msgs::msg::JointState>("joint_states",
                                                                pronk::rt::Qos::SensorData());
@@ -27,6 +47,8 @@ int main() {
         "joint_states", pronk::rt::Qos::SensorData(), nullptr);
     auto client = learner.createClient<pronk::srv::Episode>("sim/episode");
     pronk::rt::LifecycleNode bridge("hw_bridge", o);
+    printParams(sim);
+    printParams(learner);
     std::printf("dds_graph_peer: ready\n");
     std::fflush(stdout);
     pronk::rt::waitForShutdown();

@@ -4,10 +4,17 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 
 int main(int argc, char** argv) {
   pronk::rt::installSignalHandlers();
+  try {
+    pronk::rt::init(argc, argv, "/");  // --ros-args; this test node stays in "/" by default
+  } catch (const std::invalid_argument& ex) {
+    std::fprintf(stderr, "dds_talker: error: %s\n", ex.what());
+    return 2;
+  }
   const double rate = argc > 1 ? std::atof(argv[1]) : 100.0;
   if (!(rate > 0.0 && rate <= 10000.0)) {
     std::fprintf(stderr, "dds_talker: RATE_HZ must be in (0, 10000]\n");

@@ -467,3 +467,103 @@ TEST(DiscoveryInfo, EncodingMatchesGeneratedTypeAndGidSizeIsASetting) {
   // Fast DDS GUID_t text, as in EndpointInfo::guid
   EXPECT_EQ(gidToGuidString(info.gid), "01.00.00.00.00.00.00.00.00.00.00.00|0.0.0.c1");
 }
+
+#include "pronk/runtime/discovery_range.hpp"
+#include "pronk/runtime/ros_args.hpp"
+
+// rcl's --ros-args syntax: sections, remap rules, special rules, errors naming the argument.
+TEST(RosArgs, ParsesSectionsAndKeepsProgramArguments) {
+  std::vector<std::string> rest;
+  const RosArgs a = parseRosArgs({"pronk-sim",
+                                  "--config",
+                                  "x.yaml",
+                                  "--ros-args",
+                                  "-r",
+                                  "__ns:=/robot2",
+                                  "-r",
+                                  "sim:__node:=plant",
+                                  "--remap",
+                                  "joint_states:=/raw",
+                                  "-r",
+                                  "learner:~/status:=st",
+                                  "--params-file",
+                                  "p.yaml",
+                                  "-p",
+                                  "rate_hz:=500",
+                                  "--log-level",
+                                  "debug",
+                                  "--",
+                                  "--fast",
+                                  "--ros-args",
+                                  "-e",
+                                  "/pronk/sim"},
+                                 &rest);
+  EXPECT_EQ(rest, (std::vector<std::string>{"pronk-sim", "--config", "x.yaml", "--fast"}));
+  ASSERT_EQ(a.namespaces.size(), 1u);
+  EXPECT_EQ(a.namespaces[0].to, "/robot2");
+  ASSERT_EQ(a.node_names.size(), 1u);
+  EXPECT_EQ(a.node_names[0].node, "sim");
+  EXPECT_EQ(a.node_names[0].to, "plant");
+  ASSERT_EQ(a.remaps.size(), 2u);
+  EXPECT_EQ(a.params_files, std::vector<std::string>{"p.yaml"});
+  ASSERT_EQ(a.params.size(), 1u);
+  EXPECT_EQ(a.params[0].second, "500");
+  EXPECT_EQ(*a.log_level, "debug");
+  EXPECT_EQ(*a.enclave, "/pronk/sim");
+
+  EXPECT_EQ(remappedNodeName(a, "sim"), "plant");
+  EXPECT_EQ(remappedNodeName(a, "learner"), "learner");
+  EXPECT_EQ(remappedNamespace(a, "learner", "/pronk"), "/robot2");
+  // Relative rule expanded against the node: matches /robot2/joint_states, not /pronk/...
+  EXPECT_EQ(remapName(a, "/robot2/joint_states", "plant", "/robot2"), "/raw");
+  EXPECT_EQ(remapName(a, "/pronk/joint_states", "plant", "/robot2"), "/pronk/joint_states");
+  // Node-specific rule with ~ and a relative target.
+  EXPECT_EQ(remapName(a, "/robot2/learner/status", "learner", "/robot2"), "/robot2/st");
+  EXPECT_EQ(remapName(a, "/robot2/plant/status", "plant", "/robot2"), "/robot2/plant/status");
+
+  for (const std::vector<std::string>& bad :
+       std::vector<std::vector<std::string>>{{"x", "--ros-args", "-r"},
+                                             {"x", "--ros-args", "-r", "a=b"},
+                                             {"x", "--ros-args", "-r", "a:="},
+                                             {"x", "--ros-args", "-r", "__ns:=relative"},
+                                             {"x", "--ros-args", "-r", "__node:=9bad"},
+                                             {"x", "--ros-args", "-r", "__foo:=x"},
+                                             {"x", "--ros-args", "-r", "a//b:=c"},
+                                             {"x", "--ros-args", "--log-level", "loud"},
+                                             {"x", "--ros-args", "--bogus"}}) {
+    EXPECT_THROW(parseRosArgs(bad, nullptr), std::invalid_argument) << bad.back();
+  }
+  try {
+    parseRosArgs({"x", "--ros-args", "--bogus"}, nullptr);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--bogus"), std::string::npos);
+  }
+}
+
+TEST(RosArgs, InitStripsRosArgumentsFromArgv) {
+  std::vector<std::string> store = {"prog", "--config",        "c.yaml", "--ros-args",
+                                    "-r",   "__node:=renamed", "--",     "tail"};
+  std::vector<char*> argv;
+  for (auto& s : store) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  int argc = static_cast<int>(store.size());
+  init(argc, argv.data(), "/pronk");
+  ASSERT_EQ(argc, 4);
+  EXPECT_STREQ(argv[1], "--config");
+  EXPECT_STREQ(argv[2], "c.yaml");
+  EXPECT_STREQ(argv[3], "tail");
+  EXPECT_EQ(argv[4], nullptr);
+  EXPECT_EQ(processDefaultNamespace(), "/pronk");
+  EXPECT_EQ(remappedNodeName(globalRosArgs(), "anything"), "renamed");
+  setGlobalRosArgs(RosArgs{}, "/");  // leave the process as other tests expect it
+  EXPECT_EQ(processDefaultNamespace(), "/");
+}
+
+TEST(DiscoveryRange, ParsesRosValues) {
+  EXPECT_EQ(*parseDiscoveryRange("LOCALHOST"), DiscoveryRange::kLocalhost);
+  EXPECT_EQ(*parseDiscoveryRange("SUBNET"), DiscoveryRange::kSubnet);
+  EXPECT_EQ(*parseDiscoveryRange("SYSTEM_DEFAULT"), DiscoveryRange::kSubnet);
+  EXPECT_EQ(*parseDiscoveryRange("OFF"), DiscoveryRange::kOff);
+  EXPECT_FALSE(parseDiscoveryRange("").has_value());
+  EXPECT_THROW(parseDiscoveryRange("localhost"), std::invalid_argument);
+}
