@@ -42,6 +42,12 @@ endforeach()
 # CLI: dispatcher, launch, topic (needs tools/cli).
 add_executable(dds_talker dds_talker.cpp)
 target_link_libraries(dds_talker PRIVATE pronk::runtime pronk::warnings)
+add_executable(dds_listen dds_listen.cpp)
+target_link_libraries(dds_listen PRIVATE pronk::runtime pronk::warnings)
+add_test(NAME dds_discovery_range
+  COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/discovery_range.sh
+          $<TARGET_FILE:dds_talker> $<TARGET_FILE:dds_listen>)
+set_tests_properties(dds_discovery_range PROPERTIES TIMEOUT 120)
 if(TARGET pronk_cli AND TARGET pronk_launch AND TARGET pronk_topic)
   add_test(NAME cli_pronk_launch_topic
     COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh
