@@ -3,7 +3,7 @@
      this file (-p) and config/security/governance.xml turns it into signed permissions, as
      `ros2 security generate_artifacts -k KEYSTORE -p policy.xml` does with sros2.
      Command topics: /pronk/joint_command, /pronk/feedforward (learner, controller only),
-     /pronk/estop (operator only); bridge lifecycle services /hw_bridge/* (learner,
+     /pronk/estop (operator only); bridge lifecycle services /pronk/hw_bridge/* (learner,
      controller only). Everyone may read every topic. A deny rule is checked before the allow
      rules, so "DENY ... ALLOW /*" means "everything but". -->
 <policy version="0.2.0">
@@ -15,7 +15,7 @@
           <topics publish="DENY"><topic>/pronk/estop</topic></topics>
           <topics publish="ALLOW" subscribe="ALLOW"><topic>/*</topic></topics>
           <services request="ALLOW"><service>/*</service></services>
-          <services reply="DENY"><service>/hw_bridge/*</service></services>
+          <services reply="DENY"><service>/pronk/hw_bridge/*</service></services>
           <services reply="ALLOW"><service>/*</service></services>
         </profile>
       </profiles>
@@ -26,7 +26,7 @@
           <topics publish="DENY"><topic>/pronk/estop</topic></topics>
           <topics publish="ALLOW" subscribe="ALLOW"><topic>/*</topic></topics>
           <services request="ALLOW"><service>/*</service></services>
-          <services reply="DENY"><service>/hw_bridge/*</service></services>
+          <services reply="DENY"><service>/pronk/hw_bridge/*</service></services>
           <services reply="ALLOW"><service>/*</service></services>
         </profile>
       </profiles>
@@ -37,7 +37,7 @@
         <profile ns="/" node="operator">
           <topics publish="ALLOW" subscribe="ALLOW"><topic>/pronk/estop</topic></topics>
           <topics subscribe="ALLOW"><topic>/*</topic></topics>
-          <services request="ALLOW"><service>/hw_bridge/get_state</service></services>
+          <services request="ALLOW"><service>/pronk/hw_bridge/get_state</service></services>
           <!-- what every rclcpp/rclpy node (e.g. the dashboard) publishes and serves: logging, parameters -->
           <topics publish="ALLOW"><topic>/rosout</topic><topic>/parameter_events</topic></topics>
           <services reply="ALLOW">
@@ -55,28 +55,28 @@
     <!-- The hardware bridge: executes commands, serves its lifecycle, publishes states. -->
     <enclave path="/pronk/hw_bridge">
       <profiles>
-        <profile ns="/" node="hw_bridge">
+        <profile ns="/pronk" node="hw_bridge">
           <topics publish="DENY">
             <topic>/pronk/joint_command</topic>
             <topic>/pronk/feedforward</topic>
             <topic>/pronk/estop</topic>
           </topics>
           <topics publish="ALLOW" subscribe="ALLOW"><topic>/*</topic></topics>
-          <services reply="ALLOW"><service>/hw_bridge/*</service></services>
+          <services reply="ALLOW"><service>/pronk/hw_bridge/*</service></services>
         </profile>
       </profiles>
     </enclave>
     <!-- The simulator (pronk-sim-node): same rights as the bridge for its own services. -->
     <enclave path="/pronk/sim">
       <profiles>
-        <profile ns="/" node="sim">
+        <profile ns="/pronk" node="sim">
           <topics publish="DENY">
             <topic>/pronk/joint_command</topic>
             <topic>/pronk/feedforward</topic>
             <topic>/pronk/estop</topic>
           </topics>
           <topics publish="ALLOW" subscribe="ALLOW"><topic>/*</topic></topics>
-          <services reply="DENY"><service>/hw_bridge/*</service></services>
+          <services reply="DENY"><service>/pronk/hw_bridge/*</service></services>
           <services reply="ALLOW"><service>/*</service></services>
         </profile>
       </profiles>
@@ -91,7 +91,7 @@
             <topic>/pronk/estop</topic>
           </topics>
           <topics publish="ALLOW" subscribe="ALLOW"><topic>/*</topic></topics>
-          <services request="DENY" reply="DENY"><service>/hw_bridge/*</service></services>
+          <services request="DENY" reply="DENY"><service>/pronk/hw_bridge/*</service></services>
           <services request="ALLOW" reply="ALLOW"><service>/*</service></services>
         </profile>
       </profiles>
@@ -101,7 +101,7 @@
       <profiles>
         <profile ns="/" node="monitor">
           <topics subscribe="ALLOW"><topic>/*</topic></topics>
-          <services request="ALLOW"><service>/hw_bridge/get_state</service></services>
+          <services request="ALLOW"><service>/pronk/hw_bridge/get_state</service></services>
           <!-- what every rclcpp/rclpy node (e.g. the dashboard) publishes and serves: logging, parameters -->
           <topics publish="ALLOW"><topic>/rosout</topic><topic>/parameter_events</topic></topics>
           <services reply="ALLOW">

@@ -5,9 +5,11 @@
 #include "cli_util.hpp"
 #include "pronk/hw_bridge/calibration.hpp"
 #include "pronk/hw_bridge/hw_bridge_node.hpp"
+#include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 
 int main(int argc, char** argv) {
+  if (!pronk::rt::initCommandLine(argc, argv, "pronk-hw-bridge")) return 2;  // --ros-args
   const char* usage =
       "usage: pronk-hw-bridge --config CALIB.yaml [--backend socketcan|virtual|sim] [--sim-config "
       "SIM.yaml]\n"

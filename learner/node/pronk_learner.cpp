@@ -54,6 +54,7 @@
 #include "pronk/sim/episode.hpp"
 
 #include "dds_continuous_plant.hpp"
+#include "pronk/runtime/ros_args.hpp"
 
 namespace {
 
@@ -1106,6 +1107,7 @@ class Learner {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!pronk::rt::initCommandLine(argc, argv, "pronk-learner")) return 2;  // --ros-args
   Args a;
   try {
     a = parseArgs(argc, argv);

@@ -43,6 +43,7 @@
 #include "pronk/planner/config.hpp"
 #include "pronk/planner/planner.hpp"
 #include "pronk/runtime/convert.hpp"
+#include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 
 #ifndef PRONK_PLANNER_CONFIG_DIR
@@ -880,6 +881,7 @@ int run(int argc, char** argv) {
 }  // namespace pronk::planner
 
 int main(int argc, char** argv) {
+  if (!pronk::rt::initCommandLine(argc, argv, "pronk-planner")) return 2;  // --ros-args
   try {
     return pronk::planner::run(argc, argv);
   } catch (const std::invalid_argument& e) {  // bad ROS_DOMAIN_ID, bad names

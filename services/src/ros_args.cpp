@@ -1,5 +1,6 @@
 #include "pronk/runtime/ros_args.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -189,6 +190,17 @@ void init(int& argc, char** argv, const std::string& default_namespace) {
   }
   for (int i = out; i < argc; ++i) argv[i] = nullptr;
   argc = out;
+}
+
+bool initCommandLine(int& argc, char** argv, const char* program,
+                     const std::string& default_namespace) {
+  try {
+    init(argc, argv, default_namespace);
+    return true;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return false;
+  }
 }
 
 const RosArgs& globalRosArgs() {

@@ -26,6 +26,7 @@
 #include "pronk/common/config.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/malformed.hpp"
+#include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/sim/episode.hpp"
 
@@ -659,6 +660,7 @@ int runRealtime(const SimConfig& cfg, double rtf, double rate_hz, double duratio
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!pronk::rt::initCommandLine(argc, argv, "pronk-sim-node")) return 2;  // --ros-args
   if (argc < 2) usage("missing mode (episode | realtime)");
   const std::string mode = argv[1];
   std::string config_file = std::string(PRONK_SIM_SOURCE_DIR) + "/config/default.yaml";

@@ -151,6 +151,11 @@ if(CycloneDDS_FOUND AND PRONK_IDLC AND PRONK_IDL_ROOT)
             $<TARGET_FILE:dds_graph_peer> $<TARGET_FILE:dds_talker>
             $<TARGET_FILE:cyclone_discovery_gid16> ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_localhost.xml)
   set_tests_properties(dds_ros_args PROPERTIES TIMEOUT 90)
+  add_test(NAME dds_executables_ros_args
+    COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/executables_ros_args.sh
+            ${CMAKE_BINARY_DIR}/bin $<TARGET_FILE:cyclone_discovery_gid16>
+            ${CMAKE_SOURCE_DIR}/config/dds/cyclonedds_localhost.xml)
+  set_tests_properties(dds_executables_ros_args PROPERTIES TIMEOUT 120)
 else()
   pronk_test_dependency_missing("tests/dds: Cyclone DDS (cyclonedds-dev, cyclonedds-tools) or idlc not found (dds_cyclone_interop)")
 endif()

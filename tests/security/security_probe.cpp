@@ -97,8 +97,8 @@ pronk_msgs::msg::JointCommand pdCommand(double thigh_q_rad) {
 int learner(const std::string& ready_file, const std::string& go_file) {
   rt::Node node("learner");
   Observer obs(node);
-  auto change = node.createClient<pronk::srv::ChangeState>("/hw_bridge/change_state");
-  auto get = node.createClient<pronk::srv::GetState>("/hw_bridge/get_state");
+  auto change = node.createClient<pronk::srv::ChangeState>("/pronk/hw_bridge/change_state");
+  auto get = node.createClient<pronk::srv::GetState>("/pronk/hw_bridge/get_state");
   auto episode = node.createClient<pronk::srv::Episode>("/pronk/sim/episode");
   auto cmd_pub = node.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command",
                                                                      rt::Qos::Default());
@@ -193,7 +193,7 @@ int intruder() {
   auto ff_pub = node.createPublisher<pronk_msgs::msg::FeedforwardProfile>("/pronk/feedforward",
                                                                           rt::Qos::Latched());
   auto estop_pub = node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", rt::Qos::Latched());
-  auto change = node.createClient<pronk::srv::ChangeState>("/hw_bridge/change_state");
+  auto change = node.createClient<pronk::srv::ChangeState>("/pronk/hw_bridge/change_state");
   auto episode = node.createClient<pronk::srv::Episode>("/pronk/sim/episode");
   // Fast DDS 2.9.1 ignores allow_unauthenticated_participants (honoured from 2.11 and 2.6.10):
   // a participant without credentials sees nothing of the secured participants, states included.
@@ -273,11 +273,11 @@ int unpermitted() {
   expectRefused("writer on /pronk/estop", [&] {
     return node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", rt::Qos::Latched());
   });
-  expectRefused("client of /hw_bridge/change_state", [&] {
-    return node.createClient<pronk::srv::ChangeState>("/hw_bridge/change_state");
+  expectRefused("client of /pronk/hw_bridge/change_state", [&] {
+    return node.createClient<pronk::srv::ChangeState>("/pronk/hw_bridge/change_state");
   });
   // Its permitted read-only call works: the identity itself is valid.
-  auto get = node.createClient<pronk::srv::GetState>("/hw_bridge/get_state");
+  auto get = node.createClient<pronk::srv::GetState>("/pronk/hw_bridge/get_state");
   auto r = get->call(lifecycle_msgs::srv::GetState_Request{}, 15s);
   expect(r.has_value(), "permitted get_state answered (" +
                             (r ? r->current_state().label() : std::string("no reply")) + ")");

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "pronk/msgs/type_registry.hpp"
+#include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 
 namespace {
@@ -217,6 +218,7 @@ int cmdHz(pronk::rt::Node& node, const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!pronk::rt::initCommandLine(argc, argv, "pronk-topic")) return 2;  // --ros-args
   if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
     usage(stdout);
     return 0;

@@ -22,6 +22,7 @@
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/graph.hpp"
 #include "pronk/runtime/node.hpp"
+#include "pronk/runtime/ros_args.hpp"
 
 namespace {
 
@@ -70,6 +71,7 @@ pronk::rt::Qos adapt(const std::map<std::string, pronk::rt::Qos>& writers) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!pronk::rt::initCommandLine(argc, argv, "pronk-record")) return 2;  // --ros-args
   std::string out;
   double duration_s = 0;
   std::set<std::string> wanted;

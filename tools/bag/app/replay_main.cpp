@@ -19,6 +19,7 @@
 #include "pronk/bag/runtime_bridge.hpp"
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/node.hpp"
+#include "pronk/runtime/ros_args.hpp"
 
 namespace {
 
@@ -55,6 +56,7 @@ void sleepUntil(std::chrono::steady_clock::time_point t) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!pronk::rt::initCommandLine(argc, argv, "pronk-replay")) return 2;  // --ros-args
   std::string path;
   double rate = 1.0, delay_s = 0.5;
   bool loop = false;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pronk/foxglove/bridge.hpp"
+#include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/signals.hpp"
 
 namespace {
@@ -60,6 +61,7 @@ void printStats(pronk::foxglove::Bridge& b) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!pronk::rt::initCommandLine(argc, argv, "pronk-foxglove")) return 2;  // --ros-args
   pronk::foxglove::BridgeOptions o;
   double stats_s = 0;
   for (int i = 1; i < argc; ++i) {

@@ -65,6 +65,12 @@ inline constexpr const char* kDefaultNamespace = "/pronk";
 /// parseRosArgs; callers report it and exit 2.
 void init(int& argc, char** argv, const std::string& default_namespace = kDefaultNamespace);
 
+/// init() for a program's main(): on a bad ROS argument prints "<program>: <reason>" to stderr
+/// and returns false (the caller exits 2). Usage, first thing in main():
+///   if (!pronk::rt::initCommandLine(argc, argv, "pronk-sim")) return 2;
+bool initCommandLine(int& argc, char** argv, const char* program,
+                     const std::string& default_namespace = kDefaultNamespace);
+
 /// The process-wide arguments installed by init() (empty before).
 const RosArgs& globalRosArgs();
 /// The namespace for nodes without an explicit one: init()'s default_namespace, else "/".
