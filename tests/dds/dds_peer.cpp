@@ -4,6 +4,7 @@
 // Exit code 2 on bad setup (e.g. invalid ROS_DOMAIN_ID).
 #include <cstdio>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "pronk/runtime/runtime.hpp"
@@ -34,7 +35,11 @@ int main() {
   try {
     Node node("dds_peer");
     std::vector<std::unique_ptr<EchoBase>> echoes;
-#define PRONK_ECHO(T) echoes.push_back(std::make_unique<Echo<T>>(node));
+// rmw_dds_common/ParticipantEntitiesInfo is the runtime's own ros_discovery_info type, registered
+// generic (run-time Gid size): it cannot also be used typed in a pronk process.
+#define PRONK_ECHO(T)                                                   \
+  if (!std::is_same_v<T, rmw_dds_common::msg::ParticipantEntitiesInfo>) \
+    echoes.push_back(std::make_unique<Echo<T>>(node));
     PRONK_MSGS_FOR_EACH_TYPE(PRONK_ECHO)
 #undef PRONK_ECHO
     auto episode = node.createService<pronk::srv::Episode>(

@@ -79,7 +79,11 @@ struct Case : CaseBase {
 TEST(TypedRoundTrip, EveryMessageTypeCrossesTwoProcesses) {
   Node node("dds_test");
   std::vector<std::unique_ptr<CaseBase>> cases;
-#define PRONK_CASE(T) cases.push_back(std::make_unique<Case<T>>(node));
+// rmw_dds_common/ParticipantEntitiesInfo is the runtime's own ros_discovery_info type, registered
+// generic (run-time Gid size): it cannot also be used typed in a pronk process.
+#define PRONK_CASE(T)                                                   \
+  if (!std::is_same_v<T, rmw_dds_common::msg::ParticipantEntitiesInfo>) \
+    cases.push_back(std::make_unique<Case<T>>(node));
   PRONK_MSGS_FOR_EACH_TYPE(PRONK_CASE)
 #undef PRONK_CASE
   ASSERT_GE(cases.size(), 25u);
