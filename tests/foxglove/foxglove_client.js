@@ -247,7 +247,7 @@ async function publish() {
   check(max_passive < 1e-6, `after a passive command published by the client: max |effort| ${max_passive.toExponential(2)} N m (0)`);
   // Garbage is refused by the bridge itself, and so is a type that is not a pronk message.
   c.client.sendMessage(chan, new Uint8Array([0, 1, 0]));
-  c.client.advertise({ topic: "/pronk/joint_command", encoding: "cdr", schemaName: "geometry_msgs/msg/Twist" });
+  c.client.advertise({ topic: "/pronk/joint_command", encoding: "cdr", schemaName: "nav_msgs/msg/Odometry" });  // not vendored in idl/
   await sleep(500);
   check(c.statuses.some((s) => s.level === 2 && /not a valid pronk_msgs\/msg\/JointCommand/.test(s.message)), "truncated payload -> error status");
   check(c.statuses.some((s) => s.level === 2 && /not a pronk message type/.test(s.message)), "unknown schemaName -> error status");
