@@ -11,6 +11,8 @@ add_library(pronk_runtime STATIC
   src/params.cpp
   src/time.cpp
   src/dds.cpp
+  src/discovery_info.cpp
+  src/ros_args.cpp
   src/security.cpp
   src/lifecycle.cpp
   src/convert.cpp

@@ -30,6 +30,7 @@
 #include "pronk/common/data_dir.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/malformed.hpp"
+#include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/sim/episode.hpp"
 #include "sim_plant_node.hpp"
@@ -182,6 +183,7 @@ int runRealtime(const SimConfig& cfg, const SimPlantOptions& o, const std::strin
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!pronk::rt::initCommandLine(argc, argv, "pronk-sim-node")) return 2;  // --ros-args
   if (argc < 2) usage("missing mode (episode | realtime)");
   const std::string mode = argv[1];
   std::string config_file = pronk::dataPath("sim/config/default.yaml");

@@ -397,3 +397,173 @@ TEST(Convert, FeedforwardRoundTripEvaluatesIdentically) {
   m.variance_s2(-1.0);
   EXPECT_THROW(fromMsg(m), std::invalid_argument);
 }
+
+#include "pronk/runtime/discovery_info.hpp"
+
+// ros_discovery_info CDR: the hand-written encoder matches the fastddsgen type of the vendored
+// (Jazzy, 16-byte Gid) rmw_dds_common message byte for byte, and the Humble layout differs.
+TEST(DiscoveryInfo, EncodingMatchesGeneratedTypeAndGidSizeIsASetting) {
+  ParticipantEntities info;
+  info.gid.assign(16, 0);
+  info.gid[0] = 1;
+  info.gid[15] = 0xc1;
+  NodeEntities n;
+  n.node_namespace = "/pronk";
+  n.node_name = "sim";
+  n.writer_gids.push_back(std::vector<uint8_t>(16, 7));
+  n.reader_gids.push_back(std::vector<uint8_t>(16, 9));
+  n.reader_gids.push_back(std::vector<uint8_t>(16, 10));
+  info.nodes.push_back(n);
+  const std::vector<uint8_t> mine = encodeParticipantEntities(info, kGidSizeJazzy);
+
+  rmw_dds_common::msg::ParticipantEntitiesInfo gen;
+  std::copy(info.gid.begin(), info.gid.end(), gen.gid().data().begin());
+  gen.node_entities_info_seq().resize(1);
+  auto& g = gen.node_entities_info_seq()[0];
+  g.node_namespace("/pronk");
+  g.node_name("sim");
+  g.writer_gid_seq().resize(1);
+  g.writer_gid_seq()[0].data().fill(7);
+  g.reader_gid_seq().resize(2);
+  g.reader_gid_seq()[0].data().fill(9);
+  g.reader_gid_seq()[1].data().fill(10);
+  std::vector<uint8_t> theirs = pronk::msgs::toCdr(gen);
+  // fastcdr may pad the payload to a multiple of 4; the message bytes must be identical.
+  ASSERT_GE(theirs.size(), mine.size());
+  EXPECT_TRUE(std::equal(mine.begin(), mine.end(), theirs.begin()));
+
+  auto back = decodeParticipantEntities(theirs, kGidSizeJazzy);
+  ASSERT_TRUE(back.has_value());
+  ASSERT_EQ(back->nodes.size(), 1u);
+  EXPECT_EQ(back->nodes[0].node_namespace, "/pronk");
+  EXPECT_EQ(back->nodes[0].node_name, "sim");
+  EXPECT_EQ(back->nodes[0].reader_gids.size(), 2u);
+  EXPECT_EQ(back->nodes[0].writer_gids[0], std::vector<uint8_t>(16, 7));
+
+  // Humble: 24-byte gids, zero padded; decodable only with the right size.
+  ParticipantEntities h = info;
+  for (auto* g24 :
+       {&h.gid, &h.nodes[0].writer_gids[0], &h.nodes[0].reader_gids[0], &h.nodes[0].reader_gids[1]})
+    g24->resize(24, 0);
+  const std::vector<uint8_t> humble = encodeParticipantEntities(h, kGidSizeHumble);
+  EXPECT_EQ(humble.size(), mine.size() + 8 + 3 * 8);
+  EXPECT_FALSE(decodeParticipantEntities(humble, kGidSizeJazzy).has_value());
+  std::size_t size = 0;
+  auto any = decodeParticipantEntitiesAnyGid(humble, &size);
+  ASSERT_TRUE(any.has_value());
+  EXPECT_EQ(size, kGidSizeHumble);
+  EXPECT_EQ(any->nodes[0].node_name, "sim");
+  EXPECT_THROW(encodeParticipantEntities(info, kGidSizeHumble), std::invalid_argument);
+
+  // Truncated or garbage bytes are rejected, not read past the end.
+  for (std::size_t cut = 0; cut + 4 < mine.size(); ++cut) {
+    std::vector<uint8_t> t(mine.begin(), mine.begin() + static_cast<std::ptrdiff_t>(cut));
+    EXPECT_FALSE(decodeParticipantEntities(t, kGidSizeJazzy).has_value()) << cut;
+  }
+
+  EXPECT_EQ(gidSizeForDistro("humble"), 24u);
+  EXPECT_EQ(gidSizeForDistro("jazzy"), 16u);
+  EXPECT_THROW(gidSizeForDistro("foxy"), std::invalid_argument);
+  // Fast DDS GUID_t text, as in EndpointInfo::guid
+  EXPECT_EQ(gidToGuidString(info.gid), "01.00.00.00.00.00.00.00.00.00.00.00|0.0.0.c1");
+}
+
+#include "pronk/runtime/discovery_range.hpp"
+#include "pronk/runtime/ros_args.hpp"
+
+// rcl's --ros-args syntax: sections, remap rules, special rules, errors naming the argument.
+TEST(RosArgs, ParsesSectionsAndKeepsProgramArguments) {
+  std::vector<std::string> rest;
+  const RosArgs a = parseRosArgs({"pronk-sim",
+                                  "--config",
+                                  "x.yaml",
+                                  "--ros-args",
+                                  "-r",
+                                  "__ns:=/robot2",
+                                  "-r",
+                                  "sim:__node:=plant",
+                                  "--remap",
+                                  "joint_states:=/raw",
+                                  "-r",
+                                  "learner:~/status:=st",
+                                  "--params-file",
+                                  "p.yaml",
+                                  "-p",
+                                  "rate_hz:=500",
+                                  "--log-level",
+                                  "debug",
+                                  "--",
+                                  "--fast",
+                                  "--ros-args",
+                                  "-e",
+                                  "/pronk/sim"},
+                                 &rest);
+  EXPECT_EQ(rest, (std::vector<std::string>{"pronk-sim", "--config", "x.yaml", "--fast"}));
+  ASSERT_EQ(a.namespaces.size(), 1u);
+  EXPECT_EQ(a.namespaces[0].to, "/robot2");
+  ASSERT_EQ(a.node_names.size(), 1u);
+  EXPECT_EQ(a.node_names[0].node, "sim");
+  EXPECT_EQ(a.node_names[0].to, "plant");
+  ASSERT_EQ(a.remaps.size(), 2u);
+  EXPECT_EQ(a.params_files, std::vector<std::string>{"p.yaml"});
+  ASSERT_EQ(a.params.size(), 1u);
+  EXPECT_EQ(a.params[0].second, "500");
+  EXPECT_EQ(*a.log_level, "debug");
+  EXPECT_EQ(*a.enclave, "/pronk/sim");
+
+  EXPECT_EQ(remappedNodeName(a, "sim"), "plant");
+  EXPECT_EQ(remappedNodeName(a, "learner"), "learner");
+  EXPECT_EQ(remappedNamespace(a, "learner", "/pronk"), "/robot2");
+  // Relative rule expanded against the node: matches /robot2/joint_states, not /pronk/...
+  EXPECT_EQ(remapName(a, "/robot2/joint_states", "plant", "/robot2"), "/raw");
+  EXPECT_EQ(remapName(a, "/pronk/joint_states", "plant", "/robot2"), "/pronk/joint_states");
+  // Node-specific rule with ~ and a relative target.
+  EXPECT_EQ(remapName(a, "/robot2/learner/status", "learner", "/robot2"), "/robot2/st");
+  EXPECT_EQ(remapName(a, "/robot2/plant/status", "plant", "/robot2"), "/robot2/plant/status");
+
+  for (const std::vector<std::string>& bad :
+       std::vector<std::vector<std::string>>{{"x", "--ros-args", "-r"},
+                                             {"x", "--ros-args", "-r", "a=b"},
+                                             {"x", "--ros-args", "-r", "a:="},
+                                             {"x", "--ros-args", "-r", "__ns:=relative"},
+                                             {"x", "--ros-args", "-r", "__node:=9bad"},
+                                             {"x", "--ros-args", "-r", "__foo:=x"},
+                                             {"x", "--ros-args", "-r", "a//b:=c"},
+                                             {"x", "--ros-args", "--log-level", "loud"},
+                                             {"x", "--ros-args", "--bogus"}}) {
+    EXPECT_THROW(parseRosArgs(bad, nullptr), std::invalid_argument) << bad.back();
+  }
+  try {
+    parseRosArgs({"x", "--ros-args", "--bogus"}, nullptr);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--bogus"), std::string::npos);
+  }
+}
+
+TEST(RosArgs, InitStripsRosArgumentsFromArgv) {
+  std::vector<std::string> store = {"prog", "--config",        "c.yaml", "--ros-args",
+                                    "-r",   "__node:=renamed", "--",     "tail"};
+  std::vector<char*> argv;
+  for (auto& s : store) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  int argc = static_cast<int>(store.size());
+  init(argc, argv.data(), "/pronk");
+  ASSERT_EQ(argc, 4);
+  EXPECT_STREQ(argv[1], "--config");
+  EXPECT_STREQ(argv[2], "c.yaml");
+  EXPECT_STREQ(argv[3], "tail");
+  EXPECT_EQ(argv[4], nullptr);
+  EXPECT_EQ(processDefaultNamespace(), "/pronk");
+  EXPECT_EQ(remappedNodeName(globalRosArgs(), "anything"), "renamed");
+  setGlobalRosArgs(RosArgs{}, "/");  // leave the process as other tests expect it
+  EXPECT_EQ(processDefaultNamespace(), "/");
+}
+
+TEST(DiscoveryRange, ParsesRosValues) {
+  EXPECT_EQ(*parseDiscoveryRange("LOCALHOST"), DiscoveryRange::kLocalhost);
+  EXPECT_EQ(*parseDiscoveryRange("SUBNET"), DiscoveryRange::kSubnet);
+  EXPECT_EQ(*parseDiscoveryRange("SYSTEM_DEFAULT"), DiscoveryRange::kSubnet);
+  EXPECT_EQ(*parseDiscoveryRange("OFF"), DiscoveryRange::kOff);
+  EXPECT_FALSE(parseDiscoveryRange("").has_value());
+  EXPECT_THROW(parseDiscoveryRange("localhost"), std::invalid_argument);
+}

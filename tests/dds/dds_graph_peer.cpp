@@ -1,0 +1,60 @@
+// A small pronk node graph for the ros_discovery_info and --ros-args tests (cyclone_discovery.c):
+// three nodes in the process default namespace (/pronk, from pronk::rt::init) with relative topic
+// and service names. Runs until SIGTERM. With --params-file, prints each node's `rate_hz`.
+//   /pronk/sim       pub joint_states, sub joint_command, service sim/episode
+//   /pronk/learner   sub joint_states, client sim/episode
+//   /pronk/hw_bridge lifecycle node (services hw_bridge/change_state, hw_bridge/get_state)
+#include <cstdio>
+#include <cstdlib>
+
+#include "pronk/common/config.hpp"
+#include "pronk/runtime/params.hpp"
+#include "pronk/runtime/ros_args.hpp"
+#include "pronk/runtime/runtime.hpp"
+
+namespace {
+void printParams(const pronk::rt::Node& n) {
+  const char* f = std::getenv("PRONK_PARAMS_FILE");
+  if (f == nullptr) return;
+  pronk::StrictMap m(pronk::rt::loadNodeParameters(f, n.name()), n.name() + ".ros__parameters");
+  const double rate_hz = m.requiredDouble("rate_hz");
+  m.finish();
+  std::printf("dds_graph_peer: %s rate_hz %.1f\n", n.fullyQualifiedName().c_str(), rate_hz);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  pronk::rt::installSignalHandlers();
+  try {
+    pronk::rt::init(argc, argv);
+    if (argc != 1) {
+      std::fprintf(stderr, "dds_graph_peer: unexpected argument '%s'\n", argv[1]);
+      return 2;
+    }
+    pronk::rt::NodeOptions o;
+    pronk::rt::Node sim("sim", o);
+    auto js = sim.createPublisher<pronk_msgs::msg::JointState>("joint_states",
+                                                               pronk::rt::Qos::SensorData());
+    auto cmd = sim.createSubscription<pronk_msgs::msg::JointCommand>(
+        "joint_command", pronk::rt::Qos::Default(), nullptr);
+    auto episode = sim.createService<pronk::srv::Episode>(
+        "~/episode",
+        [](const pronk_msgs::srv::Episode_Request& req, pronk_msgs::srv::Episode_Response& res) {
+          res.episode_id(req.episode_id());
+        });
+    pronk::rt::Node learner("learner", o);
+    auto js_in = learner.createSubscription<pronk_msgs::msg::JointState>(
+        "joint_states", pronk::rt::Qos::SensorData(), nullptr);
+    auto client = learner.createClient<pronk::srv::Episode>("sim/episode");
+    pronk::rt::LifecycleNode bridge("hw_bridge", o);
+    printParams(sim);
+    printParams(learner);
+    std::printf("dds_graph_peer: ready\n");
+    std::fflush(stdout);
+    pronk::rt::waitForShutdown();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "dds_graph_peer: error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
