@@ -12,7 +12,7 @@
 //       commands with an unknown mode or NaN rejected; once commands have arrived, a command
 //       older than --watchdog-s (plant time) -> damping, feedforward cleared; profiles checked
 //       by pronk::checkFeedforward; /pronk/diagnostics at 10 Hz (wall clock).
-//       A managed lifecycle node (sim_plant_node.hpp, /sim/change_state): --autostart activate
+//       A managed lifecycle node (sim_plant_node.hpp, /pronk/sim/change_state): --autostart activate
 //       (default, today's behaviour: runs at once), configure (steps in standby until an
 //       operator activates it) or none.
 // Exit codes: 0 ok, 2 bad arguments/config.
