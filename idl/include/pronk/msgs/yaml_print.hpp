@@ -6,6 +6,7 @@
 #include <fastcdr/FastBuffer.h>
 #include <fastcdr/exceptions/Exception.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
+#include <fastrtps/utils/fixed_size_string.hpp>
 
 #include <array>
 #include <charconv>
@@ -66,6 +67,12 @@ inline void printValue(std::ostream& os, const std::string& v) {
       os << c;
   }
   os << '\'';
+}
+// Bounded strings (string<=N, e.g. rmw_dds_common/NodeEntitiesInfo): fastddsgen's fixed_string
+// would otherwise convert to bool and print "true".
+template <size_t N>
+inline void printValue(std::ostream& os, const eprosima::fastrtps::fixed_string<N>& v) {
+  printValue(os, std::string(v.c_str()));
 }
 
 template <typename Seq>
