@@ -2,7 +2,10 @@
 // (synthetic plan or --plan) at the configured tolerances and with rtol and
 // all atol tightened 10x and 100x, and prints the outputs at the plan's time
 // instances (nodes 75, 100, N) and their differences.
-//   sim_convergence [--config FILE] [--plan plan.json]
+//   sim_convergence [--config FILE] [--plan plan.json] [--trace]
+// --trace: per trajectory sample, the difference between the configured and the 100x
+// tighter run (pitch rate, largest joint angle / rate) and the contact flags, to see
+// where along the stride the error builds up.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,14 +20,17 @@ using namespace pronk::sim;
 int main(int argc, char** argv) {
   std::string config_file = std::string(PRONK_SIM_SOURCE_DIR) + "/config/default.yaml";
   std::string plan_file;
+  bool trace = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--config" && i + 1 < argc)
       config_file = argv[++i];
     else if (a == "--plan" && i + 1 < argc)
       plan_file = argv[++i];
+    else if (a == "--trace")
+      trace = true;
     else {
-      std::fprintf(stderr, "usage: sim_convergence [--config FILE] [--plan plan.json]\n");
+      std::fprintf(stderr, "usage: sim_convergence [--config FILE] [--plan plan.json] [--trace]\n");
       return 2;
     }
   }
@@ -78,6 +84,31 @@ int main(int argc, char** argv) {
         mae = meanAbsoluteError(results[a + 1].outputs, results[a].outputs);
       std::printf("  | Eq.29 MAE between them %.2e | dE %.2e J\n", mae,
                   std::abs(results[a].energy_J - results[a + 1].energy_J));
+    }
+    if (trace) {
+      const auto& ta = results[0].trajectory;
+      const auto& tb = results[2].trajectory;
+      std::printf("trace: t_s contacts | d pitch_rate | max d q (joint) | max d qd (joint)\n");
+      for (std::size_t i = 0; i < ta.size() && i < tb.size(); ++i) {
+        double dq = 0.0, dqd = 0.0;
+        int jq = 0, jqd = 0;
+        for (int j = 0; j < kNumJoints; ++j) {
+          if (std::abs(ta[i].q[j] - tb[i].q[j]) > dq)
+            dq = std::abs(ta[i].q[j] - tb[i].q[j]), jq = j;
+          if (std::abs(ta[i].qd[j] - tb[i].qd[j]) > dqd)
+            dqd = std::abs(ta[i].qd[j] - tb[i].qd[j]), jqd = j;
+        }
+        // Joints past a stop in the reference run.
+        int stops = 0;
+        for (int j = 0; j < kNumJoints; ++j) {
+          const int type = j % kJointsPerLeg;
+          if (tb[i].q[j] < base.joints.q_min_rad[type] || tb[i].q[j] > base.joints.q_max_rad[type])
+            ++stops;
+        }
+        std::printf("  %.4f %d%d%d%d stops %d | % .3e | %.3e (%d) | %.3e (%d) q %.3f\n", ta[i].t_s,
+                    ta[i].contact[0], ta[i].contact[1], ta[i].contact[2], ta[i].contact[3], stops,
+                    ta[i].sagittal[5] - tb[i].sagittal[5], dq, jq, dqd, jqd, tb[i].q[jqd]);
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sim_convergence: %s\n", e.what());
