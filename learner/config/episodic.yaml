@@ -1,8 +1,8 @@
 # Episodic fILC, default = the best measured variant (docs/learner.md "Results"): thesis
 # method (Gaussian basis, H by excitation, LQ gain) with the outputs of the whole-body centre of
 # mass, the Gaussians replacing the plan torques, Q = 10 I, H re-identified every 5 iterations
-# (extension, 19 extra episodes each) on the precise plant (sim/config/precise.yaml: fixed steps
-# 0.25 / 0.1 ms; on default.yaml, 1 / 0.5 ms, best MAE 9.5e-3 but 2.1e-2 after 150 it., docs/sim.md). The thesis-exact
+# (extension, 19 extra episodes each) on the default plant (sim/config/default.yaml: ROS34PW2,
+# 2 / 0.5 ms; final MAE 8.7e-3, monotone; on fast.yaml, ROS2 1 / 0.5 ms, 2.1e-2, docs/sim.md). The thesis-exact
 # variant is config/episodic_thesis.yaml. Thesis keys are required; the extension keys
 # (model_update ... sim_config) are optional (absent = thesis behaviour); unknown keys are rejected.
 filc:
@@ -25,4 +25,4 @@ filc:
   reidentify_every: 5                # re-identify H at the current weights every N iterations (0 = never)
   reidentify_after_rejections: 0     # backtrack: re-identify at the best weights after N rejections
   sync_touchdown: false              # continuous only
-  sim_config: sim/config/precise.yaml  # plant: thesis simulation (50 Nm/rad springs), 10x tighter tolerances
+  sim_config: sim/config/default.yaml  # plant: thesis simulation (50 Nm/rad springs), default integrator

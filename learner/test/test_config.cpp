@@ -16,7 +16,7 @@ TEST(Config, ShippedFilesLoad) {
   EXPECT_FALSE(e.add_nominal);
   EXPECT_EQ(e.output_point, "com");
   EXPECT_EQ(e.reidentify_every, 5);
-  EXPECT_EQ(e.sim_config, "sim/config/precise.yaml");
+  EXPECT_EQ(e.sim_config, "sim/config/default.yaml");
   const FilcConfig t = loadFilcConfig(kDir + "episodic_thesis.yaml");
   EXPECT_DOUBLE_EQ(t.variance_s2, 4e-4);
   EXPECT_TRUE(t.add_nominal);

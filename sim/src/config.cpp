@@ -88,6 +88,10 @@ SimConfig fromNode(const YAML::Node& root_in) {
     i.optionalEnum("method", method, {"fixed_step", "cvode_bdf"});
     c.integrator.method = method == "cvode_bdf" ? IntegratorConfig::Method::kCvodeBdf
                                                 : IntegratorConfig::Method::kFixedStep;
+    std::string scheme = "ros2";
+    i.optionalEnum("fixed_step_scheme", scheme, {"ros2", "ros34pw2"});
+    c.integrator.scheme = scheme == "ros34pw2" ? IntegratorConfig::Scheme::kRos34pw2
+                                               : IntegratorConfig::Scheme::kRos2;
     i.optionalDouble("fixed_step_s", c.integrator.fixed_step_s, {1e-6, 5e-3});
     i.optionalDouble("stance_step_s", c.integrator.stance_step_s, {1e-6, 5e-3});
     i.optionalDouble("stance_margin_s", c.integrator.stance_margin_s, {0.0, 1.0});

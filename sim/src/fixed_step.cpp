@@ -30,7 +30,8 @@ Vec18 applyNplus(const double* q, const double* dq) {
 }
 }  // namespace
 
-void FixedStepper::init(double t0, const double* y0, double step_s) {
+void FixedStepper::init(double t0, const double* y0, double step_s, Scheme scheme) {
+  scheme_ = scheme;
   h_ = step_s;
   t0_ = t0;
   seg_start_ = t0;
@@ -63,7 +64,7 @@ void FixedStepper::interpolate(double t, double* y) const {
     y[i] = h00 * p.y[i] + h10 * p.ydot[i] + h01 * c.y[i] + h11 * c.ydot[i];
 }
 
-bool FixedStepper::step(double t_end, bool at_break) {
+bool FixedStepper::stepRos2(double t_end, bool at_break, std::array<double, kN>& yn1) {
   const TreeEval& e = *cur_;
   const double dt = t_end - e.t;
   const double* qn = e.y.data();
@@ -99,8 +100,91 @@ bool FixedStepper::step(double t_end, bool at_break) {
   for (int i = 0; i < kTreeNq; ++i) k2[i] = r[i] + gh * Nk[i];
   for (int i = 0; i < kTreeNu; ++i) k2[kTreeNq + i] = k2u[i];
   for (int i = kTreeNy; i < kN; ++i) k2[i] = r[i];
-  std::array<double, kN> yn1;
   for (int i = 0; i < kN; ++i) yn1[i] = e.y[i] + dt * (1.5 * k1[i] + 0.5 * k2[i]);
+  return true;
+}
+
+bool FixedStepper::stepRos34pw2(double t_end, bool at_break, std::array<double, kN>& yn1) {
+  // ROS34PW2 (Rang & Angermann 2005, BIT 45): k_i from
+  //   (I - g h A) k_i = f(t + c_i h, y + h sum_j a_ij k_j) + h A sum_j g_ij k_j
+  // and y_n+1 = y + h sum_i b_i k_i (b_i = a_4i + g_4i: stiffly accurate).
+  constexpr double g = 4.3586652150845900e-01;
+  constexpr double a[4][3] = {{0, 0, 0},
+                              {8.7173304301691801e-01, 0, 0},
+                              {8.4457060015369423e-01, -1.1299064236484185e-01, 0},
+                              {0, 0, 1.0}};
+  constexpr double gm[4][3] = {
+      {0, 0, 0},
+      {-8.7173304301691801e-01, 0, 0},
+      {-9.0338057013044082e-01, 5.4180672388095326e-02, 0},
+      {2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01}};
+  constexpr double b[4] = {2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00,
+                           4.3586652150845900e-01};
+  const TreeEval& e = *cur_;
+  const double dt = t_end - e.t;
+  const double* qn = e.y.data();
+  const double gh = g * dt;
+  const Mat18 W = e.M - gh * e.D - gh * gh * e.K;
+  ArrowSolver lu;
+  if (!lu.compute(W)) {
+    non_finite_ = true;
+    return false;
+  }
+  std::array<std::array<double, kN>, 4> k;
+  std::array<double, kN> Y, G;
+  const double eps = 1e-9 * dt;
+  for (int i = 0; i < 4; ++i) {
+    const double* f = e.ydot.data();
+    if (i > 0) {
+      double c = 0.0;
+      for (int j = 0; j < i; ++j) c += a[i][j];
+      for (int n = 0; n < kN; ++n) {
+        double s = 0.0;
+        for (int j = 0; j < i; ++j) s += a[i][j] * k[j][n];
+        Y[n] = e.y[n] + dt * s;
+      }
+      // A stage at the step end of a breakpoint takes the left limit of the inputs.
+      const double ts = c >= 1.0 ? t_end : e.t + c * dt;
+      dyn_.evaluate(ts, Y.data(), stage_, false, at_break && c >= 1.0 ? t_end - eps : ts);
+      ++evals_;
+      f = stage_.ydot.data();
+    }
+    for (int n = 0; n < kN; ++n) {
+      double s = 0.0;
+      for (int j = 0; j < i; ++j) s += gm[i][j] * k[j][n];
+      G[n] = s;
+    }
+    // r = f + h A G with A G = [N(q_n) G_u; M^-1 (K N^+ G_q + D G_u)]; the u rows are
+    // solved through W k_u = M r_u + g h K N^+ r_q, so M^-1 cancels.
+    const Eigen::Map<const Vec18> fu(f + kTreeNq), Gu(G.data() + kTreeNq);
+    double NG[kTreeNq], rq[kTreeNq];
+    applyN(qn, Gu, NG);
+    for (int n = 0; n < kTreeNq; ++n) rq[n] = f[n] + dt * NG[n];
+    const Vec18 NpG = applyNplus(qn, G.data());
+    const Vec18 Npr = applyNplus(qn, rq);
+    const Vec18 rhs = e.M * fu + e.K * (dt * NpG + gh * Npr) + dt * (e.D * Gu);
+    const Vec18 ku = lu.solve(rhs);
+    double Nk[kTreeNq];
+    applyN(qn, ku, Nk);
+    for (int n = 0; n < kTreeNq; ++n) k[i][n] = rq[n] + gh * Nk[n];
+    for (int n = 0; n < kTreeNu; ++n) k[i][kTreeNq + n] = ku[n];
+    for (int n = kTreeNy; n < kN; ++n) k[i][n] = f[n];
+  }
+  for (int n = 0; n < kN; ++n) {
+    double s = 0.0;
+    for (int i = 0; i < 4; ++i) s += b[i] * k[i][n];
+    yn1[n] = e.y[n] + dt * s;
+  }
+  return true;
+}
+
+bool FixedStepper::step(double t_end, bool at_break) {
+  const double dt = t_end - cur_->t;
+  const double eps = 1e-9 * dt;  // left / right limit at a breakpoint (see stepRos2)
+  std::array<double, kN> yn1;
+  if (!(scheme_ == Scheme::kRos2 ? stepRos2(t_end, at_break, yn1)
+                                 : stepRos34pw2(t_end, at_break, yn1)))
+    return false;
   const double nq =
       std::sqrt(yn1[0] * yn1[0] + yn1[1] * yn1[1] + yn1[2] * yn1[2] + yn1[3] * yn1[3]);
   for (int i = 0; i < 4; ++i) yn1[i] /= nq;

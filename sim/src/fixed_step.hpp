@@ -13,6 +13,11 @@
 // 18 x 18 system (M - g h D - g^2 h^2 K) k_u = ... per stage. Quaternion normalised after
 // every step (smooth projection).
 //
+// Scheme kRos34pw2 (integrator.fixed_step_scheme ros34pw2): ROS34PW2 (Rang & Angermann
+// 2005), a four-stage Rosenbrock-W method of order 3 for any A (same W, one factorization
+// per step), L-stable and stiffly accurate. Three stage evaluations per step instead of
+// one, but the error constant is far smaller (docs/sim.md "Integration").
+//
 // No error control and no Newton iteration: the step sequence is the uniform grid
 // t0 + k h (split only at stop times: ZOH ticks, streaming step ends, the episode end), so
 // it never depends on the inputs and the input-output map is as smooth as the force law.
@@ -32,10 +37,11 @@ class FixedStepper {
  public:
   static constexpr int kN = kTreeNy + 3;
   enum Flag { kSuccess = 0, kRoot = 2, kFailure = -1 };
+  enum class Scheme { kRos2, kRos34pw2 };
 
   explicit FixedStepper(const TreeDynamics& dyn) : dyn_(dyn) { pending_.reserve(16); }
 
-  void init(double t0, const double* y0, double step_s);
+  void init(double t0, const double* y0, double step_s, Scheme scheme = Scheme::kRos2);
   void setStopTime(double t) { tstop_ = t; }
   /// Input discontinuities (ZOH edges of the nominal torques, stance-window edges):
   /// steps end exactly on them; each interval between breakpoints / stops is divided into
@@ -63,6 +69,8 @@ class FixedStepper {
 
  private:
   bool step(double t_end, bool at_break);
+  bool stepRos2(double t_end, bool at_break, std::array<double, kN>& yn1);
+  bool stepRos34pw2(double t_end, bool at_break, std::array<double, kN>& yn1);
   void interpolate(double t, double* y) const;
 
   const TreeDynamics& dyn_;
@@ -70,6 +78,7 @@ class FixedStepper {
   TreeEval* cur_ = &a_;
   TreeEval* prev_ = &b_;
   bool have_prev_ = false;
+  Scheme scheme_ = Scheme::kRos2;
   double h_ = 1e-3, t0_ = 0.0, tstop_ = 1e300, seg_start_ = 0.0;
   std::vector<double> breaks_;
   double fine_begin_ = 0.0, fine_end_ = -1.0, h_fine_ = 1e-3;

@@ -366,7 +366,7 @@ void Model::contactGeometry(const double* p, ContactGeom& g) const {
 }
 
 void Model::contactForce(const ContactGeom& g, const double* v, double* f, double* dfdv,
-                         double* dfdp) const {
+                         double* dfdp, bool secant_friction) const {
   const ContactConfig& cc = cfg_.contact;
   f[0] = f[1] = f[2] = 0.0;
   if (dfdv)
@@ -394,7 +394,8 @@ void Model::contactForce(const ContactGeom& g, const double* v, double* f, doubl
       const double P = (i == j ? 1.0 : 0.0) - n[i] * n[j];
       // F = fn n - mu fn vt / s
       const double coef_n = n[i] - mu * vt[i] / s;  // multiplies dfn
-      dfdv[3 * i + j] = coef_n * a_v * n[j] - mu * fn * (P / s - vt[i] * vt[j] / s3);
+      const double tang = secant_friction ? P / s : P / s - vt[i] * vt[j] / s3;
+      dfdv[3 * i + j] = coef_n * a_v * n[j] - mu * fn * tang;
       dfdp[3 * i + j] = coef_n * a_p * n[j];
     }
   }

@@ -75,9 +75,13 @@ class Model {
   /// Contact geometry for the foot sphere centre p (world).
   void contactGeometry(const double* p, ContactGeom& g) const;
   /// Contact force (world) for the contact point velocity v; zero if not touching.
-  /// Optional 3x3 row-major partials dF/dv and dF/dp (normal fixed).
-  void contactForce(const ContactGeom& g, const double* v, double* f, double* dfdv,
-                    double* dfdp) const;
+  /// Optional 3x3 row-major partials dF/dv and dF/dp (normal fixed). secant_friction:
+  /// the friction part of dF/dv is the secant -mu fn P / s (the law's own damping, also
+  /// along the sliding direction, where the tangent is ~0) instead of the tangent; a
+  /// Rosenbrock-W step keeps its order with any Jacobian, and ROS34PW2 was measured far
+  /// more accurate at 1 ms with it (docs/sim.md "Integration").
+  void contactForce(const ContactGeom& g, const double* v, double* f, double* dfdv, double* dfdp,
+                    bool secant_friction = false) const;
   /// Sets the state to the sagittal pose (joints at spring rest, zero joint velocity).
   void setSagittal(SimTK::State& s, const SagittalState& x) const;
   SagittalState sagittal(const SimTK::State& s) const;  ///< needs Stage::Velocity

@@ -351,7 +351,10 @@ struct Simulator::Impl {
         ap[i] = ic.atol_energy_J;
     }
     if (fixed) {
-      stepper.init(t0, yp, ic.fixed_step_s);
+      stepper.init(t0, yp, ic.fixed_step_s,
+                   ic.scheme == IntegratorConfig::Scheme::kRos34pw2
+                       ? detail::FixedStepper::Scheme::kRos34pw2
+                       : detail::FixedStepper::Scheme::kRos2);
       t = t0;
       clamped_evals = 0;
       jac_calls = 0;

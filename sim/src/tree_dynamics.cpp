@@ -55,7 +55,10 @@ bool isIdentity(const SimTK::Transform& X) {
 
 }  // namespace
 
-TreeDynamics::TreeDynamics(const Model& model) : model_(model), g_(model.cfg().gravity_mps2) {
+TreeDynamics::TreeDynamics(const Model& model)
+    : model_(model),
+      g_(model.cfg().gravity_mps2),
+      secant_friction_(model.cfg().integrator.scheme == IntegratorConfig::Scheme::kRos34pw2) {
   const SimTK::SimbodyMatterSubsystem& matter = model.matter();
   const SimTK::State& s = model.state();
   if (matter.getNumBodies() != kTreeNBodies + 1)
@@ -208,7 +211,8 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
     }
     const Vector3d vp = J * Eigen::Map<const Vec18>(u);
     double f[3], dfdv[9], dfdp[9];
-    model_.contactForce(g, vp.data(), f, partials ? dfdv : nullptr, partials ? dfdp : nullptr);
+    model_.contactForce(g, vp.data(), f, partials ? dfdv : nullptr, partials ? dfdp : nullptr,
+                        secant_friction_);
     const Vector3d F(f[0], f[1], f[2]);
     Q += J.transpose() * F;
     rep.p_passive_W += F.dot(vp);

@@ -100,6 +100,7 @@ class TreeDynamics {
   std::array<Eigen::Vector3d, kNumLegs> station_;  ///< foot sphere centre in the calf frame
   double total_mass_ = 0.0;
   double g_ = 9.81;
+  bool secant_friction_ = false;  ///< ROS34PW2: secant friction Jacobian (Model::contactForce)
 };
 
 }  // namespace pronk::sim::detail

@@ -82,7 +82,7 @@ std::string defaultYaml() {
 
 TEST(SimConfig, DefaultFilesLoad) {
   for (const char* f : {"default.yaml", "ego_real.yaml", "rough.yaml", "stiff.yaml", "precise.yaml",
-                        "cvode.yaml"}) {
+                        "fast.yaml", "cvode.yaml"}) {
     EXPECT_NO_THROW(loadSimConfig(std::string(PRONK_SIM_SOURCE_DIR "/config/") + f)) << f;
   }
   const SimConfig real = loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/ego_real.yaml");
@@ -107,6 +107,12 @@ TEST(SimConfig, BadValuesNameTheKey) {
   expectConfigError(std::regex_replace(y, std::regex("torque_limit_Nm: \\[23.7, 23.7, 35.55\\]"),
                                        "torque_limit_Nm: [23.7, 35.55]"),
                     "joints.torque_limit_Nm");
+  expectConfigError(
+      std::regex_replace(y, std::regex("fixed_step_scheme: ros34pw2"), "fixed_step_scheme: rk4"),
+      "integrator.fixed_step_scheme");
+  EXPECT_EQ(simConfigFromYaml(y).integrator.scheme, IntegratorConfig::Scheme::kRos34pw2);
+  EXPECT_EQ(loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/fast.yaml").integrator.scheme,
+            IntegratorConfig::Scheme::kRos2);
 }
 
 TEST(SimConfig, BadModelNamesTheProblem) {

@@ -52,6 +52,37 @@ TEST(SimPhysics, FreeFallConservesEnergy) {
   EXPECT_LT(res.final_state[1], 2.0 - 0.5 * kG * 0.09 * 0.5);
 }
 
+/// Largest difference of the final states of a 0.1 s flight (legs swinging on their
+/// springs) at one scheme and step against a 1/16 step run of the same scheme.
+double flightError(IntegratorConfig::Scheme scheme, double step_s) {
+  SimConfig c = defaultConfig();
+  c.integrator.scheme = scheme;
+  std::vector<double> y[2];
+  for (int k = 0; k < 2; ++k) {
+    Simulator sim(withStep(c, k == 0 ? step_s : step_s / 16.0));
+    EpisodeRequest r;
+    r.continue_from = airborneState(sim, 2.0, someJointOffsets(), someJointRates());
+    r.duration_s = 0.1;
+    const EpisodeResult res = sim.run(r);
+    EXPECT_EQ(res.status, Status::kOk) << res.reason;
+    y[k] = res.final_full_state;
+  }
+  double e = 0.0;
+  for (std::size_t i = 0; i < y[0].size(); ++i) e = std::max(e, std::abs(y[0][i] - y[1][i]));
+  return e;
+}
+
+TEST(SimFixedStep, Ros34pw2IsThirdOrderAndRos2SecondOrder) {
+  // Halving the step divides the error by ~2^p: a wrong ROS34PW2 coefficient drops p to <= 2.
+  using S = IntegratorConfig::Scheme;
+  const double r2 = flightError(S::kRos2, 1e-3) / flightError(S::kRos2, 5e-4);
+  const double r4 = flightError(S::kRos34pw2, 1e-3) / flightError(S::kRos34pw2, 5e-4);
+  EXPECT_GT(r2, 3.0);
+  EXPECT_LT(r2, 5.5);
+  EXPECT_GT(r4, 6.0) << "ROS2 ratio " << r2;
+  EXPECT_LT(flightError(S::kRos34pw2, 1e-3), 0.1 * flightError(S::kRos2, 1e-3));
+}
+
 TEST(SimPhysics, PowerBalanceWithMotorsAndDamping) {
   SimConfig cfg = defaultConfig();
   cfg.joints.damping_Nms_per_rad = 0.2;

@@ -102,6 +102,10 @@ struct IntegratorConfig {
   enum class Method { kFixedStep, kCvodeBdf };
   Method method = Method::kFixedStep;
   double fixed_step_s = 1e-3;  ///< kFixedStep: step of the uniform grid
+  /// kFixedStep: the Rosenbrock-W scheme (YAML `fixed_step_scheme`): kRos2 (`ros2`, two
+  /// stages, order 2) or kRos34pw2 (`ros34pw2`, four stages, order 3, smaller error).
+  enum class Scheme { kRos2, kRos34pw2 };
+  Scheme scheme = Scheme::kRos2;
   /// kFixedStep, episodes with a stance window (feedforward t_touchdown_s < t_takeoff_s):
   /// step inside [t_touchdown - margin, t_takeoff + margin] (the planned contact phase,
   /// where the impacts and the stiff friction are). Timing only, so still input-independent.
