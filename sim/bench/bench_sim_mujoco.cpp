@@ -1,6 +1,8 @@
 // bench_sim_mujoco: the same robot, torques and initial state in pronk::sim and in
 // MuJoCo (Debian libmujoco-dev 2.2), side by side, one core, CPU time.
 //   bench_sim_mujoco [--config FILE] [--plan plan.json] [--reps N] [--mj-step S]
+//                    [--only standing|stride]
+// (--only: one scenario, e.g. for instruction counts under callgrind: runPronk / runMujoco.)
 //
 // MuJoCo loads sim/models/ego.urdf itself (its URDF compiler; a floating joint is
 // prepended so the trunk is free, fixed joints are fused as in pronk), a floor plane
@@ -217,6 +219,7 @@ int main(int argc, char** argv) {
   std::string plan_file =
       std::string(PRONK_SIM_SOURCE_DIR) + "/../planner/examples/elastic_plan.json";
   int reps = 5;
+  std::string only;
   double mj_step = 1e-3;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -224,6 +227,9 @@ int main(int argc, char** argv) {
       config_file = argv[++i];
     else if (a == "--plan" && i + 1 < argc)
       plan_file = argv[++i];
+    else if (a == "--only" && i + 1 < argc &&
+             (std::string(argv[i + 1]) == "standing" || std::string(argv[i + 1]) == "stride"))
+      only = argv[++i];
     else if (a == "--reps" && i + 1 < argc)
       reps = std::max(1, std::atoi(argv[++i]));
     else if (a == "--mj-step" && i + 1 < argc)
@@ -232,7 +238,7 @@ int main(int argc, char** argv) {
       std::fprintf(
           stderr,
           "usage: bench_sim_mujoco [--config FILE] [--plan plan.json|synthetic] [--reps N] "
-          "[--mj-step S]\n");
+          "[--mj-step S] [--only standing|stride]\n");
       return 2;
     }
   }
@@ -249,14 +255,14 @@ int main(int argc, char** argv) {
     stand.kp = cfg.kp_default;
     stand.kd = cfg.kd_default;
     stand.sample_rate_hz = 0.0;
-    compare("passive standing 2 s", sim, m, d, cfg, stand, reps);
+    if (only != "stride") compare("passive standing 2 s", sim, m, d, cfg, stand, reps);
     const Plan plan = plan_file == "synthetic" ? syntheticPronkPlan() : readPlanFile(plan_file);
     EpisodeRequest stride =
         Simulator::requestFromPlan(plan, {75, 100, plan.N}, plan.strideTime() - plan.t[0]);
     stride.kp = cfg.kp_default;
     stride.kd = cfg.kd_default;
     stride.sample_rate_hz = 0.0;
-    compare("open-loop stride", sim, m, d, cfg, stride, reps);
+    if (only != "standing") compare("open-loop stride", sim, m, d, cfg, stride, reps);
     mj_deleteData(d);
     mj_deleteModel(m);
   } catch (const std::exception& e) {
