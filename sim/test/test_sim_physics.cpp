@@ -33,8 +33,8 @@ SimConfig withStep(SimConfig c, double step_s) {
 }
 
 TEST(SimPhysics, FreeFallConservesEnergy) {
-  // Second-order fixed step: drift 7.8e-3 / 2.0e-3 / 5e-4 J at 1 / 0.5 / 0.25 ms without
-  // the springs in the implicit part; with them (default) 0.14 / 0.023 / 3.2e-3 J.
+  // ROS2 (fast.yaml): drift 7.8e-3 / 2.0e-3 / 5e-4 J at 1 / 0.5 / 0.25 ms without the
+  // springs in the implicit part; with them 0.14 / 0.023 / 3.2e-3 J. Runs on the default.
   Simulator sim(withStep(losslessConfig(), 2.5e-4));
   EpisodeRequest r;
   r.continue_from = airborneState(sim, 2.0, someJointOffsets(), someJointRates());
