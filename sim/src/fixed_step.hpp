@@ -13,6 +13,11 @@
 // 18 x 18 system (M - g h D - g^2 h^2 K) k_u = ... per stage. Quaternion normalised after
 // every step (smooth projection).
 //
+// Scheme kRos34pw2 (integrator.fixed_step_scheme ros34pw2): ROS34PW2 (Rang & Angermann
+// 2005), a four-stage Rosenbrock-W method of order 3 for any A (same W, one factorization
+// per step), L-stable and stiffly accurate. Three stage evaluations per step instead of
+// one, but the error constant is far smaller (docs/sim.md "Integration").
+//
 // No error control and no Newton iteration: the step sequence is the uniform grid
 // t0 + k h (split only at stop times: ZOH ticks, streaming step ends, the episode end), so
 // it never depends on the inputs and the input-output map is as smooth as the force law.
@@ -28,22 +33,27 @@
 
 namespace pronk::sim::detail {
 
-/// Called after every step (energy audit, energy_audit.cpp): the step's first stage, its
-/// predictor-end stage (the explicit quadratures are the trapezoid of these two) and the
-/// new step end.
+/// Sees every stage evaluation of a step with its quadrature weight and every step end (energy
+/// audit, energy_audit.cpp): the integrator's extra energy states are y_E += dt sum_i b_i P(stage i),
+/// so an observer summing weight * dt * P over the stages reproduces them exactly, whatever the
+/// scheme (ROS2: the trapezoid of the step start and the predictor end; ROS34PW2: four stages).
 struct StepObserver {
   virtual ~StepObserver() = default;
-  virtual void onStep(const TreeEval& start, const TreeEval& stage_end, const TreeEval& end) = 0;
+  /// One stage of the step [t0, t1]: b_i of the scheme (may be negative).
+  virtual void onStage(const TreeEval& stage, double t0, double t1, double weight) = 0;
+  /// After the step's stages: the new step end (energies, phase bookkeeping).
+  virtual void onStep(const TreeEval& start, const TreeEval& end) = 0;
 };
 
 class FixedStepper {
  public:
   static constexpr int kN = kTreeNy + 3;
   enum Flag { kSuccess = 0, kRoot = 2, kFailure = -1 };
+  enum class Scheme { kRos2, kRos34pw2 };
 
   explicit FixedStepper(const TreeDynamics& dyn) : dyn_(dyn) { pending_.reserve(16); }
 
-  void init(double t0, const double* y0, double step_s);
+  void init(double t0, const double* y0, double step_s, Scheme scheme = Scheme::kRos2);
   void setStopTime(double t) { tstop_ = t; }
   /// Input discontinuities (ZOH edges of the nominal torques, stance-window edges):
   /// steps end exactly on them; each interval between breakpoints / stops is divided into
@@ -72,6 +82,8 @@ class FixedStepper {
 
  private:
   bool step(double t_end, bool at_break);
+  bool stepRos2(double t_end, bool at_break, std::array<double, kN>& yn1);
+  bool stepRos34pw2(double t_end, bool at_break, std::array<double, kN>& yn1);
   void interpolate(double t, double* y) const;
 
   const TreeDynamics& dyn_;
@@ -79,6 +91,7 @@ class FixedStepper {
   TreeEval* cur_ = &a_;
   TreeEval* prev_ = &b_;
   bool have_prev_ = false;
+  Scheme scheme_ = Scheme::kRos2;
   double h_ = 1e-3, t0_ = 0.0, tstop_ = 1e300, seg_start_ = 0.0;
   std::vector<double> breaks_;
   double fine_begin_ = 0.0, fine_end_ = -1.0, h_fine_ = 1e-3;

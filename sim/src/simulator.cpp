@@ -355,7 +355,10 @@ struct Simulator::Impl {
     }
     if (fixed) {
       stepper.setObserver(nullptr);  // run() attaches the energy audit
-      stepper.init(t0, yp, ic.fixed_step_s);
+      stepper.init(t0, yp, ic.fixed_step_s,
+                   ic.scheme == IntegratorConfig::Scheme::kRos34pw2
+                       ? detail::FixedStepper::Scheme::kRos34pw2
+                       : detail::FixedStepper::Scheme::kRos2);
       t = t0;
       clamped_evals = 0;
       jac_calls = 0;
