@@ -1,8 +1,8 @@
 # Episodic fILC, default = the best measured variant (docs/learner.md "Results"): thesis
 # method (Gaussian basis, H by excitation, LQ gain) with the outputs of the whole-body centre of
-# mass, the Gaussians replacing the plan torques, Q = 10 I, H re-identified every 5 iterations
+# mass, the Gaussians replacing the plan torques, Q = 10 I, H re-identified every 10 iterations
 # (extension, 19 extra episodes each) on the default plant (sim/config/default.yaml: ROS34PW2,
-# 2 / 0.5 ms; final MAE 8.7e-3, monotone; on fast.yaml, ROS2 1 / 0.5 ms, 2.1e-2, docs/sim.md). The thesis-exact
+# 2 / 0.5 ms; every 5: final MAE 8.7e-3, monotone; on fast.yaml, ROS2 1 / 0.5 ms, 2.1e-2, docs/sim.md). The thesis-exact
 # variant is config/episodic_thesis.yaml. Thesis keys are required; the extension keys
 # (model_update ... sim_config) are optional (absent = thesis behaviour); unknown keys are rejected.
 filc:
@@ -22,7 +22,8 @@ filc:
   model_update: fixed                # fixed (thesis) | broyden (rank-one secant update every iteration)
   step_control: none                 # none (thesis) | backtrack (reject worse trials, shrink the step)
   step_shrink: 0.5                   # backtrack: step scale factor after a rejected trial
-  reidentify_every: 5                # re-identify H at the current weights every N iterations (0 = never)
+  reidentify_every: 10               # re-identify H at the current weights every N iterations (0 = never)
+                                     # (10: 425 episodes; 5: 690. Figures per plant in docs/learner.md)
   reidentify_after_rejections: 0     # backtrack: re-identify at the best weights after N rejections
   sync_touchdown: false              # continuous only
   sim_config: sim/config/default.yaml  # plant: thesis simulation (50 Nm/rad springs), default integrator
