@@ -1,6 +1,6 @@
-# pronk-sim "fast": default.yaml (thesis simulation) on the two-stage ROS2 scheme, 1 ms steps
-# (0.5 ms in the planned stance window): ~1.7x cheaper per stride than the default ROS34PW2,
-# about MuJoCo's speed, but ~3x its Eq. 29 convergence error (docs/sim.md "Integration").
+# pronk-sim "fast": default.yaml (thesis simulation) with ~1.4 ms instead of ~0.9 ms steps in the
+# planned stance window (two per 2.7 ms plan interval instead of three): ~1.3x cheaper per
+# elastic stride than the default, but ~2.6x its Eq. 29 convergence error (docs/sim.md "Integration").
 # Every key is checked strictly: unknown keys, missing sections and out-of-range
 # values are rejected with a message naming the key.
 model_file: ""                 # "" = sim/models/ego.urdf (Go1 geometry, 2022 inertias, 12.013 kg)
@@ -22,7 +22,7 @@ contact:
   stiffness_N_per_m1p5: 2.0e5  # Hunt-Crossley fn = k d^1.5 (1 + c d_dot)
   dissipation_s_per_m: 2.0
   friction_mu: 0.8
-  friction_vel_mps: 0.01
+  friction_vel_mps: 0.05       # regularisation velocity v_s (0.01 before issue 19: docs/sim.md "Contact friction")
 terrain:
   type: flat                   # flat | rough
   seed: 1
@@ -31,10 +31,10 @@ terrain:
   extent_m: 20.0
 integrator:                    # docs/sim.md "Integration" (convergence study there)
   method: fixed_step           # fixed_step (Rosenbrock-W on a fixed grid, smooth, fast) | cvode_bdf (adaptive, Simbody rhs)
-  fixed_step_scheme: ros2      # fixed_step: ros2 (2 stages, order 2) | ros34pw2 (4 stages, order 3)
-  fixed_step_s: 1.0e-3         # fixed_step: step of the grid
-  stance_step_s: 5.0e-4        # fixed_step: step in the planned stance window +- stance_margin_s
-  stance_margin_s: 0.05
+  fixed_step_scheme: ros34pw2  # fixed_step: ros34pw2 (4 stages, order 3) | ros2 (2 stages, order 2)
+  fixed_step_s: 2.72e-3        # fixed_step: step of the grid
+  stance_step_s: 1.5e-3        # fixed_step: step in the planned stance window +- stance_margin_s
+  stance_margin_s: 0.03
   # cvode_bdf only:
   rtol: 1.0e-5
   atol_position_m: 1.0e-6

@@ -20,7 +20,7 @@ contact:
   stiffness_N_per_m1p5: 2.0e5  # Hunt-Crossley fn = k d^1.5 (1 + c d_dot)
   dissipation_s_per_m: 2.0
   friction_mu: 0.8
-  friction_vel_mps: 0.01
+  friction_vel_mps: 0.05       # regularisation velocity v_s (0.01 before issue 19: docs/sim.md "Contact friction")
 terrain:
   type: rough
   seed: 1
@@ -28,10 +28,11 @@ terrain:
   scale_m: 0.2
   extent_m: 20.0
 integrator:                    # docs/sim.md "Integration" (convergence study there)
-  method: fixed_step           # fixed_step (ROS2 on a fixed grid, smooth, fast) | cvode_bdf (adaptive, Simbody rhs)
-  fixed_step_s: 1.0e-3         # fixed_step: step of the grid
-  stance_step_s: 5.0e-4        # fixed_step: step in the planned stance window +- stance_margin_s
-  stance_margin_s: 0.05
+  method: fixed_step           # fixed_step (Rosenbrock-W on a fixed grid, smooth, fast) | cvode_bdf (adaptive, Simbody rhs)
+  fixed_step_scheme: ros34pw2  # as default.yaml
+  fixed_step_s: 2.72e-3        # fixed_step: step of the grid
+  stance_step_s: 1.0e-3        # fixed_step: step in the planned stance window +- stance_margin_s
+  stance_margin_s: 0.03
   # cvode_bdf only:
   rtol: 1.0e-5
   atol_position_m: 1.0e-6

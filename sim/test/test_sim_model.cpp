@@ -111,8 +111,9 @@ TEST(SimConfig, BadValuesNameTheKey) {
       std::regex_replace(y, std::regex("fixed_step_scheme: ros34pw2"), "fixed_step_scheme: rk4"),
       "integrator.fixed_step_scheme");
   EXPECT_EQ(simConfigFromYaml(y).integrator.scheme, IntegratorConfig::Scheme::kRos34pw2);
-  EXPECT_EQ(loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/fast.yaml").integrator.scheme,
-            IntegratorConfig::Scheme::kRos2);
+  const SimConfig fast = loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/fast.yaml");
+  EXPECT_EQ(fast.integrator.scheme, IntegratorConfig::Scheme::kRos34pw2);
+  EXPECT_GT(fast.integrator.stance_step_s, simConfigFromYaml(y).integrator.stance_step_s);
 }
 
 TEST(SimConfig, BadModelNamesTheProblem) {

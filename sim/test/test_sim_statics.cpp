@@ -2,7 +2,9 @@
 // the parallel springs and of the foot contact. A stiffness off by any factor fails here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "pronk/sim/episode.hpp"
 
@@ -87,6 +89,48 @@ TEST(SimStatics, StandingFootForcesFollowTheContactLaw) {
     EXPECT_NEAR(measured[pair], law[pair], 0.01 * law[pair]) << (pair ? "rear" : "front");
   }
   EXPECT_NEAR(fz, sim.totalMass() * c.gravity_mps2, 0.005 * sim.totalMass() * c.gravity_mps2);
+}
+
+/// Largest horizontal displacement (m) of any foot between t_from_s and t_to_s of passive
+/// standing (default PD: hips held, springs carry the legs), from one 10 s run.
+struct FootCreep {
+  double from1_m = 0.0;  ///< t = 1 s -> 10 s
+  double from5_m = 0.0;  ///< t = 5 s -> 10 s
+};
+FootCreep standingFootCreep(const SimConfig& c) {
+  Simulator sim(c);
+  EpisodeRequest r;
+  r.initial = {0.0, 0.321, 0.0, 0.0, 0.0, 0.0};
+  r.duration_s = 10.0;
+  r.kp = c.kp_default;
+  r.kd = c.kd_default;
+  const EpisodeResult res = sim.run(r);
+  EXPECT_EQ(res.status, Status::kOk) << res.reason;
+  auto feetAt = [&](double t) {
+    for (const auto& s : res.trajectory)
+      if (s.t_s >= t) return sim.footPositions(s.sagittal, s.q);
+    return sim.footPositions(res.trajectory.back().sagittal, res.trajectory.back().q);
+  };
+  const auto f1 = feetAt(1.0), f5 = feetAt(5.0), f10 = feetAt(10.0);
+  FootCreep out;
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    out.from1_m =
+        std::max(out.from1_m, std::hypot(f10[leg][0] - f1[leg][0], f10[leg][1] - f1[leg][1]));
+    out.from5_m =
+        std::max(out.from5_m, std::hypot(f10[leg][0] - f5[leg][0], f10[leg][1] - f5[leg][1]));
+  }
+  return out;
+}
+
+TEST(SimStatics, StandingFeetSettleWithoutCreeping) {
+  // The regularised friction (F_t = mu fn v / v_s below v_s) lets a loaded foot slide at
+  // v ~ v_s F_t / (mu fn) until the horizontal spring load is gone: the standing robot must
+  // settle into a footprint within a few seconds and then hold it. Measured (m, 1->10 s /
+  // 5->10 s): v_s 0.01 1.45e-2 / still sliding; 0.05 (default) 1.33e-2 / ~1e-3; 0.1 8.4e-3.
+  const FootCreep creep = standingFootCreep(defaultConfig());
+  std::printf("foot creep: 1->10 s %.3e m, 5->10 s %.3e m\n", creep.from1_m, creep.from5_m);
+  EXPECT_LT(creep.from1_m, 0.02) << "feet slid more than 2 cm while standing";
+  EXPECT_LT(creep.from5_m, 2.5e-3) << "feet still sliding after 5 s of standing";
 }
 
 }  // namespace

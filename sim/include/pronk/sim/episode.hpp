@@ -82,7 +82,7 @@ struct ContactConfig {
   double stiffness_N_per_m1p5 = 2.0e5;
   double dissipation_s_per_m = 2.0;
   double friction_mu = 0.8;        ///< regularised Coulomb friction
-  double friction_vel_mps = 0.01;  ///< friction transition velocity
+  double friction_vel_mps = 0.05;  ///< friction transition velocity (regularisation v_s)
 };
 
 struct TerrainConfig {
