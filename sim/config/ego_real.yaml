@@ -20,7 +20,7 @@ contact:
   stiffness_N_per_m1p5: 2.0e5  # Hunt-Crossley fn = k d^1.5 (1 + c d_dot)
   dissipation_s_per_m: 2.0
   friction_mu: 0.8
-  friction_vel_mps: 0.05       # regularisation velocity v_s (0.01 before issue 19: docs/sim.md "Contact friction")
+  friction_vel_mps: 0.01
 terrain:
   type: flat                   # flat | rough
   seed: 1
