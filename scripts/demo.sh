@@ -78,10 +78,10 @@ run_logged "$OUT/logs/sweep.log" '^sweep' \
 
 step "pronk launch: recorder, planner service, 4 sim episode workers, sim real-time, learner"
 # The episode workers run the plants the learner configs name (learner/config/episodic.yaml:
-# sim/config/precise.yaml; episodic_stiff.yaml: sim/config/stiff.yaml) with the sagittal state at
+# sim/config/default.yaml; episodic_stiff.yaml: sim/config/stiff.yaml) with the sagittal state at
 # the whole-body CoM (the configs' output_point), two workers per case.
 mkdir -p "$OUT/configs"
-for c in precise stiff; do
+for c in default stiff; do
   sed 's/^  point: trunk_origin/  point: com/' "$ROOT/sim/config/$c.yaml" > "$OUT/configs/${c}_com.yaml"
   grep -q '^  point: com' "$OUT/configs/${c}_com.yaml" || { echo "demo: cannot set outputs.point in $c.yaml"; exit 1; }
 done

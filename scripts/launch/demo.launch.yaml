@@ -8,12 +8,12 @@ launch:
 - arg: {name: out, description: "demo output folder (plans/ and configs/ in it; recording, learn_dds_* written)"}
 - arg: {name: iterations, default: "150", description: "episodic fILC iterations per case"}
 - arg: {name: root, default: "$(dirname)/../..", description: "repository root (scripts/demo_learner.sh)"}
-- arg: {name: configs, default: "$(var out)/configs", description: "folder with precise_com.yaml and stiff_com.yaml"}
+- arg: {name: configs, default: "$(var out)/configs", description: "folder with default_com.yaml and stiff_com.yaml"}
 - arg: {name: rtf, default: "1.0", description: "real-time factor of the real-time sim"}
 - executable: {name: recorder, cmd: "pronk-record -o $(var out)/recording"}
 - executable: {name: planner, cmd: "pronk-planner --preload elastic,stiff"}
-- executable: {name: sim_worker_0, cmd: "pronk-sim-node episode --config $(var configs)/precise_com.yaml --service /pronk/sim/episode_0"}
-- executable: {name: sim_worker_1, cmd: "pronk-sim-node episode --config $(var configs)/precise_com.yaml --service /pronk/sim/episode_1"}
+- executable: {name: sim_worker_0, cmd: "pronk-sim-node episode --config $(var configs)/default_com.yaml --service /pronk/sim/episode_0"}
+- executable: {name: sim_worker_1, cmd: "pronk-sim-node episode --config $(var configs)/default_com.yaml --service /pronk/sim/episode_1"}
 - executable: {name: sim_stiff_worker_0, cmd: "pronk-sim-node episode --config $(var configs)/stiff_com.yaml --service /pronk/sim/stiff/episode_0"}
 - executable: {name: sim_stiff_worker_1, cmd: "pronk-sim-node episode --config $(var configs)/stiff_com.yaml --service /pronk/sim/stiff/episode_1"}
 - executable: {name: sim_realtime, cmd: "pronk-sim-node realtime --rtf $(var rtf) --rate-hz 500"}

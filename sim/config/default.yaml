@@ -30,7 +30,8 @@ terrain:
 integrator:                    # docs/sim.md "Integration" (convergence study there)
   method: fixed_step           # fixed_step (Rosenbrock-W on a fixed grid, smooth, fast) | cvode_bdf (adaptive, Simbody rhs)
   fixed_step_scheme: ros34pw2  # fixed_step: ros34pw2 (4 stages, order 3) | ros2 (2 stages, order 2)
-  fixed_step_s: 2.72e-3        # fixed_step: <= 2.72 ms (one step per elastic-plan interval; flight unstable at 2.73: docs/sim.md)
+  fixed_step_s: 2.0e-3         # fixed_step: step of the grid (2.72 ms = one step per elastic-plan interval is faster but
+                               # converges 1.09e-2 on other strides and is unstable at 2.73 ms: docs/sim.md, fast.yaml)
   stance_step_s: 1.0e-3        # fixed_step: step in the planned stance window +- stance_margin_s
   stance_margin_s: 0.03
   # cvode_bdf only:

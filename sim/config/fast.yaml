@@ -32,7 +32,8 @@ terrain:
 integrator:                    # docs/sim.md "Integration" (convergence study there)
   method: fixed_step           # fixed_step (Rosenbrock-W on a fixed grid, smooth, fast) | cvode_bdf (adaptive, Simbody rhs)
   fixed_step_scheme: ros34pw2  # fixed_step: ros34pw2 (4 stages, order 3) | ros2 (2 stages, order 2)
-  fixed_step_s: 2.72e-3        # fixed_step: step of the grid
+  fixed_step_s: 2.72e-3        # fixed_step: one step per elastic-plan interval (tuned to that plan; flight unstable
+                               # at 2.73 ms on harsh inputs, 1.09e-2 on the synthetic stride: docs/sim.md)
   stance_step_s: 1.5e-3        # fixed_step: step in the planned stance window +- stance_margin_s
   stance_margin_s: 0.03
   # cvode_bdf only:

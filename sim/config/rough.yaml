@@ -30,7 +30,8 @@ terrain:
 integrator:                    # docs/sim.md "Integration" (convergence study there)
   method: fixed_step           # fixed_step (Rosenbrock-W on a fixed grid, smooth, fast) | cvode_bdf (adaptive, Simbody rhs)
   fixed_step_scheme: ros34pw2  # as default.yaml
-  fixed_step_s: 2.72e-3        # fixed_step: step of the grid
+  fixed_step_s: 2.0e-3         # fixed_step: step of the grid (2.72 ms = one step per elastic-plan interval is faster but
+                               # converges 1.09e-2 on other strides and is unstable at 2.73 ms: docs/sim.md, fast.yaml)
   stance_step_s: 1.0e-3        # fixed_step: step in the planned stance window +- stance_margin_s
   stance_margin_s: 0.03
   # cvode_bdf only:
