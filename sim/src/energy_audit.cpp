@@ -241,15 +241,16 @@ void EnergyAccumulator::addPoint(const TreeEval& e, double w, double w_window) {
   (stance ? a_.stance_time_s : a_.flight_time_s) += w;
 }
 
-void EnergyAccumulator::onStep(const TreeEval& start, const TreeEval& stage_end,
-                               const TreeEval& end) {
-  // The integrator's quadrature: y_E += dt/2 (P(start) + P(stage_end)).
-  const double dt = end.t - start.t;
-  const double w = 0.5 * dt;
+void EnergyAccumulator::onStage(const TreeEval& stage, double t0, double t1, double weight) {
+  // The integrator's own quadrature of its energy states: y_E += dt sum_i b_i P(stage i).
+  const double dt = t1 - t0;
+  const double w = weight * dt;
   const double overlap =
-      dt > 0.0 ? std::max(0.0, std::min(end.t, t_to_) - std::max(start.t, t_td_)) / dt : 0.0;
-  addPoint(start, w, w * overlap);
-  addPoint(stage_end, w, w * overlap);
+      dt > 0.0 ? std::max(0.0, std::min(t1, t_to_) - std::max(t0, t_td_)) / dt : 0.0;
+  addPoint(stage, w, w * overlap);
+}
+
+void EnergyAccumulator::onStep(const TreeEval& /*start*/, const TreeEval& end) {
   const EnergyParts p = mechanicalEnergyParts(cfg_, mass_, end);
   a_.energy_end_J = p.total();
   a_.kinetic_end_J = p.kinetic;

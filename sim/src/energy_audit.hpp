@@ -25,7 +25,8 @@ class EnergyAccumulator final : public StepObserver {
   EnergyAccumulator(const SimConfig& cfg, double mass) : cfg_(cfg), mass_(mass) {}
   /// Starts an episode at the evaluation e0; [t_td, t_to] = the request's planned stance.
   void begin(const TreeEval& e0, double t_td, double t_to);
-  void onStep(const TreeEval& start, const TreeEval& stage_end, const TreeEval& end) override;
+  void onStage(const TreeEval& stage, double t0, double t1, double weight) override;
+  void onStep(const TreeEval& start, const TreeEval& end) override;
   /// The audit up to the last step end (energy_end from it).
   EnergyAudit result() const { return a_; }
 
