@@ -63,10 +63,10 @@ TEST(SimEnergyAudit, SplitSumsToTheIntegratorQuadratures) {
 }
 
 TEST(SimEnergyAudit, ElasticOpenLoopStrideBalanceCloses) {
-  // Default steps (1 ms / 0.5 ms in stance): the residual is the integrator's numerical
-  // dissipation (docs/sim.md: it damps the leg-spring oscillation in flight); it must stay
-  // within 2 % of the energy turnover, and within 2 % of the motor energy at the converged
-  // setting (precise.yaml), where it is an order of magnitude smaller.
+  // The residual is the integrator's numerical dissipation (docs/sim.md: it damps the
+  // leg-spring oscillation in flight): within 2 % of the energy turnover at the default steps,
+  // within 2 % of the motor energy on precise.yaml (ROS2, fine steps), and shrinking when the
+  // default scheme's steps are divided by 4.
   const Plan plan = elasticPlan();
   const EpisodeResult r = openLoop(defaultConfig(), plan);
   ASSERT_EQ(r.status, Status::kOk) << r.reason;
@@ -79,7 +79,13 @@ TEST(SimEnergyAudit, ElasticOpenLoopStrideBalanceCloses) {
   const EnergyAudit& ap = rp.energy_audit;
   EXPECT_LT(std::abs(ap.residual()), 0.02 * ap.motorAbs())
       << "residual " << ap.residual() << " J, motor " << ap.motorAbs() << " J";
-  EXPECT_LT(std::abs(ap.residual()), 0.5 * std::abs(a.residual())) << "converges with the step";
+  SimConfig fine = defaultConfig();
+  fine.integrator.fixed_step_s /= 4.0;
+  fine.integrator.stance_step_s /= 4.0;
+  const EpisodeResult rf = openLoop(fine, plan);
+  ASSERT_EQ(rf.status, Status::kOk) << rf.reason;
+  EXPECT_LT(std::abs(rf.energy_audit.residual()), 0.5 * std::abs(a.residual()))
+      << "converges with the step: " << rf.energy_audit.residual() << " J vs " << a.residual();
   // A wrong sign on any large term breaks the balance far beyond the tolerance.
   for (double term : {ap.damping_J, ap.contact_damping_J, ap.contact_friction_J, ap.motorNet()})
     EXPECT_GT(residualWithFlippedTerm(ap, term), 0.02 * ap.motorAbs()) << "term " << term;

@@ -82,7 +82,7 @@ done
 contains "continuous_hw: the learner line" "$T/o" "^learner: .*pronk-learner --continuous --plan planner/examples/elastic_plan.json --h-in out/continuous_h/H.json --iterations 110"
 PATH="$BIN:$PATH" "$BIN/pronk" launch scripts/launch/demo.launch.yaml out:=/tmp/x iterations:=3 --print >"$T/o" 2>"$T/e"
 check "demo.launch.yaml parses" 0 $?
-contains "demo: worker config from out" "$T/o" "^sim_worker_1: .*pronk-sim-node episode --config /tmp/x/configs/precise_com.yaml --service /pronk/sim/episode_1\$"
+contains "demo: worker config from out" "$T/o" "^sim_worker_1: .*pronk-sim-node episode --config /tmp/x/configs/default_com.yaml --service /pronk/sim/episode_1\$"
 contains "demo: learner script from root" "$T/o" "^learner: .*bash $SRC/scripts/launch/../../scripts/demo_learner.sh /tmp/x 3"
 PATH="$BIN:$PATH" "$BIN/pronk" launch scripts/launch/demo_continuous.launch.yaml plan:=p.json h_in:=H.json out:=o --print >"$T/o" 2>"$T/e"
 check "demo_continuous.launch.yaml parses" 0 $?
