@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "cli_args.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/msgs/cdr.hpp"
 #include "pronk/runtime/runtime.hpp"
@@ -30,14 +31,7 @@ void usage(FILE* f) {
       "  (latched, for plants that start later) until Ctrl-C.\n");
 }
 
-double parsePositive(const std::string& opt, const char* v) {
-  char* end = nullptr;
-  const double d = std::strtod(v, &end);
-  if (end == v || *end != '\0' || !(d > 0.0) || !std::isfinite(d)) {
-    throw std::invalid_argument(opt + ": expected a positive number, got '" + v + "'");
-  }
-  return d;
-}
+using pronk::cli::parsePositive;
 
 }  // namespace
 

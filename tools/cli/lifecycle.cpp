@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_args.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
 
@@ -32,14 +33,7 @@ void usage(FILE* f) {
       "  --timeout (default 10 s) bounds discovery and the reply.\n");
 }
 
-double parsePositive(const std::string& opt, const char* v) {
-  char* end = nullptr;
-  const double d = std::strtod(v, &end);
-  if (end == v || *end != '\0' || !(d > 0.0) || !std::isfinite(d)) {
-    throw std::invalid_argument(opt + ": expected a positive number, got '" + v + "'");
-  }
-  return d;
-}
+using pronk::cli::parsePositive;
 
 std::set<std::string> managedNodes(rt::Node& node) {
   std::set<std::string> out;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_args.hpp"
 #include "pronk/runtime/discovery_info.hpp"
 #include "pronk/runtime/runtime.hpp"
 
@@ -32,14 +33,7 @@ void usage(FILE* f) {
                "        (topic [type]); an unknown node -> exit 2\n");
 }
 
-double parsePositive(const std::string& opt, const char* v) {
-  char* end = nullptr;
-  const double d = std::strtod(v, &end);
-  if (end == v || *end != '\0' || !(d > 0.0) || !std::isfinite(d)) {
-    throw std::invalid_argument(opt + ": expected a positive number, got '" + v + "'");
-  }
-  return d;
-}
+using pronk::cli::parsePositive;
 
 std::string fqName(const rt::NodeEntities& n) {
   return (n.node_namespace == "/" || n.node_namespace.empty() ? "" : n.node_namespace) + "/" +

@@ -15,6 +15,7 @@
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
+#include "cli_args.hpp"
 #include "msg_yaml.hpp"
 #include "pronk/runtime/runtime.hpp"
 
@@ -32,14 +33,7 @@ void usage(FILE* f) {
                "        (default 10 s) -> exit 1.\n");
 }
 
-double parsePositive(const std::string& opt, const char* v) {
-  char* end = nullptr;
-  const double d = std::strtod(v, &end);
-  if (end == v || *end != '\0' || !(d > 0.0) || !std::isfinite(d)) {
-    throw std::invalid_argument(opt + ": expected a positive number, got '" + v + "'");
-  }
-  return d;
-}
+using pronk::cli::parsePositive;
 
 struct SrvTypes {
   const pronk::msgs::TypeInfo* request = nullptr;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_args.hpp"
 #include "msg_yaml.hpp"
 #include "pronk/msgs/type_registry.hpp"
 #include "pronk/runtime/ros_args.hpp"
@@ -65,14 +66,7 @@ long parseCount(const std::string& opt, const char* v, long min) {
   return n;
 }
 
-double parsePositive(const std::string& opt, const char* v) {
-  char* end = nullptr;
-  const double d = std::strtod(v, &end);
-  if (end == v || *end != '\0' || !(d > 0.0) || !std::isfinite(d)) {
-    throw std::invalid_argument(opt + ": expected a positive number, got '" + v + "'");
-  }
-  return d;
-}
+using pronk::cli::parsePositive;
 
 Args parseArgs(int argc, char** argv) {
   Args a;
