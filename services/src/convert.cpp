@@ -63,6 +63,12 @@ FeedforwardProfile fromMsg(const pronk_msgs::msg::FeedforwardProfile& m) {
                                 std::to_string(m.nominal_torque().size()) +
                                 " is not a multiple of 4");
   }
+  FeedforwardProfile p = copyFeedforwardFields(m);
+  rethrowAs("FeedforwardProfile", [&] { p.validate(); });
+  return p;
+}
+
+FeedforwardProfile copyFeedforwardFields(const pronk_msgs::msg::FeedforwardProfile& m) {
   FeedforwardProfile p;
   p.t_touchdown_s = m.t_touchdown_s();
   p.t_takeoff_s = m.t_takeoff_s();
@@ -76,7 +82,6 @@ FeedforwardProfile fromMsg(const pronk_msgs::msg::FeedforwardProfile& m) {
     for (int i = 0; i < kNumSagittalInputs; ++i)
       p.nominal_Nm[k][i] = m.nominal_torque()[k * kNumSagittalInputs + i];
   }
-  rethrowAs("FeedforwardProfile", [&] { p.validate(); });
   return p;
 }
 

@@ -1,5 +1,6 @@
 #include "pronk/runtime/plant_msgs.hpp"
 
+#include "pronk/runtime/convert.hpp"
 #include "pronk/runtime/time.hpp"
 
 namespace pronk::rt {
@@ -55,19 +56,10 @@ FeedforwardDecode decodeFeedforward(const pronk_msgs::msg::FeedforwardProfile& m
                   "unknown time_origin " + std::to_string(int(m.time_origin())));
   d.origin = static_cast<TimeOrigin>(m.time_origin());
   d.stamp_ns = toNs(m.stamp());
-  // Copied field by field (not fromMsg(FeedforwardProfile), which throws on the first bad
-  // field): checkFeedforward names the reason of every rejection.
+  // Unchecked copy (not fromMsg(FeedforwardProfile), which throws on the first bad field):
+  // checkFeedforward names the reason of every rejection.
   FeedforwardProfile& p = d.profile.profile;
-  p.t_touchdown_s = m.t_touchdown_s();
-  p.t_takeoff_s = m.t_takeoff_s();
-  p.variance_s2 = m.variance_s2();
-  p.means_s = m.means_s();
-  p.weights = m.weights();
-  p.nominal_dt_s = m.nominal_dt_s();
-  p.nominal_Nm.resize(nom.size() / kNumSagittalInputs);
-  for (std::size_t k = 0; k < p.nominal_Nm.size(); ++k)
-    for (std::size_t i = 0; i < kNumSagittalInputs; ++i)
-      p.nominal_Nm[k][i] = nom[k * kNumSagittalInputs + i];
+  p = copyFeedforwardFields(m);
   d.profile.id = m.profile_id();
   const FeedforwardCheck c = checkFeedforward(p, limits);
   if (!c.ok()) return reject(c.reason, c.detail);

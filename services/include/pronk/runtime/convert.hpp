@@ -15,6 +15,10 @@ pronk_msgs::msg::FeedforwardProfile toMsg(const FeedforwardProfile& p);
 /// non-finite values, means_s/weights length mismatch, nominal_torque not a multiple of 4,
 /// or whatever FeedforwardProfile::validate() rejects.
 FeedforwardProfile fromMsg(const pronk_msgs::msg::FeedforwardProfile& m);
+/// The same field copy without any check, for callers that check themselves (fromMsg above;
+/// decodeFeedforward in plant_msgs.hpp names every rejection instead of throwing). Requires a
+/// nominal_torque length that is a multiple of 4.
+FeedforwardProfile copyFeedforwardFields(const pronk_msgs::msg::FeedforwardProfile& m);
 
 /// pronk::Plan -> message (stamp left to the caller). Joint angles of non-stance nodes are 0
 /// with joint_angles_valid false.
