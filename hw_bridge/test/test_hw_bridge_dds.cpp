@@ -17,6 +17,7 @@
 #include "pronk/hw_bridge/socketcan.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
+#include "pronk/testing/wait_for.hpp"
 
 using namespace std::chrono_literals;
 using namespace pronk;
@@ -42,15 +43,7 @@ struct Observed {
   }
 };
 
-template <typename F>
-bool waitFor(F pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return pred();
-}
+using pronk::testing::waitFor;
 
 }  // namespace
 

@@ -5,7 +5,7 @@ if(NOT TARGET pronk_hw_bridge_node OR NOT TARGET pronk::sim_plant_node)
   return()
 endif()
 add_executable(test_plant_contract test_plant_contract.cpp)
-target_link_libraries(test_plant_contract PRIVATE pronk::sim_plant_node pronk_hw_bridge_node
+target_link_libraries(test_plant_contract PRIVATE pronk::test_support pronk::sim_plant_node pronk_hw_bridge_node
   GTest::gtest GTest::gtest_main pronk::warnings)
 target_compile_definitions(test_plant_contract PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PRONK_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
@@ -15,7 +15,7 @@ set_tests_properties(plant_contract PROPERTIES TIMEOUT 300)
 # ROS 2's standard topics from both plant nodes (/joint_states, /tf, /tf_static,
 # /robot_description, /diagnostics), read back with the vendored ROS types.
 add_executable(test_ros_topics test_ros_topics.cpp)
-target_link_libraries(test_ros_topics PRIVATE pronk::sim_plant_node pronk_hw_bridge_node
+target_link_libraries(test_ros_topics PRIVATE pronk::test_support pronk::sim_plant_node pronk_hw_bridge_node
   pronk::ros_topics GTest::gtest GTest::gtest_main pronk::warnings)
 target_compile_definitions(test_ros_topics PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME plant_ros_topics COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_ros_topics>)

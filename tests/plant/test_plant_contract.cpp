@@ -23,6 +23,7 @@
 #include "pronk/runtime/plant_msgs.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/runtime/topics.hpp"
+#include "pronk/testing/wait_for.hpp"
 #include "sim_plant_node.hpp"
 
 using namespace std::chrono_literals;
@@ -49,15 +50,7 @@ std::string bridgeCalibration() {
   return dst;
 }
 
-template <typename F>
-bool waitFor(F pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return pred();
-}
+using pronk::testing::waitFor;
 
 /// The operator / learner side: one publisher per input topic, the latest diagnostics per plant.
 class Script {

@@ -19,6 +19,7 @@
 #include "pronk/runtime/ros_topics.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/runtime/topics.hpp"
+#include "pronk/testing/wait_for.hpp"
 #include "sim_plant_node.hpp"
 
 using namespace std::chrono_literals;
@@ -26,15 +27,7 @@ using namespace pronk;
 
 namespace {
 
-template <typename F>
-bool waitFor(F pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return pred();
-}
+using pronk::testing::waitFor;
 
 /// Everything a ROS 2 tool would read, plus pronk's own streams for comparison.
 class Reader {

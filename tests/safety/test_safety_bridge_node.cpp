@@ -17,21 +17,14 @@
 #include "pronk/hw_bridge/hw_bridge_node.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
+#include "pronk/testing/wait_for.hpp"
 
 using namespace std::chrono_literals;
 using namespace pronk;
 
 namespace {
 
-template <typename F>
-bool waitFor(F pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return pred();
-}
+using pronk::testing::waitFor;
 
 std::string relaxedConfig() {
   YAML::Node cfg = YAML::LoadFile(std::string(PRONK_HW_CONFIG_DIR) + "/vcan_4bus.yaml");

@@ -29,6 +29,7 @@
 #include "pronk/msgs/cdr.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
+#include "pronk/testing/wait_for.hpp"
 
 using namespace std::chrono_literals;
 using namespace pronk;
@@ -84,15 +85,7 @@ std::vector<Plant> plants() {
   };
 }
 
-template <typename F>
-bool waitFor(F pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return pred();
-}
+using pronk::testing::waitFor;
 
 /// The hostile participant: generic writers on the plant's inputs, typed readers of its outputs.
 class Harness {

@@ -4,7 +4,7 @@ if(NOT TARGET pronk::runtime OR NOT TARGET pronk_security)
   return()
 endif()
 add_executable(security_probe security_probe.cpp)
-target_link_libraries(security_probe PRIVATE pronk::runtime pronk::warnings)
+target_link_libraries(security_probe PRIVATE pronk::runtime pronk::test_support pronk::warnings)
 
 set(sec_script ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh)
 set(sec_bin $<TARGET_FILE_DIR:security_probe>)

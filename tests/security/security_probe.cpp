@@ -28,6 +28,7 @@
 
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
+#include "pronk/testing/wait_for.hpp"
 
 using namespace std::chrono_literals;
 namespace rt = pronk::rt;
@@ -41,14 +42,10 @@ void expect(bool ok, const std::string& what) {
   if (!ok) ++failures;
 }
 
+// 10 ms polls: the probe's conditions are discovery-bound (seconds).
 template <typename F>
 bool waitFor(F pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return pred();
+  return pronk::testing::waitFor(pred, timeout, 10ms);
 }
 
 struct Observer {
