@@ -150,7 +150,11 @@ contains "domain id message" "$T/o" "ROS_DOMAIN_ID"
 
 "$TALKER" 200 >"$T/talker.log" 2>&1 &
 talker=$!
-"$BIN/pronk" topic list -t --wait 1.5 >"$T/o" 2>&1; check "topic list" 0 $?
+for k in 1 2 3 4 5; do  # a lost discovery packet is resent only at the next heartbeat (3 s)
+  "$BIN/pronk" topic list -t --wait 1.5 >"$T/o" 2>&1; rc=$?
+  grep -q "/pronk/joint_states \[" "$T/o" && break
+done
+check "topic list" 0 $rc
 contains "list shows joint_states with type" "$T/o" "/pronk/joint_states \[pronk_msgs/msg/JointState\] publishers: 1"
 contains "list shows best effort qos" "$T/o" "best_effort/volatile"
 "$BIN/pronk" topic echo /pronk/joint_states -n 2 >"$T/o" 2>&1; check "topic echo" 0 $?

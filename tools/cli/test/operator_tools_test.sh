@@ -37,6 +37,15 @@ wait_diag() {  # wait_diag NAME KEY VALUE (up to ~20 s)
   echo "FAIL: $1: diagnostics never had $2 = $3; last sample:"; cat "$T/d"; fail=1
 }
 
+# until_out PATTERN CMD...: rerun CMD (up to 5 times) until its stdout ($T/o) matches PATTERN.
+# Discovery over reliable DDS endpoints recovers a lost packet only at the next heartbeat (3 s), so
+# on a loaded machine one --wait window can end before a remote node's state arrives.
+until_out() {
+  local pat=$1 k; shift
+  for k in 1 2 3 4 5; do "$@" >"$T/o" 2>"$T/e"; rc=$?; grep -q -- "$pat" "$T/o" && return 0; done
+  return 0
+}
+
 "$BIN/pronk" --help >"$T/o" 2>&1
 for s in lifecycle estop service topic; do contains "pronk --help lists $s" "$T/o" "  $s\$"; done
 
@@ -58,7 +67,7 @@ for i in $(seq 1 40); do
 done
 check "lifecycle get" 0 $rc
 contains "bridge reaches inactive" "$T/o" "^inactive \[2\]\$"
-"$BIN/pronk" lifecycle nodes --wait 3 >"$T/o" 2>"$T/e"; check "lifecycle nodes" 0 $?
+until_out "hw_bridge\$" "$BIN/pronk" lifecycle nodes --wait 3; check "lifecycle nodes" 0 $rc
 contains "nodes lists the bridge" "$T/o" "hw_bridge\$"
 BRIDGE=$(grep 'hw_bridge$' "$T/o" | head -1)
 "$BIN/pronk" lifecycle set hw_bridge activat >"$T/o" 2>"$T/e"; check "lifecycle set bad label" 2 $?
@@ -76,7 +85,7 @@ else echo "FAIL: active bridge not in damping:"; cat "$T/d"; fail=1; fi
 contains "refusal reported" "$T/e" "Transitioning failed"
 
 # --- service: generic call of the bridge's own lifecycle service.
-"$BIN/pronk" service list -t --wait 3 >"$T/o" 2>"$T/e"; check "service list" 0 $?
+until_out "$BRIDGE/get_state \[" "$BIN/pronk" service list -t --wait 3; check "service list" 0 $rc
 contains "service list has get_state with type" "$T/o" "$BRIDGE/get_state \[lifecycle_msgs/srv/GetState\]"
 "$BIN/pronk" service call "$BRIDGE/get_state" lifecycle_msgs/srv/GetState >"$T/o" 2>"$T/e"
 check "service call get_state" 0 $?
@@ -133,11 +142,15 @@ contains "echo kd" "$T/echo" "^kd: \[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0
 
 # --- node list / info (ros_discovery_info), when this build has pronk-node.
 if [ -x "$BIN/pronk-node" ]; then
-  "$BIN/pronk" node list --wait 3 >"$T/o" 2>"$T/e"; check "node list" 0 $?
+  until_out "hw_bridge\$" "$BIN/pronk" node list --wait 3; check "node list" 0 $rc
   contains "node list shows the bridge" "$T/o" "hw_bridge\$"
   NODE=$(grep 'hw_bridge$' "$T/o" | head -1)
   if grep -q "pronk_topic_\|pronk_node_" "$T/o"; then echo "FAIL: CLI nodes listed"; cat "$T/o"; fail=1; else echo "ok: CLI nodes hidden"; fi
-  "$BIN/pronk" node info "$NODE" --wait 3 >"$T/o" 2>"$T/e"; check "node info" 0 $?
+  for k in 1 2 3 4 5; do  # until all three endpoints below have been discovered
+    "$BIN/pronk" node info "$NODE" --wait 3 >"$T/o" 2>"$T/e"; rc=$?
+    grep -q "get_state \[" "$T/o" && grep -q "/pronk/diagnostics \[" "$T/o" && grep -q "/pronk/estop \[" "$T/o" && break
+  done
+  check "node info" 0 $rc
   contains "info: lifecycle service server" "$T/o" "^    $BRIDGE/get_state \[lifecycle_msgs/srv/GetState\]\$"
   contains "info: diagnostics publisher" "$T/o" "/pronk/diagnostics \[pronk_msgs/msg/Diagnostics\]\$"
   contains "info: e-stop subscriber" "$T/o" "/pronk/estop \[pronk_msgs/msg/EStop\]\$"
