@@ -1,4 +1,5 @@
 add_library(pronk_common
+  src/cli.cpp
   src/config.cpp
   src/data_dir.cpp
   src/feedforward.cpp
@@ -9,10 +10,10 @@ target_include_directories(pronk_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 # Build-tree fallback of pronk::dataRoot() (installed programs look next to themselves first).
 set_source_files_properties(src/data_dir.cpp PROPERTIES
   COMPILE_DEFINITIONS PRONK_SOURCE_ROOT="${CMAKE_SOURCE_DIR}")
-target_link_libraries(pronk_common PUBLIC yaml-cpp nlohmann_json::nlohmann_json PRIVATE pronk::warnings)
+target_link_libraries(pronk_common PUBLIC yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE pronk::warnings)
 
 pronk_add_gtest(test_common
-  SOURCES test/test_config.cpp test/test_feedforward.cpp test/test_robot_layout.cpp test/test_plan.cpp test/test_plant.cpp test/test_progress.cpp
+  SOURCES test/test_cli.cpp test/test_config.cpp test/test_feedforward.cpp test/test_robot_layout.cpp test/test_plan.cpp test/test_plant.cpp test/test_progress.cpp
   LIBS pronk::common pronk::test_support)
 
 # Header-only helpers shared by tests of every component.

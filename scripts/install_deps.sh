@@ -15,7 +15,7 @@ DEMO_PACKAGES=(
   # test framework (CMake requires GTest at configure time; the tests are built with the rest)
   googletest libgtest-dev libgmock-dev
   # numerics, config
-  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   # planner
   coinor-libipopt-dev
   # sim

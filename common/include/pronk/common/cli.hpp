@@ -1,0 +1,42 @@
+// Flags of every pronk executable, on CLI11: one --help layout, one error format
+// ("<program>: error: <what>", exit 2), unknown flags rejected, and range checks whose message
+// shows the range the flag really accepts.
+//
+//   CLI::App app{"Runs one episode of the sim.", "pronk-sim"};
+//   double duration_s = 2.0;
+//   app.add_option("--duration", duration_s, "episode length [s]")->check(cli::positiveUpTo(3600));
+//   if (auto rc = cli::parse(app, argc, argv)) return *rc;
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+namespace pronk::cli {
+
+/// Exit status of a bad command line (the convention of every pronk executable).
+inline constexpr int kUsageExit = 2;
+
+/// A finite number in [lo, hi].
+CLI::Validator inRange(double lo, double hi);
+/// A finite number in (0, hi].
+CLI::Validator positiveUpTo(double hi);
+/// A finite number > 0.
+CLI::Validator positive();
+/// An integer in [lo, hi] (also rejects "1.5", "1e3").
+CLI::Validator intRange(long lo, long hi);
+
+/// Parses argv into `app`. Returns the exit status to return from main() right away (0 after
+/// --help, kUsageExit after a bad command line, with the message on stderr), or nullopt to go on.
+std::optional<int> parse(CLI::App& app, int argc, char** argv);
+
+/// For checks CLI11 cannot express (flags that exclude each other, a value checked against a
+/// file): throw this from after parse() and catch it with report().
+struct UsageError : CLI::ValidationError {
+  explicit UsageError(const std::string& what) : CLI::ValidationError(what) {}
+};
+/// Prints "<program>: error: <what>" and the --help hint; returns kUsageExit.
+int report(const CLI::App& app, const std::string& what);
+
+}  // namespace pronk::cli

@@ -1,0 +1,97 @@
+#include "pronk/common/cli.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+namespace pronk::cli {
+namespace {
+
+std::string number(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
+// Parses the whole string as a finite double; nullopt on trailing characters, NaN or inf.
+std::optional<double> finiteNumber(const std::string& v) {
+  if (v.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (*end != '\0' || !std::isfinite(x)) return std::nullopt;
+  return x;
+}
+
+}  // namespace
+
+CLI::Validator inRange(double lo, double hi) {
+  const std::string range = "[" + number(lo) + ", " + number(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& v) -> std::string {
+        const auto x = finiteNumber(v);
+        if (!x || *x < lo || *x > hi) return "expected a number in " + range + ", got '" + v + "'";
+        return {};
+      },
+      "in " + range);
+}
+
+CLI::Validator positiveUpTo(double hi) {
+  const std::string range = "(0, " + number(hi) + "]";
+  return CLI::Validator(
+      [hi, range](std::string& v) -> std::string {
+        const auto x = finiteNumber(v);
+        if (!x || !(*x > 0.0) || *x > hi)
+          return "expected a number in " + range + ", got '" + v + "'";
+        return {};
+      },
+      "in " + range);
+}
+
+CLI::Validator positive() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        const auto x = finiteNumber(v);
+        if (!x || !(*x > 0.0)) return "expected a finite number > 0, got '" + v + "'";
+        return {};
+      },
+      "> 0");
+}
+
+CLI::Validator intRange(long lo, long hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, range](std::string& v) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long x = std::strtol(v.c_str(), &end, 10);
+        if (v.empty() || *end != '\0' || errno == ERANGE || x < lo || x > hi)
+          return "expected an integer in " + range + ", got '" + v + "'";
+        return {};
+      },
+      "integer in " + range);
+}
+
+int report(const CLI::App& app, const std::string& what) {
+  std::fprintf(stderr, "%s: error: %s\nRun with --help for the flags.\n", app.get_name().c_str(),
+               what.c_str());
+  return kUsageExit;
+}
+
+std::optional<int> parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app.help().c_str(), stdout);
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    std::fputs(app.help("", CLI::AppFormatMode::All).c_str(), stdout);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    return report(app, e.what());
+  }
+  return std::nullopt;
+}
+
+}  // namespace pronk::cli

@@ -1,0 +1,84 @@
+#include "pronk/common/cli.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Argv {
+  explicit Argv(std::vector<std::string> a) : args(std::move(a)) {
+    for (auto& s : args) ptrs.push_back(s.data());
+  }
+  int argc() { return static_cast<int>(ptrs.size()); }
+  char** argv() { return ptrs.data(); }
+  std::vector<std::string> args;
+  std::vector<char*> ptrs;
+};
+
+struct Flags {
+  CLI::App app{"test program", "prog"};
+  double duration_s = 2.0;
+  double theta_deg = 10.0;
+  long count = 1;
+  Flags() {
+    app.add_option("--duration", duration_s, "[s]")->check(pronk::cli::positiveUpTo(3600));
+    app.add_option("--theta", theta_deg, "[deg]")->check(pronk::cli::inRange(5, 30));
+    app.add_option("--count", count)->check(pronk::cli::intRange(1, 1000));
+  }
+  std::optional<int> run(std::vector<std::string> a) {
+    a.insert(a.begin(), "prog");
+    Argv v(a);
+    return pronk::cli::parse(app, v.argc(), v.argv());
+  }
+};
+
+TEST(Cli, GoodValuesParse) {
+  Flags f;
+  EXPECT_EQ(f.run({"--duration", "3600", "--theta", "5", "--count", "1000"}), std::nullopt);
+  EXPECT_DOUBLE_EQ(f.duration_s, 3600.0);
+  EXPECT_DOUBLE_EQ(f.theta_deg, 5.0);
+  EXPECT_EQ(f.count, 1000);
+}
+
+TEST(Cli, BadValuesExitTwoWithTheRealRange) {
+  for (const auto& bad : std::vector<std::vector<std::string>>{
+           {"--duration", "0"},
+           {"--duration", "3600.5"},
+           {"--duration", "nan"},
+           {"--duration", "inf"},
+           {"--duration", "1s"},
+           {"--theta", "4.99"},
+           {"--count", "1.5"},
+           {"--count", "0"},
+           {"--unknown"},
+           {"stray"},
+       }) {
+    Flags f;
+    testing::internal::CaptureStderr();
+    const auto rc = f.run(bad);
+    const std::string err = testing::internal::GetCapturedStderr();
+    ASSERT_TRUE(rc.has_value()) << bad[0];
+    EXPECT_EQ(*rc, pronk::cli::kUsageExit) << bad[0];
+    EXPECT_NE(err.find("prog: error: "), std::string::npos) << err;
+  }
+  Flags f;
+  testing::internal::CaptureStderr();
+  f.run({"--duration", "0"});
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("(0, 3600]"), std::string::npos);
+  testing::internal::CaptureStderr();
+  f.run({"--theta", "31"});
+  EXPECT_NE(testing::internal::GetCapturedStderr().find("[5, 30]"), std::string::npos);
+}
+
+TEST(Cli, HelpExitsZeroAndListsFlags) {
+  Flags f;
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(f.run({"--help"}), 0);
+  const std::string out = testing::internal::GetCapturedStdout();
+  EXPECT_NE(out.find("--duration"), std::string::npos) << out;
+  EXPECT_NE(out.find("(0, 3600]"), std::string::npos) << out;
+}
+
+}  // namespace
