@@ -11,7 +11,8 @@ add_library(pronk_sim
   src/model.cpp
   src/simulator.cpp
   src/terrain.cpp
-  src/tree_dynamics.cpp)
+  src/tree_dynamics.cpp
+  src/tree_dynamics_reference.cpp)
 add_library(pronk::sim ALIAS pronk_sim)
 target_include_directories(pronk_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${Simbody_INCLUDE_DIR})

@@ -22,27 +22,25 @@ Matrix3d toEigen(const SimTK::Rotation& R) {
 }
 Vector3d toEigen(const SimTK::Vec3& v) { return Vector3d(v[0], v[1], v[2]); }
 
+inline Vector3d cross(const Vector3d& a, const Vector3d& b) {
+  return Vector3d(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]);
+}
+inline Vector3d mul(const Matrix3d& A, const Vector3d& x) {
+  return Vector3d(A(0, 0) * x[0] + A(0, 1) * x[1] + A(0, 2) * x[2],
+                  A(1, 0) * x[0] + A(1, 1) * x[1] + A(1, 2) * x[2],
+                  A(2, 0) * x[0] + A(2, 1) * x[1] + A(2, 2) * x[2]);
+}
+inline Matrix3d mul(const Matrix3d& A, const Matrix3d& B) {
+  Matrix3d C;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) C(i, j) = A(i, 0) * B(0, j) + A(i, 1) * B(1, j) + A(i, 2) * B(2, j);
+  return C;
+}
+
 Matrix3d skew(const Vector3d& v) {
   Matrix3d s;
   s << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
   return s;
-}
-
-/// Spatial motion cross product [w; v] x [a; b] = [w x a; w x b + v x a].
-Vec6 crm(const Vec6& V, const Vec6& m) {
-  Vec6 r;
-  const Vector3d w = V.head<3>(), v = V.tail<3>(), a = m.head<3>(), b = m.tail<3>();
-  r.head<3>() = w.cross(a);
-  r.tail<3>() = w.cross(b) + v.cross(a);
-  return r;
-}
-/// Spatial force cross product [w; v] x* [n; f] = [w x n + v x f; w x f].
-Vec6 crf(const Vec6& V, const Vec6& F) {
-  Vec6 r;
-  const Vector3d w = V.head<3>(), v = V.tail<3>(), n = F.head<3>(), f = F.tail<3>();
-  r.head<3>() = w.cross(n) + v.cross(f);
-  r.tail<3>() = w.cross(f);
-  return r;
 }
 
 bool isIdentity(const SimTK::Transform& X) {
@@ -93,6 +91,30 @@ TreeDynamics::TreeDynamics(const Model& model)
   for (int leg = 0; leg < kNumLegs; ++leg) {
     calf_[leg] = static_cast<int>(model.footBody(leg).getMobilizedBodyIndex()) - 1;
     station_[leg] = toEigen(model.footStation(leg));
+    // evaluate() keeps M in arrow blocks: each foot's chain must be its own leg's 3 pins.
+    int n = 0;
+    for (int k = calf_[leg]; k > 0; k = b_[k].parent, ++n)
+      if (b_[k].dof - 6 - kJointsPerLeg * leg != kJointsPerLeg - 1 - n)
+        throw std::runtime_error("tree dynamics: each leg must be a hip-thigh-calf chain");
+    if (n != kJointsPerLeg) throw std::runtime_error("tree dynamics: each leg must have 3 pins");
+  }
+  // Pin k: R_k = R_P R_PF Rz(th) R_MB with Rz = c Pc + s Ps + P3 (constant Pc, Ps, P3).
+  Matrix3d Pc = Matrix3d::Zero(), Ps = Matrix3d::Zero(), P3 = Matrix3d::Zero();
+  Pc(0, 0) = Pc(1, 1) = 1.0;
+  Ps(1, 0) = 1.0;
+  Ps(0, 1) = -1.0;
+  P3(2, 2) = 1.0;
+  for (int k = 1; k < kTreeNBodies; ++k) {
+    const Body& b = b_[k];
+    Pin& j = pin_[k];
+    j.A = b.R_PF * Pc * b.R_MB;
+    j.B = b.R_PF * Ps * b.R_MB;
+    j.C0 = b.R_PF * P3 * b.R_MB;
+    j.pa = b.R_PF * Pc * b.p_MB;
+    j.pb = b.R_PF * Ps * b.p_MB;
+    j.pc = b.p_PF + b.R_PF * P3 * b.p_MB;
+    j.p_PF = b.p_PF;
+    j.axis_P = b.R_PF.col(2);
   }
 }
 
@@ -112,10 +134,10 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
   for (int i = 0; i < kTreeNy + 3; ++i) e.y[i] = y[i];
   const double* q = y;
   const double* u = y + kTreeNq;
-  // --- kinematics (ground frame) ---
+  // --- kinematics (ground frame). Spatial quantities about the ground origin are stored as
+  // pairs of 3-vectors: velocity V = [w; v_O], motion subspace S = [sa; sb], force [n; f].
   std::array<Matrix3d, kTreeNBodies> R;
-  std::array<Vector3d, kTreeNBodies> p, w, v;
-  std::array<Vec6, kTreeNBodies> S;  // pins: motion subspace [a; o x a]
+  std::array<Vector3d, kTreeNBodies> p, Vw, Vv, sa, sb;
   const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
   {
     const double qw = q[0] / qn, qx = q[1] / qn, qy = q[2] / qn, qz = q[3] / qn;
@@ -124,51 +146,53 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
         2 * (qx * qz - qw * qy), 2 * (qy * qz + qw * qx), 1 - 2 * (qx * qx + qy * qy);
   }
   p[0] = Vector3d(q[4], q[5], q[6]);
-  w[0] = Vector3d(u[0], u[1], u[2]);
-  v[0] = Vector3d(u[3], u[4], u[5]);
+  const Vector3d w0(u[0], u[1], u[2]), v0(u[3], u[4], u[5]);
+  Vw[0] = w0;
+  Vv[0] = v0 + cross(p[0], w0);
   for (int k = 1; k < kTreeNBodies; ++k) {
-    const Body& b = b_[k];
-    const int P = b.parent;
-    const double th = q[b.dof + 1], thd = u[b.dof];
-    const Matrix3d R_F = R[P] * b.R_PF;
-    const Vector3d o = p[P] + R[P] * b.p_PF;
+    const Pin& j = pin_[k];
+    const int P = b_[k].parent;
+    const double th = q[b_[k].dof + 1], thd = u[b_[k].dof];
     const double c = std::cos(th), sn = std::sin(th);
-    Matrix3d R_FM;  // R_F * Rz(th): only the first two columns rotate
-    R_FM.col(0) = c * R_F.col(0) + sn * R_F.col(1);
-    R_FM.col(1) = c * R_F.col(1) - sn * R_F.col(0);
-    R_FM.col(2) = R_F.col(2);
-    R[k] = R_FM * b.R_MB;
-    p[k] = o + R_FM * b.p_MB;
-    const Vector3d a = R_F.col(2);
-    w[k] = w[P] + a * thd;
-    v[k] = v[P] + w[P].cross(p[k] - p[P]) + (a * thd).cross(p[k] - o);
-    S[k].head<3>() = a;
-    S[k].tail<3>() = o.cross(a);
+    Matrix3d Rl;  // R_PF Rz(th) R_MB = c A + s B + C0
+    for (int i = 0; i < 9; ++i)
+      Rl.data()[i] = c * j.A.data()[i] + sn * j.B.data()[i] + j.C0.data()[i];
+    R[k] = mul(R[P], Rl);
+    p[k] = p[P] + mul(R[P], Vector3d(c * j.pa + sn * j.pb + j.pc));
+    const Vector3d o = p[P] + mul(R[P], j.p_PF);
+    sa[k] = mul(R[P], j.axis_P);
+    sb[k] = cross(o, sa[k]);
+    Vw[k] = Vw[P] + sa[k] * thd;
+    Vv[k] = Vv[P] + sb[k] * thd;
   }
-  // Spatial velocities and inertias about the ground origin.
-  std::array<Vec6, kTreeNBodies> V;
-  std::array<Mat6, kTreeNBodies> I6;
-  Vector3d mc = Vector3d::Zero(), mv = Vector3d::Zero();
+  // Spatial inertias about the ground origin: mass m, first moment h = m c, rotational
+  // inertia Ib = R Ic R^T + m (|c|^2 1 - c c^T) (the 6 x 6 form is [[Ib, [h]x], [-[h]x, m 1]]).
+  std::array<Vector3d, kTreeNBodies> h;
+  std::array<Matrix3d, kTreeNBodies> Ib;
+  Vector3d mc = Vector3d::Zero(), mvc = Vector3d::Zero();
   for (int k = 0; k < kTreeNBodies; ++k) {
     const Body& b = b_[k];
-    V[k].head<3>() = w[k];
-    V[k].tail<3>() = v[k] + p[k].cross(w[k]);
-    const Vector3d rc = R[k] * b.c_B;
-    const Vector3d c = p[k] + rc;
-    const Matrix3d cx = skew(c);
-    I6[k].topLeftCorner<3, 3>() = R[k] * b.Ic_B * R[k].transpose() - b.m * cx * cx;
-    I6[k].topRightCorner<3, 3>() = b.m * cx;
-    I6[k].bottomLeftCorner<3, 3>() = -b.m * cx;
-    I6[k].bottomRightCorner<3, 3>() = b.m * Matrix3d::Identity();
-    mc += b.m * c;
-    mv += b.m * (v[k] + w[k].cross(rc));
+    const Vector3d c = p[k] + mul(R[k], b.c_B);
+    h[k] = b.m * c;
+    const Matrix3d T = mul(R[k], b.Ic_B);
+    const double hc = h[k].dot(c);
+    Matrix3d& I = Ib[k];
+    for (int r = 0; r < 3; ++r)
+      for (int s = r; s < 3; ++s) {
+        const double x = T(r, 0) * R[k](s, 0) + T(r, 1) * R[k](s, 1) + T(r, 2) * R[k](s, 2) -
+                         h[k][r] * c[s] + (r == s ? hc : 0.0);
+        I(r, s) = x;
+        I(s, r) = x;
+      }
+    mc += h[k];
+    mvc += b.m * Vv[k] + cross(Vw[k], h[k]);  // m (v_O + w x c)
   }
   for (int i = 0; i < 3; ++i) {
     e.com[i] = mc[i] / total_mass_;
-    e.com_v[i] = mv[i] / total_mass_;
+    e.com_v[i] = mvc[i] / total_mass_;
     e.trunk_p[i] = p[0][i];
-    e.trunk_v[i] = v[0][i];
-    e.trunk_w[i] = w[0][i];
+    e.trunk_v[i] = v0[i];
+    e.trunk_w[i] = w0[i];
   }
   e.trunk_R = R[0];
 
@@ -194,37 +218,38 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
   }
   for (int leg = 0; leg < kNumLegs; ++leg) {
     const int cb = calf_[leg];
-    const Vector3d pf = p[cb] + R[cb] * station_[leg];
+    const Vector3d pf = p[cb] + mul(R[cb], station_[leg]);
     ContactGeom g;
     model_.contactGeometry(pf.data(), g);
     rep.gap_m[leg] = g.gap;
     rep.force_z_N[leg] = 0.0;
     if (g.gap >= 0.0) continue;
     const Vector3d r(g.point[0], g.point[1], g.point[2]);
-    // Point Jacobian over the chain: trunk (6) + the leg's three pins.
-    Eigen::Matrix<double, 3, kTreeNu> J = Eigen::Matrix<double, 3, kTreeNu>::Zero();
-    J.leftCols<3>() = -skew(r - p[0]);  // w x (r - p0)
-    J.block<3, 3>(0, 3) = Matrix3d::Identity();
+    const Vector3d d = r - p[0];
+    // Point Jacobian over the chain: trunk [-[d]x, 1] and the leg's three pin columns
+    // sb + sa x r (the velocity of the ground point at r is v_O + w x r).
+    const int d0 = 6 + kJointsPerLeg * leg;
+    Matrix3d Jl;
+    Vector3d vp = v0 + cross(w0, d);
     for (int k = cb; k > 0; k = b_[k].parent) {
-      const Vec6& s = S[k];
-      J.col(b_[k].dof) = s.tail<3>() + s.head<3>().cross(r);
+      const Vector3d col = sb[k] + cross(sa[k], r);
+      Jl.col(b_[k].dof - d0) = col;
+      vp += col * u[b_[k].dof];
     }
-    const Vector3d vp = J * Eigen::Map<const Vec18>(u);
     double f[3], dfdv[9], dfdp[9];
     model_.contactForce(g, vp.data(), f, partials ? dfdv : nullptr, partials ? dfdp : nullptr,
                         secant_friction_);
     const Vector3d F(f[0], f[1], f[2]);
-    Q += J.transpose() * F;
+    Q.head<3>() += cross(d, F);
+    Q.segment<3>(3) += F;
+    for (int i = 0; i < kJointsPerLeg; ++i) Q[d0 + i] += Jl.col(i).dot(F);
     rep.p_passive_W += F.dot(vp);
     addContactPower(model_.cfg().contact, g, vp.data(), f, rep);
     rep.force_z_N[leg] = f[2];
     if (partials && (f[0] != 0.0 || f[1] != 0.0 || f[2] != 0.0)) {
       // J^T G J on the trunk + this leg's columns, with the trunk part of J = [-[d]x, I]
-      // (d = r - p0) used in closed form and the blocks added in place (these products were
-      // ~16 % of the stepper's instructions through Eigen's blocked GEMM kernel).
-      const int d0 = 6 + kJointsPerLeg * leg;
-      const Matrix3d dx = skew(r - p[0]);
-      const Matrix3d Jl = J.block<3, 3>(0, d0);
+      // used in closed form and the blocks added in place.
+      const Matrix3d dx = skew(d);
       auto addJtGJ = [&](Mat18& T, const Matrix3d& G) {
         Eigen::Matrix<double, 3, 9> X;  // G J
         X.leftCols<3>().noalias() = -G * dx;
@@ -245,43 +270,148 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
   }
 
   // --- bias forces: recursive Newton-Euler with udot = 0, gravity as base acceleration ---
-  std::array<Vec6, kTreeNBodies> A, F;
-  Vec6 a0 = Vec6::Zero();
-  a0[5] = g_;
-  a0.tail<3>() += v[0].cross(w[0]);  // d/dt(S0) u0
-  A[0] = a0;
-  for (int k = 1; k < kTreeNBodies; ++k) A[k] = A[b_[k].parent] + crm(V[k], S[k]) * u[b_[k].dof];
-  for (int k = 0; k < kTreeNBodies; ++k) F[k] = I6[k] * A[k] + crf(V[k], I6[k] * V[k]);
-  for (int k = kTreeNBodies - 1; k > 0; --k) F[b_[k].parent] += F[k];
-  Vec18 C;
-  for (int k = 1; k < kTreeNBodies; ++k) C[b_[k].dof] = S[k].dot(F[k]);
-  // Trunk: S0 = [[I, 0], [skew(p0), I]] -> S0^T F = [n + p0 x f ... ] with skew^T = -skew.
-  C.head<3>() = F[0].head<3>() - p[0].cross(F[0].tail<3>());
-  C.segment<3>(3) = F[0].tail<3>();
-
-  // --- mass matrix: composite rigid bodies ---
-  std::array<Mat6, kTreeNBodies> Ic = I6;
-  for (int k = kTreeNBodies - 1; k > 0; --k) Ic[b_[k].parent] += Ic[k];
-  Mat18& M = e.M;
-  M.setZero();  // unrelated legs do not couple
-  Eigen::Matrix<double, 6, 6> S0 = Eigen::Matrix<double, 6, 6>::Identity();
-  S0.bottomLeftCorner<3, 3>() = skew(p[0]);
+  std::array<Vector3d, kTreeNBodies> Aw, Av, Fn, Ff;
+  Aw[0] = Vector3d::Zero();
+  Av[0] = Vector3d(0.0, 0.0, g_) + cross(v0, w0);  // gravity + d/dt(S0) u0
   for (int k = 1; k < kTreeNBodies; ++k) {
-    const Vec6 Fk = Ic[k] * S[k];
-    const int dk = b_[k].dof;
-    M(dk, dk) = S[k].dot(Fk);
-    for (int j = b_[k].parent; j > 0; j = b_[j].parent) {
-      M(dk, b_[j].dof) = M(b_[j].dof, dk) = S[j].dot(Fk);
-    }
-    const Vec6 top = S0.transpose() * Fk;
-    M.block<6, 1>(0, dk) = top;
-    M.block<1, 6>(dk, 0) = top.transpose();
+    const int P = b_[k].parent;
+    const double thd = u[b_[k].dof];
+    // A = A_P + (V x S) qd, V x [a; b] = [w x a; w x b + v x a]
+    Aw[k] = Aw[P] + cross(Vw[k], sa[k]) * thd;
+    Av[k] = Av[P] + (cross(Vw[k], sb[k]) + cross(Vv[k], sa[k])) * thd;
   }
-  M.topLeftCorner<6, 6>() = S0.transpose() * Ic[0] * S0;
-  e.QmC = Q - C;
-  e.msolve.compute(M);
-  Eigen::Map<Vec18> udot(e.ydot.data() + kTreeNq);
-  udot = e.msolve.solve(e.QmC);
+  for (int k = 0; k < kTreeNBodies; ++k) {
+    const double m = b_[k].m;
+    // F = I A + V x* (I V), I [a; b] = [Ib a + h x b; m b - h x a], V x* [n; f] = [w x n + v x f; w
+    // x f]
+    const Vector3d n1 = mul(Ib[k], Vw[k]) + cross(h[k], Vv[k]);
+    const Vector3d f1 = m * Vv[k] - cross(h[k], Vw[k]);
+    Fn[k] = mul(Ib[k], Aw[k]) + cross(h[k], Av[k]) + cross(Vw[k], n1) + cross(Vv[k], f1);
+    Ff[k] = m * Av[k] - cross(h[k], Aw[k]) + cross(Vw[k], f1);
+  }
+  for (int k = kTreeNBodies - 1; k > 0; --k) {
+    Fn[b_[k].parent] += Fn[k];
+    Ff[b_[k].parent] += Ff[k];
+  }
+  Vec18& QmC = e.QmC;
+  for (int k = 1; k < kTreeNBodies; ++k)
+    QmC[b_[k].dof] = Q[b_[k].dof] - sa[k].dot(Fn[k]) - sb[k].dot(Ff[k]);
+  // Trunk: S0 = [[I, 0], [[p0]x, I]] -> S0^T F = [n - p0 x f; f].
+  QmC.head<3>() = Q.head<3>() - (Fn[0] - cross(p[0], Ff[0]));
+  QmC.segment<3>(3) = Q.segment<3>(3) - Ff[0];
+
+  // --- mass matrix: composite rigid bodies on the compact inertias, kept in the arrow
+  // blocks (trunk T, trunk-leg B_l, leg D_l) that the factorization below reads ---
+  std::array<double, kTreeNBodies> cm;
+  for (int k = 0; k < kTreeNBodies; ++k) cm[k] = b_[k].m;
+  for (int k = kTreeNBodies - 1; k > 0; --k) {
+    const int P = b_[k].parent;
+    cm[P] += cm[k];
+    h[P] += h[k];
+    Ib[P] += Ib[k];
+  }
+  Mat6 T;
+  std::array<Eigen::Matrix<double, 6, 3>, kNumLegs> B;
+  std::array<Matrix3d, kNumLegs> Dl;
+  for (int k = 1; k < kTreeNBodies; ++k) {
+    const int dk = b_[k].dof, leg = (dk - 6) / kJointsPerLeg, i = dk - 6 - kJointsPerLeg * leg;
+    const Vector3d n = mul(Ib[k], sa[k]) + cross(h[k], sb[k]);
+    const Vector3d f = cm[k] * sb[k] - cross(h[k], sa[k]);
+    Dl[leg](i, i) = sa[k].dot(n) + sb[k].dot(f);
+    for (int j = b_[k].parent; j > 0; j = b_[j].parent) {
+      const int jj = b_[j].dof - 6 - kJointsPerLeg * leg;
+      Dl[leg](i, jj) = Dl[leg](jj, i) = sa[j].dot(n) + sb[j].dot(f);
+    }
+    B[leg].block<3, 1>(0, i) = n - cross(p[0], f);
+    B[leg].block<3, 1>(3, i) = f;
+  }
+  {
+    // S0^T I S0: the composite inertia about the trunk origin p0.
+    const Vector3d& p0 = p[0];
+    const Vector3d hp = h[0] - cm[0] * p0;
+    const double hp0 = h[0].dot(p0), pp = p0.dot(p0);
+    for (int r = 0; r < 3; ++r)
+      for (int s = 0; s < 3; ++s)
+        T(r, s) = Ib[0](r, s) + p0[r] * h[0][s] + h[0][r] * p0[s] - cm[0] * p0[r] * p0[s] +
+                  (r == s ? cm[0] * pp - 2.0 * hp0 : 0.0);
+    const Matrix3d hx = skew(hp);
+    T.topRightCorner<3, 3>() = hx;
+    T.bottomLeftCorner<3, 3>() = -hx;
+    T.bottomRightCorner<3, 3>() = cm[0] * Matrix3d::Identity();
+  }
+  if (partials) {
+    Mat18& M = e.M;
+    M.setZero();  // unrelated legs do not couple
+    M.topLeftCorner<6, 6>() = T;
+    for (int l = 0; l < kNumLegs; ++l) {
+      const int d0 = 6 + kJointsPerLeg * l;
+      M.block<6, 3>(0, d0) = B[l];
+      M.block<3, 6>(d0, 0) = B[l].transpose();
+      M.block<3, 3>(d0, d0) = Dl[l];
+    }
+  }
+  // --- udot = M^-1 (Q - C): symmetric block elimination of the legs, then LDL^T of the
+  // 6 x 6 trunk Schur complement (M is symmetric positive definite: no pivoting) ---
+  std::array<Matrix3d, kNumLegs> Dinv;
+  std::array<Eigen::Matrix<double, 6, 3>, kNumLegs> E;  // B D^-1
+  Mat6 S = T;
+  for (int l = 0; l < kNumLegs; ++l) {
+    const Matrix3d& D = Dl[l];
+    Matrix3d& Di = Dinv[l];
+    Di(0, 0) = D(1, 1) * D(2, 2) - D(1, 2) * D(1, 2);
+    Di(0, 1) = D(0, 2) * D(1, 2) - D(0, 1) * D(2, 2);
+    Di(0, 2) = D(0, 1) * D(1, 2) - D(0, 2) * D(1, 1);
+    Di(1, 1) = D(0, 0) * D(2, 2) - D(0, 2) * D(0, 2);
+    Di(1, 2) = D(0, 1) * D(0, 2) - D(0, 0) * D(1, 2);
+    Di(2, 2) = D(0, 0) * D(1, 1) - D(0, 1) * D(0, 1);
+    const double inv_det = 1.0 / (D(0, 0) * Di(0, 0) + D(0, 1) * Di(0, 1) + D(0, 2) * Di(0, 2));
+    for (int r = 0; r < 3; ++r)
+      for (int s = r; s < 3; ++s) Di(s, r) = Di(r, s) = Di(r, s) * inv_det;
+    for (int r = 0; r < 6; ++r)
+      for (int s = 0; s < 3; ++s)
+        E[l](r, s) = B[l](r, 0) * Di(0, s) + B[l](r, 1) * Di(1, s) + B[l](r, 2) * Di(2, s);
+    for (int r = 0; r < 6; ++r)
+      for (int s = 0; s <= r; ++s)
+        S(r, s) -= E[l](r, 0) * B[l](s, 0) + E[l](r, 1) * B[l](s, 1) + E[l](r, 2) * B[l](s, 2);
+  }
+  // LDL^T in the lower triangle of S: S(r, s) = L(r, s) D_s for s < r, S(r, r) = D_r.
+  double inv_d[6];
+  for (int r = 0; r < 6; ++r) {
+    for (int s = 0; s < r; ++s) {
+      double x = S(r, s);
+      for (int k = 0; k < s; ++k) x -= S(r, k) * S(s, k) * inv_d[k];
+      S(r, s) = x;
+    }
+    double dr = S(r, r);
+    for (int k = 0; k < r; ++k) dr -= S(r, k) * S(r, k) * inv_d[k];
+    inv_d[r] = 1.0 / dr;
+  }
+  double yb[6];
+  for (int r = 0; r < 6; ++r) {
+    double x = QmC[r];
+    for (int l = 0; l < kNumLegs; ++l) {
+      const int d0 = 6 + kJointsPerLeg * l;
+      x -= E[l](r, 0) * QmC[d0] + E[l](r, 1) * QmC[d0 + 1] + E[l](r, 2) * QmC[d0 + 2];
+    }
+    for (int k = 0; k < r; ++k) x -= S(r, k) * inv_d[k] * yb[k];  // L z = b
+    yb[r] = x;
+  }
+  for (int r = 5; r >= 0; --r) {  // L^T y = D^-1 z
+    double x = yb[r] * inv_d[r];
+    for (int k = r + 1; k < 6; ++k) x -= S(k, r) * inv_d[r] * yb[k];
+    yb[r] = x;
+  }
+  double* udot = e.ydot.data() + kTreeNq;
+  for (int r = 0; r < 6; ++r) udot[r] = yb[r];
+  for (int l = 0; l < kNumLegs; ++l) {
+    const int d0 = 6 + kJointsPerLeg * l;
+    for (int r = 0; r < 3; ++r) {
+      double x =
+          Dinv[l](r, 0) * QmC[d0] + Dinv[l](r, 1) * QmC[d0 + 1] + Dinv[l](r, 2) * QmC[d0 + 2];
+      for (int s = 0; s < 6; ++s) x -= E[l](s, r) * yb[s];
+      udot[d0 + r] = x;
+    }
+  }
   // qdot: quaternion 0.5 (0, w) (x) q (Simbody: unnormalised q as stored), position, pins.
   const double wx = u[0], wy = u[1], wz = u[2];
   e.ydot[0] = 0.5 * (-wx * q[1] - wy * q[2] - wz * q[3]);

@@ -7,6 +7,9 @@
 // Algorithms (Featherstone, spatial vectors in ground coordinates about the ground
 // origin): kinematics, recursive Newton-Euler for the bias forces C(q, u) (gravity as a
 // base acceleration), composite-rigid-body mass matrix M(q), udot = M^-1 (Q - C).
+// Spatial inertias in compact form (m, m c, 3 x 3 inertia about the origin) and spatial
+// vectors as pairs of 3-vectors, products written out (issue 19: the 6 x 6 form was ~40 %
+// of the instructions); M is factorised in its arrow blocks (symmetric, LDL^T).
 // The force law is the one of the Simbody force element (Model::jointTorques,
 // Model::contactForce), with analytic partials of the generalized forces w.r.t. u and
 // (joints, contacts) q for the linearly implicit step.
@@ -53,11 +56,11 @@ struct TreeEval {
   double t = 0.0;
   std::array<double, kTreeNy + 3> y{};     ///< the evaluated state (Simbody Y + 3 energies)
   std::array<double, kTreeNy + 3> ydot{};  ///< qdot (19), udot (18), the three powers
-  Mat18 M;                                 ///< mass matrix
-  ArrowSolver msolve;                      ///< factorization of M
+  Mat18 M;                                 ///< mass matrix (set only by a partials evaluation)
   Vec18 QmC;                               ///< applied generalized forces minus bias C
-  Mat18 D;  ///< dQ/du (damping, friction, PD, stop and contact damping)
-  Mat18 K;  ///< dQ/dq in u coordinates (springs, PD, stops, contact normal stiffness)
+  Mat18 D;  ///< dQ/du (damping, friction, PD, stop and contact damping); partials only
+  Mat18
+      K;  ///< dQ/dq in u coordinates (springs, PD, stops, contact normal stiffness); partials only
   bool partials = false;
   ForceReport rep;
   std::array<double, 3> trunk_p{}, trunk_v{}, trunk_w{};
@@ -76,6 +79,11 @@ class TreeDynamics {
   /// right limit at an input discontinuity.
   void evaluate(double t, const double* y, TreeEval& e, bool partials,
                 double t_force = -1e300) const;
+  /// The previous implementation of evaluate (full 6 x 6 spatial inertias, general arrow LU
+  /// of M; tree_dynamics_reference.cpp): the check of evaluate in SimTreeDynamics.*. It sets
+  /// M also without partials.
+  void evaluateReference(double t, const double* y, TreeEval& e, bool partials,
+                         double t_force = -1e300) const;
   /// Sagittal state (config point) from an evaluation.
   SagittalState sagittal(const TreeEval& e) const;
   /// Foot clearances from q alone (closed form), as Model::footGaps.
@@ -94,8 +102,16 @@ class TreeDynamics {
     Eigen::Vector3d c_B;   ///< centre of mass in the body frame
     Eigen::Matrix3d Ic_B;  ///< inertia about the centre of mass, body frame
   };
+  /// Constants of pin k for evaluate: R_PF Rz(th) R_MB = c A + s B + C0 and
+  /// p_PF + R_PF Rz(th) p_MB = c pa + s pb + pc (c, s = cos, sin th); the pin axis in the
+  /// parent frame is axis_P.
+  struct Pin {
+    Eigen::Matrix3d A, B, C0;
+    Eigen::Vector3d pa, pb, pc, p_PF, axis_P;
+  };
   const Model& model_;
   std::array<Body, kTreeNBodies> b_;
+  std::array<Pin, kTreeNBodies> pin_;              ///< index 0 (trunk) unused
   std::array<int, kNumLegs> calf_{};               ///< body index of each calf
   std::array<Eigen::Vector3d, kNumLegs> station_;  ///< foot sphere centre in the calf frame
   double total_mass_ = 0.0;

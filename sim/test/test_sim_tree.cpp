@@ -1,7 +1,9 @@
 // Internal check of the plant's own recursive dynamics (TreeDynamics, used by the
 // fixed-step integrator) against Simbody, the model of record: for random states with
 // feet in contact, motors, springs and stops active, the state derivative (qdot, udot),
-// the mass matrix and the power quadratures agree with Simbody's realize(Acceleration).
+// the mass matrix and the power quadratures agree with Simbody's realize(Acceleration); the
+// evaluation in use agrees with the previous implementation (evaluateReference) on every
+// output the integrator reads, partials included.
 // Compiled like the library sources (-UNDEBUG, Simbody includes; sim/CMakeLists.txt).
 #include <gtest/gtest.h>
 
@@ -82,4 +84,69 @@ TEST(SimTreeDynamics, MatchesSimbodyOnRoughTerrainWithFriction) {
   cfg.terrain.type = TerrainConfig::Type::kRough;
   cfg.joints.friction_Nm = 0.3;
   expectTreeMatchesSimbody(cfg, 11);
+}
+
+// evaluate (compact spatial inertias, symmetric arrow LDL^T) against the previous
+// implementation (6 x 6 spatial inertias, arrow LU) on random states: same state derivative,
+// M, Q - C, D and K, forces and kinematic outputs (to rounding).
+TEST(SimTreeDynamics, FastEvaluationMatchesReference) {
+  SimConfig cfg = defaultConfig();
+  cfg.terrain.type = TerrainConfig::Type::kRough;
+  cfg.joints.friction_Nm = 0.3;
+  detail::Model model(cfg);
+  detail::TreeDynamics tree(model);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  detail::Controls& c = model.controls();
+  const JointArray rest = restPosture();
+  int in_contact = 0;
+  auto near = [](double a, double b, double tol) {
+    return std::abs(a - b) <= tol * (1.0 + std::abs(b));
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    for (int i = 0; i < kNumJoints; ++i) {
+      c.kp[i] = 30.0 * (1.0 + U(rng));
+      c.kd[i] = 1.0 + U(rng);
+      c.tau_const[i] = 5.0 * U(rng);
+    }
+    std::array<double, detail::kTreeNy + 3> y{};
+    SimTK::Quaternion qt(SimTK::Rotation(SimTK::BodyRotationSequence, 0.5 * U(rng), SimTK::XAxis,
+                                         0.5 * U(rng), SimTK::YAxis, 3.0 * U(rng), SimTK::ZAxis)
+                             .convertRotationToQuaternion());
+    const double scale = 1.0 + 0.01 * U(rng);  // unnormalised quaternion as between steps
+    for (int i = 0; i < 4; ++i) y[i] = scale * qt[i];
+    y[4] = U(rng);
+    y[5] = U(rng);
+    y[6] = 0.30 + 0.03 * U(rng);
+    for (int i = 0; i < kNumJoints; ++i) y[7 + i] = rest[i] + 0.8 * U(rng);
+    for (int i = 0; i < 18; ++i) y[detail::kTreeNq + i] = (i < 6 ? 1.0 : 5.0) * U(rng);
+    const bool partials = trial % 4 != 3;
+    detail::TreeEval a, b;
+    tree.evaluate(0.01 * trial, y.data(), a, partials);
+    tree.evaluateReference(0.01 * trial, y.data(), b, partials);
+    for (int i = 0; i < detail::kTreeNy + 3; ++i)
+      ASSERT_TRUE(near(a.ydot[i], b.ydot[i], 1e-10))
+          << "trial " << trial << " ydot" << i << ": " << a.ydot[i] << " vs " << b.ydot[i];
+    for (int i = 0; i < 18; ++i) {
+      ASSERT_TRUE(near(a.QmC[i], b.QmC[i], 1e-10)) << "trial " << trial << " QmC" << i;
+      for (int j = 0; j < 18 && partials; ++j) {
+        ASSERT_TRUE(near(a.M(i, j), b.M(i, j), 1e-12)) << "M " << i << "," << j;
+        ASSERT_TRUE(near(a.D(i, j), b.D(i, j), 1e-10)) << "D " << i << "," << j;
+        ASSERT_TRUE(near(a.K(i, j), b.K(i, j), 1e-10)) << "K " << i << "," << j;
+      }
+    }
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      EXPECT_EQ(a.rep.gap_m[leg] < 0.0, b.rep.gap_m[leg] < 0.0);
+      EXPECT_NEAR(a.rep.gap_m[leg], b.rep.gap_m[leg], 1e-13);
+      EXPECT_TRUE(near(a.rep.force_z_N[leg], b.rep.force_z_N[leg], 1e-10));
+      in_contact += a.rep.gap_m[leg] < 0.0 ? 1 : 0;
+    }
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(near(a.com[i], b.com[i], 1e-13));
+      EXPECT_TRUE(near(a.com_v[i], b.com_v[i], 1e-12));
+      EXPECT_TRUE(near(a.trunk_v[i], b.trunk_v[i], 1e-13));
+      for (int j = 0; j < 3; ++j) EXPECT_TRUE(near(a.trunk_R(i, j), b.trunk_R(i, j), 1e-14));
+    }
+  }
+  EXPECT_GT(in_contact, 100) << "the sample must exercise the contact forces";
 }
