@@ -28,6 +28,29 @@ Vec18 applyNplus(const double* q, const double* dq) {
   for (int i = 3; i < kTreeNu; ++i) r[i] = dq[i + 1];
   return r;
 }
+/// A1 x1 + A2 x2 + A3 x3 for matrices with the tree's arrow sparsity (M, D, K: trunk rows and
+/// columns dense, legs coupled only through the trunk), reading the nonzero blocks only (the
+/// dense 18 x 18 products were ~7 % of the stride).
+Vec18 arrowMul3(const Mat18& A1, const Vec18& x1, const Mat18& A2, const Vec18& x2, const Mat18& A3,
+                const Vec18& x3) {
+  Vec18 y;
+  for (int r = 0; r < 6; ++r) {
+    double s = 0.0;
+    for (int j = 0; j < kTreeNu; ++j) s += A1(r, j) * x1[j] + A2(r, j) * x2[j] + A3(r, j) * x3[j];
+    y[r] = s;
+  }
+  for (int l = 0; l < kNumLegs; ++l) {
+    const int d0 = 6 + kJointsPerLeg * l;
+    for (int r = d0; r < d0 + kJointsPerLeg; ++r) {
+      double s = 0.0;
+      for (int j = 0; j < 6; ++j) s += A1(r, j) * x1[j] + A2(r, j) * x2[j] + A3(r, j) * x3[j];
+      for (int j = d0; j < d0 + kJointsPerLeg; ++j)
+        s += A1(r, j) * x1[j] + A2(r, j) * x2[j] + A3(r, j) * x3[j];
+      y[r] = s;
+    }
+  }
+  return y;
+}
 }  // namespace
 
 void FixedStepper::init(double t0, const double* y0, double step_s, Scheme scheme) {
@@ -169,7 +192,7 @@ bool FixedStepper::stepRos34pw2(double t_end, bool at_break, std::array<double, 
     for (int n = 0; n < kTreeNq; ++n) rq[n] = f[n] + dt * NG[n];
     const Vec18 NpG = applyNplus(qn, G.data());
     const Vec18 Npr = applyNplus(qn, rq);
-    const Vec18 rhs = e.M * fu + e.K * (dt * NpG + gh * Npr) + dt * (e.D * Gu);
+    const Vec18 rhs = arrowMul3(e.M, fu, e.K, dt * NpG + gh * Npr, e.D, dt * Gu);
     const Vec18 ku = lu.solve(rhs);
     double Nk[kTreeNq];
     applyN(qn, ku, Nk);

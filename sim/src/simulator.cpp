@@ -149,7 +149,7 @@ struct Simulator::Impl {
   detail::TreeDynamics tree;
   detail::FixedStepper stepper;
   detail::EnergyAccumulator audit;  ///< energy audit of run() (fixed-step path)
-  bool fixed = true;  ///< integrator.method fixed_step (else CVODE BDF)
+  bool fixed = true;                ///< integrator.method fixed_step (else CVODE BDF)
   detail::TreeEval scratch;
   SUNContext ctx = nullptr;
   int ny_mb = 0, n = 0;

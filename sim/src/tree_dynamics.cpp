@@ -53,7 +53,7 @@ bool isIdentity(const SimTK::Transform& X) {
 
 }  // namespace
 
-TreeDynamics::TreeDynamics(const Model& model)
+TreeDynamics::TreeDynamics(const Model& model, bool coordinate_axis_pins)
     : model_(model),
       g_(model.cfg().gravity_mps2),
       secant_friction_(model.cfg().integrator.scheme == IntegratorConfig::Scheme::kRos34pw2) {
@@ -115,7 +115,32 @@ TreeDynamics::TreeDynamics(const Model& model)
     j.pc = b.p_PF + b.R_PF * P3 * b.p_MB;
     j.p_PF = b.p_PF;
     j.axis_P = b.R_PF.col(2);
+    // URDF pins about a coordinate axis of the parent link with the body origin on the axis
+    // (the Go1 legs): R_PF Rz(th) R_MB = Rot_i(+-th), p_MB = 0 (cheaper kinematics).
+    for (int i = 0; i < 3 && j.axis < 0 && coordinate_axis_pins; ++i) {
+      Matrix3d Ei = Matrix3d::Zero();
+      Ei(i, i) = 1.0;
+      Vector3d ei = Vector3d::Zero();
+      ei[i] = 1.0;
+      for (double sign : {1.0, -1.0}) {
+        const double err =
+            (j.C0 - Ei).cwiseAbs().sum() + (j.A - (Matrix3d::Identity() - Ei)).cwiseAbs().sum() +
+            (j.B - sign * skew(ei)).cwiseAbs().sum() + (j.axis_P - sign * ei).cwiseAbs().sum() +
+            j.pa.cwiseAbs().sum() + j.pb.cwiseAbs().sum() + (j.pc - j.p_PF).cwiseAbs().sum();
+        if (err < 1e-14) {
+          j.axis = i;
+          j.sign = sign;
+          break;
+        }
+      }
+    }
   }
+}
+
+int TreeDynamics::coordinateAxisPins() const {
+  int n = 0;
+  for (int k = 1; k < kTreeNBodies; ++k) n += pin_[k].axis >= 0 ? 1 : 0;
+  return n;
 }
 
 void TreeDynamics::quatRateToAngVel(const double* q, const double* qd, double* w) {
@@ -154,13 +179,23 @@ void TreeDynamics::evaluate(double t, const double* y, TreeEval& e, bool partial
     const int P = b_[k].parent;
     const double th = q[b_[k].dof + 1], thd = u[b_[k].dof];
     const double c = std::cos(th), sn = std::sin(th);
-    Matrix3d Rl;  // R_PF Rz(th) R_MB = c A + s B + C0
-    for (int i = 0; i < 9; ++i)
-      Rl.data()[i] = c * j.A.data()[i] + sn * j.B.data()[i] + j.C0.data()[i];
-    R[k] = mul(R[P], Rl);
-    p[k] = p[P] + mul(R[P], Vector3d(c * j.pa + sn * j.pb + j.pc));
     const Vector3d o = p[P] + mul(R[P], j.p_PF);
-    sa[k] = mul(R[P], j.axis_P);
+    if (j.axis >= 0) {  // rotation about a coordinate axis of the parent: mix two columns
+      const int i = j.axis, i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+      const double s1 = j.sign * sn;
+      R[k].col(i) = R[P].col(i);
+      R[k].col(i1) = c * R[P].col(i1) + s1 * R[P].col(i2);
+      R[k].col(i2) = c * R[P].col(i2) - s1 * R[P].col(i1);
+      p[k] = o;
+      sa[k] = j.sign * R[P].col(i);
+    } else {
+      Matrix3d Rl;  // R_PF Rz(th) R_MB = c A + s B + C0
+      for (int i = 0; i < 9; ++i)
+        Rl.data()[i] = c * j.A.data()[i] + sn * j.B.data()[i] + j.C0.data()[i];
+      R[k] = mul(R[P], Rl);
+      p[k] = p[P] + mul(R[P], Vector3d(c * j.pa + sn * j.pb + j.pc));
+      sa[k] = mul(R[P], j.axis_P);
+    }
     sb[k] = cross(o, sa[k]);
     Vw[k] = Vw[P] + sa[k] * thd;
     Vv[k] = Vv[P] + sb[k] * thd;

@@ -72,7 +72,10 @@ class TreeDynamics {
  public:
   /// Reads the tree from the (realized-Topology) Simbody model; throws if it is not a
   /// Free trunk with 12 pins in Unitree order.
-  explicit TreeDynamics(const Model& model);
+  /// coordinate_axis_pins = false: every pin through the general rotation formula (tests).
+  explicit TreeDynamics(const Model& model, bool coordinate_axis_pins = true);
+  /// Pins evaluated as rotations about a coordinate axis of the parent (12 for ego.urdf).
+  int coordinateAxisPins() const;
 
   /// ydot, M, Q - C and (partials = true) D and K at (t, y); y has 40 values.
   /// t_force: time for the inputs (feedforward), default t; the stepper passes the left /
@@ -108,6 +111,8 @@ class TreeDynamics {
   struct Pin {
     Eigen::Matrix3d A, B, C0;
     Eigen::Vector3d pa, pb, pc, p_PF, axis_P;
+    int axis = -1;  ///< >= 0: R_PF Rz(th) R_MB = rotation about parent axis `axis` by sign * th
+    double sign = 1.0;
   };
   const Model& model_;
   std::array<Body, kTreeNBodies> b_;

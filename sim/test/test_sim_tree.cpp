@@ -86,15 +86,18 @@ TEST(SimTreeDynamics, MatchesSimbodyOnRoughTerrainWithFriction) {
   expectTreeMatchesSimbody(cfg, 11);
 }
 
+namespace {
 // evaluate (compact spatial inertias, symmetric arrow LDL^T) against the previous
 // implementation (6 x 6 spatial inertias, arrow LU) on random states: same state derivative,
 // M, Q - C, D and K, forces and kinematic outputs (to rounding).
-TEST(SimTreeDynamics, FastEvaluationMatchesReference) {
+// Both kinematics paths: pins about a coordinate axis (ego.urdf) and the general formula.
+void expectFastEvaluationMatchesReference(bool coordinate_axis_pins) {
   SimConfig cfg = defaultConfig();
   cfg.terrain.type = TerrainConfig::Type::kRough;
   cfg.joints.friction_Nm = 0.3;
   detail::Model model(cfg);
-  detail::TreeDynamics tree(model);
+  detail::TreeDynamics tree(model, coordinate_axis_pins);
+  EXPECT_EQ(tree.coordinateAxisPins(), coordinate_axis_pins ? kNumJoints : 0);
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   detail::Controls& c = model.controls();
@@ -149,4 +152,13 @@ TEST(SimTreeDynamics, FastEvaluationMatchesReference) {
     }
   }
   EXPECT_GT(in_contact, 100) << "the sample must exercise the contact forces";
+}
+}  // namespace
+
+TEST(SimTreeDynamics, FastEvaluationMatchesReference) {
+  expectFastEvaluationMatchesReference(true);
+}
+
+TEST(SimTreeDynamics, FastEvaluationMatchesReferenceWithGeneralPins) {
+  expectFastEvaluationMatchesReference(false);
 }
