@@ -4,13 +4,18 @@
 // identification with the number of workers (docs/learner.md "Speed").
 //
 //   bench_learner [--plan FILE] [--config FILE] [--sim-config FILE] [--iterations 150]
-//                 [--workers 2] [--h-scaling 1,2,4] [--dds 1,2,4] [--bin DIR] [--out DIR]
+//                 [--workers 2] [--h-scaling 1,2,4] [--dds 1,2,4] [--in-flight 1,2]
+//                 [--repeat N] [--bin DIR] [--out DIR]
 //
 // Defaults: planner/examples/elastic_plan.json, the learner config pronk-learn picks for the plan
 // (episodic.yaml, or episodic_stiff.yaml for a rigid-leg plan) and the plant it names.
 // --dds starts the worker processes and pronk-learner itself (binaries from --bin, default the
 // directory of this executable): run it inside a network namespace, e.g.
 //   tests/netns_run.sh build/bin/bench_learner --dds 1,2,4
+// --in-flight 1,2 runs every --dds set once per depth (pronk-learner --in-flight: requests
+// outstanding per worker); --repeat N repeats the in-process run, the in-process H scaling and
+// every DDS run N times, interleaved, and prints one scaling table per repetition, so ratios come
+// from runs made at the same time.
 // CPU times: in process = this process (all threads); DDS = the learner process and the sum of
 // the workers' CPU during the run (/proc/PID/stat). The machine may be shared: compare CPU times
 // and ratios, not absolute walls.
@@ -51,7 +56,7 @@ double since(Clock::time_point t0) {
   std::fprintf(stderr,
                "bench_learner: %s\nusage: bench_learner [--plan FILE] [--config FILE] "
                "[--sim-config FILE] [--iterations N] [--workers N] [--h-scaling 1,2,4] "
-               "[--dds 1,2,4] [--bin DIR] [--out DIR]\n",
+               "[--dds 1,2,4] [--in-flight 1,2] [--repeat N] [--bin DIR] [--out DIR]\n",
                why.c_str());
   std::exit(2);
 }
@@ -128,8 +133,20 @@ InProcess runInProcess(const FilcProblem& problem, const sim::SimConfig& sim_cfg
   return r;
 }
 
+/// Wall of one H identification in process with n threads (CPU in *cpu_s).
+double inProcessH(const FilcProblem& problem, const sim::SimConfig& sim_cfg, int n,
+                  double* cpu_s = nullptr) {
+  auto p = makeSimEpisodicPlant(sim_cfg, n);
+  const auto t0 = Clock::now();
+  const double c0 = processCpuSeconds();
+  identifyLiftedModel(problem, *p);
+  const double w = since(t0);
+  if (cpu_s) *cpu_s = processCpuSeconds() - c0;
+  return w;
+}
+
 struct DdsRun {
-  int workers = 0;
+  int workers = 0, in_flight = 1;
   nlohmann::json summary;
   double worker_cpu_s = 0.0;
   double max_mae_diff = NAN;
@@ -138,10 +155,12 @@ struct DdsRun {
 
 DdsRun runDds(const std::string& bin, const std::string& out_dir, int n, const std::string& plan,
               const std::string& config, const std::string& sim_config_file, int iterations,
-              const std::vector<double>& mae_ref) {
+              const std::vector<double>& mae_ref, int in_flight) {
   DdsRun r;
   r.workers = n;
-  const std::string dir = out_dir + "/dds_" + std::to_string(n);
+  r.in_flight = in_flight;
+  const std::string dir =
+      out_dir + "/dds_" + std::to_string(n) + "_inflight_" + std::to_string(in_flight);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   std::vector<pid_t> workers;
@@ -158,7 +177,7 @@ DdsRun runDds(const std::string& bin, const std::string& out_dir, int n, const s
   const pid_t learner = pronk::testing::spawnProcess(
       {bin + "/pronk-learner", "--plan", plan, "--config", config, "--sim-config", sim_config_file,
        "--iterations", std::to_string(iterations), "--out", dir, "--workers", list, "--wait-s",
-       "60", "--call-timeout-s", "60"},
+       "60", "--call-timeout-s", "60", "--in-flight", std::to_string(in_flight)},
       {dir + "/learner.log", "", false});
   // The learner waits for every worker before it starts: worker CPU from then on is the run's.
   std::vector<double> cpu0(workers.size(), 0.0);
@@ -199,7 +218,8 @@ int main(int argc, char** argv) {
   std::string plan_file = std::string(PRONK_SOURCE_DIR) + "/planner/examples/elastic_plan.json";
   std::string config_file, sim_cfg_file, out_dir = "/tmp/bench_learner", bin;
   int iterations = 150, workers = 2;
-  std::vector<int> h_scaling, dds;
+  std::vector<int> h_scaling, dds, in_flight{2};
+  int repeat = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
     auto val = [&]() -> std::string {
@@ -220,6 +240,10 @@ int main(int argc, char** argv) {
       h_scaling = intList(f, val());
     else if (f == "--dds")
       dds = intList(f, val());
+    else if (f == "--in-flight")
+      in_flight = intList(f, val());
+    else if (f == "--repeat")
+      repeat = intList(f, val()).front();
     else if (f == "--bin")
       bin = val();
     else if (f == "--out")
@@ -267,11 +291,8 @@ int main(int argc, char** argv) {
                   problem.numColumns() + 1, "threads", "wall_s", "cpu_s", "speed-up");
       double first = 0.0;  // speed-up relative to the first entry of the list
       for (int n : h_scaling) {
-        auto p = makeSimEpisodicPlant(sim_cfg, n);
-        const auto t0 = Clock::now();
-        const double c0 = processCpuSeconds();
-        identifyLiftedModel(problem, *p);
-        const double w = since(t0), c = processCpuSeconds() - c0;
+        double c = 0.0;
+        const double w = inProcessH(problem, sim_cfg, n, &c);
         if (first == 0.0) first = w;
         std::printf("%8d %9.3f %9.3f %9.2f\n", n, w, c, first / w);
       }
@@ -296,49 +317,79 @@ int main(int argc, char** argv) {
       }
       std::printf("\nover DDS (pronk-learner + N pronk-sim-node episode workers, %s):\n",
                   worker_cfg.c_str());
-      std::vector<DdsRun> runs;
-      for (int n : dds) {
-        runs.push_back(
-            runDds(bin, out_dir, n, plan_file, config_file, worker_cfg, iterations, ip.mae));
-        const DdsRun& r = runs.back();
-        if (r.summary.is_null()) continue;
-        std::vector<PhaseStats> phases;
-        for (const auto& p : r.summary.value("phases", nlohmann::json::array())) {
-          PhaseStats s{p.value("phase", std::string())};
-          s.calls = p.value("calls", 0);
-          s.episodes = p.value("episodes", 0);
-          s.wall_s = p.value("wall_s", 0.0);
-          s.cpu_s = p.value("cpu_s", 0.0);
-          phases.push_back(s);
+      for (int rep = 0; rep < repeat; ++rep) {
+        // An in-process run and H scaling next to each repetition: ratios at the same load.
+        const InProcess ipr = rep == 0 ? ip : runInProcess(problem, sim_cfg, workers, iterations);
+        const double h1 = inProcessH(problem, sim_cfg, 1), h2 = inProcessH(problem, sim_cfg, 2);
+        std::vector<DdsRun> runs;
+        for (int depth : in_flight) {
+          for (int n : dds) {
+            runs.push_back(runDds(bin, out_dir, n, plan_file, config_file, worker_cfg, iterations,
+                                  ipr.mae, depth));
+            const DdsRun& r = runs.back();
+            if (r.summary.is_null()) continue;
+            std::vector<PhaseStats> phases;
+            for (const auto& p : r.summary.value("phases", nlohmann::json::array())) {
+              PhaseStats st{p.value("phase", std::string())};
+              st.calls = p.value("calls", 0);
+              st.episodes = p.value("episodes", 0);
+              st.wall_s = p.value("wall_s", 0.0);
+              st.cpu_s = p.value("cpu_s", 0.0);
+              phases.push_back(st);
+            }
+            const double wall = r.summary.value("total_wall_s", 0.0);
+            std::printf(
+                "\nrepetition %d, %d worker(s), %d request(s) in flight per worker: status %s, "
+                "final MAE %.4e, max |MAE - in-process MAE| over the iterations %.2e, workers' "
+                "CPU %.3f s, learner CPU %.3f s\n",
+                rep + 1, n, depth, r.summary.value("status", std::string("?")).c_str(),
+                r.summary.value("last_iteration_mae", NAN), r.max_mae_diff, r.worker_cpu_s,
+                r.summary.value("total_cpu_s", 0.0));
+            std::printf(
+                "%s", formatPhaseTable(phases, wall, r.summary.value("total_cpu_s", 0.0)).c_str());
+          }
         }
-        const double wall = r.summary.value("total_wall_s", 0.0);
+        // Scaling table: H identification, re-identification batches and the whole run vs in
+        // process; speed-ups relative to the first --dds entry of the same depth.
         std::printf(
-            "\n%d worker(s): status %s, final MAE %.4e, max |MAE - in-process MAE| over the "
-            "iterations %.2e, workers' CPU %.3f s, learner CPU %.3f s\n",
-            n, r.summary.value("status", std::string("?")).c_str(),
-            r.summary.value("last_iteration_mae", NAN), r.max_mae_diff, r.worker_cpu_s,
-            r.summary.value("total_cpu_s", 0.0));
-        std::printf("%s",
-                    formatPhaseTable(phases, wall, r.summary.value("total_cpu_s", 0.0)).c_str());
-      }
-      // Scaling table: H identification and the whole run vs in process.
-      double h_first = 0.0;  // speed-up relative to the first entry of --dds
-      std::printf("\n%8s %10s %10s %12s %10s %13s %12s\n", "workers", "H_wall_s", "H_speedup",
-                  "run_wall_s", "vs_inproc", "worker_cpu_s", "max_dMAE");
-      for (const DdsRun& r : runs) {
-        if (r.summary.is_null()) continue;
-        double h = 0.0, open_loop = 0.0;
-        for (const auto& p : r.summary.value("phases", nlohmann::json::array())) {
-          const std::string name = p.value("phase", std::string());
-          if (name == "H identification") h = p.value("wall_s", 0.0);
-          if (name == "open loop") open_loop = p.value("wall_s", 0.0);
+            "\nrepetition %d: in process %.3f s wall; H identification in process 1 / 2 threads "
+            "%.3f / %.3f s (%.2fx)\n",
+            rep + 1, ipr.wall_s, h1, h2, h2 > 0 ? h1 / h2 : 0.0);
+        std::printf("%9s %8s %9s %9s %10s %10s %11s %10s %12s %12s %10s\n", "in_flight", "workers",
+                    "H_wall_s", "H_speedup", "reid_wall_s", "reid_speedup", "run_wall_s",
+                    "vs_inproc", "call-worker_ms", "worker_cpu_s", "max_dMAE");
+        double h_first = 0.0, reid_first = 0.0;
+        int depth_first = -1;
+        for (const DdsRun& r : runs) {
+          if (r.summary.is_null()) continue;
+          double h = 0.0, open_loop = 0.0, reid = 0.0;
+          for (const auto& p : r.summary.value("phases", nlohmann::json::array())) {
+            const std::string name = p.value("phase", std::string());
+            if (name == "H identification") h = p.value("wall_s", 0.0);
+            if (name == "open loop") open_loop = p.value("wall_s", 0.0);
+            if (name == "H re-identification") reid = p.value("wall_s", 0.0);
+          }
+          if (r.in_flight != depth_first) {
+            depth_first = r.in_flight;
+            h_first = h;
+            reid_first = reid;
+          }
+          // Identification + iterations + re-identifications (the open loop is not in process).
+          const double run_wall = r.summary.value("total_wall_s", 0.0) - open_loop;
+          // Learner-side call time minus the workers' handler time, per call: the round trip
+          // plus (with more than one in flight) the wait behind the worker's other request.
+          const double calls = r.summary.value("episode_calls", 0.0);
+          const double overhead_ms = calls > 0 ? 1e3 *
+                                                     (r.summary.value("episode_call_s", 0.0) -
+                                                      r.summary.value("worker_episode_s", 0.0)) /
+                                                     calls
+                                               : 0.0;
+          std::printf("%9d %8d %9.3f %9.2f %10.3f %10.2f %11.3f %10.2f %12.2f %12.3f %10.2e\n",
+                      r.in_flight, r.workers, h, h > 0 ? h_first / h : 0.0, reid,
+                      reid > 0 ? reid_first / reid : 0.0, run_wall,
+                      ipr.wall_s > 0 ? run_wall / ipr.wall_s : 0.0, overhead_ms, r.worker_cpu_s,
+                      r.max_mae_diff);
         }
-        // Identification + iterations + re-identifications (the open loop is not in process).
-        const double run_wall = r.summary.value("total_wall_s", 0.0) - open_loop;
-        if (h_first == 0.0) h_first = h;
-        std::printf("%8d %10.3f %10.2f %12.3f %10.2f %13.3f %12.2e\n", r.workers, h,
-                    h > 0 ? h_first / h : 0.0, run_wall, ip.wall_s > 0 ? run_wall / ip.wall_s : 0.0,
-                    r.worker_cpu_s, r.max_mae_diff);
       }
     }
   } catch (const std::exception& e) {

@@ -87,6 +87,8 @@ const char* kUsage =
     "  --call-timeout-s S      timeout of one episode call (default 30)\n"
     "  --wait-s S              wait for the reference, once for the whole worker set, and\n"
     "                          for a live worker when all are lost (default 60)\n"
+    "  --in-flight N           requests outstanding per worker, 1..8 (default 2: the next one\n"
+    "                          waits at the worker while it simulates)\n"
     "continuous mode (streaming topics of pronk-sim-node realtime / pronk-hw-bridge):\n"
     "  --continuous            learn stride by stride on the running robot (default 110 strides)\n"
     "  --h-in FILE             H.json (pronk.ilc_model/1, e.g. from pronk-learn --continuous)\n"
@@ -104,6 +106,7 @@ struct Args {
   int iterations = -1;  // default 150 episodic, 110 continuous
   double call_timeout_s = 30.0;
   double wait_s = 60.0;
+  int in_flight = 2;
   bool continuous = false;
   std::string h_in, weights_in;
   double settle_s = 1.5, stand_timeout_s = 60.0, stream_timeout_s = 5.0, command_rate_hz = 100.0;
@@ -135,6 +138,8 @@ Args parseArgs(int argc, char** argv) {
       a.call_timeout_s = parseDoubleArg(f, value(), 0.1, 3600);
     else if (f == "--wait-s")
       a.wait_s = parseDoubleArg(f, value(), 0.1, 3600);
+    else if (f == "--in-flight")
+      a.in_flight = static_cast<int>(parseIntArg(f, value(), 1, 8));
     else if (f == "--discover-s")
       a.discover_s = parseDoubleArg(f, value(), 0.0, 600);
     else if (f == "--workers") {
@@ -201,15 +206,15 @@ class DdsEpisodicPlant final : public EpisodicPlant {
   DdsEpisodicPlant(rt::Node& node, std::vector<std::shared_ptr<EpisodeClient>> clients,
                    std::vector<std::string> service_names, std::vector<bool> live,
                    const sim::SimConfig& sim_cfg, std::chrono::nanoseconds timeout,
-                   std::chrono::nanoseconds no_worker_wait)
+                   std::chrono::nanoseconds no_worker_wait, int in_flight)
       : node_(node),
         clients_(std::move(clients)),
         service_names_(std::move(service_names)),
-        mu_(clients_.size()),
         live_(clients_.size()),
         timed_out_(clients_.size()),
         timeout_(timeout),
         no_worker_wait_(no_worker_wait),
+        in_flight_(static_cast<std::size_t>(in_flight)),
         t0_(Clock::now()) {
     for (std::size_t w = 0; w < clients_.size(); ++w) {
       live_[w] = live[w];
@@ -269,6 +274,12 @@ class DdsEpisodicPlant final : public EpisodicPlant {
     for (std::size_t w = 0; w < clients_.size(); ++w)
       if (live_[w]) out.push_back(service_names_[w]);
     return out;
+  }
+  /// Sum over answered calls of the learner's call time (request sent .. reply taken, including
+  /// the wait behind the other request in flight) and of the worker's own handler time.
+  std::pair<double, double> callAndWorkerSeconds() const {
+    std::lock_guard<std::mutex> lock(timing_mu_);
+    return {call_s_, worker_s_};
   }
   std::vector<WorkerEvent> events() const {
     std::lock_guard<std::mutex> lock(state_mu_);
@@ -343,7 +354,10 @@ class DdsEpisodicPlant final : public EpisodicPlant {
     auto no_worker_since = Clock::now();
     bool give_up = false;
     std::vector<std::thread> threads;
-    for (std::size_t w = 0; w < clients_.size(); ++w) {
+    // in_flight_ callers per worker: the next request is already queued at the worker while it
+    // simulates, so it never idles during a reply's round trip (the worker runs them in turn).
+    for (std::size_t slot = 0; slot < in_flight_ * clients_.size(); ++slot) {
+      const std::size_t w = slot % clients_.size();
       threads.emplace_back([&, w] {
         for (;;) {
           std::size_t i;
@@ -405,7 +419,6 @@ class DdsEpisodicPlant final : public EpisodicPlant {
   /// One call on worker w. *lost: the worker left the graph or timed out; the episode must be
   /// re-dispatched (the result is then meaningless).
   PlantResult callOn(std::size_t w, const EpisodeSpec& spec, bool* lost) {
-    std::lock_guard<std::mutex> worker_lock(mu_[w]);  // one outstanding call per worker
     *lost = false;
     if (rt::shutdownRequested()) return failed("interrupted");
     EpisodeReq req;
@@ -424,15 +437,20 @@ class DdsEpisodicPlant final : public EpisodicPlant {
     req.sample_dt_s(spec.record_trajectory ? 0.002 : 0.0);
     req.terrain_type(pronk_msgs::srv::Episode_Request_Constants::TERRAIN_FLAT);
     ++calls_;
+    const auto t_call = Clock::now();
     const std::optional<EpisodeRes> res =
         clients_[w]->call(req, timeout_, [&] { return !live_[w] || rt::shutdownRequested(); });
+    if (res) {
+      std::lock_guard<std::mutex> lock(timing_mu_);
+      call_s_ += std::chrono::duration<double>(Clock::now() - t_call).count();
+      worker_s_ += res->wall_s();
+    }
     if (!res) {
       if (rt::shutdownRequested()) return failed("interrupted");
       *lost = true;
-      if (live_[w]) {  // still in the graph but silent for the whole call timeout
-        timed_out_[w] = true;
-        live_[w] = false;
-        event(w, "timeout");
+      if (live_[w]) {          // still in the graph but silent for the whole call timeout
+        timed_out_[w] = true;  // before live_ drops: the monitor must not let it rejoin
+        if (live_[w].exchange(false)) event(w, "timeout");  // once for all its callers
       }
       return failed("lost: " + names(w));
     }
@@ -499,16 +517,18 @@ class DdsEpisodicPlant final : public EpisodicPlant {
   rt::Node& node_;
   std::vector<std::shared_ptr<EpisodeClient>> clients_;
   std::vector<std::string> service_names_;
-  std::vector<std::mutex> mu_;
   std::vector<std::atomic<bool>> live_;       // in the graph and not timed out
   std::vector<std::atomic<bool>> timed_out_;  // silent for a whole call timeout: not used again
   std::chrono::nanoseconds timeout_, no_worker_wait_;
+  std::size_t in_flight_;  // outstanding calls per worker (--in-flight)
   Clock::time_point t0_;
   sim::JointArray kp_{}, kd_{}, q_ref_{};
   std::atomic<std::uint64_t> next_id_{1};
   std::atomic<long> calls_{0}, redispatched_{0};
   std::atomic<double> last_td_{-1.0}, last_to_{-1.0};
   mutable std::mutex last_mu_;
+  mutable std::mutex timing_mu_;
+  double call_s_ = 0.0, worker_s_ = 0.0;
   FeedforwardProfile last_profile_;
   PlantResult last_result_;
   mutable std::mutex state_mu_;
@@ -706,7 +726,7 @@ class Learner {
       return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
     };
     DdsEpisodicPlant dds_plant(node_, clients, wanted, live, sim_cfg, seconds(a_.call_timeout_s),
-                               seconds(a_.wait_s));
+                               seconds(a_.wait_s), a_.in_flight);
     DdsEpisodicPlant& plant = dds_plant;
     MeteredEpisodicPlant metered(dds_plant, "H identification");
 
@@ -846,6 +866,12 @@ class Learner {
     s["h_identification_wall_s"] = t_ident;
     s["total_wall_s"] = wall;
     s["episode_calls"] = plant.calls();
+    s["requests_in_flight_per_worker"] = a_.in_flight;
+    {
+      const auto [call_s, worker_s] = plant.callAndWorkerSeconds();
+      s["episode_call_s"] = call_s;      // learner side, summed over answered calls
+      s["worker_episode_s"] = worker_s;  // the workers' handler time, summed
+    }
     s["total_cpu_s"] = cpu;  // this process only; the workers' CPU is theirs
     s["reused_episodes"] = out.reused_episodes;
     {

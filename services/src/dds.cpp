@@ -1057,11 +1057,13 @@ bool ClientCore::call(void* request, void* out, std::function<void(void*, void*)
   related.sequence_number = static_cast<int64_t>(0xffffffff00000000ULL);  // unknown() = {-1, 0}
   {
     // Register under the lock before the reply can arrive: hold `mutex` across the write.
-    std::lock_guard<std::mutex> send_lock(impl_->send_mutex);
+    // `send_mutex` only covers the write: concurrent calls wait for their replies in parallel.
+    std::unique_lock<std::mutex> send_lock(impl_->send_mutex);
     std::unique_lock<std::mutex> lock(impl_->mutex);
     SampleId assigned;
     if (!impl_->writer->write(request, &related, &assigned)) return false;
     impl_->pending[assigned.sequence_number] = &p;
+    send_lock.unlock();
     bool ok = false;
     if (!abort) {
       ok = impl_->cv.wait_until(lock, deadline, [&] { return p.done; });
