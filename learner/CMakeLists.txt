@@ -8,14 +8,15 @@ add_library(pronk_ilc
   src/filc.cpp
   src/learning.cpp
   src/plant.cpp
-  src/metered_plant.cpp)
+  src/metered_plant.cpp
+  src/run_output.cpp)
 add_library(pronk::ilc ALIAS pronk_ilc)
 target_include_directories(pronk_ilc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pronk_ilc PUBLIC pronk::common Eigen3::Eigen Threads::Threads
                                 PRIVATE nlohmann_json::nlohmann_json pronk::warnings)
 
 pronk_add_gtest(test_ilc
-  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp test/test_extensions.cpp test/test_metered.cpp test/test_continuous_limits.cpp
+  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp test/test_extensions.cpp test/test_metered.cpp test/test_continuous_limits.cpp test/test_run_output.cpp
   LIBS pronk::ilc pronk::test_support
   TIMEOUT 120)
 target_compile_definitions(test_ilc PRIVATE PRONK_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -26,8 +27,9 @@ if(TARGET pronk::sim)
   target_link_libraries(pronk_ilc_sim PUBLIC pronk::ilc pronk::sim PRIVATE pronk::warnings)
 
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/pronk_learn.cpp)
-    add_executable(pronk-learn app/pronk_learn.cpp)
-    target_link_libraries(pronk-learn PRIVATE pronk::ilc_sim nlohmann_json::nlohmann_json pronk::warnings)
+    add_executable(pronk-learn app/pronk_learn.cpp app/learn_app.cpp)
+    target_link_libraries(pronk-learn PRIVATE pronk::ilc_sim pronk::common nlohmann_json::nlohmann_json
+                                              pronk::warnings)
     # Bad input must exit with code 2 and a message.
     set(_bad_yaml ${CMAKE_CURRENT_BINARY_DIR}/bad_filc.yaml)
     file(WRITE ${_bad_yaml} "filc:\n  unknown_key: 1\n")
