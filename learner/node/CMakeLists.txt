@@ -1,7 +1,8 @@
 # pronk-learner: episodic fILC over the sim's episode service and continuous fILC over the
 # streaming topics (docs/learner.md, "DDS process").
 if(TARGET pronk::ilc_sim)
-  add_executable(pronk-learner pronk_learner.cpp dds_continuous_plant.cpp)
+  add_executable(pronk-learner pronk_learner.cpp learner_args.cpp learner_node.cpp
+                               learner_node_continuous.cpp dds_episodic_plant.cpp dds_continuous_plant.cpp)
   target_link_libraries(pronk-learner PRIVATE pronk::ilc_sim pronk::runtime nlohmann_json::nlohmann_json
                                               pronk::warnings)
   add_test(NAME pronk_learner_rejects_unknown_arg

@@ -1,0 +1,296 @@
+#include "dds_episodic_plant.hpp"
+
+#include <cmath>
+#include <optional>
+
+#include "pronk/runtime/convert.hpp"
+
+namespace pronk::learner {
+namespace {
+
+using namespace std::chrono_literals;
+using ilc::EpisodeSpec;
+using ilc::PlantResult;
+using EpisodeReq = pronk_msgs::srv::Episode_Request;
+using EpisodeRes = pronk_msgs::srv::Episode_Response;
+namespace ResC = pronk_msgs::srv::Episode_Response_Constants;
+
+}  // namespace
+
+std::vector<std::string> DdsEpisodicPlant::liveWorkers() const {
+  std::vector<std::string> out;
+  for (std::size_t w = 0; w < clients_.size(); ++w)
+    if (live_[w]) out.push_back(service_names_[w]);
+  return out;
+}
+
+DdsEpisodicPlant::DdsEpisodicPlant(rt::Node& node,
+                                   std::vector<std::shared_ptr<EpisodeClient>> clients,
+                                   std::vector<std::string> service_names, std::vector<bool> live,
+                                   const sim::SimConfig& sim_cfg, std::chrono::nanoseconds timeout,
+                                   std::chrono::nanoseconds no_worker_wait, int in_flight)
+    : node_(node),
+      clients_(std::move(clients)),
+      service_names_(std::move(service_names)),
+      live_(clients_.size()),
+      timed_out_(clients_.size()),
+      timeout_(timeout),
+      no_worker_wait_(no_worker_wait),
+      in_flight_(static_cast<std::size_t>(in_flight)),
+      t0_(Clock::now()) {
+  for (std::size_t w = 0; w < clients_.size(); ++w) {
+    live_[w] = live[w];
+    timed_out_[w] = false;
+  }
+  kp_ = sim_cfg.kp_default;
+  kd_ = sim_cfg.kd_default;
+  q_ref_ = sim::EpisodeRequest{}.q_ref;
+  monitor_ = std::thread([this] { monitor(); });
+}
+
+DdsEpisodicPlant::~DdsEpisodicPlant() {
+  {
+    std::lock_guard<std::mutex> lock(state_mu_);
+    stop_ = true;
+  }
+  state_cv_.notify_all();
+  monitor_.join();
+}
+
+PlantResult DdsEpisodicPlant::run(const EpisodeSpec& spec) {
+  PlantResult r = std::move(dispatch({spec}).front());
+  std::lock_guard<std::mutex> lock(last_mu_);
+  last_profile_ = spec.profile;
+  last_result_ = r;
+  return r;
+}
+
+std::vector<PlantResult> DdsEpisodicPlant::runBatch(const std::vector<EpisodeSpec>& specs) {
+  std::vector<PlantResult> r = dispatch(specs);
+  if (!specs.empty() && !r.empty()) {
+    // specs[0] is an identification's d episode; the next iteration may reuse it
+    // (LiftedModel::d_run) without calling run(), so it is the "last" episode then.
+    std::lock_guard<std::mutex> lock(last_mu_);
+    last_profile_ = specs.front().profile;
+    last_result_ = r.front();
+  }
+  return r;
+}
+
+std::vector<std::set<std::string>> DdsEpisodicPlant::inGraph() const {
+  std::vector<std::set<std::string>> present(clients_.size());
+  for (const rt::EndpointInfo& e : node_.context().graph().endpoints()) {
+    if (!e.is_writer || rt::ddsTopicKind(e.dds_topic) != 'r') continue;
+    if (e.dds_type.find("Episode_Response") == std::string::npos) continue;
+    for (std::size_t w = 0; w < clients_.size(); ++w)
+      if (e.ros_name == service_names_[w]) present[w].insert(e.guid);
+  }
+  return present;
+}
+
+void DdsEpisodicPlant::event(std::size_t w, const std::string& what) {
+  const auto now = Clock::now();
+  WorkerEvent ev{service_names_[w], what, std::chrono::duration<double>(now - t0_).count(),
+                 std::chrono::duration<double>(now.time_since_epoch()).count()};
+  {
+    std::lock_guard<std::mutex> lock(state_mu_);
+    events_.push_back(ev);
+  }
+  state_cv_.notify_all();
+  const std::string msg = names(w) + " " + what + " at t = " + std::to_string(ev.t_s) + " s";
+  if (what == "rejoined")
+    node_.logger().info(msg);
+  else
+    node_.logger().warn(msg);
+}
+
+void DdsEpisodicPlant::monitor() {
+  std::vector<std::string> guid(clients_.size());  // the reply writer a live worker uses
+  std::unique_lock<std::mutex> lock(state_mu_);
+  while (!stop_) {
+    lock.unlock();
+    const std::vector<std::set<std::string>> present = inGraph();
+    for (std::size_t w = 0; w < clients_.size(); ++w) {
+      if (live_[w] && guid[w].empty() && !present[w].empty()) guid[w] = *present[w].begin();
+      if (live_[w] && !guid[w].empty() && present[w].count(guid[w]) == 0) {
+        live_[w] = false;
+        guid[w].clear();
+        event(w, "lost");
+      } else if (!live_[w] && !timed_out_[w] && !present[w].empty() &&
+                 clients_[w]->waitForService(0ns)) {
+        guid[w] = *present[w].rbegin();
+        live_[w] = true;
+        event(w, "rejoined");
+      }
+    }
+    lock.lock();
+    state_cv_.wait_for(lock, 50ms, [&] { return stop_; });
+  }
+}
+
+std::vector<PlantResult> DdsEpisodicPlant::dispatch(const std::vector<EpisodeSpec>& specs) {
+  std::vector<PlantResult> out(specs.size());
+  std::mutex qmu;
+  std::condition_variable qcv;
+  std::vector<std::size_t> queue;
+  for (std::size_t i = specs.size(); i-- > 0;) queue.push_back(i);
+  std::size_t done = 0;
+  auto no_worker_since = Clock::now();
+  bool give_up = false;
+  std::vector<std::thread> threads;
+  // in_flight_ callers per worker: the next request is already queued at the worker while it
+  // simulates, so it never idles during a reply's round trip (the worker runs them in turn).
+  for (std::size_t slot = 0; slot < in_flight_ * clients_.size(); ++slot) {
+    const std::size_t w = slot % clients_.size();
+    threads.emplace_back([&, w] {
+      for (;;) {
+        std::size_t i;
+        {
+          std::unique_lock<std::mutex> lock(qmu);
+          for (;;) {
+            if (done == specs.size() || give_up) return;
+            if (rt::shutdownRequested()) {
+              give_up = true;
+              qcv.notify_all();
+              return;
+            }
+            bool any_live = false;
+            for (std::size_t k = 0; k < clients_.size(); ++k) any_live = any_live || live_[k];
+            if (any_live) {
+              no_worker_since = Clock::now();
+            } else if (Clock::now() - no_worker_since > no_worker_wait_) {
+              give_up = true;  // no live worker for --wait-s: fail the remaining episodes
+              qcv.notify_all();
+              return;
+            }
+            if (live_[w] && !queue.empty()) break;
+            qcv.wait_for(lock, 50ms);
+          }
+          i = queue.back();
+          queue.pop_back();
+        }
+        bool lost = false;
+        PlantResult r = callOn(w, specs[i], &lost);
+        std::lock_guard<std::mutex> lock(qmu);
+        if (lost) {
+          queue.push_back(i);  // re-dispatch to a live worker
+          ++redispatched_;
+        } else {
+          out[i] = std::move(r);
+          ++done;
+        }
+        qcv.notify_all();
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  if (done < specs.size()) {
+    const std::string why =
+        rt::shutdownRequested() ? "interrupted" : "no live episode worker (all lost or timed out)";
+    for (std::size_t i : queue) out[i] = failed(why);
+  }
+  return out;
+}
+
+PlantResult DdsEpisodicPlant::failed(const std::string& why) {
+  PlantResult r;
+  r.ok = false;
+  r.status = why;
+  return r;
+}
+
+PlantResult DdsEpisodicPlant::callOn(std::size_t w, const EpisodeSpec& spec, bool* lost) {
+  *lost = false;
+  if (rt::shutdownRequested()) return failed("interrupted");
+  EpisodeReq req;
+  req.episode_id(next_id_++);
+  for (int k = 0; k < kNumSagittalStates; ++k) req.initial_state()[k] = spec.x0[k];
+  req.feedforward(rt::toMsg(spec.profile));
+  req.feedforward().time_origin(
+      pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START);
+  for (int i = 0; i < kNumJoints; ++i) {
+    req.kp()[i] = kp_[i];
+    req.kd()[i] = kd_[i];
+    req.q_ref()[i] = q_ref_[i];
+  }
+  req.duration_s(spec.duration_s);
+  req.output_times_s(spec.output_times_s);  // since episode start, as the library's
+  req.sample_dt_s(spec.record_trajectory ? 0.002 : 0.0);
+  req.terrain_type(pronk_msgs::srv::Episode_Request_Constants::TERRAIN_FLAT);
+  ++calls_;
+  const auto t_call = Clock::now();
+  const std::optional<EpisodeRes> res =
+      clients_[w]->call(req, timeout_, [&] { return !live_[w] || rt::shutdownRequested(); });
+  if (res) {
+    std::lock_guard<std::mutex> lock(timing_mu_);
+    call_s_ += std::chrono::duration<double>(Clock::now() - t_call).count();
+    worker_s_ += res->wall_s();
+  }
+  if (!res) {
+    if (rt::shutdownRequested()) return failed("interrupted");
+    *lost = true;
+    if (live_[w]) {          // still in the graph but silent for the whole call timeout
+      timed_out_[w] = true;  // before live_ drops: the monitor must not let it rejoin
+      if (live_[w].exchange(false)) event(w, "timeout");  // once for all its callers
+    }
+    return failed("lost: " + names(w));
+  }
+  if (res->episode_id() != req.episode_id())
+    return failed("wrong episode_id in reply from " + names(w));
+  if (res->status() == ResC::STATUS_INVALID_REQUEST)
+    return failed("invalid_request: " + res->reason());
+  if (res->status() == ResC::STATUS_NO_TOUCHDOWN) return failed("no_touchdown: " + res->reason());
+  last_td_ = res->t_touchdown_s();
+  last_to_ = res->t_takeoff_s();
+  const bool ok = res->status() == ResC::STATUS_OK;
+  PlantResult r;
+  r.ok = ok && res->outputs().size() == 6 * spec.output_times_s.size();
+  r.status =
+      ok ? "ok" : (res->status() == ResC::STATUS_FELL ? "fell: " : "sim_failure: ") + res->reason();
+  if (ok && !r.ok) r.status = "incomplete outputs from " + names(w);
+  const auto& o = res->outputs();
+  for (std::size_t k = 0; k + 5 < o.size(); k += 6) {
+    SagittalState s{};
+    for (int j = 0; j < 6; ++j) s[j] = o[k + j];
+    for (double v : s) {
+      if (!std::isfinite(v)) {
+        r.ok = false;
+        r.status = "non-finite output from " + names(w);
+      }
+    }
+    r.outputs.push_back(s);
+  }
+  for (std::size_t i = 0; i < res->output_times_s().size() && i < spec.output_times_s.size(); ++i) {
+    if (res->output_times_s()[i] != spec.output_times_s[i]) {
+      r.ok = false;
+      r.status = "output time mismatch from " + names(w);
+    }
+  }
+  r.energy_J = res->energy_j();
+  r.cot = res->cot();
+  r.distance_m = res->distance_m();
+  r.duration_s = spec.duration_s;
+  if (!r.outputs.empty()) r.final_state = r.outputs.back();
+  const auto& st = res->sample_times_s();
+  const auto& ss = res->sample_states();
+  const auto& tq = res->sample_torques();
+  if (ss.size() == 6 * st.size() && tq.size() == 4 * st.size()) {
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      r.t_s.push_back(st[i]);
+      SagittalState x{};
+      SagittalInput u{};
+      for (int j = 0; j < 6; ++j) x[j] = ss[6 * i + j];
+      for (int j = 0; j < 4; ++j) u[j] = tq[4 * i + j];
+      r.x.push_back(x);
+      r.u_Nm.push_back(u);
+    }
+    if (!r.x.empty()) r.final_state = r.x.back();
+  }
+  return r;
+}
+
+std::string DdsEpisodicPlant::names(std::size_t w) const {
+  return "worker " + std::to_string(w) + " (" + service_names_[w] + ")";
+}
+
+}  // namespace pronk::learner

@@ -1,0 +1,123 @@
+// DdsEpisodicPlant: ilc::EpisodicPlant on the sim's episode services (pronk-sim-node episode),
+// one Client per worker service (docs/learner.md, "DDS process").
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "pronk/ilc/plant.hpp"
+#include "pronk/msgs/all.hpp"
+#include "pronk/runtime/runtime.hpp"
+#include "pronk/sim/episode.hpp"
+
+namespace pronk::learner {
+
+/// Episode.srv output times are since the episode start, as the library's: one simulation per
+/// episode, outputs exactly at the requested times, the detected touchdown comes back in the
+/// reply.
+///
+/// Each worker gets up to `in_flight` requests at a time (one caller thread each): while it
+/// simulates one, the next already waits at its service, so it does not idle for a reply's round
+/// trip. Workers are watched through the runtime's graph discovery (a worker leaves the graph
+/// when its participant lease expires: `pronk-sim-node episode` announces 1 s). A lost worker's
+/// calls are abandoned at once and their episodes re-dispatched to a live worker; a worker that
+/// reappears rejoins. Episodes are deterministic, so the result does not depend on which worker
+/// ran which episode.
+class DdsEpisodicPlant final : public ilc::EpisodicPlant {
+ public:
+  using EpisodeClient = rt::Client<pronk::srv::Episode>;
+  struct WorkerEvent {
+    std::string worker, event;  // "lost" | "rejoined" | "timeout"
+    double t_s;                 // since the plant was created (wall)
+    double t_monotonic_s;       // CLOCK_MONOTONIC (steady_clock), comparable across processes
+  };
+
+  /// live[w]: worker w answered before the run (the others may join later). timeout: one call;
+  /// no_worker_wait: how long a batch waits when every worker is lost before it fails.
+  DdsEpisodicPlant(rt::Node& node, std::vector<std::shared_ptr<EpisodeClient>> clients,
+                   std::vector<std::string> service_names, std::vector<bool> live,
+                   const sim::SimConfig& sim_cfg, std::chrono::nanoseconds timeout,
+                   std::chrono::nanoseconds no_worker_wait, int in_flight);
+  ~DdsEpisodicPlant() override;
+
+  ilc::PlantResult run(const ilc::EpisodeSpec& spec) override;
+  std::vector<ilc::PlantResult> runBatch(const std::vector<ilc::EpisodeSpec>& specs) override;
+  int concurrency() const override { return static_cast<int>(clients_.size()); }
+
+  /// The episode the last iteration ran (or reused): profile and result.
+  FeedforwardProfile lastProfile() const {
+    std::lock_guard<std::mutex> lock(last_mu_);
+    return last_profile_;
+  }
+  ilc::PlantResult lastResult() const {
+    std::lock_guard<std::mutex> lock(last_mu_);
+    return last_result_;
+  }
+  double lastTouchdown() const { return last_td_.load(); }
+  double lastTakeoff() const { return last_to_.load(); }
+  long calls() const { return calls_.load(); }
+  long redispatched() const { return redispatched_.load(); }
+  std::vector<std::string> liveWorkers() const;
+  /// Sum over answered calls of the learner's call time (request sent .. reply taken, including
+  /// the wait behind the worker's other request in flight) and of the worker's handler time.
+  std::pair<double, double> callAndWorkerSeconds() const {
+    std::lock_guard<std::mutex> lock(timing_mu_);
+    return {call_s_, worker_s_};
+  }
+  std::vector<WorkerEvent> events() const {
+    std::lock_guard<std::mutex> lock(state_mu_);
+    return events_;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  /// GUIDs of each worker's reply writers (rr/<name>Reply, Episode_Response) in the DDS graph.
+  std::vector<std::set<std::string>> inGraph() const;
+  void event(std::size_t w, const std::string& what);
+  /// Polls the graph every 50 ms: a live worker whose reply writer (by GUID, so a restarted
+  /// process under the same name is told apart) left it is lost; a lost one that is back (and
+  /// matched) rejoins. A worker that timed out while in the graph is not used again.
+  void monitor();
+  /// in_flight_ threads per worker take the next queued episode while their worker is live; an
+  /// episode whose worker was lost mid-call goes back to the queue. Results in input order.
+  std::vector<ilc::PlantResult> dispatch(const std::vector<ilc::EpisodeSpec>& specs);
+  static ilc::PlantResult failed(const std::string& why);
+  /// One call on worker w. *lost: the worker left the graph or timed out; the episode must be
+  /// re-dispatched (the result is then meaningless).
+  ilc::PlantResult callOn(std::size_t w, const ilc::EpisodeSpec& spec, bool* lost);
+  std::string names(std::size_t w) const;
+
+  rt::Node& node_;
+  std::vector<std::shared_ptr<EpisodeClient>> clients_;
+  std::vector<std::string> service_names_;
+  std::vector<std::atomic<bool>> live_;       // in the graph and not timed out
+  std::vector<std::atomic<bool>> timed_out_;  // silent for a whole call timeout: not used again
+  std::chrono::nanoseconds timeout_, no_worker_wait_;
+  std::size_t in_flight_;  // outstanding calls per worker (--in-flight)
+  Clock::time_point t0_;
+  sim::JointArray kp_{}, kd_{}, q_ref_{};
+  std::atomic<std::uint64_t> next_id_{1};
+  std::atomic<long> calls_{0}, redispatched_{0};
+  std::atomic<double> last_td_{-1.0}, last_to_{-1.0};
+  mutable std::mutex last_mu_;
+  FeedforwardProfile last_profile_;
+  ilc::PlantResult last_result_;
+  mutable std::mutex timing_mu_;
+  double call_s_ = 0.0, worker_s_ = 0.0;
+  mutable std::mutex state_mu_;
+  std::condition_variable state_cv_;
+  std::vector<WorkerEvent> events_;
+  bool stop_ = false;
+  std::thread monitor_;
+};
+
+}  // namespace pronk::learner
