@@ -25,6 +25,7 @@ GaitEvents GaitEventDetector::update(double t_s, bool any_contact, double zd_m_s
   e.t_s = t_s;
   if (primed_) {
     e.touchdown = any_contact && !prev_contact_;
+    e.takeoff = !any_contact && prev_contact_;
     e.apex = !any_contact && prev_zd_m_s_ > 0.0 && zd_m_s <= 0.0;
   }
   primed_ = true;

@@ -24,6 +24,17 @@ TEST(GaitEventDetector, TouchdownIsTheFirstContactSample) {
   EXPECT_FALSE(d.update(0.006, true, -0.2).touchdown);  // still in contact: no new edge
 }
 
+TEST(GaitEventDetector, TakeoffIsTheFirstSampleWithoutContact) {
+  GaitEventDetector d;
+  EXPECT_FALSE(d.update(0.000, true, 0.5).takeoff);  // priming
+  EXPECT_FALSE(d.update(0.002, true, 0.6).takeoff);
+  const GaitEvents e = d.update(0.004, false, 0.7);
+  EXPECT_TRUE(e.takeoff);
+  EXPECT_FALSE(e.touchdown);
+  EXPECT_FALSE(d.update(0.006, false, 0.6).takeoff);  // still in flight: no new edge
+  EXPECT_TRUE(d.update(0.008, true, -0.1).touchdown);
+}
+
 TEST(GaitEventDetector, ApexIsTheDownwardZeroCrossingInFlight) {
   GaitEventDetector d;
   d.update(0.0, false, 0.3);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pronk/common/plant.hpp"
 #include "pronk/runtime/convert.hpp"
 
 namespace pronk::learner {
@@ -222,7 +223,10 @@ ilc::StrideResult DdsContinuousPlant::runStride(const ilc::StrideSpec& spec) {
   std::vector<BaseSample> seg{start};  // this stride's samples, from the start state on
   BaseSample end = start;
   bool done = false;
-  bool last_contact = !airborne(start.contact);
+  // Touchdown / take-off / apex edges: the detector every plant uses (pronk/common/plant.hpp),
+  // primed with the stride's start sample.
+  GaitEventDetector gait;
+  gait.update(start.t, !airborne(start.contact), start.x[4]);
   auto wall_last = WallClock::now();
   std::size_t cursor = 0;
   {
@@ -262,12 +266,11 @@ ilc::StrideResult DdsContinuousPlant::runStride(const ilc::StrideSpec& spec) {
         break;
       }
       seg.push_back(b);
-      const bool contact = !airborne(b.contact);
-      if (contact && !last_contact && info_.t_touchdown_s < 0.0) info_.t_touchdown_s = b.t - t0;
-      if (!contact && last_contact) info_.t_takeoff_s = b.t - t0;
-      last_contact = contact;
+      const GaitEvents ev = gait.update(b.t, !airborne(b.contact), b.x[4]);
+      if (ev.touchdown && info_.t_touchdown_s < 0.0) info_.t_touchdown_s = b.t - t0;
+      if (ev.takeoff) info_.t_takeoff_s = b.t - t0;
       const double tau = b.t - t0;
-      if (spec.end_at_apex && tau >= spec.min_end_s && !contact && a.x[4] > 0.0 && b.x[4] <= 0.0) {
+      if (spec.end_at_apex && tau >= spec.min_end_s && ev.apex) {
         // Apex: zd crosses zero from above in flight; the crossing time by interpolation.
         const double tc = a.t + (b.t - a.t) * a.x[4] / (a.x[4] - b.x[4]);
         end = lerp(a, b, std::max(tc, t0 + spec.min_end_s));

@@ -30,6 +30,7 @@ const char* timeOriginName(TimeOrigin o);  //!< "stamp", "next_touchdown", ...
 struct GaitEvents {
   double t_s = 0.0;        ///< plant time of the sample
   bool touchdown = false;  ///< some foot in contact now, none on the previous sample
+  bool takeoff = false;    ///< no foot in contact now, some on the previous sample
   bool apex = false;       ///< no contact, vertical trunk velocity crossed zero downwards
 };
 
