@@ -1,5 +1,6 @@
 #include "dds_episodic_plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -140,7 +141,12 @@ std::vector<PlantResult> DdsEpisodicPlant::dispatch(const std::vector<EpisodeSpe
   std::vector<std::thread> threads;
   // in_flight_ callers per worker: the next request is already queued at the worker while it
   // simulates, so it never idles during a reply's round trip (the worker runs them in turn).
-  for (std::size_t slot = 0; slot < in_flight_ * clients_.size(); ++slot) {
+  // Fewer when the batch is small (a single iteration: one caller per worker, whichever worker
+  // is free and live takes it).
+  const std::size_t n = clients_.size();
+  const std::size_t per_worker = std::max<std::size_t>(
+      1, std::min(in_flight_, (specs.size() + n - 1) / std::max<std::size_t>(n, 1)));
+  for (std::size_t slot = 0; slot < per_worker * n; ++slot) {
     const std::size_t w = slot % clients_.size();
     threads.emplace_back([&, w] {
       for (;;) {
