@@ -355,9 +355,9 @@ int main(int argc, char** argv) {
             "\nrepetition %d: in process %.3f s wall; H identification in process 1 / 2 threads "
             "%.3f / %.3f s (%.2fx)\n",
             rep + 1, ipr.wall_s, h1, h2, h2 > 0 ? h1 / h2 : 0.0);
-        std::printf("%9s %8s %9s %9s %10s %10s %11s %10s %12s %12s %10s\n", "in_flight", "workers",
-                    "H_wall_s", "H_speedup", "reid_wall_s", "reid_speedup", "run_wall_s",
-                    "vs_inproc", "call-worker_ms", "worker_cpu_s", "max_dMAE");
+        std::printf("%9s %8s %9s %9s %10s %10s %11s %10s %12s %9s %12s %10s\n", "in_flight",
+                    "workers", "H_wall_s", "H_speedup", "reid_wall_s", "reid_speedup", "run_wall_s",
+                    "vs_inproc", "call-worker_ms", "batch_use", "worker_cpu_s", "max_dMAE");
         double h_first = 0.0, reid_first = 0.0;
         int depth_first = -1;
         for (const DdsRun& r : runs) {
@@ -384,11 +384,15 @@ int main(int argc, char** argv) {
                                                       r.summary.value("worker_episode_s", 0.0)) /
                                                      calls
                                                : 0.0;
-          std::printf("%9d %8d %9.3f %9.2f %10.3f %10.2f %11.3f %10.2f %12.2f %12.3f %10.2e\n",
-                      r.in_flight, r.workers, h, h > 0 ? h_first / h : 0.0, reid,
-                      reid > 0 ? reid_first / reid : 0.0, run_wall,
-                      ipr.wall_s > 0 ? run_wall / ipr.wall_s : 0.0, overhead_ms, r.worker_cpu_s,
-                      r.max_mae_diff);
+          // Identification batches: the workers' handler time / (first request .. last reply).
+          const double span = r.summary.value("batch_worker_span_s", 0.0);
+          const double use = span > 0 ? r.summary.value("batch_worker_busy_s", 0.0) / span : 0.0;
+          std::printf(
+              "%9d %8d %9.3f %9.2f %10.3f %10.2f %11.3f %10.2f %12.2f %9.3f %12.3f %10.2e\n",
+              r.in_flight, r.workers, h, h > 0 ? h_first / h : 0.0, reid,
+              reid > 0 ? reid_first / reid : 0.0, run_wall,
+              ipr.wall_s > 0 ? run_wall / ipr.wall_s : 0.0, overhead_ms, use, r.worker_cpu_s,
+              r.max_mae_diff);
         }
       }
     }

@@ -47,9 +47,17 @@ DdsEpisodicPlant::DdsEpisodicPlant(rt::Node& node,
   kd_ = sim_cfg.kd_default;
   q_ref_ = sim::EpisodeRequest{}.q_ref;
   monitor_ = std::thread([this] { monitor(); });
+  for (std::size_t slot = 0; slot < in_flight_ * clients_.size(); ++slot)
+    callers_.emplace_back([this, slot] { caller(slot); });
 }
 
 DdsEpisodicPlant::~DdsEpisodicPlant() {
+  {
+    std::lock_guard<std::mutex> lock(qmu_);
+    pool_stop_ = true;
+  }
+  qcv_.notify_all();
+  for (auto& t : callers_) t.join();
   {
     std::lock_guard<std::mutex> lock(state_mu_);
     stop_ = true;
@@ -129,73 +137,123 @@ void DdsEpisodicPlant::monitor() {
   }
 }
 
-std::vector<PlantResult> DdsEpisodicPlant::dispatch(const std::vector<EpisodeSpec>& specs) {
-  std::vector<PlantResult> out(specs.size());
-  std::mutex qmu;
-  std::condition_variable qcv;
-  std::vector<std::size_t> queue;
-  for (std::size_t i = specs.size(); i-- > 0;) queue.push_back(i);
+struct DdsEpisodicPlant::Batch {
+  const std::vector<EpisodeSpec>* specs = nullptr;
+  std::vector<PlantResult> out;
+  std::vector<std::size_t> queue;  // episode indices not yet answered, taken from the back
   std::size_t done = 0;
-  auto no_worker_since = Clock::now();
+  Clock::time_point no_worker_since;
   bool give_up = false;
-  std::vector<std::thread> threads;
+  std::size_t per_worker = 1;  // callers of each worker that take part
+  int inside = 0;              // callers working on this batch
+  // Per worker: first request sent, last reply taken, handler time summed.
+  std::vector<Clock::time_point> first_send, last_reply;
+  std::vector<double> busy;
+  bool finished() const { return done == specs->size() || give_up; }
+};
+
+void DdsEpisodicPlant::caller(std::size_t slot) {
+  const std::size_t w = slot % clients_.size(), rank = slot / clients_.size();
+  std::uint64_t seen = 0;
+  std::unique_lock<std::mutex> lock(qmu_);
+  for (;;) {
+    qcv_.wait(lock, [&] { return pool_stop_ || (batch_ != nullptr && generation_ != seen); });
+    if (pool_stop_) return;
+    seen = generation_;
+    Batch& b = *batch_;
+    if (rank >= b.per_worker) continue;
+    ++b.inside;
+    work(b, w, lock);
+    --b.inside;
+    qcv_.notify_all();
+  }
+}
+
+void DdsEpisodicPlant::work(Batch& b, std::size_t w, std::unique_lock<std::mutex>& lock) {
+  for (;;) {
+    for (;;) {
+      if (b.finished()) return;
+      if (rt::shutdownRequested()) {
+        b.give_up = true;
+        qcv_.notify_all();
+        return;
+      }
+      bool any_live = false;
+      for (std::size_t k = 0; k < clients_.size(); ++k) any_live = any_live || live_[k];
+      if (any_live) {
+        b.no_worker_since = Clock::now();
+      } else if (Clock::now() - b.no_worker_since > no_worker_wait_) {
+        b.give_up = true;  // no live worker for --wait-s: fail the remaining episodes
+        qcv_.notify_all();
+        return;
+      }
+      if (live_[w] && !b.queue.empty()) break;
+      qcv_.wait_for(lock, 50ms);
+    }
+    const std::size_t i = b.queue.back();
+    b.queue.pop_back();
+    lock.unlock();
+    bool lost = false;
+    double handler_s = -1.0;
+    const auto t_send = Clock::now();
+    PlantResult r = callOn(w, (*b.specs)[i], &lost, &handler_s);
+    const auto t_reply = Clock::now();
+    lock.lock();
+    if (handler_s >= 0.0) {
+      b.first_send[w] = std::min(b.first_send[w], t_send);
+      b.last_reply[w] = std::max(b.last_reply[w], t_reply);
+      b.busy[w] += handler_s;
+    }
+    if (lost) {
+      b.queue.push_back(i);  // re-dispatch to a live worker
+      ++redispatched_;
+    } else {
+      b.out[i] = std::move(r);
+      ++b.done;
+    }
+    qcv_.notify_all();
+  }
+}
+
+std::vector<PlantResult> DdsEpisodicPlant::dispatch(const std::vector<EpisodeSpec>& specs) {
+  std::lock_guard<std::mutex> one_batch(dispatch_mu_);
+  const std::size_t n = clients_.size();
+  Batch b;
+  b.specs = &specs;
+  b.out.resize(specs.size());
+  for (std::size_t i = specs.size(); i-- > 0;) b.queue.push_back(i);
+  b.no_worker_since = Clock::now();
   // in_flight_ callers per worker: the next request is already queued at the worker while it
   // simulates, so it never idles during a reply's round trip (the worker runs them in turn).
   // Fewer when the batch is small (a single iteration: one caller per worker, whichever worker
   // is free and live takes it).
-  const std::size_t n = clients_.size();
-  const std::size_t per_worker = std::max<std::size_t>(
-      1, std::min(in_flight_, (specs.size() + n - 1) / std::max<std::size_t>(n, 1)));
-  for (std::size_t slot = 0; slot < per_worker * n; ++slot) {
-    const std::size_t w = slot % clients_.size();
-    threads.emplace_back([&, w] {
-      for (;;) {
-        std::size_t i;
-        {
-          std::unique_lock<std::mutex> lock(qmu);
-          for (;;) {
-            if (done == specs.size() || give_up) return;
-            if (rt::shutdownRequested()) {
-              give_up = true;
-              qcv.notify_all();
-              return;
-            }
-            bool any_live = false;
-            for (std::size_t k = 0; k < clients_.size(); ++k) any_live = any_live || live_[k];
-            if (any_live) {
-              no_worker_since = Clock::now();
-            } else if (Clock::now() - no_worker_since > no_worker_wait_) {
-              give_up = true;  // no live worker for --wait-s: fail the remaining episodes
-              qcv.notify_all();
-              return;
-            }
-            if (live_[w] && !queue.empty()) break;
-            qcv.wait_for(lock, 50ms);
-          }
-          i = queue.back();
-          queue.pop_back();
-        }
-        bool lost = false;
-        PlantResult r = callOn(w, specs[i], &lost);
-        std::lock_guard<std::mutex> lock(qmu);
-        if (lost) {
-          queue.push_back(i);  // re-dispatch to a live worker
-          ++redispatched_;
-        } else {
-          out[i] = std::move(r);
-          ++done;
-        }
-        qcv.notify_all();
-      }
-    });
+  b.per_worker = std::max<std::size_t>(1, std::min(in_flight_, (specs.size() + n - 1) / n));
+  b.first_send.assign(n, Clock::time_point::max());
+  b.last_reply.assign(n, Clock::time_point::min());
+  b.busy.assign(n, 0.0);
+  {
+    // The pool's callers (started once: no thread creation per episode) take the batch.
+    std::unique_lock<std::mutex> lock(qmu_);
+    batch_ = &b;
+    ++generation_;
+    qcv_.notify_all();
+    qcv_.wait(lock, [&] { return b.finished() && b.inside == 0; });
+    batch_ = nullptr;  // a caller that wakes late finds no batch
   }
-  for (auto& t : threads) t.join();
-  if (done < specs.size()) {
+  if (specs.size() > 1) {
+    std::lock_guard<std::mutex> lock(timing_mu_);
+    for (std::size_t w = 0; w < n; ++w) {
+      if (b.busy[w] <= 0.0) continue;
+      batch_busy_s_ += b.busy[w];
+      batch_span_s_ += std::chrono::duration<double>(b.last_reply[w] - b.first_send[w]).count();
+    }
+  }
+  if (b.done < specs.size()) {
     const std::string why =
         rt::shutdownRequested() ? "interrupted" : "no live episode worker (all lost or timed out)";
-    for (std::size_t i : queue) out[i] = failed(why);
+    for (std::size_t i : b.queue) b.out[i] = failed(why);
   }
-  return out;
+  return std::move(b.out);
 }
 
 PlantResult DdsEpisodicPlant::failed(const std::string& why) {
@@ -205,7 +263,8 @@ PlantResult DdsEpisodicPlant::failed(const std::string& why) {
   return r;
 }
 
-PlantResult DdsEpisodicPlant::callOn(std::size_t w, const EpisodeSpec& spec, bool* lost) {
+PlantResult DdsEpisodicPlant::callOn(std::size_t w, const EpisodeSpec& spec, bool* lost,
+                                     double* handler_s) {
   *lost = false;
   if (rt::shutdownRequested()) return failed("interrupted");
   EpisodeReq req;
@@ -231,6 +290,7 @@ PlantResult DdsEpisodicPlant::callOn(std::size_t w, const EpisodeSpec& spec, boo
     std::lock_guard<std::mutex> lock(timing_mu_);
     call_s_ += std::chrono::duration<double>(Clock::now() - t_call).count();
     worker_s_ += res->wall_s();
+    *handler_s = res->wall_s();
   }
   if (!res) {
     if (rt::shutdownRequested()) return failed("interrupted");

@@ -73,6 +73,13 @@ class DdsEpisodicPlant final : public ilc::EpisodicPlant {
     std::lock_guard<std::mutex> lock(timing_mu_);
     return {call_s_, worker_s_};
   }
+  /// Batches (runBatch: identification): per worker and batch, the handler time summed (busy)
+  /// and the span from its first request sent to its last reply taken. busy / span is how much
+  /// of a batch the workers simulated rather than waited for a request.
+  std::pair<double, double> batchBusyAndSpanSeconds() const {
+    std::lock_guard<std::mutex> lock(timing_mu_);
+    return {batch_busy_s_, batch_span_s_};
+  }
   std::vector<WorkerEvent> events() const {
     std::lock_guard<std::mutex> lock(state_mu_);
     return events_;
@@ -87,13 +94,21 @@ class DdsEpisodicPlant final : public ilc::EpisodicPlant {
   /// process under the same name is told apart) left it is lost; a lost one that is back (and
   /// matched) rejoins. A worker that timed out while in the graph is not used again.
   void monitor();
-  /// in_flight_ threads per worker take the next queued episode while their worker is live; an
-  /// episode whose worker was lost mid-call goes back to the queue. Results in input order.
+  struct Batch;
+  /// in_flight_ callers per worker (a pool started with the plant) take the next queued episode
+  /// while their worker is live; an episode whose worker was lost mid-call goes back to the
+  /// queue. Results in input order. One batch at a time.
   std::vector<ilc::PlantResult> dispatch(const std::vector<ilc::EpisodeSpec>& specs);
+  /// Pool thread `slot` (worker slot % workers): takes part in every batch that wants it.
+  void caller(std::size_t slot);
+  /// One caller's share of batch b on worker w (qmu_ held on entry and exit).
+  void work(Batch& b, std::size_t w, std::unique_lock<std::mutex>& lock);
   static ilc::PlantResult failed(const std::string& why);
   /// One call on worker w. *lost: the worker left the graph or timed out; the episode must be
-  /// re-dispatched (the result is then meaningless).
-  ilc::PlantResult callOn(std::size_t w, const ilc::EpisodeSpec& spec, bool* lost);
+  /// re-dispatched (the result is then meaningless). *handler_s: the worker's handler time of an
+  /// answered call (unchanged without a reply).
+  ilc::PlantResult callOn(std::size_t w, const ilc::EpisodeSpec& spec, bool* lost,
+                          double* handler_s);
   std::string names(std::size_t w) const;
 
   rt::Node& node_;
@@ -112,12 +127,19 @@ class DdsEpisodicPlant final : public ilc::EpisodicPlant {
   FeedforwardProfile last_profile_;
   ilc::PlantResult last_result_;
   mutable std::mutex timing_mu_;
-  double call_s_ = 0.0, worker_s_ = 0.0;
+  double call_s_ = 0.0, worker_s_ = 0.0, batch_busy_s_ = 0.0, batch_span_s_ = 0.0;
   mutable std::mutex state_mu_;
   std::condition_variable state_cv_;
   std::vector<WorkerEvent> events_;
   bool stop_ = false;
   std::thread monitor_;
+  std::mutex dispatch_mu_;  // one batch at a time
+  std::mutex qmu_;          // the current batch and the pool's state
+  std::condition_variable qcv_;
+  Batch* batch_ = nullptr;
+  std::uint64_t generation_ = 0;
+  bool pool_stop_ = false;
+  std::vector<std::thread> callers_;
 };
 
 }  // namespace pronk::learner

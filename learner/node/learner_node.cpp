@@ -364,6 +364,9 @@ int LearnerNode::runEpisodicMode(const Plan& plan, const FilcConfig& cfg,
     const auto [call_s, worker_s] = plant.callAndWorkerSeconds();
     s["episode_call_s"] = call_s;      // learner side, summed over answered calls
     s["worker_episode_s"] = worker_s;  // the workers' handler time, summed
+    const auto [busy_s, span_s] = plant.batchBusyAndSpanSeconds();
+    s["batch_worker_busy_s"] = busy_s;  // identification batches, per worker: handler time
+    s["batch_worker_span_s"] = span_s;  // .. and first request sent to last reply taken
   }
   writeJsonFile(a_.out + "/summary.json", s);
 
