@@ -14,6 +14,11 @@ if(TARGET pronk::ilc_sim)
                    --h-in H.json --settle-s nan)
   add_test(NAME pronk_learner_rejects_bad_iterations
            COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --out x --iterations -1)
+  add_test(NAME pronk_learner_rejects_bad_in_flight
+           COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --out x --in-flight 0)
+  add_test(NAME pronk_learner_rejects_auto_with_names
+           COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --out x
+                   --workers auto,/pronk/sim/episode)
   # Opens a DDS participant before reading the plan: own network namespace.
   add_test(NAME pronk_learner_rejects_missing_plan
            COMMAND ${PRONK_NETNS_WRAPPER} sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner>
