@@ -1,7 +1,8 @@
 # pronk-learner: episodic fILC over the sim's episode service and continuous fILC over the
 # streaming topics (docs/learner.md, "DDS process").
 if(TARGET pronk::ilc_sim)
-  add_executable(pronk-learner pronk_learner.cpp dds_continuous_plant.cpp)
+  add_executable(pronk-learner pronk_learner.cpp learner_args.cpp learner_node.cpp
+                               learner_node_continuous.cpp dds_episodic_plant.cpp dds_continuous_plant.cpp)
   target_link_libraries(pronk-learner PRIVATE pronk::ilc_sim pronk::runtime nlohmann_json::nlohmann_json
                                               pronk::warnings)
   add_test(NAME pronk_learner_rejects_unknown_arg
@@ -13,6 +14,11 @@ if(TARGET pronk::ilc_sim)
                    --h-in H.json --settle-s nan)
   add_test(NAME pronk_learner_rejects_bad_iterations
            COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --out x --iterations -1)
+  add_test(NAME pronk_learner_rejects_bad_in_flight
+           COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --out x --in-flight 0)
+  add_test(NAME pronk_learner_rejects_auto_with_names
+           COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --out x
+                   --workers auto,/pronk/sim/episode)
   # Opens a DDS participant before reading the plan: own network namespace.
   add_test(NAME pronk_learner_rejects_missing_plan
            COMMAND ${PRONK_NETNS_WRAPPER} sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner>
