@@ -253,6 +253,7 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
     rec.mae = st.mae;
     rec.weighted_mae = st.metric;
     rec.clamped = st.clamped;
+    rec.error = ybar - problem.stack(outputs);
     rec.wall_s = since(t0);
     out.history.push_back(rec);
     if (options.on_iteration) options.on_iteration(rec);

@@ -32,6 +32,8 @@ struct IterationRecord {
   /// stride ran with, and how many weights the actuator-limit projection changed after it.
   SagittalLimits ff_peak_Nm{};
   int ff_projected = 0;
+  /// Continuous: the raw error Ybar - Y of this stride (m o, instance-major; empty after a fall).
+  Eigen::VectorXd error;
   std::vector<std::pair<std::string, double>> energy_audit;  ///< PlantResult::energy_audit
 };
 
