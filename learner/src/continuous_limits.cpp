@@ -78,11 +78,14 @@ FeedforwardProfile FeedforwardLimiter::clipped(const Eigen::VectorXd& alpha,
                                                int subdivisions) const {
   if (subdivisions < 1) throw std::invalid_argument("subdivisions: must be >= 1");
   const FeedforwardProfile p = problem_.profile(alpha);
-  if (!(p.nominal_dt_s > 0.0))
-    throw std::invalid_argument("clipped: the profile has no nominal grid");
+  // Without the plan torques (add_nominal: false) the ZOH grid is the plan's node grid.
+  const double base_dt_s =
+      p.nominal_dt_s > 0.0
+          ? p.nominal_dt_s
+          : problem_.duration() / static_cast<double>(problem_.referenceTimes().size() - 1);
   FeedforwardProfile q = p;
   std::fill(q.weights.begin(), q.weights.end(), 0.0);
-  q.nominal_dt_s = p.nominal_dt_s / subdivisions;
+  q.nominal_dt_s = base_dt_s / subdivisions;
   const auto n = static_cast<std::size_t>(std::ceil(problem_.duration() / q.nominal_dt_s - 1e-9));
   q.nominal_Nm.assign(n, {});
   for (std::size_t k = 0; k < n; ++k) {
