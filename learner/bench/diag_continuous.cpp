@@ -49,6 +49,8 @@ void applySet(FilcConfig& cfg, const std::string& kv) {
     cfg.weight_bound = std::stod(v);
   else if (k == "a")
     cfg.excitation_amplitude = std::stod(v);
+  else if (k == "leak")
+    cfg.weight_leak = std::stod(v);
   else if (k == "sync")
     cfg.sync_touchdown = v == "1";
   else if (k == "nominal")

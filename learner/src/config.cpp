@@ -52,6 +52,7 @@ FilcConfig fromNode(const YAML::Node& root) {
   m.optionalEnum("output_point", c.output_point, {"com", "trunk_origin"});
   m.optionalInt("reidentify_every", c.reidentify_every, Range{0.0, 1e6});
   m.optionalBool("sync_touchdown", c.sync_touchdown);
+  m.optionalDouble("weight_leak", c.weight_leak, Range{0.0, 0.999});
   std::string fl = "none";
   m.optionalEnum("feedforward_limit", fl, {"none", "project", "clip"});
   c.feedforward_limit = fl == "project" ? FilcConfig::FeedforwardLimit::kProject

@@ -90,6 +90,7 @@ void FilcConfig::validate() const {
   if (output_point != "com" && output_point != "trunk_origin")
     bad("output_point", "must be com or trunk_origin");
   if (reidentify_every < 0) bad("reidentify_every", "must be >= 0");
+  if (!(weight_leak >= 0.0 && weight_leak < 1.0)) bad("weight_leak", "must be in [0, 1)");
   if (reidentify_after_rejections < 0) bad("reidentify_after_rejections", "must be >= 0");
 }
 

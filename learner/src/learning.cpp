@@ -175,6 +175,7 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
     throw std::invalid_argument("feedforward_limit: needs the plant's actuator limits");
   const bool project = mode == FL::kProject;
   const bool clip = mode == FL::kClip;
+  const double leak = problem.config().weight_leak;
   if (options.initial_weights) {
     Eigen::VectorXd a = *options.initial_weights;
     if (project) limiter->project(a);
@@ -245,6 +246,10 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
       outputs[k][0] -= r.start_state[0];
     }
     const FilcUpdater::Step st = upd.observe(problem.stack(outputs));
+    if (leak > 0.0 && st.status == LearnStatus::kRunning) {
+      // Leaky update: (1 - lambda) alpha_j + L W E_j (the step was clamped to the bound).
+      upd.setNextWeights(upd.weights() - leak * upd.lastTrialWeights());
+    }
     if (project && st.status == LearnStatus::kRunning) {
       Eigen::VectorXd next = upd.weights();
       rec.ff_projected = limiter->project(next);

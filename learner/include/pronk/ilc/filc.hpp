@@ -78,6 +78,11 @@ struct FilcConfig {
   /// `feedforward_limit: none | project | clip` (absent = none, thesis).
   enum class FeedforwardLimit { kNone, kProject, kClip };
   FeedforwardLimit feedforward_limit = FeedforwardLimit::kNone;
+  /// Continuous extension: forgetting factor lambda of alpha_{j+1} = (1 - lambda) alpha_j +
+  /// L W E_j (leaky ILC): bounds the weights by |L W E| / lambda without a hard clamp (measured:
+  /// fewer falls across plans, less learning; docs/learner.md). Config key `weight_leak` in
+  /// [0, 1) (absent = 0, thesis).
+  double weight_leak = 0.0;
   /// Continuous extension: touchdown-synchronised stance (StrideSpec::sync_touchdown).
   bool sync_touchdown = false;
   /// Plant configuration this tuning belongs to (a sim YAML, relative paths are relative
