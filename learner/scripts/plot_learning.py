@@ -140,6 +140,8 @@ def continuous(d):
         a1.hlines(f10, it[0], it[9], colors="k", lw=2, label=f"first 10: {f10:.3f}")
         a1.hlines(l10, it[-10], it[-1], colors="g", lw=2,
                   label=f"last 10: {l10:.3f} ({l10 / f10:.2f} x first 10)")
+        # Issue 21 goal: last 10 <= half the first 10.
+        a1.axhline(0.5 * f10, color="r", ls=":", lw=1, label=f"goal: 0.5 x first 10 = {0.5 * f10:.3f}")
     a1.set_xlabel("stride")
     a1.legend(fontsize=7)
     a1.grid(True, which="both", alpha=0.3)

@@ -52,7 +52,7 @@ if(TARGET pronk::runtime AND TARGET pronk-learner AND TARGET pronk-sim-node AND 
   add_test(NAME e2e_continuous_swap
            COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:e2e_swap>
                    --bin $<TARGET_FILE_DIR:pronk-learner> --src ${CMAKE_SOURCE_DIR}
-                   --work ${CMAKE_CURRENT_BINARY_DIR}/e2e_swap_work --strides 12)
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/e2e_swap_work --strides 24)
   set_tests_properties(e2e_continuous_swap PROPERTIES TIMEOUT 240)
 else()
   pronk_test_dependency_missing("tests/e2e: learner, sim node, hw bridge, pronk-learn or pronk-launch missing (e2e_continuous_swap)")

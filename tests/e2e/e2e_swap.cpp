@@ -45,9 +45,12 @@ namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-// "No travel" threshold after all strides. Observed in 12 strides: +0.15 m in process, +0.14 m
-// sim node, +0.11 m hw bridge on an idle machine but +0.05 m at load average ~20 (the bridge's
-// real-time loop lags the wall clock); a robot that does not pronk stays within ~0.01 m.
+// "No travel" threshold after all strides. With the default continuous config (feedforward
+// clipped at the limits) the robot barely hops in its first ~10 strides from standstill, so 12
+// strides were too few (10 loaded runs: travel 0.002-0.089 m, take-offs 5-11 of 12: 2 failed).
+// ctest runs 24: 10 loaded runs gave sim node 0.043-0.173 m and 20-24 take-offs, hw bridge
+// 0.150-0.306 m and 18-20 take-offs of 24, in process 0.179 m; a robot that does not pronk
+// stays within ~0.01 m and never takes off.
 constexpr double kMinTravel_m = 0.02;
 namespace fs = std::filesystem;
 namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
@@ -462,7 +465,7 @@ int main(int argc, char** argv) {
     check(!fig.fell && !ended_by_itself && n_ok >= target,
           fig.name + ": every stride completed without a fall (" + std::to_string(n_ok) + " of " +
               std::to_string(target) + (fig.fell ? ", fell" : "") + ")");
-    // And the robot travelled forward (the plan pronks forward; in process: +0.15 m in 12 strides).
+    // And the robot travelled forward (the plan pronks forward; in process: +0.18 m in 24 strides).
     const double travelled = fig.dist.empty() ? 0.0 : fig.dist.back();
     check(travelled >= kMinTravel_m, fig.name +
                                          ": travelled forward >= " + std::to_string(kMinTravel_m) +
