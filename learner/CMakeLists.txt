@@ -16,7 +16,7 @@ target_link_libraries(pronk_ilc PUBLIC pronk::common Eigen3::Eigen Threads::Thre
                                 PRIVATE nlohmann_json::nlohmann_json pronk::warnings)
 
 pronk_add_gtest(test_ilc
-  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp test/test_extensions.cpp test/test_metered.cpp test/test_continuous_limits.cpp test/test_run_output.cpp
+  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp test/test_extensions.cpp test/test_metered.cpp test/test_continuous_limits.cpp test/test_run_output.cpp test/test_continuous_leak.cpp
   LIBS pronk::ilc pronk::test_support
   TIMEOUT 120)
 target_compile_definitions(test_ilc PRIVATE PRONK_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -53,6 +53,9 @@ if(TARGET pronk::sim)
     add_executable(diag_learner bench/diag_learner.cpp)
     target_link_libraries(diag_learner PRIVATE pronk::ilc_sim pronk::warnings)
     target_compile_definitions(diag_learner PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    add_executable(diag_continuous bench/diag_continuous.cpp)
+    target_link_libraries(diag_continuous PRIVATE pronk::ilc_sim pronk::warnings)
+    target_compile_definitions(diag_continuous PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/test_sim_learning.cpp)
