@@ -21,12 +21,16 @@ template <int N>
 struct HyperDual {
   static constexpr int kN = N;
   static constexpr int kH = N * (N + 1) / 2;
-  double v = 0.0;
-  std::array<double, N> g{};
-  std::array<double, kH> H{};
+  double v;
+  std::array<double, N> g;
+  std::array<double, kH> H;
 
-  HyperDual() = default;
-  HyperDual(double c) : v(c) {}  // NOLINT: implicit constant, as for double
+  HyperDual() : v(0.0), g{}, H{} {}
+  HyperDual(double c) : v(c), g{}, H{} {}  // NOLINT: implicit constant, as for double
+  /// Uninitialised, for results whose every entry is written next (zeroing them was 16 % of
+  /// the derivative pass's instructions, callgrind).
+  struct NoInit {};
+  explicit HyperDual(NoInit) {}
   /// The independent variable number i with value x.
   static HyperDual variable(double x, int i) {
     HyperDual r(x);
@@ -69,7 +73,7 @@ struct HyperDual {
 /// r = f(a) given f(a), f'(a), f''(a).
 template <int N>
 HyperDual<N> chain(const HyperDual<N>& a, double f0, double f1, double f2) {
-  HyperDual<N> r;
+  HyperDual<N> r{typename HyperDual<N>::NoInit{}};
   r.v = f0;
   for (int i = 0; i < N; ++i) r.g[i] = f1 * a.g[i];
   int k = 0;
@@ -82,7 +86,7 @@ HyperDual<N> chain(const HyperDual<N>& a, double f0, double f1, double f2) {
 
 template <int N>
 HyperDual<N> operator*(const HyperDual<N>& a, const HyperDual<N>& b) {
-  HyperDual<N> r;
+  HyperDual<N> r{typename HyperDual<N>::NoInit{}};
   r.v = a.v * b.v;
   for (int i = 0; i < N; ++i) r.g[i] = a.v * b.g[i] + b.v * a.g[i];
   int k = 0;
@@ -207,7 +211,7 @@ HyperDual<N> atan2(const HyperDual<N>& y, const HyperDual<N>& x) {
   const double fy = x.v / r2, fx = -y.v / r2;
   const double r4 = r2 * r2;
   const double fyy = -2.0 * x.v * y.v / r4, fxx = -fyy, fxy = (y.v * y.v - x.v * x.v) / r4;
-  HyperDual<N> r;
+  HyperDual<N> r{typename HyperDual<N>::NoInit{}};
   r.v = std::atan2(y.v, x.v);
   for (int i = 0; i < N; ++i) r.g[i] = fy * y.g[i] + fx * x.g[i];
   int k = 0;
