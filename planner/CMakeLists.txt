@@ -5,7 +5,8 @@ add_library(pronk_planner
   src/config.cpp
   src/energy_audit.cpp
   src/nlp.cpp
-  src/planner.cpp)
+  src/planner.cpp
+  src/sweep.cpp)
 add_library(pronk::planner ALIAS pronk_planner)
 target_include_directories(pronk_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pronk_planner

@@ -3,10 +3,10 @@
 //   warm   re-plan at theta_virt + 1 deg after a cold 13 deg solve, from the primal-dual
 //          solver state (what pronk-planner's worker does) and from the plan's primal only;
 //          then the primal-dual re-plan +1 deg after cold solves at 9, 13, 17, 21 deg (median)
-//   sweep  the `pronk-plan --sweep 5:30:1` default strategy (cold seeds at every second angle,
-//          split alternately into two halves, each propagated by continuation with solveSweep;
-//          lowest CoT per angle) run here one half after the other; pronk-plan runs the halves
-//          in two processes, so its wall time is about the larger half's CPU time
+//   sweep  the `pronk-plan --sweep 5:30:1` default strategy (searchSweep with elastic.yaml's
+//          `sweep` section: cold seeds dealt over workers, continuation, lowest CoT per angle)
+//          with the workers run here one after the other (same plans); pronk-plan runs them
+//          in processes, so its wall time is about the larger worker's CPU time
 // Usage: bench_planner [CONFIG_DIR] [all|solves|sweep] ("solves" = cold + warm only).
 // CPU time (CLOCK_PROCESS_CPUTIME_ID) is the figure to compare on a loaded machine.
 #include <time.h>
@@ -20,6 +20,7 @@
 
 #include "pronk/planner/config.hpp"
 #include "pronk/planner/planner.hpp"
+#include "pronk/planner/sweep.hpp"
 
 #ifndef PRONK_PLANNER_CONFIG_DIR
 #define PRONK_PLANNER_CONFIG_DIR "planner/config"
@@ -39,36 +40,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t k = v.size() / 2;
   return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
-}
-
-struct Half {
-  std::vector<SolveResult> best;
-  double cpu_s = 0.0;
-  int iterations = 0;
-  int solves = 0;
-  // Where the sweep's iterations go: cold seeds, continuation steps that became the best at
-  // their angle, and steps that did not (converged higher, or failed).
-  int cold_solves = 0, cold_iterations = 0;
-  int kept_steps = 0, kept_iterations = 0;
-  int dropped_steps = 0, dropped_iterations = 0, failed_steps = 0;
-};
-
-void count(const SweepSolve& s, void* user) {
-  auto* h = static_cast<Half*>(user);
-  const int it = s.result->plan.solver.iterations;
-  h->iterations += it;
-  ++h->solves;
-  if (s.cold) {
-    ++h->cold_solves;
-    h->cold_iterations += it;
-  } else if (s.improved) {
-    ++h->kept_steps;
-    h->kept_iterations += it;
-  } else {
-    ++h->dropped_steps;
-    h->dropped_iterations += it;
-    if (!s.result->success) ++h->failed_steps;
-  }
 }
 
 }  // namespace
@@ -150,56 +121,51 @@ int main(int argc, char** argv) {
         each.c_str(), median(its), 1e3 * median(cpus));
   }
   if (what == "solves") return 0;
-  // The pronk-plan --sweep 5:30:1 default: seeds at every second angle and the last, split
-  // alternately over two halves; lowest CoT per angle over the halves.
+  // The pronk-plan --sweep 5:30:1 default (searchSweep: seeds at every second angle and the
+  // last dealt over two workers, continuation, lowest CoT per angle), the workers run
+  // here one after the other: the same plans as pronk-plan's two processes.
   const PlannerConfig cfg = loadPlannerConfig(dir + "/elastic.yaml");
   std::vector<double> rad;
   for (int d = 5; d <= 30; ++d) rad.push_back(d * M_PI / 180.0);
-  const int n = static_cast<int>(rad.size());
-  std::vector<int> seeds;
-  for (int i = 0; i < n; i += 2) seeds.push_back(i);
-  if (seeds.back() != n - 1) seeds.push_back(n - 1);
-  std::vector<int> sa, sb;
-  for (std::size_t k = 0; k < seeds.size(); ++k) (k % 2 ? sb : sa).push_back(seeds[k]);
+  SweepOptions options;
+  options.seed_every = cfg.sweep.seed_every;
+  options.workers = cfg.sweep.workers;
+  options.lookahead = cfg.sweep.lookahead;
+  options.fork = false;
   const auto t0 = std::chrono::steady_clock::now();
-  Half a, b;
-  double c0 = cpuSeconds();
-  a.best = solveSweep(cfg, rad, sa, count, &a);
-  a.cpu_s = cpuSeconds() - c0;
-  c0 = cpuSeconds();
-  b.best = solveSweep(cfg, rad, sb, count, &b);
-  b.cpu_s = cpuSeconds() - c0;
+  const SweepOutcome out = searchSweep(cfg, rad, options);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   int converged = 0;
   double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-  for (int i = 0; i < n; ++i) {
-    const SolveResult* best = nullptr;
-    if (a.best[i].success) best = &a.best[i];
-    if (b.best[i].success && (!best || b.best[i].plan.cot < best->plan.cot)) best = &b.best[i];
-    if (!best) continue;
+  std::string per_angle;
+  for (std::size_t i = 0; i < rad.size(); ++i) {
+    const SweepPoint& p = out.points[i];
+    if (!p.best.success) continue;
     ++converged;
-    const double x = 5 + i, y = best->plan.avg_speed_mps;
+    const double x = 5.0 + static_cast<double>(i), y = p.best.plan.avg_speed_mps;
     sx += x;
     sy += y;
     sxx += x * x;
     sxy += x * y;
     syy += y * y;
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), " %g:%.5f", x, p.best.plan.cot);
+    per_angle += buf;
   }
   const double m = converged;
   const double cov = sxy - sx * sy / m, vx = sxx - sx * sx / m, vy = syy - sy * sy / m;
+  const SweepCounts& c = out.counts;
   std::printf(
-      "sweep  elastic 5:30:1 points=26 converged=%d R2=%.4f solves=%d iterations=%d cpu_s "
-      "half_a=%.2f half_b=%.2f total=%.2f wall_s=%.2f (one process; pronk-plan runs the halves in "
-      "two processes: wall ~ max(half_a, half_b) on 2 idle cores)\n",
-      converged, cov * cov / (vx * vy), a.solves + b.solves, a.iterations + b.iterations, a.cpu_s,
-      b.cpu_s, a.cpu_s + b.cpu_s, wall);
-  const double it_all = a.iterations + b.iterations;
+      "sweep  elastic 5:30:1 points=26 converged=%d R2=%.4f iterations=%d cpu_s workers=%.2f "
+      "wall_s=%.2f (one process; pronk-plan runs the two workers in two processes: wall ~ the "
+      "larger worker's CPU on 2 idle cores)\n",
+      converged, cov * cov / (vx * vy), c.iterations(), c.worker_cpu_s, wall);
   std::printf(
       "sweep  where: cold seeds %d solves / %d iterations | continuation kept %d steps / %d "
-      "iterations | not kept %d steps (%d failed) / %d iterations | cpu_ms per iteration %.2f\n",
-      a.cold_solves + b.cold_solves, a.cold_iterations + b.cold_iterations,
-      a.kept_steps + b.kept_steps, a.kept_iterations + b.kept_iterations,
-      a.dropped_steps + b.dropped_steps, a.failed_steps + b.failed_steps,
-      a.dropped_iterations + b.dropped_iterations, 1e3 * (a.cpu_s + b.cpu_s) / it_all);
+      "iterations | not kept %d steps (%d failed) / %d iterations | cpu_ms per iteration "
+      "%.2f\n",
+      c.cold_solves, c.cold_iterations, c.kept_steps, c.kept_iterations, c.dropped_steps,
+      c.failed_steps, c.dropped_iterations, 1e3 * c.worker_cpu_s / c.iterations());
+  std::printf("sweep  cot per angle:%s\n", per_angle.c_str());
   return 0;
 }

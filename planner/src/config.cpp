@@ -92,6 +92,12 @@ PlannerConfig parseNode(YAML::Node root) {
     s->optionalDouble("feasibility_tol", sc.feasibility_tol, {1e-14, 1.0});
     s->finish();
   }
+  if (auto w = optionalChildMap(top, root, "sweep")) {
+    w->optionalInt("seed_every", c.sweep.seed_every, {1, 1000});
+    w->optionalInt("workers", c.sweep.workers, {1, 64});
+    w->optionalInt("lookahead", c.sweep.lookahead, {0, 100});
+    w->finish();
+  }
   top.finish();
   c.validate();
   return c;

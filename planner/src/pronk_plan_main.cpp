@@ -28,6 +28,7 @@
 #include "pronk/common/progress.hpp"
 #include "pronk/planner/config.hpp"
 #include "pronk/planner/planner.hpp"
+#include "pronk/planner/sweep.hpp"
 
 namespace {
 
@@ -178,6 +179,40 @@ int runTask(const PlannerConfig& base, const SweepTask& task, const std::string&
   return 0;
 }
 
+// The default sweep (`--warm-start best`): pronk::planner::searchSweep with the config's
+// `sweep` section (cold seeds dealt over workers, continuation, lowest CoT per angle; worker
+// processes when jobs >= 2). Writes the plan files; rows as sweep.csv reports them.
+std::vector<SweepRow> searchBest(const PlannerConfig& base, const std::vector<double>& thetas,
+                                 const std::string& dir, int jobs) {
+  std::vector<double> rad;
+  for (double th : thetas) rad.push_back(th * M_PI / 180.0);
+  pronk::planner::SweepOptions options;
+  options.seed_every = base.sweep.seed_every;
+  options.workers = base.sweep.workers;
+  options.lookahead = base.sweep.lookahead;
+  options.fork = jobs > 1;
+  options.progress = true;
+  const pronk::planner::SweepOutcome out = pronk::planner::searchSweep(base, rad, options);
+  std::vector<SweepRow> rows;
+  for (std::size_t i = 0; i < thetas.size(); ++i) {
+    const pronk::planner::SolveResult& r = out.points[i].best;
+    if (r.success) {
+      pronk::writePlanFile(r.plan, (std::filesystem::path(dir) / planFileName(thetas[i])).string());
+    }
+    rows.push_back({thetas[i], r.plan.avg_speed_mps, r.plan.cot,
+                    r.success ? "converged" : r.plan.solver.status, out.points[i].iterations,
+                    out.points[i].wall_s});
+    std::cout << summary(r, thetas[i]) << "\n";
+  }
+  const pronk::planner::SweepCounts& c = out.counts;
+  std::printf(
+      "sweep search: iterations=%d cold=%d/%d kept=%d/%d not_kept=%d/%d (failed %d) "
+      "(steps/iterations) cpu_s workers=%.2f\n",
+      c.iterations(), c.cold_solves, c.cold_iterations, c.kept_steps, c.kept_iterations,
+      c.dropped_steps, c.dropped_iterations, c.failed_steps, c.worker_cpu_s);
+  return rows;
+}
+
 std::vector<SweepRow> readRows(const std::string& part) {
   std::vector<SweepRow> rows;
   std::ifstream in(part);
@@ -212,21 +247,10 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
   }
   std::filesystem::create_directories(dir);
   std::vector<SweepTask> tasks;
+  std::vector<SweepRow> searched;  // "best": the rows of searchSweep (no tasks)
+  const auto t0 = std::chrono::steady_clock::now();
   if (warm_mode == "best") {
-    // Cold seeds at every kSeedEvery-th angle and both ends, split over two tasks
-    // (alternating); each task propagates its seeds' plans along the whole range by
-    // continuation while they beat what it has (solveSweep); the lowest CoT per angle over
-    // the two tasks is kept (docs/planner.md, "Sweep").
-    constexpr int kSeedEvery = 2;
-    std::vector<int> seeds;
-    for (int i = 0; i < static_cast<int>(thetas.size()); i += kSeedEvery) seeds.push_back(i);
-    if (seeds.back() != static_cast<int>(thetas.size()) - 1) {
-      seeds.push_back(static_cast<int>(thetas.size()) - 1);
-    }
-    SweepTask t0{thetas, false, {}}, t1{thetas, false, {}};
-    for (std::size_t k = 0; k < seeds.size(); ++k) (k % 2 ? t1 : t0).seeds.push_back(seeds[k]);
-    tasks.push_back(t0);
-    if (!t1.seeds.empty()) tasks.push_back(t1);
+    searched = searchBest(base, thetas, dir, jobs);
   } else {
     const int chunks = std::max(1, std::min<int>(jobs, static_cast<int>(thetas.size())));
     for (int j = 0; j < chunks; ++j) {
@@ -235,9 +259,8 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
           {std::vector<double>(thetas.begin() + lo, thetas.begin() + hi), warm_mode == "yes", {}});
     }
   }
-  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(tasks.size())));
+  if (!tasks.empty()) jobs = std::max(1, std::min<int>(jobs, static_cast<int>(tasks.size())));
   std::vector<std::string> parts, task_dirs;
-  const auto t0 = std::chrono::steady_clock::now();
   std::cout.flush();
   bool workers_ok = true;
   std::vector<pid_t> running;
@@ -298,7 +321,7 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
       cur.wall_s = wall;
     }
   }
-  std::vector<SweepRow> rows;
+  std::vector<SweepRow> rows = searched;
   for (const auto& [th, r] : best) {
     rows.push_back(r);
     if (r.status == "converged") {

@@ -119,6 +119,14 @@ TEST(PlannerConfigLoad, RejectsUnknownMissingAndOutOfRangeKeys) {
   t = base;
   t.replace(t.find("  g_mps2: 9.81\n"), 15, "");
   expectError(t, "model.g_mps2");
+  // The optional sweep section (stiff.yaml has none): strict too.
+  const std::string stiff = readFile(kDir + "/stiff.yaml");
+  EXPECT_EQ(parsePlannerConfig(stiff).sweep.seed_every, 2);
+  EXPECT_EQ(parsePlannerConfig(stiff + "\nsweep:\n  seed_every: 3\n").sweep.seed_every, 3);
+  expectError(stiff + "\nsweep:\n  seed_every: 0\n", "sweep.seed_every");
+  expectError(stiff + "\nsweep:\n  workers: 0\n", "sweep.workers");
+  expectError(stiff + "\nsweep:\n  lookahead: -1\n", "sweep.lookahead");
+  expectError(stiff + "\nsweep:\n  seeds: 3\n", "sweep.seeds");
 }
 
 }  // namespace

@@ -42,6 +42,13 @@ struct SolverConfig {
   double feasibility_tol = 1e-6;         // max violation accepted as "feasible"
 };
 
+/// The theta sweep's search (`pronk-plan --sweep`, default strategy; docs/planner.md "Sweep").
+struct SweepConfig {
+  int seed_every = 2;  // cold seeds at every seed_every-th angle and the last
+  int workers = 2;     // seed groups, dealt alternately, each searched by its own process
+  int lookahead = 0;   // steps a continuation goes on from a result that did not beat the best
+};
+
 struct PlannerConfig {
   std::string case_name = "elastic";
   ModelParams model;
@@ -50,6 +57,7 @@ struct PlannerConfig {
   int n_to = 100;
   BoundsConfig bounds;
   SolverConfig solver;
+  SweepConfig sweep;
 
   /// Throws ConfigError naming the offending field.
   void validate() const;

@@ -1,0 +1,50 @@
+// The theta_virt sweep's search for the lowest-CoT plan at every angle (docs/planner.md,
+// "Sweep"): cold seeds dealt over workers, continuation from every plan that became the best
+// at its angle (and, with lookahead, a few steps on from results that did not), lowest CoT
+// per angle over the workers. Ipopt 3.11 + MUMPS is not thread-safe, so the workers run in
+// forked processes.
+#pragma once
+
+#include <vector>
+
+#include "pronk/planner/config.hpp"
+#include "pronk/planner/planner.hpp"
+
+namespace pronk::planner {
+
+struct SweepOptions {
+  int seed_every = 2;  // cold seeds at every seed_every-th angle and the last
+  int workers = 2;     // seed groups (seeds dealt alternately), each searched on its own
+  bool fork = true;    // run the workers in forked processes at once (else one after the other)
+  int lookahead = 0;   // steps a chain goes on from a result that did not become the best
+  bool progress =
+      false;  // print "sweep [k/n ...] theta_deg=... status" when an angle is first solved
+};
+
+/// Where the search's iterations went.
+struct SweepCounts {
+  int cold_solves = 0, cold_iterations = 0;
+  int kept_steps = 0, kept_iterations = 0;        // continuation steps that became the best
+  int dropped_steps = 0, dropped_iterations = 0;  // converged higher or failed
+  int failed_steps = 0;
+  double worker_cpu_s = 0.0;  // CPU of the seed+continuation phase, all workers
+  int iterations() const { return cold_iterations + kept_iterations + dropped_iterations; }
+};
+
+struct SweepPoint {
+  SolveResult best;     // lowest-CoT converged plan, else the last failure
+  int iterations = 0;   // over every solve of this angle
+  double wall_s = 0.0;  // idem
+};
+
+struct SweepOutcome {
+  std::vector<SweepPoint> points;  // one per theta
+  SweepCounts counts;
+};
+
+/// Lowest-CoT plan per angle of `theta_rad` (ascending). Deterministic: the same inputs give
+/// the same plans with or without `fork` (bench_planner runs the workers in process).
+SweepOutcome searchSweep(const PlannerConfig& base, const std::vector<double>& theta_rad,
+                         const SweepOptions& options);
+
+}  // namespace pronk::planner
