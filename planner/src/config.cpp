@@ -93,8 +93,21 @@ PlannerConfig parseNode(YAML::Node root) {
     s->finish();
   }
   if (auto w = optionalChildMap(top, root, "sweep")) {
-    w->optionalInt("seed_every", c.sweep.seed_every, {1, 1000});
-    w->optionalInt("workers", c.sweep.workers, {1, 64});
+    auto intList = [&](const std::string& key, std::vector<int>& out) {
+      std::vector<double> v(out.begin(), out.end());
+      w->optionalVector(key, v, {1, 1000});
+      if (v.empty()) throw ConfigError("sweep." + key + ": must not be empty");
+      out.clear();
+      for (double x : v) {
+        if (x != std::floor(x)) throw ConfigError("sweep." + key + ": must be integers");
+        out.push_back(static_cast<int>(x));
+      }
+    };
+    intList("seed_every", c.sweep.seed_every);
+    intList("workers", c.sweep.workers);
+    if (c.sweep.seed_every.size() != c.sweep.workers.size()) {
+      throw ConfigError("sweep.workers: must have as many entries as sweep.seed_every");
+    }
     w->optionalInt("lookahead", c.sweep.lookahead, {0, 100});
     w->finish();
   }

@@ -300,13 +300,22 @@ SweepOutcome searchSweep(const PlannerConfig& base, const std::vector<double>& t
                          const SweepOptions& options) {
   const int n = static_cast<int>(theta_rad.size());
   if (n == 0) return {};
-  if (options.seed_every < 1) throw std::invalid_argument("searchSweep: seed_every must be >= 1");
-  std::vector<int> seeds;
-  for (int i = 0; i < n; i += options.seed_every) seeds.push_back(i);
-  if (seeds.back() != n - 1) seeds.push_back(n - 1);
-  const int workers = std::max(1, std::min<int>(options.workers, static_cast<int>(seeds.size())));
-  std::vector<std::vector<int>> groups(workers);
-  for (std::size_t k = 0; k < seeds.size(); ++k) groups[k % workers].push_back(seeds[k]);
+  if (options.seed_every.size() != options.workers.size() || options.seed_every.empty()) {
+    throw std::invalid_argument("searchSweep: seed_every and workers must have equal length");
+  }
+  std::vector<std::vector<int>> groups;
+  for (std::size_t k = 0; k < options.seed_every.size(); ++k) {
+    if (options.seed_every[k] < 1 || options.workers[k] < 1) {
+      throw std::invalid_argument("searchSweep: seed_every and workers must be >= 1");
+    }
+    std::vector<int> seeds;
+    for (int i = 0; i < n; i += options.seed_every[k]) seeds.push_back(i);
+    if (seeds.back() != n - 1) seeds.push_back(n - 1);
+    const int w = std::min<int>(options.workers[k], static_cast<int>(seeds.size()));
+    const std::size_t first = groups.size();
+    groups.resize(first + w);
+    for (std::size_t j = 0; j < seeds.size(); ++j) groups[first + j % w].push_back(seeds[j]);
+  }
 
   auto runGroup = [&](const std::vector<int>& g) {
     Search s(base, theta_rad, options.progress, options.lookahead);
@@ -318,7 +327,7 @@ SweepOutcome searchSweep(const PlannerConfig& base, const std::vector<double>& t
   };
 
   Search all(base, theta_rad, false, options.lookahead);
-  if (!options.fork || workers == 1) {
+  if (!options.fork || groups.size() == 1) {
     for (const auto& g : groups) all.merge(runGroup(g));
   } else {
     std::vector<std::unique_ptr<std::FILE, FileCloser>> files;

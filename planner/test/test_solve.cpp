@@ -121,10 +121,14 @@ TEST(PlannerConfigLoad, RejectsUnknownMissingAndOutOfRangeKeys) {
   expectError(t, "model.g_mps2");
   // The optional sweep section (stiff.yaml has none): strict too.
   const std::string stiff = readFile(kDir + "/stiff.yaml");
-  EXPECT_EQ(parsePlannerConfig(stiff).sweep.seed_every, 2);
-  EXPECT_EQ(parsePlannerConfig(stiff + "\nsweep:\n  seed_every: 3\n").sweep.seed_every, 3);
-  expectError(stiff + "\nsweep:\n  seed_every: 0\n", "sweep.seed_every");
-  expectError(stiff + "\nsweep:\n  workers: 0\n", "sweep.workers");
+  EXPECT_EQ(parsePlannerConfig(stiff).sweep.seed_every, std::vector<int>{2});
+  const PlannerConfig two =
+      parsePlannerConfig(stiff + "\nsweep:\n  seed_every: [3, 1]\n  workers: [1, 2]\n");
+  EXPECT_EQ(two.sweep.seed_every, (std::vector<int>{3, 1}));
+  EXPECT_EQ(two.sweep.workers, (std::vector<int>{1, 2}));
+  expectError(stiff + "\nsweep:\n  seed_every: [0]\n  workers: [1]\n", "sweep.seed_every");
+  expectError(stiff + "\nsweep:\n  seed_every: [1.5]\n  workers: [1]\n", "sweep.seed_every");
+  expectError(stiff + "\nsweep:\n  seed_every: [2, 1]\n", "sweep.workers");
   expectError(stiff + "\nsweep:\n  lookahead: -1\n", "sweep.lookahead");
   expectError(stiff + "\nsweep:\n  seeds: 3\n", "sweep.seeds");
 }

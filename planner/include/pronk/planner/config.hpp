@@ -5,6 +5,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "pronk/planner/model.hpp"
 
@@ -44,9 +45,13 @@ struct SolverConfig {
 
 /// The theta sweep's search (`pronk-plan --sweep`, default strategy; docs/planner.md "Sweep").
 struct SweepConfig {
-  int seed_every = 2;  // cold seeds at every seed_every-th angle and the last
-  int workers = 2;     // seed groups, dealt alternately, each searched by its own process
-  int lookahead = 0;   // steps a continuation goes on from a result that did not beat the best
+  // Search k: cold seeds at every seed_every[k]-th angle (and the last), dealt alternately over
+  // workers[k] worker processes; every worker of every search runs its own continuation and
+  // the lowest CoT per angle over all of them is kept. Different seeds start other chains,
+  // i.e. other branches of local minima.
+  std::vector<int> seed_every{2};
+  std::vector<int> workers{2};
+  int lookahead = 0;  // steps a continuation goes on from a result that did not beat the best
 };
 
 struct PlannerConfig {

@@ -13,10 +13,12 @@
 namespace pronk::planner {
 
 struct SweepOptions {
-  int seed_every = 2;  // cold seeds at every seed_every-th angle and the last
-  int workers = 2;     // seed groups (seeds dealt alternately), each searched on its own
-  bool fork = true;    // run the workers in forked processes at once (else one after the other)
-  int lookahead = 0;   // steps a chain goes on from a result that did not become the best
+  // Search k: cold seeds at every seed_every[k]-th angle and the last, dealt alternately over
+  // workers[k] workers (SweepConfig); each worker searches on its own.
+  std::vector<int> seed_every{2};
+  std::vector<int> workers{2};
+  bool fork = true;   // run the workers in forked processes at once (else one after the other)
+  int lookahead = 0;  // steps a chain goes on from a result that did not become the best
   bool progress =
       false;  // print "sweep [k/n ...] theta_deg=... status" when an angle is first solved
 };
