@@ -43,3 +43,9 @@ solver:
   hessian: exact
   mu_strategy: adaptive
   h_init_s: 0.0025
+# The theta sweep's search (pronk-plan --sweep, default strategy): cold seeds at every
+# 2nd angle over 2 workers, at every angle over 2 more, at every 5th in one; the lowest CoT per
+# angle of all five (docs/planner.md, "Issue 12, third pass"). Not read by single solves.
+sweep:
+  seed_every: [2, 1, 5]
+  workers: [2, 2, 1]

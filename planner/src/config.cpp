@@ -90,6 +90,7 @@ PlannerConfig parseNode(YAML::Node root) {
     s->optionalEnum("mu_strategy", sc.mu_strategy, {"adaptive", "monotone"});
     s->optionalDouble("h_init_s", sc.h_init_s, Range::Positive());
     s->optionalDouble("feasibility_tol", sc.feasibility_tol, {1e-14, 1.0});
+    s->optionalEnum("derivatives", sc.derivatives, {"direct", "lifted"});
     s->finish();
   }
   if (auto w = optionalChildMap(top, root, "sweep")) {

@@ -15,6 +15,90 @@
 #include "hyperdual.hpp"
 
 namespace pronk::planner {
+
+// The stance kinematics (joint angles and J_h: two inverse-kinematics legs with atan2, sqrt
+// and trig) depend on 4 of a block's 11-12 variables (x, z, pitch, virtual foot). Evaluated
+// in HyperDual<4> and lifted by the chain rule they take ~45 % fewer instructions than the
+// direct HyperDual<12>/<11> evaluation (callgrind, docs/planner.md); same derivatives to
+// rounding (test_planner_derivatives). Off by default (solver.derivatives: direct): the last
+// bits move Ipopt's path, and the demo's continuous learning depends on the exact elastic
+// plan (docs/planner.md, issue 12).
+namespace {
+template <int N>
+void liftedStanceKinematics(const ModelParams& p, const Vec3<hd::HyperDual<N>>& q,
+                            const hd::HyperDual<N>& virt_x, Vec4<hd::HyperDual<N>>& theta,
+                            Eigen::Matrix<hd::HyperDual<N>, 4, 3>* Jh) {
+  using H4 = hd::HyperDual<4>;
+  using HN = hd::HyperDual<N>;
+  constexpr int kH = HN::kH;
+  const Vec3<H4> q4(H4::variable(q(0).v, 0), H4::variable(q(1).v, 1), H4::variable(q(2).v, 2));
+  const H4 v4 = H4::variable(virt_x.v, 3);
+  Vec4<H4> th4;
+  Eigen::Matrix<H4, 4, 3> J4;
+  stanceKinematics<H4>(p, q4, v4, th4, Jh ? &J4 : nullptr);
+  const int n_out = Jh ? 16 : 4;
+  std::array<const H4*, 16> o{};
+  for (int i = 0; i < 4; ++i) o[i] = &th4(i);
+  for (int r = 0; r < 4 && Jh; ++r) {
+    for (int c = 0; c < 3; ++c) o[4 + 3 * r + c] = &J4(r, c);
+  }
+  // Chain rule for all outputs at once, as two small matrix products:
+  //   g_out = G c1,  H_out = B [c1; c2]
+  // G (N x 4): the inner variables' gradients y_k'; B: their Hessians y_k'' and the 10
+  // symmetric outer products y_k' y_l'^T + y_l' y_k'^T (k > l) / y_k' y_k'^T, packed;
+  // c1 = o' and c2 = o'' (packed) of each output o.
+  const std::array<const HN*, 4> y{&q(0), &q(1), &q(2), &virt_x};
+  Eigen::Matrix<double, N, 4> G;
+  Eigen::Matrix<double, kH, 14> B;
+  for (int k = 0; k < 4; ++k) {
+    for (int i = 0; i < N; ++i) G(i, k) = y[k]->g[i];
+    for (int h = 0; h < kH; ++h) B(h, k) = y[k]->H[h];
+  }
+  for (int k = 0; k < 4; ++k) {
+    for (int l = 0; l <= k; ++l) {
+      const int col = 4 + H4::hindex(k, l);
+      int h = 0;
+      for (int i = 0; i < N; ++i) {
+        for (int j = 0; j <= i; ++j, ++h) {
+          B(h, col) = k == l ? G(i, k) * G(j, k) : G(i, k) * G(j, l) + G(i, l) * G(j, k);
+        }
+      }
+    }
+  }
+  Eigen::Matrix<double, 14, 16> C;
+  if (n_out < 16) C.setZero();
+  for (int m = 0; m < n_out; ++m) {
+    for (int k = 0; k < 4; ++k) C(k, m) = o[m]->g[k];
+    for (int h = 0; h < H4::kH; ++h) C(4 + h, m) = o[m]->H[h];
+  }
+  const Eigen::Matrix<double, N, 16> g_out = G.lazyProduct(C.template topRows<4>());
+  const Eigen::Matrix<double, kH, 16> H_out = B.lazyProduct(C);
+  for (int m = 0; m < n_out; ++m) {
+    HN& out = m < 4 ? theta(m) : (*Jh)((m - 4) / 3, (m - 4) % 3);
+    out.v = o[m]->v;
+    for (int i = 0; i < N; ++i) out.g[i] = g_out(i, m);
+    for (int h = 0; h < kH; ++h) out.H[h] = H_out(h, m);
+  }
+}
+}  // namespace
+
+template <>
+void stanceKinematics<hd::HyperDual<12>>(const ModelParams& p, const Vec3<hd::HyperDual<12>>& q,
+                                         const hd::HyperDual<12>& virt_x,
+                                         Vec4<hd::HyperDual<12>>& theta,
+                                         Eigen::Matrix<hd::HyperDual<12>, 4, 3>* Jh) {
+  if (!p.lift_kinematics_derivatives) return stanceKinematicsDirect(p, q, virt_x, theta, Jh);
+  liftedStanceKinematics<12>(p, q, virt_x, theta, Jh);
+}
+template <>
+void stanceKinematics<hd::HyperDual<11>>(const ModelParams& p, const Vec3<hd::HyperDual<11>>& q,
+                                         const hd::HyperDual<11>& virt_x,
+                                         Vec4<hd::HyperDual<11>>& theta,
+                                         Eigen::Matrix<hd::HyperDual<11>, 4, 3>* Jh) {
+  if (!p.lift_kinematics_derivatives) return stanceKinematicsDirect(p, q, virt_x, theta, Jh);
+  liftedStanceKinematics<11>(p, q, virt_x, theta, Jh);
+}
+
 namespace {
 
 template <int NV>
@@ -123,6 +207,7 @@ constexpr double kInf = 1e19;  // Ipopt's default nlp_upper_bound_inf is 1e19
 
 PronkNlp::PronkNlp(const PlannerConfig& config) : cfg_(config) {
   cfg_.validate();
+  cfg_.model.lift_kinematics_derivatives = cfg_.solver.derivatives == "lifted";
   N_ = cfg_.N;
   n_td_ = cfg_.n_td;
   n_to_ = cfg_.n_to;

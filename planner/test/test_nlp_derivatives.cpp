@@ -125,6 +125,33 @@ TEST_P(NlpDerivatives, GradientAndHessianMatchFiniteDifferences) {
   EXPECT_GT(checked_nonzero, 100);
 }
 
+// solver.derivatives: lifted (stance kinematics in 4 variables, chain rule) gives the direct
+// pass's Jacobian and Hessian to rounding.
+TEST_P(NlpDerivatives, LiftedKinematicsMatchDirect) {
+  PlannerConfig direct = smallConfig(GetParam()), lifted = direct;
+  lifted.solver.derivatives = "lifted";
+  const PronkNlp a(direct), b(lifted);
+  const std::vector<double> v = randomPoint(a, 7);
+  std::vector<double> lambda(a.numConstraints());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (double& l : lambda) l = U(rng);
+  std::vector<double> ja(a.jacobianRows().size()), jb(ja.size());
+  a.jacobian(v.data(), ja.data());
+  b.jacobian(v.data(), jb.data());
+  std::vector<double> ha(a.hessianRows().size()), hb(ha.size());
+  a.hessian(v.data(), 0.7, lambda.data(), ha.data());
+  b.hessian(v.data(), 0.7, lambda.data(), hb.data());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < ja.size(); ++k) {
+    worst = std::max(worst, std::abs(ja[k] - jb[k]) / (1.0 + std::abs(ja[k])));
+  }
+  for (std::size_t k = 0; k < ha.size(); ++k) {
+    worst = std::max(worst, std::abs(ha[k] - hb[k]) / (1.0 + std::abs(ha[k])));
+  }
+  EXPECT_LT(worst, 1e-10);
+}
+
 INSTANTIATE_TEST_SUITE_P(StiffAndElastic, NlpDerivatives, ::testing::Values(0.0, 100.0));
 
 }  // namespace

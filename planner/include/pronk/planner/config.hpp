@@ -41,6 +41,9 @@ struct SolverConfig {
   std::string mu_strategy = "adaptive";  // adaptive | monotone
   double h_init_s = 0.0025;              // initial guess of the time step
   double feasibility_tol = 1e-6;         // max violation accepted as "feasible"
+  // direct | lifted: stance kinematics derivatives evaluated in 4 variables and lifted by the
+  // chain rule (~45 % fewer instructions per derivative pass; other rounding, other paths).
+  std::string derivatives = "direct";
 };
 
 /// The theta sweep's search (`pronk-plan --sweep`, default strategy; docs/planner.md "Sweep").

@@ -33,6 +33,9 @@ struct ModelParams {
   double theta_virt_rad = 13.0 * M_PI / 180.0;
   std::array<double, 4> k_Nm_per_rad{100.0, 100.0, 100.0, 100.0};
   std::array<double, 4> theta0_rad{M_PI / 4, -M_PI / 2, M_PI / 4, -M_PI / 2};
+  /// Numerics, not physics: the planner's second-order pass evaluates the stance kinematics
+  /// in 4 variables and lifts them by the chain rule (solver.derivatives: lifted; nlp.cpp).
+  bool lift_kinematics_derivatives = false;
 };
 
 template <typename T>
@@ -114,8 +117,8 @@ inline double frontFootX(const ModelParams& p, double virt_x) { return virt_x + 
 /// Joint angles theta(q) [hind_thigh, hind_calf, front_thigh, front_calf] and
 /// J_h = d theta / d q (4x3) for feet fixed around the virtual foot `virt_x`.
 template <typename T>
-void stanceKinematics(const ModelParams& p, const Vec3<T>& q, const T& virt_x, Vec4<T>& theta,
-                      Eigen::Matrix<T, 4, 3>* Jh = nullptr) {
+void stanceKinematicsDirect(const ModelParams& p, const Vec3<T>& q, const T& virt_x, Vec4<T>& theta,
+                            Eigen::Matrix<T, 4, 3>* Jh = nullptr) {
   Eigen::Matrix<T, 2, 3> Jhind, Jfront;
   legInverseKinematics<T>(p, q(0), q(1), q(2), virt_x - p.l_trunk_m, -1.0, theta(0), theta(1),
                           Jh ? &Jhind : nullptr);
@@ -125,6 +128,11 @@ void stanceKinematics(const ModelParams& p, const Vec3<T>& q, const T& virt_x, V
     Jh->template topRows<2>() = Jhind;
     Jh->template bottomRows<2>() = Jfront;
   }
+}
+template <typename T>
+void stanceKinematics(const ModelParams& p, const Vec3<T>& q, const T& virt_x, Vec4<T>& theta,
+                      Eigen::Matrix<T, 4, 3>* Jh = nullptr) {
+  stanceKinematicsDirect<T>(p, q, virt_x, theta, Jh);
 }
 
 /// Flight (ballistic) dynamics xdot = f(x).
