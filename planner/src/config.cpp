@@ -90,7 +90,27 @@ PlannerConfig parseNode(YAML::Node root) {
     s->optionalEnum("mu_strategy", sc.mu_strategy, {"adaptive", "monotone"});
     s->optionalDouble("h_init_s", sc.h_init_s, Range::Positive());
     s->optionalDouble("feasibility_tol", sc.feasibility_tol, {1e-14, 1.0});
+    s->optionalEnum("derivatives", sc.derivatives, {"direct", "lifted"});
     s->finish();
+  }
+  if (auto w = optionalChildMap(top, root, "sweep")) {
+    auto intList = [&](const std::string& key, std::vector<int>& out) {
+      std::vector<double> v(out.begin(), out.end());
+      w->optionalVector(key, v, {1, 1000});
+      if (v.empty()) throw ConfigError("sweep." + key + ": must not be empty");
+      out.clear();
+      for (double x : v) {
+        if (x != std::floor(x)) throw ConfigError("sweep." + key + ": must be integers");
+        out.push_back(static_cast<int>(x));
+      }
+    };
+    intList("seed_every", c.sweep.seed_every);
+    intList("workers", c.sweep.workers);
+    if (c.sweep.seed_every.size() != c.sweep.workers.size()) {
+      throw ConfigError("sweep.workers: must have as many entries as sweep.seed_every");
+    }
+    w->optionalInt("lookahead", c.sweep.lookahead, {0, 100});
+    w->finish();
   }
   top.finish();
   c.validate();

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "pronk/planner/model.hpp"
 
@@ -40,6 +41,20 @@ struct SolverConfig {
   std::string mu_strategy = "adaptive";  // adaptive | monotone
   double h_init_s = 0.0025;              // initial guess of the time step
   double feasibility_tol = 1e-6;         // max violation accepted as "feasible"
+  // direct | lifted: stance kinematics derivatives evaluated in 4 variables and lifted by the
+  // chain rule (~45 % fewer instructions per derivative pass; other rounding, other paths).
+  std::string derivatives = "direct";
+};
+
+/// The theta sweep's search (`pronk-plan --sweep`, default strategy; docs/planner.md "Sweep").
+struct SweepConfig {
+  // Search k: cold seeds at every seed_every[k]-th angle (and the last), dealt alternately over
+  // workers[k] worker processes; every worker of every search runs its own continuation and
+  // the lowest CoT per angle over all of them is kept. Different seeds start other chains,
+  // i.e. other branches of local minima.
+  std::vector<int> seed_every{2};
+  std::vector<int> workers{2};
+  int lookahead = 0;  // steps a continuation goes on from a result that did not beat the best
 };
 
 struct PlannerConfig {
@@ -50,6 +65,7 @@ struct PlannerConfig {
   int n_to = 100;
   BoundsConfig bounds;
   SolverConfig solver;
+  SweepConfig sweep;
 
   /// Throws ConfigError naming the offending field.
   void validate() const;
