@@ -6,6 +6,7 @@ add_library(pronk_ilc
   src/config.cpp
   src/continuous_limits.cpp
   src/filc.cpp
+  src/input_cost.cpp
   src/learning.cpp
   src/plant.cpp
   src/metered_plant.cpp)
@@ -15,7 +16,7 @@ target_link_libraries(pronk_ilc PUBLIC pronk::common Eigen3::Eigen Threads::Thre
                                 PRIVATE nlohmann_json::nlohmann_json pronk::warnings)
 
 pronk_add_gtest(test_ilc
-  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp test/test_extensions.cpp test/test_metered.cpp test/test_continuous_limits.cpp
+  SOURCES test/test_basis.cpp test/test_gain.cpp test/test_linear_filc.cpp test/test_files.cpp test/test_config.cpp test/test_extensions.cpp test/test_metered.cpp test/test_continuous_limits.cpp test/test_input_cost.cpp
   LIBS pronk::ilc pronk::test_support
   TIMEOUT 120)
 target_compile_definitions(test_ilc PRIVATE PRONK_LEARNER_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

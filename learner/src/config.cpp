@@ -59,6 +59,7 @@ FilcConfig fromNode(const YAML::Node& root) {
                                         : FilcConfig::FeedforwardLimit::kNone;
   m.optionalString("sim_config", c.sim_config);
   m.optionalInt("reidentify_after_rejections", c.reidentify_after_rejections, Range{0.0, 1e6});
+  m.optionalDouble("input_weight", c.input_weight, Range{0.0, 1e12});
   m.finish();
   StrictMap top(root, "");
   (void)top.child("filc");

@@ -79,6 +79,8 @@ void FilcConfig::validate() const {
   if (!(variance_s2 > 0.0) || !std::isfinite(variance_s2)) bad("variance_s2", "must be > 0");
   if (!(q > 0.0) || !std::isfinite(q)) bad("q", "must be > 0");
   if (!(s >= 0.0) || !std::isfinite(s)) bad("s", "must be >= 0");
+  if (!(input_weight >= 0.0) || !std::isfinite(input_weight))
+    bad("input_weight", "must be finite and >= 0");
   for (double w : w_scale)
     if (!(w >= 0.0) || !std::isfinite(w)) bad("w_scale", "entries must be finite and >= 0");
   if (!(excitation_amplitude > 0.0) || !std::isfinite(excitation_amplitude)) {
@@ -394,8 +396,17 @@ Eigen::MatrixXd learningGain(const FilcProblem& problem, const LiftedModel& mode
 
 ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::MatrixXd& H,
                                     const Eigen::VectorXd& w_diag) {
+  return convergenceReport(L, H, w_diag, Eigen::MatrixXd());
+}
+
+ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::MatrixXd& H,
+                                    const Eigen::VectorXd& w_diag, const Eigen::MatrixXd& K) {
   const Eigen::Index n = L.rows();
-  const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n) - L * w_diag.asDiagonal() * H;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(n, n) - L * w_diag.asDiagonal() * H;
+  if (K.size() != 0) {
+    if (K.rows() != n || K.cols() != n) bad("K", "must be H cols x H cols");
+    M -= K;
+  }
   ConvergenceReport r;
   Eigen::EigenSolver<Eigen::MatrixXd> es(M, /*computeEigenvectors=*/false);
   if (es.info() != Eigen::Success)
@@ -459,6 +470,15 @@ FilcUpdater::FilcUpdater(Eigen::MatrixXd L, Eigen::VectorXd reference, Eigen::Ve
 void FilcUpdater::setGain(const Eigen::MatrixXd& L) {
   if (L.rows() != L_.rows() || L.cols() != L_.cols()) bad("L", "size differs");
   L_ = L;
+}
+
+void FilcUpdater::setInputCost(const Eigen::MatrixXd& K) {
+  if (K.rows() != L_.rows() || K.cols() != L_.rows()) bad("K", "must be weights x weights");
+  if (!K.allFinite()) bad("K", "not finite");
+  if (K.isZero(0.0))
+    K_.resize(0, 0);
+  else
+    K_ = K;
 }
 
 void FilcUpdater::setWeights(const Eigen::VectorXd& alpha) {
@@ -537,6 +557,7 @@ FilcUpdater::Step FilcUpdater::observe(const Eigen::VectorXd& Y) {
     last_metric_ = st.metric;
     if (grow_count_ >= divergence_k_) return stopDiverged();
     next = alpha_ + L_ * WE;
+    if (K_.size() != 0) next -= K_ * alpha_;
   } else {
     // Backtracking: continue only from the best weights; a worse trial shrinks the step.
     last_accepted_ = improved;
@@ -550,6 +571,7 @@ FilcUpdater::Step FilcUpdater::observe(const Eigen::VectorXd& Y) {
     last_metric_ = st.metric;
     if (grow_count_ >= divergence_k_) return stopDiverged();
     next = best_alpha_ + scale_ * (L_ * best_we_);
+    if (K_.size() != 0) next -= scale_ * (K_ * best_alpha_);
   }
   if (!next.allFinite()) {
     status_ = LearnStatus::kNaN;
@@ -568,7 +590,9 @@ void FilcUpdater::replanFromBest(double scale) {
   if (!step_control_ || best_we_.size() != ybar_.size() || status_ != LearnStatus::kRunning) return;
   scale_ = scale;
   int clamped = 0;
-  alpha_ = clampStep(best_alpha_ + scale_ * (L_ * best_we_), &clamped);
+  Eigen::VectorXd next = best_alpha_ + scale_ * (L_ * best_we_);
+  if (K_.size() != 0) next -= scale_ * (K_ * best_alpha_);
+  alpha_ = clampStep(std::move(next), &clamped);
   clamp_count_ += clamped;
 }
 

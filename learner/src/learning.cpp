@@ -1,5 +1,7 @@
 #include "pronk/ilc/learning.hpp"
 
+#include "pronk/ilc/input_cost.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
@@ -37,11 +39,18 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
   if (options.iterations < 1) throw std::invalid_argument("iterations: must be >= 1");
   const auto t0 = Clock::now();
   EpisodicOutcome out;
-  const Eigen::MatrixXd L = learningGain(problem, model);
-  out.convergence = convergenceReport(L, model.H, problem.wDiagonal());
+  // L and the input-cost K (input_weight 0: the thesis gain, K = 0).
+  const LqGains gains = learningGains(problem, model);
+  out.convergence = convergenceReport(gains.L, model.H, problem.wDiagonal(), gains.K);
   const FilcConfig& cfg = problem.config();
-  FilcUpdater upd(L, problem.reference(), problem.wDiagonal(), cfg.weight_bound,
+  FilcUpdater upd(gains.L, problem.reference(), problem.wDiagonal(), cfg.weight_bound,
                   cfg.divergence_iterations);
+  upd.setInputCost(gains.K);
+  const auto setGains = [&](const LiftedModel& m) {
+    const LqGains g = learningGains(problem, m);
+    upd.setGain(g.L);
+    upd.setInputCost(g.K);
+  };
   if (cfg.step_control == FilcConfig::StepControl::kBacktrack)
     upd.enableStepControl(cfg.step_shrink);
   if (options.initial_weights) upd.setWeights(*options.initial_weights);
@@ -81,7 +90,7 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
         break;
       }
       phase("iterations");
-      upd.setGain(learningGain(problem, current));
+      setGains(current);
       if (stepctl) upd.replanFromBest(1.0);
       ++out.reidentifications;
       prev_alpha.resize(0);
@@ -122,7 +131,7 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
     if (broyden && !last && prev_alpha.size() == alpha.size()) {
       // Secant information of this trial relative to the previous one (no extra episode).
       current.H = broydenUpdate(current.H, alpha - prev_alpha, Y - prev_Y);
-      upd.setGain(learningGain(problem, current));
+      setGains(current);
     }
     prev_alpha = alpha;
     prev_Y = Y;
@@ -158,6 +167,8 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
                                 ContinuousPlant& plant, const ContinuousOptions& options) {
   if (options.iterations < 1) throw std::invalid_argument("iterations: must be >= 1");
   const auto t0 = Clock::now();
+  if (problem.config().input_weight != 0.0)
+    throw std::invalid_argument("input_weight: the input cost is episodic only (set it to 0)");
   ContinuousOutcome out;
   const Eigen::MatrixXd L = learningGain(problem, model);
   out.convergence = convergenceReport(L, model.H, problem.wDiagonal());

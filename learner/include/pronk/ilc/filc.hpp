@@ -34,6 +34,10 @@ struct FilcConfig {
   double variance_s2 = 4e-4;                      ///< Gaussian variance sigma^2
   double q = 1.0;                                 ///< Q = q I (error weight)
   double s = 1.0;                                 ///< S = s I (input-change weight)
+  /// Extension (issue 13): R = input_weight G, a cost on the learned feedforward itself,
+  /// input_weight x integral_stance |u_ff|^2 dt (G = basisGram, pronk/ilc/input_cost.hpp),
+  /// 1 / (N^2 m^2 s). 0 = thesis (no input cost, the same gain bit for bit). Episodic only.
+  double input_weight = 0.0;
   /// Per-state error scaling s of W = diag(s, ..., s) (Eq. 28). Episodic: ones.
   std::array<double, kNumOutputs> w_scale{1, 1, 1, 1, 1, 1};
   /// Learned feedforward added on top of the plan torques (true, default) or
@@ -202,6 +206,9 @@ struct ConvergenceReport {
 /// For the continuous rule alpha += L W E the iteration matrix is I - L W H.
 ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::MatrixXd& H,
                                     const Eigen::VectorXd& w_diag);
+/// With an input cost (input_cost.hpp) the iteration matrix is I - L W H - K.
+ConvergenceReport convergenceReport(const Eigen::MatrixXd& L, const Eigen::MatrixXd& H,
+                                    const Eigen::VectorXd& w_diag, const Eigen::MatrixXd& K);
 
 /// Why learning stopped (or kRunning).
 enum class LearnStatus { kRunning, kCompleted, kDiverged, kNaN, kPlantFailed };
@@ -220,6 +227,9 @@ class FilcUpdater {
   void setNextWeights(const Eigen::VectorXd& alpha);
   /// Replaces the gain (e.g. after re-identifying H); keeps weights and history.
   void setGain(const Eigen::MatrixXd& L);
+  /// Extension: the input-cost matrix K of alpha += L W E - K alpha (input_cost.hpp); an
+  /// all-zero K switches it off (the thesis update, unchanged arithmetic).
+  void setInputCost(const Eigen::MatrixXd& K);
   const Eigen::VectorXd& weights() const { return alpha_; }
   const Eigen::VectorXd& bestWeights() const { return best_alpha_; }
   double bestError() const { return best_metric_; }
@@ -276,6 +286,7 @@ class FilcUpdater {
   bool last_accepted_ = true;
   Eigen::VectorXd best_we_;
   Eigen::VectorXd last_trial_;
+  Eigen::MatrixXd K_;  // input cost; empty = none
   Eigen::VectorXd clampStep(Eigen::VectorXd next, int* clamped);
   LearnStatus status_ = LearnStatus::kRunning;
 };

@@ -1,0 +1,78 @@
+#include "pronk/ilc/input_cost.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pronk::ilc {
+
+Eigen::MatrixXd basisGram(const FilcProblem& problem) {
+  const FeedforwardProfile p = problem.profile(Eigen::VectorXd::Zero(problem.numColumns()));
+  const int n = problem.numColumns();
+  const double s2 = p.variance_s2;
+  const double sigma = std::sqrt(s2);
+  const double pi = 3.14159265358979323846;
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < n; ++k) {
+      if (FeedforwardProfile::inputOfColumn(i) != FeedforwardProfile::inputOfColumn(k)) continue;
+      const double mi = p.means_s[static_cast<std::size_t>(i)];
+      const double mk = p.means_s[static_cast<std::size_t>(k)];
+      // N(t; mi, s2) N(t; mk, s2) = N(mi - mk; 0, 2 s2) N(t; (mi + mk) / 2, s2 / 2).
+      const double d = mi - mk;
+      const double c = std::exp(-d * d / (4.0 * s2)) / std::sqrt(4.0 * pi * s2);
+      const double m = 0.5 * (mi + mk);
+      const double window =
+          0.5 * (std::erf((p.t_takeoff_s - m) / sigma) - std::erf((p.t_touchdown_s - m) / sigma));
+      G(i, k) = c * window;
+    }
+  }
+  return G;
+}
+
+LqGains learningGains(const Eigen::MatrixXd& H, const Eigen::VectorXd& q_diag,
+                      const Eigen::VectorXd& s_diag, const Eigen::MatrixXd& R) {
+  if (R.rows() != H.cols() || R.cols() != H.cols())
+    throw std::invalid_argument("R: must be H cols x H cols");
+  if (!R.allFinite()) throw std::invalid_argument("R: not finite");
+  LqGains g;
+  if (R.isZero(0.0)) {
+    // Exactly the thesis gain (same operations), no input cost.
+    g.L = learningGain(H, q_diag, s_diag);
+    g.K = Eigen::MatrixXd::Zero(H.cols(), H.cols());
+    return g;
+  }
+  if (q_diag.size() != H.rows())
+    throw std::invalid_argument("Q: diagonal length must equal H rows");
+  if (s_diag.size() != H.cols())
+    throw std::invalid_argument("S: diagonal length must equal H cols");
+  const Eigen::MatrixXd HtQ = H.transpose() * q_diag.asDiagonal();
+  Eigen::MatrixXd A = HtQ * H + R;
+  A.diagonal() += s_diag;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+    throw std::runtime_error("learningGains: H^T Q H + S + R is not positive definite");
+  }
+  g.L = ldlt.solve(HtQ);
+  g.K = ldlt.solve(R);
+  return g;
+}
+
+LqGains learningGains(const FilcProblem& problem, const LiftedModel& model) {
+  model.checkCompatible(problem);
+  const FilcConfig& c = problem.config();
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(problem.numOutputs(), c.q);
+  const Eigen::VectorXd s = Eigen::VectorXd::Constant(problem.numColumns(), c.s);
+  if (c.input_weight == 0.0) {
+    return learningGains(model.H, q, s,
+                         Eigen::MatrixXd::Zero(problem.numColumns(), problem.numColumns()));
+  }
+  return learningGains(model.H, q, s, c.input_weight * basisGram(problem));
+}
+
+Eigen::MatrixXd iterationMatrix(const LqGains& g, const Eigen::MatrixXd& H,
+                                const Eigen::VectorXd& w_diag) {
+  const Eigen::Index n = g.L.rows();
+  return Eigen::MatrixXd::Identity(n, n) - g.L * w_diag.asDiagonal() * H - g.K;
+}
+
+}  // namespace pronk::ilc
