@@ -60,6 +60,48 @@ TEST(EnergyAudit, LearnedElasticStrideBalanceCloses) {
   EXPECT_NEAR(motor_abs, pr.energy_J, 1e-9 * pr.energy_J);
 }
 
+TEST(EnergyAudit, StiffStrideBalanceClosesWithTheContactReleaseLoss) {
+  // The stiff stride's balance missed 1.7 J open loop (13 % of the motor energy, at every step
+  // size and both schemes) until the clipped Hunt-Crossley release was booked: a foot leaving
+  // faster than 1 / c keeps penetrating with fn = 0, its contact-spring energy decays with no
+  // force doing work (a loss). With it the balance converges to 0 with the step
+  // (docs/energy.md); what remains on stiff.yaml (ROS2, 0.5 ms) is the scheme's error (+1.3 J
+  // open loop, 10 %), so this test runs the stiff plant on ROS34PW2 (measured 0.7 % / 0.6 %)
+  // and on ROS2 at a 0.1 ms stance step (measured 0.04 % / 0.2 %).
+  Case c{readPlanFile(kRoot + "/planner/examples/stiff_plan.json"),
+         ilc::loadFilcConfig(kRoot + "/learner/config/episodic_stiff.yaml"),
+         {}};
+  c.plant = learnerPlant(kRoot, c.cfg);
+  const ilc::FilcProblem problem(c.plan, c.cfg);
+  // pronk-learn --plan planner/examples/stiff_plan.json (episodic_stiff.yaml, 150 it., MAE 1.96e-3)
+  const ilc::WeightsFile w =
+      ilc::loadWeights(kRoot + "/learner/test/data/stiff_learned_weights.json");
+  ASSERT_EQ(static_cast<std::size_t>(w.alpha.size()), problem.numColumns());
+  sim::SimConfig ros34 = c.plant;
+  ros34.integrator.scheme = sim::IntegratorConfig::Scheme::kRos34pw2;
+  sim::SimConfig ros2_fine = c.plant;
+  ros2_fine.integrator.scheme = sim::IntegratorConfig::Scheme::kRos2;
+  ros2_fine.integrator.stance_step_s = 1e-4;
+  for (const auto& [name, plant] :
+       {std::pair{"ros34pw2", ros34}, std::pair{"ros2 0.1 ms", ros2_fine}}) {
+    for (bool learned : {false, true}) {
+      const FeedforwardProfile prof =
+          learned ? problem.profile(w.alpha) : problem.openLoopProfile();
+      const Stride s = runStride(plant, problem, prof, 0.0);
+      const std::string what = std::string(name) + (learned ? " learned" : " open loop");
+      ASSERT_EQ(s.result.status, sim::Status::kOk) << what << ": " << s.result.reason;
+      const sim::EnergyAudit& a = s.result.energy_audit;
+      ASSERT_TRUE(a.available);
+      EXPECT_LT(std::abs(a.residual()), 0.02 * a.motorAbs())
+          << what << ": residual " << a.residual() << " J of motor " << a.motorAbs() << " J";
+      // Contact losses are large here; flipping them (or the motor work) must break it.
+      for (double term : {a.contact_damping_J, a.contact_friction_J, a.motorNet()})
+        EXPECT_GT(std::abs(a.residual() + 2.0 * term), 0.02 * a.motorAbs())
+            << what << ": a flipped term " << term << " J must break the balance";
+    }
+  }
+}
+
 TEST(EnergyAudit, PlanAuditReproducesThePlannersEnergy) {
   for (const char* name : {"elastic", "stiff"}) {
     const Plan plan = readPlanFile(kRoot + "/planner/examples/" + name + "_plan.json");

@@ -147,13 +147,24 @@ namespace detail {
 
 void addContactPower(const ContactConfig& cc, const ContactGeom& g, const double* v,
                      const double* f, ForceReport& rep) {
-  if (g.gap >= 0.0 || (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0)) return;
+  if (g.gap >= 0.0) return;
   // fn = k d^1.5 (1 - c vn): elastic k d^1.5 vn, damping -k d^1.5 c vn^2; the rest of F.v
   // is the tangential (friction) part.
   const double d = -g.gap;
   const double* n = g.n.data();
   const double vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
   const double kd15 = cc.stiffness_N_per_m1p5 * d * std::sqrt(d);
+  if (f[0] == 0.0 && f[1] == 0.0 && f[2] == 0.0) {
+    // A penetrating foot leaving faster than 1 / c: fn = k d^1.5 (1 - c vn) <= 0 is clipped to
+    // 0, the damping cancels the contact spring exactly. The spring energy 0.4 k d^2.5 still
+    // decays (at k d^1.5 vn) with no force doing work: a loss, booked as contact damping
+    // (without it the stiff stride's balance missed 1.7 J, docs/energy.md).
+    const double p_el = kd15 * vn;
+    rep.split.contact_elastic += p_el;
+    rep.split.contact_damping -= p_el;
+    rep.split.contact_pe += 0.4 * kd15 * d;
+    return;
+  }
   const double fn = f[0] * n[0] + f[1] * n[1] + f[2] * n[2];
   const double fv = f[0] * v[0] + f[1] * v[1] + f[2] * v[2];
   const double p_el = kd15 * vn;
