@@ -60,6 +60,9 @@ FilcConfig fromNode(const YAML::Node& root) {
   m.optionalString("sim_config", c.sim_config);
   m.optionalInt("reidentify_after_rejections", c.reidentify_after_rejections, Range{0.0, 1e6});
   m.optionalDouble("input_weight", c.input_weight, Range{0.0, 1e12});
+  std::string ic = "torque";
+  m.optionalEnum("input_cost", ic, {"torque", "power"});
+  c.input_cost = ic == "power" ? FilcConfig::InputCost::kPower : FilcConfig::InputCost::kTorque;
   m.finish();
   StrictMap top(root, "");
   (void)top.child("filc");

@@ -170,16 +170,86 @@ TEST(InputCost, ConfigKeyIsOptionalAndChecked) {
       "  double_stride: false\n";
   EXPECT_EQ(filcConfigFromYaml(base).input_weight, 0.0);  // absent = thesis
   EXPECT_EQ(filcConfigFromYaml(base + "  input_weight: 2.5e-4\n").input_weight, 2.5e-4);
+  EXPECT_EQ(filcConfigFromYaml(base).input_cost, FilcConfig::InputCost::kTorque);
+  EXPECT_EQ(filcConfigFromYaml(base + "  input_cost: power\n").input_cost,
+            FilcConfig::InputCost::kPower);
+  try {
+    filcConfigFromYaml(base + "  input_cost: work\n");
+    FAIL() << "unknown input_cost accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("filc.input_cost"), std::string::npos) << e.what();
+  }
   try {
     filcConfigFromYaml(base + "  input_weight: -1\n");
     FAIL() << "negative input_weight accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("filc.input_weight"), std::string::npos) << e.what();
   }
+  const FilcConfig eff =
+      loadFilcConfig(std::string(PRONK_LEARNER_SOURCE_DIR) + "/config/episodic_efficient.yaml");
+  EXPECT_EQ(eff.input_cost, FilcConfig::InputCost::kPower);
+  EXPECT_GT(eff.input_weight, 0.0);
   // The shipped default does not set it (its run is the thesis update, unchanged).
   EXPECT_EQ(
       loadFilcConfig(std::string(PRONK_LEARNER_SOURCE_DIR) + "/config/episodic.yaml").input_weight,
       0.0);
+}
+
+TEST(InputCost, PowerGramIsTheSquaredPowerAlongThePlannedMotion) {
+  // alpha^T G_power alpha = integral sum_j (u_ff,j thetadot_j)^2 dt with the plan's stance joint
+  // rates; checked against an independent midpoint rule on the elastic plan.
+  const Plan plan = readPlanFile(std::string(PRONK_LEARNER_SOURCE_DIR) +
+                                 "/../planner/examples/elastic_plan.json");
+  FilcConfig cfg = linearConfig(1e-4);
+  cfg.instance_nodes = {75, 100, 150};
+  cfg.input_cost = FilcConfig::InputCost::kPower;
+  FilcProblem p(plan, cfg);
+  // Rates: central difference of the planned stance angles at a stance node.
+  const int n = (plan.n_td + plan.n_to) / 2;
+  const SagittalInput r = planJointRates(plan, plan.t[static_cast<std::size_t>(n)]);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const double fd =
+        ((*plan.joint_angles[static_cast<std::size_t>(n + 1)])[i] -
+         (*plan.joint_angles[static_cast<std::size_t>(n - 1)])[i]) /
+        (plan.t[static_cast<std::size_t>(n + 1)] - plan.t[static_cast<std::size_t>(n - 1)]);
+    EXPECT_NEAR(r[i], fd, 1e-12 * (1.0 + std::abs(fd))) << "input " << i;
+  }
+  const Eigen::MatrixXd G = basisPowerGram(p);
+  const FeedforwardProfile base = p.profile(Eigen::VectorXd::Zero(p.numColumns()));
+  for (unsigned seed : {4u, 5u}) {
+    const Eigen::VectorXd a = randomMatrix(p.numColumns(), 1, seed).col(0);
+    const FeedforwardProfile prof = p.profile(a);
+    const int m = 100000;
+    const double t0 = base.t_touchdown_s, dt = (base.t_takeoff_s - t0) / m;
+    double quad = 0.0;
+    for (int k = 0; k < m; ++k) {
+      const double t = t0 + (k + 0.5) * dt;
+      const auto u = prof.evaluate(t);
+      const SagittalInput rt = planJointRates(plan, t);
+      for (std::size_t i = 0; i < u.size(); ++i) quad += dt * u[i] * u[i] * rt[i] * rt[i];
+    }
+    EXPECT_NEAR(a.dot(G * a), quad, 1e-3 * quad) << "seed " << seed;
+  }
+  // The gains use it when input_cost is power (and differ from the torque cost).
+  LiftedModel model;
+  model.H = randomMatrix(18, 18, 21);
+  model.d = Eigen::VectorXd::Zero(18);
+  model.variance_s2 = cfg.variance_s2;
+  model.instance_nodes = cfg.instance_nodes;
+  model.output_times_s = p.outputTimes();
+  model.t_touchdown_s = plan.touchdownTime();
+  model.t_takeoff_s = plan.takeoffTime();
+  model.add_nominal = cfg.add_nominal;
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(18, cfg.q);
+  const Eigen::VectorXd sd = Eigen::VectorXd::Constant(18, cfg.s);
+  const LqGains gp = learningGains(p, model);
+  EXPECT_LT((gp.K - learningGains(model.H, q, sd, 1e-4 * G).K).norm(), 1e-12);
+  cfg.input_cost = FilcConfig::InputCost::kTorque;
+  const LqGains gt = learningGains(FilcProblem(plan, cfg), model);
+  EXPECT_GT((gp.K - gt.K).norm(), 1e-3 * gt.K.norm());
+  // A plan without stance joint angles cannot give rates.
+  cfg.input_cost = FilcConfig::InputCost::kPower;
+  EXPECT_THROW(basisPowerGram(FilcProblem(test::linearTestPlan(), cfg)), std::invalid_argument);
 }
 
 }  // namespace

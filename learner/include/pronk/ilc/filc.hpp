@@ -38,6 +38,11 @@ struct FilcConfig {
   /// input_weight x integral_stance |u_ff|^2 dt (G = basisGram, pronk/ilc/input_cost.hpp),
   /// 1 / (N^2 m^2 s). 0 = thesis (no input cost, the same gain bit for bit). Episodic only.
   double input_weight = 0.0;
+  /// What the input cost measures (config key input_cost): kTorque = integral |u_ff|^2 dt
+  /// (R = r G); kPower = integral sum_i (u_ff,i thetadot_i)^2 dt along the plan's stance joint
+  /// rates (R = r G_power, the squared power of the learned feedforward).
+  enum class InputCost { kTorque, kPower };
+  InputCost input_cost = InputCost::kTorque;
   /// Per-state error scaling s of W = diag(s, ..., s) (Eq. 28). Episodic: ones.
   std::array<double, kNumOutputs> w_scale{1, 1, 1, 1, 1, 1};
   /// Learned feedforward added on top of the plan torques (true, default) or

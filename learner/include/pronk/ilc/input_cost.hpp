@@ -22,6 +22,17 @@ namespace pronk::ilc {
 /// integral of sum_inputs u_ff^2 over stance (N^2 m^2 s) for the learned part of the profile.
 Eigen::MatrixXd basisGram(const FilcProblem& problem);
 
+/// Stance joint rates of the plan (sagittal inputs, rad/s) at time t since the profile origin:
+/// central differences of Plan::joint_angles on the stance nodes, linear in between.
+/// Throws std::invalid_argument if the plan has no stance joint angles.
+SagittalInput planJointRates(const Plan& plan, double t);
+
+/// G_power,ik = integral_{t_td}^{t_to} pi_i(t) thetadot_j(t)^2 pi_k(t) dt (rad^2 / s^3) for
+/// columns i, k of the same sagittal input j, thetadot the plan's stance joint rates
+/// (planJointRates); composite Simpson rule on 2000 intervals. alpha^T G_power alpha = integral
+/// of the squared power sum_j (u_ff,j thetadot_j)^2 of the learned part along the planned motion.
+Eigen::MatrixXd basisPowerGram(const FilcProblem& problem);
+
 /// The two matrices of the step with an input cost.
 struct LqGains {
   Eigen::MatrixXd L;  ///< A^-1 H^T Q
@@ -33,7 +44,8 @@ struct LqGains {
 LqGains learningGains(const Eigen::MatrixXd& H, const Eigen::VectorXd& q_diag,
                       const Eigen::VectorXd& s_diag, const Eigen::MatrixXd& R);
 
-/// The gains of `problem`'s config (Q = q I, S = s I, R = input_weight G) for `model`.
+/// The gains of `problem`'s config (Q = q I, S = s I, R = input_weight G or G_power by
+/// input_cost) for `model`.
 /// With input_weight 0 L equals learningGain(H, q, s) exactly and K is zero.
 LqGains learningGains(const FilcProblem& problem, const LiftedModel& model);
 
