@@ -58,7 +58,10 @@ TEST(ContinuousLearning, DefaultConfigLearnsFromStandstillWithoutFalling) {
   // plan torques alone on this plant); 110 strides: 0.448 -> 0.392 (docs/learner.md).
   const double first = meanMae(out.history, 0, 10), last = meanMae(out.history, 30, 40);
   EXPECT_LT(last, 0.9 * first) << "first 10 " << first << ", strides 30-39 " << last;
-  EXPECT_GT(out.distance_m, 0.3);  // hops forward
+  // No distance bound: on this plant the distance covered is chaotic in the last bits (a
+  // rounding-only change of the dynamics moved it from 1.22 m to -0.07 m after 40 strides, a
+  // 1e-14 change of g moved 110 strides from 3.14 m to 17.3 m; docs/learner.md), so it would
+  // test the compiler, not the learner.
   // feedforward_limit: clip: the plant never receives more than the actuator limits.
   ASSERT_EQ(s.cfg.feedforward_limit, FilcConfig::FeedforwardLimit::kClip);
   const SagittalLimits lim = sagittalTorqueLimits(s.sim_cfg.joints.torque_limit_Nm);
