@@ -89,6 +89,13 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv) {
     std::fputs(app.help("", CLI::AppFormatMode::All).c_str(), stdout);
     return 0;
   } catch (const CLI::ParseError& e) {
+    // "tool nope": CLI11 says "A subcommand is required"; name the word and the choices instead.
+    const auto subs = app.get_subcommands({});
+    if (!subs.empty() && app.get_subcommands().empty() && argc >= 2 && argv[1][0] != '-') {
+      std::string names;
+      for (const CLI::App* s : subs) names += (names.empty() ? "" : ", ") + s->get_name();
+      return report(app, "unknown subcommand '" + std::string(argv[1]) + "' (" + names + ")");
+    }
     return report(app, e.what());
   }
   return std::nullopt;

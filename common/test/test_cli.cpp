@@ -81,4 +81,27 @@ TEST(Cli, HelpExitsZeroAndListsFlags) {
   EXPECT_NE(out.find("(0, 3600]"), std::string::npos) << out;
 }
 
+TEST(Cli, UnknownSubcommandIsNamedWithTheChoices) {
+  CLI::App app{"tool with subcommands", "tool"};
+  app.require_subcommand(1);
+  double wait_s = 1.0;
+  app.add_subcommand("list", "")->add_option("--wait", wait_s)->check(pronk::cli::positive());
+  app.add_subcommand("get", "");
+  Argv bad({"tool", "nope"});
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(pronk::cli::parse(app, bad.argc(), bad.argv()), pronk::cli::kUsageExit);
+  std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("tool: error: unknown subcommand 'nope' (list, get)"), std::string::npos)
+      << err;
+  // A bad value inside a known subcommand keeps CLI11's message naming the flag.
+  CLI::App app2{"tool with subcommands", "tool"};
+  app2.require_subcommand(1);
+  app2.add_subcommand("list", "")->add_option("--wait", wait_s)->check(pronk::cli::positive());
+  Argv bad_value({"tool", "list", "--wait", "0"});
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(pronk::cli::parse(app2, bad_value.argc(), bad_value.argv()), pronk::cli::kUsageExit);
+  err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("--wait: expected a finite number > 0, got '0'"), std::string::npos) << err;
+}
+
 }  // namespace

@@ -1,14 +1,14 @@
 # The `pronk` command and its foundation subcommands (pronk-launch, pronk-topic).
 add_executable(pronk_cli pronk.cpp)
 set_target_properties(pronk_cli PROPERTIES OUTPUT_NAME pronk)
-target_link_libraries(pronk_cli PRIVATE pronk::warnings)
+target_link_libraries(pronk_cli PRIVATE pronk::common pronk::warnings)
 
 add_library(pronk_launch_file STATIC launch_file.cpp)
 target_include_directories(pronk_launch_file PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pronk_launch_file PUBLIC yaml-cpp PRIVATE pronk::common pronk::warnings)
 add_executable(pronk_launch launch.cpp)
 set_target_properties(pronk_launch PROPERTIES OUTPUT_NAME pronk-launch)
-target_link_libraries(pronk_launch PRIVATE pronk_launch_file yaml-cpp pronk::warnings)
+target_link_libraries(pronk_launch PRIVATE pronk_launch_file yaml-cpp pronk::common pronk::warnings)
 pronk_add_gtest(test_launch_file SOURCES test/test_launch_file.cpp LIBS pronk_launch_file)
 
 if(TARGET pronk::runtime)
@@ -20,9 +20,12 @@ endif()
 # `pronk security`: SROS2-compatible keystore tools (OpenSSL, tinyxml2; docs/security.md).
 find_package(OpenSSL REQUIRED)
 find_package(tinyxml2 REQUIRED)
+add_library(pronk_security_keystore STATIC security_keystore.cpp)
+target_include_directories(pronk_security_keystore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pronk_security_keystore PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2 pronk::warnings)
 add_executable(pronk_security security.cpp)
 set_target_properties(pronk_security PROPERTIES OUTPUT_NAME pronk-security)
-target_link_libraries(pronk_security PRIVATE OpenSSL::Crypto tinyxml2::tinyxml2 pronk::warnings)
+target_link_libraries(pronk_security PRIVATE pronk_security_keystore pronk::common pronk::warnings)
 
 # YAML -> CDR for any registered type (pronk topic pub, service call, estop).
 if(TARGET pronk::runtime)

@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "cli_args.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/msgs/cdr.hpp"
 #include "pronk/runtime/runtime.hpp"
@@ -19,62 +19,41 @@ namespace {
 namespace rt = pronk::rt;
 using namespace std::chrono_literals;
 
-void usage(FILE* f) {
-  std::fprintf(
-      f,
-      "usage: pronk estop engage|release [--source NAME] [--reason TEXT] [--topic T]\n"
-      "                                  [--timeout S] [--hold]\n"
-      "  Publishes the e-stop (reliable, transient local) and waits up to --timeout (default\n"
-      "  5 s) for at least one subscriber (a plant) and for the acknowledgment of every matched\n"
-      "  subscriber: exit 0 then, 1 when no subscriber or no acknowledgment. --source (default\n"
-      "  operator) names who stops; --topic defaults to /pronk/estop. --hold keeps publishing\n"
-      "  (latched, for plants that start later) until Ctrl-C.\n");
-}
-
-using pronk::cli::parsePositive;
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    usage(stdout);
-    return 0;
-  }
-  rt::installSignalHandlers();
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "Publishes the e-stop (reliable, transient local) and waits up to --timeout for at "
+      "least one subscriber (a plant) and for the acknowledgment of every matched "
+      "subscriber: exit 0 then, 1 when no subscriber or no acknowledgment. A plant keeps "
+      "one state per --source: a release only clears the engage of the same source.",
+      "pronk estop"};
   std::string cmd, source = "operator", reason, topic = "/pronk/estop";
   double timeout_s = 5.0;
   bool hold = false;
+  app.add_option("COMMAND", cmd, "engage or release")
+      ->required()
+      ->check(CLI::IsMember({"engage", "release"}));
+  app.add_option("--source", source, "who stops")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& v) { return v.empty() ? std::string("must not be empty") : ""; },
+          "NAME"));
+  app.add_option("--reason", reason, "free text (default: pronk estop COMMAND)");
+  app.add_option("--topic", topic, "e-stop topic")->capture_default_str();
+  app.add_option("--timeout", timeout_s, "wait for subscribers and acknowledgments [s]")
+      ->check(cli::positive())
+      ->capture_default_str();
+  app.add_flag("--hold", hold,
+               "keep publishing (latched, for plants that start later) until Ctrl-C");
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   try {
-    if (argc < 2) throw std::invalid_argument("missing command (engage, release)");
-    cmd = argv[1];
-    if (cmd != "engage" && cmd != "release")
-      throw std::invalid_argument("unknown command '" + cmd + "' (engage, release)");
-    for (int i = 2; i < argc; ++i) {
-      const std::string o = argv[i];
-      auto value = [&]() -> const char* {
-        if (i + 1 >= argc) throw std::invalid_argument(o + ": missing value");
-        return argv[++i];
-      };
-      if (o == "--source") {
-        source = value();
-        if (source.empty()) throw std::invalid_argument("--source: must not be empty");
-      } else if (o == "--reason") {
-        reason = value();
-      } else if (o == "--topic") {
-        topic = rt::resolveName(value());
-      } else if (o == "--timeout") {
-        timeout_s = parsePositive(o, value());
-      } else if (o == "--hold") {
-        hold = true;
-      } else {
-        throw std::invalid_argument("unknown option '" + o + "'");
-      }
-    }
+    topic = rt::resolveName(topic);
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "pronk estop: error: %s\n", e.what());
-    usage(stderr);
-    return 2;
+    return cli::report(app, std::string("--topic: ") + e.what());
   }
+  rt::installSignalHandlers();
   if (reason.empty()) reason = "pronk estop " + cmd;
   const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(timeout_s));

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "launch_file.hpp"
+#include "pronk/common/cli.hpp"
 
 namespace {
 
@@ -290,60 +291,40 @@ int run(const LaunchSpec& spec) {
 
 }  // namespace
 
-void usage(FILE* f) {
-  std::fprintf(
-      f,
-      "usage: pronk launch FILE.yaml [name:=value ...] [--show-args] [--print]\n"
-      "                    [--grace-period-s S]\n"
-      "  Starts the processes of FILE.yaml, prefixes their output with [name], stops all on\n"
-      "  Ctrl-C. Exit 1 if a required process fails, 2 on a bad file (nothing started).\n"
-      "  Formats: the ROS 2 YAML launch format (launch: arg, let, set_env, node, executable,\n"
-      "  include, group; $(var), $(env), $(dirname), $(find-pkg-share pronk)) and pronk's\n"
-      "  older processes: schema (docs/tools.md, \"pronk launch\").\n"
-      "  name:=value  sets a declared launch argument\n"
-      "  --show-args  lists the declared arguments and exits\n"
-      "  --print      prints each process's command line and exits\n"
-      "  --grace-period-s S  SIGTERM -> SIGKILL delay (default 5; processes: files set their "
-      "own)\n");
-}
-
 int main(int argc, char** argv) {
-  std::string file;
-  std::map<std::string, std::string> cli_args;
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "Starts the processes of FILE.yaml, prefixes their output with [name], stops all "
+      "on Ctrl-C. Exit 1 if a required process fails, 2 on a bad file (nothing "
+      "started). Formats: the ROS 2 YAML launch format (launch: arg, let, set_env, node, "
+      "executable, include, group; $(var), $(env), $(dirname), $(find-pkg-share pronk)) "
+      "and pronk's older processes: schema (docs/tools.md, \"pronk launch\").",
+      "pronk launch"};
+  std::vector<std::string> positionals;
   bool show_args = false, print_only = false;
   double grace = -1.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--show-args" || a == "-s") {
-      show_args = true;
-    } else if (a == "--print" || a == "-p") {
-      print_only = true;
-    } else if (a == "--grace-period-s" && i + 1 < argc) {
-      char* end = nullptr;
-      grace = std::strtod(argv[++i], &end);
-      if (*end != '\0' || !(grace > 0.0 && grace <= 60.0)) {
-        std::fprintf(stderr,
-                     "pronk launch: error: --grace-period-s: expected a number in (0, 60]\n");
-        return 2;
-      }
-    } else if (a.find(":=") != std::string::npos && a[0] != '-') {
-      const auto k = a.find(":=");
+  app.add_option("FILE", positionals,
+                 "FILE.yaml, then name:=value to set declared launch arguments")
+      ->required();
+  app.add_flag("-s,--show-args", show_args, "lists the declared arguments and exits");
+  app.add_flag("-p,--print", print_only, "prints each process's command line and exits");
+  app.add_option("--grace-period-s", grace,
+                 "SIGTERM -> SIGKILL delay (default 5; processes: files set their own)")
+      ->check(cli::positiveUpTo(60));
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  std::string file;
+  std::map<std::string, std::string> cli_args;
+  for (const auto& a : positionals) {
+    const auto k = a.find(":=");
+    if (k != std::string::npos) {
       cli_args[a.substr(0, k)] = a.substr(k + 2);
-    } else if (file.empty() && !a.empty() && a[0] != '-') {
+    } else if (file.empty()) {
       file = a;
     } else {
-      std::fprintf(stderr, "pronk launch: error: unexpected argument '%s'\n", a.c_str());
-      usage(stderr);
-      return 2;
+      return cli::report(app, "unexpected argument '" + a + "' (one FILE, then name:=value)");
     }
   }
-  if (file.empty()) {
-    usage(stderr);
-    return 2;
-  }
+  if (file.empty()) return cli::report(app, "FILE is required");
   char tmpl[] = "/tmp/pronk_launch_XXXXXX";
   const char* tmp = mkdtemp(tmpl);
   if (tmp == nullptr) {

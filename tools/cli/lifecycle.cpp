@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cli_args.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
 
@@ -18,22 +18,6 @@ namespace {
 
 using namespace std::chrono_literals;
 namespace rt = pronk::rt;
-
-void usage(FILE* f) {
-  std::fprintf(
-      f,
-      "usage: pronk lifecycle nodes [--wait S]\n"
-      "       pronk lifecycle get NODE [--timeout S]\n"
-      "       pronk lifecycle set NODE TRANSITION [--timeout S]\n"
-      "  nodes: managed nodes seen within --wait seconds (default 1.5)\n"
-      "  get:   prints the node's state, e.g. `inactive [2]`\n"
-      "  set:   TRANSITION is configure, cleanup, activate, deactivate, shutdown or an id;\n"
-      "         exit 0 when the node reports success, 1 when it refuses or does not answer\n"
-      "  NODE is a fully qualified name (/pronk/hw_bridge) or a unique last part (hw_bridge).\n"
-      "  --timeout (default 10 s) bounds discovery and the reply.\n");
-}
-
-using pronk::cli::parsePositive;
 
 std::set<std::string> managedNodes(rt::Node& node) {
   std::set<std::string> out;
@@ -85,60 +69,49 @@ std::optional<lifecycle_msgs::msg::State> getState(rt::Node& node, const std::st
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    usage(stdout);
-    return 0;
-  }
-  rt::installSignalHandlers();
-  std::string cmd, target, transition;
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "Managed nodes through the lifecycle_msgs services every managed pronk node offers "
+      "(<node>/get_state, <node>/change_state), like `ros2 lifecycle`. NODE is a fully "
+      "qualified name (/pronk/hw_bridge) or a unique last part (hw_bridge).",
+      "pronk lifecycle"};
+  app.require_subcommand(1);
+  std::string target, transition;
   double wait_s = 1.5, timeout_s = 10.0;
-  try {
-    if (argc < 2) throw std::invalid_argument("missing command (nodes, get, set)");
-    cmd = argv[1];
-    int i = 2;
-    if (cmd == "get" || cmd == "set") {
-      if (argc < 3 || argv[2][0] == '-') throw std::invalid_argument(cmd + ": missing NODE");
-      target = argv[2];
-      i = 3;
-      if (cmd == "set") {
-        if (argc < 4 || argv[3][0] == '-')
-          throw std::invalid_argument(
-              "set: missing TRANSITION (configure, cleanup, activate, "
-              "deactivate, shutdown)");
-        transition = argv[3];
-        i = 4;
-      }
-    } else if (cmd != "nodes") {
-      throw std::invalid_argument("unknown command '" + cmd + "' (nodes, get, set)");
-    }
-    for (; i < argc; ++i) {
-      const std::string o = argv[i];
-      auto value = [&]() -> const char* {
-        if (i + 1 >= argc) throw std::invalid_argument(o + ": missing value");
-        return argv[++i];
-      };
-      if (o == "--wait" && cmd == "nodes")
-        wait_s = parsePositive(o, value());
-      else if (o == "--timeout" && cmd != "nodes")
-        timeout_s = parsePositive(o, value());
-      else
-        throw std::invalid_argument("unknown option '" + o + "' for " + cmd);
-    }
-    if (cmd == "set") {  // transition check before any DDS work (shutdown is resolved later)
-      char* end = nullptr;
-      const long id = std::strtol(transition.c_str(), &end, 10);
+  const char* kTimeout = "bounds discovery and the reply [s]";
+  auto* nodes = app.add_subcommand("nodes", "managed nodes seen within --wait seconds");
+  nodes->add_option("--wait", wait_s, "discovery window [s]")
+      ->check(cli::positive())
+      ->capture_default_str();
+  auto* get = app.add_subcommand("get", "prints the node's state, e.g. `inactive [2]`");
+  get->add_option("NODE", target, "managed node")->required();
+  get->add_option("--timeout", timeout_s, kTimeout)->check(cli::positive())->capture_default_str();
+  auto* set = app.add_subcommand(
+      "set",
+      "requests a transition; exit 0 when the node reports success, 1 when it refuses or "
+      "does not answer");
+  set->add_option("NODE", target, "managed node")->required();
+  set->add_option("TRANSITION", transition,
+                  "configure, cleanup, activate, deactivate, shutdown or an id 1..7")
+      ->required();
+  set->add_option("--timeout", timeout_s, kTimeout)->check(cli::positive())->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  const std::string cmd = app.get_subcommands().front()->get_name();
+  if (cmd == "set") {  // transition check before any DDS work (shutdown is resolved later)
+    char* end = nullptr;
+    const long id = std::strtol(transition.c_str(), &end, 10);
+    try {
       if (*end == '\0') {
         if (id < 1 || id > 7)
           throw std::invalid_argument("transition id " + transition + " out of range 1..7");
       } else {
         rt::parseTransition(transition, rt::LifecycleState::kActive);  // throws on unknown label
       }
+    } catch (const std::invalid_argument& e) {
+      return cli::report(app, e.what());
     }
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "pronk lifecycle: error: %s\n", e.what());
-    usage(stderr);
-    return 2;
   }
+  rt::installSignalHandlers();
   const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(timeout_s));
   try {

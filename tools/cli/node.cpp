@@ -14,26 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "cli_args.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/runtime/discovery_info.hpp"
 #include "pronk/runtime/runtime.hpp"
 
 namespace {
 
 namespace rt = pronk::rt;
-
-void usage(FILE* f) {
-  std::fprintf(f,
-               "usage: pronk node list [--wait S] [-a]\n"
-               "       pronk node info NODE [--wait S]\n"
-               "  list: fully qualified names of the nodes seen within --wait seconds (default\n"
-               "        2), sorted; this tool's own node and other pronk CLI nodes are hidden\n"
-               "        unless -a\n"
-               "  info: the node's publishers, subscribers, service servers and clients\n"
-               "        (topic [type]); an unknown node -> exit 2\n");
-}
-
-using pronk::cli::parsePositive;
 
 std::string fqName(const rt::NodeEntities& n) {
   return (n.node_namespace == "/" || n.node_namespace.empty() ? "" : n.node_namespace) + "/" +
@@ -52,39 +39,32 @@ bool isCliNode(const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    usage(stdout);
-    return 0;
-  }
-  rt::installSignalHandlers();
-  std::string cmd, target;
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "ROS nodes of the graph from every participant's ros_discovery_info, like `ros2 "
+      "node`.",
+      "pronk node"};
+  app.require_subcommand(1);
+  std::string target;
   double wait_s = 2.0;
   bool all = false;
-  try {
-    if (argc < 2) throw std::invalid_argument("missing command (list, info)");
-    cmd = argv[1];
-    int i = 2;
-    if (cmd == "info") {
-      if (argc < 3 || argv[2][0] == '-') throw std::invalid_argument("info: missing NODE");
-      target = argv[2];
-      i = 3;
-    } else if (cmd != "list") {
-      throw std::invalid_argument("unknown command '" + cmd + "' (list, info)");
-    }
-    for (; i < argc; ++i) {
-      const std::string o = argv[i];
-      if (o == "--wait" && i + 1 < argc)
-        wait_s = parsePositive(o, argv[++i]);
-      else if ((o == "-a" || o == "--all") && cmd == "list")
-        all = true;
-      else
-        throw std::invalid_argument("unknown option '" + o + "' for " + cmd);
-    }
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "pronk node: error: %s\n", e.what());
-    usage(stderr);
-    return 2;
-  }
+  auto* list = app.add_subcommand(
+      "list",
+      "fully qualified names of the nodes seen within --wait seconds, sorted; this tool's own "
+      "node and other pronk CLI nodes are hidden unless -a");
+  list->add_flag("-a,--all", all, "also the pronk CLI nodes");
+  auto* info = app.add_subcommand(
+      "info",
+      "the node's publishers, subscribers, service servers and clients (topic [type]); an "
+      "unknown node -> exit 2");
+  info->add_option("NODE", target, "fully qualified node name")->required();
+  for (auto* sub : {list, info})
+    sub->add_option("--wait", wait_s, "discovery window [s]")
+        ->check(cli::positive())
+        ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  const std::string cmd = app.get_subcommands().front()->get_name();
+  rt::installSignalHandlers();
   try {
     rt::Node node("pronk_node_" + std::to_string(getpid()));
     std::mutex m;

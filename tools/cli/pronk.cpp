@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "pronk/common/cli.hpp"
+
 namespace {
 std::string selfDir() {
   char buf[4096];
@@ -39,31 +41,30 @@ std::vector<std::string> subcommands(const std::string& dir) {
   return out;
 }
 
-void usage(FILE* f, const std::string& dir) {
-  std::fprintf(f, "usage: pronk <subcommand> [args...]\n\nsubcommands (pronk-<name> in %s):\n",
-               dir.c_str());
-  for (const auto& s : subcommands(dir)) std::fprintf(f, "  %s\n", s.c_str());
-  std::fprintf(f, "\n`pronk <subcommand> --help` shows the options of a subcommand.\n");
+std::string listing(const std::string& dir) {
+  std::string out = "Subcommands (pronk-<name> in " + dir + "):\n";
+  for (const auto& s : subcommands(dir)) out += "  " + s + "\n";
+  return out + "\n`pronk <subcommand> --help` shows the options of a subcommand.\n";
 }
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = pronk::cli;
   const std::string dir = selfDir();
-  if (argc < 2) {
-    usage(stderr, dir);
-    return 2;
-  }
-  const std::string sub = argv[1];
-  if (sub == "--help" || sub == "-h" || sub == "help") {
-    usage(stdout, dir);
+  CLI::App app{"Runs pronk-<subcommand> from the directory of this executable.", "pronk"};
+  app.footer(listing(dir));
+  std::string sub;
+  app.add_option("SUBCOMMAND", sub, "e.g. topic, launch, lifecycle")->required();
+  if (argc >= 2 && std::string(argv[1]) == "help") {
+    std::fputs(app.help().c_str(), stdout);
     return 0;
   }
+  // Only the first word is ours: everything after it (also --help) belongs to the subcommand.
+  if (auto rc = cli::parse(app, argc < 2 ? argc : 2, argv)) return *rc;
   const auto subs = subcommands(dir);
   if (sub.empty() || sub[0] == '-' || sub.find('/') != std::string::npos ||
       std::find(subs.begin(), subs.end(), sub) == subs.end()) {
-    std::fprintf(stderr, "pronk: unknown subcommand '%s' (run `pronk --help` for the list)\n",
-                 sub.c_str());
-    return 2;
+    return cli::report(app, "unknown subcommand '" + sub + "'");
   }
   const std::string path = dir + "/pronk-" + sub;
   std::vector<char*> args;

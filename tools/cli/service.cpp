@@ -15,25 +15,13 @@
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
-#include "cli_args.hpp"
 #include "msg_yaml.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/runtime/runtime.hpp"
 
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
-
-void usage(FILE* f) {
-  std::fprintf(f,
-               "usage: pronk service list [-t] [--wait S]\n"
-               "       pronk service call NAME TYPE [YAML] [--timeout S]\n"
-               "  list: services seen within --wait seconds (default 1.5); -t adds the type\n"
-               "  call: TYPE is pkg/srv/Name; YAML fills the request (missing fields = defaults);\n"
-               "        prints the response as YAML. No server or no reply within --timeout\n"
-               "        (default 10 s) -> exit 1.\n");
-}
-
-using pronk::cli::parsePositive;
 
 struct SrvTypes {
   const pronk::msgs::TypeInfo* request = nullptr;
@@ -149,52 +137,40 @@ int cmdCall(pronk::rt::Node& node, const std::string& name, const SrvTypes& st,
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    usage(stdout);
-    return 0;
-  }
-  pronk::rt::installSignalHandlers();
-  std::string cmd, name, yaml;
-  SrvTypes st;
+  namespace cli = pronk::cli;
+  CLI::App app{"Services of the DDS graph, like `ros2 service`.", "pronk service"};
+  app.require_subcommand(1);
+  std::string name, type, yaml;
   bool types = false;
   double wait_s = 1.5, timeout_s = 10.0;
-  try {
-    if (argc < 2) throw std::invalid_argument("missing command (list, call)");
-    cmd = argv[1];
-    int i = 2;
-    if (cmd == "call") {
-      if (argc < 4 || argv[2][0] == '-' || argv[3][0] == '-')
-        throw std::invalid_argument("call: expected NAME TYPE [YAML]");
-      name = argv[2];
+  auto* list = app.add_subcommand("list", "services seen within --wait seconds");
+  list->add_flag("-t", types, "adds the type");
+  list->add_option("--wait", wait_s, "discovery window [s]")
+      ->check(cli::positive())
+      ->capture_default_str();
+  auto* call = app.add_subcommand(
+      "call",
+      "sends one request and prints the response as YAML; no server or no reply within "
+      "--timeout -> exit 1");
+  call->add_option("NAME", name, "service name")->required();
+  call->add_option("TYPE", type, "pkg/srv/Name")->required();
+  call->add_option("YAML", yaml, "fills the request (missing fields = defaults)");
+  call->add_option("--timeout", timeout_s, "discovery and reply [s]")
+      ->check(cli::positive())
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  const std::string cmd = app.get_subcommands().front()->get_name();
+  SrvTypes st;
+  if (cmd == "call") {
+    try {  // name, type and request errors before any DDS work
       pronk::rt::resolveName(name);
-      st = findService(argv[3]);
-      i = 4;
-      if (i < argc && argv[i][0] != '-') yaml = argv[i++];
-      pronk::cli::yamlToCdr(*st.request, yaml);  // request errors before any DDS work
-    } else if (cmd != "list") {
-      throw std::invalid_argument("unknown command '" + cmd + "' (list, call)");
+      st = findService(type);
+      pronk::cli::yamlToCdr(*st.request, yaml);
+    } catch (const std::invalid_argument& e) {
+      return cli::report(app, e.what());
     }
-    for (; i < argc; ++i) {
-      const std::string o = argv[i];
-      auto value = [&]() -> const char* {
-        if (i + 1 >= argc) throw std::invalid_argument(o + ": missing value");
-        return argv[++i];
-      };
-      if (o == "-t" && cmd == "list") {
-        types = true;
-      } else if (o == "--wait" && cmd == "list") {
-        wait_s = parsePositive(o, value());
-      } else if (o == "--timeout" && cmd == "call") {
-        timeout_s = parsePositive(o, value());
-      } else {
-        throw std::invalid_argument("unknown option '" + o + "' for " + cmd);
-      }
-    }
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "pronk service: error: %s\n", e.what());
-    usage(stderr);
-    return 2;
   }
+  pronk::rt::installSignalHandlers();
   try {
     pronk::rt::Node node("pronk_service_" + std::to_string(getpid()));
     if (cmd == "list") return cmdList(node, types, wait_s);

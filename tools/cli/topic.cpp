@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "cli_args.hpp"
 #include "msg_yaml.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/msgs/type_registry.hpp"
 #include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
@@ -21,27 +21,6 @@
 namespace {
 
 using namespace std::chrono_literals;
-
-void usage(FILE* f) {
-  std::fprintf(
-      f,
-      "usage: pronk topic list [-t] [--wait S]\n"
-      "       pronk topic echo NAME [-n COUNT] [--timeout S]\n"
-      "       pronk topic hz NAME [--duration S] [--timeout S]\n"
-      "       pronk topic pub NAME TYPE [YAML] [--once | --rate HZ | --times N] [-w N]\n"
-      "                 [--timeout S] [--qos-durability transient_local|volatile]\n"
-      "                 [--qos-reliability reliable|best_effort]\n"
-      "  list: ROS topics seen within --wait seconds (default 1.5); -t adds types and QoS\n"
-      "  echo: print each message as YAML, separated by '---'\n"
-      "  hz:   print the receive rate once per second\n"
-      "  pub:  publish YAML (e.g. '{engaged: true}'; missing fields = defaults, a Time given as\n"
-      "        `now` = wall clock) as TYPE (pkg/msg/Name) at --rate HZ (default 1) until Ctrl-C,\n"
-      "        --times N messages or --once (= --times 1). First waits for -w N matched\n"
-      "        subscriptions (default 1 with --once/--times, else 0) within --timeout; with\n"
-      "        --once/--times it waits for their acknowledgments before exiting. QoS: reliable,\n"
-      "        transient local (matches every subscriber, also latched ones), keep last 1.\n"
-      "  A topic without publisher after --timeout (default 5 s) is an error (exit 2).\n");
-}
 
 struct Args {
   std::string cmd, name;
@@ -55,82 +34,6 @@ struct Args {
   long wait_matching = -1;  //!< -1 = default (1 when --times, else 0)
   pronk::rt::Qos qos = pronk::rt::Qos::Latched();
 };
-
-long parseCount(const std::string& opt, const char* v, long min) {
-  char* end = nullptr;
-  const long n = std::strtol(v, &end, 10);
-  if (end == v || *end != '\0' || n < min) {
-    throw std::invalid_argument(opt + ": expected an integer >= " + std::to_string(min) +
-                                ", got '" + v + "'");
-  }
-  return n;
-}
-
-using pronk::cli::parsePositive;
-
-Args parseArgs(int argc, char** argv) {
-  Args a;
-  if (argc < 2) throw std::invalid_argument("missing command (list, echo, hz)");
-  a.cmd = argv[1];
-  if (a.cmd != "list" && a.cmd != "echo" && a.cmd != "hz" && a.cmd != "pub") {
-    throw std::invalid_argument("unknown command '" + a.cmd + "' (list, echo, hz, pub)");
-  }
-  int i = 2;
-  if (a.cmd != "list") {
-    if (argc < 3 || argv[2][0] == '-') throw std::invalid_argument(a.cmd + ": missing topic NAME");
-    a.name = argv[2];
-    i = 3;
-  }
-  if (a.cmd == "pub") {
-    if (argc < 4 || argv[3][0] == '-') throw std::invalid_argument("pub: missing message TYPE");
-    a.type = argv[3];
-    i = 4;
-    if (i < argc && (argv[i][0] != '-' || argv[i][1] == '\0')) a.yaml = argv[i++];
-  }
-  for (; i < argc; ++i) {
-    const std::string o = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) throw std::invalid_argument(o + ": missing value");
-      return argv[++i];
-    };
-    if (o == "-t" && a.cmd == "list") {
-      a.types = true;
-    } else if (o == "--wait" && a.cmd == "list") {
-      a.wait_s = parsePositive(o, value());
-    } else if ((o == "--once" || o == "-1") && a.cmd == "pub") {
-      a.times = 1;
-    } else if ((o == "--times" || o == "-t") && a.cmd == "pub") {
-      a.times = parseCount(o, value(), 1);
-    } else if ((o == "--rate" || o == "-r") && a.cmd == "pub") {
-      a.rate_hz = parsePositive(o, value());
-    } else if ((o == "-w" || o == "--wait-matching-subscriptions") && a.cmd == "pub") {
-      a.wait_matching = parseCount(o, value(), 0);
-    } else if (o == "--qos-durability" && a.cmd == "pub") {
-      const std::string v = value();
-      if (v != "transient_local" && v != "volatile")
-        throw std::invalid_argument(o + ": expected transient_local or volatile, got '" + v + "'");
-      a.qos.durability = v == "volatile" ? pronk::rt::Durability::kVolatile
-                                         : pronk::rt::Durability::kTransientLocal;
-    } else if (o == "--qos-reliability" && a.cmd == "pub") {
-      const std::string v = value();
-      if (v != "reliable" && v != "best_effort")
-        throw std::invalid_argument(o + ": expected reliable or best_effort, got '" + v + "'");
-      a.qos.reliability =
-          v == "reliable" ? pronk::rt::Reliability::kReliable : pronk::rt::Reliability::kBestEffort;
-    } else if (o == "--timeout" && a.cmd != "list") {
-      a.timeout_s = parsePositive(o, value());
-    } else if (o == "--duration" && a.cmd == "hz") {
-      a.duration_s = parsePositive(o, value());
-    } else if (o == "-n" && a.cmd == "echo") {
-      const double n = parsePositive(o, value());
-      if (n != std::floor(n)) throw std::invalid_argument("-n: expected a positive integer");
-      a.count = static_cast<long>(n);
-    } else {
-      throw std::invalid_argument("unknown option '" + o + "' for " + a.cmd);
-    }
-  }
-  return a;
-}
 
 int cmdList(pronk::rt::Node& node, const Args& a) {
   pronk::rt::waitForShutdown(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -307,19 +210,63 @@ int cmdPub(pronk::rt::Node& node, const Args& a) {
 
 int main(int argc, char** argv) {
   if (!pronk::rt::initCommandLine(argc, argv, "pronk-topic")) return 2;  // --ros-args
-  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
-    usage(stdout);
-    return 0;
-  }
-  pronk::rt::installSignalHandlers();
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "Topics of the DDS graph, like `ros2 topic`. A topic without publisher after "
+      "--timeout is an error (exit 2).",
+      "pronk topic"};
+  app.require_subcommand(1);
   Args a;
-  try {
-    a = parseArgs(argc, argv);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "pronk topic: error: %s\n", e.what());
-    usage(stderr);
-    return 2;
+  const char* kTimeout = "wait for a publisher (pub: for the subscriptions) [s]";
+  auto* list = app.add_subcommand("list", "ROS topics seen within --wait seconds");
+  list->add_flag("-t", a.types, "adds types and QoS");
+  list->add_option("--wait", a.wait_s, "discovery window [s]")
+      ->check(cli::positive())
+      ->capture_default_str();
+  auto* echo = app.add_subcommand("echo", "prints each message as YAML, separated by '---'");
+  echo->add_option("-n", a.count, "stop after COUNT messages")->check(cli::intRange(1, 1000000000));
+  auto* hz = app.add_subcommand("hz", "prints the receive rate once per second");
+  hz->add_option("--duration", a.duration_s, "stop after S seconds")->check(cli::positive());
+  auto* pub = app.add_subcommand(
+      "pub",
+      "publishes YAML (e.g. '{engaged: true}'; missing fields = defaults, a Time given as `now` = "
+      "wall clock) as TYPE at --rate HZ until Ctrl-C, --times N messages or --once (= --times "
+      "1). First waits for -w N matched subscriptions within --timeout; with --once/--times it "
+      "waits for their acknowledgments before exiting. QoS: reliable, transient local (matches "
+      "every subscriber, also latched ones), keep last 1.");
+  for (auto* sub : {echo, hz, pub}) {  // NAME first: pub's TYPE and YAML follow it
+    sub->add_option("NAME", a.name, "topic name")->required();
+    sub->add_option("--timeout", a.timeout_s, kTimeout)
+        ->check(cli::positive())
+        ->capture_default_str();
   }
+  pub->add_option("TYPE", a.type, "pkg/msg/Name")->required();
+  pub->add_option("YAML", a.yaml, "message fields");
+  auto* once = pub->add_flag_callback(
+      "-1,--once", [&a] { a.times = 1; }, "= --times 1");
+  pub->add_option("-t,--times", a.times, "publish N messages")
+      ->check(cli::intRange(1, 1000000000))
+      ->excludes(once);
+  pub->add_option("-r,--rate", a.rate_hz, "publishing rate [Hz]")
+      ->check(cli::positive())
+      ->capture_default_str();
+  pub->add_option("-w,--wait-matching-subscriptions", a.wait_matching,
+                  "subscriptions to wait for (default 1 with --once/--times, else 0)")
+      ->check(cli::intRange(0, 1000000));
+  std::string durability = "transient_local", reliability = "reliable";
+  pub->add_option("--qos-durability", durability)
+      ->check(CLI::IsMember({"transient_local", "volatile"}))
+      ->capture_default_str();
+  pub->add_option("--qos-reliability", reliability)
+      ->check(CLI::IsMember({"reliable", "best_effort"}))
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  a.cmd = app.get_subcommands().front()->get_name();
+  a.qos.durability = durability == "volatile" ? pronk::rt::Durability::kVolatile
+                                              : pronk::rt::Durability::kTransientLocal;
+  a.qos.reliability = reliability == "reliable" ? pronk::rt::Reliability::kReliable
+                                                : pronk::rt::Reliability::kBestEffort;
+  pronk::rt::installSignalHandlers();
   try {
     if (a.cmd != "list") pronk::rt::resolveName(a.name);  // name errors before any DDS work
     if (a.cmd == "pub") pronk::cli::yamlToCdr(pronk::cli::findTypeOrThrow(a.type), a.yaml);

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# The flags of every pronk executable (pronk/common/cli.hpp, CLI11): --help exits 0 and shows the
+# flags; a bad command line exits 2 with "<program>: error: <what>" naming the flag and, for a
+# number, the range the flag really accepts; unknown flags and stray arguments are rejected.
+# Nothing here reaches DDS: every bad command line is refused before a participant starts.
+# Usage: cli_flags_test.sh BIN_DIR SRC_DIR
+set -u
+BIN=$1
+SRC=$2
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail=0
+# bad EXIT PATTERN PROGRAM ARGS...: PROGRAM ARGS exits EXIT and PATTERN is in its stderr.
+bad() {
+  local code=$1 pat=$2 prog=$3; shift 3
+  "$BIN/$prog" "$@" >"$T/o" 2>"$T/e" </dev/null
+  local rc=$?
+  if [ "$rc" != "$code" ] || ! grep -q -- "$pat" "$T/e"; then
+    echo "FAIL: $prog $* -> rc=$rc (want $code, stderr with '$pat'):"; cat "$T/e"; fail=1
+  else
+    echo "ok: $prog $* -> $rc: $(head -n 1 "$T/e")"
+  fi
+}
+# help PROGRAM [SUB...] PATTERN: PROGRAM SUB... --help exits 0 and its stdout has PATTERN.
+help() {
+  local prog=$1 pat=${!#}
+  local args=("${@:2:$#-2}")
+  "$BIN/$prog" "${args[@]}" --help >"$T/o" 2>"$T/e" </dev/null
+  local rc=$?
+  if [ "$rc" != 0 ] || ! grep -q -- "$pat" "$T/o"; then
+    echo "FAIL: $prog ${args[*]} --help -> rc=$rc (want 0, stdout with '$pat'):"; cat "$T/o" "$T/e"
+    fail=1
+  else
+    echo "ok: $prog ${args[*]} --help"
+  fi
+}
+
+# --- pronk and its subcommands
+help pronk "lifecycle"
+help pronk topic "Usage: pronk topic"  # --help after the subcommand is the subcommand's
+bad 2 "pronk: error: unknown subcommand 'nope'" pronk nope
+bad 2 "pronk: error: SUBCOMMAND is required" pronk
+help pronk-lifecycle set "TRANSITION"
+bad 2 "pronk lifecycle: error: .*--wait: expected a finite number > 0, got '0'" pronk-lifecycle nodes --wait 0
+bad 2 "pronk lifecycle: error: .*--bogus" pronk-lifecycle nodes --bogus
+bad 2 "pronk lifecycle: error: .*TRANSITION" pronk-lifecycle set hw_bridge
+bad 2 "pronk lifecycle: error: transition id 9 out of range 1..7" pronk-lifecycle set hw_bridge 9
+bad 2 "pronk lifecycle: error: unknown subcommand 'nope' (nodes, get, set)" pronk-lifecycle nope
+bad 2 "pronk lifecycle: error: .*subcommand" pronk-lifecycle
+help pronk-estop "--hold"
+bad 2 "pronk estop: error: .*COMMAND: .*stop" pronk-estop stop
+bad 2 "pronk estop: error: .*--timeout: expected a finite number > 0, got 'inf'" pronk-estop engage --timeout inf
+bad 2 "pronk estop: error: .*--source: must not be empty" pronk-estop engage --source ""
+bad 2 "pronk estop: error: .*extra" pronk-estop engage extra
+help pronk-service call "YAML"
+bad 2 "pronk service: error: .*TYPE is required" pronk-service call /pronk/x
+bad 2 "pronk service: error: unknown service type 'x/srv/Nope'" pronk-service call /pronk/x x/srv/Nope
+bad 2 "pronk service: error: .*--timeout" pronk-service list --timeout 3
+help pronk-node list "--all"
+bad 2 "pronk node: error: .*NODE is required" pronk-node info
+bad 2 "pronk node: error: .*--wait: expected a finite number > 0, got '-1'" pronk-node list --wait -1
+help pronk-topic pub "--qos-durability"
+bad 2 "pronk topic: error: .*-n: expected an integer in \[1, 1000000000\], got '1.5'" pronk-topic echo /x -n 1.5
+bad 2 "pronk topic: error: .*--qos-reliability: .*sometimes" pronk-topic pub /x pronk_msgs/msg/EStop --qos-reliability sometimes
+bad 2 "pronk topic: error: .*--times.*excludes --once\|pronk topic: error: .*--once.*excludes --times" pronk-topic pub /x pronk_msgs/msg/EStop --once --times 2
+bad 2 "pronk topic: error: .*--rate: expected a finite number > 0" pronk-topic pub /x pronk_msgs/msg/EStop --rate 0
+bad 2 "pronk topic: error: .*--duration" pronk-topic list --duration 2
+help pronk-launch "--grace-period-s"
+bad 2 "pronk launch: error: .*--grace-period-s: expected a number in (0, 60\], got '61'" pronk-launch x.yaml --grace-period-s 61
+bad 2 "pronk launch: error: unexpected argument 'b.yaml'" pronk-launch a.yaml b.yaml
+bad 2 "pronk launch: error: .*FILE is required" pronk-launch
+help pronk-security generate-artifacts "--policy-files"
+bad 2 "pronk security: error: .*DIR is required" pronk-security create-keystore
+bad 2 "pronk security: error: invalid enclave name 'pronk'" pronk-security create-enclave "$T/ks" pronk
+bad 2 "pronk security: error: .*--governance" pronk-security list-enclaves "$T/ks" --governance g.xml
+
+exit $fail
