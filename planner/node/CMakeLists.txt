@@ -5,8 +5,13 @@ if(NOT TARGET pronk::runtime)
   return()
 endif()
 
+# The node (service, worker process, override keys) as a library; main() parses flags and runs it.
+add_library(pronk_planner_node STATIC planner_service.cpp solver_worker.cpp plan_overrides.cpp)
+target_include_directories(pronk_planner_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pronk_planner_node PUBLIC pronk::planner pronk::runtime pronk::msgs
+                      PRIVATE pronk::warnings)
 add_executable(pronk-planner pronk_planner_main.cpp)
-target_link_libraries(pronk-planner PRIVATE pronk::planner pronk::runtime pronk::msgs pronk::warnings)
+target_link_libraries(pronk-planner PRIVATE pronk_planner_node pronk::warnings)
 
 add_executable(test_planner_node test/test_planner_node.cpp)
 target_link_libraries(test_planner_node PRIVATE

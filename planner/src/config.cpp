@@ -53,7 +53,8 @@ PlannerConfig parseNode(YAML::Node root) {
   p.l_calf_m = m.requiredDouble("l_calf_m", {0.01, 2.0});
   p.l_trunk_m = m.requiredDouble("l_trunk_m", {0.01, 2.0});
   p.l_virt_m = m.requiredDouble("l_virt_m", {0.01, 2.0});
-  p.theta_virt_rad = m.requiredDouble("theta_virt_deg", {0.0, 60.0}) * kDeg;
+  p.theta_virt_rad =
+      m.requiredDouble("theta_virt_deg", {kThetaVirtMinDeg, kThetaVirtMaxDeg}) * kDeg;
   if (!m.has("k_Nm_per_rad")) throw ConfigError(m.keyPath("k_Nm_per_rad") + ": missing");
   m.optionalArray<4>("k_Nm_per_rad", p.k_Nm_per_rad, Range::NonNegative());
   if (!m.has("theta0_deg")) throw ConfigError(m.keyPath("theta0_deg") + ": missing");
@@ -109,9 +110,10 @@ void PlannerConfig::validate() const {
     throw ConfigError("model.l_virt_m: must be shorter than l_thigh_m + l_calf_m = " +
                       formatNumber(reach));
   }
-  if (!std::isfinite(model.theta_virt_rad) || model.theta_virt_rad < 0.0 ||
-      model.theta_virt_rad > 60.0 * kDeg) {
-    throw ConfigError("model.theta_virt_deg: must be in [0, 60]");
+  if (!std::isfinite(model.theta_virt_rad) || model.theta_virt_rad < kThetaVirtMinDeg * kDeg ||
+      model.theta_virt_rad > kThetaVirtMaxDeg * kDeg) {
+    throw ConfigError("model.theta_virt_deg: must be in [" + formatNumber(kThetaVirtMinDeg) + ", " +
+                      formatNumber(kThetaVirtMaxDeg) + "]");
   }
   for (int i = 0; i < 4; ++i) {
     if (!(model.k_Nm_per_rad[i] >= 0.0)) {

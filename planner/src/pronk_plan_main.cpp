@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/common/data_dir.hpp"
 #include "pronk/common/plan.hpp"
@@ -33,36 +34,7 @@ namespace {
 
 using pronk::planner::PlannerConfig;
 
-constexpr double kThetaMinDeg = 1.0;
-constexpr double kThetaMaxDeg = 45.0;
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-void usage(std::ostream& os) {
-  os << "usage: pronk-plan --config FILE.yaml [--theta-virt DEG] --out plan.json\n"
-        "       pronk-plan --sweep A:B:STEP --config FILE.yaml --out DIR [--jobs J] [--warm-start "
-        "best|yes|no]\n";
-}
-
-double parseDouble(const std::string& flag, const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0') throw UsageError(flag + ": not a number: '" + s + "'");
-  if (!std::isfinite(v)) throw UsageError(flag + ": must be finite, got '" + s + "'");
-  return v;
-}
-
-double checkTheta(const std::string& flag, double deg) {
-  if (deg < kThetaMinDeg || deg > kThetaMaxDeg) {
-    std::ostringstream os;
-    os << flag << ": theta_virt must be in [" << kThetaMinDeg << ", " << kThetaMaxDeg
-       << "] deg, got " << deg;
-    throw UsageError(os.str());
-  }
-  return deg;
-}
+constexpr double kDegToRad = M_PI / 180.0;
 
 std::string summary(const pronk::planner::SolveResult& r, double theta_deg) {
   char buf[512];
@@ -208,7 +180,7 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
   for (int i = 0;; ++i) {
     const double th = a + i * step;
     if (th > b + 1e-9) break;
-    thetas.push_back(checkTheta("--sweep", th));
+    thetas.push_back(th);  // a and b are in range (checked in main)
   }
   std::filesystem::create_directories(dir);
   std::vector<SweepTask> tasks;
@@ -356,78 +328,63 @@ int runSweep(const PlannerConfig& base, double a, double b, double step, const s
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = pronk::cli;
+  using pronk::planner::kThetaVirtMaxDeg;
+  using pronk::planner::kThetaVirtMinDeg;
+  CLI::App app{
+      "Solves one minimum-CoT pronking stride (--out plan.json), or sweeps theta_virt "
+      "(--sweep, --out DIR). Exit 0 converged and feasible (every point of a sweep), 1 "
+      "not converged (no plan file for that point), 2 bad input.",
+      "pronk-plan"};
   std::string config_path, out_path, sweep;
   std::optional<double> theta_deg;
   int jobs = 2;
   std::string warm_mode = "best";
+  app.add_option("--config", config_path, "planner case FILE.yaml")->required();
+  app.add_option("--out", out_path, "plan.json, or the folder of a sweep")->required();
+  auto* theta = app.add_option("--theta-virt", theta_deg,
+                               "virtual touchdown leg angle [deg] (default: the case's)")
+                    ->check(cli::inRange(kThetaVirtMinDeg, kThetaVirtMaxDeg));
+  app.add_option("--sweep", sweep, "A:B:STEP theta_virt sweep [deg]")->excludes(theta);
+  app.add_option("--jobs", jobs, "sweep: parallel solver processes")
+      ->check(cli::intRange(1, 64))
+      ->capture_default_str();
+  app.add_option("--warm-start", warm_mode, "sweep: warm starts between neighbours")
+      ->check(CLI::IsMember({"best", "yes", "no"}))
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw UsageError(a + ": missing value");
-        return argv[++i];
-      };
-      if (a == "--config")
-        config_path = value();
-      else if (a == "--out")
-        out_path = value();
-      else if (a == "--theta-virt")
-        theta_deg = checkTheta(a, parseDouble(a, value()));
-      else if (a == "--sweep")
-        sweep = value();
-      else if (a == "--jobs") {
-        const double j = parseDouble(a, value());
-        if (j < 1 || j > 64 || j != std::floor(j))
-          throw UsageError("--jobs: must be an integer in [1, 64]");
-        jobs = static_cast<int>(j);
-      } else if (a == "--warm-start") {
-        warm_mode = value();
-        if (warm_mode != "yes" && warm_mode != "no" && warm_mode != "best") {
-          throw UsageError("--warm-start: expected yes, no or best, got '" + warm_mode + "'");
-        }
-      } else if (a == "-h" || a == "--help") {
-        usage(std::cout);
-        return 0;
-      } else
-        throw UsageError("unknown argument '" + a + "'");
-    }
-    if (config_path.empty()) throw UsageError("--config is required");
-    if (out_path.empty()) throw UsageError("--out is required");
-    if (!sweep.empty() && theta_deg) throw UsageError("--sweep and --theta-virt are exclusive");
-
-    PlannerConfig cfg = pronk::planner::loadPlannerConfig(config_path);
-    if (!sweep.empty()) {
-      std::vector<double> parts;
+    std::vector<double> parts;
+    if (!sweep.empty()) {  // checked before the config loads: a usage error stays a usage error
       std::stringstream ss(sweep);
       std::string f;
-      while (std::getline(ss, f, ':')) parts.push_back(parseDouble("--sweep", f));
-      if (parts.size() != 3 || !(parts[2] > 0) || parts[1] < parts[0]) {
-        throw UsageError("--sweep: expected A:B:STEP with A <= B and STEP > 0, got '" + sweep +
-                         "'");
+      while (std::getline(ss, f, ':')) {
+        char* end = nullptr;
+        const double v = std::strtod(f.c_str(), &end);
+        parts.push_back(f.empty() || *end != '\0' ? std::nan("") : v);
       }
-      checkTheta("--sweep", parts[0]);
-      checkTheta("--sweep", parts[1]);
-      return runSweep(cfg, parts[0], parts[1], parts[2], out_path, jobs, warm_mode);
+      if (parts.size() != 3 || !(parts[2] > 0 && std::isfinite(parts[2])) ||
+          !(parts[0] >= kThetaVirtMinDeg && parts[0] <= parts[1] && parts[1] <= kThetaVirtMaxDeg)) {
+        std::ostringstream os;
+        os << "--sweep: expected A:B:STEP with " << kThetaVirtMinDeg
+           << " <= A <= B <= " << kThetaVirtMaxDeg << " and STEP > 0, got '" << sweep << "'";
+        return cli::report(app, os.str());
+      }
     }
-    if (theta_deg)
-      cfg.model.theta_virt_rad = *theta_deg * M_PI / 180.0;
-    else
-      checkTheta("model.theta_virt_deg", cfg.model.theta_virt_rad * 180.0 / M_PI);
+    PlannerConfig cfg = pronk::planner::loadPlannerConfig(config_path);
+    if (!sweep.empty())
+      return runSweep(cfg, parts[0], parts[1], parts[2], out_path, jobs, warm_mode);
+    if (theta_deg) cfg.model.theta_virt_rad = *theta_deg * kDegToRad;
     const pronk::planner::SolveResult r = pronk::planner::solvePlan(cfg);
-    std::cout << summary(r, cfg.model.theta_virt_rad * 180.0 / M_PI) << "\n";
+    std::cout << summary(r, cfg.model.theta_virt_rad / kDegToRad) << "\n";
     if (!r.success) {
       std::cerr << "pronk-plan: no plan written (solver status " << r.plan.solver.status << ")\n";
       return 1;
     }
     pronk::writePlanFile(r.plan, out_path);
     return 0;
-  } catch (const UsageError& e) {
-    std::cerr << "pronk-plan: " << e.what() << "\n";
-    usage(std::cerr);
-    return 2;
   } catch (const pronk::ConfigError& e) {
-    std::cerr << "pronk-plan: " << e.what() << "\n";
-    return 2;
+    return cli::report(app, e.what());
   } catch (const std::exception& e) {
     std::cerr << "pronk-plan: error: " << e.what() << "\n";
     return 1;

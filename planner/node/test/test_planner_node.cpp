@@ -72,6 +72,15 @@ TEST(PlannerNode, BadCommandLineAndParametersExit2) {
   std::tie(rc, out) = runCapture(std::string(PRONK_PLANNER_NODE) + " --preload elastic,nosuch");
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find("nosuch"), std::string::npos) << out;
+
+  std::tie(rc, out) = runCapture(std::string(PRONK_PLANNER_NODE) + " --timeout-s 0.01");
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("pronk-planner: error: --timeout-s: expected a number in [0.1, 3600]"),
+            std::string::npos)
+      << out;
+  std::tie(rc, out) = runCapture(std::string(PRONK_PLANNER_NODE) + " stray");
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("stray"), std::string::npos) << out;
 }
 
 TEST(PlannerNode, ServesCachesLatchesAndRejectsBadRequests) {
@@ -145,6 +154,12 @@ TEST(PlannerNode, ServesCachesLatchesAndRejectsBadRequests) {
   big_theta.set_theta_virt(true);
   big_theta.theta_virt_rad(2.0);
   expectInvalid(big_theta, "theta_virt_rad");
+  // The one range of theta_virt (pronk::planner::kThetaVirtMinDeg..MaxDeg, as the YAML key and
+  // pronk-plan --theta-virt): 0 rad was accepted by the node before, 1..45 deg is the range.
+  Request zero_theta = req;
+  zero_theta.set_theta_virt(true);
+  zero_theta.theta_virt_rad(0.0);
+  expectInvalid(zero_theta, "(1 to 45 deg)");
   Request unknown_case;
   unknown_case.case_name("no_such_case");
   expectInvalid(unknown_case, "no_such_case");

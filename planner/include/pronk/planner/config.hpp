@@ -42,6 +42,11 @@ struct SolverConfig {
   double feasibility_tol = 1e-6;         // max violation accepted as "feasible"
 };
 
+/// The one allowed range of the virtual touchdown leg angle theta_virt [deg], used by the YAML
+/// key model.theta_virt_deg, pronk-plan --theta-virt / --sweep and the planner node's request.
+inline constexpr double kThetaVirtMinDeg = 1.0;
+inline constexpr double kThetaVirtMaxDeg = 45.0;
+
 struct PlannerConfig {
   std::string case_name = "elastic";
   ModelParams model;
