@@ -19,7 +19,7 @@
 #include <sstream>
 #include <string>
 
-#include "pronk/common/cli_args.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/common/data_dir.hpp"
 #include "pronk/sim/episode.hpp"
@@ -28,24 +28,6 @@ using namespace pronk;
 using namespace pronk::sim;
 
 namespace {
-
-constexpr const char* kUsage =
-    "usage: pronk-sim [--config FILE.yaml] (--plan plan.json | --stand) --duration S "
-    "--out DIR\n"
-    "                 [--nodes 75,100,150] [--no-plot]\n";
-
-[[noreturn]] void usage(const std::string& msg) {
-  std::cerr << "pronk-sim: " << msg << "\n" << kUsage;
-  std::exit(2);
-}
-
-double parseDouble(const std::string& key, const std::string& v) {
-  try {
-    return pronk::parseDoubleArg(key, v, -1e9, 1e9);
-  } catch (const pronk::UsageError& e) {
-    usage(e.what());
-  }
-}
 
 void writeTrajectory(const std::string& path, const EpisodeResult& r) {
   std::ofstream f(path);
@@ -70,43 +52,53 @@ void writeTrajectory(const std::string& path, const EpisodeResult& r) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::string config_file = pronk::dataPath("sim/config/default.yaml");
   std::string plan_file, out_dir, nodes_arg = "75,100,150";
   double duration = -1.0;
   bool stand = false, plot = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const std::string& key) -> std::string {
-      if (i + 1 >= argc) usage(key + ": missing value");
-      return argv[++i];
-    };
-    if (a == "--config")
-      config_file = value(a);
-    else if (a == "--plan")
-      plan_file = value(a);
-    else if (a == "--duration")
-      duration = parseDouble("--duration", value(a));
-    else if (a == "--out")
-      out_dir = value(a);
-    else if (a == "--nodes")
-      nodes_arg = value(a);
-    else if (a == "--stand")
-      stand = true;
-    else if (a == "--no-plot")
-      plot = false;
-    else if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    } else
-      usage("unknown argument '" + a + "'");
-  }
-  if (stand == !plan_file.empty()) usage("give exactly one of --plan or --stand");
-  if (!(duration > 0.0) || duration > 3600.0) usage("--duration: must be in (0, 3600] s");
-  if (out_dir.empty()) usage("--out: missing");
+};
 
+int run(const Options& o, const CLI::App& app);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Runs the full-order plant. --plan: the plan's torques open-loop (ZOH on the plan "
+      "grid) plus the config's default PD (hips held) from the plan's apex state "
+      "(thesis \"without learning\"). --stand: passive standing from the rest posture "
+      "(z = 0.321 m, feet just touching). Writes DIR/trajectory.csv, outputs.csv, "
+      "summary.json, sim.png. Exit 0 ok, 1 simulation failed (fall / integrator), 2 bad "
+      "input.",
+      "pronk-sim"};
+  Options o;
+  bool no_plot = false;
+  app.add_option("--config", o.config_file, "plant FILE.yaml")->capture_default_str();
+  auto* plan = app.add_option("--plan", o.plan_file, "plan.json to feed open-loop");
+  app.add_flag("--stand", o.stand, "passive standing instead of a plan")->excludes(plan);
+  app.add_option("--duration", o.duration, "simulated time [s]")
+      ->required()
+      ->check(cli::positiveUpTo(3600));
+  app.add_option("--out", o.out_dir, "output folder")->required();
+  app.add_option("--nodes", o.nodes_arg, "plan nodes whose states are output")
+      ->capture_default_str();
+  app.add_flag("--no-plot", no_plot, "skip sim.png");
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  o.plot = !no_plot;
+  if (o.stand == !o.plan_file.empty())
+    return cli::report(app, "give exactly one of --plan or --stand");
+  return run(o, app);
+}
+
+namespace {
+
+int run(const Options& o, const CLI::App& app) {
+  const std::string& config_file = o.config_file;
+  const std::string& plan_file = o.plan_file;
+  const std::string& out_dir = o.out_dir;
+  const double duration = o.duration;
+  const bool stand = o.stand, plot = o.plot;
   SimConfig cfg;
   Plan plan;
   try {
@@ -123,12 +115,14 @@ int main(int argc, char** argv) {
       req.duration_s = duration;
     } else {
       plan = readPlanFile(plan_file);
-      std::stringstream ss(nodes_arg);
+      std::stringstream ss(o.nodes_arg);
       std::string tok;
       while (std::getline(ss, tok, ',')) {
-        const double v = parseDouble("--nodes", tok);
-        if (v < 0 || v > plan.N || v != std::floor(v))
-          usage("--nodes: node " + tok + " outside [0, N]");
+        char* end = nullptr;
+        const long v = std::strtol(tok.c_str(), &end, 10);
+        if (tok.empty() || *end != '\0' || v < 0 || v > plan.N)
+          return cli::report(app, "--nodes: expected integers in [0, " + std::to_string(plan.N) +
+                                      "] (the plan's N), got '" + tok + "'");
         nodes.push_back(static_cast<int>(v));
       }
       req = Simulator::requestFromPlan(plan, nodes, duration);
@@ -225,3 +219,5 @@ int main(int argc, char** argv) {
   }
   return res.status == Status::kOk ? 0 : 1;
 }
+
+}  // namespace

@@ -74,4 +74,11 @@ bad 2 "pronk security: error: .*DIR is required" pronk-security create-keystore
 bad 2 "pronk security: error: invalid enclave name 'pronk'" pronk-security create-enclave "$T/ks" pronk
 bad 2 "pronk security: error: .*--governance" pronk-security list-enclaves "$T/ks" --governance g.xml
 
+# --- pronk-plan: planner/test/test_cli.sh; pronk-sim
+bad 2 "pronk-sim: error: --duration: expected a number in (0, 3600\], got '4000'" pronk-sim --stand --duration 4000 --out "$T/s"
+bad 2 "pronk-sim: error: --stand excludes --plan\|pronk-sim: error: --plan excludes --stand" pronk-sim --stand --plan p.json --duration 1 --out "$T/s"
+bad 2 "pronk-sim: error: give exactly one of --plan or --stand" pronk-sim --duration 1 --out "$T/s"
+bad 2 "pronk-sim: error: --out is required" pronk-sim --stand --duration 1
+help pronk-sim "--no-plot"
+
 exit $fail
