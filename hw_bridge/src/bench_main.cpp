@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "cli_util.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/hw_bridge/bridge.hpp"
 #include "pronk/hw_bridge/emulator.hpp"
 #include "pronk/hw_bridge/rt_loop.hpp"
@@ -43,14 +43,23 @@ JointCommand standCommand() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const char* usage =
-      "usage: bench_hw_bridge [--duration-s 5] [--rate-Hz 1000] [--buses 4] [--fifo 0]";
-  auto args = cli::parse(
-      argc, argv, {{"duration-s", "5"}, {"rate-Hz", "1000"}, {"buses", "4"}, {"fifo", "0"}}, usage);
-  const double duration_s = cli::number(args, "duration-s", 0.1, 3600);
-  const double rate = cli::number(args, "rate-Hz", 500, 1000);
-  const int buses = int(cli::number(args, "buses", 1, 4));
-  const int fifo = int(cli::number(args, "fifo", 0, 99));
+  CLI::App app{
+      "Bridge loop benchmark on virtual CAN buses: real-clock loop timing, then the "
+      "cost of one cycle.",
+      "bench_hw_bridge"};
+  double duration_s = 5.0, rate = 1000.0;
+  int buses = 4, fifo = 0;
+  app.add_option("--duration-s", duration_s, "real-clock run [s]")
+      ->check(cli::inRange(0.1, 3600))
+      ->capture_default_str();
+  app.add_option("--rate-Hz", rate, "loop rate [Hz]")
+      ->check(cli::inRange(500, 1000))
+      ->capture_default_str();
+  app.add_option("--buses", buses, "CAN buses")->check(cli::intRange(1, 4))->capture_default_str();
+  app.add_option("--fifo", fifo, "SCHED_FIFO priority (0 = none)")
+      ->check(cli::intRange(0, 99))
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
 
   // ---- 1. real-clock loop ----
   BridgeConfig cfg = defaultBridgeConfig(buses);

@@ -3,8 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <string>
 
-#include "cli_util.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/hw_bridge/calibration.hpp"
 #include "pronk/hw_bridge/emulator.hpp"
@@ -15,27 +16,30 @@ using namespace pronk;
 using namespace pronk::hw;
 
 int main(int argc, char** argv) {
-  const char* usage =
-      "usage: pronk-can-emulator --config CALIB.yaml [--duration-s S] [--reply-dlc 6|7|8] "
-      "[--substep-us 25]\n"
-      "  Emulates every actuator of the calibration file on its SocketCAN bus until\n"
-      "  SIGINT/SIGTERM or the duration elapses (0 = forever), then prints EMU_SUMMARY.";
-  auto args = cli::parse(
-      argc, argv, {{"config", ""}, {"duration-s", "0"}, {"reply-dlc", "8"}, {"substep-us", "25"}},
-      usage);
-  if (args["config"].empty()) {
-    std::fprintf(stderr, "error: --config is required\n%s\n", usage);
-    return 2;
-  }
-  const double duration_s = cli::number(args, "duration-s", 0.0, 1e6);
-  const int dlc = int(cli::number(args, "reply-dlc", 6, 8));
-  const int64_t substep_ns = int64_t(cli::number(args, "substep-us", 5, 500) * 1000);
+  CLI::App app{
+      "Emulates every actuator of the calibration file on its SocketCAN bus until "
+      "SIGINT/SIGTERM or the duration elapses (0 = forever), then prints EMU_SUMMARY.",
+      "pronk-can-emulator"};
+  std::string config;
+  double duration_s = 0.0, substep_us = 25.0;
+  int dlc = 8;
+  app.add_option("--config", config, "calibration CALIB.yaml")->required();
+  app.add_option("--duration-s", duration_s, "run time, 0 = until a signal [s]")
+      ->check(cli::inRange(0.0, 1e6))
+      ->capture_default_str();
+  app.add_option("--reply-dlc", dlc, "reply frame length [bytes]")
+      ->check(cli::intRange(6, 8))
+      ->capture_default_str();
+  app.add_option("--substep-us", substep_us, "emulated motor dynamics step [us]")
+      ->check(cli::inRange(5, 500))
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  const int64_t substep_ns = int64_t(substep_us * 1000);
   HardwareSetup setup;
   try {
-    setup = loadHardwareSetup(args["config"]);
+    setup = loadHardwareSetup(config);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return cli::report(app, e.what());
   }
   std::vector<EmulatedMotorParams> motors;
   SocketCanTransport::Options opt;

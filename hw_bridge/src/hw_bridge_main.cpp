@@ -1,8 +1,9 @@
 // pronk-hw-bridge: the lifecycle DDS node of the hardware bridge.
 #include <cstdio>
 #include <exception>
+#include <string>
 
-#include "cli_util.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/hw_bridge/calibration.hpp"
 #include "pronk/hw_bridge/hw_bridge_node.hpp"
 #include "pronk/runtime/ros_args.hpp"
@@ -10,54 +11,44 @@
 
 int main(int argc, char** argv) {
   if (!pronk::rt::initCommandLine(argc, argv, "pronk-hw-bridge")) return 2;  // --ros-args
-  const char* usage =
-      "usage: pronk-hw-bridge --config CALIB.yaml [--backend socketcan|virtual|sim] [--sim-config "
-      "SIM.yaml]\n"
-      "         [--base-state-input TOPIC] [--autostart none|configure|activate] [--fifo PRIO]\n"
-      "         [--cpu N] [--joint-state-decimation N] [--diagnostics-rate-Hz R] [--urdf FILE]\n"
-      "  --autostart configure (default): buses up, states published, zero torque; the operator\n"
-      "  activates through hw_bridge/change_state. activate: also enables the motors.\n"
-      "  SIGINT/SIGTERM: orderly disable (damping, zero command, exit motor mode), then exit.";
-  auto args = pronk::hw::cli::parse(argc, argv,
-                                    {{"config", ""},
-                                     {"backend", "socketcan"},
-                                     {"sim-config", ""},
-                                     {"base-state-input", "/pronk/estimator/base_state"},
-                                     {"autostart", "configure"},
-                                     {"fifo", "0"},
-                                     {"cpu", "-1"},
-                                     {"joint-state-decimation", "1"},
-                                     {"diagnostics-rate-Hz", "10"},
-                                     {"urdf", ""}},
-                                    usage);
-  if (args["config"].empty()) {
-    std::fprintf(stderr, "error: --config is required\n%s\n", usage);
-    return 2;
-  }
-  pronk::hw::HwBridgeNodeOptions o;
-  o.calibration_file = args["config"];
-  o.backend = args["backend"];
-  o.sim_config = args["sim-config"];
-  o.base_state_input = args["base-state-input"];
-  o.urdf_file = args["urdf"];
-  o.fifo_priority = int(pronk::hw::cli::number(args, "fifo", 0, 99));
-  o.cpu = int(pronk::hw::cli::number(args, "cpu", -1, 1023));
-  o.joint_state_decimation = int(pronk::hw::cli::number(args, "joint-state-decimation", 1, 1000));
-  o.diagnostics_rate_Hz = pronk::hw::cli::number(args, "diagnostics-rate-Hz", 0.1, 100);
-  const std::string autostart = args["autostart"];
-  if (autostart != "none" && autostart != "configure" && autostart != "activate") {
-    std::fprintf(stderr, "error: --autostart must be none, configure or activate\n");
-    return 2;
-  }
-  if (o.backend != "socketcan" && o.backend != "virtual" && o.backend != "sim") {
-    std::fprintf(stderr, "error: --backend must be socketcan, virtual or sim\n");
-    return 2;
-  }
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "The lifecycle DDS node of the hardware bridge. --autostart configure (default): "
+      "buses up, states published, zero torque; the operator activates through "
+      "hw_bridge/change_state. activate: also enables the motors. SIGINT/SIGTERM: "
+      "orderly disable (damping, zero command, exit motor mode), then exit.",
+      "pronk-hw-bridge"};
+  pronk::hw::HwBridgeNodeOptions o;  // its defaults are the flags' defaults
+  std::string autostart = "configure";
+  app.add_option("--config", o.calibration_file, "calibration CALIB.yaml")->required();
+  app.add_option("--backend", o.backend, "drives")
+      ->check(CLI::IsMember({"socketcan", "virtual", "sim"}))
+      ->capture_default_str();
+  app.add_option("--sim-config", o.sim_config, "plant SIM.yaml of the sim backend");
+  app.add_option("--base-state-input", o.base_state_input, "base state topic (profile origins)")
+      ->capture_default_str();
+  app.add_option("--autostart", autostart, "lifecycle transitions at start")
+      ->check(CLI::IsMember({"none", "configure", "activate"}))
+      ->capture_default_str();
+  app.add_option("--fifo", o.fifo_priority, "SCHED_FIFO priority of the loop (0 = none)")
+      ->check(cli::intRange(0, 99))
+      ->capture_default_str();
+  app.add_option("--cpu", o.cpu, "CPU to pin the loop to (-1 = none)")
+      ->check(cli::intRange(-1, 1023))
+      ->capture_default_str();
+  app.add_option("--joint-state-decimation", o.joint_state_decimation,
+                 "publish every N-th joint state")
+      ->check(cli::intRange(1, 1000))
+      ->capture_default_str();
+  app.add_option("--diagnostics-rate-Hz", o.diagnostics_rate_Hz, "diagnostics rate [Hz]")
+      ->check(cli::inRange(0.1, 100))
+      ->capture_default_str();
+  app.add_option("--urdf", o.urdf_file, "robot description (default: the installed URDF)");
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   try {  // bad calibration = bad input: exit 2 before touching DDS or the buses
     pronk::hw::loadHardwareSetup(o.calibration_file);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return cli::report(app, e.what());
   }
   pronk::rt::installSignalHandlers();
   try {

@@ -8,7 +8,7 @@
 #include <exception>
 #include <string>
 
-#include "cli_util.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/hw_bridge/bridge.hpp"
 #include "pronk/hw_bridge/calibration.hpp"
 #include "pronk/hw_bridge/rt_loop.hpp"
@@ -18,21 +18,25 @@ using namespace pronk;
 using namespace pronk::hw;
 
 int main(int argc, char** argv) {
-  const char* usage = "usage: pronk-hw-vmcheck --config CALIB.yaml [--rate-Hz 500]";
-  auto args = cli::parse(argc, argv, {{"config", ""}, {"rate-Hz", "500"}}, usage);
-  if (args["config"].empty()) {
-    std::fprintf(stderr, "error: --config is required\n");
-    return 2;
-  }
+  CLI::App app{
+      "End-to-end check of the bridge over real SocketCAN against pronk-can-emulator: "
+      "prints VMCHECK PASS or VMCHECK FAIL: ...",
+      "pronk-hw-vmcheck"};
+  std::string config;
+  double rate_Hz = 500.0;
+  app.add_option("--config", config, "calibration CALIB.yaml")->required();
+  app.add_option("--rate-Hz", rate_Hz, "loop rate [Hz]")
+      ->check(cli::inRange(500, 1000))
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   HardwareSetup setup;
   try {
-    setup = loadHardwareSetup(args["config"]);
+    setup = loadHardwareSetup(config);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 2;
+    return cli::report(app, e.what());
   }
   BridgeConfig cfg = setup.bridge;
-  cfg.rate_Hz = cli::number(args, "rate-Hz", 500, 1000);
+  cfg.rate_Hz = rate_Hz;
   // Emulated VM timing is coarse: generous timeouts, short ramp.
   cfg.reply_timeout_s = 0.5;
   cfg.watchdog_timeout_s = 0.1;

@@ -81,4 +81,17 @@ bad 2 "pronk-sim: error: give exactly one of --plan or --stand" pronk-sim --dura
 bad 2 "pronk-sim: error: --out is required" pronk-sim --stand --duration 1
 help pronk-sim "--no-plot"
 
+# --- hw_bridge executables
+CAL="$SRC/hw_bridge/config/vcan_4bus.yaml"
+help pronk-hw-bridge "--autostart"
+bad 2 "pronk-hw-bridge: error: --config is required" pronk-hw-bridge --backend virtual
+bad 2 "pronk-hw-bridge: error: --backend: can not in {socketcan,virtual,sim}" pronk-hw-bridge --config "$CAL" --backend can
+bad 2 "pronk-hw-bridge: error: --fifo: expected an integer in \[0, 99\], got '100'" pronk-hw-bridge --config "$CAL" --fifo 100
+bad 2 "pronk-hw-bridge: error: --diagnostics-rate-Hz: expected a number in \[0.1, 100\], got '0'" pronk-hw-bridge --config "$CAL" --diagnostics-rate-Hz 0
+bad 2 "pronk-hw-bridge: error: .*missing.yaml" pronk-hw-bridge --config "$T/missing.yaml"
+bad 2 "pronk-can-emulator: error: --reply-dlc: expected an integer in \[6, 8\], got '9'" pronk-can-emulator --config "$CAL" --reply-dlc 9
+bad 2 "pronk-can-emulator: error: --config is required" pronk-can-emulator
+bad 2 "pronk-hw-vmcheck: error: --rate-Hz: expected a number in \[500, 1000\], got '100'" pronk-hw-vmcheck --config "$CAL" --rate-Hz 100
+bad 2 "bench_hw_bridge: error: --buses: expected an integer in \[1, 4\], got '5'" bench_hw_bridge --buses 5
+
 exit $fail
