@@ -12,8 +12,8 @@
 //       commands with an unknown mode or NaN rejected; once commands have arrived, a command
 //       older than --watchdog-s (plant time) -> damping, feedforward cleared; profiles checked
 //       by pronk::checkFeedforward; /pronk/diagnostics at 10 Hz (wall clock).
-//       A managed lifecycle node (sim_plant_node.hpp, /pronk/sim/change_state): --autostart activate
-//       (default, today's behaviour: runs at once), configure (steps in standby until an
+//       A managed lifecycle node (sim_plant_node.hpp, /pronk/sim/change_state): --autostart
+//       activate (default, today's behaviour: runs at once), configure (steps in standby until an
 //       operator activates it) or none.
 // Exit codes: 0 ok, 2 bad arguments/config.
 #include <array>
@@ -26,6 +26,7 @@
 #include <string>
 #include <thread>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/common/data_dir.hpp"
 #include "pronk/msgs/all.hpp"
@@ -40,24 +41,6 @@ using namespace pronk::sim;
 using namespace std::chrono_literals;
 
 namespace {
-
-[[noreturn]] void usage(const std::string& msg) {
-  std::fprintf(
-      stderr,
-      "pronk-sim-node: %s\nusage: pronk-sim-node episode [--config FILE] [--service NAME]\n"
-      "       pronk-sim-node realtime [--config FILE] [--rtf R] [--rate-hz HZ] [--duration S]\n"
-      "                               [--watchdog-s S] [--damping-kd KD] [--estop-wait-s S]\n"
-      "                               [--autostart none|configure|activate] [--urdf FILE]\n",
-      msg.c_str());
-  std::exit(2);
-}
-
-double number(const std::string& key, const char* v) {
-  char* end = nullptr;
-  const double d = std::strtod(v, &end);
-  if (!end || *end != '\0' || !std::isfinite(d)) usage(key + ": not a number: '" + v + "'");
-  return d;
-}
 
 int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
   Simulator sim(cfg);
@@ -184,57 +167,56 @@ int runRealtime(const SimConfig& cfg, const SimPlantOptions& o, const std::strin
 
 int main(int argc, char** argv) {
   if (!pronk::rt::initCommandLine(argc, argv, "pronk-sim-node")) return 2;  // --ros-args
-  if (argc < 2) usage("missing mode (episode | realtime)");
-  const std::string mode = argv[1];
+  CLI::App app{"The full-order plant as a DDS process (docs/sim.md).", "pronk-sim-node"};
+  app.require_subcommand(1);
   std::string config_file = pronk::dataPath("sim/config/default.yaml");
   std::string service = "/pronk/sim/episode";
   std::string autostart = "activate";
   SimPlantOptions o;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) usage(a + ": missing value");
-    if (a == "--config")
-      config_file = argv[++i];
-    else if (a == "--service")
-      service = argv[++i];
-    else if (a == "--rtf")
-      o.rtf = number(a, argv[++i]);
-    else if (a == "--rate-hz")
-      o.rate_hz = number(a, argv[++i]);
-    else if (a == "--duration")
-      o.duration_s = number(a, argv[++i]);
-    else if (a == "--watchdog-s")
-      o.watchdog_s = number(a, argv[++i]);
-    else if (a == "--damping-kd")
-      o.damping_kd = number(a, argv[++i]);
-    else if (a == "--estop-wait-s")
-      o.estop_wait_s = number(a, argv[++i]);
-    else if (a == "--autostart")
-      autostart = argv[++i];
-    else if (a == "--urdf")
-      o.urdf_file = argv[++i];
-    else
-      usage("unknown argument '" + a + "'");
-  }
-  if (o.rtf < 0.0 || o.rtf > 1000.0) usage("--rtf: must be in [0, 1000] (0 = as fast as possible)");
-  if (o.rate_hz < 100.0 || o.rate_hz > 5000.0) usage("--rate-hz: must be in [100, 5000]");
-  if (o.duration_s < 0.0) usage("--duration: must be >= 0");
-  if (o.watchdog_s < 1e-3 || o.watchdog_s > 1.0) usage("--watchdog-s: must be in [0.001, 1]");
-  if (o.damping_kd < 0.0 || o.damping_kd > 10.0) usage("--damping-kd: must be in [0, 10]");
-  if (o.estop_wait_s < 0.0 || o.estop_wait_s > 10.0) usage("--estop-wait-s: must be in [0, 10]");
-  if (autostart != "none" && autostart != "configure" && autostart != "activate")
-    usage("--autostart: must be none, configure or activate");
+  auto* episode = app.add_subcommand(
+      "episode",
+      "serves pronk_msgs/srv/Episode, one episode at a time per process (start several with "
+      "--service /pronk/sim/episode_N for parallel workers)");
+  episode->add_option("--service", service, "service name")->capture_default_str();
+  auto* realtime = app.add_subcommand(
+      "realtime",
+      "steps the robot in (scaled) real time, or as fast as possible with --rtf 0; publishes "
+      "the plant's states, accepts commands and feedforward profiles; e-stop, watchdog and "
+      "diagnostics as the bridge (docs/sim.md \"Safety\")");
+  realtime->add_option("--rtf", o.rtf, "real-time factor, 0 = as fast as possible")
+      ->check(cli::inRange(0, 1000))
+      ->capture_default_str();
+  realtime->add_option("--rate-hz", o.rate_hz, "state publishing rate [Hz]")
+      ->check(cli::inRange(100, 5000))
+      ->capture_default_str();
+  realtime->add_option("--duration", o.duration_s, "simulated time, 0 = until a signal [s]")
+      ->check(cli::inRange(0, 1e9))
+      ->capture_default_str();
+  realtime->add_option("--watchdog-s", o.watchdog_s, "command age -> damping (plant time) [s]")
+      ->check(cli::inRange(1e-3, 1))
+      ->capture_default_str();
+  realtime->add_option("--damping-kd", o.damping_kd, "damping gain [N m s/rad]")
+      ->check(cli::inRange(0, 10))
+      ->capture_default_str();
+  realtime->add_option("--estop-wait-s", o.estop_wait_s, "wait for a latched e-stop at start [s]")
+      ->check(cli::inRange(0, 10))
+      ->capture_default_str();
+  realtime->add_option("--autostart", autostart, "lifecycle transitions at start")
+      ->check(CLI::IsMember({"none", "configure", "activate"}))
+      ->capture_default_str();
+  realtime->add_option("--urdf", o.urdf_file, "robot description (default: the E-Go URDF)");
+  for (auto* sub : {episode, realtime})
+    sub->add_option("--config", config_file, "plant FILE.yaml")->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   rt::installSignalHandlers();
   try {
     const SimConfig cfg = loadSimConfig(config_file);
-    if (mode == "episode") return runEpisodeServer(cfg, service);
-    if (mode == "realtime") return runRealtime(cfg, o, autostart);
-    usage("unknown mode '" + mode + "'");
+    if (app.got_subcommand(episode)) return runEpisodeServer(cfg, service);
+    return runRealtime(cfg, o, autostart);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "pronk-sim-node: %s\n", e.what());
     return 2;
   } catch (const ConfigError& e) {
-    std::fprintf(stderr, "pronk-sim-node: %s\n", e.what());
-    return 2;
+    return cli::report(app, e.what());
   }
 }

@@ -80,6 +80,12 @@ bad 2 "pronk-sim: error: --stand excludes --plan\|pronk-sim: error: --plan exclu
 bad 2 "pronk-sim: error: give exactly one of --plan or --stand" pronk-sim --duration 1 --out "$T/s"
 bad 2 "pronk-sim: error: --out is required" pronk-sim --stand --duration 1
 help pronk-sim "--no-plot"
+help pronk-sim-node realtime "--watchdog-s"
+bad 2 "pronk-sim-node: error: unknown subcommand 'fast' (episode, realtime)" pronk-sim-node fast
+bad 2 "pronk-sim-node: error: --rate-hz: expected a number in \[100, 5000\], got '50'" pronk-sim-node realtime --rate-hz 50
+bad 2 "pronk-sim-node: error: --watchdog-s: expected a number in \[0.001, 1\], got '2'" pronk-sim-node realtime --watchdog-s 2
+bad 2 "pronk-sim-node: error: --autostart: later not in" pronk-sim-node realtime --autostart later
+bad 2 "pronk-sim-node: error: .*--rtf" pronk-sim-node episode --rtf 2
 
 # --- hw_bridge executables
 CAL="$SRC/hw_bridge/config/vcan_4bus.yaml"
