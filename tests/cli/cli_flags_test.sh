@@ -100,4 +100,16 @@ bad 2 "pronk-can-emulator: error: --config is required" pronk-can-emulator
 bad 2 "pronk-hw-vmcheck: error: --rate-Hz: expected a number in \[500, 1000\], got '100'" pronk-hw-vmcheck --config "$CAL" --rate-Hz 100
 bad 2 "bench_hw_bridge: error: --buses: expected an integer in \[1, 4\], got '5'" bench_hw_bridge --buses 5
 
+# --- bag tools
+help pronk-bag info "BAG"
+bad 2 "pronk bag: error: unknown subcommand 'frobnicate' (info)" pronk-bag frobnicate
+bad 2 "pronk bag: error: BAG is required" pronk-bag info
+bad 2 "pronk record: error: --duration: expected a finite number > 0, got '0'" pronk-record --duration 0
+bad 2 "pronk record: error: .*--bogus" pronk-record --bogus
+help pronk-replay "--wait-for-subscribers"
+bad 2 "pronk replay: error: --rate: expected a number in (0, 1e+09\], got '-1'" pronk-replay b --rate -1
+bad 2 "pronk replay: error: --delay: expected a number in \[0, 1e+09\], got 'x'" pronk-replay b --delay x
+bad 2 "pronk replay: error: BAG is required" pronk-replay --loop
+bad 2 "pronk replay: error: The following argument was not expected: c" pronk-replay b c
+
 exit $fail

@@ -11,7 +11,7 @@ target_include_directories(pronk_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pronk_bag PRIVATE SQLite::SQLite3 yaml-cpp pronk::warnings)
 
 add_executable(pronk-bag app/bag_main.cpp)
-target_link_libraries(pronk-bag PRIVATE pronk::bag pronk::warnings)
+target_link_libraries(pronk-bag PRIVATE pronk::bag pronk::common pronk::warnings)
 
 # DDS nodes: pronk::runtime's generic (serialized CDR) pub/sub and graph (services/).
 if(TARGET pronk::runtime)

@@ -16,9 +16,11 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "pronk/bag/runtime_bridge.hpp"
 #include "pronk/bag/writer.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/graph.hpp"
 #include "pronk/runtime/node.hpp"
@@ -28,15 +30,6 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
-
-int usage(std::ostream& os, int code) {
-  os << "usage: pronk record [-o DIR] [--duration S] [TOPIC...]\n"
-        "  records every ROS 2 topic found by discovery, or only the TOPICs listed\n"
-        "  -o DIR          output bag directory (default rosbag2_YYYY_MM_DD-HH_MM_SS)\n"
-        "  --duration S    stop after S seconds (default: until SIGINT/SIGTERM)\n"
-        "  environment: ROS_DOMAIN_ID, PRONK_LOCALHOST_ONLY, FASTRTPS_DEFAULT_PROFILES_FILE\n";
-  return code;
-}
 
 std::string defaultName() {
   std::time_t t = std::time(nullptr);
@@ -72,30 +65,21 @@ pronk::rt::Qos adapt(const std::map<std::string, pronk::rt::Qos>& writers) {
 
 int main(int argc, char** argv) {
   if (!pronk::rt::initCommandLine(argc, argv, "pronk-record")) return 2;  // --ros-args
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "Records every ROS 2 topic found by discovery, or only the TOPICs listed. "
+      "Environment: ROS_DOMAIN_ID, PRONK_LOCALHOST_ONLY, FASTRTPS_DEFAULT_PROFILES_FILE.",
+      "pronk record"};
   std::string out;
   double duration_s = 0;
+  std::vector<std::string> topic_args;
+  app.add_option("-o,--output", out, "output bag directory (default rosbag2_YYYY_MM_DD-HH_MM_SS)");
+  app.add_option("--duration", duration_s, "stop after S seconds (default: until SIGINT/SIGTERM)")
+      ->check(cli::positive());
+  app.add_option("TOPIC", topic_args, "topics to record (default: all)");
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   std::set<std::string> wanted;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") return usage(std::cout, 0);
-    if (a == "-o" || a == "--output") {
-      if (++i >= argc) return usage(std::cerr, 2);
-      out = argv[i];
-    } else if (a == "--duration") {
-      if (++i >= argc) return usage(std::cerr, 2);
-      char* end = nullptr;
-      duration_s = std::strtod(argv[i], &end);
-      if (*end || !(duration_s > 0)) {
-        std::cerr << "pronk record: --duration must be a positive number of seconds\n";
-        return 2;
-      }
-    } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "pronk record: unknown option '" << a << "'\n";
-      return usage(std::cerr, 2);
-    } else {
-      wanted.insert(a[0] == '/' ? a : "/" + a);
-    }
-  }
+  for (const auto& a : topic_args) wanted.insert(a[0] == '/' ? a : "/" + a);
   if (out.empty()) out = defaultName();
 
   std::signal(SIGINT, onSignal);

@@ -14,9 +14,11 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "pronk/bag/reader.hpp"
 #include "pronk/bag/runtime_bridge.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/node.hpp"
 #include "pronk/runtime/ros_args.hpp"
@@ -25,23 +27,6 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
-
-int usage(std::ostream& os, int code) {
-  os << "usage: pronk replay BAG [--rate R] [--loop] [--delay S] [--wait-for-subscribers] "
-        "[--topics TOPIC...]\n"
-        "  --rate R     playback speed factor (default 1.0)\n"
-        "  --loop       start again at the end\n"
-        "  --delay S    wait S seconds after creating the publishers (discovery), default 0.5\n"
-        "  --wait-for-subscribers  first wait (max 10 s) until every topic has a subscriber\n"
-        "  --topics ... only these topics (all remaining arguments)\n";
-  return code;
-}
-
-bool parsePositive(const char* s, double* v) {
-  char* end = nullptr;
-  *v = std::strtod(s, &end);
-  return *end == '\0' && *v >= 0 && *v < 1e9;
-}
 
 // Sleeps until `t` or a stop request.
 void sleepUntil(std::chrono::steady_clock::time_point t) {
@@ -57,49 +42,27 @@ void sleepUntil(std::chrono::steady_clock::time_point t) {
 
 int main(int argc, char** argv) {
   if (!pronk::rt::initCommandLine(argc, argv, "pronk-replay")) return 2;  // --ros-args
+  namespace cli = pronk::cli;
+  CLI::App app{"Publishes the messages of a bag at their recorded pace.", "pronk replay"};
   std::string path;
   double rate = 1.0, delay_s = 0.5;
   bool loop = false;
   bool wait_subscribers = false;
+  std::vector<std::string> topic_args;
+  app.add_option("BAG", path, "bag directory or .db3 file")->required();
+  app.add_option("-r,--rate", rate, "playback speed factor")
+      ->check(cli::positiveUpTo(1e9))
+      ->capture_default_str();
+  app.add_flag("-l,--loop", loop, "start again at the end");
+  app.add_option("--delay", delay_s, "wait after creating the publishers (discovery) [s]")
+      ->check(cli::inRange(0, 1e9))
+      ->capture_default_str();
+  app.add_flag("--wait-for-subscribers", wait_subscribers,
+               "first wait (max 10 s) until every topic has a subscriber");
+  app.add_option("--topics", topic_args, "only these topics");
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   std::set<std::string> topics;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") return usage(std::cout, 0);
-    if (a == "--rate" || a == "-r") {
-      if (++i >= argc || !parsePositive(argv[i], &rate) || rate <= 0) {
-        std::cerr << "pronk replay: --rate needs a positive number\n";
-        return 2;
-      }
-    } else if (a == "--delay") {
-      if (++i >= argc || !parsePositive(argv[i], &delay_s)) {
-        std::cerr << "pronk replay: --delay needs a number of seconds >= 0\n";
-        return 2;
-      }
-    } else if (a == "--wait-for-subscribers") {
-      wait_subscribers = true;
-    } else if (a == "--loop" || a == "-l") {
-      loop = true;
-    } else if (a == "--topics") {
-      for (++i; i < argc; ++i)
-        topics.insert(argv[i][0] == '/' ? argv[i] : "/" + std::string(argv[i]));
-      if (topics.empty()) {
-        std::cerr << "pronk replay: --topics needs at least one topic\n";
-        return 2;
-      }
-    } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "pronk replay: unknown option '" << a << "'\n";
-      return usage(std::cerr, 2);
-    } else if (path.empty()) {
-      path = a;
-    } else {
-      std::cerr << "pronk replay: more than one bag given\n";
-      return usage(std::cerr, 2);
-    }
-  }
-  if (path.empty()) {
-    std::cerr << "pronk replay: no bag given\n";
-    return usage(std::cerr, 2);
-  }
+  for (const auto& t : topic_args) topics.insert(t[0] == '/' ? t : "/" + t);
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
