@@ -112,4 +112,9 @@ bad 2 "pronk replay: error: --delay: expected a number in \[0, 1e+09\], got 'x'"
 bad 2 "pronk replay: error: BAG is required" pronk-replay --loop
 bad 2 "pronk replay: error: The following argument was not expected: c" pronk-replay b c
 
+# --- pronk foxglove (more in tests/foxglove: foxglove_bad_*)
+bad 2 "pronk foxglove: error: --queue-size: expected an integer in \[1, 1000000\], got '0'" pronk-foxglove --queue-size 0
+bad 2 "pronk foxglove: error: --stats-s: expected a number in \[0, 86400\], got '-1'" pronk-foxglove --stats-s -1
+bad 2 "pronk foxglove: error: .*--bogus" pronk-foxglove --bogus
+
 exit $fail
