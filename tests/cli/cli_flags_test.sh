@@ -117,4 +117,16 @@ bad 2 "pronk foxglove: error: --queue-size: expected an integer in \[1, 1000000\
 bad 2 "pronk foxglove: error: --stats-s: expected a number in \[0, 86400\], got '-1'" pronk-foxglove --stats-s -1
 bad 2 "pronk foxglove: error: .*--bogus" pronk-foxglove --bogus
 
+# --- the tests/e2e drivers (built with the learner; their ctest runs pass good flags)
+if [ -x "$BIN/e2e_episodic" ]; then
+  bad 2 "e2e_episodic: error: --plan is required" e2e_episodic --bin "$BIN" --out "$T/work"
+  bad 2 "e2e_episodic: error: --iterations: expected an integer in \[1, 10000\], got '0'" e2e_episodic --bin "$BIN" --plan p --out "$T/work" --iterations 0
+  bad 2 "e2e_swap: error: --strides: expected an integer in \[2, 100000\], got '1'" e2e_swap --bin "$BIN" --src "$SRC" --work "$T/work" --strides 1
+  bad 2 "e2e_worker_loss: error: --sim-config is required" e2e_worker_loss --bin "$BIN" --plan p --config c --out "$T/work"
+  bad 2 "e2e_time_origin: error: .*--bogus" e2e_time_origin --bin "$BIN" --src "$SRC" --work "$T/work" --bogus
+  [ ! -e "$T/work" ] || { echo "FAIL: an e2e driver touched its work folder on bad flags"; fail=1; }
+else
+  echo "note: e2e drivers not built (no learner): their rows skipped"
+fi
+
 exit $fail

@@ -29,6 +29,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
@@ -53,36 +54,28 @@ using pronk::testing::waitExit;
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "End to end: planner (else --plan), two sim episode workers and the episodic "
+      "learner as separate processes over DDS.",
+      "e2e_episodic"};
   std::string bin, plan, out, config;
   int iterations = 10;
   double factor = 0.7, timeout_s = 80.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string f = argv[i], v = argv[i + 1];
-    if (f == "--bin")
-      bin = v;
-    else if (f == "--plan")
-      plan = v;
-    else if (f == "--out")
-      out = v;
-    else if (f == "--config")
-      config = v;
-    else if (f == "--iterations")
-      iterations = std::stoi(v);
-    else if (f == "--factor")
-      factor = std::stod(v);
-    else if (f == "--timeout-s")
-      timeout_s = std::stod(v);
-    else {
-      std::fprintf(stderr, "e2e_episodic: unknown argument %s\n", f.c_str());
-      return 2;
-    }
-  }
-  if (bin.empty() || plan.empty() || out.empty()) {
-    std::fprintf(
-        stderr,
-        "usage: e2e_episodic --bin DIR --plan FILE --out DIR [--iterations N] [--factor F]\n");
-    return 2;
-  }
+  app.add_option("--bin", bin, "folder of the pronk executables")->required();
+  app.add_option("--plan", plan, "reference plan.json")->required();
+  app.add_option("--out", out, "work folder (emptied first)")->required();
+  app.add_option("--config", config, "learner config");
+  app.add_option("--iterations", iterations, "learning iterations")
+      ->check(cli::intRange(1, 10000))
+      ->capture_default_str();
+  app.add_option("--factor", factor, "learning factor")
+      ->check(cli::positive())
+      ->capture_default_str();
+  app.add_option("--timeout-s", timeout_s, "learner run timeout [s]")
+      ->check(cli::positive())
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   std::filesystem::remove_all(out);
   std::filesystem::create_directories(out);
   const auto t0 = Clock::now();

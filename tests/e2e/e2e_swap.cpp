@@ -37,6 +37,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
@@ -148,28 +149,22 @@ struct Args {
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "End to end: the continuous learner swapped between the sim and the bridge "
+      "plant by launch file.",
+      "e2e_swap"};
   Args a;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string f = argv[i], v = argv[i + 1];
-    if (f == "--bin")
-      a.bin = v;
-    else if (f == "--src")
-      a.src = v;
-    else if (f == "--work")
-      a.work = v;
-    else if (f == "--strides")
-      a.strides = std::stoi(v);
-    else if (f == "--stride-timeout-s")
-      a.stride_timeout_s = std::stod(v);
-    else {
-      std::fprintf(stderr, "e2e_swap: unknown argument %s\n", f.c_str());
-      return 2;
-    }
-  }
-  if (a.bin.empty() || a.src.empty() || a.work.empty() || a.strides < 2) {
-    std::fprintf(stderr, "usage: e2e_swap --bin DIR --src DIR --work DIR [--strides N >= 2]\n");
-    return 2;
-  }
+  app.add_option("--bin", a.bin, "folder of the pronk executables")->required();
+  app.add_option("--src", a.src, "source tree (launch files, configs)")->required();
+  app.add_option("--work", a.work, "work folder (emptied first)")->required();
+  app.add_option("--strides", a.strides, "strides per plant")
+      ->check(cli::intRange(2, 100000))
+      ->capture_default_str();
+  app.add_option("--stride-timeout-s", a.stride_timeout_s, "wait per stride [s]")
+      ->check(cli::positive())
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   const auto t_all = Clock::now();
   fs::remove_all(a.work);
   fs::create_directories(a.work);

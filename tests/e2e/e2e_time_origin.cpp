@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
@@ -54,17 +55,12 @@ struct Sample {
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"End to end: the feedforward time origins on both plants.", "e2e_time_origin"};
   std::string bin, src, work;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string f = argv[i];
-    if (f == "--bin") bin = argv[i + 1];
-    if (f == "--src") src = argv[i + 1];
-    if (f == "--work") work = argv[i + 1];
-  }
-  if (bin.empty() || src.empty() || work.empty()) {
-    std::fprintf(stderr, "usage: e2e_time_origin --bin DIR --src DIR --work DIR\n");
-    return 2;
-  }
+  app.add_option("--bin", bin, "folder of the pronk executables")->required();
+  app.add_option("--src", src, "source tree (configs)")->required();
+  app.add_option("--work", work, "work folder")->required();
+  if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   std::system(("mkdir -p '" + work + "'").c_str());
   const std::string sim_cfg = src + "/sim/config/default.yaml";
   struct PlantCase {

@@ -27,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
@@ -72,33 +73,22 @@ nlohmann::json readJson(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "End to end: the episodic learner keeps learning when one of two sim episode "
+      "workers is killed.",
+      "e2e_worker_loss"};
   std::string bin, plan, config, out, sim_config;
   int iterations = 40;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string f = argv[i], v = argv[i + 1];
-    if (f == "--bin")
-      bin = v;
-    else if (f == "--plan")
-      plan = v;
-    else if (f == "--config")
-      config = v;
-    else if (f == "--out")
-      out = v;
-    else if (f == "--sim-config")
-      sim_config = v;
-    else if (f == "--iterations")
-      iterations = std::stoi(v);
-    else {
-      std::fprintf(stderr, "e2e_worker_loss: unknown argument %s\n", f.c_str());
-      return 2;
-    }
-  }
-  if (bin.empty() || plan.empty() || config.empty() || out.empty() || sim_config.empty()) {
-    std::fprintf(stderr,
-                 "usage: e2e_worker_loss --bin DIR --plan FILE --config FILE --sim-config FILE "
-                 "--out DIR [--iterations N]\n");
-    return 2;
-  }
+  app.add_option("--bin", bin, "folder of the pronk executables")->required();
+  app.add_option("--plan", plan, "reference plan.json")->required();
+  app.add_option("--config", config, "learner config")->required();
+  app.add_option("--sim-config", sim_config, "plant config of the workers")->required();
+  app.add_option("--out", out, "work folder (emptied first)")->required();
+  app.add_option("--iterations", iterations, "learning iterations")
+      ->check(cli::intRange(1, 10000))
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   std::filesystem::remove_all(out);
   std::filesystem::create_directories(out);
   const std::string w0 = "/pronk/sim/episode", w1 = "/pronk/sim/episode_1";
