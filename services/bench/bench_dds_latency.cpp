@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/runtime/runtime.hpp"
 
 using namespace std::chrono_literals;
@@ -464,62 +465,41 @@ int main(int argc, char** argv) {
     return runPong(std::strcmp(argv[2], "shm") == 0, std::strcmp(argv[3], "be") == 0,
                    std::strcmp(argv[4], "inline") == 0 ? Dispatch::kInline : Dispatch::kExecutor);
   }
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "Round-trip latency of the 1 kHz joint-state stream between two processes "
+      "(pronk runtime; Cyclone's ddsperf beside it when on PATH).",
+      "bench_dds_latency"};
   double duration_s = 10.0, rate_hz = 1000.0;
   int repeat = 1;
-  bool best_effort = false, cyclone = true;
-  std::vector<Dispatch> dispatches = {Dispatch::kInline};
-  std::vector<bool> transports = {true, false};  // shm, udp
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--duration" && i + 1 < argc) {
-      duration_s = std::atof(argv[++i]);
-    } else if (a == "--rate" && i + 1 < argc) {
-      rate_hz = std::atof(argv[++i]);
-    } else if (a == "--repeat" && i + 1 < argc) {
-      repeat = std::atoi(argv[++i]);
-    } else if (a == "--dispatch" && i + 1 < argc) {
-      const std::string d = argv[++i];
-      if (d == "executor") {
-        dispatches = {Dispatch::kExecutor};
-      } else if (d == "inline") {
-        dispatches = {Dispatch::kInline};
-      } else if (d == "both") {
-        dispatches = {Dispatch::kExecutor, Dispatch::kInline};
-      } else {
-        std::fprintf(stderr, "bench_dds_latency: --dispatch executor|inline|both\n");
-        return 2;
-      }
-    } else if (a == "--transport" && i + 1 < argc) {
-      const std::string t = argv[++i];
-      if (t == "shm") {
-        transports = {true};
-      } else if (t == "udp") {
-        transports = {false};
-      } else if (t == "both") {
-        transports = {true, false};
-      } else {
-        std::fprintf(stderr, "bench_dds_latency: --transport shm|udp|both\n");
-        return 2;
-      }
-    } else if (a == "--best-effort") {
-      best_effort = true;
-    } else if (a == "--no-cyclone") {
-      cyclone = false;
-    } else {
-      std::fprintf(
-          stderr,
-          "usage: bench_dds_latency [--duration S] [--rate HZ] [--repeat N] [--dispatch "
-          "executor|inline|both] [--transport shm|udp|both] [--best-effort] [--no-cyclone]\n");
-      return 2;
-    }
-  }
-  if (!(duration_s > 0 && duration_s <= 3600) || !(rate_hz > 0 && rate_hz <= 20000) || repeat < 1 ||
-      repeat > 100) {
-    std::fprintf(stderr,
-                 "bench_dds_latency: --duration in (0, 3600], --rate in (0, 20000], --repeat in "
-                 "[1, 100]\n");
-    return 2;
-  }
+  bool best_effort = false, no_cyclone = false;
+  std::string dispatch = "inline", transport = "both";
+  app.add_option("--duration", duration_s, "per row [s]")
+      ->check(cli::positiveUpTo(3600))
+      ->capture_default_str();
+  app.add_option("--rate", rate_hz, "ping rate [Hz]")
+      ->check(cli::positiveUpTo(20000))
+      ->capture_default_str();
+  app.add_option("--repeat", repeat, "runs of the whole table")
+      ->check(cli::intRange(1, 100))
+      ->capture_default_str();
+  app.add_option("--dispatch", dispatch, "subscription dispatch")
+      ->check(CLI::IsMember({"executor", "inline", "both"}))
+      ->capture_default_str();
+  app.add_option("--transport", transport, "Fast DDS transport")
+      ->check(CLI::IsMember({"shm", "udp", "both"}))
+      ->capture_default_str();
+  app.add_flag("--best-effort", best_effort, "also the best-effort rows");
+  app.add_flag("--no-cyclone", no_cyclone, "skip the ddsperf rows");
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  bool cyclone = !no_cyclone;
+  std::vector<Dispatch> dispatches =
+      dispatch == "executor" ? std::vector<Dispatch>{Dispatch::kExecutor}
+      : dispatch == "inline" ? std::vector<Dispatch>{Dispatch::kInline}
+                             : std::vector<Dispatch>{Dispatch::kExecutor, Dispatch::kInline};
+  std::vector<bool> transports = transport == "shm"   ? std::vector<bool>{true}
+                                 : transport == "udp" ? std::vector<bool>{false}
+                                                      : std::vector<bool>{true, false};
   if (cyclone && !onPath("ddsperf")) {
     std::fprintf(stderr,
                  "bench_dds_latency: ddsperf not on PATH (Debian cyclonedds-tools): "

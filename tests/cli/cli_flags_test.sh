@@ -117,6 +117,14 @@ bad 2 "pronk foxglove: error: --queue-size: expected an integer in \[1, 1000000\
 bad 2 "pronk foxglove: error: --stats-s: expected a number in \[0, 86400\], got '-1'" pronk-foxglove --stats-s -1
 bad 2 "pronk foxglove: error: .*--bogus" pronk-foxglove --bogus
 
+# --- benchmarks (not tests: their flags only)
+bad 2 "bench_dds_latency: error: --repeat: expected an integer in \[1, 100\], got '0'" bench_dds_latency --repeat 0
+bad 2 "bench_dds_latency: error: --transport: tcp not in" bench_dds_latency --transport tcp
+bad 2 "bench_foxglove: error: --rate: expected a number in (0, 100000\], got '0'" bench_foxglove --rate 0
+bad 2 "bench_feedforward_check: error: --repeats: expected an integer in \[1, 100000000\], got 'x'" bench_feedforward_check --repeats x
+bad 2 "pronk_record_bench: error: PRONK_RECORD is required" pronk_record_bench
+bad 2 "pronk_bag_bench: error: BYTES: expected an integer in \[4, 1073741824\], got '2'" pronk_bag_bench 10 2
+
 # --- the tests/e2e drivers (built with the learner; their ctest runs pass good flags)
 if [ -x "$BIN/e2e_episodic" ]; then
   bad 2 "e2e_episodic: error: --plan is required" e2e_episodic --bin "$BIN" --out "$T/work"

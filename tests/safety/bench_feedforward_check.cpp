@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/common/feedforward.hpp"
 
 namespace {
@@ -35,9 +36,13 @@ pronk::FeedforwardProfile profile(int columns, int samples, double window_s, dou
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app{"Cost of pronk::checkFeedforward on profiles of several sizes.",
+               "bench_feedforward_check"};
   int repeats = 200;
-  for (int i = 1; i + 1 < argc; i += 2)
-    if (std::string(argv[i]) == "--repeats") repeats = std::max(1, std::atoi(argv[i + 1]));
+  app.add_option("--repeats", repeats, "calls per case")
+      ->check(pronk::cli::intRange(1, 100000000))
+      ->capture_default_str();
+  if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   pronk::FeedforwardLimits lim;  // defaults: 64 columns, 4096 samples, 2 s
   struct Case {
     const char* name;

@@ -41,7 +41,7 @@ endif()
 
 # Throughput benchmark (not a test): build/bin/pronk_bag_bench [N] [BYTES]
 add_executable(pronk_bag_bench bench/bag_bench.cpp)
-target_link_libraries(pronk_bag_bench PRIVATE pronk::bag pronk::warnings)
+target_link_libraries(pronk_bag_bench PRIVATE pronk::bag pronk::common pronk::warnings)
 
 # Recorder throughput over DDS (not a test):
 # tests/netns_run.sh build/bin/pronk_record_bench build/bin/pronk-record [--duration S] [RATE...]

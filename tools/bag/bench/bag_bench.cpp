@@ -8,14 +8,18 @@
 
 #include "pronk/bag/reader.hpp"
 #include "pronk/bag/writer.hpp"
+#include "pronk/common/cli.hpp"
 
 int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 100000;
-  const size_t bytes = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 400;
-  if (n <= 0 || bytes < 4) {
-    std::fprintf(stderr, "usage: pronk_bag_bench [N>0] [BYTES>=4]\n");
-    return 2;
-  }
+  namespace cli = pronk::cli;
+  CLI::App app{"Bag writer and reader throughput: N messages of BYTES each.", "pronk_bag_bench"};
+  int n = 100000;
+  size_t bytes = 400;
+  app.add_option("N", n, "messages")->check(cli::intRange(1, 1000000000))->capture_default_str();
+  app.add_option("BYTES", bytes, "payload per message")
+      ->check(cli::intRange(4, 1 << 30))
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   const auto dir =
       std::filesystem::temp_directory_path() / ("pronk_bag_bench_" + std::to_string(::getpid()));
   std::vector<uint8_t> payload(bytes, 0x5a);

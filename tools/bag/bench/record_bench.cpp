@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "pronk/bag/reader.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/node.hpp"
 
@@ -93,20 +94,21 @@ Result runOnce(const std::string& recorder, double rate_hz, double duration_s, i
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: pronk_record_bench PRONK_RECORD [--duration S] [RATE_HZ...]\n");
-    return 2;
-  }
-  const std::string recorder = argv[1];
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "Recorder throughput: a publisher at each offered rate (0 = as fast as possible) "
+      "against PRONK_RECORD.",
+      "pronk_record_bench"};
+  std::string recorder;
   double duration_s = 3.0;
   std::vector<double> rates;
-  for (int i = 2; i < argc; ++i) {
-    if (std::string(argv[i]) == "--duration" && i + 1 < argc) {
-      duration_s = std::atof(argv[++i]);
-    } else {
-      rates.push_back(std::atof(argv[i]));
-    }
-  }
+  app.add_option("PRONK_RECORD", recorder, "the pronk-record executable")->required();
+  app.add_option("RATE_HZ", rates, "offered rates (default 1000 5000 20000 0)")
+      ->check(cli::inRange(0, 1e7));
+  app.add_option("--duration", duration_s, "per rate [s]")
+      ->check(cli::positiveUpTo(3600))
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   if (rates.empty()) rates = {1000, 5000, 20000, 0};
   std::printf(
       "| offered [msg/s] | sent | recorded | loss | publisher achieved [msg/s] | recorded "

@@ -37,6 +37,7 @@
 #include <websocketpp/client.hpp>
 #include <websocketpp/config/asio_no_tls_client.hpp>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/foxglove/bridge.hpp"
 #include "pronk/runtime/runtime.hpp"
 
@@ -232,17 +233,19 @@ Row runRow(int nclients, uint16_t port, pid_t bridge_pid, double duration_s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = pronk::cli;
+  CLI::App app{
+      "Foxglove bridge throughput and latency: a publisher process, the bridge and "
+      "WebSocket clients.",
+      "bench_foxglove"};
   double duration = 10, rate = 500;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--duration"))
-      duration = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--rate"))
-      rate = std::atof(argv[i + 1]);
-  }
-  if (!(duration > 0) || !(rate > 0)) {
-    std::fprintf(stderr, "usage: bench_foxglove [--duration S] [--rate HZ]\n");
-    return 2;
-  }
+  app.add_option("--duration", duration, "per row [s]")
+      ->check(cli::positiveUpTo(3600))
+      ->capture_default_str();
+  app.add_option("--rate", rate, "published messages per second")
+      ->check(cli::positiveUpTo(100000))
+      ->capture_default_str();
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   const int domain = 100 + static_cast<int>(getpid() % 100);  // private: other benches coexist
   int fds[2];
   if (pipe(fds) != 0) return 3;
