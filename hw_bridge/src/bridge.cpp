@@ -1,3 +1,5 @@
+// Size (~640 lines): one state machine (disabled, enabling, running, damping, fault, disabling)
+// and its control loop; the states share the per-joint buffers, so they stay together.
 #include "pronk/hw_bridge/bridge.hpp"
 
 #include <algorithm>

@@ -1,3 +1,6 @@
+// Size (~660 lines): the bridge's whole DDS face in one class (lifecycle transitions, command /
+// feedforward / e-stop / base-state callbacks, the publisher thread, diagnostics); the control
+// logic itself is DDS-free in bridge.cpp.
 #include "pronk/hw_bridge/hw_bridge_node.hpp"
 
 #include <chrono>

@@ -1,5 +1,6 @@
 // Joint-state round-trip latency between two processes, pronk's runtime next to Cyclone DDS's own
 // `ddsperf` ping/pong in the same run (issue #20; docs/runtime.md, "Latency").
+// Size (~575 lines): a benchmark; ping, pong, ddsperf driver and the table are one program.
 //
 // pronk rows: the ping process publishes JointState on /bench/ping (reliable, keep last 1000;
 // --best-effort adds sensor-data rows) stamped with CLOCK_REALTIME; the pong process (this

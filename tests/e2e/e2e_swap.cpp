@@ -1,6 +1,7 @@
 // Swap test (issue #6): continuous learning through the streaming topics, once against
 // `pronk-sim-node realtime` and once against `pronk-hw-bridge --backend sim`, with the
 // committed launch files learner/launch/continuous_{sim,hw}.yaml (docs/learner.md, "DDS process").
+// Size (~520 lines): one end-to-end scenario, its checks read top to bottom.
 //
 //   e2e_swap --bin DIR --src DIR --work DIR [--strides N] [--stride-timeout-s S]
 //

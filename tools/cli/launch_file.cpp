@@ -1,3 +1,6 @@
+// Size (~680 lines): the parsers of both launch formats (ROS 2 YAML launch subset, the older
+// processes: schema) share substitutions, includes and process entries here; their repeated
+// entry handling is a known follow-up of #14, a split per format would first need it merged.
 #include "launch_file.hpp"
 
 #include <sys/stat.h>

@@ -1,3 +1,5 @@
+// Size (~520 lines): every sros2 step (CA, governance, enclave, permissions) shares the OpenSSL
+// and XML helpers of this file.
 // The keystore behind `pronk security` (security.cpp parses the flags): SROS2-compatible, laid out
 // and signed as `ros2 security` (sros2) does, so the keystore also serves rclpy/rclcpp nodes:
 //   DIR/public/ca.cert.pem, identity_ca.cert.pem -> ca.cert.pem, permissions_ca.cert.pem -> ca

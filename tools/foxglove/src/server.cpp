@@ -1,3 +1,6 @@
+// Size (~620 lines): the foxglove.websocket.v1 server over websocketpp (handshake, channels,
+// subscriptions, per-client queues and send-buffer flow control, client publish) in one Impl,
+// because every handler runs on the one asio thread and shares its state.
 #include "pronk/foxglove/server.hpp"
 
 // websocketpp over standalone asio (Debian libwebsocketpp-dev + libasio-dev), C++11 std types.
