@@ -1,5 +1,6 @@
 // Episode API boundary checks and the pronk-sim CLI.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -115,12 +116,14 @@ std::string readAll(const std::string& path) {
 }
 
 TEST(SimCli, StandAndPlanWriteOutputs) {
-  const std::string dir = ::testing::TempDir() + "/pronk_sim_cli";
+  // Per process: other checkouts on the same machine run this test into the same /tmp.
+  const std::string dir = ::testing::TempDir() + "/pronk_sim_cli_" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   ASSERT_EQ(runCli("--stand --duration 0.3 --no-plot --out " + dir + "/stand", dir + ".log1"), 0)
       << readAll(dir + ".log1");
   EXPECT_TRUE(std::filesystem::exists(dir + "/stand/trajectory.csv"));
-  const std::string plan_file = ::testing::TempDir() + "/synthetic_plan.json";
+  const std::string plan_file =
+      ::testing::TempDir() + "/synthetic_plan_" + std::to_string(::getpid()) + ".json";
   writePlanFile(syntheticPronkPlan(), plan_file);
   ASSERT_EQ(runCli("--plan " + plan_file + " --duration 0.4 --out " + dir + "/plan", dir + ".log2"),
             0)
@@ -162,6 +165,9 @@ TEST(SimCli, StandAndPlanWriteOutputs) {
   }
   EXPECT_NEAR(std::stod(last_row.substr(0, last_row.find(','))), 0.3, 1e-9) << last_row;
   EXPECT_GT(std::filesystem::file_size(dir + "/plan/sim.png"), 1000u);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(plan_file);
+  for (const char* l : {".log1", ".log2"}) std::filesystem::remove(dir + l);
 }
 
 TEST(SimCli, BadInputExitsTwoNamingTheField) {
