@@ -11,7 +11,7 @@ target_include_directories(pronk_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pronk_bag PRIVATE SQLite::SQLite3 yaml-cpp pronk::warnings)
 
 add_executable(pronk-bag app/bag_main.cpp)
-target_link_libraries(pronk-bag PRIVATE pronk::bag pronk::warnings)
+target_link_libraries(pronk-bag PRIVATE pronk::bag pronk::common pronk::warnings)
 
 # DDS nodes: pronk::runtime's generic (serialized CDR) pub/sub and graph (services/).
 if(TARGET pronk::runtime)
@@ -41,7 +41,7 @@ endif()
 
 # Throughput benchmark (not a test): build/bin/pronk_bag_bench [N] [BYTES]
 add_executable(pronk_bag_bench bench/bag_bench.cpp)
-target_link_libraries(pronk_bag_bench PRIVATE pronk::bag pronk::warnings)
+target_link_libraries(pronk_bag_bench PRIVATE pronk::bag pronk::common pronk::warnings)
 
 # Recorder throughput over DDS (not a test):
 # tests/netns_run.sh build/bin/pronk_record_bench build/bin/pronk-record [--duration S] [RATE...]
