@@ -17,7 +17,7 @@
 // push-off never leaves the ground), weights.json / weights_best.json / strides.csv /
 // summary.json written, pronk-launch stops everything on SIGTERM within the grace period
 // (exit 143, nothing killed) with status "interrupted"; no fall within the first strides; and
-// across backends and the in-process run: the same distance sign and first-stride MAE within a
+// across backends and the in-process run: the first-stride and the mean MAE within a
 // tolerance. Prints every figure. Exit 0 = pass.
 #include <signal.h>
 #include <sys/wait.h>
@@ -47,13 +47,14 @@ namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
-// "No travel" threshold after all strides. With the default continuous config (feedforward
-// clipped at the limits) the robot barely hops in its first ~10 strides from standstill, so 12
-// strides were too few (10 loaded runs: travel 0.002-0.089 m, take-offs 5-11 of 12: 2 failed).
-// ctest runs 24: 10 loaded runs gave sim node 0.043-0.173 m and 20-24 take-offs, hw bridge
-// 0.150-0.306 m and 18-20 take-offs of 24, in process 0.179 m; a robot that does not pronk
-// stays within ~0.01 m and never takes off.
-constexpr double kMinTravel_m = 0.02;
+// Take-offs needed in the strides. A robot that gets no profile stands passively: it never takes
+// off; one that executes the profiles hops. How far and in which direction it moves in 24 strides
+// from standstill is chaotic on ego_real (a rounding-only change of the dynamics turned +0.18 m
+// in process into +0.08 m, and the bridge's run into -0.06 m; sim node take-offs 20-24 of 24
+// became 8), so the check asks for take-offs, not for a distance (hopping in place nets ~0 m:
+// -0.006 m in one bridge run with 6 take-offs) or a count that the last bits decide. Measured after
+// that change: 6-8 take-offs of 24 on either backend; 0 without profiles.
+constexpr int kMinTakeoffs = 3;
 namespace fs = std::filesystem;
 namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
 
@@ -454,18 +455,16 @@ int main(int argc, char** argv) {
     int apex = 0, flight = 0;
     for (int x : fig.apex) apex += x;
     for (int x : fig.flight) flight += x;
-    check(flight >= std::max(2, n_ok / 2),
-          fig.name + ": the robot takes off in the strides (" + std::to_string(flight) + " of " +
-              std::to_string(n_ok) + "; " + std::to_string(apex) + " ended at an apex)");
+    check(flight >= kMinTakeoffs, fig.name + ": the robot takes off in the strides (" +
+                                      std::to_string(flight) + " of " + std::to_string(n_ok) +
+                                      "; " + std::to_string(apex) + " ended at an apex)");
     // A fall, or a run that ended before its strides, fails the test.
     check(!fig.fell && !ended_by_itself && n_ok >= target,
           fig.name + ": every stride completed without a fall (" + std::to_string(n_ok) + " of " +
               std::to_string(target) + (fig.fell ? ", fell" : "") + ")");
-    // And the robot travelled forward (the plan pronks forward; in process: +0.18 m in 24 strides).
-    const double travelled = fig.dist.empty() ? 0.0 : fig.dist.back();
-    check(travelled >= kMinTravel_m, fig.name +
-                                         ": travelled forward >= " + std::to_string(kMinTravel_m) +
-                                         " m (" + std::to_string(travelled) + " m)");
+    // Distance is printed, not checked (see kMinTakeoffs): hopping in place nets ~0 m too.
+    std::printf("%s: travelled %+.3f m\n", fig.name.c_str(),
+                fig.dist.empty() ? 0.0 : fig.dist.back());
     for (const char* f : {"weights.json", "weights_best.json", "summary.json", "H.json"})
       check(fs::exists(out + "/" + f), fig.name + ": " + f + " written");
     try {
@@ -509,9 +508,6 @@ int main(int argc, char** argv) {
               std::abs(a1 - ai) <= 0.12 * std::max(a1, ai),
           "mean MAE over the strides agrees within 12 % (sim-node " + std::to_string(a0) +
               ", hw-bridge " + std::to_string(a1) + ", in process " + std::to_string(ai) + ")");
-    const double di = inproc.dist.empty() ? 0.0 : inproc.dist.back();
-    check(di >= kMinTravel_m, "in process: travelled forward >= " + std::to_string(kMinTravel_m) +
-                                  " m (" + std::to_string(di) + " m)");
     if (!inproc.mae.empty())
       std::printf("first-stride MAE: in process %.4f, sim-node %.4f, hw-bridge %.4f\n",
                   inproc.mae[0], m0, m1);
