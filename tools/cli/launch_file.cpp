@@ -291,6 +291,23 @@ class Ros2Parser {
     if (!body[k]) throw LaunchError(at + "." + k + ": missing required key");
     return str(body[k], scope, at + "." + k);
   }
+  /// body[key] as a list of {k1, k2} maps (include args, remaps, env): calls
+  /// each(v1, v2, where) per entry with both values substituted; a missing list is empty.
+  template <typename Each>
+  void pairList(const YAML::Node& body, const char* key, const char* k1, const char* k2,
+                const Scope& scope, const std::string& at, Each each) {
+    if (!body[key]) return;
+    const std::string pair = std::string("{") + k1 + ", " + k2 + "}";
+    if (!body[key].IsSequence()) throw LaunchError(at + "." + key + ": expected a list of " + pair);
+    for (std::size_t j = 0; j < body[key].size(); ++j) {
+      const std::string where = at + "." + key + "[" + std::to_string(j) + "]";
+      const YAML::Node n = body[key][j];
+      if (!n.IsMap()) throw LaunchError(where + ": expected " + pair);
+      checkKeys(n, {k1, k2}, where + ".");
+      const std::string v1 = required(n, k1, scope, where);
+      each(v1, required(n, k2, scope, where), where);
+    }
+  }
   static bool boolValue(const std::string& v, const std::string& key) {
     if (v == "true" || v == "True" || v == "1") return true;
     if (v == "false" || v == "False" || v == "0") return false;
@@ -332,17 +349,10 @@ class Ros2Parser {
     checkKeys(body, {"file", "arg", "if", "unless"}, at + ".");
     const std::string f = absolute(scope.dirname, required(body, "file", scope, at));
     std::map<std::string, std::string> args;
-    if (body["arg"]) {
-      if (!body["arg"].IsSequence())
-        throw LaunchError(at + ".arg: expected a list of {name, value}");
-      for (std::size_t j = 0; j < body["arg"].size(); ++j) {
-        const std::string a = at + ".arg[" + std::to_string(j) + "]";
-        const YAML::Node n = body["arg"][j];
-        if (!n.IsMap()) throw LaunchError(a + ": expected {name, value}");
-        checkKeys(n, {"name", "value"}, a + ".");
-        args[required(n, "name", scope, a)] = required(n, "value", scope, a);
-      }
-    }
+    pairList(body, "arg", "name", "value", scope, at,
+             [&](const std::string& name, const std::string& value, const std::string&) {
+               args[name] = value;
+             });
     // The included file sees only its own args (plus set_env of the includer).
     Scope inner;
     inner.env = scope.env;
@@ -405,18 +415,10 @@ class Ros2Parser {
         ros.insert(ros.end(), {"-r", "__ns:=" + ns});
       }
       params(body["param"], scope, at + ".param", &ros);
-      if (body["remap"]) {
-        if (!body["remap"].IsSequence())
-          throw LaunchError(at + ".remap: expected a list of {from, to}");
-        for (std::size_t j = 0; j < body["remap"].size(); ++j) {
-          const std::string r = at + ".remap[" + std::to_string(j) + "]";
-          const YAML::Node n = body["remap"][j];
-          if (!n.IsMap()) throw LaunchError(r + ": expected {from, to}");
-          checkKeys(n, {"from", "to"}, r + ".");
-          ros.push_back("-r");
-          ros.push_back(required(n, "from", scope, r) + ":=" + required(n, "to", scope, r));
-        }
-      }
+      pairList(body, "remap", "from", "to", scope, at,
+               [&](const std::string& from, const std::string& to, const std::string&) {
+                 ros.insert(ros.end(), {"-r", from + ":=" + to});
+               });
       if (body["ros_args"]) {
         const auto a = words(body["ros_args"], "ros_args", scope, at, false);
         ros.insert(ros.end(), a.begin(), a.end());
@@ -429,20 +431,12 @@ class Ros2Parser {
       ps.cwd = absolute(scope.dirname, required(body, "cwd", scope, at));
     }
     ps.env = scope.env;
-    if (body["env"]) {
-      if (!body["env"].IsSequence())
-        throw LaunchError(at + ".env: expected a list of {name, value}");
-      for (std::size_t j = 0; j < body["env"].size(); ++j) {
-        const std::string r = at + ".env[" + std::to_string(j) + "]";
-        const YAML::Node n = body["env"][j];
-        if (!n.IsMap()) throw LaunchError(r + ": expected {name, value}");
-        checkKeys(n, {"name", "value"}, r + ".");
-        const std::string k = required(n, "name", scope, r);
-        if (k.empty() || k.find('=') != std::string::npos)
-          throw LaunchError(r + ".name: invalid variable name '" + k + "'");
-        ps.env.emplace_back(k, required(n, "value", scope, r));
-      }
-    }
+    pairList(body, "env", "name", "value", scope, at,
+             [&](const std::string& k, const std::string& value, const std::string& where) {
+               if (k.empty() || k.find('=') != std::string::npos)
+                 throw LaunchError(where + ".name: invalid variable name '" + k + "'");
+               ps.env.emplace_back(k, value);
+             });
     if (body["output"]) {
       const std::string o = required(body, "output", scope, at);
       if (o != "screen" && o != "log" && o != "both")
