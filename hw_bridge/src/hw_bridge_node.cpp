@@ -132,6 +132,9 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
     scheduler_ = std::make_unique<ProfileScheduler>(
         ProfileScheduler::Options{setup_.bridge.feedforward_max_start_delay_s, true});
     gait_.reset();
+    rt::RosTopicsOptions ro;
+    ro.urdf_file = options_.urdf_file;
+    ros_ = std::make_unique<rt::RosTopics>(*this, ro);
   } catch (const std::exception& e) {
     logger().error(std::string("configure: ") + e.what());
     bridge_.reset();
@@ -146,19 +149,6 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
   sim_clock_ = sim_ != nullptr;
   sim_time_ns_ = 0;
   epoch_ns_ = rt::nowNs();
-  try {
-    rt::RosTopicsOptions ro;
-    ro.urdf_file = options_.urdf_file;
-    ros_ = std::make_unique<rt::RosTopics>(*this, ro);
-  } catch (const std::exception& e) {
-    logger().error(std::string("configure: ") + e.what());
-    bridge_.reset();
-    sim_.reset();
-    emulator_.reset();
-    vnet_.reset();
-    socketcan_.reset();
-    return rt::CallbackReturn::kFailure;
-  }
   Topics& t = *topics_;
   t.joint_states = createPublisher<JointState>(rt::topic::kJointStates, rt::Qos::SensorData());
   t.diagnostics = createPublisher<MsgDiagnostics>(rt::topic::kDiagnostics, rt::Qos::Default());
