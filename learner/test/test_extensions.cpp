@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "linear_plant.hpp"
 #include "pronk/ilc/config.hpp"
 #include "pronk/ilc/learning.hpp"
+#include "random_matrix.hpp"
 
 namespace pronk::ilc {
 namespace {
@@ -22,14 +22,7 @@ FilcConfig squareConfig() {
   return cfg;
 }
 
-Eigen::MatrixXd randomMatrix(int r, int c, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd m(r, c);
-  for (int i = 0; i < r; ++i)
-    for (int j = 0; j < c; ++j) m(i, j) = n(gen);
-  return m;
-}
+using test::randomMatrix;
 
 TEST(Broyden, SatisfiesTheSecantConditionAndKeepsTheComplement) {
   const Eigen::MatrixXd H = randomMatrix(6, 4, 1);

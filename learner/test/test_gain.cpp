@@ -1,21 +1,13 @@
 // Learning gain (Eq. 25) and the convergence certificate (Eq. 21).
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "pronk/ilc/filc.hpp"
+#include "random_matrix.hpp"
 
 namespace pronk::ilc {
 namespace {
 
-Eigen::MatrixXd randomMatrix(int r, int c, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd M(r, c);
-  for (int i = 0; i < r; ++i)
-    for (int j = 0; j < c; ++j) M(i, j) = n(gen);
-  return M;
-}
+using test::randomMatrix;
 
 TEST(Gain, MatchesRegularisedLeastSquares) {
   // L E = argmin_d ||E - H d||_Q^2 + ||d||_S^2, solved here as a stacked QR problem.

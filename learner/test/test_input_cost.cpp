@@ -1,25 +1,17 @@
 // Input cost (issue 13 extension, pronk/ilc/input_cost.hpp): R = r G on the learned feedforward.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include "linear_plant.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/ilc/config.hpp"
 #include "pronk/ilc/input_cost.hpp"
 #include "pronk/ilc/learning.hpp"
+#include "random_matrix.hpp"
 
 namespace pronk::ilc {
 namespace {
 
-Eigen::MatrixXd randomMatrix(int r, int c, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd M(r, c);
-  for (int i = 0; i < r; ++i)
-    for (int j = 0; j < c; ++j) M(i, j) = n(gen);
-  return M;
-}
+using test::randomMatrix;
 
 FilcConfig linearConfig(double input_weight) {
   FilcConfig cfg;
