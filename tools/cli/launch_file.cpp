@@ -193,6 +193,16 @@ std::vector<std::string> splitWords(const std::string& s) {
   return out;
 }
 
+YAML::Node loadLaunchYaml(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw LaunchError(path + ": cannot read file");
+  } catch (const YAML::Exception& e) {
+    throw LaunchError(path + ": invalid YAML: " + e.what());
+  }
+}
+
 struct Scope {
   std::map<std::string, std::string> vars;
   std::vector<std::pair<std::string, std::string>> env;  // set_env
@@ -210,14 +220,11 @@ class Ros2Parser {
   void file(const std::string& path, Scope scope, const std::map<std::string, std::string>& given,
             int depth) {
     if (depth > 16) throw LaunchError(path + ": include depth > 16 (recursive include?)");
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(path);
-    } catch (const YAML::BadFile&) {
-      throw LaunchError(path + ": cannot read file");
-    } catch (const YAML::Exception& e) {
-      throw LaunchError(path + ": invalid YAML: " + e.what());
-    }
+    document(loadLaunchYaml(path), path, std::move(scope), given, depth);
+  }
+  /// A loaded launch file (the top file is read once, by parseLaunchFile).
+  void document(const YAML::Node& root, const std::string& path, Scope scope,
+                const std::map<std::string, std::string>& given, int depth) {
     if (!root.IsMap()) throw LaunchError(path + ": top level must be a mapping with key 'launch'");
     checkKeys(root, {"launch"}, path + ": ");
     scope.file = path;
@@ -642,14 +649,7 @@ LaunchSpec parseLaunchFile(const std::string& path,
                            const std::map<std::string, std::string>& cli_args,
                            const std::string& temp_dir, const std::string& exe_dir,
                            bool args_only) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw LaunchError(path + ": cannot read file");
-  } catch (const YAML::Exception& e) {
-    throw LaunchError(path + ": invalid YAML: " + e.what());
-  }
+  const YAML::Node root = loadLaunchYaml(path);
   if (!root.IsMap())
     throw LaunchError(path +
                       ": top level must be a mapping with key 'launch' (ROS 2 format) or "
@@ -666,7 +666,7 @@ LaunchSpec parseLaunchFile(const std::string& path,
   }
   LaunchSpec spec;
   Ros2Parser parser(spec, temp_dir, exe_dir, args_only);
-  parser.file(path, Scope{}, cli_args, 0);
+  parser.document(root, path, Scope{}, cli_args, 0);
   if (spec.processes.empty() && !args_only)
     throw LaunchError(path + ": launch: no node or executable to start");
   return spec;
