@@ -63,13 +63,6 @@ int64_t realtimeToMonotonic(int64_t realtime_ns) {
   return monotonicNs() + (realtime_ns - rt::nowNs());
 }
 
-pronk_msgs::msg::KeyValue kv(const std::string& k, const std::string& v) {
-  pronk_msgs::msg::KeyValue x;
-  x.key(k);
-  x.value(v);
-  return x;
-}
-
 }  // namespace
 
 HwBridgeNode::HwBridgeNode(const HwBridgeNodeOptions& options, const std::string& name)
@@ -581,30 +574,30 @@ void HwBridgeNode::publisherThread() {
                     : pronk_msgs::msg::Diagnostics_Constants::LEVEL_OK);
       msg.message(std::string("mode ") + modeName(d.mode) + (fault ? ", faults latched" : ""));
       auto& v = msg.values();
-      v.push_back(kv("seq", std::to_string(++diag_seq)));
-      v.push_back(kv("mode", modeName(d.mode)));
-      v.push_back(kv("faults", std::to_string(d.faults)));
-      v.push_back(kv("fault_joints", std::to_string(d.fault_joints)));
-      v.push_back(kv("estop", d.estop ? "1" : "0"));
-      v.push_back(kv("watchdog_trips", std::to_string(d.watchdog_trips)));
-      v.push_back(kv("commands_accepted", std::to_string(d.commands_accepted)));
-      v.push_back(kv("commands_rejected", std::to_string(d.commands_rejected)));
-      v.push_back(kv("feedforward_accepted", std::to_string(d.feedforward_accepted)));
+      v.push_back(rt::keyValue("seq", std::to_string(++diag_seq)));
+      v.push_back(rt::keyValue("mode", modeName(d.mode)));
+      v.push_back(rt::keyValue("faults", std::to_string(d.faults)));
+      v.push_back(rt::keyValue("fault_joints", std::to_string(d.fault_joints)));
+      v.push_back(rt::keyValue("estop", d.estop ? "1" : "0"));
+      v.push_back(rt::keyValue("watchdog_trips", std::to_string(d.watchdog_trips)));
+      v.push_back(rt::keyValue("commands_accepted", std::to_string(d.commands_accepted)));
+      v.push_back(rt::keyValue("commands_rejected", std::to_string(d.commands_rejected)));
+      v.push_back(rt::keyValue("feedforward_accepted", std::to_string(d.feedforward_accepted)));
       const uint64_t malformed_ff = rt::malformedSamples<MsgFeedforward>();
-      v.push_back(
-          kv("feedforward_rejected", std::to_string(d.feedforward_rejected + malformed_ff)));
+      v.push_back(rt::keyValue("feedforward_rejected",
+                               std::to_string(d.feedforward_rejected + malformed_ff)));
       for (int r = 1; r < int(FeedforwardReject::kCount); ++r) {
         uint64_t n = d.feedforward_rejected_by[size_t(r)];
         if (FeedforwardReject(r) == FeedforwardReject::kMalformed) n += malformed_ff;
-        v.push_back(
-            kv(std::string("feedforward_rejected.") + feedforwardRejectName(FeedforwardReject(r)),
-               std::to_string(n)));
+        v.push_back(rt::keyValue(
+            std::string("feedforward_rejected.") + feedforwardRejectName(FeedforwardReject(r)),
+            std::to_string(n)));
       }
       const uint64_t mal_cmd = rt::malformedSamples<MsgJointCommand>();
       const uint64_t mal_estop = rt::malformedSamples<EStop>();
-      v.push_back(kv("malformed.joint_command", std::to_string(mal_cmd)));
-      v.push_back(kv("malformed.feedforward", std::to_string(malformed_ff)));
-      v.push_back(kv("malformed.estop", std::to_string(mal_estop)));
+      v.push_back(rt::keyValue("malformed.joint_command", std::to_string(mal_cmd)));
+      v.push_back(rt::keyValue("malformed.feedforward", std::to_string(malformed_ff)));
+      v.push_back(rt::keyValue("malformed.estop", std::to_string(mal_estop)));
       if (mal_cmd + malformed_ff + mal_estop > logged_malformed) {
         warnLimited("malformed", "malformed CDR payloads dropped: joint_command " +
                                      std::to_string(mal_cmd) + ", feedforward " +
@@ -612,42 +605,44 @@ void HwBridgeNode::publisherThread() {
                                      std::to_string(mal_estop));
         logged_malformed = mal_cmd + malformed_ff + mal_estop;
       }
-      v.push_back(kv("motor_mode_requests", std::to_string(d.motor_mode_requests)));
-      v.push_back(kv("enabled_command_frames", std::to_string(d.enabled_command_frames)));
-      v.push_back(kv("estop_events", std::to_string(estop_events_.load())));
-      v.push_back(kv("estop_to_damping_us", std::to_string(estop_latency_last_ns_.load() / 1000)));
-      v.push_back(
-          kv("estop_to_damping_max_us", std::to_string(estop_latency_max_ns_.load() / 1000)));
-      v.push_back(kv("ticks", std::to_string(d.ticks)));
-      v.push_back(kv("overruns", std::to_string(d.overruns)));
-      v.push_back(kv("last_period_us", std::to_string(d.last_period_ns / 1000)));
-      v.push_back(kv("max_period_us", std::to_string(d.max_period_ns / 1000)));
-      v.push_back(kv("last_tick_cpu_us", std::to_string(d.last_tick_cpu_ns / 1000)));
-      v.push_back(kv("unknown_frames", std::to_string(d.unknown_frames)));
+      v.push_back(rt::keyValue("motor_mode_requests", std::to_string(d.motor_mode_requests)));
+      v.push_back(rt::keyValue("enabled_command_frames", std::to_string(d.enabled_command_frames)));
+      v.push_back(rt::keyValue("estop_events", std::to_string(estop_events_.load())));
+      v.push_back(rt::keyValue("estop_to_damping_us",
+                               std::to_string(estop_latency_last_ns_.load() / 1000)));
+      v.push_back(rt::keyValue("estop_to_damping_max_us",
+                               std::to_string(estop_latency_max_ns_.load() / 1000)));
+      v.push_back(rt::keyValue("ticks", std::to_string(d.ticks)));
+      v.push_back(rt::keyValue("overruns", std::to_string(d.overruns)));
+      v.push_back(rt::keyValue("last_period_us", std::to_string(d.last_period_ns / 1000)));
+      v.push_back(rt::keyValue("max_period_us", std::to_string(d.max_period_ns / 1000)));
+      v.push_back(rt::keyValue("last_tick_cpu_us", std::to_string(d.last_tick_cpu_ns / 1000)));
+      v.push_back(rt::keyValue("unknown_frames", std::to_string(d.unknown_frames)));
       if (sim_clock_) {  // periods above are in plant time; how far the plant lags the wall clock
-        v.push_back(kv("sim_plant_time_s", std::to_string(double(sim_time_ns_.load()) * 1e-9)));
         v.push_back(
-            kv("sim_plant_lag_ms",
-               std::to_string(double(rt::nowNs() - epoch_ns_ - sim_time_ns_.load()) * 1e-6)));
+            rt::keyValue("sim_plant_time_s", std::to_string(double(sim_time_ns_.load()) * 1e-9)));
+        v.push_back(rt::keyValue(
+            "sim_plant_lag_ms",
+            std::to_string(double(rt::nowNs() - epoch_ns_ - sim_time_ns_.load()) * 1e-6)));
       }
       for (int j = 0; j < kNumJoints; ++j) {
         const std::string n = jointNames()[j] + ".";
         const auto& jd = d.joints[j];
-        v.push_back(kv(n + "temperature_C", std::to_string(jd.temperature_C)));
-        v.push_back(kv(n + "error_code", can::errorCodeName(jd.error_code)));
-        v.push_back(kv(n + "replies", std::to_string(jd.replies)));
-        v.push_back(kv(n + "missed_replies", std::to_string(jd.missed_replies)));
-        v.push_back(kv(n + "torque_clamps", std::to_string(jd.torque_clamps)));
+        v.push_back(rt::keyValue(n + "temperature_C", std::to_string(jd.temperature_C)));
+        v.push_back(rt::keyValue(n + "error_code", can::errorCodeName(jd.error_code)));
+        v.push_back(rt::keyValue(n + "replies", std::to_string(jd.replies)));
+        v.push_back(rt::keyValue(n + "missed_replies", std::to_string(jd.missed_replies)));
+        v.push_back(rt::keyValue(n + "torque_clamps", std::to_string(jd.torque_clamps)));
       }
       for (int b = 0; b < d.num_buses; ++b) {
         const std::string n = "bus" + std::to_string(b) + ".";
         const auto& bc = d.buses[b];
-        v.push_back(kv(n + "tx_frames", std::to_string(bc.tx_frames)));
-        v.push_back(kv(n + "tx_enobufs", std::to_string(bc.tx_no_buffer)));
-        v.push_back(kv(n + "tx_errors", std::to_string(bc.tx_errors)));
-        v.push_back(kv(n + "rx_frames", std::to_string(bc.rx_frames)));
-        v.push_back(kv(n + "rx_error_frames", std::to_string(bc.rx_error_frames)));
-        v.push_back(kv(n + "bus_off", bc.bus_off ? "1" : "0"));
+        v.push_back(rt::keyValue(n + "tx_frames", std::to_string(bc.tx_frames)));
+        v.push_back(rt::keyValue(n + "tx_enobufs", std::to_string(bc.tx_no_buffer)));
+        v.push_back(rt::keyValue(n + "tx_errors", std::to_string(bc.tx_errors)));
+        v.push_back(rt::keyValue(n + "rx_frames", std::to_string(bc.rx_frames)));
+        v.push_back(rt::keyValue(n + "rx_error_frames", std::to_string(bc.rx_error_frames)));
+        v.push_back(rt::keyValue(n + "bus_off", bc.bus_off ? "1" : "0"));
       }
       topics_->diagnostics->publish(msg);
       ros_->publishDiagnostics(msg);

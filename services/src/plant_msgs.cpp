@@ -103,4 +103,11 @@ PlantBaseState fromMsg(const pronk_msgs::msg::BaseState& m, std::int64_t* stamp_
   return s;
 }
 
+pronk_msgs::msg::KeyValue keyValue(const std::string& key, const std::string& value) {
+  pronk_msgs::msg::KeyValue kv;
+  kv.key(key);
+  kv.value(value);
+  return kv;
+}
+
 }  // namespace pronk::rt

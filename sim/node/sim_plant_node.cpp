@@ -15,13 +15,6 @@ namespace pronk::sim {
 
 namespace {
 const SagittalState kStanding{0.0, 0.321, 0.0, 0.0, 0.0, 0.0};
-
-pronk_msgs::msg::KeyValue kv(const std::string& k, const std::string& v) {
-  pronk_msgs::msg::KeyValue x;
-  x.key(k);
-  x.value(v);
-  return x;
-}
 }  // namespace
 
 struct SimPlantNode::Topics {
@@ -437,40 +430,42 @@ void SimPlantNode::publishDiagnostics(double T, double wall_s) {
     auto& v = d.values();
     std::uint64_t ff_rej = mal_ff;
     for (auto n : ff_rejected_) ff_rej += n;
-    v.push_back(kv("seq", std::to_string(++diag_seq_)));
-    v.push_back(kv("mode", m));
-    v.push_back(kv("lifecycle", active_.load() ? "active" : "inactive"));
-    v.push_back(kv("estop", estop_ ? "1" : "0"));
-    v.push_back(kv("watchdog_trips", std::to_string(watchdog_trips_)));
-    v.push_back(kv("commands_accepted", std::to_string(accepted_)));
-    v.push_back(kv("commands_rejected", std::to_string(rejected_mode_ + rejected_nonfinite_)));
-    v.push_back(kv("commands_rejected.mode", std::to_string(rejected_mode_)));
-    v.push_back(kv("commands_rejected.non_finite", std::to_string(rejected_nonfinite_)));
-    v.push_back(kv("feedforward_accepted", std::to_string(ff_started_)));
-    v.push_back(kv("feedforward_rejected", std::to_string(ff_rej)));
+    v.push_back(rt::keyValue("seq", std::to_string(++diag_seq_)));
+    v.push_back(rt::keyValue("mode", m));
+    v.push_back(rt::keyValue("lifecycle", active_.load() ? "active" : "inactive"));
+    v.push_back(rt::keyValue("estop", estop_ ? "1" : "0"));
+    v.push_back(rt::keyValue("watchdog_trips", std::to_string(watchdog_trips_)));
+    v.push_back(rt::keyValue("commands_accepted", std::to_string(accepted_)));
+    v.push_back(
+        rt::keyValue("commands_rejected", std::to_string(rejected_mode_ + rejected_nonfinite_)));
+    v.push_back(rt::keyValue("commands_rejected.mode", std::to_string(rejected_mode_)));
+    v.push_back(rt::keyValue("commands_rejected.non_finite", std::to_string(rejected_nonfinite_)));
+    v.push_back(rt::keyValue("feedforward_accepted", std::to_string(ff_started_)));
+    v.push_back(rt::keyValue("feedforward_rejected", std::to_string(ff_rej)));
     for (int r = 1; r < static_cast<int>(FeedforwardReject::kCount); ++r) {
       std::uint64_t n = ff_rejected_[static_cast<std::size_t>(r)];
       if (FeedforwardReject(r) == FeedforwardReject::kMalformed) n += mal_ff;
-      v.push_back(
-          kv(std::string("feedforward_rejected.") + feedforwardRejectName(FeedforwardReject(r)),
-             std::to_string(n)));
+      v.push_back(rt::keyValue(
+          std::string("feedforward_rejected.") + feedforwardRejectName(FeedforwardReject(r)),
+          std::to_string(n)));
     }
-    v.push_back(kv("malformed.joint_command", std::to_string(mal_cmd)));
-    v.push_back(kv("malformed.feedforward", std::to_string(mal_ff)));
-    v.push_back(kv("malformed.estop", std::to_string(mal_estop)));
+    v.push_back(rt::keyValue("malformed.joint_command", std::to_string(mal_cmd)));
+    v.push_back(rt::keyValue("malformed.feedforward", std::to_string(mal_ff)));
+    v.push_back(rt::keyValue("malformed.estop", std::to_string(mal_estop)));
     if (mal_cmd + mal_ff + mal_estop > logged_malformed_) {
       logged_malformed_ = mal_cmd + mal_ff + mal_estop;
       log_malformed = true;
     }
-    v.push_back(kv("estop_events", std::to_string(estop_events_)));
-    v.push_back(kv("estop_to_damping_us", std::to_string(estop_lat_last_ns_ / 1000)));
-    v.push_back(kv("estop_to_damping_max_us", std::to_string(estop_lat_max_ns_ / 1000)));
-    v.push_back(kv("steps", std::to_string(steps_)));
-    v.push_back(kv("falls", std::to_string(falls_)));
-    v.push_back(kv("clamped_commands", std::to_string(sim_->clampedCommandCount())));
-    v.push_back(kv("sim_plant_time_s", std::to_string(T)));
+    v.push_back(rt::keyValue("estop_events", std::to_string(estop_events_)));
+    v.push_back(rt::keyValue("estop_to_damping_us", std::to_string(estop_lat_last_ns_ / 1000)));
+    v.push_back(rt::keyValue("estop_to_damping_max_us", std::to_string(estop_lat_max_ns_ / 1000)));
+    v.push_back(rt::keyValue("steps", std::to_string(steps_)));
+    v.push_back(rt::keyValue("falls", std::to_string(falls_)));
+    v.push_back(rt::keyValue("clamped_commands", std::to_string(sim_->clampedCommandCount())));
+    v.push_back(rt::keyValue("sim_plant_time_s", std::to_string(T)));
     if (options_.rtf > 0.0) {
-      v.push_back(kv("sim_plant_lag_ms", std::to_string((wall_s - T / options_.rtf) * 1e3)));
+      v.push_back(
+          rt::keyValue("sim_plant_lag_ms", std::to_string((wall_s - T / options_.rtf) * 1e3)));
     }
   }
   if (log_malformed)

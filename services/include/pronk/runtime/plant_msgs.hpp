@@ -40,4 +40,7 @@ void toMsg(const PlantBaseState& s, std::int64_t stamp_ns, pronk_msgs::msg::Base
 /// The bridge's estimator input: stamp returned through *stamp_ns when given.
 PlantBaseState fromMsg(const pronk_msgs::msg::BaseState& m, std::int64_t* stamp_ns = nullptr);
 
+/// One entry of a plant's /pronk/diagnostics values.
+pronk_msgs::msg::KeyValue keyValue(const std::string& key, const std::string& value);
+
 }  // namespace pronk::rt
