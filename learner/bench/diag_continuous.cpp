@@ -4,7 +4,7 @@
 //
 //   diag_continuous --plan plan.json [--config learner.yaml] [--sim-config FILE]
 //                   [--iterations 110] [--runs flat,1,2,3,4,5] [--threads 2]
-//                   [--torque-scale 1] [--set key=value ...] [--verbose]
+//                   [--torque-scale 1] [--set key=value ...] [--verbose] [--series]
 // Keys of --set: q, s, s2, bound, w (six comma-separated values), nominal (0/1),
 // limit (none|clip|project), a (excitation amplitude).
 #include <algorithm>
@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
   std::string sim_file, runs = "flat,1,2,3,4,5";
   int iterations = 110, threads = 2;
   double torque_scale = 1.0, amplitude = 0.02;
-  bool verbose = false, from_apex = false;
+  bool verbose = false, from_apex = false, series = false;
   std::vector<std::string> sets;
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
@@ -109,6 +109,8 @@ int main(int argc, char** argv) {
       sets.push_back(next());
     else if (f == "--verbose")
       verbose = true;
+    else if (f == "--series")
+      series = true;
     else if (f == "--from-apex")
       from_apex = true;
     else {
@@ -192,6 +194,13 @@ int main(int argc, char** argv) {
         "apex %3d  peak %.1f/%.1f/%.1f/%.1f\n",
         names[r].c_str(), n, fell ? "FELL" : "ok  ", outs[r].distance_m, f10, l10, l10 / f10,
         best10, apex, peak[0], peak[1], peak[2], peak[3]);
+    if (series) {  // per stride: MAE / weighted MAE (the divergence stop watches the latter)
+      std::printf("   series mae/wmae/clamped/projected:");
+      for (std::size_t i = 0; i < n; ++i)
+        std::printf(" %.3f/%.3f/c%d/p%d", h[i].mae, h[i].weighted_mae, h[i].clamped,
+                    h[i].ff_projected);
+      std::printf("\n");
+    }
     if (verbose && ok >= 20) {
       for (int w = 0; w < 2; ++w) {
         const std::size_t a = w == 0 ? 0 : ok - 10, b = w == 0 ? 10 : ok;

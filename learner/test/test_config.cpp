@@ -25,7 +25,7 @@ TEST(Config, ShippedFilesLoad) {
   EXPECT_EQ(t.step_control, FilcConfig::StepControl::kNone);
   EXPECT_FALSE(loadFilcConfig(kDir + "episodic_replace.yaml").add_nominal);
   const FilcConfig c = loadFilcConfig(kDir + "continuous.yaml");
-  EXPECT_DOUBLE_EQ(c.q, 0.025);
+  EXPECT_DOUBLE_EQ(c.q, 0.05);
   EXPECT_DOUBLE_EQ(c.w_scale[1], 10.0);
   EXPECT_DOUBLE_EQ(c.w_scale[0], 0.0);
   EXPECT_EQ(c.sim_config, "sim/config/ego_real.yaml");

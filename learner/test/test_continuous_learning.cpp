@@ -1,10 +1,14 @@
-// Continuous (no-reset) learning on the real plant with the default continuous config: a short
-// run (40 strides, ~1 s) that must learn with the feedforward within the actuator limits, and
-// the projection variant. The 110-stride runs are in docs/learner.md (too slow for CI).
+// Continuous (no-reset) learning on the real plant (sim/config/ego_real.yaml, ROS34PW2) with the
+// default continuous config: 110 strides from standstill on flat and rough terrain (seeds 1-5)
+// without a fall, learning, with the feedforward within the actuator limits (issue 21 goal 4),
+// and the same run for a 1-ulp change of the plant (the ROS2 plant before was chaotic there).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
+#include <string>
 
 #include "pronk/common/plan.hpp"
 #include "pronk/ilc/config.hpp"
@@ -47,33 +51,78 @@ double meanMae(const std::vector<IterationRecord>& h, std::size_t from, std::siz
   return sum / static_cast<double>(to - from);
 }
 
-TEST(ContinuousLearning, DefaultConfigLearnsFromStandstillWithoutFalling) {
-  const ContinuousSetup s = defaultSetup();
-  ASSERT_EQ(s.cfg.output_point, "com");
-  const ContinuousOutcome out = run(s, 40);
-  ASSERT_EQ(out.falls, 0) << out.history.back().plant_status;
-  ASSERT_EQ(out.history.size(), 40u);
-  EXPECT_EQ(out.status, LearnStatus::kCompleted);
-  // Without learning the error stays at the standstill level (the robot does not hop with the
-  // plan torques alone on this plant); 110 strides: 0.448 -> 0.392 (docs/learner.md).
-  const double first = meanMae(out.history, 0, 10), last = meanMae(out.history, 30, 40);
-  EXPECT_LT(last, 0.9 * first) << "first 10 " << first << ", strides 30-39 " << last;
-  // No distance bound: on this plant the distance covered is chaotic in the last bits (a
-  // rounding-only change of the dynamics moved it from 1.22 m to -0.07 m after 40 strides, a
-  // 1e-14 change of g moved 110 strides from 3.14 m to 17.3 m; docs/learner.md), so it would
-  // test the compiler, not the learner.
-  // feedforward_limit: clip: the plant never receives more than the actuator limits.
-  ASSERT_EQ(s.cfg.feedforward_limit, FilcConfig::FeedforwardLimit::kClip);
-  const SagittalLimits lim = sagittalTorqueLimits(s.sim_cfg.joints.torque_limit_Nm);
-  for (const auto& r : out.history)
-    for (int i = 0; i < kNumSagittalInputs; ++i)
-      EXPECT_LE(r.ff_peak_Nm[i], lim[i] + 1e-9) << "stride " << r.iteration << " input " << i;
-  std::printf("first 10 %.4f, strides 30-39 %.4f, distance %.3f m\n", first, last, out.distance_m);
+// One identification for every run below (H depends on the plan, the config and the plant).
+struct Identified {
+  ContinuousSetup s;
+  FilcProblem problem;
+  LiftedModel model;
+  explicit Identified(ContinuousSetup setup)
+      : s(std::move(setup)), problem(s.plan, s.cfg), model([&] {
+          auto ident = makeSimEpisodicPlant(s.sim_cfg, 2);
+          return identifyLiftedModel(problem, *ident);
+        }()) {}
+  ContinuousOutcome run(const sim::SimConfig& plant_cfg, int strides) const {
+    SimContinuousPlant plant(plant_cfg);
+    ContinuousOptions opt;
+    opt.iterations = strides;
+    opt.record_trajectory = false;
+    opt.actuator_limit_Nm = sagittalTorqueLimits(plant_cfg.joints.torque_limit_Nm);
+    return runContinuous(problem, model, plant, opt);
+  }
+};
+
+TEST(ContinuousLearning, DefaultConfigLearnsOnFlatAndRoughTerrainWithoutFalling) {
+  const Identified id(defaultSetup());
+  ASSERT_EQ(id.s.cfg.output_point, "com");
+  // feedforward_limit: project: every update stays within the sagittal motor limits.
+  ASSERT_EQ(id.s.cfg.feedforward_limit, FilcConfig::FeedforwardLimit::kProject);
+  const SagittalLimits lim = sagittalTorqueLimits(id.s.sim_cfg.joints.torque_limit_Nm);
+  for (int seed = 0; seed <= 5; ++seed) {  // 0 = flat
+    sim::SimConfig c = id.s.sim_cfg;
+    c.terrain.type = seed == 0 ? sim::TerrainConfig::Type::kFlat : sim::TerrainConfig::Type::kRough;
+    c.terrain.seed = seed == 0 ? 1 : seed;
+    c.terrain.amplitude_m = 0.02;
+    const std::string name = seed == 0 ? "flat" : "rough seed " + std::to_string(seed);
+    const ContinuousOutcome out = id.run(c, 110);
+    ASSERT_EQ(out.falls, 0) << name << ": " << out.history.back().plant_status;
+    ASSERT_EQ(out.history.size(), 110u) << name << " stopped early";
+    EXPECT_EQ(out.status, LearnStatus::kCompleted) << name;
+    // It learns: measured last-10 / first-10 MAE 0.62-0.75 on these six runs (docs/learner.md;
+    // without learning the ratio is ~1). The goal of 0.5 is not reached (the docs say why).
+    const double first = meanMae(out.history, 0, 10), last = meanMae(out.history, 100, 110);
+    EXPECT_LT(last, 0.85 * first) << name << ": first 10 " << first << ", last 10 " << last;
+    // It moves forward (6.0-9.5 m measured; the plan covers 0.43 m per stride).
+    EXPECT_GT(out.distance_m, 2.0) << name;
+    for (const auto& r : out.history)
+      for (int i = 0; i < kNumSagittalInputs; ++i)
+        EXPECT_LE(r.ff_peak_Nm[i], lim[i] + 1e-6) << name << " stride " << r.iteration;
+    std::printf("%-12s first 10 %.4f, last 10 %.4f, ratio %.3f, distance %.2f m\n", name.c_str(),
+                first, last, last / first, out.distance_m);
+  }
+}
+
+TEST(ContinuousLearning, RunIsTheSameForAOneUlpChangeOfThePlant) {
+  // On ego_real with ROS2 (before issue 21) 1 ulp of g changed a 110-stride run entirely (falls,
+  // distance, even the first-10 MAE); with ROS34PW2 the error stays at rounding level.
+  const Identified id(defaultSetup());
+  sim::SimConfig nudged = id.s.sim_cfg;
+  nudged.gravity_mps2 = std::nextafter(nudged.gravity_mps2, 100.0);
+  const ContinuousOutcome a = id.run(id.s.sim_cfg, 60), b = id.run(nudged, 60);
+  ASSERT_EQ(a.falls, 0);
+  ASSERT_EQ(b.falls, 0);
+  ASSERT_EQ(a.history.size(), b.history.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.history.size(); ++i)
+    worst = std::max(worst, std::abs(a.history[i].mae - b.history[i].mae));
+  EXPECT_LT(worst, 1e-4) << "largest MAE difference over 60 strides";
+  EXPECT_LT(std::abs(a.distance_m - b.distance_m), 1e-3);
+  std::printf("largest MAE difference %.3g, distance %.6f vs %.6f m\n", worst, a.distance_m,
+              b.distance_m);
 }
 
 TEST(ContinuousLearning, ActuatorLimitKeepsTheFeedforwardWithinTheLimits) {
   ContinuousSetup s = defaultSetup();
-  s.cfg.feedforward_limit = FilcConfig::FeedforwardLimit::kProject;
+  ASSERT_EQ(s.cfg.feedforward_limit, FilcConfig::FeedforwardLimit::kProject);
   const SagittalLimits lim = sagittalTorqueLimits(s.sim_cfg.joints.torque_limit_Nm);
   const ContinuousOutcome out = run(s, 30);
   ASSERT_EQ(out.falls, 0) << out.history.back().plant_status;

@@ -28,7 +28,9 @@ terrain:
   scale_m: 0.2
   extent_m: 20.0
 integrator:                    # docs/sim.md "Integration" (convergence study there)
-  method: fixed_step           # fixed_step (ROS2 on a fixed grid, smooth, fast) | cvode_bdf (adaptive, Simbody rhs)
+  method: fixed_step           # fixed_step (Rosenbrock-W on a fixed grid, smooth, fast) | cvode_bdf (adaptive, Simbody rhs)
+  fixed_step_scheme: ros34pw2  # issue 21: ROS2 here amplified rounding ~2x per step after touchdown (1 ulp of g
+                               # changed a 110-stride continuous run); ROS34PW2 gives the same run (docs/learner.md)
   fixed_step_s: 1.0e-3         # fixed_step: step of the grid
   stance_step_s: 5.0e-4        # fixed_step: step in the planned stance window +- stance_margin_s
   stance_margin_s: 0.05
