@@ -103,7 +103,8 @@ TEST(ContinuousLearning, DefaultConfigLearnsOnFlatAndRoughTerrainWithoutFalling)
 
 TEST(ContinuousLearning, RunIsTheSameForAOneUlpChangeOfThePlant) {
   // On ego_real with ROS2 (before issue 21) 1 ulp of g changed a 110-stride run entirely (falls,
-  // distance, even the first-10 MAE); with ROS34PW2 the error stays at rounding level.
+  // distance, even the first-10 MAE); with ROS34PW2 the error stays at rounding level (measured
+  // 3.2e-14; with ego_real.yaml switched back to ROS2 this test fails with 0.012).
   const Identified id(defaultSetup());
   sim::SimConfig nudged = id.s.sim_cfg;
   nudged.gravity_mps2 = std::nextafter(nudged.gravity_mps2, 100.0);
