@@ -270,13 +270,18 @@ ilc::StrideResult DdsContinuousPlant::runStride(const ilc::StrideSpec& spec) {
       if (ev.touchdown && info_.t_touchdown_s < 0.0) info_.t_touchdown_s = b.t - t0;
       if (ev.takeoff) info_.t_takeoff_s = b.t - t0;
       const double tau = b.t - t0;
-      if (spec.end_at_apex && tau >= spec.min_end_s && ev.apex) {
-        // Apex: zd crosses zero from above in flight; the crossing time by interpolation.
-        const double tc = a.t + (b.t - a.t) * a.x[4] / (a.x[4] - b.x[4]);
-        end = lerp(a, b, std::max(tc, t0 + spec.min_end_s));
+      const bool past_apex_in_flight =
+          info_.t_takeoff_s >= 0.0 && airborne(b.contact) && b.x[4] <= 0.0;
+      if (spec.end_at_apex && tau >= spec.min_end_s && (ev.apex || past_apex_in_flight)) {
+        // Apex: zd crosses zero from above in flight (crossing time by interpolation), or the
+        // robot is already past it, in flight after a take-off, when min_end_s is reached: the
+        // in-process plant's rule, so a low hop whose apex comes before min_end_s does not run
+        // on to the next apex.
+        const double tc = ev.apex ? a.t + (b.t - a.t) * a.x[4] / (a.x[4] - b.x[4]) : b.t;
+        end = lerp(a, b, std::max(tc, std::min(b.t, t0 + spec.min_end_s)));
         end.contact = b.contact;
         info_.ended_at_apex = true;
-        info_.end_reason = "apex";
+        info_.end_reason = ev.apex ? "apex" : "past apex at min_end_s";
         done = true;
       } else if (tau >= spec.max_end_s) {
         end = lerp(a, b, t0 + spec.max_end_s);

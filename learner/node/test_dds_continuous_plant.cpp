@@ -7,7 +7,7 @@
 // also the stamp of the next stride's feedforward profile = the apex in the plant clock,
 // TIME_ORIGIN_STAMP); outputs by interpolation; end state = apex height; duration, distance,
 // energy; touchdown time; a state jump (a plant resetting a fallen robot) ends the stride as a
-// fall; resetTo throws.
+// fall; resetTo throws; a stride whose apex comes before min_end_s ends at min_end_s.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -178,6 +178,39 @@ TEST(DdsContinuousPlant, StridesEndAtTheApexOfASyntheticStream) {
   EXPECT_FALSE(r[2].ok);
   EXPECT_EQ(r[2].status.rfind("fell", 0), 0u) << r[2].status;
   EXPECT_EQ(plant.falls(), 1);  // strides 0 and 1 were no falls
+}
+
+// The in-process plant's rule: when min_end_s comes after the apex (a low hop), the stride ends
+// at min_end_s, in flight after its take-off, instead of running on to the next apex.
+TEST(DdsContinuousPlant, AStrideWhoseApexComesBeforeMinEndEndsAtMinEnd) {
+  pronk::rt::Node plant_node("fake_plant");
+  pronk::rt::Node learner_node("learner_test");
+  FakePlant fake(plant_node);
+  DdsContinuousOptions o;
+  o.settle_s = 0.5;
+  o.command_rate_hz = 0.0;
+  o.stand_timeout_s = 20.0;
+  DdsContinuousPlant plant(learner_node, o);
+  std::this_thread::sleep_for(300ms);  // discovery before the first sample
+  fake.start(/*jump_at=*/1e9);
+  plant.resetStanding();
+  const double t_first = plant.nextStrideStart();
+  const auto r0 = plant.runStride(spec());  // standstill -> apex 0
+  ASSERT_TRUE(r0.ok) << r0.status;
+  pronk::ilc::StrideSpec late = spec();
+  late.min_end_s = kCycle + 0.03;  // 0.03 s after apex 1, falling
+  const auto r1 = plant.runStride(late);
+  ASSERT_TRUE(r1.ok) << r1.status;
+  const auto info = plant.lastStride();
+  std::this_thread::sleep_for(200ms);
+  const auto st = fake.stamps();
+  ASSERT_GE(st.size(), 1u);
+  const double offset = st[0] - t_first;
+  EXPECT_TRUE(info.ended_at_apex);
+  EXPECT_EQ(info.end_reason, "past apex at min_end_s");
+  EXPECT_NEAR(info.t_end_s + offset, apex(1) + 0.03, kDt + 1e-9);  // not apex 2 (+0.30 s)
+  EXPECT_NEAR(r1.duration_s, late.min_end_s, kDt + 1e-9);
+  EXPECT_LT(r1.final_state[4], 0.0);  // falling
 }
 
 }  // namespace
