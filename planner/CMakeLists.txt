@@ -33,6 +33,13 @@ pronk_add_gtest(test_planner_solve
 target_compile_definitions(test_planner_solve PRIVATE
   PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
+pronk_add_gtest(test_planner_sweep
+  SOURCES test/test_sweep.cpp
+  LIBS pronk::planner
+  TIMEOUT 900)
+target_compile_definitions(test_planner_sweep PRIVATE
+  PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+
 add_test(NAME planner_cli_bad_input
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/test_cli.sh $<TARGET_FILE:pronk-plan>
           ${CMAKE_CURRENT_SOURCE_DIR}/config)

@@ -7,7 +7,8 @@
 //          `sweep` section: cold seeds dealt over workers, continuation, lowest CoT per angle)
 //          with the workers run here one after the other (same plans); pronk-plan runs them
 //          in processes, so its wall time is about the larger worker's CPU time
-// Usage: bench_planner [CONFIG_DIR] [all|solves|sweep] ("solves" = cold + warm only).
+// Usage: bench_planner [CONFIG_DIR] [all|solves|sweep] ("solves" = cold + warm only; flags and
+// errors as every pronk executable, pronk/common/cli.hpp).
 // CPU time (CLOCK_PROCESS_CPUTIME_ID) is the figure to compare on a loaded machine.
 #include <time.h>
 
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/planner/config.hpp"
 #include "pronk/planner/planner.hpp"
 #include "pronk/planner/sweep.hpp"
@@ -45,12 +47,35 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string dir = argc > 1 ? argv[1] : PRONK_PLANNER_CONFIG_DIR;
-  // Optional second argument: "solves" (cold + warm only) or "sweep" (sweep only).
-  const std::string what = argc > 2 ? argv[2] : "all";
-  if (what != "all" && what != "solves" && what != "sweep") {
-    std::fprintf(stderr, "usage: bench_planner [CONFIG_DIR] [all|solves|sweep]\n");
-    return 2;
+  CLI::App app{"The planner's speed figures: cold solves, warm re-plans, the 5:30:1 sweep.",
+               "bench_planner"};
+  std::string dir = PRONK_PLANNER_CONFIG_DIR;
+  std::string what = "all";
+  app.add_option("config_dir", dir, "folder of elastic.yaml and stiff.yaml")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("what", what, "all, solves (cold + warm only) or sweep (sweep only)")
+      ->check(CLI::IsMember({"all", "solves", "sweep"}));
+  // Sweep strategy overrides (default: elastic.yaml's `sweep` section and SweepOptions').
+  std::vector<int> seed_every, workers;
+  int step_max_iter = -1;
+  bool fork = false;
+  std::string csv;
+  app.add_option("--seed-every", seed_every, "sweep: seed_every list, e.g. 2,1,5")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  app.add_option("--workers", workers, "sweep: workers list, e.g. 2,2,1")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  app.add_option("--step-max-iter", step_max_iter,
+                 "sweep: iteration cap of a continuation step (0: solvePlan's fallbacks)")
+      ->check(pronk::cli::intRange(0, 3000));
+  app.add_flag("--fork", fork, "sweep: run the workers in 2 processes at once (as pronk-plan)");
+  bool apart = false;
+  app.add_flag("--no-share", apart, "sweep: every seed group solves on its own (no SolveCache)");
+  app.add_option("--csv", csv, "sweep: write theta_deg,avg_speed_mps,cot,status,iterations,wall_s");
+  if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
+  if (seed_every.size() != workers.size()) {
+    return pronk::cli::report(app, "--seed-every and --workers need the same number of entries");
   }
   const int reps = 3;
   for (const std::string c : {"elastic", "stiff"}) {
@@ -131,7 +156,13 @@ int main(int argc, char** argv) {
   options.seed_every = cfg.sweep.seed_every;
   options.workers = cfg.sweep.workers;
   options.lookahead = cfg.sweep.lookahead;
-  options.fork = false;
+  if (!seed_every.empty()) {
+    options.seed_every = seed_every;
+    options.workers = workers;
+  }
+  if (step_max_iter >= 0) options.step_max_iter = step_max_iter;
+  options.fork = fork;
+  options.share_solves = !apart;
   const auto t0 = std::chrono::steady_clock::now();
   const SweepOutcome out = searchSweep(cfg, rad, options);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -156,16 +187,32 @@ int main(int argc, char** argv) {
   const double cov = sxy - sx * sy / m, vx = sxx - sx * sx / m, vy = syy - sy * sy / m;
   const SweepCounts& c = out.counts;
   std::printf(
-      "sweep  elastic 5:30:1 points=26 converged=%d R2=%.4f iterations=%d cpu_s workers=%.2f "
-      "wall_s=%.2f (one process; pronk-plan runs the two workers in two processes: wall ~ the "
-      "larger worker's CPU on 2 idle cores)\n",
-      converged, cov * cov / (vx * vy), c.iterations(), c.worker_cpu_s, wall);
+      "sweep  elastic 5:30:1 points=26 converged=%d R2=%.4f iterations=%d cpu_s all=%.2f "
+      "critical=%.2f wall_s=%.2f (%s; critical = per phase the largest process's CPU, summed: "
+      "the wall time on %d idle cores)\n",
+      converged, cov * cov / (vx * vy), c.iterations(), c.worker_cpu_s, c.critical_cpu_s, wall,
+      fork ? "forked processes" : "one process", fork ? options.processes : 1);
   std::printf(
       "sweep  where: cold seeds %d solves / %d iterations | continuation kept %d steps / %d "
-      "iterations | not kept %d steps (%d failed) / %d iterations | cpu_ms per iteration "
-      "%.2f\n",
+      "iterations | not kept %d steps (%d failed) / %d iterations | shared %d solves | cpu_ms "
+      "per iteration %.2f\n",
       c.cold_solves, c.cold_iterations, c.kept_steps, c.kept_iterations, c.dropped_steps,
-      c.failed_steps, c.dropped_iterations, 1e3 * c.worker_cpu_s / c.iterations());
+      c.failed_steps, c.dropped_iterations, c.shared_solves, 1e3 * c.worker_cpu_s / c.iterations());
   std::printf("sweep  cot per angle:%s\n", per_angle.c_str());
+  if (!csv.empty()) {
+    std::FILE* f = std::fopen(csv.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "bench_planner: cannot write %s\n", csv.c_str());
+      return 1;
+    }
+    std::fprintf(f, "theta_deg,avg_speed_mps,cot,status,iterations,wall_s\n");
+    for (std::size_t i = 0; i < rad.size(); ++i) {
+      const SweepPoint& p = out.points[i];
+      std::fprintf(f, "%d,%.6f,%.6f,%s,%d,%.4f\n", 5 + static_cast<int>(i),
+                   p.best.plan.avg_speed_mps, p.best.plan.cot, p.best.plan.solver.status.c_str(),
+                   p.iterations, p.wall_s);
+    }
+    std::fclose(f);
+  }
   return 0;
 }

@@ -295,6 +295,13 @@ SolveResult solvePlan(const PlannerConfig& config, const SolveResult& previous) 
   return again;
 }
 
+SolveResult solveStep(const PlannerConfig& config, const SolveResult& previous, int max_iter) {
+  PlannerConfig capped = config;
+  capped.solver.max_iter = std::min(config.solver.max_iter, max_iter);
+  if (previous.state.empty()) return solveOnce(capped, &previous.plan);
+  return solveOnce(capped, nullptr, &previous.state);
+}
+
 std::vector<SolveResult> solveSweep(const PlannerConfig& base, const std::vector<double>& theta_rad,
                                     const std::vector<int>& seeds,
                                     void (*on_solve)(const SweepSolve&, void*), void* user) {

@@ -163,6 +163,7 @@ std::vector<SweepRow> searchBest(const PlannerConfig& base, const std::vector<do
   options.workers = base.sweep.workers;
   options.lookahead = base.sweep.lookahead;
   options.fork = jobs > 1;
+  options.processes = jobs;
   options.progress = true;
   const pronk::planner::SweepOutcome out = pronk::planner::searchSweep(base, rad, options);
   std::vector<SweepRow> rows;

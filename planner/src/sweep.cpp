@@ -9,7 +9,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -29,17 +32,166 @@ double cpuSeconds() {
 
 int dirIndex(int dir) { return dir > 0 ? 1 : 0; }
 
+template <typename T>
+void put(std::FILE* f, const T& v) {
+  if (std::fwrite(&v, sizeof(T), 1, f) != 1) throw std::runtime_error("searchSweep: write");
+}
+void putString(std::FILE* f, const std::string& s) {
+  put(f, s.size());
+  if (!s.empty() && std::fwrite(s.data(), 1, s.size(), f) != s.size()) {
+    throw std::runtime_error("searchSweep: write");
+  }
+}
+void putVector(std::FILE* f, const std::vector<double>& v) {
+  put(f, v.size());
+  if (!v.empty() && std::fwrite(v.data(), sizeof(double), v.size(), f) != v.size()) {
+    throw std::runtime_error("searchSweep: write");
+  }
+}
+template <typename T>
+void get(std::FILE* f, T& v) {
+  if (std::fread(&v, sizeof(T), 1, f) != 1) throw std::runtime_error("searchSweep: read");
+}
+std::string getString(std::FILE* f) {
+  std::size_t n = 0;
+  get(f, n);
+  std::string s(n, '\0');
+  if (n > 0 && std::fread(s.data(), 1, n, f) != n) throw std::runtime_error("searchSweep: read");
+  return s;
+}
+std::vector<double> getVector(std::FILE* f) {
+  std::size_t n = 0;
+  get(f, n);
+  std::vector<double> v(n);
+  if (n > 0 && std::fread(v.data(), sizeof(double), n, f) != n) {
+    throw std::runtime_error("searchSweep: read");
+  }
+  return v;
+}
+
+// One solve's result for the parent process: doubles bit for bit; the plan is rebuilt from
+// the primal point, as solveOnce builds it.
+void putResult(std::FILE* f, const SolveResult& r) {
+  put(f, static_cast<char>(r.success));
+  put(f, r.ipopt_status);
+  putString(f, r.plan.solver.status);
+  put(f, r.plan.solver.iterations);
+  put(f, r.plan.solver.wall_s);
+  put(f, r.plan.solver.constraint_violation);
+  putVector(f, r.state.x);
+  putVector(f, r.state.z_L);
+  putVector(f, r.state.z_U);
+  putVector(f, r.state.lambda);
+}
+
+SolveResult getResult(std::FILE* f, const PlannerConfig& config) {
+  SolveResult r;
+  char success = 0;
+  get(f, success);
+  r.success = success != 0;
+  get(f, r.ipopt_status);
+  SolverInfo info;
+  info.status = getString(f);
+  get(f, info.iterations);
+  get(f, info.wall_s);
+  get(f, info.constraint_violation);
+  r.state.x = getVector(f);
+  r.state.z_L = getVector(f);
+  r.state.z_U = getVector(f);
+  r.state.lambda = getVector(f);
+  const PronkNlp nlp(config);
+  if (static_cast<int>(r.state.x.size()) == nlp.numVariables()) {
+    r.plan = nlp.extractPlan(r.state.x.data());
+  } else {
+    r.plan.case_name = config.case_name;
+  }
+  r.plan.solver = info;
+  r.timing.total_s = info.wall_s;
+  return r;
+}
+
+// The solves of a sweep, shared by its searches. A cold solve at an angle and a continuation
+// step from a given plan to an angle are deterministic (same inputs, same bits), so the
+// searches of different seed groups that ask for the same one share it, whichever process ran
+// it first. Keys are the plan's path: "c<i>" for the cold solve at angle i, "<key of the start
+// plan>><j>" for a step. With a folder (forked processes) each solve is also a file there,
+// written under a temporary name and renamed, so a process sees only complete ones; two
+// processes that happen to run the same solve at once write the same bits.
+class SolveCache {
+ public:
+  SolveCache() = default;
+  SolveCache(const SolveCache&) = delete;
+  SolveCache& operator=(const SolveCache&) = delete;
+  ~SolveCache() {
+    if (owner_ != getpid() || dir_.empty()) return;
+    for (const auto& e : std::filesystem::directory_iterator(dir_, ec_)) {
+      std::filesystem::remove(e.path(), ec_);
+    }
+    std::filesystem::remove(dir_, ec_);
+  }
+
+  /// Share solves between processes through a new temporary folder (removed by this process).
+  void shareBetweenProcesses() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "pronk_sweep_XXXXXX").string();
+    if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("searchSweep: mkdtemp failed");
+    dir_ = tmpl;
+    owner_ = getpid();
+  }
+
+  const SolveResult* find(const std::string& key, const PlannerConfig& config) {
+    const auto it = map_.find(key);
+    if (it != map_.end()) return &it->second;
+    if (dir_.empty()) return nullptr;
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path(key).c_str(), "rb"),
+                                                      &std::fclose);
+    if (!f) return nullptr;
+    if (getString(f.get()) != key) return nullptr;  // another key with the same hash
+    return &map_.emplace(key, getResult(f.get(), config)).first->second;
+  }
+
+  void put(const std::string& key, const SolveResult& r) {
+    map_.emplace(key, r);
+    if (dir_.empty()) return;
+    const std::string final_path = path(key);
+    if (std::filesystem::exists(final_path, ec_)) return;
+    const std::string tmp = final_path + ".tmp" + std::to_string(getpid());
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (f == nullptr) throw std::runtime_error("searchSweep: cannot write " + tmp);
+    putString(f, key);
+    putResult(f, r);
+    if (std::fclose(f) != 0) throw std::runtime_error("searchSweep: cannot write " + tmp);
+    std::filesystem::rename(tmp, final_path);
+  }
+
+ private:
+  std::string path(const std::string& key) const {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%016zx", std::hash<std::string>{}(key));
+    return dir_ + "/" + name;
+  }
+
+  std::map<std::string, SolveResult> map_;
+  std::string dir_;
+  pid_t owner_ = 0;
+  std::error_code ec_;
+};
+
 // One search over all angles: the best plan per angle and, for each, whether the continuation
 // step from it to each neighbour was already tried (each is tried once).
 class Search {
  public:
-  Search(const PlannerConfig& base, const std::vector<double>& theta, bool progress, int lookahead)
-      : lookahead_(lookahead),
+  Search(const PlannerConfig& base, const std::vector<double>& theta, bool progress,
+         const SweepOptions& options, SolveCache* cache = nullptr)
+      : cache_(cache),
+        lookahead_(options.lookahead),
+        step_max_iter_(options.step_max_iter),
         base_(base),
         theta_(theta),
         n_(static_cast<int>(theta.size())),
         best_(n_),
+        key_(n_),
         have_(n_, 0),
+        asked_(n_, 0),
         tried_(n_, {0, 0}),
         its_(n_, 0),
         wall_(n_, 0.0),
@@ -52,24 +204,40 @@ class Search {
   void seed(int s) {
     if (s < 0 || s >= n_) throw std::invalid_argument("searchSweep: seed index out of range");
     std::vector<Step> work;
-    SolveResult r = solvePlan(config(s));
+    const std::string key = coldKey(s);
+    bool fresh = false;
+    SolveResult r = solve(key, s, fresh, [&] { return solvePlan(config(s)); });
     std::shared_ptr<const SolveResult> loser;
     if (lookahead_ > 0 && r.success) loser = std::make_shared<const SolveResult>(r);
-    if (offer(s, std::move(r), true, 0)) {
-      work.push_back({s - 1, -1, lookahead_, nullptr});
-      work.push_back({s + 1, +1, lookahead_, nullptr});
+    if (offer(s, std::move(r), true, 0, key, fresh)) {
+      work.push_back({s - 1, -1, lookahead_, nullptr, {}});
+      work.push_back({s + 1, +1, lookahead_, nullptr, {}});
     } else if (loser) {
       // Higher than the best here, but maybe another branch that is lower next door.
-      work.push_back({s - 1, -1, lookahead_ - 1, loser});
-      work.push_back({s + 1, +1, lookahead_ - 1, loser});
+      work.push_back({s - 1, -1, lookahead_ - 1, loser, key});
+      work.push_back({s + 1, +1, lookahead_ - 1, loser, key});
     }
     propagate(work);
+  }
+
+  static std::string coldKey(int i) { return "c" + std::to_string(i); }
+
+  // A cold solve run outside the groups (searchSweep's first phase): its iterations count here.
+  void account(int i, const SolveResult& r) {
+    its_[i] += r.plan.solver.iterations;
+    wall_[i] += r.plan.solver.wall_s;
+    ++counts_.cold_solves;
+    counts_.cold_iterations += r.plan.solver.iterations;
   }
 
   // Angles no seed or chain reached (every attempt failed): one cold try each.
   void coldWhereMissing() {
     for (int i = 0; i < n_; ++i) {
-      if (!have_[i] && its_[i] == 0) offer(i, solvePlan(config(i)), true, 0);
+      if (have_[i] || asked_[i]) continue;
+      const std::string key = coldKey(i);
+      bool fresh = false;
+      SolveResult r = solve(key, i, fresh, [&] { return solvePlan(config(i)); });
+      offer(i, std::move(r), true, 0, key, fresh);
     }
   }
 
@@ -80,11 +248,13 @@ class Search {
       its_[i] += o.its_[i];
       wall_[i] += o.wall_[i];
       const bool better = o.have_[i] && (!have_[i] || o.best_[i].plan.cot < best_[i].plan.cot);
-      if (better || (!have_[i] && !o.have_[i] && !best_[i].success && o.its_[i] > 0)) {
+      if (better || (!have_[i] && !o.have_[i] && !best_[i].success && o.asked_[i])) {
         best_[i] = std::move(o.best_[i]);
+        key_[i] = std::move(o.key_[i]);
         tried_[i] = o.tried_[i];
         have_[i] = o.have_[i];
       }
+      asked_[i] = asked_[i] || o.asked_[i];
     }
     SweepCounts& c = counts_;
     const SweepCounts& d = o.counts_;
@@ -95,6 +265,8 @@ class Search {
     c.dropped_steps += d.dropped_steps;
     c.dropped_iterations += d.dropped_iterations;
     c.failed_steps += d.failed_steps;
+    c.shared_solves += d.shared_solves;
+    c.critical_cpu_s += d.critical_cpu_s;
     c.worker_cpu_s += d.worker_cpu_s;
   }
 
@@ -107,57 +279,29 @@ class Search {
     return out;
   }
 
-  // Binary image of the search for the parent process (doubles bit for bit; the plan is
-  // rebuilt from the primal point, as solveOnce builds it).
+  // Binary image of the search for the parent process.
   void write(std::FILE* f) const {
     for (int i = 0; i < n_; ++i) {
-      const SolveResult& r = best_[i];
       put(f, have_[i]);
-      put(f, static_cast<char>(r.success));
-      put(f, r.ipopt_status);
-      putString(f, r.plan.solver.status);
-      put(f, r.plan.solver.iterations);
-      put(f, r.plan.solver.wall_s);
-      put(f, r.plan.solver.constraint_violation);
-      putVector(f, r.state.x);
-      putVector(f, r.state.z_L);
-      putVector(f, r.state.z_U);
-      putVector(f, r.state.lambda);
+      putResult(f, best_[i]);
       put(f, its_[i]);
       put(f, wall_[i]);
       put(f, tried_[i]);
+      put(f, asked_[i]);
+      putString(f, key_[i]);
     }
     put(f, counts_);
   }
 
   void read(std::FILE* f) {
     for (int i = 0; i < n_; ++i) {
-      SolveResult& r = best_[i];
       get(f, have_[i]);
-      char success = 0;
-      get(f, success);
-      r.success = success != 0;
-      get(f, r.ipopt_status);
-      SolverInfo info;
-      info.status = getString(f);
-      get(f, info.iterations);
-      get(f, info.wall_s);
-      get(f, info.constraint_violation);
-      r.state.x = getVector(f);
-      r.state.z_L = getVector(f);
-      r.state.z_U = getVector(f);
-      r.state.lambda = getVector(f);
+      best_[i] = getResult(f, config(i));
       get(f, its_[i]);
       get(f, wall_[i]);
       get(f, tried_[i]);
-      const PronkNlp nlp(config(i));
-      if (static_cast<int>(r.state.x.size()) == nlp.numVariables()) {
-        r.plan = nlp.extractPlan(r.state.x.data());
-      } else {
-        r.plan.case_name = base_.case_name;
-      }
-      r.plan.solver = info;
-      r.timing.total_s = info.wall_s;
+      get(f, asked_[i]);
+      key_[i] = getString(f);
     }
     get(f, counts_);
   }
@@ -175,7 +319,24 @@ class Search {
   struct Step {
     int j, dir, slack;
     std::shared_ptr<const SolveResult> from;
+    std::string from_key;
   };
+
+  // The solve under `key` at angle `target`: from the cache if a search already ran it (fresh
+  // false), else run() (and cached).
+  template <typename Run>
+  SolveResult solve(const std::string& key, int target, bool& fresh, Run run) {
+    if (cache_ != nullptr) {
+      if (const SolveResult* hit = cache_->find(key, config(target))) {
+        fresh = false;
+        return *hit;
+      }
+    }
+    fresh = true;
+    SolveResult r = run();
+    if (cache_ != nullptr) cache_->put(key, r);
+    return r;
+  }
 
   void propagate(std::vector<Step>& work) {
     while (!work.empty()) {
@@ -187,28 +348,38 @@ class Search {
         if (!have_[i] || tried_[i][dirIndex(st.dir)]) continue;
         tried_[i][dirIndex(st.dir)] = 1;
         st.from = std::make_shared<const SolveResult>(best_[i]);
+        st.from_key = key_[i];
       }
-      SolveResult r = solvePlan(config(st.j), *st.from);
+      const std::string key = st.from_key + ">" + std::to_string(st.j);
+      bool fresh = false;
+      SolveResult r = solve(key, st.j, fresh, [&] {
+        return step_max_iter_ > 0 ? solveStep(config(st.j), *st.from, step_max_iter_)
+                                  : solvePlan(config(st.j), *st.from);
+      });
       std::shared_ptr<const SolveResult> loser;
       if (st.slack > 0 && r.success) loser = std::make_shared<const SolveResult>(r);
-      if (offer(st.j, std::move(r), false, st.dir)) {
-        work.push_back({st.j + st.dir, st.dir, lookahead_, nullptr});
+      if (offer(st.j, std::move(r), false, st.dir, key, fresh)) {
+        work.push_back({st.j + st.dir, st.dir, lookahead_, nullptr, {}});
       } else if (loser) {
-        work.push_back({st.j + st.dir, st.dir, st.slack - 1, loser});
+        work.push_back({st.j + st.dir, st.dir, st.slack - 1, loser, key});
       }
     }
   }
 
   // Accept r at i if it converged and is lower than the best there by a relative margin:
   // continuing a chain for a 0.01 % gain costs iterations and does not change Fig. 4.
-  bool offer(int i, SolveResult&& r, bool cold, int from_dir) {
+  // A solve shared from the cache (fresh false) counts no iterations: it ran once.
+  bool offer(int i, SolveResult&& r, bool cold, int from_dir, const std::string& key, bool fresh) {
     constexpr double kImproveMargin = 1e-3;
     const bool better =
         r.success && (!have_[i] || r.plan.cot < best_[i].plan.cot * (1.0 - kImproveMargin));
-    const int it = r.plan.solver.iterations;
+    const int it = fresh ? r.plan.solver.iterations : 0;
+    asked_[i] = 1;
     its_[i] += it;
-    wall_[i] += r.plan.solver.wall_s;
-    if (cold) {
+    if (fresh) wall_[i] += r.plan.solver.wall_s;
+    if (!fresh) {
+      ++counts_.shared_solves;
+    } else if (cold) {
       ++counts_.cold_solves;
       counts_.cold_iterations += it;
     } else if (better) {
@@ -227,59 +398,28 @@ class Search {
     }
     if (better) {
       best_[i] = std::move(r);
+      key_[i] = key;
       have_[i] = 1;
       tried_[i] = {0, 0};
       // The step back would start from the plan this one came from.
       if (from_dir != 0) tried_[i][dirIndex(-from_dir)] = 1;
     } else if (!have_[i] && !best_[i].success) {
       best_[i] = std::move(r);  // keep the failure for the report
+      key_[i] = key;
     }
     return better;
   }
 
-  template <typename T>
-  static void put(std::FILE* f, const T& v) {
-    if (std::fwrite(&v, sizeof(T), 1, f) != 1) throw std::runtime_error("searchSweep: write");
-  }
-  static void putString(std::FILE* f, const std::string& s) {
-    put(f, s.size());
-    if (!s.empty() && std::fwrite(s.data(), 1, s.size(), f) != s.size()) {
-      throw std::runtime_error("searchSweep: write");
-    }
-  }
-  static void putVector(std::FILE* f, const std::vector<double>& v) {
-    put(f, v.size());
-    if (!v.empty() && std::fwrite(v.data(), sizeof(double), v.size(), f) != v.size()) {
-      throw std::runtime_error("searchSweep: write");
-    }
-  }
-  template <typename T>
-  static void get(std::FILE* f, T& v) {
-    if (std::fread(&v, sizeof(T), 1, f) != 1) throw std::runtime_error("searchSweep: read");
-  }
-  static std::string getString(std::FILE* f) {
-    std::size_t n = 0;
-    get(f, n);
-    std::string s(n, '\0');
-    if (n > 0 && std::fread(s.data(), 1, n, f) != n) throw std::runtime_error("searchSweep: read");
-    return s;
-  }
-  static std::vector<double> getVector(std::FILE* f) {
-    std::size_t n = 0;
-    get(f, n);
-    std::vector<double> v(n);
-    if (n > 0 && std::fread(v.data(), sizeof(double), n, f) != n) {
-      throw std::runtime_error("searchSweep: read");
-    }
-    return v;
-  }
-
+  SolveCache* cache_;
   int lookahead_;
+  int step_max_iter_;
   const PlannerConfig& base_;
   const std::vector<double>& theta_;
   int n_;
   std::vector<SolveResult> best_;
+  std::vector<std::string> key_;  // path of best_[i] (SolveCache)
   std::vector<char> have_;
+  std::vector<char> asked_;  // a solve at i was offered
   std::vector<std::array<char, 2>> tried_;
   std::vector<int> its_;
   std::vector<double> wall_;
@@ -293,6 +433,44 @@ class Search {
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
+
+// work(p, file) for p in [0, count) in forked processes at once (Ipopt 3.11 + MUMPS is not
+// thread-safe), then collect(p, file) here, in order, from what each wrote.
+template <typename Work, typename Collect>
+void forkEach(int count, Work work, Collect collect) {
+  std::vector<std::unique_ptr<std::FILE, FileCloser>> files;
+  std::vector<pid_t> pids;
+  std::fflush(stdout);
+  std::cout.flush();
+  for (int p = 0; p < count; ++p) {
+    files.emplace_back(std::tmpfile());
+    if (!files.back()) throw std::runtime_error("searchSweep: tmpfile failed");
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("searchSweep: fork failed");
+    if (pid == 0) {
+      int rc = 1;
+      try {
+        work(p, files.back().get());
+        rc = std::fflush(files.back().get()) == 0 ? 0 : 1;
+      } catch (const std::exception& e) {
+        std::cerr << "searchSweep worker: " << e.what() << "\n";
+      }
+      std::fflush(stdout);
+      _exit(rc);
+    }
+    pids.push_back(pid);
+  }
+  bool ok = true;
+  for (pid_t pid : pids) {
+    int st = 0;
+    ok = waitpid(pid, &st, 0) == pid && WIFEXITED(st) && WEXITSTATUS(st) == 0 && ok;
+  }
+  if (!ok) throw std::runtime_error("searchSweep: a worker process failed");
+  for (int p = 0; p < count; ++p) {
+    std::rewind(files[p].get());
+    collect(p, files[p].get());
+  }
+}
 
 }  // namespace
 
@@ -317,56 +495,96 @@ SweepOutcome searchSweep(const PlannerConfig& base, const std::vector<double>& t
     for (std::size_t j = 0; j < seeds.size(); ++j) groups[first + j % w].push_back(seeds[j]);
   }
 
-  auto runGroup = [&](const std::vector<int>& g) {
-    Search s(base, theta_rad, options.progress, options.lookahead);
-    const double c0 = cpuSeconds();
-    for (int seed : g) s.seed(seed);
-    s.coldWhereMissing();
-    s.counts().worker_cpu_s = cpuSeconds() - c0;
-    return s;
+  auto config = [&](int i) {
+    PlannerConfig c = base;
+    c.model.theta_virt_rad = theta_rad[i];
+    return c;
   };
+  // Every group's seeds start with the cold solve at their angle: run each angle's once, dealt
+  // over the processes, and let the groups share them (SolveCache).
+  std::vector<int> cold;
+  for (const auto& g : groups) cold.insert(cold.end(), g.begin(), g.end());
+  std::sort(cold.begin(), cold.end());
+  cold.erase(std::unique(cold.begin(), cold.end()), cold.end());
+  const int procs = options.fork ? std::max(1, options.processes) : 1;
 
-  Search all(base, theta_rad, false, options.lookahead);
-  if (!options.fork || groups.size() == 1) {
-    for (const auto& g : groups) all.merge(runGroup(g));
-  } else {
-    std::vector<std::unique_ptr<std::FILE, FileCloser>> files;
-    std::vector<pid_t> pids;
-    std::fflush(stdout);
-    std::cout.flush();
-    for (const auto& g : groups) {
-      files.emplace_back(std::tmpfile());
-      if (!files.back()) throw std::runtime_error("searchSweep: tmpfile failed");
-      const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("searchSweep: fork failed");
-      if (pid == 0) {
-        int rc = 1;
-        try {
-          runGroup(g).write(files.back().get());
-          rc = std::fflush(files.back().get()) == 0 ? 0 : 1;
-        } catch (const std::exception& e) {
-          std::cerr << "searchSweep worker: " << e.what() << "\n";
-        }
-        std::fflush(stdout);
-        _exit(rc);
+  SolveCache cache;
+  if (options.share_solves && procs > 1) cache.shareBetweenProcesses();
+  Search all(base, theta_rad, false, options);
+  std::vector<SolveResult> cold_result(n);
+  auto runCold = [&](int p, std::FILE* f) {
+    const double c0 = cpuSeconds();
+    for (std::size_t k = p; k < cold.size(); k += procs) {
+      const SolveResult r = solvePlan(config(cold[k]));
+      if (f != nullptr) {
+        putResult(f, r);
+      } else {
+        cold_result[cold[k]] = r;
       }
-      pids.push_back(pid);
     }
-    bool ok = true;
-    for (pid_t pid : pids) {
-      int st = 0;
-      ok = waitpid(pid, &st, 0) == pid && WIFEXITED(st) && WEXITSTATUS(st) == 0 && ok;
+    const double cpu = cpuSeconds() - c0;
+    if (f != nullptr) put(f, cpu);
+    return cpu;
+  };
+  double cold_cpu = 0.0, cold_critical = 0.0;
+  if (options.share_solves) {
+    if (procs == 1) {
+      cold_cpu = cold_critical = runCold(0, nullptr);
+    } else {
+      forkEach(procs, runCold, [&](int p, std::FILE* f) {
+        for (std::size_t k = p; k < cold.size(); k += procs) {
+          cold_result[cold[k]] = getResult(f, config(cold[k]));
+        }
+        double cpu = 0.0;
+        get(f, cpu);
+        cold_cpu += cpu;
+        cold_critical = std::max(cold_critical, cpu);
+      });
     }
-    if (!ok) throw std::runtime_error("searchSweep: a worker process failed");
-    for (auto& f : files) {
-      std::rewind(f.get());
-      Search s(base, theta_rad, false, options.lookahead);
-      s.read(f.get());
-      all.merge(std::move(s));
+    for (int i : cold) {
+      all.account(i, cold_result[i]);
+      cache.put(Search::coldKey(i), cold_result[i]);
     }
   }
-  SweepOutcome out = std::move(all).outcome();
-  return out;
+
+  // The seed groups, dealt over the processes; the groups of one process share its solves.
+  auto runGroup = [&](const std::vector<int>& g) {
+    auto s = std::make_unique<Search>(base, theta_rad, options.progress, options,
+                                      options.share_solves ? &cache : nullptr);
+    const double c0 = cpuSeconds();
+    for (int seed : g) s->seed(seed);
+    s->coldWhereMissing();
+    s->counts().worker_cpu_s = cpuSeconds() - c0;
+    return s;
+  };
+  const int ng = static_cast<int>(groups.size());
+  std::vector<std::unique_ptr<Search>> done(ng);
+  double group_critical = 0.0;
+  if (procs == 1) {
+    for (int k = 0; k < ng; ++k) {
+      done[k] = runGroup(groups[k]);
+      group_critical += done[k]->counts().worker_cpu_s;
+    }
+  } else {
+    forkEach(
+        std::min(procs, ng),
+        [&](int p, std::FILE* f) {
+          for (int k = p; k < ng; k += procs) runGroup(groups[k])->write(f);
+        },
+        [&](int p, std::FILE* f) {
+          double cpu = 0.0;
+          for (int k = p; k < ng; k += procs) {
+            done[k] = std::make_unique<Search>(base, theta_rad, false, options);
+            done[k]->read(f);
+            cpu += done[k]->counts().worker_cpu_s;
+          }
+          group_critical = std::max(group_critical, cpu);
+        });
+  }
+  for (auto& s : done) all.merge(std::move(*s));
+  all.counts().worker_cpu_s += cold_cpu;
+  all.counts().critical_cpu_s = cold_critical + group_critical;
+  return std::move(all).outcome();
 }
 
 }  // namespace pronk::planner

@@ -44,6 +44,10 @@ SolveResult solvePlan(const PlannerConfig& config, const Plan* warm = nullptr);
 /// springs or bounds may differ). Falls back like solvePlan(config, &plan).
 SolveResult solvePlan(const PlannerConfig& config, const SolveResult& previous);
 
+/// One continuation step: the primal-dual warm start of solvePlan(config, previous) capped at
+/// `max_iter` iterations and without its fallbacks (the sweep's seeds cover the cold starts).
+SolveResult solveStep(const PlannerConfig& config, const SolveResult& previous, int max_iter);
+
 /// Lowest-CoT plans over a grid of theta_virt values (rad): a cold solve at every angle in
 /// `seeds` (indices into theta_rad), then from every plan that became the best at its angle a
 /// continuation step to each neighbour (primal-dual warm start), kept and continued while it

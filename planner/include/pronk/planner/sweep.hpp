@@ -17,8 +17,17 @@ struct SweepOptions {
   // workers[k] workers (SweepConfig); each worker searches on its own.
   std::vector<int> seed_every{2};
   std::vector<int> workers{2};
-  bool fork = true;   // run the workers in forked processes at once (else one after the other)
+  bool fork = true;  // run the workers in forked processes at once (else one after the other)
+  // Forked processes: the cold seeds (each angle once) are dealt over them, then the seed
+  // groups (a process's groups share its solves, SolveCache in sweep.cpp).
+  int processes = 2;
+  // Each distinct solve once per process (the same plans, fewer iterations); false: every
+  // group solves on its own (the search before the cache, for the test that they agree).
+  bool share_solves = true;
   int lookahead = 0;  // steps a chain goes on from a result that did not become the best
+  // Iteration cap of one continuation step, which then has no fallback (0: the 250-iteration
+  // warm start of solvePlan(config, previous) with its primal and cold fallbacks).
+  int step_max_iter = 0;
   bool progress =
       false;  // print "sweep [k/n ...] theta_deg=... status" when an angle is first solved
 };
@@ -29,7 +38,10 @@ struct SweepCounts {
   int kept_steps = 0, kept_iterations = 0;        // continuation steps that became the best
   int dropped_steps = 0, dropped_iterations = 0;  // converged higher or failed
   int failed_steps = 0;
-  double worker_cpu_s = 0.0;  // CPU of the seed+continuation phase, all workers
+  int shared_solves = 0;      // solves another seed group of the same process had already run
+  double worker_cpu_s = 0.0;  // CPU of the cold and the group phase, all processes
+  // Per phase the largest process's CPU, summed: the wall time on idle cores, one per process.
+  double critical_cpu_s = 0.0;
   int iterations() const { return cold_iterations + kept_iterations + dropped_iterations; }
 };
 
