@@ -4,11 +4,13 @@
 //          solver state (what pronk-planner's worker does) and from the plan's primal only;
 //          then the primal-dual re-plan +1 deg after cold solves at 9, 13, 17, 21 deg (median)
 //   sweep  the `pronk-plan --sweep 5:30:1` default strategy (searchSweep with elastic.yaml's
-//          `sweep` section: cold seeds dealt over workers, continuation, lowest CoT per angle)
-//          with the workers run here one after the other (same plans); pronk-plan runs them
-//          in processes, so its wall time is about the larger worker's CPU time
-// Usage: bench_planner [CONFIG_DIR] [all|solves|sweep] ("solves" = cold + warm only; flags and
-// errors as every pronk executable, pronk/common/cli.hpp).
+//          `sweep` section: cold seeds, seed groups, continuation, lowest CoT per angle, each
+//          distinct solve once) in this process, or with --fork in 2 processes as pronk-plan
+//          --jobs 2 (same plans). "critical" CPU = per phase the busiest process's CPU, summed:
+//          the wall time on idle cores. --seed-every/--workers/--step-max-iter/--no-share try
+//          other strategies; --csv writes the per-angle result for compare_sweeps.py.
+// Usage: bench_planner [CONFIG_DIR] [all|solves|sweep] [sweep flags] ("solves" = cold + warm
+// only; flags and errors as every pronk executable, pronk/common/cli.hpp; --help lists them).
 // CPU time (CLOCK_PROCESS_CPUTIME_ID) is the figure to compare on a loaded machine.
 #include <time.h>
 
@@ -72,7 +74,8 @@ int main(int argc, char** argv) {
   app.add_flag("--fork", fork, "sweep: run the workers in 2 processes at once (as pronk-plan)");
   bool apart = false;
   app.add_flag("--no-share", apart, "sweep: every seed group solves on its own (no SolveCache)");
-  app.add_option("--csv", csv, "sweep: write theta_deg,avg_speed_mps,cot,status,iterations,wall_s");
+  app.add_option("--csv", csv,
+                 "sweep: write theta_deg,avg_speed_mps,cot,status,iterations,wall_s,path");
   if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   if (seed_every.size() != workers.size()) {
     return pronk::cli::report(app, "--seed-every and --workers need the same number of entries");
@@ -205,12 +208,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_planner: cannot write %s\n", csv.c_str());
       return 1;
     }
-    std::fprintf(f, "theta_deg,avg_speed_mps,cot,status,iterations,wall_s\n");
+    std::fprintf(f, "theta_deg,avg_speed_mps,cot,status,iterations,wall_s,path\n");
     for (std::size_t i = 0; i < rad.size(); ++i) {
       const SweepPoint& p = out.points[i];
-      std::fprintf(f, "%d,%.6f,%.6f,%s,%d,%.4f\n", 5 + static_cast<int>(i),
+      std::fprintf(f, "%d,%.6f,%.6f,%s,%d,%.4f,%s\n", 5 + static_cast<int>(i),
                    p.best.plan.avg_speed_mps, p.best.plan.cot, p.best.plan.solver.status.c_str(),
-                   p.iterations, p.wall_s);
+                   p.iterations, p.wall_s, p.path.c_str());
     }
     std::fclose(f);
   }

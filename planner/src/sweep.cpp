@@ -275,7 +275,9 @@ class Search {
   SweepOutcome outcome() && {
     SweepOutcome out;
     out.counts = counts_;
-    for (int i = 0; i < n_; ++i) out.points.push_back({std::move(best_[i]), its_[i], wall_[i]});
+    for (int i = 0; i < n_; ++i) {
+      out.points.push_back({std::move(best_[i]), its_[i], wall_[i], key_[i]});
+    }
     return out;
   }
 

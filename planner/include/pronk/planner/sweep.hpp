@@ -5,6 +5,7 @@
 // forked processes.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "pronk/planner/config.hpp"
@@ -49,6 +50,8 @@ struct SweepPoint {
   SolveResult best;     // lowest-CoT converged plan, else the last failure
   int iterations = 0;   // over every solve of this angle
   double wall_s = 0.0;  // idem
+  // How `best` was reached: "c<i>" = cold at angle index i, then ">j" per continuation step.
+  std::string path;
 };
 
 struct SweepOutcome {
