@@ -110,6 +110,10 @@ SolveResult getResult(std::FILE* f, const PlannerConfig& config) {
   return r;
 }
 
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
 // The solves of a sweep, shared by its searches. A cold solve at an angle and a continuation
 // step from a given plan to an angle are deterministic (same inputs, same bits), so the
 // searches of different seed groups that ask for the same one share it, whichever process ran
@@ -142,8 +146,7 @@ class SolveCache {
     const auto it = map_.find(key);
     if (it != map_.end()) return &it->second;
     if (dir_.empty()) return nullptr;
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path(key).c_str(), "rb"),
-                                                      &std::fclose);
+    std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path(key).c_str(), "rb"));
     if (!f) return nullptr;
     if (getString(f.get()) != key) return nullptr;  // another key with the same hash
     return &map_.emplace(key, getResult(f.get(), config)).first->second;
@@ -155,11 +158,11 @@ class SolveCache {
     const std::string final_path = path(key);
     if (std::filesystem::exists(final_path, ec_)) return;
     const std::string tmp = final_path + ".tmp" + std::to_string(getpid());
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (f == nullptr) throw std::runtime_error("searchSweep: cannot write " + tmp);
-    putString(f, key);
-    putResult(f, r);
-    if (std::fclose(f) != 0) throw std::runtime_error("searchSweep: cannot write " + tmp);
+    std::unique_ptr<std::FILE, FileCloser> f(std::fopen(tmp.c_str(), "wb"));
+    if (!f) throw std::runtime_error("searchSweep: cannot write " + tmp);
+    putString(f.get(), key);
+    putResult(f.get(), r);
+    if (std::fclose(f.release()) != 0) throw std::runtime_error("searchSweep: cannot write " + tmp);
     std::filesystem::rename(tmp, final_path);
   }
 
@@ -432,10 +435,6 @@ class Search {
   Progress progress_;
 };
 
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
 // work(p, file) for p in [0, count) in forked processes at once (Ipopt 3.11 + MUMPS is not
 // thread-safe), then collect(p, file) here, in order, from what each wrote.
 template <typename Work, typename Collect>
@@ -518,6 +517,12 @@ SweepOutcome searchSweep(const PlannerConfig& base, const std::vector<double>& t
     const double c0 = cpuSeconds();
     for (std::size_t k = p; k < cold.size(); k += procs) {
       const SolveResult r = solvePlan(config(cold[k]));
+      if (options.progress) {
+        std::printf("sweep cold seed theta_deg=%g %s iterations=%d\n",
+                    theta_rad[cold[k]] * 180.0 / M_PI, r.plan.solver.status.c_str(),
+                    r.plan.solver.iterations);
+        std::fflush(stdout);
+      }
       if (f != nullptr) {
         putResult(f, r);
       } else {
