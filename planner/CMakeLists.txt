@@ -4,6 +4,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(pronk_planner
   src/config.cpp
   src/energy_audit.cpp
+  src/losses.cpp
   src/nlp.cpp
   src/planner.cpp
   src/sweep.cpp)
@@ -25,6 +26,13 @@ pronk_add_gtest(test_planner_derivatives
   SOURCES test/test_nlp_derivatives.cpp
   LIBS pronk::planner
   TIMEOUT 120)
+
+pronk_add_gtest(test_planner_losses
+  SOURCES test/test_losses.cpp
+  LIBS pronk::planner
+  TIMEOUT 300)
+target_compile_definitions(test_planner_losses PRIVATE
+  PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
 pronk_add_gtest(test_planner_solve
   SOURCES test/test_solve.cpp

@@ -113,6 +113,13 @@ PlannerConfig parseNode(YAML::Node root) {
     w->optionalInt("lookahead", c.sweep.lookahead, {0, 100});
     w->finish();
   }
+  if (auto l = optionalChildMap(top, root, "losses")) {
+    LossModelConfig& lc = c.losses;
+    l->optionalDouble("takeoff_spring", lc.takeoff_spring, {0.0, 10.0});
+    l->optionalDouble("touchdown_spring", lc.touchdown_spring, {0.0, 10.0});
+    l->optionalArray<4>("joint_damping_Nms_per_rad", lc.joint_damping_Nms_per_rad, {0.0, 100.0});
+    l->finish();
+  }
   top.finish();
   c.validate();
   return c;

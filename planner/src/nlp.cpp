@@ -303,6 +303,13 @@ PronkNlp::PronkNlp(const PlannerConfig& config) : cfg_(config) {
     g.push_back(ip());
     block(g);
   }
+  {  // loss model option (losses.hpp): its objective blocks, none when off
+    LossTerms::Layout lay{N_, n_td_, n_to_, {}, ih(), ip()};
+    for (int n = 0; n <= N_; ++n)
+      lay.x.push_back({ix(n, 0), ix(n, 1), ix(n, 2), ix(n, 3), ix(n, 4), ix(n, 5)});
+    losses_ = std::make_shared<const LossTerms>(cfg_.model, cfg_.losses, std::move(lay));
+    for (const std::vector<int>& g : losses_->blocks()) block(g);
+  }
   // Objective: f = h S / (m g xN); entries (h,xN), (xN,xN), (w,h), (w,xN).
   auto pair_entry = [&](int a, int b) {
     const int r = std::max(a, b), c = std::min(a, b);
@@ -463,7 +470,8 @@ double PronkNlp::objective(const double* v) const {
     for (int i = 0; i < 4; ++i) S += v[iw(k, i, 0)] + v[iw(k, i, 1)];
   }
   const double c = cfg_.model.m_kg * cfg_.model.g_mps2;
-  return v[ih()] * S / (c * v[ix(N_, 0)]);
+  const double f = v[ih()] * S / (c * v[ix(N_, 0)]);
+  return losses_->enabled() ? f + losses_->objective(v) : f;
 }
 
 void PronkNlp::gradient(const double* v, double* grad) const {
@@ -483,6 +491,7 @@ void PronkNlp::gradient(const double* v, double* grad) const {
       grad[iw(k, i, 1)] = h / (c * xN);
     }
   }
+  losses_->addGradient(v, grad);
 }
 
 void PronkNlp::constraints(const double* v, double* g) const {
@@ -636,6 +645,9 @@ void PronkNlp::hessian(const double* v, double obj_factor, const double* lambda,
     for (int i = 0; i < 4; ++i) lam[i] = -lambda[row_pow_ + 4 * k + i];
     scatterPacked(&power_hess_[k * 4 * 66], 4, 66, lam);
   }
+  if (losses_->enabled()) {
+    losses_->hessian(v, obj_factor, [&](double x) { values[hess_slots_[c++]] += x; });
+  }
   if (c != static_cast<int>(hess_slots_.size())) throw std::logic_error("hessian fill mismatch");
   // Objective f = h S / (C xN).
   double S = 0.0;
@@ -720,6 +732,8 @@ Plan PronkNlp::extractPlan(const double* v) const {
   }
   plan.foot_x_hind_m = hindFootX(mp, v[ip()]);
   plan.foot_x_front_m = frontFootX(mp, v[ip()]);
+  // With the loss model the plan's energy and CoT are the model's objective (losses.hpp).
+  if (losses_->enabled()) energy += losses_->breakdown(v).total();
   plan.energy_J = energy;
   plan.distance_m = v[ix(N_, 0)] - v[ix(0, 0)];
   plan.cot = energy / (mp.m_kg * mp.g_mps2 * plan.distance_m);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "pronk/planner/losses.hpp"
 #include "pronk/planner/model.hpp"
 
 namespace pronk::planner {
@@ -71,6 +72,8 @@ struct PlannerConfig {
   BoundsConfig bounds;
   SolverConfig solver;
   SweepConfig sweep;
+  /// Model option (issue 13): losses the thesis objective does not price; absent = thesis.
+  LossModelConfig losses;
 
   /// Throws ConfigError naming the offending field.
   void validate() const;

@@ -21,10 +21,12 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 #include "pronk/common/plan.hpp"
 #include "pronk/planner/config.hpp"
+#include "pronk/planner/losses.hpp"
 
 namespace pronk::planner {
 
@@ -72,6 +74,8 @@ class PronkNlp {
   double constraintViolation(const double* v) const;
   /// Builds the plan.json content (solver info left for the caller).
   Plan extractPlan(const double* v) const;
+  /// The loss model's terms (config losses:, pronk/planner/losses.hpp); all 0 when it is off.
+  LossBreakdown lossBreakdown(const double* v) const { return losses_->breakdown(v); }
 
  private:
   int addHessianSlot(int r, int c);
@@ -84,6 +88,7 @@ class PronkNlp {
   std::vector<int> hess_rows_, hess_cols_;
   std::vector<int> hess_slots_;  // contribution order -> unique entry
   std::vector<int> obj_slots_;
+  std::shared_ptr<const LossTerms> losses_;  // objective option; off = the thesis objective
 
   /// Fills the block cache below for v unless it already holds v.
   void evaluateBlocks(const double* v) const;
