@@ -3,6 +3,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 add_library(pronk_planner
   src/config.cpp
+  src/contact.cpp
   src/energy_audit.cpp
   src/losses.cpp
   src/nlp.cpp
@@ -27,11 +28,11 @@ pronk_add_gtest(test_planner_derivatives
   LIBS pronk::planner
   TIMEOUT 120)
 
-pronk_add_gtest(test_planner_losses
-  SOURCES test/test_losses.cpp
+pronk_add_gtest(test_planner_options
+  SOURCES test/test_losses.cpp test/test_contact.cpp
   LIBS pronk::planner
   TIMEOUT 300)
-target_compile_definitions(test_planner_losses PRIVATE
+target_compile_definitions(test_planner_options PRIVATE
   PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 
 pronk_add_gtest(test_planner_solve

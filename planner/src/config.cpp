@@ -120,6 +120,10 @@ PlannerConfig parseNode(YAML::Node root) {
     l->optionalArray<4>("joint_damping_Nms_per_rad", lc.joint_damping_Nms_per_rad, {0.0, 100.0});
     l->finish();
   }
+  if (auto k = optionalChildMap(top, root, "contact")) {
+    k->optionalDouble("friction_mu", c.contact.friction_mu, {0.0, 10.0});
+    k->finish();
+  }
   top.finish();
   c.validate();
   return c;

@@ -219,6 +219,14 @@ PronkNlp::PronkNlp(const PlannerConfig& config) : cfg_(config) {
   row_foot_ = row_to_ + 1;
   row_pow_ = row_foot_ + 1;
   num_cons_ = row_pow_ + 4 * n_stance_;
+  {  // contact model option (contact.hpp): friction-cone rows after the thesis rows, none when off
+    FrictionCone::Layout lay{n_td_, n_to_, {}, {}, ip()};
+    for (int n = 0; n <= N_; ++n) lay.q.push_back({ix(n, 0), ix(n, 1), ix(n, 2)});
+    for (int n = 0; n < N_; ++n) lay.u.push_back({iu(n, 0), iu(n, 1), iu(n, 2), iu(n, 3)});
+    cone_ = std::make_shared<const FrictionCone>(cfg_.model, cfg_.contact, std::move(lay));
+    row_cone_ = num_cons_;
+    num_cons_ += cone_->numRows();
+  }
   stance_jac_.resize(static_cast<std::size_t>(n_stance_) * 6 * 12);
   stance_hess_.resize(static_cast<std::size_t>(n_stance_) * 6 * 78);
   power_jac_.resize(static_cast<std::size_t>(n_stance_) * 4 * 11);
@@ -261,6 +269,11 @@ PronkNlp::PronkNlp(const PlannerConfig& config) : cfg_(config) {
       jac(r, ip());
       jac(r, iw(k, i, 0));
       jac(r, iw(k, i, 1));
+    }
+  }
+  for (std::size_t b = 0; b < cone_->blocks().size(); ++b) {
+    for (int k = 0; k < 4; ++k) {
+      for (int idx : cone_->blocks()[b]) jac(row_cone_ + 4 * static_cast<int>(b) + k, idx);
     }
   }
 
@@ -310,6 +323,7 @@ PronkNlp::PronkNlp(const PlannerConfig& config) : cfg_(config) {
     losses_ = std::make_shared<const LossTerms>(cfg_.model, cfg_.losses, std::move(lay));
     for (const std::vector<int>& g : losses_->blocks()) block(g);
   }
+  for (const auto& g : cone_->blocks()) block(std::vector<int>(g.begin(), g.end()));
   // Objective: f = h S / (m g xN); entries (h,xN), (xN,xN), (w,h), (w,xN).
   auto pair_entry = [&](int a, int b) {
     const int r = std::max(a, b), c = std::min(a, b);
@@ -365,6 +379,7 @@ void PronkNlp::bounds(std::vector<double>& xl, std::vector<double>& xu, std::vec
   }
   gl.assign(num_cons_, 0.0);
   gu.assign(num_cons_, 0.0);
+  std::fill(gu.begin() + row_cone_, gu.end(), kInf);  // friction cone: g >= 0
 }
 
 std::vector<double> PronkNlp::initialGuess(const Plan* warm) const {
@@ -524,6 +539,7 @@ void PronkNlp::constraints(const double* v, double* g) const {
       g[row_pow_ + 4 * k + i] = v[iw(k, i, 0)] - v[iw(k, i, 1)] - v[iu(n, i)] * thd(i);
     }
   }
+  if (cone_->enabled()) cone_->constraints(v, g + row_cone_);
 }
 
 void PronkNlp::evaluateBlocks(const double* v) const {
@@ -594,6 +610,10 @@ void PronkNlp::jacobian(const double* v, double* values) const {
       values[c++] = -1.0;
     }
   }
+  if (cone_->enabled()) {
+    cone_->jacobian(v, values + c);
+    c += 32 * static_cast<int>(cone_->blocks().size());
+  }
   if (c != static_cast<int>(jac_rows_.size())) throw std::logic_error("jacobian fill mismatch");
 }
 
@@ -647,6 +667,9 @@ void PronkNlp::hessian(const double* v, double obj_factor, const double* lambda,
   }
   if (losses_->enabled()) {
     losses_->hessian(v, obj_factor, [&](double x) { values[hess_slots_[c++]] += x; });
+  }
+  if (cone_->enabled()) {
+    cone_->hessian(v, lambda + row_cone_, [&](double x) { values[hess_slots_[c++]] += x; });
   }
   if (c != static_cast<int>(hess_slots_.size())) throw std::logic_error("hessian fill mismatch");
   // Objective f = h S / (C xN).

@@ -176,6 +176,10 @@ model: {m_kg: 12.0, J_kgm2: 0.1, g_mps2: 9.81, l_thigh_m: 0.213, l_calf_m: 0.213
   EXPECT_THROW(parsePlannerConfig(base + "losses: {takeoff_spring: -1.0}\n"), ConfigError);
   EXPECT_THROW(parsePlannerConfig(base + "losses: {joint_damping_Nms_per_rad: [0.2, 0.2]}\n"),
                ConfigError);
+  EXPECT_FALSE(parsePlannerConfig(base).contact.enabled());
+  EXPECT_EQ(parsePlannerConfig(base + "contact: {friction_mu: 0.8}\n").contact.friction_mu, 0.8);
+  EXPECT_THROW(parsePlannerConfig(base + "contact: {mu: 0.8}\n"), ConfigError);
+  EXPECT_THROW(parsePlannerConfig(base + "contact: {friction_mu: -0.1}\n"), ConfigError);
 }
 
 // The shipped option config solves (converged, feasible at the planner's tolerance) and its

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "pronk/planner/contact.hpp"
 #include "pronk/planner/losses.hpp"
 #include "pronk/planner/model.hpp"
 
@@ -74,6 +75,8 @@ struct PlannerConfig {
   SweepConfig sweep;
   /// Model option (issue 13): losses the thesis objective does not price; absent = thesis.
   LossModelConfig losses;
+  /// Model option (issue 13): unilateral contact and a friction cone; absent = thesis.
+  ContactModelConfig contact;
 
   /// Throws ConfigError naming the offending field.
   void validate() const;

@@ -26,6 +26,7 @@
 
 #include "pronk/common/plan.hpp"
 #include "pronk/planner/config.hpp"
+#include "pronk/planner/contact.hpp"
 #include "pronk/planner/losses.hpp"
 
 namespace pronk::planner {
@@ -88,7 +89,9 @@ class PronkNlp {
   std::vector<int> hess_rows_, hess_cols_;
   std::vector<int> hess_slots_;  // contribution order -> unique entry
   std::vector<int> obj_slots_;
-  std::shared_ptr<const LossTerms> losses_;  // objective option; off = the thesis objective
+  std::shared_ptr<const LossTerms> losses_;   // objective option; off = the thesis objective
+  std::shared_ptr<const FrictionCone> cone_;  // constraint option (rows from row_cone_); off: none
+  int row_cone_ = 0;
 
   /// Fills the block cache below for v unless it already holds v.
   void evaluateBlocks(const double* v) const;
