@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "../bench/energy_cases.hpp"
+#include "pronk/ilc/learning.hpp"
 
 namespace pronk::energy {
 namespace {
@@ -155,6 +156,32 @@ TEST(EnergyAudit, PlannerAndSimDefinitionsAgreeOnTheSameMotion) {
   EXPECT_LT(e_grid, e_def);
   // ... and both are far from the plan's own value: the motion differs.
   EXPECT_GT(e_sim, 2.0 * c.plan.energy_J);
+}
+
+// Issue 13 goals 2 and 3 (docs/energy.md "A planner model option"): on the plan of the loss
+// model (planner/config/elastic_audit.yaml) the shipped learner config learns a gait that
+// tracks to MAE <= 1e-2 at a CoT <= 1.5x the planned one and <= the thesis' learned 0.765.
+// Measured when shipped: MAE 7.56e-3, CoT 0.520 = 1.39x of 0.375 (neighbouring settings:
+// 1.33-1.39x, MAE 7.2e-3 - 9.0e-3); on the thesis plan the same keys miss (1.51e-2 / 0.709).
+TEST(EnergyAudit, LossModelPlanIsLearnedWithinOneAndAHalfTimesItsPlannedCot) {
+  const Plan plan = readPlanFile(kRoot + "/planner/examples/elastic_audit_plan.json");
+  const ilc::FilcConfig cfg = ilc::loadFilcConfig(kRoot + "/learner/config/episodic_audit.yaml");
+  const ilc::FilcProblem problem(plan, cfg);
+  auto plant = ilc::makeSimEpisodicPlant(learnerPlant(kRoot, cfg), 2);
+  const ilc::LiftedModel model = ilc::identifyLiftedModel(problem, *plant);
+  ilc::EpisodicOptions opt;
+  opt.iterations = 150;
+  opt.record_final_trajectory = false;
+  const ilc::EpisodicOutcome out = ilc::runEpisodic(problem, model, *plant, opt);
+  ASSERT_TRUE(out.final_run.ok) << out.final_run.status;
+  const double mae =
+      ilc::meanAbsoluteError(problem.reference() - problem.stack(out.final_run.outputs));
+  const double cot = out.final_run.cot;
+  std::printf("loss-model plan: planned CoT %.4f, learned MAE %.3e CoT %.4f (%.2fx)\n", plan.cot,
+              mae, cot, cot / plan.cot);
+  EXPECT_LE(mae, 1e-2);
+  EXPECT_LE(cot, 1.5 * plan.cot);
+  EXPECT_LE(cot, 0.765);
 }
 
 }  // namespace
