@@ -72,6 +72,10 @@ int main(int argc, char** argv) {
   P["delta_energy_J"] = 0.0;  // periodic plan: apex to apex
   P["damping_J"] = P["contact_damping_J"] = P["contact_friction_J"] = 0.0;
   P["damping_flight_J"] = P["hip_motor_abs_J"] = 0.0;
+  // The plan file's CoT is the planner's objective: with a loss model (planner losses:) it
+  // includes the priced losses, which the thesis-definition "CoT" row above leaves out.
+  P["plan_cot"] = plan.cot;
+  P["plan_model_losses_J"] = plan.energy_J - pa.energy_planner_J;
 
   std::printf("plan %s (%s), plant %s, learner %s\n", plan.case_name.c_str(), plan_file.c_str(),
               cfg.sim_config.c_str(), cfg_file.c_str());
@@ -79,6 +83,8 @@ int main(int argc, char** argv) {
   std::printf("| term | plan | open loop | learned |\n|---|---|---|---|\n");
   const std::pair<const char*, const char*> rows[] = {
       {"CoT", "cot"},
+      {"  plan file CoT (planner objective, incl. a loss model's terms)", "plan_cot"},
+      {"  plan: energy the loss model adds (springs, damping)", "plan_model_losses_J"},
       {"distance (m)", "distance_m"},
       {"motor sum |tau qd| (= energy_J)", "motor_abs_J"},
       {"  plan: same along the model's motion, 32 sub-steps", "motor_fine_abs_J"},
