@@ -30,12 +30,6 @@ namespace {
 using namespace pronk::ilc;
 using Clock = std::chrono::steady_clock;
 
-nlohmann::json auditJson(const PlantResult& r) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [name, value] : r.energy_audit) j[name] = value;
-  return j;
-}
-
 LiftedModel obtainModel(const LearnArgs& a, const FilcProblem& problem,
                         const sim::SimConfig& flat_cfg, int workers,
                         EpisodicPlant* use_plant = nullptr) {
@@ -223,6 +217,7 @@ int LearnApp::episodic() {
   sum.last_iteration_mae = last.mae;
   sum.open_loop_mae = ol_mae;
   sum.open_loop_cot = ol.cot;
+  sum.open_loop_energy_audit = ol.energy_audit;
   sum.add_nominal = cfg.add_nominal;
   sum.convergence = out.convergence;
   sum.h_identification_wall_s = t_ident;
@@ -247,8 +242,6 @@ int LearnApp::episodic() {
   s["variance_s2"] = cfg.variance_s2;
   s["q"] = cfg.q;
   s["s"] = cfg.s;
-  s["final_energy_audit"] = auditJson(out.final_run);  // docs/energy.md
-  s["open_loop_energy_audit"] = auditJson(ol);
   writeJsonFile(a.out + "/summary.json", s);
 
   std::printf("open loop (plan torques, no learning): mae %.4f  cot %.3f  (%s)\n", ol_mae, ol.cot,

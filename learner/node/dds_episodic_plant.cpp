@@ -335,6 +335,10 @@ PlantResult DdsEpisodicPlant::callOn(std::size_t w, const EpisodeSpec& spec, boo
   r.energy_J = res->energy_j();
   r.cot = res->cot();
   r.distance_m = res->distance_m();
+  const auto& an = res->energy_audit_names();
+  const auto& av = res->energy_audit_values();
+  for (std::size_t i = 0; i < an.size() && an.size() == av.size(); ++i)
+    r.energy_audit.emplace_back(an[i], av[i]);
   r.duration_s = spec.duration_s;
   if (!r.outputs.empty()) r.final_state = r.outputs.back();
   const auto& st = res->sample_times_s();

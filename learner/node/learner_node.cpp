@@ -263,7 +263,7 @@ int LearnerNode::runEpisodicMode(const Plan& plan, const FilcConfig& cfg,
   status(StatusC::STATE_RUNNING, 0, std::isfinite(ol_mae) ? ol_mae : 0.0, 0, ol.cot, {},
          "open loop (plan torques): mae " + std::to_string(ol_mae) + " (" + ol.status + ")");
 
-  LearningCsv csv(a_.out + "/learning.csv", /*energy_audit=*/false);  // the DDS plant has none
+  LearningCsv csv(a_.out + "/learning.csv", /*energy_audit=*/true);  // from the Episode replies
   double best = std::numeric_limits<double>::infinity();
   EpisodicOptions opt;
   opt.iterations = a_.iterations;
@@ -338,6 +338,7 @@ int LearnerNode::runEpisodicMode(const Plan& plan, const FilcConfig& cfg,
   sum.last_iteration_mae = last.mae;
   sum.open_loop_mae = ol_mae;
   sum.open_loop_cot = ol.cot;
+  sum.open_loop_energy_audit = ol.energy_audit;  // from the sim node's Episode reply
   sum.add_nominal = cfg.add_nominal;
   sum.convergence = conv;
   sum.h_identification_wall_s = t_ident;

@@ -173,6 +173,14 @@ nlohmann::json episodicSummaryJson(const EpisodicOutcome& out, const EpisodicSum
   j["total_cpu_s"] = s.total_cpu_s;
   j["reused_episodes"] = out.reused_episodes;
   j["phases"] = phasesJson(s.phases);
+  j["final_energy_audit"] = energyAuditJson(out.final_run.energy_audit);  // docs/energy.md
+  j["open_loop_energy_audit"] = energyAuditJson(s.open_loop_energy_audit);
+  return j;
+}
+
+nlohmann::json energyAuditJson(const std::vector<std::pair<std::string, double>>& audit) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, value] : audit) j[name] = value;
   return j;
 }
 

@@ -138,6 +138,17 @@ TEST(RunSummary, SharedKeysComeFromTheOutcome) {
   EXPECT_EQ(j["spectral_radius"], 0.9);
   ASSERT_EQ(j["phases"].size(), 1u);
   EXPECT_EQ(j["phases"][0]["episodes"], 19);
+  // The energy audit (issue 13) is written by this shared writer for both learners: empty
+  // objects where the plant has none, name -> value where it has one.
+  EXPECT_TRUE(j.at("final_energy_audit").is_object());
+  EXPECT_TRUE(j.at("final_energy_audit").empty());
+  EXPECT_TRUE(j.at("open_loop_energy_audit").empty());
+  out.final_run.energy_audit = {{"motor_abs_J", 12.5}, {"damping_J", -3.0}};
+  s.open_loop_energy_audit = {{"motor_abs_J", 20.0}};
+  const nlohmann::json a = episodicSummaryJson(out, s);
+  EXPECT_EQ(a["final_energy_audit"]["motor_abs_J"], 12.5);
+  EXPECT_EQ(a["final_energy_audit"]["damping_J"], -3.0);
+  EXPECT_EQ(a["open_loop_energy_audit"]["motor_abs_J"], 20.0);
 
   ContinuousOutcome c;
   c.history.resize(3);

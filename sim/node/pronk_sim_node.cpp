@@ -136,6 +136,16 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
     res.energy_j(r.energy_J);
     res.cot(r.cot);
     res.distance_m(r.distance_m);
+    {  // energy audit (docs/energy.md): the learner's PlantResult::energy_audit, summary.json
+      std::vector<std::string> names;
+      std::vector<double> values;
+      for (const auto& [name, value] : sim::energyAuditTerms(r.energy_audit)) {
+        names.push_back(name);
+        values.push_back(value);
+      }
+      res.energy_audit_names(names);
+      res.energy_audit_values(values);
+    }
     res.wall_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   });
   node.logger().info("episode service ready on " + service);

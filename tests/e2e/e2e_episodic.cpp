@@ -234,12 +234,40 @@ int main(int argc, char** argv) {
                   "(max |diff| %.3g <= 1e-9)",
                   crc, rows, max_diff);
     check(crc == 0 && rows == iterations && max_diff >= 0.0 && max_diff <= 1e-9, buf);
+    // The energy audit (issue 13, docs/energy.md) reaches the DDS learner's summary.json
+    // through the Episode replies and is the in-process learner's: same final run.
+    auto audit = [](const std::string& file, const char* run, const char* key) {
+      try {
+        std::ifstream f(file);
+        return nlohmann::json::parse(f).at(run).at(key).get<double>();
+      } catch (const std::exception& e) {
+        std::printf("%s: %s\n", file.c_str(), e.what());
+        return std::nan("");
+      }
+    };
+    for (const char* run : {"final_energy_audit", "open_loop_energy_audit"}) {
+      const double dds = audit(out + "/learn/summary.json", run, "motor_abs_J");
+      const double cli = audit(out + "/cli/summary.json", run, "motor_abs_J");
+      const double res = audit(out + "/learn/summary.json", run, "balance_residual_J");
+      std::snprintf(buf, sizeof buf,
+                    "DDS learner's %s: motor |W| %.6f J = in-process %.6f J, balance residual "
+                    "%.4f J <= 2 %%",
+                    run, dds, cli, res);
+      check(std::isfinite(dds) && dds > 0.0 && std::abs(dds - cli) <= 1e-6 * dds &&
+                std::abs(res) <= 0.02 * dds,
+            buf);
+    }
   }
   {
     std::ifstream f(out + "/learn/learning.csv");
     int lines = 0;
     for (std::string l; std::getline(f, l);) ++lines;
     check(lines == iterations + 1, "learning.csv has a header and one row per iteration");
+    std::ifstream h(out + "/learn/learning.csv");
+    std::string header;
+    std::getline(h, header);
+    check(header.find(",motor_abs_stance_J,") != std::string::npos,
+          "learning.csv carries the energy audit columns");
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("e2e wall time %.1f s; %s\n", wall, check.failures() == 0 ? "ALL PASSED" : "FAILED");

@@ -78,8 +78,13 @@ struct EpisodicSummary {
   ConvergenceReport convergence;
   double h_identification_wall_s = 0.0, total_wall_s = 0.0, total_cpu_s = 0.0;
   std::vector<PhaseStats> phases;
+  /// The open-loop run's energy audit (PlantResult::energy_audit; empty where the plant has
+  /// none): "open_loop_energy_audit"; "final_energy_audit" comes from out.final_run.
+  std::vector<std::pair<std::string, double>> open_loop_energy_audit;
 };
 nlohmann::json episodicSummaryJson(const EpisodicOutcome& out, const EpisodicSummary& s);
+/// An energy audit (PlantResult::energy_audit, docs/energy.md) as a JSON object name -> J.
+nlohmann::json energyAuditJson(const std::vector<std::pair<std::string, double>>& audit);
 
 /// The summary.json keys both learners write for a continuous run (final_mae: last stride with
 /// a plant result).
