@@ -113,6 +113,17 @@ PlannerConfig parseNode(YAML::Node root) {
     w->optionalInt("lookahead", c.sweep.lookahead, {0, 100});
     w->finish();
   }
+  if (auto l = optionalChildMap(top, root, "losses")) {
+    LossModelConfig& lc = c.losses;
+    l->optionalDouble("takeoff_spring", lc.takeoff_spring, {0.0, 10.0});
+    l->optionalDouble("touchdown_spring", lc.touchdown_spring, {0.0, 10.0});
+    l->optionalArray<4>("joint_damping_Nms_per_rad", lc.joint_damping_Nms_per_rad, {0.0, 100.0});
+    l->finish();
+  }
+  if (auto k = optionalChildMap(top, root, "contact")) {
+    k->optionalDouble("friction_mu", c.contact.friction_mu, {0.0, 10.0});
+    k->finish();
+  }
   top.finish();
   c.validate();
   return c;

@@ -219,6 +219,14 @@ PronkNlp::PronkNlp(const PlannerConfig& config) : cfg_(config) {
   row_foot_ = row_to_ + 1;
   row_pow_ = row_foot_ + 1;
   num_cons_ = row_pow_ + 4 * n_stance_;
+  {  // contact model option (contact.hpp): friction-cone rows after the thesis rows, none when off
+    FrictionCone::Layout lay{n_td_, n_to_, {}, {}, ip()};
+    for (int n = 0; n <= N_; ++n) lay.q.push_back({ix(n, 0), ix(n, 1), ix(n, 2)});
+    for (int n = 0; n < N_; ++n) lay.u.push_back({iu(n, 0), iu(n, 1), iu(n, 2), iu(n, 3)});
+    cone_ = std::make_shared<const FrictionCone>(cfg_.model, cfg_.contact, std::move(lay));
+    row_cone_ = num_cons_;
+    num_cons_ += cone_->numRows();
+  }
   stance_jac_.resize(static_cast<std::size_t>(n_stance_) * 6 * 12);
   stance_hess_.resize(static_cast<std::size_t>(n_stance_) * 6 * 78);
   power_jac_.resize(static_cast<std::size_t>(n_stance_) * 4 * 11);
@@ -263,6 +271,11 @@ PronkNlp::PronkNlp(const PlannerConfig& config) : cfg_(config) {
       jac(r, iw(k, i, 1));
     }
   }
+  for (std::size_t b = 0; b < cone_->blocks().size(); ++b) {
+    for (int k = 0; k < 4; ++k) {
+      for (int idx : cone_->blocks()[b]) jac(row_cone_ + 4 * static_cast<int>(b) + k, idx);
+    }
+  }
 
   // Hessian structure: dense lower triangles of the per-block Hessians,
   // duplicates (shared h, p, nodes in several blocks) merged into one entry.
@@ -303,6 +316,14 @@ PronkNlp::PronkNlp(const PlannerConfig& config) : cfg_(config) {
     g.push_back(ip());
     block(g);
   }
+  {  // loss model option (losses.hpp): its objective blocks, none when off
+    LossTerms::Layout lay{N_, n_td_, n_to_, {}, ih(), ip()};
+    for (int n = 0; n <= N_; ++n)
+      lay.x.push_back({ix(n, 0), ix(n, 1), ix(n, 2), ix(n, 3), ix(n, 4), ix(n, 5)});
+    losses_ = std::make_shared<const LossTerms>(cfg_.model, cfg_.losses, std::move(lay));
+    for (const std::vector<int>& g : losses_->blocks()) block(g);
+  }
+  for (const auto& g : cone_->blocks()) block(std::vector<int>(g.begin(), g.end()));
   // Objective: f = h S / (m g xN); entries (h,xN), (xN,xN), (w,h), (w,xN).
   auto pair_entry = [&](int a, int b) {
     const int r = std::max(a, b), c = std::min(a, b);
@@ -358,6 +379,7 @@ void PronkNlp::bounds(std::vector<double>& xl, std::vector<double>& xu, std::vec
   }
   gl.assign(num_cons_, 0.0);
   gu.assign(num_cons_, 0.0);
+  std::fill(gu.begin() + row_cone_, gu.end(), kInf);  // friction cone: g >= 0
 }
 
 std::vector<double> PronkNlp::initialGuess(const Plan* warm) const {
@@ -463,7 +485,8 @@ double PronkNlp::objective(const double* v) const {
     for (int i = 0; i < 4; ++i) S += v[iw(k, i, 0)] + v[iw(k, i, 1)];
   }
   const double c = cfg_.model.m_kg * cfg_.model.g_mps2;
-  return v[ih()] * S / (c * v[ix(N_, 0)]);
+  const double f = v[ih()] * S / (c * v[ix(N_, 0)]);
+  return losses_->enabled() ? f + losses_->objective(v) : f;
 }
 
 void PronkNlp::gradient(const double* v, double* grad) const {
@@ -483,6 +506,7 @@ void PronkNlp::gradient(const double* v, double* grad) const {
       grad[iw(k, i, 1)] = h / (c * xN);
     }
   }
+  losses_->addGradient(v, grad);
 }
 
 void PronkNlp::constraints(const double* v, double* g) const {
@@ -515,6 +539,7 @@ void PronkNlp::constraints(const double* v, double* g) const {
       g[row_pow_ + 4 * k + i] = v[iw(k, i, 0)] - v[iw(k, i, 1)] - v[iu(n, i)] * thd(i);
     }
   }
+  if (cone_->enabled()) cone_->constraints(v, g + row_cone_);
 }
 
 void PronkNlp::evaluateBlocks(const double* v) const {
@@ -585,6 +610,10 @@ void PronkNlp::jacobian(const double* v, double* values) const {
       values[c++] = -1.0;
     }
   }
+  if (cone_->enabled()) {
+    cone_->jacobian(v, values + c);
+    c += 32 * static_cast<int>(cone_->blocks().size());
+  }
   if (c != static_cast<int>(jac_rows_.size())) throw std::logic_error("jacobian fill mismatch");
 }
 
@@ -635,6 +664,12 @@ void PronkNlp::hessian(const double* v, double obj_factor, const double* lambda,
     double lam[4];
     for (int i = 0; i < 4; ++i) lam[i] = -lambda[row_pow_ + 4 * k + i];
     scatterPacked(&power_hess_[k * 4 * 66], 4, 66, lam);
+  }
+  if (losses_->enabled()) {
+    losses_->hessian(v, obj_factor, [&](double x) { values[hess_slots_[c++]] += x; });
+  }
+  if (cone_->enabled()) {
+    cone_->hessian(v, lambda + row_cone_, [&](double x) { values[hess_slots_[c++]] += x; });
   }
   if (c != static_cast<int>(hess_slots_.size())) throw std::logic_error("hessian fill mismatch");
   // Objective f = h S / (C xN).
@@ -720,6 +755,8 @@ Plan PronkNlp::extractPlan(const double* v) const {
   }
   plan.foot_x_hind_m = hindFootX(mp, v[ip()]);
   plan.foot_x_front_m = frontFootX(mp, v[ip()]);
+  // With the loss model the plan's energy and CoT are the model's objective (losses.hpp).
+  if (losses_->enabled()) energy += losses_->breakdown(v).total();
   plan.energy_J = energy;
   plan.distance_m = v[ix(N_, 0)] - v[ix(0, 0)];
   plan.cot = energy / (mp.m_kg * mp.g_mps2 * plan.distance_m);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "pronk/planner/contact.hpp"
+#include "pronk/planner/losses.hpp"
 #include "pronk/planner/model.hpp"
 
 namespace pronk::planner {
@@ -71,6 +73,10 @@ struct PlannerConfig {
   BoundsConfig bounds;
   SolverConfig solver;
   SweepConfig sweep;
+  /// Model option (issue 13): losses the thesis objective does not price; absent = thesis.
+  LossModelConfig losses;
+  /// Model option (issue 13): unilateral contact and a friction cone; absent = thesis.
+  ContactModelConfig contact;
 
   /// Throws ConfigError naming the offending field.
   void validate() const;
