@@ -1,5 +1,6 @@
 add_library(pronk_common
   src/cli.cpp
+  src/archive.cpp
   src/config.cpp
   src/data_dir.cpp
   src/feedforward.cpp
@@ -13,7 +14,7 @@ set_source_files_properties(src/data_dir.cpp PROPERTIES
 target_link_libraries(pronk_common PUBLIC yaml-cpp nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE pronk::warnings)
 
 pronk_add_gtest(test_common
-  SOURCES test/test_cli.cpp test/test_config.cpp test/test_feedforward.cpp test/test_robot_layout.cpp test/test_plan.cpp test/test_plant.cpp test/test_progress.cpp
+  SOURCES test/test_cli.cpp test/test_config.cpp test/test_archive.cpp test/test_feedforward.cpp test/test_robot_layout.cpp test/test_plan.cpp test/test_plant.cpp test/test_progress.cpp
   LIBS pronk::common pronk::test_support)
 
 # Header-only helpers shared by tests of every component.

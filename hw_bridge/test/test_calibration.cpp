@@ -73,3 +73,33 @@ TEST(Calibration, StrictErrorsNameTheKey) {
   n["safety"]["max_temperature_C"] = std::nan("");
   expectError(n, "safety.max_temperature_C");
 }
+
+namespace pronk::hw {
+namespace {
+
+TEST(CalibrationArchive, ShippedFilesRoundTripAndOverride) {
+  for (const char* f : {"go1_4bus.yaml", "go1_2bus.yaml", "vcan_4bus.yaml", "sim_4bus.yaml"}) {
+    const HardwareSetup s = loadHardwareSetup(file(f));
+    const std::string text = hardwareSetupYaml(s);
+    const HardwareSetup back = hardwareSetupFromYaml(YAML::Load(text));
+    EXPECT_EQ(hardwareSetupYaml(back), text) << f;
+    EXPECT_EQ(back.interfaces, s.interfaces) << f;
+    EXPECT_EQ(back.bridge.models.size(), s.bridge.models.size()) << f;
+    EXPECT_EQ(back.bridge.joints[5].zero_offset_rad, s.bridge.joints[5].zero_offset_rad) << f;
+  }
+  const HardwareSetup o = loadHardwareSetup(
+      file("vcan_4bus.yaml"), {"buses.bus0=vcan9", "joints.FR_hip.zero_offset_rad=0.25"});
+  EXPECT_EQ(o.interfaces[0], "vcan9");
+  EXPECT_EQ(o.bridge.joints[0].zero_offset_rad, 0.25);
+  try {
+    loadHardwareSetup(file("vcan_4bus.yaml"), {"joints.FR_hip.bus=7"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("joints.FR_hip.bus: expected an integer in [0, 3], got 7"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pronk::hw

@@ -80,3 +80,37 @@ TEST(Config, RejectsUnknownMissingAndOutOfRange) {
 
 }  // namespace
 }  // namespace pronk::ilc
+
+namespace pronk::ilc {
+namespace {
+
+TEST(ConfigArchive, ShippedFilesRoundTripAndOverride) {
+  for (const char* f :
+       {"continuous.yaml", "continuous_rough.yaml", "continuous_thesis.yaml", "double_stride.yaml",
+        "double_stride_com.yaml", "episodic.yaml", "episodic_efficient.yaml",
+        "episodic_replace.yaml", "episodic_stiff.yaml", "episodic_thesis.yaml"}) {
+    const FilcConfig c = loadFilcConfig(kDir + f);
+    const std::string text = filcConfigYaml(c);
+    const FilcConfig back = filcConfigFromYaml(text);
+    EXPECT_EQ(filcConfigYaml(back), text) << f;
+    EXPECT_EQ(back.q, c.q) << f;
+    EXPECT_EQ(back.w_scale, c.w_scale) << f;
+    EXPECT_EQ(back.feedforward_limit, c.feedforward_limit) << f;
+    EXPECT_EQ(back.sim_config, c.sim_config) << f;
+  }
+  const FilcConfig o = loadFilcConfig(kDir + "episodic.yaml", {"filc.q=0.5", "filc.w_scale[1]=3"});
+  EXPECT_EQ(o.q, 0.5);
+  EXPECT_EQ(o.w_scale[1], 3.0);
+  try {
+    loadFilcConfig(kDir + "episodic.yaml", {"filc.variance_s2=0"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("filc.variance_s2: expected a number in [1e-08, 10]"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(loadFilcConfig(kDir + "episodic.yaml", {"q=0.5"}), ConfigError);  // no filc.
+}
+
+}  // namespace
+}  // namespace pronk::ilc

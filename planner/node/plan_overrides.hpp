@@ -1,9 +1,7 @@
-// Override keys of a plan request: every numeric leaf of the planner YAML schema (config.hpp), as
+// Override keys of a plan request: every numeric leaf of the planner field list (config.hpp), as
 // "section.key" or "section.key[i]"; the section may be omitted when the key is unique, and
 // matching is case-insensitive (PlanRequest.srv writes "k_nm_per_rad[0]").
 #pragma once
-
-#include <yaml-cpp/yaml.h>
 
 #include <string>
 #include <vector>
@@ -35,9 +33,5 @@ struct ResolvedKey {
 
 /// Throws std::invalid_argument naming the key when it is not an override key.
 ResolvedKey resolveKey(const std::string& name);
-
-/// The complete YAML tree of a configuration (every schema key present), so that overrides can
-/// be applied to it and the result read back through the strict loader.
-YAML::Node toYaml(const PlannerConfig& c);
 
 }  // namespace pronk::planner::node

@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "plan_overrides.hpp"
-#include "pronk/common/config.hpp"
+#include "pronk/common/archive_yaml.hpp"
 #include "pronk/planner/planner.hpp"
 #include "pronk/runtime/convert.hpp"
 #include "pronk/runtime/ros_args.hpp"
@@ -39,15 +39,7 @@ bool validCaseName(const std::string& name) {
 }
 
 void loadParams(const std::string& file, NodeParams& p) {
-  StrictMap m(rt::loadNodeParameters(file, "planner"), "planner.ros__parameters");
-  m.optionalString("config_dir", p.config_dir);
-  m.optionalString("default_case", p.default_case);
-  m.optionalDouble("solve_timeout_s", p.solve_timeout_s, {kSolveTimeoutMinS, kSolveTimeoutMaxS});
-  m.optionalInt("max_cache_entries", p.max_cache_entries, {1, 100000});
-  m.optionalString("preload", p.preload);
-  m.optionalString("service", p.service);
-  m.optionalString("reference_topic", p.reference_topic);
-  m.finish();
+  cfg::readYaml(rt::loadNodeParameters(file, "planner"), p, "planner.ros__parameters");
 }
 
 PlannerService::PlannerService(const NodeParams& p, rt::Node& node)
@@ -180,21 +172,20 @@ PlannerConfig PlannerService::buildConfig(const Request& req,
   canonical_overrides.clear();
   PlannerConfig c = base;
   if (!ov.empty()) {
-    // Overrides go through the strict loader (every range check of the files applies).
-    YAML::Node root = toYaml(base);
+    // Overrides go through the config's field list (every range check of the files applies).
+    std::vector<std::string> sets;
     for (const auto& [name, kv] : ov) {
       const auto& [k, v] = kv;
-      YAML::Node leaf = root[k.leaf->section][k.leaf->key];
-      const std::string text = k.leaf->integer ? std::to_string(static_cast<long long>(v)) : fmt(v);
-      if (k.index >= 0)
-        leaf[k.index] = text;
-      else
-        root[k.leaf->section][k.leaf->key] = text;
+      sets.push_back(name + "=" +
+                     (k.leaf->integer ? std::to_string(static_cast<long long>(v)) : fmt(v)));
       canonical_overrides += name + "=" + fmt(v) + ";";
     }
-    std::stringstream ss;
-    ss << root;
-    c = parsePlannerConfig(ss.str(), case_name + " + overrides");  // ConfigError
+    try {
+      cfg::applyOverrides(c, sets);
+      c.validate();
+    } catch (const ConfigError& e) {
+      throw ConfigError(case_name + " + overrides: " + std::string(e.what()).substr(14));
+    }
   }
   // theta_virt is set numerically (range checked above), never through YAML text.
   if (req.set_theta_virt()) c.model.theta_virt_rad = req.theta_virt_rad();

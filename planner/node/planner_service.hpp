@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pronk/common/archive.hpp"
 #include "pronk/common/data_dir.hpp"
 #include "pronk/common/plan.hpp"
 #include "pronk/msgs/all.hpp"
@@ -22,6 +23,10 @@ namespace pronk::planner::node {
 using Request = pronk_msgs::srv::PlanRequest_Request;
 using Response = pronk_msgs::srv::PlanRequest_Response;
 
+/// Allowed range of solve_timeout_s / --timeout-s [s].
+inline constexpr double kSolveTimeoutMinS = 0.1;
+inline constexpr double kSolveTimeoutMaxS = 3600.0;
+
 /// The node's parameters (ROS-style file, node name "planner"; command-line flags override).
 struct NodeParams {
   std::string config_dir = pronk::dataPath("planner/config");
@@ -31,11 +36,18 @@ struct NodeParams {
   std::string preload;  // comma-separated case names
   std::string service = "/pronk/plan";
   std::string reference_topic = "/pronk/reference";
-};
 
-/// Allowed range of solve_timeout_s / --timeout-s [s].
-inline constexpr double kSolveTimeoutMinS = 0.1;
-inline constexpr double kSolveTimeoutMaxS = 3600.0;
+  template <class A>
+  void serialize(A& a) {
+    a.field("config_dir", config_dir);
+    a.field("default_case", default_case);
+    a.field("solve_timeout_s", solve_timeout_s, cfg::in(kSolveTimeoutMinS, kSolveTimeoutMaxS));
+    a.field("max_cache_entries", max_cache_entries, cfg::in(1, 100000));
+    a.field("preload", preload);
+    a.field("service", service);
+    a.field("reference_topic", reference_topic);
+  }
+};
 
 /// Reads `file`'s planner.ros__parameters strictly into `p` (throws pronk::ConfigError).
 void loadParams(const std::string& file, NodeParams& p);

@@ -135,3 +135,46 @@ TEST(PlannerConfigLoad, RejectsUnknownMissingAndOutOfRangeKeys) {
 
 }  // namespace
 }  // namespace pronk::planner
+
+namespace pronk::planner {
+namespace {
+
+// The resolved config (every key) reads back to the same config; --set goes through the field
+// list (archive_yaml.hpp).
+TEST(PlannerConfigArchive, ShippedCasesRoundTripAndOverride) {
+  for (const char* f : {"elastic.yaml", "elastic_sweep.yaml", "stiff.yaml"}) {
+    const PlannerConfig c = loadPlannerConfig(kDir + "/" + f);
+    const std::string text = plannerConfigYaml(c);
+    const PlannerConfig back = parsePlannerConfig(text, f);
+    EXPECT_EQ(plannerConfigYaml(back), text) << f;
+    EXPECT_EQ(back.model.theta_virt_rad, c.model.theta_virt_rad) << f;
+    EXPECT_EQ(back.model.theta0_rad, c.model.theta0_rad) << f;
+    EXPECT_EQ(back.bounds.h_s.lo, c.bounds.h_s.lo) << f;
+    EXPECT_EQ(back.sweep.workers, c.sweep.workers) << f;
+  }
+  const PlannerConfig o =
+      loadPlannerConfig(kDir + "/elastic.yaml",
+                        {"solver.max_iter=500", "model.theta_virt_deg=20", "bounds.h_s[0]=0.002"});
+  EXPECT_EQ(o.solver.max_iter, 500);
+  EXPECT_EQ(o.model.theta_virt_rad, 20.0 * M_PI / 180.0);
+  EXPECT_EQ(o.bounds.h_s.lo, 0.002);
+  auto error = [&](const std::string& set) {
+    try {
+      loadPlannerConfig(kDir + "/elastic.yaml", {set});
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(
+      error("solver.max_iter=0").find("solver.max_iter: expected an integer in [1, 100000], got 0"),
+      std::string::npos);
+  EXPECT_NE(error("solver.max_itr=3").find("unknown key solver.max_itr"), std::string::npos);
+  EXPECT_NE(
+      error("model.theta_virt_deg=60").find("model.theta_virt_deg: expected a number in [1, 45]"),
+      std::string::npos);
+  EXPECT_NE(error("grid.n_td=120").find("grid: need 0 < n_td < n_to < N"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pronk::planner

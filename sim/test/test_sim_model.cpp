@@ -168,3 +168,48 @@ TEST(SimTerrain, RoughIsSeededBoundedAndSmooth) {
 
 }  // namespace
 }  // namespace pronk::sim
+
+namespace pronk::sim {
+namespace {
+
+TEST(SimConfigArchive, ShippedFilesRoundTripAndOverride) {
+  for (const char* f : {"default.yaml", "ego_real.yaml", "rough.yaml", "stiff.yaml", "precise.yaml",
+                        "fast.yaml", "cvode.yaml"}) {
+    const SimConfig c = loadSimConfig(std::string(PRONK_SIM_SOURCE_DIR "/config/") + f);
+    const std::string text = simConfigYaml(c);
+    const SimConfig back = simConfigFromYaml(text);
+    EXPECT_EQ(simConfigYaml(back), text) << f;
+    EXPECT_EQ(back.joints.spring_k_Nm_per_rad, c.joints.spring_k_Nm_per_rad) << f;
+    EXPECT_EQ(back.integrator.scheme, c.integrator.scheme) << f;
+    EXPECT_EQ(back.terrain.seed, c.terrain.seed) << f;
+  }
+  const SimConfig o = loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/default.yaml",
+                                    {"terrain.type=rough", "contact.friction_mu=0.5"});
+  EXPECT_EQ(o.terrain.type, TerrainConfig::Type::kRough);
+  EXPECT_EQ(o.contact.friction_mu, 0.5);
+  try {
+    loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/default.yaml", {"contact.friction_mu=-1"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("contact.friction_mu: expected a number in [0, 5], got -1"),
+        std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SimConfigArchive, CodeBuiltConfigsAreCheckedAgainstTheSameRanges) {
+  SimConfig c;
+  c.contact.friction_mu = 7;
+  try {
+    validateSimConfig(c);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("contact.friction_mu: expected a number in [0, 5], got 7"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pronk::sim

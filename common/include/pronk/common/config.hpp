@@ -8,6 +8,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "pronk/common/archive.hpp"
+
 #include <array>
 #include <cmath>
 #include <limits>
@@ -24,18 +26,6 @@ namespace pronk {
 class ConfigError : public std::runtime_error {
  public:
   explicit ConfigError(const std::string& what) : std::runtime_error("config error: " + what) {}
-};
-
-/// Closed numeric interval used for range checks.
-struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  static Range AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
-  static Range Positive() {
-    return {std::numeric_limits<double>::min(), std::numeric_limits<double>::infinity()};
-  }
-  static Range NonNegative() { return AtLeast(0.0); }
-  static Range Any() { return {}; }
 };
 
 /// A YAML mapping whose keys must all be consumed.

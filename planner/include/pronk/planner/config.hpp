@@ -4,9 +4,11 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
+#include "pronk/common/archive.hpp"
 #include "pronk/planner/model.hpp"
 
 namespace pronk::planner {
@@ -30,6 +32,18 @@ struct BoundsConfig {
   Bounds pitch_rate_radps{-2.0, 0.0};
   /// |tau| limits [hind_thigh, hind_calf, front_thigh, front_calf] (2 x Go1).
   std::array<double, 4> tau_max_Nm{47.4, 71.1, 47.4, 71.1};
+
+  template <class A>
+  void serialize(A& a) {
+    a.interval("h_s", h_s.lo, h_s.hi, cfg::positive());
+    a.interval("x_m", x_m.lo, x_m.hi);
+    a.interval("z_m", z_m.lo, z_m.hi);
+    a.interval("pitch_rad", pitch_rad.lo, pitch_rad.hi);
+    a.interval("xd_mps", xd_mps.lo, xd_mps.hi);
+    a.interval("zd_mps", zd_mps.lo, zd_mps.hi);
+    a.interval("pitch_rate_radps", pitch_rate_radps.lo, pitch_rate_radps.hi);
+    a.field("tau_max_Nm", tau_max_Nm, cfg::nonNegative());
+  }
 };
 
 struct SolverConfig {
@@ -44,6 +58,19 @@ struct SolverConfig {
   // direct | lifted: stance kinematics derivatives evaluated in 4 variables and lifted by the
   // chain rule (~45 % fewer instructions per derivative pass; other rounding, other paths).
   std::string derivatives = "direct";
+
+  template <class A>
+  void serialize(A& a) {
+    a.field("tol", tol, cfg::in(1e-14, 1e-2));
+    a.field("constr_viol_tol", constr_viol_tol, cfg::in(1e-14, 1e-2));
+    a.field("max_iter", max_iter, cfg::in(1, 100000));
+    a.field("print_level", print_level, cfg::in(0, 12));
+    a.choice("hessian", hessian, {{"exact", "exact"}, {"limited-memory", "limited-memory"}});
+    a.choice("mu_strategy", mu_strategy, {{"adaptive", "adaptive"}, {"monotone", "monotone"}});
+    a.field("h_init_s", h_init_s, cfg::positive());
+    a.field("feasibility_tol", feasibility_tol, cfg::in(1e-14, 1.0));
+    a.choice("derivatives", derivatives, {{"direct", "direct"}, {"lifted", "lifted"}});
+  }
 };
 
 /// The theta sweep's search (`pronk-plan --sweep`, default strategy; docs/planner.md "Sweep").
@@ -55,6 +82,13 @@ struct SweepConfig {
   std::vector<int> seed_every{2};
   std::vector<int> workers{2};
   int lookahead = 0;  // steps a continuation goes on from a result that did not beat the best
+
+  template <class A>
+  void serialize(A& a) {
+    a.field("seed_every", seed_every, cfg::in(1, 1000));
+    a.field("workers", workers, cfg::in(1, 1000));
+    a.field("lookahead", lookahead, cfg::in(0, 100));
+  }
 };
 
 /// The one allowed range of the virtual touchdown leg angle theta_virt [deg], used by the YAML
@@ -72,15 +106,52 @@ struct PlannerConfig {
   SolverConfig solver;
   SweepConfig sweep;
 
+  /// The one field list of the planner YAML (docs/planner.md "Config"): model and case are
+  /// required, the other sections optional (absent keys keep the defaults above).
+  template <class A>
+  void serialize(A& a) {
+    constexpr double kDeg = M_PI / 180.0;
+    a.field("case", case_name, cfg::required());
+    a.group(
+        "model",
+        [&](auto& m) {
+          ModelParams& p = model;
+          m.field("m_kg", p.m_kg, cfg::positive().required());
+          m.field("J_kgm2", p.J_kgm2, cfg::positive().required());
+          m.field("g_mps2", p.g_mps2, cfg::positive().required());
+          m.field("l_thigh_m", p.l_thigh_m, cfg::in(0.01, 2.0).required());
+          m.field("l_calf_m", p.l_calf_m, cfg::in(0.01, 2.0).required());
+          m.field("l_trunk_m", p.l_trunk_m, cfg::in(0.01, 2.0).required());
+          m.field("l_virt_m", p.l_virt_m, cfg::in(0.01, 2.0).required());
+          m.field("theta_virt_deg", p.theta_virt_rad,
+                  cfg::in(kThetaVirtMinDeg, kThetaVirtMaxDeg).required().scaled(kDeg));
+          m.field("k_Nm_per_rad", p.k_Nm_per_rad, cfg::nonNegative().required());
+          m.field("theta0_deg", p.theta0_rad, cfg::in(-180.0, 180.0).required().scaled(kDeg));
+        },
+        cfg::required());
+    a.group("grid", [&](auto& g) {
+      g.field("N", N, cfg::in(3, 2000));
+      g.field("n_td", n_td, cfg::in(1, 2000));
+      g.field("n_to", n_to, cfg::in(2, 2000));
+    });
+    a.section("bounds", bounds);
+    a.section("solver", solver);
+    a.section("sweep", sweep);
+  }
+
   /// Throws ConfigError naming the offending field.
   void validate() const;
 };
 
 /// Loads a planner YAML file strictly (unknown/missing keys and out-of-range
-/// values throw pronk::ConfigError naming the key).
-PlannerConfig loadPlannerConfig(const std::string& filename);
+/// values throw pronk::ConfigError naming the key), applies the `--set key.path=value`
+/// overrides through the same field list, then validates.
+PlannerConfig loadPlannerConfig(const std::string& filename,
+                                const std::vector<std::string>& overrides = {});
 /// Same, from YAML text (used by tests and the DDS service).
 PlannerConfig parsePlannerConfig(const std::string& yaml_text,
                                  const std::string& origin = "<text>");
+/// The resolved config as YAML (every key); parsePlannerConfig reads it back exactly.
+std::string plannerConfigYaml(const PlannerConfig& c);
 
 }  // namespace pronk::planner

@@ -42,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "pronk/common/archive.hpp"
 #include "pronk/common/feedforward.hpp"
 #include "pronk/common/plan.hpp"
 #include "pronk/common/robot_layout.hpp"
@@ -158,11 +159,100 @@ struct SimConfig {
   /// Default episode gains (used by CLI/node when the request gives none).
   JointArray kp_default{};  ///< thesis simulation: 0 (springs only); E-Go HW: 60
   JointArray kd_default{};
+
+  /// The one field list of the sim YAML (sim/config/default.yaml documents every key):
+  /// joints, contact, terrain and integrator are required sections, the rest optional.
+  template <class A>
+  void serialize(A& a) {
+    a.field("model_file", model_file);
+    a.field("gravity_mps2", gravity_mps2, cfg::in(0.0, 20.0));
+    const cfg::Spec section = cfg::required();
+    a.group(
+        "joints",
+        [&](auto& j) {
+          JointConfig& c = joints;
+          j.field("spring_k_Nm_per_rad", c.spring_k_Nm_per_rad, cfg::in(0.0, 1e4));
+          j.field("spring_rest_rad", c.spring_rest_rad, cfg::in(-M_PI, M_PI));
+          j.field("damping_Nms_per_rad", c.damping_Nms_per_rad, cfg::in(0.0, 100.0));
+          j.field("friction_Nm", c.friction_Nm, cfg::in(0.0, 20.0));
+          j.field("friction_vel_rad_per_s", c.friction_vel_rad_per_s, cfg::in(1e-4, 10.0));
+          j.field("stop_stiffness_Nm_per_rad", c.stop_stiffness_Nm_per_rad, cfg::in(0.0, 1e5));
+          j.field("stop_damping_s", c.stop_damping_s, cfg::in(0.0, 10.0));
+          j.field("q_min_rad", c.q_min_rad, cfg::in(-2 * M_PI, 2 * M_PI));
+          j.field("q_max_rad", c.q_max_rad, cfg::in(-2 * M_PI, 2 * M_PI));
+          j.field("torque_limit_Nm", c.torque_limit_Nm, cfg::in(0.0, 1000.0));
+        },
+        section);
+    a.group(
+        "contact",
+        [&](auto& k) {
+          ContactConfig& c = contact;
+          k.field("foot_radius_m", c.foot_radius_m, cfg::in(1e-3, 0.2));
+          k.field("stiffness_N_per_m1p5", c.stiffness_N_per_m1p5, cfg::in(1e2, 1e9));
+          k.field("dissipation_s_per_m", c.dissipation_s_per_m, cfg::in(0.0, 100.0));
+          k.field("friction_mu", c.friction_mu, cfg::in(0.0, 5.0));
+          k.field("friction_vel_mps", c.friction_vel_mps, cfg::in(1e-5, 1.0));
+        },
+        section);
+    a.group(
+        "terrain",
+        [&](auto& t) {
+          TerrainConfig& c = terrain;
+          using T = TerrainConfig::Type;
+          t.choice("type", c.type, {{"flat", T::kFlat}, {"rough", T::kRough}}, cfg::required());
+          t.field("seed", c.seed, cfg::in(0.0, 2147483647.0));
+          t.field("amplitude_m", c.amplitude_m, cfg::in(0.0, 0.2));
+          t.field("scale_m", c.scale_m, cfg::in(0.02, 5.0));
+          t.field("extent_m", c.extent_m, cfg::in(1.0, 200.0));
+        },
+        section);
+    a.group(
+        "integrator",
+        [&](auto& i) {
+          IntegratorConfig& c = integrator;
+          using M = IntegratorConfig::Method;
+          using S = IntegratorConfig::Scheme;
+          i.choice("method", c.method,
+                   {{"fixed_step", M::kFixedStep}, {"cvode_bdf", M::kCvodeBdf}});
+          i.choice("fixed_step_scheme", c.scheme, {{"ros2", S::kRos2}, {"ros34pw2", S::kRos34pw2}});
+          i.field("fixed_step_s", c.fixed_step_s, cfg::in(1e-6, 5e-3));
+          i.field("stance_step_s", c.stance_step_s, cfg::in(1e-6, 5e-3));
+          i.field("stance_margin_s", c.stance_margin_s, cfg::in(0.0, 1.0));
+          i.field("rtol", c.rtol, cfg::in(1e-10, 1e-1));
+          i.field("atol_position_m", c.atol_position_m, cfg::in(1e-12, 1e-1));
+          i.field("atol_quaternion", c.atol_quaternion, cfg::in(1e-12, 1e-1));
+          i.field("atol_velocity", c.atol_velocity, cfg::in(1e-12, 1.0));
+          i.field("atol_energy_J", c.atol_energy_J, cfg::in(1e-12, 10.0));
+          i.field("max_step_s", c.max_step_s, cfg::in(1e-6, 0.1));
+          i.field("max_steps", c.max_steps, cfg::in(100.0, 1e8));
+        },
+        section);
+    a.group("control",
+            [&](auto& c) { c.field("rate_hz", control.rate_hz, cfg::in(0.0, 100000.0)); });
+    a.group("fall", [&](auto& f) {
+      f.field("min_trunk_height_m", fall.min_trunk_height_m, cfg::in(-10.0, 10.0));
+      f.field("max_abs_pitch_rad", fall.max_abs_pitch_rad, cfg::in(0.01, M_PI));
+      f.field("max_abs_roll_rad", fall.max_abs_roll_rad, cfg::in(0.01, M_PI));
+    });
+    a.group("outputs", [&](auto& o) {
+      using P = OutputConfig::Point;
+      o.choice("point", outputs.point,
+               {{"trunk_origin", P::kTrunkOrigin}, {"com", P::kCenterOfMass}});
+    });
+    a.group("gains", [&](auto& g) {
+      g.field("kp_Nm_per_rad", kp_default, cfg::in(0.0, 1e4));
+      g.field("kd_Nms_per_rad", kd_default, cfg::in(0.0, 1e3));
+    });
+  }
 };
 
-/// Strict YAML loader (unknown/missing keys, bad ranges -> pronk::ConfigError naming the key).
-SimConfig loadSimConfig(const std::string& yaml_file);
+/// Strict YAML loader (unknown/missing keys, bad ranges -> pronk::ConfigError naming the key);
+/// `overrides` are `--set key.path=value` assignments read through the same field list.
+SimConfig loadSimConfig(const std::string& yaml_file,
+                        const std::vector<std::string>& overrides = {});
 SimConfig simConfigFromYaml(const std::string& yaml_text);
+/// The resolved config as YAML (every key); simConfigFromYaml reads it back exactly.
+std::string simConfigYaml(const SimConfig& cfg);
 /// Throws pronk::ConfigError naming the field on invalid values.
 void validateSimConfig(const SimConfig& cfg);
 /// Path of the model shipped with the sources (sim/models/ego.urdf).
