@@ -101,4 +101,14 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
+CLI::Option* addSetOption(CLI::App& app, std::vector<std::string>& sets, const std::string& what) {
+  return app
+      .add_option("--set", sets,
+                  "override one key of " + what +
+                      " (repeatable; a.b.c=value, list[i]=value or list=[1, 2]; checked like "
+                      "the file)")
+      ->allow_extra_args(false)
+      ->type_name("KEY.PATH=VALUE");
+}
+
 }  // namespace pronk::cli

@@ -3,9 +3,11 @@
 #include <exception>
 #include <string>
 
+#include "pronk/common/archive_yaml.hpp"
 #include "pronk/common/cli.hpp"
 #include "pronk/hw_bridge/calibration.hpp"
 #include "pronk/hw_bridge/hw_bridge_node.hpp"
+#include "pronk/runtime/params.hpp"
 #include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 
@@ -44,9 +46,26 @@ int main(int argc, char** argv) {
       ->check(cli::inRange(0.1, 100))
       ->capture_default_str();
   app.add_option("--urdf", o.urdf_file, "robot description (default: the installed URDF)");
+  std::vector<std::string> sets;
+  cli::addSetOption(app, sets, "the calibration (e.g. buses.bus0=vcan1)");
+  bool print_config = false;
+  app.add_flag("--print-config", print_config,
+               "print the resolved calibration (file + parameters + --set) and exit");
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
   try {  // bad calibration = bad input: exit 2 before touching DDS or the buses
-    pronk::hw::loadHardwareSetup(o.calibration_file);
+    // ROS parameters of the node (name hw_bridge): the calibration's key paths, before --set.
+    namespace rt = pronk::rt;
+    o.calibration_overrides = rt::nodeParameterAssignments(
+        rt::paramsFileFromEnvironment(), rt::remappedNodeName(rt::globalRosArgs(), "hw_bridge"));
+    o.calibration_overrides.insert(o.calibration_overrides.end(), sets.begin(), sets.end());
+    const pronk::hw::HardwareSetup setup =
+        pronk::hw::loadHardwareSetup(o.calibration_file, o.calibration_overrides);
+    if (print_config) {
+      std::printf("# %s\n%s\n",
+                  pronk::cfg::provenance(o.calibration_file, o.calibration_overrides).c_str(),
+                  pronk::hw::hardwareSetupYaml(setup).c_str());
+      return 0;
+    }
   } catch (const std::exception& e) {
     return cli::report(app, e.what());
   }

@@ -89,7 +89,7 @@ HwBridgeNode::~HwBridgeNode() {
 
 rt::CallbackReturn HwBridgeNode::onConfigure() {
   try {
-    setup_ = loadHardwareSetup(options_.calibration_file);
+    setup_ = loadHardwareSetup(options_.calibration_file, options_.calibration_overrides);
   } catch (const std::exception& e) {
     logger().error(e.what());
     return rt::CallbackReturn::kFailure;

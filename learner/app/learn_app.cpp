@@ -1,5 +1,7 @@
 #include "learn_app.hpp"
 
+#include "pronk/common/archive_yaml.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -114,7 +116,9 @@ LearnApp::LearnApp(LearnArgs args) : a_(std::move(args)) {
                                               : "learner/config/episodic.yaml");
   }
   std::printf("learner config: %s\n", a_.config.c_str());
-  cfg_ = loadFilcConfig(a_.config);
+  std::vector<std::string> learner_sets, sim_sets;
+  cfg::splitSets(a_.sets, "sim.", learner_sets, sim_sets);
+  cfg_ = loadFilcConfig(a_.config, learner_sets);
   if (a_.sim_config.empty()) {
     // The learner config may name the plant configuration its tuning belongs to.
     const std::string rel = cfg_.sim_config.empty() ? "sim/config/default.yaml" : cfg_.sim_config;
@@ -122,12 +126,18 @@ LearnApp::LearnApp(LearnArgs args) : a_(std::move(args)) {
   }
   std::printf("plant: %s (outputs at the %s)\n", a_.sim_config.c_str(),
               cfg_.output_point == "com" ? "whole-body CoM" : "trunk origin");
-  sim_cfg_ = sim::loadSimConfig(a_.sim_config);
+  sim_cfg_ = sim::loadSimConfig(a_.sim_config, sim_sets);
   // The learner config decides which point the plant's sagittal state describes.
   sim_cfg_.outputs.point = cfg_.output_point == "com" ? sim::OutputConfig::Point::kCenterOfMass
                                                       : sim::OutputConfig::Point::kTrunkOrigin;
   std::filesystem::create_directories(a_.out);
   FilcProblem check(plan_, cfg_);  // validates the instances against the plan
+  // The configs as used, beside the outputs (docs/learner.md "Outputs").
+  cfg::writeResolved(a_.out + "/config.resolved.yaml", FilcFile{cfg_},
+                     cfg::provenance(a_.config, learner_sets));
+  cfg::writeResolved(a_.out + "/sim_config.resolved.yaml", sim_cfg_,
+                     cfg::provenance(a_.sim_config, sim_sets) +
+                         "\noutputs.point: the learner config's output_point");
 }
 
 int LearnApp::run() { return a_.continuous ? continuous() : episodic(); }

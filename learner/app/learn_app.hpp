@@ -13,8 +13,9 @@ namespace pronk::learner {
 /// pronk-learn's command line (flag names and defaults: learn_app.cpp, addFlags()).
 struct LearnArgs {
   std::string plan, out, config, sim_config, h_in, weights_in, state_in, terrain = "flat";
-  int iterations = -1;  ///< -1: 150 episodic, 110 continuous
-  int workers = 0;      ///< 0: one per hardware thread
+  std::vector<std::string> sets;  ///< --set filc.key=value / sim.key=value (the plant config)
+  int iterations = -1;            ///< -1: 150 episodic, 110 continuous
+  int workers = 0;                ///< 0: one per hardware thread
   int reidentify = 0;
   unsigned seed = 1;
   double amplitude = 0.02;

@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   app.add_flag("--no-plots", no_plots, "skip the matplotlib PNGs");
   app.add_flag("--quiet", a.quiet, "no per-iteration lines");
+  cli::addSetOption(app, a.sets,
+                    "the learner config (filc.q=0.05) or, prefixed sim., the plant config "
+                    "(sim.contact.friction_mu=0.6)");
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
   a.plots = !no_plots;
   if (!a.continuous && a.terrain != "flat") return cli::report(app, "--terrain needs --continuous");

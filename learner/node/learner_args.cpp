@@ -62,7 +62,11 @@ std::optional<int> parseLearnerArgs(int argc, char** argv, LearnerArgs* out) {
   app.add_option("--command-rate-hz", a.command_rate_hz,
                  "continuous: hold command (sim config PD) rate, 0 = none (default 100)")
       ->check(cli::inRange(0.0, 1000));
+  std::vector<std::string> sets;
+  cli::addSetOption(app, sets,
+                    "the learner config (filc.q=0.05) or, prefixed sim., the plant config");
   if (auto rc = cli::parse(app, argc, argv)) return rc;
+  a.sets.insert(a.sets.end(), sets.begin(), sets.end());  // after the ROS parameters
 
   a.workers.clear();
   for (std::size_t pos = 0; pos <= workers.size();) {

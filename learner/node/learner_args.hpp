@@ -9,6 +9,8 @@ namespace pronk::learner {
 
 struct LearnerArgs {
   std::string plan, out, config, sim_config, reference = "/pronk/reference";
+  /// --set filc.key=value / sim.key=value, after the node's ROS parameters (same key paths).
+  std::vector<std::string> sets;
   std::vector<std::string> workers{"auto"};
   double discover_s = 2.0;
   int iterations = 150;  ///< 150 episodic, 110 continuous unless --iterations is given

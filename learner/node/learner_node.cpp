@@ -1,5 +1,7 @@
 #include "learner_node.hpp"
 
+#include "pronk/common/archive_yaml.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -153,7 +155,9 @@ int LearnerNode::run() {
     return rt::shutdownRequested() ? 0 : 1;
   }
   const Plan plan = *plan_opt;
-  FilcConfig cfg = loadFilcConfig(a_.config);
+  std::vector<std::string> learner_sets, sim_sets;
+  pronk::cfg::splitSets(a_.sets, "sim.", learner_sets, sim_sets);
+  FilcConfig cfg = loadFilcConfig(a_.config, learner_sets);
   const FilcProblem problem(plan, cfg);  // throws std::invalid_argument if nodes do not fit
   // Plant config (joint gains, fall limits, mass): --sim-config, else the learner config's
   // sim_config (relative to the source tree), else sim/config/default.yaml, as pronk-learn.
@@ -162,9 +166,16 @@ int LearnerNode::run() {
     const std::string rel = cfg.sim_config.empty() ? "sim/config/default.yaml" : cfg.sim_config;
     sim_path = rel.front() == '/' ? rel : pronk::dataPath(rel);
   }
-  sim::SimConfig sim_cfg = sim::loadSimConfig(sim_path);
+  sim::SimConfig sim_cfg = sim::loadSimConfig(sim_path, sim_sets);
   sim_cfg.outputs.point = cfg.output_point == "com" ? sim::OutputConfig::Point::kCenterOfMass
                                                     : sim::OutputConfig::Point::kTrunkOrigin;
+  // The configs as used, beside the outputs (docs/learner.md "Outputs").
+  std::filesystem::create_directories(a_.out);
+  pronk::cfg::writeResolved(a_.out + "/config.resolved.yaml", FilcFile{cfg},
+                            pronk::cfg::provenance(a_.config, learner_sets));
+  pronk::cfg::writeResolved(a_.out + "/sim_config.resolved.yaml", sim_cfg,
+                            pronk::cfg::provenance(sim_path, sim_sets) +
+                                "\noutputs.point: the learner config's output_point");
   node_.logger().info("plant config " + sim_path + ", outputs at the " +
                       (cfg.output_point == "com" ? "whole-body CoM" : "trunk origin") +
                       " (the plant must report this point)");

@@ -27,8 +27,10 @@
 
 #include "plan_overrides.hpp"
 #include "planner_service.hpp"
+#include "pronk/common/archive_yaml.hpp"
 #include "pronk/common/cli.hpp"
 #include "pronk/common/config.hpp"
+#include "pronk/runtime/params.hpp"
 #include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 
@@ -92,6 +94,8 @@ int main(int argc, char** argv) {
   try {
     NodeParams p;
     if (!params_file.empty()) loadParams(params_file, p);
+    // -p name:=value ROS arguments: the same names as the file's, through the same field list.
+    pronk::cfg::applyOverrides(p, rt::nodeParameterAssignments("", "planner"));
     if (config_dir) p.config_dir = *config_dir;
     if (default_case) p.default_case = *default_case;
     if (timeout_s) p.solve_timeout_s = *timeout_s;

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "pronk/common/archive_yaml.hpp"
 #include "pronk/common/cli.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/common/data_dir.hpp"
@@ -375,6 +376,8 @@ int main(int argc, char** argv) {
   app.add_option("--warm-start", warm_mode, "sweep: warm starts between neighbours")
       ->check(CLI::IsMember({"best", "yes", "no"}))
       ->capture_default_str();
+  std::vector<std::string> sets;
+  cli::addSetOption(app, sets, "the case (e.g. solver.max_iter=500)");
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
   try {
     std::vector<double> parts;
@@ -394,10 +397,19 @@ int main(int argc, char** argv) {
         return cli::report(app, os.str());
       }
     }
-    PlannerConfig cfg = pronk::planner::loadPlannerConfig(config_path);
-    if (!sweep.empty())
+    PlannerConfig cfg = pronk::planner::loadPlannerConfig(config_path, sets);
+    namespace fs = std::filesystem;
+    const std::string origin = pronk::cfg::provenance(config_path, sets);
+    if (!sweep.empty()) {
+      // The resolved case beside the sweep's outputs (theta_virt: every point of the sweep).
+      fs::create_directories(out_path);
+      pronk::cfg::writeResolved((fs::path(out_path) / "config.resolved.yaml").string(), cfg,
+                                origin + "\nmodel.theta_virt_deg: the sweep's " + sweep);
       return runSweep(cfg, parts[0], parts[1], parts[2], out_path, jobs, warm_mode);
+    }
     if (theta_deg) cfg.model.theta_virt_rad = *theta_deg * kDegToRad;
+    // The resolved case beside the plan: plan.json -> plan.resolved.yaml.
+    const fs::path resolved = fs::path(out_path).replace_extension(".resolved.yaml");
     const pronk::planner::SolveResult r = pronk::planner::solvePlan(cfg);
     std::cout << summary(r, cfg.model.theta_virt_rad / kDegToRad) << "\n";
     if (!r.success) {
@@ -405,6 +417,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     pronk::writePlanFile(r.plan, out_path);
+    pronk::cfg::writeResolved(
+        resolved.string(), cfg,
+        origin + (theta_deg ? "\n  --theta-virt " + std::to_string(*theta_deg) : std::string()));
     return 0;
   } catch (const pronk::ConfigError& e) {
     return cli::report(app, e.what());

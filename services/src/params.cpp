@@ -1,6 +1,9 @@
 #include "pronk/runtime/params.hpp"
 
+#include <cstdlib>
+
 #include "pronk/common/config.hpp"
+#include "pronk/runtime/ros_args.hpp"
 
 namespace pronk::rt {
 
@@ -30,6 +33,49 @@ YAML::Node loadNodeParameters(const std::string& path, const std::string& node_n
   if (root[node_name]) merge(node_name);
   if (root["/" + node_name]) merge("/" + node_name);
   return result;
+}
+
+namespace {
+
+void flatten(const YAML::Node& n, const std::string& path, std::vector<std::string>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      flatten(kv.second, path.empty() ? k : path + "." + k, out);
+    }
+    return;
+  }
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  out.push_back(path + "=" + (n.IsNull() ? std::string() : std::string(e.c_str())));
+}
+
+}  // namespace
+
+std::vector<std::string> nodeParameterAssignments(const std::string& file,
+                                                  const std::string& node_name) {
+  std::vector<std::string> out;
+  if (!file.empty()) flatten(loadNodeParameters(file, node_name), "", out);
+  for (const auto& [name, value] : globalRosArgs().params) out.push_back(name + "=" + value);
+  return out;
+}
+
+std::string paramsFileFromEnvironment() {
+  const char* f = std::getenv("PRONK_PARAMS_FILE");
+  return f == nullptr ? std::string() : std::string(f);
+}
+
+void rejectNodeParameters(const std::string& file, const std::string& node_name) {
+  if (!globalRosArgs().params.empty()) {
+    throw ConfigError("-p " + globalRosArgs().params.front().first + ": node " + node_name +
+                      " has no parameters");
+  }
+  if (file.empty()) return;
+  const YAML::Node p = loadNodeParameters(file, node_name);
+  if (p.size() > 0) {
+    throw ConfigError(file + ": node " + node_name + " has no parameters, but the file sets " +
+                      p.begin()->first.as<std::string>() + " for it");
+  }
 }
 
 }  // namespace pronk::rt

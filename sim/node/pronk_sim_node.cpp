@@ -26,11 +26,13 @@
 #include <string>
 #include <thread>
 
+#include "pronk/common/archive_yaml.hpp"
 #include "pronk/common/cli.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/common/data_dir.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/malformed.hpp"
+#include "pronk/runtime/params.hpp"
 #include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/sim/episode.hpp"
@@ -205,12 +207,30 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "configure", "activate"}))
       ->capture_default_str();
   realtime->add_option("--urdf", o.urdf_file, "robot description (default: the E-Go URDF)");
-  for (auto* sub : {episode, realtime})
+  std::vector<std::string> sets;
+  bool print_config = false;
+  for (auto* sub : {episode, realtime}) {
     sub->add_option("--config", config_file, "plant FILE.yaml")->capture_default_str();
+    cli::addSetOption(*sub, sets, "the plant config (e.g. contact.friction_mu=0.5)");
+    sub->add_flag("--print-config", print_config,
+                  "print the resolved plant config (file + parameters + --set) and exit");
+  }
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
   rt::installSignalHandlers();
   try {
-    const SimConfig cfg = loadSimConfig(config_file);
+    // ROS parameters of the node (name sim, or sim_episode): the plant config's key paths,
+    // applied before --set (docs/sim.md "Config").
+    const std::string node_name = rt::remappedNodeName(
+        rt::globalRosArgs(), app.got_subcommand(episode) ? "sim_episode" : "sim");
+    std::vector<std::string> all =
+        rt::nodeParameterAssignments(rt::paramsFileFromEnvironment(), node_name);
+    all.insert(all.end(), sets.begin(), sets.end());
+    const SimConfig cfg = loadSimConfig(config_file, all);
+    if (print_config) {
+      std::printf("# %s\n%s\n", pronk::cfg::provenance(config_file, all).c_str(),
+                  simConfigYaml(cfg).c_str());
+      return 0;
+    }
     if (app.got_subcommand(episode)) return runEpisodeServer(cfg, service);
     return runRealtime(cfg, o, autostart);
   } catch (const std::invalid_argument& e) {

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <string>
 
+#include "pronk/common/archive_yaml.hpp"
 #include "pronk/common/cli.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/common/data_dir.hpp"
@@ -57,6 +58,7 @@ struct Options {
   std::string plan_file, out_dir, nodes_arg = "75,100,150";
   double duration = -1.0;
   bool stand = false, plot = true;
+  std::vector<std::string> sets;  // --set key.path=value
 };
 
 int run(const Options& o, const CLI::App& app);
@@ -84,6 +86,7 @@ int main(int argc, char** argv) {
   app.add_option("--nodes", o.nodes_arg, "plan nodes whose states are output")
       ->capture_default_str();
   app.add_flag("--no-plot", no_plot, "skip sim.png");
+  cli::addSetOption(app, o.sets, "the plant config (e.g. contact.friction_mu=0.5)");
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
   o.plot = !no_plot;
   if (o.stand == !o.plan_file.empty())
@@ -102,7 +105,9 @@ int run(const Options& o, const CLI::App& app) {
   SimConfig cfg;
   Plan plan;
   try {
-    cfg = loadSimConfig(config_file);
+    cfg = loadSimConfig(config_file, o.sets);
+  } catch (const pronk::ConfigError& e) {
+    return cli::report(app, e.what());
   } catch (const std::exception& e) {
     std::cerr << "pronk-sim: --config " << config_file << ": " << e.what() << "\n";
     return 2;
@@ -138,6 +143,13 @@ int run(const Options& o, const CLI::App& app) {
   std::filesystem::create_directories(out_dir, ec);
   if (ec) {
     std::cerr << "pronk-sim: --out " << out_dir << ": " << ec.message() << "\n";
+    return 2;
+  }
+  try {  // the resolved plant config beside the outputs (docs/sim.md)
+    pronk::cfg::writeResolved(out_dir + "/config.resolved.yaml", cfg,
+                              pronk::cfg::provenance(config_file, o.sets));
+  } catch (const std::exception& e) {
+    std::cerr << "pronk-sim: " << e.what() << "\n";
     return 2;
   }
   EpisodeResult res;

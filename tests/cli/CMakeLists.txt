@@ -9,3 +9,16 @@ if(TARGET pronk_cli AND TARGET pronk_lifecycle AND TARGET pronk_topic AND TARGET
 else()
   pronk_test_dependency_missing("tests/cli: the operator tools are missing (cli_flags)")
 endif()
+
+# Configs through their field lists (config_overrides_test.sh): --set on every executable that
+# takes a config, the resolved config beside the outputs, ROS parameters honoured or refused.
+if(TARGET pronk-plan AND TARGET pronk-sim AND TARGET pronk-sim-node AND TARGET pronk-hw-bridge
+   AND TARGET pronk-learn AND TARGET pronk-learner AND TARGET pronk-planner AND TARGET pronk-record
+   AND TARGET pronk-foxglove)
+  add_test(NAME config_overrides
+    COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/config_overrides_test.sh
+            $<TARGET_FILE_DIR:pronk-plan> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(config_overrides PROPERTIES TIMEOUT 600)
+else()
+  pronk_test_dependency_missing("tests/cli: an executable with a config is missing (config_overrides)")
+endif()

@@ -24,6 +24,7 @@
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/graph.hpp"
 #include "pronk/runtime/node.hpp"
+#include "pronk/runtime/params.hpp"
 #include "pronk/runtime/ros_args.hpp"
 
 namespace {
@@ -65,6 +66,14 @@ pronk::rt::Qos adapt(const std::map<std::string, pronk::rt::Qos>& writers) {
 
 int main(int argc, char** argv) {
   if (!pronk::rt::initCommandLine(argc, argv, "pronk-record")) return 2;  // --ros-args
+  try {  // no ROS parameters: a parameters file or -p for this node is refused, not ignored
+    pronk::rt::rejectNodeParameters(
+        pronk::rt::paramsFileFromEnvironment(),
+        pronk::rt::remappedNodeName(pronk::rt::globalRosArgs(), "pronk_record"));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pronk record: error: %s\n", e.what());
+    return 2;
+  }
   namespace cli = pronk::cli;
   CLI::App app{
       "Records every ROS 2 topic found by discovery, or only the TOPICs listed. "

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <map>
@@ -21,6 +22,7 @@
 #include "pronk/common/cli.hpp"
 #include "pronk/runtime/generic.hpp"
 #include "pronk/runtime/node.hpp"
+#include "pronk/runtime/params.hpp"
 #include "pronk/runtime/ros_args.hpp"
 
 namespace {
@@ -42,6 +44,14 @@ void sleepUntil(std::chrono::steady_clock::time_point t) {
 
 int main(int argc, char** argv) {
   if (!pronk::rt::initCommandLine(argc, argv, "pronk-replay")) return 2;  // --ros-args
+  try {  // no ROS parameters: a parameters file or -p for this node is refused, not ignored
+    pronk::rt::rejectNodeParameters(
+        pronk::rt::paramsFileFromEnvironment(),
+        pronk::rt::remappedNodeName(pronk::rt::globalRosArgs(), "pronk_replay"));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pronk replay: error: %s\n", e.what());
+    return 2;
+  }
   namespace cli = pronk::cli;
   CLI::App app{"Publishes the messages of a bag at their recorded pace.", "pronk replay"};
   std::string path;

@@ -1,12 +1,14 @@
 // pronk-foxglove (`pronk foxglove`): Foxglove WebSocket server (protocol v1) for every ROS topic
 // on the DDS graph, so Foxglove or Lichtblick show pronk live without ROS 2 (docs/tools.md).
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
 
 #include "pronk/common/cli.hpp"
 #include "pronk/foxglove/bridge.hpp"
+#include "pronk/runtime/params.hpp"
 #include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/signals.hpp"
 
@@ -29,6 +31,14 @@ void printStats(pronk::foxglove::Bridge& b) {
 
 int main(int argc, char** argv) {
   if (!pronk::rt::initCommandLine(argc, argv, "pronk-foxglove")) return 2;  // --ros-args
+  try {  // no ROS parameters: a parameters file or -p for this node is refused, not ignored
+    pronk::rt::rejectNodeParameters(
+        pronk::rt::paramsFileFromEnvironment(),
+        pronk::rt::remappedNodeName(pronk::rt::globalRosArgs(), "pronk_foxglove"));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pronk foxglove: error: %s\n", e.what());
+    return 2;
+  }
   namespace cli = pronk::cli;
   CLI::App app{
       "Foxglove WebSocket server (foxglove.websocket.v1) for every topic DDS discovery "

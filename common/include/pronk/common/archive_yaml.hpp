@@ -328,6 +328,18 @@ void writeResolved(const std::string& file, const T& obj, const std::string& com
   writeTextFile(file, text + toYamlText(obj) + "\n");
 }
 
+/// Splits `--set` assignments by the first key: those starting with `prefix` (e.g. "sim.") go to
+/// `with` (prefix removed), the others to `without`.
+inline void splitSets(const std::vector<std::string>& sets, const std::string& prefix,
+                      std::vector<std::string>& without, std::vector<std::string>& with) {
+  for (const std::string& s : sets) {
+    if (s.compare(0, prefix.size(), prefix) == 0)
+      with.push_back(s.substr(prefix.size()));
+    else
+      without.push_back(s);
+  }
+}
+
 /// "resolved from F with --set a=1 --set b=2" for the header of a resolved file.
 std::string provenance(const std::string& source, const std::vector<std::string>& sets);
 

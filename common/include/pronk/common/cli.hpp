@@ -12,6 +12,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace pronk::cli {
 
@@ -26,6 +27,11 @@ CLI::Validator positiveUpTo(double hi);
 CLI::Validator positive();
 /// An integer in [lo, hi] (also rejects "1.5", "1e3").
 CLI::Validator intRange(long lo, long hi);
+
+/// The repeatable `--set KEY.PATH=VALUE` option: config overrides read through the config's
+/// field list (pronk/common/archive_yaml.hpp; bad keys and values are exit 2 naming the key).
+CLI::Option* addSetOption(CLI::App& app, std::vector<std::string>& sets,
+                          const std::string& what = "the config");
 
 /// Parses argv into `app`. Returns the exit status to return from main() right away (0 after
 /// --help, kUsageExit after a bad command line, with the message on stderr), or nullopt to go on.

@@ -22,6 +22,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "pronk/common/plant.hpp"
 #include "pronk/hw_bridge/bridge.hpp"
@@ -50,6 +51,9 @@ struct SimBackend;
 
 struct HwBridgeNodeOptions {
   std::string calibration_file;
+  /// Calibration key assignments "a.b=value" (ROS parameters, then --set), read through the
+  /// calibration's field list.
+  std::vector<std::string> calibration_overrides;
   std::string backend = "socketcan";  ///< "socketcan", "virtual" (emulated actuators) or
                                       ///< "sim" (emulated drives on the pronk::sim plant)
   std::string sim_config;             ///< sim backend: pronk::sim YAML, empty = defaults
