@@ -16,7 +16,8 @@ add_library(pronk_runtime STATIC
   src/security.cpp
   src/lifecycle.cpp
   src/convert.cpp
-  src/plant_msgs.cpp)
+  src/plant_msgs.cpp
+  src/plant_node.cpp)
 add_library(pronk::runtime ALIAS pronk_runtime)
 target_include_directories(pronk_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pronk_runtime

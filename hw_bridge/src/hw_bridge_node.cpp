@@ -66,7 +66,7 @@ int64_t realtimeToMonotonic(int64_t realtime_ns) {
 }  // namespace
 
 HwBridgeNode::HwBridgeNode(const HwBridgeNodeOptions& options, const std::string& name)
-    : rt::LifecycleNode(name), options_(options), topics_(std::make_unique<Topics>()) {
+    : rt::PlantNode(name), options_(options), topics_(std::make_unique<Topics>()) {
   if (options_.backend != "socketcan" && options_.backend != "virtual" &&
       options_.backend != "sim") {
     throw std::invalid_argument("hw_bridge: backend must be 'socketcan', 'virtual' or 'sim'");
@@ -152,7 +152,7 @@ rt::CallbackReturn HwBridgeNode::onConfigure() {
   t.feedforward =
       createSubscription<MsgFeedforward>(rt::topic::kFeedforward, rt::Qos::Latched(),
                                          [this](const MsgFeedforward& m) { onFeedforward(m); });
-  estop_sources_.clear();
+  clearEstopSources();
   estop_samples_ = 0;
   estop_sub_created_ns_ = monotonicNs();
   t.estop = createSubscriptionWithInfo<EStop>(rt::topic::kEstop, rt::Qos::Latched(),
@@ -211,15 +211,8 @@ rt::CallbackReturn HwBridgeNode::onActivate() {
   // Counted from the e-stop subscription's creation (configure): discovery starts there.
   const int64_t wait_end = estop_sub_created_ns_ + int64_t(setup_.bridge.estop_wait_s * 1e9);
   for (;;) {
-    size_t sources = 0;
-    std::string engaged_by;
-    {
-      std::lock_guard<std::mutex> lk(estop_mu_);
-      sources = estop_sources_.size();
-      for (const auto& [src, on] : estop_sources_) {
-        if (on) engaged_by += (engaged_by.empty() ? "'" : ", '") + src + "'";
-      }
-    }
+    const size_t sources = estopSourceCount();
+    const std::string engaged_by = estopEngagedBy();
     if (!engaged_by.empty()) {
       logger().error("activate refused: /pronk/estop engaged by " + engaged_by +
                      " (release it, then activate)");
@@ -321,47 +314,17 @@ void HwBridgeNode::onJointCommand(const MsgJointCommand& m) {
   }
 }
 
-void HwBridgeNode::warnLimited(const std::string& key, const std::string& msg) {
-  const int64_t now = monotonicNs();
-  std::string line;
-  {
-    std::lock_guard<std::mutex> lk(log_mu_);
-    RateLimit& r = log_limits_[key];
-    if (r.logged && now - r.last_ns < 1000000000) {
-      ++r.suppressed;
-      return;
-    }
-    line = msg;
-    if (r.suppressed > 0) line += " (" + std::to_string(r.suppressed) + " similar suppressed)";
-    r.logged = true;
-    r.last_ns = now;
-    r.suppressed = 0;
-  }
-  logger().warn(line);
-}
-
 void HwBridgeNode::rejectFeedforward(FeedforwardReject reason, const std::string& what) {
   bridge_->countFeedforwardRejection(reason);
-  warnLimited(std::string("feedforward.") + feedforwardRejectName(reason),
-              "feedforward rejected (" + std::string(feedforwardRejectName(reason)) + "): " + what);
+  warnFeedforwardRejected(reason, what);
 }
 
 void HwBridgeNode::onEstop(const EStop& m, int64_t source_timestamp_ns) {
   if (!bridge_) return;
-  bool any = false, was = false;
-  {
-    std::lock_guard<std::mutex> lk(estop_mu_);
-    for (const auto& kv : estop_sources_) was = was || kv.second;
-    estop_sources_[m.source()] = m.engaged();
-    for (const auto& kv : estop_sources_) any = any || kv.second;
-  }
-  if (any && !was) {
+  const EstopState s = recordEstop(m);
+  if (s.engaged && !s.was)
     estop_engaged_src_ns_.store(source_timestamp_ns > 0 ? source_timestamp_ns : rt::nowNs());
-    logger().warn("e-stop engaged by '" + m.source() + "': " + m.reason());
-  } else if (!any && was) {
-    logger().info("e-stop released by '" + m.source() + "'");
-  }
-  bridge_->setEstop(any);
+  bridge_->setEstop(s.engaged);
   estop_samples_.fetch_add(1);
 }
 

@@ -29,7 +29,7 @@ struct SimPlantNode::Topics {
 
 SimPlantNode::SimPlantNode(const SimConfig& config, const SimPlantOptions& options,
                            const std::string& name)
-    : rt::LifecycleNode(name),
+    : rt::PlantNode(name),
       config_(config),
       options_(options),
       sim_clock_(options.rtf != 1.0),
@@ -64,30 +64,9 @@ std::string SimPlantNode::mode() const {
   return mode_;
 }
 
-void SimPlantNode::warnLimited(const std::string& key, const std::string& msg) {
-  const auto now = std::chrono::steady_clock::now();
-  std::string line = msg;
-  {
-    std::lock_guard<std::mutex> lock(log_mu_);
-    auto it = log_limits_.find(key);
-    if (it != log_limits_.end()) {
-      if (now - it->second.first < std::chrono::seconds(1)) {
-        ++it->second.second;
-        return;
-      }
-      if (it->second.second > 0)
-        line += " (" + std::to_string(it->second.second) + " similar suppressed)";
-    }
-    log_limits_[key] = {now, 0};
-  }
-  logger().warn(line);
-}
-
 void SimPlantNode::rejectFeedforward(FeedforwardReject r, const std::string& what) {
   ++ff_rejected_[static_cast<std::size_t>(r)];
-  warnLimited(
-      std::string("ff.") + feedforwardRejectName(r),
-      std::string("rejected /pronk/feedforward (") + feedforwardRejectName(r) + "): " + what);
+  warnFeedforwardRejected(r, what);
 }
 
 rt::CallbackReturn SimPlantNode::onConfigure() {
@@ -111,9 +90,9 @@ rt::CallbackReturn SimPlantNode::onConfigure() {
     scheduler_.clear();
     mode_ = "standby";
     plant_T_ = 0.0;
-    estop_sources_.clear();
     estop_ = false;
   }
+  clearEstopSources();
   // Plant clock (docs/sim.md "DDS process"): T = simulated seconds since configure, monotonic
   // across the reset after a fall. Stamps: rtf 1 -> wall time of the state (epoch + T); any
   // other rtf -> T itself, also on /clock.
@@ -189,16 +168,10 @@ rt::CallbackReturn SimPlantNode::onError() {
 
 void SimPlantNode::onEstop(const pronk_msgs::msg::EStop& m, int64_t source_timestamp_ns) {
   std::lock_guard<std::mutex> lock(mu_);
-  const bool was = estop_;
-  estop_sources_[m.source()] = m.engaged();
-  estop_ = false;
-  for (const auto& e : estop_sources_) estop_ = estop_ || e.second;
-  if (estop_ && !was) {
+  const EstopState s = recordEstop(m, " (damping until a command)");
+  if (s.engaged && !s.was)
     estop_src_ns_ = source_timestamp_ns > 0 ? source_timestamp_ns : rt::nowNs();
-    logger().warn("e-stop engaged by '" + m.source() + "': " + m.reason());
-  } else if (!estop_ && was) {
-    logger().info("e-stop released by '" + m.source() + "' (damping until a command)");
-  }
+  estop_ = s.engaged;
 }
 
 void SimPlantNode::onJointCommand(const pronk_msgs::msg::JointCommand& m) {
@@ -260,11 +233,7 @@ void SimPlantNode::loop() {
                                   std::chrono::duration<double>(options_.estop_wait_s));
   while (!stop_.load() && std::chrono::steady_clock::now() < estop_wait_end) {
     const int writers = topics_->estop->matchedPublishers();
-    std::size_t sources = 0;
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      sources = estop_sources_.size();
-    }
+    const std::size_t sources = estopSourceCount();
     if (writers > 0 && sources >= static_cast<std::size_t>(writers)) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }

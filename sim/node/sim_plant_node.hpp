@@ -25,7 +25,7 @@
 
 #include "pronk/common/feedforward.hpp"
 #include "pronk/common/plant.hpp"
-#include "pronk/runtime/lifecycle.hpp"
+#include "pronk/runtime/plant_node.hpp"
 #include "pronk/sim/episode.hpp"
 
 namespace pronk_msgs::msg {
@@ -54,7 +54,7 @@ struct SimPlantOptions {
   std::string urdf_file;
 };
 
-class SimPlantNode : public rt::LifecycleNode {
+class SimPlantNode : public rt::PlantNode {
  public:
   /// Throws pronk::ConfigError (config) or std::invalid_argument (options).
   SimPlantNode(const SimConfig& config, const SimPlantOptions& options,
@@ -79,7 +79,6 @@ class SimPlantNode : public rt::LifecycleNode {
   void onFeedforward(const pronk_msgs::msg::FeedforwardProfile& m);
   void onEstop(const pronk_msgs::msg::EStop& m, int64_t source_timestamp_ns);
   void rejectFeedforward(FeedforwardReject r, const std::string& what);  // caller holds mu_
-  void warnLimited(const std::string& key, const std::string& msg);
   void loop();
   void stopLoop();
   void publishDiagnostics(double T, double wall_s);  // wall_s since the loop started
@@ -102,7 +101,6 @@ class SimPlantNode : public rt::LifecycleNode {
   ProfileScheduler scheduler_;
   bool ff_active_ = false;
   double ff_end_plant_s_ = 0.0;
-  std::map<std::string, bool> estop_sources_;
   bool estop_ = false;
   std::int64_t estop_src_ns_ = 0;  // source stamp of an engage not yet applied
   std::uint64_t accepted_ = 0, rejected_mode_ = 0, rejected_nonfinite_ = 0, ff_started_ = 0,
@@ -111,10 +109,6 @@ class SimPlantNode : public rt::LifecycleNode {
   std::int64_t estop_lat_last_ns_ = 0, estop_lat_max_ns_ = 0;
   const char* mode_ = "standby";
   std::uint64_t diag_seq_ = 0, logged_malformed_ = 0;
-
-  std::mutex log_mu_;
-  std::map<std::string, std::pair<std::chrono::steady_clock::time_point, std::uint64_t>>
-      log_limits_;
 
   struct Topics;
   std::unique_ptr<Topics> topics_;

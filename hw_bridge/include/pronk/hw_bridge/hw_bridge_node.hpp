@@ -26,7 +26,7 @@
 #include "pronk/common/plant.hpp"
 #include "pronk/hw_bridge/bridge.hpp"
 #include "pronk/hw_bridge/calibration.hpp"
-#include "pronk/runtime/lifecycle.hpp"
+#include "pronk/runtime/plant_node.hpp"
 
 namespace pronk_msgs::msg {
 class JointCommand;
@@ -62,7 +62,7 @@ struct HwBridgeNodeOptions {
   std::string urdf_file;
 };
 
-class HwBridgeNode : public rt::LifecycleNode {
+class HwBridgeNode : public rt::PlantNode {
  public:
   explicit HwBridgeNode(const HwBridgeNodeOptions& options, const std::string& name = "hw_bridge");
   ~HwBridgeNode() override;
@@ -91,7 +91,6 @@ class HwBridgeNode : public rt::LifecycleNode {
   void onEstop(const pronk_msgs::msg::EStop& msg, int64_t source_timestamp_ns);
   /// Counts a rejection and logs it at most once per second per reason (suppressed count shown).
   void rejectFeedforward(FeedforwardReject reason, const std::string& what);
-  void warnLimited(const std::string& key, const std::string& msg);
   /// The bridge's clock: CLOCK_MONOTONIC, minus t0 with the virtual backend.
   int64_t bridgeNow() const;
   /// A message stamp in the bridge's clock: CLOCK_REALTIME -> monotonic; with the sim backend
@@ -125,22 +124,12 @@ class HwBridgeNode : public rt::LifecycleNode {
   std::unique_ptr<ProfileScheduler> scheduler_;
   GaitEventDetector gait_;
 
-  // E-stop: the latest state per source; engaged while any source is engaged.
-  std::mutex estop_mu_;
-  std::map<std::string, bool> estop_sources_;
+  // E-stop: the latest state per source is kept by rt::PlantNode.
   std::atomic<uint64_t> estop_samples_{0};
   int64_t estop_sub_created_ns_ = 0;              // monotonic; the activation wait counts from here
   std::atomic<int64_t> estop_engaged_src_ns_{0};  // source stamp of the engage awaiting damping
   std::atomic<int64_t> estop_latency_last_ns_{0}, estop_latency_max_ns_{0};
   std::atomic<uint64_t> estop_events_{0};
-
-  struct RateLimit {
-    int64_t last_ns = 0;
-    uint64_t suppressed = 0;
-    bool logged = false;
-  };
-  std::mutex log_mu_;
-  std::map<std::string, RateLimit> log_limits_;
 
   struct Topics;
   std::unique_ptr<Topics> topics_;
