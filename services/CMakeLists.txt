@@ -10,7 +10,13 @@ add_library(pronk_runtime STATIC
   src/signals.cpp
   src/params.cpp
   src/time.cpp
-  src/dds.cpp
+  src/dds_environment.cpp
+  src/dds_graph.cpp
+  src/dds_context.cpp
+  src/dds_node.cpp
+  src/dds_endpoints.cpp
+  src/dds_client.cpp
+  src/dds_generic.cpp
   src/discovery_info.cpp
   src/ros_args.cpp
   src/security.cpp

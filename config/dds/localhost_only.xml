@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Fast DDS 2.9 loopback-only participant profile, equivalent to pronk's PRONK_LOCALHOST_ONLY=1
-     (services/src/dds.cpp applyLocalhostOnly): UDPv4 whitelisted to 127.0.0.1, no multicast,
+     (services/src/dds_environment.cpp applyLocalhostOnly): UDPv4 whitelisted to 127.0.0.1, no multicast,
      initial peers 127.0.0.1 for participant ids 0..31, plus shared memory.
      For rclpy / ros2 CLI (rmw_fastrtps_cpp) users on the same host:
        export FASTRTPS_DEFAULT_PROFILES_FILE=$PWD/config/dds/localhost_only.xml

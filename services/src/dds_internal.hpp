@@ -1,4 +1,4 @@
-// Internals of dds.cpp shared with discovery_info.cpp (not installed, not for users).
+// Internals of the Fast DDS backend (dds_*.cpp) shared with discovery_info.cpp (not installed).
 #pragma once
 
 #include <array>
