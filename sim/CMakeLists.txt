@@ -10,6 +10,8 @@ add_library(pronk_sim
   src/fixed_step.cpp
   src/model.cpp
   src/simulator.cpp
+  src/episode_runner.cpp
+  src/eigen_lu_solver.cpp
   src/terrain.cpp
   src/tree_dynamics.cpp
   src/tree_dynamics_reference.cpp)
