@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../bench/synthetic.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/sim/episode.hpp"
 
 using namespace pronk;
@@ -53,25 +54,14 @@ int main(int argc, char** argv) {
   std::string plan_file;
   int reps = 5;
   double rtol = -1, max_step = -1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc)
-      config_file = argv[++i];
-    else if (a == "--plan" && i + 1 < argc)
-      plan_file = argv[++i];
-    else if (a == "--reps" && i + 1 < argc)
-      reps = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--rtol" && i + 1 < argc)
-      rtol = std::atof(argv[++i]);
-    else if (a == "--max-step" && i + 1 < argc)
-      max_step = std::atof(argv[++i]);
-    else {
-      std::fprintf(stderr,
-                   "usage: bench_sim [--config FILE] [--plan plan.json] [--reps N] [--rtol R] "
-                   "[--max-step S]\n");
-      return 2;
-    }
-  }
+  CLI::App app{"Sim speed: median wall / CPU time of episodes on the default plant.", "bench_sim"};
+  app.add_option("--config", config_file, "sim config YAML")->check(CLI::ExistingFile);
+  app.add_option("--plan", plan_file, "plan.json (default: a synthetic pronk stride)");
+  app.add_option("--reps", reps, "repetitions per case")->check(pronk::cli::intRange(1, 1000));
+  app.add_option("--rtol", rtol, "integrator.rtol override")->check(pronk::cli::positiveUpTo(1));
+  app.add_option("--max-step", max_step, "integrator.max_step_s override [s]")
+      ->check(pronk::cli::positiveUpTo(1));
+  if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   try {
     SimConfig cfg = loadSimConfig(config_file);
     if (rtol > 0) cfg.integrator.rtol = rtol;

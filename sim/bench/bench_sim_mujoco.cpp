@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "../bench/synthetic.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/sim/episode.hpp"
 
 using namespace pronk;
@@ -221,27 +222,15 @@ int main(int argc, char** argv) {
   int reps = 5;
   std::string only;
   double mj_step = 1e-3;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc)
-      config_file = argv[++i];
-    else if (a == "--plan" && i + 1 < argc)
-      plan_file = argv[++i];
-    else if (a == "--only" && i + 1 < argc &&
-             (std::string(argv[i + 1]) == "standing" || std::string(argv[i + 1]) == "stride"))
-      only = argv[++i];
-    else if (a == "--reps" && i + 1 < argc)
-      reps = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--mj-step" && i + 1 < argc)
-      mj_step = std::atof(argv[++i]);
-    else {
-      std::fprintf(
-          stderr,
-          "usage: bench_sim_mujoco [--config FILE] [--plan plan.json|synthetic] [--reps N] "
-          "[--mj-step S] [--only standing|stride]\n");
-      return 2;
-    }
-  }
+  CLI::App app{"Peer benchmark: pronk::sim against MuJoCo on the same robot and stride.",
+               "bench_sim_mujoco"};
+  app.add_option("--config", config_file, "sim config YAML")->check(CLI::ExistingFile);
+  app.add_option("--plan", plan_file, "plan.json, or 'synthetic'");
+  app.add_option("--reps", reps, "repetitions per case")->check(pronk::cli::intRange(1, 1000));
+  app.add_option("--mj-step", mj_step, "MuJoCo time step [s]")
+      ->check(pronk::cli::positiveUpTo(0.1));
+  app.add_option("--only", only, "run one case only")->check(CLI::IsMember({"standing", "stride"}));
+  if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   try {
     const SimConfig cfg = loadSimConfig(config_file);
     Simulator sim(cfg);

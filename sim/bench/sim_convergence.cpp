@@ -12,6 +12,7 @@
 #include <string>
 
 #include "../bench/synthetic.hpp"
+#include "pronk/common/cli.hpp"
 #include "pronk/sim/episode.hpp"
 
 using namespace pronk;
@@ -21,19 +22,11 @@ int main(int argc, char** argv) {
   std::string config_file = std::string(PRONK_SIM_SOURCE_DIR) + "/config/default.yaml";
   std::string plan_file;
   bool trace = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--config" && i + 1 < argc)
-      config_file = argv[++i];
-    else if (a == "--plan" && i + 1 < argc)
-      plan_file = argv[++i];
-    else if (a == "--trace")
-      trace = true;
-    else {
-      std::fprintf(stderr, "usage: sim_convergence [--config FILE] [--plan plan.json] [--trace]\n");
-      return 2;
-    }
-  }
+  CLI::App app{"Convergence of one stride as the integrator tolerances shrink.", "sim_convergence"};
+  app.add_option("--config", config_file, "sim config YAML")->check(CLI::ExistingFile);
+  app.add_option("--plan", plan_file, "plan.json (default: a synthetic pronk stride)");
+  app.add_flag("--trace", trace, "print the per-tolerance trace");
+  if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   try {
     const SimConfig base = loadSimConfig(config_file);
     const Plan plan = plan_file.empty() ? syntheticPronkPlan() : readPlanFile(plan_file);
