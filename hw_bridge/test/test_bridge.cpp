@@ -1,3 +1,5 @@
+// Size (~600 lines): the Bridge unit tests (modes, limits, watchdog, feedforward, e-stop) on one
+// virtual-bus fixture; a split would copy the fixture.
 #include <gtest/gtest.h>
 
 #include <atomic>

@@ -1,3 +1,5 @@
+// Size (~660 lines): the fILC algebra in the order of docs/learner.md (problem, lifted model H,
+// gain, updater, weights file); short sections that share the JSON helpers at the top.
 #include "pronk/ilc/filc.hpp"
 
 #include <nlohmann/json.hpp>

@@ -1,3 +1,5 @@
+// Size (~530 lines): evaluate() is one pass (kinematics, Newton-Euler bias forces, composite-body
+// mass matrix, the arrow-block solve) written out by hand for the fixed-step hot loop (issue 19).
 #include "tree_dynamics.hpp"
 
 #include <Eigen/LU>  // 3 x 3 inverse

@@ -1,5 +1,6 @@
 // Unit tests of the runtime pieces that need no DDS traffic: names, QoS, domain id,
 // parameters, lifecycle state machine, logging, message registry / CDR / YAML printing.
+// Size (~570 lines): one short test group per runtime piece, no shared fixture to split on.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,5 @@
 // pronk::bag: rosbag2 sqlite3 writer/reader round trip, Humble schema, crash safety.
+// Size (~530 lines): the crash-safety cases need the forked-writer helpers defined here.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/mman.h>
