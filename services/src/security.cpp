@@ -13,9 +13,18 @@
 #include <memory>
 #include <stdexcept>
 
+#include "pronk/common/openssl.hpp"
+
 namespace pronk::rt {
 
 namespace {
+
+using openssl::BioPtr;
+using openssl::CertStackPtr;
+using openssl::KeyPtr;
+using openssl::Pkcs7Ptr;
+using openssl::StorePtr;
+using openssl::X509Ptr;
 
 std::string env(const char* name) {
   const char* v = std::getenv(name);
@@ -32,56 +41,34 @@ bool isFile(const std::string& p) {
   return ::stat(p.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
-std::string opensslError() {
-  const unsigned long e = ERR_get_error();
-  ERR_clear_error();
-  if (e == 0) return "no OpenSSL detail";
-  char buf[256];
-  ERR_error_string_n(e, buf, sizeof buf);
-  return buf;
-}
-
-template <typename T, void (*F)(T*)>
-struct Deleter {
-  void operator()(T* p) const { F(p); }
-};
-using BioPtr = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
-using X509Ptr = std::unique_ptr<X509, Deleter<X509, X509_free>>;
-using KeyPtr = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
-using Pkcs7Ptr = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
-using StorePtr = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
-
-void freeCertStack(STACK_OF(X509) * s) { sk_X509_free(s); }
-using CertStackPtr = std::unique_ptr<STACK_OF(X509), Deleter<STACK_OF(X509), freeCertStack>>;
-
 [[noreturn]] void fail(const std::string& file, const std::string& what) {
   throw std::runtime_error("SECURITY ERROR: " + file + ": " + what);
 }
 
 X509Ptr loadCert(const std::string& path) {
   BioPtr bio(BIO_new_file(path.c_str(), "r"));
-  if (!bio) fail(path, "cannot open (" + opensslError() + ")");
+  if (!bio) fail(path, "cannot open (" + openssl::lastError() + ")");
   X509Ptr cert(PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr));
-  if (!cert) fail(path, "not a PEM certificate (" + opensslError() + ")");
+  if (!cert) fail(path, "not a PEM certificate (" + openssl::lastError() + ")");
   return cert;
 }
 
 KeyPtr loadKey(const std::string& path) {
   BioPtr bio(BIO_new_file(path.c_str(), "r"));
-  if (!bio) fail(path, "cannot open (" + opensslError() + ")");
+  if (!bio) fail(path, "cannot open (" + openssl::lastError() + ")");
   KeyPtr key(PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr));
-  if (!key) fail(path, "not an unencrypted PEM private key (" + opensslError() + ")");
+  if (!key) fail(path, "not an unencrypted PEM private key (" + openssl::lastError() + ")");
   return key;
 }
 
 // Detached S/MIME signature (as sros2 and `openssl smime -sign -text` write it) made by `ca`.
 void verifySigned(const std::string& path, X509* ca) {
   BioPtr in(BIO_new_file(path.c_str(), "r"));
-  if (!in) fail(path, "cannot open (" + opensslError() + ")");
+  if (!in) fail(path, "cannot open (" + openssl::lastError() + ")");
   BIO* content_raw = nullptr;
   Pkcs7Ptr p7(SMIME_read_PKCS7(in.get(), &content_raw));
   BioPtr content(content_raw);
-  if (!p7) fail(path, "not an S/MIME signed document (" + opensslError() + ")");
+  if (!p7) fail(path, "not an S/MIME signed document (" + openssl::lastError() + ")");
   CertStackPtr signers(sk_X509_new_null());
   sk_X509_push(signers.get(), ca);
   StorePtr store(X509_STORE_new());
@@ -93,7 +80,7 @@ void verifySigned(const std::string& path, X509* ca) {
     fail(path,
          "signature verification against permissions_ca.cert.pem failed (file tampered with or "
          "signed by another CA: " +
-             opensslError() + ")");
+             openssl::lastError() + ")");
   }
 }
 

@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "pronk/common/openssl.hpp"
 #include "security_keystore.hpp"
 
 namespace pronk::security {
@@ -46,26 +47,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string sslError() {
-  const unsigned long e = ERR_get_error();
-  ERR_clear_error();
-  char buf[256] = "unknown OpenSSL error";
-  if (e != 0) ERR_error_string_n(e, buf, sizeof buf);
-  return buf;
-}
+using openssl::BioPtr;
+using openssl::KeyPtr;
+using openssl::Pkcs7Ptr;
+using openssl::X509Ptr;
 
 void check(bool ok, const std::string& what) {
-  if (!ok) throw std::runtime_error(what + ": " + sslError());
+  if (!ok) throw std::runtime_error(what + ": " + openssl::lastError("unknown OpenSSL error"));
 }
-
-template <typename T, void (*F)(T*)>
-struct Del {
-  void operator()(T* p) const { F(p); }
-};
-using Bio = std::unique_ptr<BIO, Del<BIO, BIO_free_all>>;
-using Cert = std::unique_ptr<X509, Del<X509, X509_free>>;
-using Key = std::unique_ptr<EVP_PKEY, Del<EVP_PKEY, EVP_PKEY_free>>;
-using P7 = std::unique_ptr<PKCS7, Del<PKCS7, PKCS7_free>>;
 
 std::string domainId() {
   const char* d = std::getenv("ROS_DOMAIN_ID");
@@ -98,18 +87,18 @@ void symlink(const fs::path& target, const fs::path& link) {
   fs::create_symlink(target, link);
 }
 
-Cert loadCert(const fs::path& p) {
-  Bio b(BIO_new_file(p.c_str(), "r"));
+X509Ptr loadCert(const fs::path& p) {
+  BioPtr b(BIO_new_file(p.c_str(), "r"));
   check(b != nullptr, "open " + p.string());
-  Cert c(PEM_read_bio_X509(b.get(), nullptr, nullptr, nullptr));
+  X509Ptr c(PEM_read_bio_X509(b.get(), nullptr, nullptr, nullptr));
   check(c != nullptr, "read certificate " + p.string());
   return c;
 }
 
-Key loadKey(const fs::path& p) {
-  Bio b(BIO_new_file(p.c_str(), "r"));
+KeyPtr loadKey(const fs::path& p) {
+  BioPtr b(BIO_new_file(p.c_str(), "r"));
   check(b != nullptr, "open " + p.string());
-  Key k(PEM_read_bio_PrivateKey(b.get(), nullptr, nullptr, nullptr));
+  KeyPtr k(PEM_read_bio_PrivateKey(b.get(), nullptr, nullptr, nullptr));
   check(k != nullptr, "read private key " + p.string());
   return k;
 }
@@ -121,24 +110,24 @@ std::string bioString(BIO* b) {
 }
 
 void writeKey(EVP_PKEY* k, const fs::path& p) {
-  Bio b(BIO_new(BIO_s_mem()));
+  BioPtr b(BIO_new(BIO_s_mem()));
   check(PEM_write_bio_PrivateKey(b.get(), k, nullptr, nullptr, 0, nullptr, nullptr) == 1,
         "encode key");  // PKCS#8 "BEGIN PRIVATE KEY"
   writeFile(p, bioString(b.get()), true);
 }
 
 void writeCert(X509* c, const fs::path& p) {
-  Bio b(BIO_new(BIO_s_mem()));
+  BioPtr b(BIO_new(BIO_s_mem()));
   check(PEM_write_bio_X509(b.get(), c) == 1, "encode certificate");
   writeFile(p, bioString(b.get()));
 }
 
 // Key and certificate as sros2's build_key_and_cert: issuer = subject for a CA.
-std::pair<Cert, Key> buildKeyAndCert(const std::string& common_name, bool ca, X509* issuer,
-                                     EVP_PKEY* issuer_key) {
-  Key key(EVP_EC_gen("P-256"));
+std::pair<X509Ptr, KeyPtr> buildKeyAndCert(const std::string& common_name, bool ca, X509* issuer,
+                                           EVP_PKEY* issuer_key) {
+  KeyPtr key(EVP_EC_gen("P-256"));
   check(key != nullptr, "generate EC P-256 key");
-  Cert cert(X509_new());
+  X509Ptr cert(X509_new());
   check(cert != nullptr, "X509_new");
   X509_set_version(cert.get(), 2);
   unsigned char serial[20];
@@ -171,15 +160,15 @@ std::pair<Cert, Key> buildKeyAndCert(const std::string& common_name, bool ca, X5
 // Detached, text-mode S/MIME signature (PKCS7_DETACHED | PKCS7_TEXT), as sros2 writes .p7s.
 void smimeSign(const fs::path& cert_path, const fs::path& key_path, const fs::path& in,
                const fs::path& out) {
-  const Cert cert = loadCert(cert_path);
-  const Key key = loadKey(key_path);
+  const X509Ptr cert = loadCert(cert_path);
+  const KeyPtr key = loadKey(key_path);
   const std::string content = readFile(in);
   const int flags = PKCS7_DETACHED | PKCS7_TEXT | PKCS7_STREAM;
-  Bio data(BIO_new_mem_buf(content.data(), int(content.size())));
-  P7 p7(PKCS7_sign(cert.get(), key.get(), nullptr, data.get(), flags));
+  BioPtr data(BIO_new_mem_buf(content.data(), int(content.size())));
+  Pkcs7Ptr p7(PKCS7_sign(cert.get(), key.get(), nullptr, data.get(), flags));
   check(p7 != nullptr, "sign " + in.string());
-  Bio data2(BIO_new_mem_buf(content.data(), int(content.size())));
-  Bio mem(BIO_new(BIO_s_mem()));
+  BioPtr data2(BIO_new_mem_buf(content.data(), int(content.size())));
+  BioPtr mem(BIO_new(BIO_s_mem()));
   check(SMIME_write_PKCS7(mem.get(), p7.get(), data2.get(), flags) == 1, "write S/MIME");
   writeFile(out, bioString(mem.get()));
 }
@@ -387,7 +376,7 @@ std::string permissionsXml(const fs::path& policy_file, const std::string& encla
   }
   if (found == nullptr)
     throw std::runtime_error(policy_file.string() + ": unable to find enclave \"" + enclave + "\"");
-  const Cert cert = loadCert(cert_path);
+  const X509Ptr cert = loadCert(cert_path);
   const std::string not_before = asn1TimeIso(X509_get0_notBefore(cert.get()));
   const std::string not_after = asn1TimeIso(X509_get0_notAfter(cert.get()));
 
@@ -479,8 +468,8 @@ void createEnclave(const Keystore& ks, const std::string& enclave) {
     symlink(rel(ks.pub() / f), dir / f);
   symlink(rel(ks.enclaves() / "governance.p7s"), dir / "governance.p7s");
   if (!fs::is_regular_file(dir / "cert.pem") || !fs::is_regular_file(dir / "key.pem")) {
-    const Cert ca = loadCert(ks.pub() / "identity_ca.cert.pem");
-    const Key ca_key = loadKey(ks.priv() / "identity_ca.key.pem");
+    const X509Ptr ca = loadCert(ks.pub() / "identity_ca.cert.pem");
+    const KeyPtr ca_key = loadKey(ks.priv() / "identity_ca.key.pem");
     auto [cert, key] = buildKeyAndCert(enclave, false, ca.get(), ca_key.get());
     writeKey(key.get(), dir / "key.pem");
     writeCert(cert.get(), dir / "cert.pem");
