@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/runtime/params.hpp"
 #include "pronk/runtime/ros_args.hpp"
@@ -27,10 +28,9 @@ int main(int argc, char** argv) {
   pronk::rt::installSignalHandlers();
   try {
     pronk::rt::init(argc, argv);
-    if (argc != 1) {
-      std::fprintf(stderr, "dds_graph_peer: unexpected argument '%s'\n", argv[1]);
-      return 2;
-    }
+    CLI::App app{"Nodes /sim and /learner with endpoints, for graph and --ros-args tests.",
+                 "dds_graph_peer"};
+    if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
     pronk::rt::NodeOptions o;
     pronk::rt::Node sim("sim", o);
     auto js = sim.createPublisher<pronk_msgs::msg::JointState>("joint_states",

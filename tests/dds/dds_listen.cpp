@@ -4,10 +4,16 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/runtime/runtime.hpp"
 
 int main(int argc, char** argv) {
-  const double timeout_s = argc > 1 ? std::atof(argv[1]) : 5.0;
+  CLI::App app{"Waits for one latched EStop on /pronk/estop (discovery-range probe).",
+               "dds_listen"};
+  double timeout_s = 5.0;
+  app.add_option("timeout_s", timeout_s, "how long to wait [s]")
+      ->check(pronk::cli::positiveUpTo(3600));
+  if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   try {
     pronk::rt::Node node("dds_listen");
     std::printf("dds_listen: localhost_only %d\n", node.context().localhostOnly() ? 1 : 0);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/runtime/ros_args.hpp"
 #include "pronk/runtime/runtime.hpp"
 
@@ -15,11 +16,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dds_talker: error: %s\n", ex.what());
     return 2;
   }
-  const double rate = argc > 1 ? std::atof(argv[1]) : 100.0;
-  if (!(rate > 0.0 && rate <= 10000.0)) {
-    std::fprintf(stderr, "dds_talker: RATE_HZ must be in (0, 10000]\n");
-    return 2;
-  }
+  CLI::App app{"Publishes test JointStates and a latched EStop until SIGTERM.", "dds_talker"};
+  double rate = 100.0;
+  app.add_option("rate_hz", rate, "publication rate [Hz]")->check(pronk::cli::positiveUpTo(10000));
+  if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   try {
     pronk::rt::Node node("dds_talker");
     auto pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",

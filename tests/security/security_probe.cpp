@@ -26,12 +26,14 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <sstream>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/runtime.hpp"
 #include "pronk/testing/wait_for.hpp"
 
 using namespace std::chrono_literals;
 namespace rt = pronk::rt;
+namespace cli = pronk::cli;
 namespace TC = lifecycle_msgs::msg::Transition_Constants;
 
 namespace {
@@ -284,19 +286,25 @@ int unpermitted() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string role = argc > 1 ? argv[1] : "";
+  CLI::App app{"DDS-Security roles of tests/security/security_test.sh.", "security_probe"};
+  app.require_subcommand(1);
+  std::string ready, go;
+  auto* learner_cmd =
+      app.add_subcommand("learner", "secure learner: READY file, then waits for GO");
+  learner_cmd->add_option("ready", ready, "file created once the learner is up")->required();
+  learner_cmd->add_option("go", go, "file that ends the run")->required();
+  auto* intruder_cmd = app.add_subcommand("intruder", "unsecured participant, must see nothing");
+  auto* unpermitted_cmd = app.add_subcommand("unpermitted", "secure node outside its permissions");
+  auto* start_cmd = app.add_subcommand("start", "creates one secure node and exits");
+  if (auto rc = cli::parse(app, argc, argv)) return *rc;
   try {
-    if (role == "learner" && argc == 4) return learner(argv[2], argv[3]);
-    if (role == "intruder") return intruder();
-    if (role == "unpermitted") return unpermitted();
-    if (role == "start") {
-      rt::Node node("start_probe");
-      return 0;
-    }
+    if (*learner_cmd) return learner(ready, go);
+    if (*intruder_cmd) return intruder();
+    if (*unpermitted_cmd) return unpermitted();
+    if (*start_cmd) rt::Node node("start_probe");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
-  std::fprintf(stderr, "usage: security_probe learner READY GO | intruder | unpermitted | start\n");
-  return 2;
+  return 0;
 }

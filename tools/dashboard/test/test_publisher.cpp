@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/runtime/node.hpp"
 
@@ -25,7 +26,12 @@ void stamp(M& m, double t) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double duration_s = argc > 1 ? std::atof(argv[1]) : 10.0;
+  CLI::App app{"Synthetic joint states, base state, strides, status and a plan for the dashboard.",
+               "pronk_dashboard_test_publisher"};
+  double duration_s = 10.0;
+  app.add_option("duration_s", duration_s, "how long to publish [s]")
+      ->check(pronk::cli::positiveUpTo(86400));
+  if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   rt::Node node("dashboard_test_publisher");
   auto w_joint = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
                                                                    rt::Qos::SensorData());
