@@ -10,13 +10,20 @@ add_library(pronk_runtime STATIC
   src/signals.cpp
   src/params.cpp
   src/time.cpp
-  src/dds.cpp
+  src/dds_environment.cpp
+  src/dds_graph.cpp
+  src/dds_context.cpp
+  src/dds_node.cpp
+  src/dds_endpoints.cpp
+  src/dds_client.cpp
+  src/dds_generic.cpp
   src/discovery_info.cpp
   src/ros_args.cpp
   src/security.cpp
   src/lifecycle.cpp
   src/convert.cpp
-  src/plant_msgs.cpp)
+  src/plant_msgs.cpp
+  src/plant_node.cpp)
 add_library(pronk::runtime ALIAS pronk_runtime)
 target_include_directories(pronk_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pronk_runtime
