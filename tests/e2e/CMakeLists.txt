@@ -35,7 +35,7 @@ if(TARGET pronk::runtime AND TARGET pronk-learner AND TARGET pronk-sim-node)
                    --config ${CMAKE_CURRENT_SOURCE_DIR}/episodic_replace_nominal.yaml
                    --sim-config ${CMAKE_SOURCE_DIR}/sim/config/precise.yaml
                    --out ${CMAKE_CURRENT_BINARY_DIR}/e2e_worker_loss_out
-                   --iterations 150)
+                   --iterations 500)
   set_tests_properties(e2e_worker_loss PROPERTIES TIMEOUT 400)
 else()
   pronk_test_dependency_missing("tests/e2e: pronk::runtime, pronk-learner or pronk-sim-node missing (e2e_episodic_learning)")

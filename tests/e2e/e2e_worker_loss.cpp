@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
       "workers is killed.",
       "e2e_worker_loss"};
   std::string bin, plan, config, out, sim_config;
-  int iterations = 40;
+  int iterations = 40;  // ctest: 500, so run B outlasts the restarted worker's start-up
   app.add_option("--bin", bin, "folder of the pronk executables")->required();
   app.add_option("--plan", plan, "reference plan.json")->required();
   app.add_option("--config", config, "learner config")->required();
@@ -101,7 +101,10 @@ int main(int argc, char** argv) {
   auto learner = [&](const std::string& dir) {
     return spawn({bin + "/pronk-learner", "--plan", plan, "--config", config, "--iterations",
                   std::to_string(iterations), "--out", out + "/" + dir, "--workers", w0 + "," + w1,
-                  "--wait-s", "60", "--call-timeout-s", "60"},
+                  "--wait-s", "60", "--call-timeout-s", "60",
+                  // all --iterations run (no divergence stop on the slow late creep), so run B
+                  // lasts long enough for the restarted worker to start and rejoin
+                  "--set", "filc.divergence_iterations=1000000"},
                  out + "/" + dir + ".log");
   };
 
