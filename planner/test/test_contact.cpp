@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "nlp_fd_check.hpp"
 #include "pronk/planner/config.hpp"
 #include "pronk/planner/nlp.hpp"
 #include "pronk/planner/planner.hpp"
@@ -15,25 +16,12 @@
 namespace pronk::planner {
 namespace {
 
+using test::randomPoint;
+
 PlannerConfig smallConfig(double mu) {
-  PlannerConfig c;
-  c.N = 12;
-  c.n_td = 4;
-  c.n_to = 8;
+  PlannerConfig c = test::smallGridConfig();
   c.contact.friction_mu = mu;
   return c;
-}
-
-std::vector<double> randomPoint(const PronkNlp& nlp, unsigned seed) {
-  std::vector<double> v = nlp.initialGuess();
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  for (int i = 0; i < nlp.numVariables(); ++i) v[i] += 0.01 * U(rng);
-  for (int n = 0; n < nlp.N(); ++n) {
-    for (int j = 0; j < 4; ++j) v[nlp.iu(n, j)] = 10.0 * U(rng);
-  }
-  v[nlp.ih()] = 0.004;
-  return v;
 }
 
 // The two feet's ground forces are the only forces on the trunk besides gravity (massless
@@ -121,11 +109,7 @@ TEST(PlannerContact, ConeRowsAndDerivatives) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (int i = off.numConstraints(); i < m; ++i) lambda[i] = U(rng);
-  std::vector<double> hv(nlp.hessianRows().size());
-  nlp.hessian(v.data(), 0.0, lambda.data(), hv.data());
-  std::map<std::pair<int, int>, double> H;
-  for (std::size_t k = 0; k < hv.size(); ++k)
-    H[{nlp.hessianRows()[k], nlp.hessianCols()[k]}] += hv[k];
+  const test::SparseHessian H = test::exactHessian(nlp, v.data(), 0.0, lambda.data());
   auto lagGrad = [&](const std::vector<double>& x) {
     std::vector<double> gr(n, 0.0), jv(nlp.jacobianRows().size());
     nlp.jacobian(x.data(), jv.data());
@@ -133,23 +117,9 @@ TEST(PlannerContact, ConeRowsAndDerivatives) {
       gr[nlp.jacobianCols()[k]] += lambda[nlp.jacobianRows()[k]] * jv[k];
     return gr;
   };
-  worst = 0.0;
-  int nonzero = 0;
-  for (int j = 0; j < n; ++j) {
-    std::vector<double> a = v, b = v;
-    a[j] += 1e-6;
-    b[j] -= 1e-6;
-    const std::vector<double> ga = lagGrad(a), gb = lagGrad(b);
-    for (int i = j; i < n; ++i) {
-      const double fd = (ga[i] - gb[i]) / 2e-6;
-      auto it = H.find({i, j});
-      const double exact = it == H.end() ? 0.0 : it->second;
-      if (std::abs(fd) > 1e-3) ++nonzero;
-      worst = std::max(worst, std::abs(fd - exact) / (1.0 + std::abs(fd)));
-    }
-  }
-  EXPECT_LT(worst, 1e-5);
-  EXPECT_GT(nonzero, 100);
+  const test::FdComparison fd = test::compareWithCentralDifferences(H, v, 1e-6, 1e-3, lagGrad);
+  EXPECT_LT(fd.worst_relative, 1e-5);
+  EXPECT_GT(fd.nonzero, 100);
 }
 
 // The thesis elastic case with the cone solves, and its plan (recomputed from the plan file)

@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "nlp_fd_check.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/planner/config.hpp"
 #include "pronk/planner/nlp.hpp"
@@ -16,29 +17,16 @@
 namespace pronk::planner {
 namespace {
 
+using test::randomPoint;
+
 PlannerConfig smallConfig(bool losses) {
-  PlannerConfig c;
-  c.N = 12;
-  c.n_td = 4;
-  c.n_to = 8;
+  PlannerConfig c = test::smallGridConfig();
   if (losses) {
     c.losses.takeoff_spring = 1.0;
     c.losses.touchdown_spring = 0.5;
     c.losses.joint_damping_Nms_per_rad = {0.2, 0.3, 0.4, 0.5};
   }
   return c;
-}
-
-std::vector<double> randomPoint(const PronkNlp& nlp, unsigned seed) {
-  std::vector<double> v = nlp.initialGuess();
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  for (int i = 0; i < nlp.numVariables(); ++i) v[i] += 0.01 * U(rng);
-  for (int n = 0; n < nlp.N(); ++n) {
-    for (int j = 0; j < 4; ++j) v[nlp.iu(n, j)] = 10.0 * U(rng);
-  }
-  v[nlp.ih()] = 0.004;
-  return v;
 }
 
 // Independent evaluation of E_losses from the model's public functions.
@@ -82,33 +70,16 @@ TEST(PlannerLosses, GradientAndHessianMatchFiniteDifferences) {
   }
   // Objective Hessian only (lambda = 0): every entry against FD of the exact gradient.
   const std::vector<double> lambda(m, 0.0);
-  std::vector<double> hv(nlp.hessianRows().size());
-  nlp.hessian(v.data(), 1.0, lambda.data(), hv.data());
-  std::map<std::pair<int, int>, double> H;
-  for (std::size_t k = 0; k < hv.size(); ++k) {
-    ASSERT_GE(nlp.hessianRows()[k], nlp.hessianCols()[k]);
-    H[{nlp.hessianRows()[k], nlp.hessianCols()[k]}] += hv[k];
-  }
-  const double eps = 1e-6;
-  double worst = 0.0;
-  int nonzero = 0;
-  for (int j = 0; j < n; ++j) {
-    std::vector<double> a = v, b = v, ga(n), gb(n);
-    a[j] += eps;
-    b[j] -= eps;
-    nlp.gradient(a.data(), ga.data());
-    nlp.gradient(b.data(), gb.data());
-    for (int i = j; i < n; ++i) {
-      const double fd = (ga[i] - gb[i]) / (2 * eps);
-      auto it = H.find({i, j});
-      const double exact = it == H.end() ? 0.0 : it->second;
-      if (std::abs(fd) > 1e-4) ++nonzero;
-      worst = std::max(worst, std::abs(fd - exact) / (1.0 + std::abs(fd)));
-    }
-  }
-  EXPECT_LT(worst, 1e-5);
+  const test::SparseHessian H = test::exactHessian(nlp, v.data(), 1.0, lambda.data());
+  const test::FdComparison fd =
+      test::compareWithCentralDifferences(H, v, 1e-6, 1e-4, [&](const std::vector<double>& x) {
+        std::vector<double> g(n);
+        nlp.gradient(x.data(), g.data());
+        return g;
+      });
+  EXPECT_LT(fd.worst_relative, 1e-5);
   // The loss blocks' own entries (states x states, h x states) are among those checked.
-  EXPECT_GT(nonzero, 150);
+  EXPECT_GT(fd.nonzero, 150);
 }
 
 // The option adds exactly E_losses / (m g x_N), a positive amount, to the thesis objective:

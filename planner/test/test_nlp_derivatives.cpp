@@ -7,30 +7,18 @@
 #include <random>
 #include <vector>
 
+#include "nlp_fd_check.hpp"
 #include "pronk/planner/nlp.hpp"
 
 namespace pronk::planner {
 namespace {
 
+using test::randomPoint;
+
 PlannerConfig smallConfig(double k) {
-  PlannerConfig c;
-  c.N = 12;
-  c.n_td = 4;
-  c.n_to = 8;
+  PlannerConfig c = test::smallGridConfig();
   c.model.k_Nm_per_rad = {k, k, k, k};
   return c;
-}
-
-std::vector<double> randomPoint(const PronkNlp& nlp, unsigned seed) {
-  std::vector<double> v = nlp.initialGuess();
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(-1.0, 1.0);
-  for (int i = 0; i < nlp.numVariables(); ++i) v[i] += 0.01 * U(rng);
-  for (int n = 0; n < nlp.N(); ++n) {
-    for (int j = 0; j < 4; ++j) v[nlp.iu(n, j)] = 10.0 * U(rng);  // nonzero torques everywhere
-  }
-  v[nlp.ih()] = 0.004;
-  return v;
 }
 
 class NlpDerivatives : public ::testing::TestWithParam<double> {};
@@ -98,31 +86,10 @@ TEST_P(NlpDerivatives, GradientAndHessianMatchFiniteDifferences) {
       ASSERT_NEAR(grad[j], fd, 1e-6 * (1.0 + std::abs(fd))) << "variable " << j;
     }
   }
-  std::vector<double> hv(nlp.hessianRows().size());
-  nlp.hessian(v.data(), sigma, lambda.data(), hv.data());
-  std::map<std::pair<int, int>, double> H;
-  for (std::size_t k = 0; k < hv.size(); ++k) {
-    ASSERT_GE(nlp.hessianRows()[k], nlp.hessianCols()[k]) << "must be lower triangular";
-    H[{nlp.hessianRows()[k], nlp.hessianCols()[k]}] += hv[k];
-  }
-  const double eps = 1e-6;
-  double worst = 0.0;
-  int checked_nonzero = 0;
-  for (int j = 0; j < n; ++j) {
-    std::vector<double> a = v, b = v;
-    a[j] += eps;
-    b[j] -= eps;
-    const std::vector<double> ga = lagGrad(a), gb = lagGrad(b);
-    for (int i = j; i < n; ++i) {
-      const double fd = (ga[i] - gb[i]) / (2 * eps);
-      auto it = H.find({i, j});
-      const double exact = it == H.end() ? 0.0 : it->second;
-      if (std::abs(fd) > 1e-3) ++checked_nonzero;
-      worst = std::max(worst, std::abs(fd - exact) / (1.0 + std::abs(fd)));
-    }
-  }
-  EXPECT_LT(worst, 1e-5);
-  EXPECT_GT(checked_nonzero, 100);
+  const test::SparseHessian H = test::exactHessian(nlp, v.data(), sigma, lambda.data());
+  const test::FdComparison fd = test::compareWithCentralDifferences(H, v, 1e-6, 1e-3, lagGrad);
+  EXPECT_LT(fd.worst_relative, 1e-5);
+  EXPECT_GT(fd.nonzero, 100);
 }
 
 // solver.derivatives: lifted (stance kinematics in 4 variables, chain rule) gives the direct
