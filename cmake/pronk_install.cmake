@@ -74,7 +74,7 @@ foreach(d sim/models sim/config planner/config planner/examples planner/scripts 
             PATTERN "__pycache__" EXCLUDE)
   endif()
 endforeach()
-install(FILES ${CMAKE_SOURCE_DIR}/sim/tools/plot_sim.py DESTINATION ${_pronk_share}/sim/tools)
+install(FILES ${CMAKE_SOURCE_DIR}/sim/scripts/plot_sim.py DESTINATION ${_pronk_share}/sim/scripts)
 install(FILES ${CMAKE_SOURCE_DIR}/tools/foxglove/pronk_layout.json
         DESTINATION ${_pronk_share}/tools/foxglove)
 # Interface packages (each with package.xml): colcon-buildable copies for ROS 2 users.

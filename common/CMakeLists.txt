@@ -15,9 +15,9 @@ target_link_libraries(pronk_common PUBLIC yaml-cpp nlohmann_json::nlohmann_json 
 
 pronk_add_gtest(test_common
   SOURCES test/test_cli.cpp test/test_config.cpp test/test_archive.cpp test/test_feedforward.cpp test/test_robot_layout.cpp test/test_plan.cpp test/test_plant.cpp test/test_progress.cpp
-  LIBS pronk::common pronk::test_support)
+  LIBS pronk::common pronk::testing)
 
 # Header-only helpers shared by tests of every component.
-add_library(pronk_test_support INTERFACE)
-add_library(pronk::test_support ALIAS pronk_test_support)
-target_include_directories(pronk_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)
+add_library(pronk_testing INTERFACE)
+add_library(pronk::testing ALIAS pronk_testing)
+target_include_directories(pronk_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)

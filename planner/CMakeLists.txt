@@ -15,7 +15,7 @@ target_link_libraries(pronk_planner
   PUBLIC pronk::common Eigen3::Eigen
   PRIVATE PkgConfig::IPOPT pronk::warnings)
 
-add_executable(pronk-plan src/pronk_plan_main.cpp)
+add_executable(pronk-plan app/pronk_plan.cpp)
 target_link_libraries(pronk-plan PRIVATE pronk::planner pronk::warnings)
 
 pronk_add_gtest(test_planner_model
@@ -59,7 +59,7 @@ add_test(NAME planner_cli_sweep
           ${CMAKE_CURRENT_SOURCE_DIR}/config)
 set_tests_properties(planner_cli_sweep PROPERTIES TIMEOUT 600)
 
-add_executable(bench_planner src/bench_planner.cpp)
+add_executable(bench_planner bench/bench_planner.cpp)
 target_compile_definitions(bench_planner PRIVATE
   PRONK_PLANNER_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
 target_link_libraries(bench_planner PRIVATE pronk::planner pronk::warnings)

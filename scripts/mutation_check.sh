@@ -41,11 +41,11 @@ planner-pitch-inertia-factor @@ tests @@ test_planner_model @@ ^PlannerModel\.
 planner-flight-gravity-factor @@ planner/include/pronk/planner/model.hpp @@ T(0.0), T(-p.g_mps2), T(0.0) @@ T(0.0), T(-2.0 * p.g_mps2), T(0.0)
 planner-flight-gravity-factor @@ tests @@ test_planner_model @@ ^PlannerModel\.
 ilc-update-sign @@ learner/src/filc.cpp @@ next = alpha_ + L_ * WE; @@ next = alpha_ - L_ * WE;
-ilc-update-sign @@ tests @@ test_ilc @@ ^(Gain|Updater|LinearFilc)\.
+ilc-update-sign @@ tests @@ test_learner @@ ^(Gain|Updater|LinearFilc)\.
 ilc-gain-factor @@ learner/src/filc.cpp @@ return ldlt.solve(HtQ); @@ return Eigen::MatrixXd(0.5 * ldlt.solve(HtQ));
-ilc-gain-factor @@ tests @@ test_ilc @@ ^(Gain|Updater|LinearFilc)\.
+ilc-gain-factor @@ tests @@ test_learner @@ ^(Gain|Updater|LinearFilc)\.
 ilc-regularisation-sign @@ learner/src/filc.cpp @@ A.diagonal() += s_diag; @@ A.diagonal() -= 0.5 * s_diag;
-ilc-regularisation-sign @@ tests @@ test_ilc @@ ^(Gain|Updater|LinearFilc)\.
+ilc-regularisation-sign @@ tests @@ test_learner @@ ^(Gain|Updater|LinearFilc)\.
 sim-spring-force-x2 @@ sim/src/model.cpp @@ const double spring = -jc.spring_k_Nm_per_rad[i] @@ const double spring = -2.0 * jc.spring_k_Nm_per_rad[i]
 sim-spring-force-x2 @@ tests @@ test_sim_statics @@ ^SimStatics\.
 sim-spring-x2-everywhere @@ sim/src/model.cpp @@ const double spring = -jc.spring_k_Nm_per_rad[i] @@ const double spring = -2.0 * jc.spring_k_Nm_per_rad[i]
@@ -102,7 +102,7 @@ bag-metadata-period-doubled @@ tests @@ pronk_bag_test @@ ^(Bag[A-Za-z]*)\.
 plan-write-not-atomic @@ common/src/plan.cpp @@ const std::string tmp = path + ".tmp"; @@ const std::string tmp = path;
 plan-write-not-atomic @@ tests @@ test_common @@ ^Plan\.
 weights-write-not-atomic @@ learner/src/filc.cpp @@ const std::string tmp = path + ".tmp"; @@ const std::string tmp = path;
-weights-write-not-atomic @@ tests @@ test_ilc @@ ^Files\.
+weights-write-not-atomic @@ tests @@ test_learner @@ ^Files\.
 EOF
 
 names() { printf '%s\n' "$MUTATIONS" | awk -F' @@ ' '$2 != "tests" {print $1}' | awk '!seen[$0]++'; }

@@ -3,7 +3,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(OpenSSL REQUIRED)  # DDS-Security artifact checks (security.cpp)
 
-add_library(pronk_runtime STATIC
+add_library(pronk_services STATIC
   src/names.cpp
   src/qos.cpp
   src/log.cpp
@@ -24,9 +24,9 @@ add_library(pronk_runtime STATIC
   src/convert.cpp
   src/plant_msgs.cpp
   src/plant_node.cpp)
-add_library(pronk::runtime ALIAS pronk_runtime)
-target_include_directories(pronk_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pronk_runtime
+add_library(pronk::services ALIAS pronk_services)
+target_include_directories(pronk_services PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pronk_services
   PUBLIC pronk::msgs pronk::common fastrtps fastcdr Threads::Threads
   PRIVATE OpenSSL::Crypto pronk::warnings)
 
@@ -34,14 +34,14 @@ target_link_libraries(pronk_runtime
 # /robot_description, /diagnostics); parses the URDF with urdfdom like pronk::sim.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
-add_library(pronk_ros_topics STATIC src/ros_topics.cpp)
-add_library(pronk::ros_topics ALIAS pronk_ros_topics)
-target_link_libraries(pronk_ros_topics PUBLIC pronk::runtime PRIVATE PkgConfig::URDFDOM pronk::warnings)
+add_library(pronk_services_ros_topics STATIC src/ros_topics.cpp)
+add_library(pronk::services_ros_topics ALIAS pronk_services_ros_topics)
+target_link_libraries(pronk_services_ros_topics PUBLIC pronk::services PRIVATE PkgConfig::URDFDOM pronk::warnings)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
-  add_subdirectory(tests)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/CMakeLists.txt)
+  add_subdirectory(test)
 endif()

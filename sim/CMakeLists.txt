@@ -32,7 +32,7 @@ target_link_options(pronk_sim INTERFACE "LINKER:--exclude-libs,ALL")
 target_compile_options(pronk_sim PRIVATE -UNDEBUG -Wno-deprecated-declarations -Wno-pedantic
   -Wno-array-bounds)   # GCC 12 false positive on SimTK::Mat33::diag() (stride-4 Vec view)
 
-add_executable(pronk-sim tools/pronk_sim_cli.cpp)
+add_executable(pronk-sim app/pronk_sim.cpp)
 target_link_libraries(pronk-sim PRIVATE pronk::sim pronk::warnings)
 
 add_executable(bench_sim bench/bench_sim.cpp)
@@ -64,22 +64,22 @@ target_compile_definitions(test_sim_statics PRIVATE PRONK_SIM_SOURCE_DIR="${CMAK
 
 # Phase 2: DDS process (needs the runtime and the generated messages).
 option(PRONK_SIM_BUILD_NODE "Build pronk-sim-node (DDS)" ON)
-if(PRONK_SIM_BUILD_NODE AND TARGET pronk::runtime AND TARGET pronk::msgs)
+if(PRONK_SIM_BUILD_NODE AND TARGET pronk::services AND TARGET pronk::msgs)
   # The realtime plant's lifecycle node, also used by the cross-plant contract test.
-  add_library(pronk_sim_plant_node STATIC node/sim_plant_node.cpp)
-  add_library(pronk::sim_plant_node ALIAS pronk_sim_plant_node)
-  target_include_directories(pronk_sim_plant_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
-  target_link_libraries(pronk_sim_plant_node PUBLIC pronk::sim pronk::runtime pronk::msgs PRIVATE pronk::ros_topics pronk::warnings)
+  add_library(pronk_sim_node STATIC node/sim_plant_node.cpp)
+  add_library(pronk::sim_node ALIAS pronk_sim_node)
+  target_include_directories(pronk_sim_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+  target_link_libraries(pronk_sim_node PUBLIC pronk::sim pronk::services pronk::msgs PRIVATE pronk::services_ros_topics pronk::warnings)
   add_executable(pronk-sim-node node/pronk_sim_node.cpp)
-  target_link_libraries(pronk-sim-node PRIVATE pronk::sim_plant_node pronk::warnings)
+  target_link_libraries(pronk-sim-node PRIVATE pronk::sim_node pronk::warnings)
   add_executable(test_sim_node test/test_sim_node.cpp)
-  target_link_libraries(test_sim_node PRIVATE pronk::test_support pronk::runtime pronk::msgs GTest::gtest GTest::gtest_main pronk::warnings)
+  target_link_libraries(test_sim_node PRIVATE pronk::testing pronk::services pronk::msgs GTest::gtest GTest::gtest_main pronk::warnings)
   target_compile_definitions(test_sim_node PRIVATE PRONK_SIM_NODE="$<TARGET_FILE:pronk-sim-node>")
   add_dependencies(test_sim_node pronk-sim-node)
   add_test(NAME test_sim_node COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_sim_node>)
   set_tests_properties(test_sim_node PROPERTIES TIMEOUT 180)
 else()
-  pronk_test_dependency_missing("sim: pronk-sim-node off or pronk::runtime/pronk::msgs missing (test_sim_node)")
+  pronk_test_dependency_missing("sim: pronk-sim-node off or pronk::services/pronk::msgs missing (test_sim_node)")
 endif()
 
 # Peer benchmark against MuJoCo (optional: Debian libmujoco-dev; docs/sim.md). Found by

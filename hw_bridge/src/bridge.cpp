@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 namespace {
 
 bool finiteAll(const std::array<double, kNumJoints>& a) {
@@ -637,4 +637,4 @@ TickStatus Bridge::tick(int64_t now_ns) {
   return diag_.faults ? TickStatus::kFaulted : TickStatus::kOk;
 }
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

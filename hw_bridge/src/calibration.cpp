@@ -4,7 +4,7 @@
 
 #include "pronk/common/archive_yaml.hpp"
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 namespace {
 
 // The checks across fields; the ranges are in the field list.
@@ -56,4 +56,4 @@ HardwareSetup loadHardwareSetup(const std::string& filename,
 
 std::string hardwareSetupYaml(const HardwareSetup& s) { return cfg::toYamlText(s); }
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace pronk::can {
+namespace pronk::hw_bridge::can {
 namespace {
 
 ActuatorModel makeModel(const char* name, double p, double v, double t, ReplyFormat fmt) {
@@ -223,4 +223,4 @@ const char* errorCodeName(uint8_t code) {
   }
 }
 
-}  // namespace pronk::can
+}  // namespace pronk::hw_bridge::can

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 ActuatorEmulator::ActuatorEmulator(CanTransport* transport, std::vector<EmulatedMotorParams> motors,
                                    int64_t substep_ns, uint64_t seed)
@@ -221,4 +221,4 @@ std::vector<EmulatedMotorParams> emulatedMotors(const BridgeConfig& calib) {
   return motors;
 }
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

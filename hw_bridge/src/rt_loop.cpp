@@ -9,7 +9,7 @@
 
 #include <algorithm>
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 namespace {
 
 std::atomic<bool> g_stop{false};
@@ -111,4 +111,4 @@ int64_t percentile(std::vector<int64_t> v, double pct) {
   return v[std::size_t(pos + 0.5)];
 }
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

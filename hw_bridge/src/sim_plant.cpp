@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 std::vector<EmulatedMotorParams> plantMotors(const BridgeConfig& calib) {
   std::vector<EmulatedMotorParams> motors = emulatedMotors(calib);
@@ -52,4 +52,4 @@ bool SimPlantLink::advance(double dt_s) {
   return ok;
 }
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 namespace {
 
 static_assert(kErrFlag == CAN_ERR_FLAG && kEffFlag == CAN_EFF_FLAG && kRtrFlag == CAN_RTR_FLAG,
@@ -194,4 +194,4 @@ int SocketCanTransport::receive(RxFrame* out, int max_frames, int64_t timeout_ns
   return n;
 }
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 int worstCaseFrameBits(int n) {
   // 47 + 8n bits incl. 3-bit IFS; stuffing applies to the 34 + 8n bits from
@@ -144,4 +144,4 @@ int VirtualCanEndpoint::receive(RxFrame* out, int max_frames, int64_t /*timeout_
   return n;
 }
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

@@ -23,7 +23,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace pronk;
-using namespace pronk::hw;
+using namespace pronk::hw_bridge;
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include "pronk/hw_bridge/virtual_bus.hpp"
 
 using namespace pronk;
-using namespace pronk::hw;
+using namespace pronk::hw_bridge;
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include "pronk/hw_bridge/calibration.hpp"
 
 using namespace pronk;
-using namespace pronk::hw;
+using namespace pronk::hw_bridge;
 
 namespace {
 std::string file(const std::string& name) { return std::string(PRONK_HW_CONFIG_DIR) + "/" + name; }
@@ -74,7 +74,7 @@ TEST(Calibration, StrictErrorsNameTheKey) {
   expectError(n, "safety.max_temperature_C");
 }
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 namespace {
 
 TEST(CalibrationArchive, ShippedFilesRoundTripAndOverride) {
@@ -102,4 +102,4 @@ TEST(CalibrationArchive, ShippedFilesRoundTripAndOverride) {
 }
 
 }  // namespace
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

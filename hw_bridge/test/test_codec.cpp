@@ -5,7 +5,7 @@
 
 #include "pronk/hw_bridge/can_codec.hpp"
 
-using namespace pronk::can;
+using namespace pronk::hw_bridge::can;
 
 namespace {
 const ActuatorModel& ak809() { return *findBuiltinModel("AK80-9"); }

@@ -7,7 +7,7 @@
 #include "pronk/hw_bridge/emulator.hpp"
 
 using namespace pronk;
-using namespace pronk::hw;
+using namespace pronk::hw_bridge;
 
 namespace {
 

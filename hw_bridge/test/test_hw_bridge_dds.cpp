@@ -13,10 +13,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "pronk/hw_bridge/hw_bridge_node.hpp"
+#include "hw_bridge_node.hpp"
 #include "pronk/hw_bridge/socketcan.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/testing/wait_for.hpp"
 
 using namespace std::chrono_literals;
@@ -59,41 +59,42 @@ TEST(HwBridgeDds, LifecycleTopicsWatchdogEstop) {
     std::ofstream f(path);
     f << cfg;
   }
-  hw::HwBridgeNodeOptions o;
+  hw_bridge::HwBridgeNodeOptions o;
   o.calibration_file = path;
   o.backend = "virtual";
   o.diagnostics_rate_Hz = 20;
   o.base_state_input = "/pronk/estimator/base_state";
-  hw::HwBridgeNode node(o);
+  hw_bridge::HwBridgeNode node(o);
 
-  rt::Node client("learner_stub");
+  services::Node client("learner_stub");
   Observed obs;
   auto js_sub = client.createSubscription<pronk_msgs::msg::JointState>(
-      "/pronk/joint_states", rt::Qos::SensorData(), [&](const pronk_msgs::msg::JointState& m) {
+      "/pronk/joint_states", services::Qos::SensorData(),
+      [&](const pronk_msgs::msg::JointState& m) {
         std::lock_guard<std::mutex> lk(obs.mu);
         obs.js = m;
         ++obs.js_count;
       });
   auto diag_sub = client.createSubscription<pronk_msgs::msg::Diagnostics>(
-      "/pronk/diagnostics", rt::Qos::Default(), [&](const pronk_msgs::msg::Diagnostics& m) {
+      "/pronk/diagnostics", services::Qos::Default(), [&](const pronk_msgs::msg::Diagnostics& m) {
         std::lock_guard<std::mutex> lk(obs.mu);
         obs.diag.clear();
         for (const auto& v : m.values()) obs.diag[v.key()] = v.value();
         obs.diag_level = m.level();
       });
   auto base_sub = client.createSubscription<pronk_msgs::msg::BaseState>(
-      "/pronk/base_state", rt::Qos::SensorData(), [&](const pronk_msgs::msg::BaseState&) {
+      "/pronk/base_state", services::Qos::SensorData(), [&](const pronk_msgs::msg::BaseState&) {
         std::lock_guard<std::mutex> lk(obs.mu);
         ++obs.base_count;
       });
   auto cmd_pub = client.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command",
-                                                                       rt::Qos::Default());
-  auto ff_pub = client.createPublisher<pronk_msgs::msg::FeedforwardProfile>("/pronk/feedforward",
-                                                                            rt::Qos::Latched());
+                                                                       services::Qos::Default());
+  auto ff_pub = client.createPublisher<pronk_msgs::msg::FeedforwardProfile>(
+      "/pronk/feedforward", services::Qos::Latched());
   auto estop_pub =
-      client.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", rt::Qos::Latched());
+      client.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", services::Qos::Latched());
   auto est_pub = client.createPublisher<pronk_msgs::msg::BaseState>("/pronk/estimator/base_state",
-                                                                    rt::Qos::SensorData());
+                                                                    services::Qos::SensorData());
 
   ASSERT_TRUE(node.configure());
   ASSERT_TRUE(node.activate());
@@ -117,7 +118,7 @@ TEST(HwBridgeDds, LifecycleTopicsWatchdogEstop) {
   }
   for (int i = 0; i < 300; ++i) {
     cmd.seq(uint64_t(i));
-    cmd.stamp(rt::now());
+    cmd.stamp(services::now());
     cmd_pub->publish(cmd);
     std::this_thread::sleep_for(5ms);
   }
@@ -136,7 +137,7 @@ TEST(HwBridgeDds, LifecycleTopicsWatchdogEstop) {
 
   // Feedforward (time origin = stamp) is accepted and executed locally.
   pronk_msgs::msg::FeedforwardProfile ff;
-  ff.stamp(rt::now());
+  ff.stamp(services::now());
   ff.profile_id(7);
   ff.time_origin(pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_STAMP);
   ff.variance_s2(4e-4);
@@ -148,7 +149,7 @@ TEST(HwBridgeDds, LifecycleTopicsWatchdogEstop) {
   // Base state from the external estimator is passed through.
   pronk_msgs::msg::BaseState bs;
   for (int i = 0; i < 20; ++i) {
-    bs.stamp(rt::now());
+    bs.stamp(services::now());
     est_pub->publish(bs);
     std::this_thread::sleep_for(5ms);
   }
@@ -193,18 +194,18 @@ TEST(HwBridgeDds, LifecycleTopicsWatchdogEstop) {
 }
 
 TEST(HwBridgeDds, ConfigureFailsCleanlyOnBadCalibration) {
-  hw::HwBridgeNodeOptions o;
+  hw_bridge::HwBridgeNodeOptions o;
   o.calibration_file = "/nonexistent/calib.yaml";
   o.backend = "virtual";
-  hw::HwBridgeNode node(o, "hw_bridge_bad");
+  hw_bridge::HwBridgeNode node(o, "hw_bridge_bad");
   EXPECT_FALSE(node.configure());
-  EXPECT_EQ(node.state(), rt::LifecycleState::kUnconfigured);
+  EXPECT_EQ(node.state(), services::LifecycleState::kUnconfigured);
   // SocketCAN on this kernel (no AF_CAN) or missing interfaces: configure fails, no crash.
-  hw::HwBridgeNodeOptions s;
+  hw_bridge::HwBridgeNodeOptions s;
   s.calibration_file = std::string(PRONK_HW_CONFIG_DIR) + "/vcan_4bus.yaml";
   s.backend = "socketcan";
-  hw::HwBridgeNode node2(s, "hw_bridge_can");
-  if (!hw::SocketCanTransport::kernelSupportsCan() || if_nametoindex("vcan0") == 0) {
+  hw_bridge::HwBridgeNode node2(s, "hw_bridge_can");
+  if (!hw_bridge::SocketCanTransport::kernelSupportsCan() || if_nametoindex("vcan0") == 0) {
     EXPECT_FALSE(node2.configure());
   }
 }
@@ -221,22 +222,22 @@ TEST(HwBridgeDds, SimBackendStandsAndPublishesBaseState) {
     std::ofstream f(path);
     f << cfg;
   }
-  hw::HwBridgeNodeOptions o;
+  hw_bridge::HwBridgeNodeOptions o;
   o.calibration_file = path;
   o.backend = "sim";
-  hw::HwBridgeNode node(o, "hw_bridge_sim");
-  rt::Node client("learner_stub_sim");
+  hw_bridge::HwBridgeNode node(o, "hw_bridge_sim");
+  services::Node client("learner_stub_sim");
   std::mutex mu;
   pronk_msgs::msg::BaseState base;
   uint64_t n_base = 0;
   auto base_sub = client.createSubscription<pronk_msgs::msg::BaseState>(
-      "/pronk/base_state", rt::Qos::SensorData(), [&](const pronk_msgs::msg::BaseState& m) {
+      "/pronk/base_state", services::Qos::SensorData(), [&](const pronk_msgs::msg::BaseState& m) {
         std::lock_guard<std::mutex> lk(mu);
         base = m;
         ++n_base;
       });
   auto cmd_pub = client.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command",
-                                                                       rt::Qos::Default());
+                                                                       services::Qos::Default());
   ASSERT_TRUE(node.configure());
   ASSERT_TRUE(node.activate());
   ASSERT_TRUE(cmd_pub->waitForSubscriptions(1, 5s));
@@ -248,7 +249,7 @@ TEST(HwBridgeDds, SimBackendStandsAndPublishesBaseState) {
     cmd.kd()[j] = 0.3;
   }
   for (int i = 0; i < 200; ++i) {
-    cmd.stamp(rt::now());
+    cmd.stamp(services::now());
     cmd_pub->publish(cmd);
     std::this_thread::sleep_for(5ms);
   }

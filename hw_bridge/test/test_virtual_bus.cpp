@@ -2,7 +2,7 @@
 
 #include "pronk/hw_bridge/virtual_bus.hpp"
 
-using namespace pronk::hw;
+using namespace pronk::hw_bridge;
 
 namespace {
 CanFrame frame(uint32_t id, uint8_t b0 = 0) {

@@ -317,7 +317,7 @@ namespace pronk::msgs {{
 /// X-macro over every generated struct (messages and service parts): X(cpp_type)
 #define PRONK_MSGS_FOR_EACH_TYPE(X) {" ".join(f"X({s.cpp})" for s in structs)}
 
-/// Service tags for pronk::rt::Service / Client (Request, Response, kRosName).
+/// Service tags for pronk::services::Service / Client (Request, Response, kRosName).
 namespace pronk::srv {{
 {chr(10).join(srvs)}
 }}  // namespace pronk::srv

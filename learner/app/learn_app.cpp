@@ -20,16 +20,16 @@
 
 #include "pronk/common/data_dir.hpp"
 #include "pronk/common/progress.hpp"
-#include "pronk/ilc/filc.hpp"
-#include "pronk/ilc/learning.hpp"
-#include "pronk/ilc/metered_plant.hpp"
-#include "pronk/ilc/run_output.hpp"
-#include "pronk/ilc/sim_plant.hpp"
+#include "pronk/learner/filc.hpp"
+#include "pronk/learner/learning.hpp"
+#include "pronk/learner/metered_plant.hpp"
+#include "pronk/learner/run_output.hpp"
+#include "pronk/learner/sim_plant.hpp"
 
 namespace pronk::learner {
 namespace {
 
-using namespace pronk::ilc;
+using namespace pronk::learner;
 using Clock = std::chrono::steady_clock;
 
 LiftedModel obtainModel(const LearnArgs& a, const FilcProblem& problem,

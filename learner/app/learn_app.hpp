@@ -1,11 +1,11 @@
 // pronk-learn's application object: fILC against the in-process pronk::sim plant, episodic or
-// continuous, writing the run's files through the shared writers (pronk/ilc/run_output.hpp).
+// continuous, writing the run's files through the shared writers (pronk/learner/run_output.hpp).
 #pragma once
 
 #include <string>
 
 #include "pronk/common/plan.hpp"
-#include "pronk/ilc/config.hpp"
+#include "pronk/learner/config.hpp"
 #include "pronk/sim/episode.hpp"
 
 namespace pronk::learner {
@@ -38,7 +38,7 @@ class LearnApp {
 
   LearnArgs a_;
   Plan plan_;
-  ilc::FilcConfig cfg_;
+  learner::FilcConfig cfg_;
   sim::SimConfig sim_cfg_;
 };
 

@@ -36,16 +36,16 @@
 #include <vector>
 
 #include "pronk/common/plan.hpp"
-#include "pronk/ilc/config.hpp"
-#include "pronk/ilc/learning.hpp"
-#include "pronk/ilc/metered_plant.hpp"
-#include "pronk/ilc/sim_plant.hpp"
+#include "pronk/learner/config.hpp"
+#include "pronk/learner/learning.hpp"
+#include "pronk/learner/metered_plant.hpp"
+#include "pronk/learner/sim_plant.hpp"
 #include "pronk/testing/child_process.hpp"
 
 namespace {
 
 using namespace pronk;
-using namespace pronk::ilc;
+using namespace pronk::learner;
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) {

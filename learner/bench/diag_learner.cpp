@@ -10,12 +10,12 @@
 #include <string>
 
 #include "pronk/common/plan.hpp"
-#include "pronk/ilc/config.hpp"
-#include "pronk/ilc/learning.hpp"
-#include "pronk/ilc/sim_plant.hpp"
+#include "pronk/learner/config.hpp"
+#include "pronk/learner/learning.hpp"
+#include "pronk/learner/sim_plant.hpp"
 
 using namespace pronk;
-using namespace pronk::ilc;
+using namespace pronk::learner;
 
 int main(int argc, char** argv) {
   std::string plan_file, cfg_file,

@@ -1,4 +1,4 @@
-// Shared by energy_table (bench) and test_ilc_energy: the three strides of the energy audit
+// Shared by energy_table (bench) and test_learner_energy: the three strides of the energy audit
 // (docs/energy.md) for one plan: the plan on the planner's model, the plan torques open loop on
 // the learner's plant, and a learned feedforward (weights file) on the same plant.
 #pragma once
@@ -8,13 +8,13 @@
 #include <utility>
 #include <vector>
 
-#include "pronk/ilc/config.hpp"
-#include "pronk/ilc/filc.hpp"
-#include "pronk/ilc/sim_plant.hpp"
+#include "pronk/learner/config.hpp"
+#include "pronk/learner/filc.hpp"
+#include "pronk/learner/sim_plant.hpp"
 #include "pronk/planner/energy_audit.hpp"
 #include "pronk/sim/episode.hpp"
 
-namespace pronk::energy {
+namespace pronk::learner::energy {
 
 struct Stride {
   sim::EpisodeResult result;
@@ -23,7 +23,7 @@ struct Stride {
 
 /// The learner's plant for a learner config: its sim_config (relative to the source root)
 /// with the config's output point.
-inline sim::SimConfig learnerPlant(const std::string& source_dir, const ilc::FilcConfig& cfg) {
+inline sim::SimConfig learnerPlant(const std::string& source_dir, const learner::FilcConfig& cfg) {
   const std::string rel = cfg.sim_config.empty() ? "sim/config/default.yaml" : cfg.sim_config;
   sim::SimConfig sc = sim::loadSimConfig(rel.front() == '/' ? rel : source_dir + "/" + rel);
   sc.outputs.point = cfg.output_point == "com" ? sim::OutputConfig::Point::kCenterOfMass
@@ -32,7 +32,7 @@ inline sim::SimConfig learnerPlant(const std::string& source_dir, const ilc::Fil
 }
 
 /// One episode from the plan's apex with `profile`, samples at the plan grid (1 / h).
-inline Stride runStride(const sim::SimConfig& sc, const ilc::FilcProblem& problem,
+inline Stride runStride(const sim::SimConfig& sc, const learner::FilcProblem& problem,
                         const FeedforwardProfile& profile, double sample_rate_hz) {
   sim::Simulator sim(sc);
   sim::EpisodeRequest req;
@@ -47,7 +47,7 @@ inline Stride runStride(const sim::SimConfig& sc, const ilc::FilcProblem& proble
   Stride s;
   s.result = sim.run(req);
   if (s.result.outputs.size() == problem.outputTimes().size())
-    s.mae = ilc::meanAbsoluteError(problem.reference() - problem.stack(s.result.outputs));
+    s.mae = learner::meanAbsoluteError(problem.reference() - problem.stack(s.result.outputs));
   return s;
 }
 
@@ -79,4 +79,4 @@ inline double plannerDefinitionOnSim(const Plan& plan, const FeedforwardProfile&
   return e;
 }
 
-}  // namespace pronk::energy
+}  // namespace pronk::learner::energy

@@ -47,13 +47,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   const Plan plan = readPlanFile(plan_file);
-  const ilc::FilcConfig cfg = ilc::loadFilcConfig(cfg_file);
-  const sim::SimConfig plant = energy::learnerPlant(PRONK_SOURCE_DIR, cfg);
-  const ilc::FilcProblem problem(plan, cfg);
-  const ilc::WeightsFile w = ilc::loadWeights(weights_file);
+  const learner::FilcConfig cfg = learner::loadFilcConfig(cfg_file);
+  const sim::SimConfig plant = learner::energy::learnerPlant(PRONK_SOURCE_DIR, cfg);
+  const learner::FilcProblem problem(plan, cfg);
+  const learner::WeightsFile w = learner::loadWeights(weights_file);
   const FeedforwardProfile ol_profile = problem.openLoopProfile();
-  const energy::Stride ol = energy::runStride(plant, problem, ol_profile, 1.0 / plan.h);
-  const energy::Stride le = energy::runStride(plant, problem, problem.profile(w.alpha), 0.0);
+  const learner::energy::Stride ol =
+      learner::energy::runStride(plant, problem, ol_profile, 1.0 / plan.h);
+  const learner::energy::Stride le =
+      learner::energy::runStride(plant, problem, problem.profile(w.alpha), 0.0);
   const planner::PlanEnergyAudit pa = planner::auditPlan(plan);
 
   std::map<std::string, double> P, O, L;
@@ -123,7 +125,7 @@ int main(int argc, char** argv) {
     std::printf("| %s | %.3f | %.3f | %.3f |\n", label, p, o, l);
     j[key] = {{"plan", p}, {"open_loop", o}, {"learned", l}};
   }
-  const double def_on_sim = energy::plannerDefinitionOnSim(plan, ol_profile, ol.result);
+  const double def_on_sim = learner::energy::plannerDefinitionOnSim(plan, ol_profile, ol.result);
   std::printf(
       "\ndefinitions (open loop, same motion): planner formula on the sim's joint rates %.3f J, "
       "sim integral over the planned stance window %.3f J (hips %.3f J of it); planner formula on "

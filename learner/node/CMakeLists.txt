@@ -1,9 +1,9 @@
 # pronk-learner: episodic fILC over the sim's episode service and continuous fILC over the
 # streaming topics (docs/learner.md, "DDS process").
-if(TARGET pronk::ilc_sim)
+if(TARGET pronk::learner_sim)
   add_executable(pronk-learner pronk_learner.cpp learner_args.cpp learner_node.cpp
                                learner_node_continuous.cpp dds_episodic_plant.cpp dds_continuous_plant.cpp)
-  target_link_libraries(pronk-learner PRIVATE pronk::ilc_sim pronk::runtime nlohmann_json::nlohmann_json
+  target_link_libraries(pronk-learner PRIVATE pronk::learner_sim pronk::services nlohmann_json::nlohmann_json
                                               pronk::warnings)
   add_test(NAME pronk_learner_rejects_unknown_arg
            COMMAND sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner> --bogus)
@@ -24,13 +24,13 @@ if(TARGET pronk::ilc_sim)
            COMMAND ${PRONK_NETNS_WRAPPER} sh -c "\"$0\" \"$@\"; test $? -eq 2" $<TARGET_FILE:pronk-learner>
                    --plan /nonexistent/plan.json --out ${CMAKE_CURRENT_BINARY_DIR}/rejects_out)
 else()
-  pronk_test_dependency_missing("learner/node: pronk::ilc_sim missing (pronk-learner tests)")
+  pronk_test_dependency_missing("learner/node: pronk::learner_sim missing (pronk-learner tests)")
 endif()
 
 # DdsContinuousPlant against a synthetic stream with known apexes (DDS: own network namespace).
-if(TARGET pronk::ilc_sim AND TARGET GTest::gtest_main)
-  add_executable(test_dds_continuous_plant test_dds_continuous_plant.cpp dds_continuous_plant.cpp)
-  target_link_libraries(test_dds_continuous_plant PRIVATE pronk::ilc pronk::runtime GTest::gtest
+if(TARGET pronk::learner_sim AND TARGET GTest::gtest_main)
+  add_executable(test_dds_continuous_plant ../test/test_dds_continuous_plant.cpp dds_continuous_plant.cpp)
+  target_link_libraries(test_dds_continuous_plant PRIVATE pronk::learner pronk::services GTest::gtest
                                                           GTest::gtest_main pronk::warnings)
   add_test(NAME test_dds_continuous_plant
            COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_dds_continuous_plant>)

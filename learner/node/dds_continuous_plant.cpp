@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "pronk/common/plant.hpp"
-#include "pronk/runtime/convert.hpp"
+#include "pronk/services/convert.hpp"
 
 namespace pronk::learner {
 namespace {
@@ -24,17 +24,17 @@ bool airborne(const std::array<bool, 4>& c) { return !(c[0] || c[1] || c[2] || c
 
 }  // namespace
 
-DdsContinuousPlant::DdsContinuousPlant(rt::Node& node, const DdsContinuousOptions& options)
+DdsContinuousPlant::DdsContinuousPlant(services::Node& node, const DdsContinuousOptions& options)
     : node_(node), opt_(options) {
   ff_pub_ = node_.createPublisher<pronk_msgs::msg::FeedforwardProfile>(opt_.feedforward_topic,
-                                                                       rt::Qos::Latched());
+                                                                       services::Qos::Latched());
   cmd_pub_ = node_.createPublisher<pronk_msgs::msg::JointCommand>(opt_.joint_command_topic,
-                                                                  rt::Qos::Default());
+                                                                  services::Qos::Default());
   base_sub_ = node_.createSubscription<pronk_msgs::msg::BaseState>(
-      opt_.base_state_topic, rt::Qos::SensorData(),
+      opt_.base_state_topic, services::Qos::SensorData(),
       [this](const pronk_msgs::msg::BaseState& m) { onBase(m); });
   joint_sub_ = node_.createSubscription<pronk_msgs::msg::JointState>(
-      opt_.joint_states_topic, rt::Qos::SensorData(),
+      opt_.joint_states_topic, services::Qos::SensorData(),
       [this](const pronk_msgs::msg::JointState& m) { onJoints(m); });
   if (opt_.command_rate_hz > 0.0) cmd_thread_ = std::thread([this] { commandLoop(); });
 }
@@ -61,7 +61,7 @@ void DdsContinuousPlant::commandLoop() {
   auto next = WallClock::now();
   std::uint64_t seq = 0;
   while (!cmd_stop_.load()) {
-    c.stamp(rt::now());
+    c.stamp(services::now());
     c.seq(++seq);
     cmd_pub_->publish(c);
     next += period;
@@ -71,7 +71,7 @@ void DdsContinuousPlant::commandLoop() {
 }
 
 double DdsContinuousPlant::toPlant(const builtin_interfaces::msg::Time& t) {
-  const std::int64_t ns = rt::toNs(t);
+  const std::int64_t ns = services::toNs(t);
   if (!base_ns_) base_ns_ = ns;
   return static_cast<double>(ns - *base_ns_) * 1e-9;
 }
@@ -154,7 +154,7 @@ void DdsContinuousPlant::resetStanding() {
   node_.logger().info("waiting for " + opt_.base_state_topic + " and a standing robot");
   std::unique_lock<std::mutex> lock(mu_);
   for (;;) {
-    if (rt::shutdownRequested()) {
+    if (services::shutdownRequested()) {
       interrupted_ = true;
       throw std::runtime_error("interrupted while waiting for the robot to stand");
     }
@@ -193,7 +193,7 @@ void DdsContinuousPlant::resetStanding() {
   }
 }
 
-ilc::StrideResult DdsContinuousPlant::runStride(const ilc::StrideSpec& spec) {
+learner::StrideResult DdsContinuousPlant::runStride(const learner::StrideSpec& spec) {
   if (!started_) throw std::logic_error("DdsContinuousPlant::runStride before resetStanding");
   const double t0 = next_t0_;
   const BaseSample start = next_start_;
@@ -205,19 +205,19 @@ ilc::StrideResult DdsContinuousPlant::runStride(const ilc::StrideSpec& spec) {
   // The profile applies from the stride start (the apex just detected, in the plant's clock),
   // although it arrives a little later: the plants honour a stamp in the past (t = now - stamp).
   {
-    pronk_msgs::msg::FeedforwardProfile m = rt::toMsg(spec.profile);
+    pronk_msgs::msg::FeedforwardProfile m = services::toMsg(spec.profile);
     std::int64_t stamp_ns;
     {
       std::lock_guard<std::mutex> lock(mu_);
       stamp_ns = toStampNs(t0);
     }
-    m.stamp(rt::toTimeMsg(stamp_ns));
+    m.stamp(services::toTimeMsg(stamp_ns));
     m.profile_id(info_.profile_id);
     m.time_origin(FfC::TIME_ORIGIN_STAMP);
     ff_pub_->publish(m);
   }
 
-  ilc::StrideResult out;
+  learner::StrideResult out;
   out.start_state = start.x;
   out.start_time_s = t0;
   std::vector<BaseSample> seg{start};  // this stride's samples, from the start state on
@@ -234,7 +234,7 @@ ilc::StrideResult DdsContinuousPlant::runStride(const ilc::StrideSpec& spec) {
     // Samples after the stride start only.
     while (cursor < base_.size() && base_[cursor].t <= t0) ++cursor;
     while (!done) {
-      if (rt::shutdownRequested()) {
+      if (services::shutdownRequested()) {
         out.ok = false;
         out.status = "interrupted";
         interrupted_ = true;

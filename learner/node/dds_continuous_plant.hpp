@@ -1,4 +1,4 @@
-// DdsContinuousPlant: pronk::ilc::ContinuousPlant over the streaming topics of a running plant
+// DdsContinuousPlant: pronk::learner::ContinuousPlant over the streaming topics of a running plant
 // (pronk-sim-node realtime or pronk-hw-bridge), so the library's runContinuous drives a robot
 // that never pauses (docs/learner.md, "DDS process", continuous mode).
 //
@@ -25,9 +25,9 @@
 #include <vector>
 
 #include "pronk/common/robot_layout.hpp"
-#include "pronk/ilc/plant.hpp"
+#include "pronk/learner/plant.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 
 namespace pronk::learner {
 
@@ -54,7 +54,7 @@ struct DdsContinuousOptions {
   std::string joint_command_topic = "/pronk/joint_command";
 };
 
-/// What the plant saw in the last stride, beyond ilc::StrideResult (for /pronk/stride_result).
+/// What the plant saw in the last stride, beyond learner::StrideResult (for /pronk/stride_result).
 struct StrideInfo {
   std::uint64_t profile_id = 0;
   double t_start_s = 0.0;  ///< plant clock (seconds since the first sample)
@@ -70,9 +70,9 @@ struct StrideInfo {
   std::vector<double> outputs;  ///< 6 per instance, x relative to the stride start
 };
 
-class DdsContinuousPlant final : public ilc::ContinuousPlant {
+class DdsContinuousPlant final : public learner::ContinuousPlant {
  public:
-  DdsContinuousPlant(rt::Node& node, const DdsContinuousOptions& options);
+  DdsContinuousPlant(services::Node& node, const DdsContinuousOptions& options);
   ~DdsContinuousPlant() override;
 
   /// Waits (wall time <= stand_timeout_s) until the stream runs and the robot stands still for
@@ -84,7 +84,7 @@ class DdsContinuousPlant final : public ilc::ContinuousPlant {
   /// the stride's end (apex after min_end_s, or max_end_s), samples the outputs. A fall, a lost
   /// stream or SIGINT/SIGTERM end the stride with ok = false ("fell: ...", "stream lost ...",
   /// "interrupted").
-  ilc::StrideResult runStride(const ilc::StrideSpec& spec) override;
+  learner::StrideResult runStride(const learner::StrideSpec& spec) override;
 
   const StrideInfo& lastStride() const { return info_; }
   int falls() const { return falls_; }
@@ -117,12 +117,12 @@ class DdsContinuousPlant final : public ilc::ContinuousPlant {
   std::string fallReason(const BaseSample& s) const;
   void commandLoop();
 
-  rt::Node& node_;
+  services::Node& node_;
   DdsContinuousOptions opt_;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::FeedforwardProfile>> ff_pub_;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::JointCommand>> cmd_pub_;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::BaseState>> base_sub_;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::JointState>> joint_sub_;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::FeedforwardProfile>> ff_pub_;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::JointCommand>> cmd_pub_;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::BaseState>> base_sub_;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::JointState>> joint_sub_;
 
   std::mutex mu_;
   std::condition_variable cv_;

@@ -4,14 +4,14 @@
 #include <cmath>
 #include <optional>
 
-#include "pronk/runtime/convert.hpp"
+#include "pronk/services/convert.hpp"
 
 namespace pronk::learner {
 namespace {
 
 using namespace std::chrono_literals;
-using ilc::EpisodeSpec;
-using ilc::PlantResult;
+using learner::EpisodeSpec;
+using learner::PlantResult;
 using EpisodeReq = pronk_msgs::srv::Episode_Request;
 using EpisodeRes = pronk_msgs::srv::Episode_Response;
 namespace ResC = pronk_msgs::srv::Episode_Response_Constants;
@@ -25,7 +25,7 @@ std::vector<std::string> DdsEpisodicPlant::liveWorkers() const {
   return out;
 }
 
-DdsEpisodicPlant::DdsEpisodicPlant(rt::Node& node,
+DdsEpisodicPlant::DdsEpisodicPlant(services::Node& node,
                                    std::vector<std::shared_ptr<EpisodeClient>> clients,
                                    std::vector<std::string> service_names, std::vector<bool> live,
                                    const sim::SimConfig& sim_cfg, std::chrono::nanoseconds timeout,
@@ -88,8 +88,8 @@ std::vector<PlantResult> DdsEpisodicPlant::runBatch(const std::vector<EpisodeSpe
 
 std::vector<std::set<std::string>> DdsEpisodicPlant::inGraph() const {
   std::vector<std::set<std::string>> present(clients_.size());
-  for (const rt::EndpointInfo& e : node_.context().graph().endpoints()) {
-    if (!e.is_writer || rt::ddsTopicKind(e.dds_topic) != 'r') continue;
+  for (const services::EndpointInfo& e : node_.context().graph().endpoints()) {
+    if (!e.is_writer || services::ddsTopicKind(e.dds_topic) != 'r') continue;
     if (e.dds_type.find("Episode_Response") == std::string::npos) continue;
     for (std::size_t w = 0; w < clients_.size(); ++w)
       if (e.ros_name == service_names_[w]) present[w].insert(e.guid);
@@ -173,7 +173,7 @@ void DdsEpisodicPlant::work(Batch& b, std::size_t w, std::unique_lock<std::mutex
   for (;;) {
     for (;;) {
       if (b.finished()) return;
-      if (rt::shutdownRequested()) {
+      if (services::shutdownRequested()) {
         b.give_up = true;
         qcv_.notify_all();
         return;
@@ -249,8 +249,9 @@ std::vector<PlantResult> DdsEpisodicPlant::dispatch(const std::vector<EpisodeSpe
     }
   }
   if (b.done < specs.size()) {
-    const std::string why =
-        rt::shutdownRequested() ? "interrupted" : "no live episode worker (all lost or timed out)";
+    const std::string why = services::shutdownRequested()
+                                ? "interrupted"
+                                : "no live episode worker (all lost or timed out)";
     for (std::size_t i : b.queue) b.out[i] = failed(why);
   }
   return std::move(b.out);
@@ -266,11 +267,11 @@ PlantResult DdsEpisodicPlant::failed(const std::string& why) {
 PlantResult DdsEpisodicPlant::callOn(std::size_t w, const EpisodeSpec& spec, bool* lost,
                                      double* handler_s) {
   *lost = false;
-  if (rt::shutdownRequested()) return failed("interrupted");
+  if (services::shutdownRequested()) return failed("interrupted");
   EpisodeReq req;
   req.episode_id(next_id_++);
   for (int k = 0; k < kNumSagittalStates; ++k) req.initial_state()[k] = spec.x0[k];
-  req.feedforward(rt::toMsg(spec.profile));
+  req.feedforward(services::toMsg(spec.profile));
   req.feedforward().time_origin(
       pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START);
   for (int i = 0; i < kNumJoints; ++i) {
@@ -285,7 +286,7 @@ PlantResult DdsEpisodicPlant::callOn(std::size_t w, const EpisodeSpec& spec, boo
   ++calls_;
   const auto t_call = Clock::now();
   const std::optional<EpisodeRes> res =
-      clients_[w]->call(req, timeout_, [&] { return !live_[w] || rt::shutdownRequested(); });
+      clients_[w]->call(req, timeout_, [&] { return !live_[w] || services::shutdownRequested(); });
   if (res) {
     std::lock_guard<std::mutex> lock(timing_mu_);
     call_s_ += std::chrono::duration<double>(Clock::now() - t_call).count();
@@ -293,7 +294,7 @@ PlantResult DdsEpisodicPlant::callOn(std::size_t w, const EpisodeSpec& spec, boo
     *handler_s = res->wall_s();
   }
   if (!res) {
-    if (rt::shutdownRequested()) return failed("interrupted");
+    if (services::shutdownRequested()) return failed("interrupted");
     *lost = true;
     if (live_[w]) {          // still in the graph but silent for the whole call timeout
       timed_out_[w] = true;  // before live_ drops: the monitor must not let it rejoin

@@ -1,4 +1,4 @@
-// DdsEpisodicPlant: ilc::EpisodicPlant on the sim's episode services (pronk-sim-node episode),
+// DdsEpisodicPlant: learner::EpisodicPlant on the sim's episode services (pronk-sim-node episode),
 // one Client per worker service (docs/learner.md, "DDS process").
 #pragma once
 
@@ -14,9 +14,9 @@
 #include <utility>
 #include <vector>
 
-#include "pronk/ilc/plant.hpp"
+#include "pronk/learner/plant.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/sim/episode.hpp"
 
 namespace pronk::learner {
@@ -32,9 +32,9 @@ namespace pronk::learner {
 /// calls are abandoned at once and their episodes re-dispatched to a live worker; a worker that
 /// reappears rejoins. Episodes are deterministic, so the result does not depend on which worker
 /// ran which episode.
-class DdsEpisodicPlant final : public ilc::EpisodicPlant {
+class DdsEpisodicPlant final : public learner::EpisodicPlant {
  public:
-  using EpisodeClient = rt::Client<pronk::srv::Episode>;
+  using EpisodeClient = services::Client<pronk::srv::Episode>;
   struct WorkerEvent {
     std::string worker, event;  // "lost" | "rejoined" | "timeout"
     double t_s;                 // since the plant was created (wall)
@@ -43,14 +43,15 @@ class DdsEpisodicPlant final : public ilc::EpisodicPlant {
 
   /// live[w]: worker w answered before the run (the others may join later). timeout: one call;
   /// no_worker_wait: how long a batch waits when every worker is lost before it fails.
-  DdsEpisodicPlant(rt::Node& node, std::vector<std::shared_ptr<EpisodeClient>> clients,
+  DdsEpisodicPlant(services::Node& node, std::vector<std::shared_ptr<EpisodeClient>> clients,
                    std::vector<std::string> service_names, std::vector<bool> live,
                    const sim::SimConfig& sim_cfg, std::chrono::nanoseconds timeout,
                    std::chrono::nanoseconds no_worker_wait, int in_flight);
   ~DdsEpisodicPlant() override;
 
-  ilc::PlantResult run(const ilc::EpisodeSpec& spec) override;
-  std::vector<ilc::PlantResult> runBatch(const std::vector<ilc::EpisodeSpec>& specs) override;
+  learner::PlantResult run(const learner::EpisodeSpec& spec) override;
+  std::vector<learner::PlantResult> runBatch(
+      const std::vector<learner::EpisodeSpec>& specs) override;
   int concurrency() const override { return static_cast<int>(clients_.size()); }
 
   /// The episode the last iteration ran (or reused): profile and result.
@@ -58,7 +59,7 @@ class DdsEpisodicPlant final : public ilc::EpisodicPlant {
     std::lock_guard<std::mutex> lock(last_mu_);
     return last_profile_;
   }
-  ilc::PlantResult lastResult() const {
+  learner::PlantResult lastResult() const {
     std::lock_guard<std::mutex> lock(last_mu_);
     return last_result_;
   }
@@ -98,20 +99,20 @@ class DdsEpisodicPlant final : public ilc::EpisodicPlant {
   /// in_flight_ callers per worker (a pool started with the plant) take the next queued episode
   /// while their worker is live; an episode whose worker was lost mid-call goes back to the
   /// queue. Results in input order. One batch at a time.
-  std::vector<ilc::PlantResult> dispatch(const std::vector<ilc::EpisodeSpec>& specs);
+  std::vector<learner::PlantResult> dispatch(const std::vector<learner::EpisodeSpec>& specs);
   /// Pool thread `slot` (worker slot % workers): takes part in every batch that wants it.
   void caller(std::size_t slot);
   /// One caller's share of batch b on worker w (qmu_ held on entry and exit).
   void work(Batch& b, std::size_t w, std::unique_lock<std::mutex>& lock);
-  static ilc::PlantResult failed(const std::string& why);
+  static learner::PlantResult failed(const std::string& why);
   /// One call on worker w. *lost: the worker left the graph or timed out; the episode must be
   /// re-dispatched (the result is then meaningless). *handler_s: the worker's handler time of an
   /// answered call (unchanged without a reply).
-  ilc::PlantResult callOn(std::size_t w, const ilc::EpisodeSpec& spec, bool* lost,
-                          double* handler_s);
+  learner::PlantResult callOn(std::size_t w, const learner::EpisodeSpec& spec, bool* lost,
+                              double* handler_s);
   std::string names(std::size_t w) const;
 
-  rt::Node& node_;
+  services::Node& node_;
   std::vector<std::shared_ptr<EpisodeClient>> clients_;
   std::vector<std::string> service_names_;
   std::vector<std::atomic<bool>> live_;       // in the graph and not timed out
@@ -125,7 +126,7 @@ class DdsEpisodicPlant final : public ilc::EpisodicPlant {
   std::atomic<double> last_td_{-1.0}, last_to_{-1.0};
   mutable std::mutex last_mu_;
   FeedforwardProfile last_profile_;
-  ilc::PlantResult last_result_;
+  learner::PlantResult last_result_;
   mutable std::mutex timing_mu_;
   double call_s_ = 0.0, worker_s_ = 0.0, batch_busy_s_ = 0.0, batch_span_s_ = 0.0;
   mutable std::mutex state_mu_;

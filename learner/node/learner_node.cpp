@@ -19,17 +19,17 @@
 
 #include "pronk/common/data_dir.hpp"
 #include "pronk/common/progress.hpp"
-#include "pronk/ilc/learning.hpp"
-#include "pronk/ilc/metered_plant.hpp"
-#include "pronk/ilc/run_output.hpp"
-#include "pronk/runtime/convert.hpp"
+#include "pronk/learner/learning.hpp"
+#include "pronk/learner/metered_plant.hpp"
+#include "pronk/learner/run_output.hpp"
+#include "pronk/services/convert.hpp"
 
 #include "dds_episodic_plant.hpp"
 
 namespace pronk::learner {
 namespace {
 
-using namespace pronk::ilc;
+using namespace pronk::learner;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
@@ -58,18 +58,18 @@ void LearnerNode::letReadersCatchUp() {
 
 LearnerNode::LearnerNode(const LearnerArgs& args) : a_(args), node_("learner") {
   status_pub_ = node_.createPublisher<pronk_msgs::msg::LearningStatus>("/pronk/learning_status",
-                                                                       rt::Qos::Default());
+                                                                       services::Qos::Default());
   ff_pub_ = node_.createPublisher<pronk_msgs::msg::FeedforwardProfile>("/pronk/feedforward",
-                                                                       rt::Qos::Latched());
+                                                                       services::Qos::Latched());
   stride_pub_ = node_.createPublisher<pronk_msgs::msg::StrideResult>("/pronk/stride_result",
-                                                                     rt::Qos::Default());
+                                                                     services::Qos::Default());
 }
 
 void LearnerNode::status(std::uint8_t state, std::uint32_t iteration, double mae, double best,
                          double cot, const std::vector<double>& weights,
                          const std::string& message) {
   pronk_msgs::msg::LearningStatus m;
-  m.stamp(rt::now());
+  m.stamp(services::now());
   m.mode(a_.continuous ? "continuous" : "episodic");
   m.state(state);
   m.iteration(iteration);
@@ -85,8 +85,8 @@ void LearnerNode::status(std::uint8_t state, std::uint32_t iteration, double mae
 }
 
 void LearnerNode::publishFeedforward(const FeedforwardProfile& p, std::uint64_t id) {
-  pronk_msgs::msg::FeedforwardProfile m = rt::toMsg(p);
-  m.stamp(rt::now());
+  pronk_msgs::msg::FeedforwardProfile m = services::toMsg(p);
+  m.stamp(services::now());
   m.profile_id(id);
   m.time_origin(pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_EPISODE_START);
   ff_pub_->publish(m);
@@ -97,9 +97,9 @@ std::vector<std::string> LearnerNode::discoverWorkers() {
   std::set<std::string> found;
   const auto deadline = Clock::now() + std::chrono::duration<double>(a_.wait_s);
   Clock::time_point first{};
-  while (!rt::shutdownRequested()) {
-    for (const rt::EndpointInfo& e : node_.context().graph().endpoints()) {
-      if (!e.is_writer || rt::ddsTopicKind(e.dds_topic) != 'r') continue;
+  while (!services::shutdownRequested()) {
+    for (const services::EndpointInfo& e : node_.context().graph().endpoints()) {
+      if (!e.is_writer || services::ddsTopicKind(e.dds_topic) != 'r') continue;
       if (e.ros_name.rfind("/pronk/sim/episode", 0) != 0) continue;
       if (e.dds_type.find("Episode_Response") == std::string::npos) continue;
       if (found.insert(e.ros_name).second && found.size() == 1) first = Clock::now();
@@ -107,7 +107,7 @@ std::vector<std::string> LearnerNode::discoverWorkers() {
     const auto now = Clock::now();
     if (!found.empty() && now - first >= std::chrono::duration<double>(a_.discover_s)) break;
     if (now > deadline) break;
-    rt::waitForShutdown(100ms);
+    services::waitForShutdown(100ms);
   }
   std::string list;
   for (const auto& f : found) list += (list.empty() ? "" : ", ") + f;
@@ -119,19 +119,19 @@ std::optional<Plan> LearnerNode::reference() {
   if (!a_.plan.empty()) return readPlanFile(a_.plan);
   std::mutex mu;
   std::optional<pronk_msgs::msg::Plan> got;
-  auto sub = node_.createSubscription<pronk_msgs::msg::Plan>(a_.reference, rt::Qos::Latched(),
+  auto sub = node_.createSubscription<pronk_msgs::msg::Plan>(a_.reference, services::Qos::Latched(),
                                                              [&](const pronk_msgs::msg::Plan& m) {
                                                                std::lock_guard<std::mutex> lock(mu);
                                                                got = m;
                                                              });
   node_.logger().info("waiting for the reference on " + a_.reference);
   const auto deadline = Clock::now() + std::chrono::duration<double>(a_.wait_s);
-  while (Clock::now() < deadline && !rt::shutdownRequested()) {
+  while (Clock::now() < deadline && !services::shutdownRequested()) {
     {
       std::lock_guard<std::mutex> lock(mu);
-      if (got) return rt::fromMsg(*got);  // boundary check: sizes, finiteness, validate()
+      if (got) return services::fromMsg(*got);  // boundary check: sizes, finiteness, validate()
     }
-    rt::waitForShutdown(50ms);
+    services::waitForShutdown(50ms);
   }
   return std::nullopt;
 }
@@ -147,12 +147,13 @@ int LearnerNode::run() {
     return 2;
   }
   if (!plan_opt) {
-    const std::string why = rt::shutdownRequested() ? "interrupted while waiting for the reference"
-                                                    : "no reference on " + a_.reference;
-    status(rt::shutdownRequested() ? StatusC::STATE_STOPPED : StatusC::STATE_FAILED, 0, 0, 0, 0, {},
-           why);
+    const std::string why = services::shutdownRequested()
+                                ? "interrupted while waiting for the reference"
+                                : "no reference on " + a_.reference;
+    status(services::shutdownRequested() ? StatusC::STATE_STOPPED : StatusC::STATE_FAILED, 0, 0, 0,
+           0, {}, why);
     std::fprintf(stderr, "pronk-learner: %s\n", why.c_str());
-    return rt::shutdownRequested() ? 0 : 1;
+    return services::shutdownRequested() ? 0 : 1;
   }
   const Plan plan = *plan_opt;
   std::vector<std::string> learner_sets, sim_sets;
@@ -200,14 +201,14 @@ int LearnerNode::runEpisodicMode(const Plan& plan, const FilcConfig& cfg,
   {
     const auto deadline = Clock::now() + std::chrono::duration<double>(a_.wait_s);
     std::size_t n_live = 0;
-    while (n_live < wanted.size() && Clock::now() < deadline && !rt::shutdownRequested()) {
+    while (n_live < wanted.size() && Clock::now() < deadline && !services::shutdownRequested()) {
       for (std::size_t w = 0; w < wanted.size(); ++w) {
         if (!live[w] && clients[w]->waitForService(0ns)) {
           live[w] = true;
           ++n_live;
         }
       }
-      if (n_live < wanted.size()) rt::waitForShutdown(50ms);
+      if (n_live < wanted.size()) services::waitForShutdown(50ms);
     }
   }
   std::vector<std::string> found;
@@ -221,7 +222,7 @@ int LearnerNode::runEpisodicMode(const Plan& plan, const FilcConfig& cfg,
   if (found.empty()) {
     status(StatusC::STATE_FAILED, 0, 0, 0, 0, {}, "no episode service found");
     std::fprintf(stderr, "pronk-learner: no episode service found\n");
-    return rt::shutdownRequested() ? 0 : 1;
+    return services::shutdownRequested() ? 0 : 1;
   }
   std::string found_list;
   for (const auto& f : found) found_list += (found_list.empty() ? "" : ",") + f;
@@ -246,7 +247,7 @@ int LearnerNode::runEpisodicMode(const Plan& plan, const FilcConfig& cfg,
   try {
     model = identifyLiftedModel(problem, metered);
   } catch (const std::exception& e) {
-    const bool intr = rt::shutdownRequested();
+    const bool intr = services::shutdownRequested();
     status(intr ? StatusC::STATE_STOPPED : StatusC::STATE_FAILED, 0, 0, 0, 0, {},
            std::string("H identification failed: ") + e.what());
     std::fprintf(stderr, "pronk-learner: H identification failed: %s\n", e.what());
@@ -288,7 +289,7 @@ int LearnerNode::runEpisodicMode(const Plan& plan, const FilcConfig& cfg,
     if (r.plant_ok && std::isfinite(r.mae)) best = std::min(best, r.mae);
     publishFeedforward(prof, static_cast<std::uint64_t>(r.iteration));
     pronk_msgs::msg::StrideResult sr;
-    sr.stamp(rt::now());
+    sr.stamp(services::now());
     sr.iteration(static_cast<std::uint32_t>(r.iteration));
     sr.profile_id(static_cast<std::uint64_t>(r.iteration));
     const bool timeout = r.plant_status.rfind("timeout", 0) == 0;
@@ -326,7 +327,7 @@ int LearnerNode::runEpisodicMode(const Plan& plan, const FilcConfig& cfg,
   csv.close();
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const double cpu = processCpuSeconds() - cpu0;
-  const bool interrupted = rt::shutdownRequested();
+  const bool interrupted = services::shutdownRequested();
 
   const std::string status_name = interrupted ? std::string("interrupted") : toString(out.status);
   writeWeightsJson(

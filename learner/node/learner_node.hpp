@@ -2,7 +2,7 @@
 // learns on the sim's episode services (DdsEpisodicPlant, learner_node.cpp); continuous mode
 // stride by stride through the streaming topics of a running plant (DdsContinuousPlant,
 // learner_node_continuous.cpp). Both write their files through the writers pronk-learn uses
-// (pronk/ilc/run_output.hpp).
+// (pronk/learner/run_output.hpp).
 #pragma once
 
 #include <cstdint>
@@ -13,10 +13,10 @@
 
 #include "learner_args.hpp"
 #include "pronk/common/plan.hpp"
-#include "pronk/ilc/config.hpp"
-#include "pronk/ilc/filc.hpp"
+#include "pronk/learner/config.hpp"
+#include "pronk/learner/filc.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/sim/episode.hpp"
 
 namespace pronk::learner {
@@ -42,23 +42,23 @@ class LearnerNode {
   /// --plan, else the latched reference topic (within --wait-s); nullopt if none came.
   std::optional<Plan> reference();
   /// Episodic fILC on the episode workers (DdsEpisodicPlant).
-  int runEpisodicMode(const Plan& plan, const ilc::FilcConfig& cfg, const ilc::FilcProblem& problem,
-                      const sim::SimConfig& sim_cfg);
+  int runEpisodicMode(const Plan& plan, const learner::FilcConfig& cfg,
+                      const learner::FilcProblem& problem, const sim::SimConfig& sim_cfg);
   /// Continuous learning through the streaming topics (DdsContinuousPlant + runContinuous).
-  int runContinuousMode(const Plan& plan, const ilc::FilcConfig& cfg,
-                        const ilc::FilcProblem& problem, const sim::SimConfig& sim_cfg);
+  int runContinuousMode(const Plan& plan, const learner::FilcConfig& cfg,
+                        const learner::FilcProblem& problem, const sim::SimConfig& sim_cfg);
   /// Gives reliable readers a moment to receive the final samples.
   void letReadersCatchUp();
 
   LearnerArgs a_;
-  rt::Node node_;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::LearningStatus>> status_pub_;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::FeedforwardProfile>> ff_pub_;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::StrideResult>> stride_pub_;
+  services::Node node_;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::LearningStatus>> status_pub_;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::FeedforwardProfile>> ff_pub_;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::StrideResult>> stride_pub_;
 };
 
 /// LearningStatus state of a finished run: CONVERGED (completed), FAILED (plant failure),
 /// STOPPED (diverged / NaN stop, or interrupted by a signal).
-std::uint8_t finalLearningState(ilc::LearnStatus status, bool interrupted);
+std::uint8_t finalLearningState(learner::LearnStatus status, bool interrupted);
 
 }  // namespace pronk::learner

@@ -18,17 +18,17 @@
 
 #include "pronk/common/data_dir.hpp"
 #include "pronk/common/progress.hpp"
-#include "pronk/ilc/learning.hpp"
-#include "pronk/ilc/metered_plant.hpp"
-#include "pronk/ilc/run_output.hpp"
-#include "pronk/runtime/convert.hpp"
+#include "pronk/learner/learning.hpp"
+#include "pronk/learner/metered_plant.hpp"
+#include "pronk/learner/run_output.hpp"
+#include "pronk/services/convert.hpp"
 
 #include "dds_continuous_plant.hpp"
 
 namespace pronk::learner {
 namespace {
 
-using namespace pronk::ilc;
+using namespace pronk::learner;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace StatusC = pronk_msgs::msg::LearningStatus_Constants;
@@ -141,7 +141,7 @@ int LearnerNode::runContinuousMode(const Plan& plan, const FilcConfig& cfg,
                   si.max_gap_s});
     if (r.plant_ok && std::isfinite(r.mae)) best = std::min(best, r.mae);
     pronk_msgs::msg::StrideResult sr;
-    sr.stamp(rt::now());
+    sr.stamp(services::now());
     sr.iteration(static_cast<std::uint32_t>(r.iteration));
     sr.profile_id(si.profile_id);
     const bool fell = r.plant_status.rfind("fell", 0) == 0;
@@ -203,7 +203,7 @@ int LearnerNode::runContinuousMode(const Plan& plan, const FilcConfig& cfg,
   }
   wcv.notify_one();
   writer.join();  // before the final weights are written
-  const bool interrupted = plant.interrupted() || rt::shutdownRequested();
+  const bool interrupted = plant.interrupted() || services::shutdownRequested();
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!failure.empty()) {
     status(interrupted ? StatusC::STATE_STOPPED : StatusC::STATE_FAILED, 0, 0, 0, 0, {}, failure);

@@ -20,19 +20,19 @@
 #include "pronk/common/archive_yaml.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/common/data_dir.hpp"
-#include "pronk/ilc/config.hpp"
-#include "pronk/runtime/params.hpp"
-#include "pronk/runtime/ros_args.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/learner/config.hpp"
+#include "pronk/services/params.hpp"
+#include "pronk/services/ros_args.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/sim/episode.hpp"
 
 int main(int argc, char** argv) {
-  if (!pronk::rt::initCommandLine(argc, argv, "pronk-learner")) return 2;  // --ros-args
+  if (!pronk::services::initCommandLine(argc, argv, "pronk-learner")) return 2;  // --ros-args
   pronk::learner::LearnerArgs args;
   try {  // the node's ROS parameters: the key paths of --set (filc.q, sim.contact.friction_mu)
-    args.sets = pronk::rt::nodeParameterAssignments(
-        pronk::rt::paramsFileFromEnvironment(),
-        pronk::rt::remappedNodeName(pronk::rt::globalRosArgs(), "learner"));
+    args.sets = pronk::services::nodeParameterAssignments(
+        pronk::services::paramsFileFromEnvironment(),
+        pronk::services::remappedNodeName(pronk::services::globalRosArgs(), "learner"));
   } catch (const pronk::ConfigError& e) {
     std::fprintf(stderr, "pronk-learner: error: %s\n", e.what());
     return 2;
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   try {  // a bad key or value is exit 2 now, not after the reference arrives
     std::vector<std::string> learner_sets, sim_sets;
     pronk::cfg::splitSets(args.sets, "sim.", learner_sets, sim_sets);
-    const pronk::ilc::FilcConfig c = pronk::ilc::loadFilcConfig(args.config, learner_sets);
+    const pronk::learner::FilcConfig c = pronk::learner::loadFilcConfig(args.config, learner_sets);
     if (!args.sim_config.empty())
       pronk::sim::loadSimConfig(args.sim_config, sim_sets);
     else if (!sim_sets.empty()) {
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pronk-learner: error: %s\n", e.what());
     return 2;
   }
-  pronk::rt::installSignalHandlers();
+  pronk::services::installSignalHandlers();
   try {
     pronk::learner::LearnerNode node(args);
     return node.run();

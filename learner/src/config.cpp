@@ -1,10 +1,10 @@
-#include "pronk/ilc/config.hpp"
+#include "pronk/learner/config.hpp"
 
 #include <stdexcept>
 
 #include "pronk/common/archive_yaml.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 FilcConfig validated(const FilcFile& f) {
@@ -33,4 +33,4 @@ FilcConfig filcConfigFromYaml(const std::string& yaml_text) {
 
 std::string filcConfigYaml(const FilcConfig& c) { return cfg::toYamlText(FilcFile{c}); }
 
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

@@ -1,11 +1,11 @@
-#include "pronk/ilc/continuous_limits.hpp"
+#include "pronk/learner/continuous_limits.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace pronk::ilc {
+namespace pronk::learner {
 
 SagittalLimits sagittalTorqueLimits(const std::array<double, 3>& joint_limit_Nm) {
   SagittalLimits s{};
@@ -184,4 +184,4 @@ int FeedforwardLimiter::project(Eigen::VectorXd& alpha) const {
   return changed;
 }
 
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

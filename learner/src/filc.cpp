@@ -1,6 +1,6 @@
 // Size (~660 lines): the fILC algebra in the order of docs/learner.md (problem, lifted model H,
 // gain, updater, weights file); short sections that share the JSON helpers at the top.
-#include "pronk/ilc/filc.hpp"
+#include "pronk/learner/filc.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +15,7 @@
 
 #include <Eigen/Eigenvalues>
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 using nlohmann::json;
@@ -661,4 +661,4 @@ WeightsFile loadWeights(const std::string& path) {
   return w;
 }
 
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

@@ -1,11 +1,11 @@
-#include "pronk/ilc/input_cost.hpp"
+#include "pronk/learner/input_cost.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace pronk::ilc {
+namespace pronk::learner {
 
 Eigen::MatrixXd basisGram(const FilcProblem& problem) {
   const FeedforwardProfile p = problem.profile(Eigen::VectorXd::Zero(problem.numColumns()));
@@ -136,4 +136,4 @@ Eigen::MatrixXd iterationMatrix(const LqGains& g, const Eigen::MatrixXd& H,
   return Eigen::MatrixXd::Identity(n, n) - g.L * w_diag.asDiagonal() * H - g.K;
 }
 
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

@@ -1,12 +1,12 @@
-#include "pronk/ilc/learning.hpp"
+#include "pronk/learner/learning.hpp"
 
-#include "pronk/ilc/input_cost.hpp"
+#include "pronk/learner/input_cost.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -284,4 +284,4 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
   return out;
 }
 
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

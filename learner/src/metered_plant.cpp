@@ -1,9 +1,9 @@
-#include "pronk/ilc/metered_plant.hpp"
+#include "pronk/learner/metered_plant.hpp"
 
 #include <cstdio>
 #include <ctime>
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -113,4 +113,4 @@ std::string formatPhaseTable(const std::vector<PhaseStats>& phases, double run_w
   return out;
 }
 
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

@@ -1,4 +1,4 @@
-#include "pronk/ilc/plant.hpp"
+#include "pronk/learner/plant.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
-namespace pronk::ilc {
+namespace pronk::learner {
 
 std::vector<PlantResult> EpisodicPlant::runBatch(const std::vector<EpisodeSpec>& specs) {
   std::vector<PlantResult> out;
@@ -71,4 +71,4 @@ FeedforwardProfile shiftProfile(const FeedforwardProfile& p, double dt_s) {
   return q;
 }
 
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

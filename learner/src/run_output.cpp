@@ -1,10 +1,10 @@
-#include "pronk/ilc/run_output.hpp"
+#include "pronk/learner/run_output.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <ostream>
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 const char* const kStateHeader = "x_m,z_m,pitch_rad,xd_mps,zd_mps,pitch_rate_radps";
@@ -210,4 +210,4 @@ void writeJsonFile(const std::string& path, const nlohmann::json& j) {
   f << j.dump(1) << '\n';
 }
 
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

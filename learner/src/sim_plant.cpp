@@ -1,11 +1,11 @@
-#include "pronk/ilc/sim_plant.hpp"
+#include "pronk/learner/sim_plant.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 void appendTrajectory(const sim::EpisodeResult& r, double t_offset, PlantResult* out) {
@@ -243,4 +243,4 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
   return out;
 }
 
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

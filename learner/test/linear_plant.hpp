@@ -12,9 +12,9 @@
 #include <limits>
 
 #include "pronk/common/plan.hpp"
-#include "pronk/ilc/plant.hpp"
+#include "pronk/learner/plant.hpp"
 
-namespace pronk::ilc::test {
+namespace pronk::learner::test {
 
 struct LinearChain {
   Eigen::Matrix<double, 6, 6> A;
@@ -134,4 +134,4 @@ inline Eigen::MatrixXd analyticH(const LinearChain& sys, const FeedforwardProfil
   return H;
 }
 
-}  // namespace pronk::ilc::test
+}  // namespace pronk::learner::test

@@ -5,7 +5,7 @@
 
 #include <random>
 
-namespace pronk::ilc::test {
+namespace pronk::learner::test {
 
 inline Eigen::MatrixXd randomMatrix(int rows, int cols, unsigned seed) {
   std::mt19937 gen(seed);
@@ -16,4 +16,4 @@ inline Eigen::MatrixXd randomMatrix(int rows, int cols, unsigned seed) {
   return m;
 }
 
-}  // namespace pronk::ilc::test
+}  // namespace pronk::learner::test

@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "linear_plant.hpp"
-#include "pronk/ilc/filc.hpp"
+#include "pronk/learner/filc.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 TEST(Basis, MeansEvenlySpacedFromTouchdownToTakeoff) {
@@ -131,4 +131,4 @@ TEST(Basis, ConfigRejectsBadValues) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

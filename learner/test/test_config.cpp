@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "pronk/common/config.hpp"
-#include "pronk/ilc/config.hpp"
+#include "pronk/learner/config.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 const std::string kDir = PRONK_LEARNER_SOURCE_DIR "/config/";
@@ -79,9 +79,9 @@ TEST(Config, RejectsUnknownMissingAndOutOfRange) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 TEST(ConfigArchive, ShippedFilesRoundTripAndOverride) {
@@ -113,4 +113,4 @@ TEST(ConfigArchive, ShippedFilesRoundTripAndOverride) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

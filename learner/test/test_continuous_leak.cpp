@@ -5,10 +5,10 @@
 #include <cmath>
 
 #include "linear_plant.hpp"
-#include "pronk/ilc/continuous_limits.hpp"
-#include "pronk/ilc/learning.hpp"
+#include "pronk/learner/continuous_limits.hpp"
+#include "pronk/learner/learning.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 /// Stride map Y = d + H alpha, alpha read back from the profile's Gaussian weights.
@@ -136,4 +136,4 @@ TEST(FeedforwardLimiter, ClipsAProfileWithoutPlanTorques) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

@@ -11,11 +11,11 @@
 #include <string>
 
 #include "pronk/common/plan.hpp"
-#include "pronk/ilc/config.hpp"
-#include "pronk/ilc/learning.hpp"
-#include "pronk/ilc/sim_plant.hpp"
+#include "pronk/learner/config.hpp"
+#include "pronk/learner/learning.hpp"
+#include "pronk/learner/sim_plant.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 struct ContinuousSetup {
@@ -143,4 +143,4 @@ TEST(ContinuousLearning, ActuatorLimitKeepsTheFeedforwardWithinTheLimits) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

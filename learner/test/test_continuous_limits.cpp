@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "linear_plant.hpp"
-#include "pronk/ilc/continuous_limits.hpp"
+#include "pronk/learner/continuous_limits.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 /// max_t |u_i(t)| of the profile on a grid 10x finer than the limiter's.
@@ -95,4 +95,4 @@ TEST(FeedforwardLimiter, RejectsNonPositiveLimits) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

@@ -6,21 +6,21 @@
 #include <cmath>
 
 #include "../bench/energy_cases.hpp"
-#include "pronk/ilc/learning.hpp"
+#include "pronk/learner/learning.hpp"
 
-namespace pronk::energy {
+namespace pronk::learner::energy {
 namespace {
 
 const std::string kRoot = PRONK_SOURCE_DIR;
 
 struct Case {
   Plan plan;
-  ilc::FilcConfig cfg;
+  learner::FilcConfig cfg;
   sim::SimConfig plant;
 };
 Case elastic() {
   Case c{readPlanFile(kRoot + "/planner/examples/elastic_plan.json"),
-         ilc::loadFilcConfig(kRoot + "/learner/config/episodic.yaml"),
+         learner::loadFilcConfig(kRoot + "/learner/config/episodic.yaml"),
          {}};
   c.plant = learnerPlant(kRoot, c.cfg);
   return c;
@@ -30,9 +30,9 @@ TEST(EnergyAudit, LearnedElasticStrideBalanceCloses) {
   // Weights learned by `pronk-learn --plan planner/examples/elastic_plan.json` (default
   // episodic.yaml, 150 iterations; learner/test/data/elastic_learned_weights.json).
   const Case c = elastic();
-  const ilc::FilcProblem problem(c.plan, c.cfg);
-  const ilc::WeightsFile w =
-      ilc::loadWeights(kRoot + "/learner/test/data/elastic_learned_weights.json");
+  const learner::FilcProblem problem(c.plan, c.cfg);
+  const learner::WeightsFile w =
+      learner::loadWeights(kRoot + "/learner/test/data/elastic_learned_weights.json");
   ASSERT_EQ(static_cast<std::size_t>(w.alpha.size()), problem.numColumns());
   const Stride s = runStride(c.plant, problem, problem.profile(w.alpha), 0.0);
   ASSERT_EQ(s.result.status, sim::Status::kOk) << s.result.reason;
@@ -47,13 +47,13 @@ TEST(EnergyAudit, LearnedElasticStrideBalanceCloses) {
     EXPECT_GT(std::abs(a.residual() + 2.0 * term), 0.02 * a.motorAbs())
         << "a flipped term " << term << " J must break the balance";
   // Through the learner's plant adapter the same audit reaches PlantResult (summary.json).
-  ilc::SimEpisodicPlant plant(c.plant);
-  ilc::EpisodeSpec spec;
+  learner::SimEpisodicPlant plant(c.plant);
+  learner::EpisodeSpec spec;
   spec.x0 = problem.initialState();
   spec.profile = problem.profile(w.alpha);
   spec.output_times_s = problem.outputTimes();
   spec.duration_s = problem.duration();
-  const ilc::PlantResult pr = plant.run(spec);
+  const learner::PlantResult pr = plant.run(spec);
   ASSERT_FALSE(pr.energy_audit.empty());
   double motor_abs = std::nan("");
   for (const auto& [name, value] : pr.energy_audit)
@@ -70,13 +70,13 @@ TEST(EnergyAudit, StiffStrideBalanceClosesWithTheContactReleaseLoss) {
   // open loop, 10 %), so this test runs the stiff plant on ROS34PW2 (measured 0.7 % / 0.6 %)
   // and on ROS2 at a 0.1 ms stance step (measured 0.04 % / 0.2 %).
   Case c{readPlanFile(kRoot + "/planner/examples/stiff_plan.json"),
-         ilc::loadFilcConfig(kRoot + "/learner/config/episodic_stiff.yaml"),
+         learner::loadFilcConfig(kRoot + "/learner/config/episodic_stiff.yaml"),
          {}};
   c.plant = learnerPlant(kRoot, c.cfg);
-  const ilc::FilcProblem problem(c.plan, c.cfg);
+  const learner::FilcProblem problem(c.plan, c.cfg);
   // pronk-learn --plan planner/examples/stiff_plan.json (episodic_stiff.yaml, 150 it., MAE 1.96e-3)
-  const ilc::WeightsFile w =
-      ilc::loadWeights(kRoot + "/learner/test/data/stiff_learned_weights.json");
+  const learner::WeightsFile w =
+      learner::loadWeights(kRoot + "/learner/test/data/stiff_learned_weights.json");
   ASSERT_EQ(static_cast<std::size_t>(w.alpha.size()), problem.numColumns());
   sim::SimConfig ros34 = c.plant;
   ros34.integrator.scheme = sim::IntegratorConfig::Scheme::kRos34pw2;
@@ -135,7 +135,7 @@ TEST(EnergyAudit, PlannerAndSimDefinitionsAgreeOnTheSameMotion) {
   // the planned stance window up to the quadrature - the definitions are the same quantity; the
   // plan differs from the robot through the motion (joint rates), not through the accounting.
   const Case c = elastic();
-  const ilc::FilcProblem problem(c.plan, c.cfg);
+  const learner::FilcProblem problem(c.plan, c.cfg);
   const FeedforwardProfile ol = problem.openLoopProfile();
   constexpr int kSub = 16;
   const Stride s = runStride(c.plant, problem, ol, kSub / c.plan.h);
@@ -165,17 +165,18 @@ TEST(EnergyAudit, PlannerAndSimDefinitionsAgreeOnTheSameMotion) {
 // 1.33-1.39x, MAE 7.2e-3 - 9.0e-3); on the thesis plan the same keys miss (1.51e-2 / 0.709).
 TEST(EnergyAudit, LossModelPlanIsLearnedWithinOneAndAHalfTimesItsPlannedCot) {
   const Plan plan = readPlanFile(kRoot + "/planner/examples/elastic_audit_plan.json");
-  const ilc::FilcConfig cfg = ilc::loadFilcConfig(kRoot + "/learner/config/episodic_audit.yaml");
-  const ilc::FilcProblem problem(plan, cfg);
-  auto plant = ilc::makeSimEpisodicPlant(learnerPlant(kRoot, cfg), 2);
-  const ilc::LiftedModel model = ilc::identifyLiftedModel(problem, *plant);
-  ilc::EpisodicOptions opt;
+  const learner::FilcConfig cfg =
+      learner::loadFilcConfig(kRoot + "/learner/config/episodic_audit.yaml");
+  const learner::FilcProblem problem(plan, cfg);
+  auto plant = learner::makeSimEpisodicPlant(learnerPlant(kRoot, cfg), 2);
+  const learner::LiftedModel model = learner::identifyLiftedModel(problem, *plant);
+  learner::EpisodicOptions opt;
   opt.iterations = 150;
   opt.record_final_trajectory = false;
-  const ilc::EpisodicOutcome out = ilc::runEpisodic(problem, model, *plant, opt);
+  const learner::EpisodicOutcome out = learner::runEpisodic(problem, model, *plant, opt);
   ASSERT_TRUE(out.final_run.ok) << out.final_run.status;
   const double mae =
-      ilc::meanAbsoluteError(problem.reference() - problem.stack(out.final_run.outputs));
+      learner::meanAbsoluteError(problem.reference() - problem.stack(out.final_run.outputs));
   const double cot = out.final_run.cot;
   std::printf("loss-model plan: planned CoT %.4f, learned MAE %.3e CoT %.4f (%.2fx)\n", plan.cot,
               mae, cot, cot / plan.cot);
@@ -185,4 +186,4 @@ TEST(EnergyAudit, LossModelPlanIsLearnedWithinOneAndAHalfTimesItsPlannedCot) {
 }
 
 }  // namespace
-}  // namespace pronk::energy
+}  // namespace pronk::learner::energy

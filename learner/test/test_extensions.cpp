@@ -5,11 +5,11 @@
 #include <cmath>
 
 #include "linear_plant.hpp"
-#include "pronk/ilc/config.hpp"
-#include "pronk/ilc/learning.hpp"
+#include "pronk/learner/config.hpp"
+#include "pronk/learner/learning.hpp"
 #include "random_matrix.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 FilcConfig squareConfig() {
@@ -186,4 +186,4 @@ TEST(ExtensionConfig, KeysAreOptionalAndStrict) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

@@ -5,10 +5,10 @@
 #include <fstream>
 
 #include "linear_plant.hpp"
-#include "pronk/ilc/filc.hpp"
+#include "pronk/learner/filc.hpp"
 #include "pronk/testing/interrupted_write.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 std::string tmpPath(const std::string& name) { return ::testing::TempDir() + "/" + name; }
@@ -110,4 +110,4 @@ TEST(Files, BadFilesAreRejectedWithTheField) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

@@ -1,10 +1,10 @@
 // Learning gain (Eq. 25) and the convergence certificate (Eq. 21).
 #include <gtest/gtest.h>
 
-#include "pronk/ilc/filc.hpp"
+#include "pronk/learner/filc.hpp"
 #include "random_matrix.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 using test::randomMatrix;
@@ -101,4 +101,4 @@ TEST(Updater, NaNStopsAndKeepsBest) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

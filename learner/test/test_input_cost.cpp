@@ -1,14 +1,15 @@
-// Input cost (issue 13 extension, pronk/ilc/input_cost.hpp): R = r G on the learned feedforward.
+// Input cost (issue 13 extension, pronk/learner/input_cost.hpp): R = r G on the learned
+// feedforward.
 #include <gtest/gtest.h>
 
 #include "linear_plant.hpp"
 #include "pronk/common/config.hpp"
-#include "pronk/ilc/config.hpp"
-#include "pronk/ilc/input_cost.hpp"
-#include "pronk/ilc/learning.hpp"
+#include "pronk/learner/config.hpp"
+#include "pronk/learner/input_cost.hpp"
+#include "pronk/learner/learning.hpp"
 #include "random_matrix.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 using test::randomMatrix;
@@ -245,4 +246,4 @@ TEST(InputCost, PowerGramIsTheSquaredPowerAlongThePlannedMotion) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

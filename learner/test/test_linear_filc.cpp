@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "linear_plant.hpp"
-#include "pronk/ilc/learning.hpp"
+#include "pronk/learner/learning.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 FilcConfig squareConfig() {
@@ -174,4 +174,4 @@ TEST(LinearFilc, DefaultInstancesWithFlightAreRankDeficientButSRegularises) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "linear_plant.hpp"
-#include "pronk/ilc/learning.hpp"
-#include "pronk/ilc/metered_plant.hpp"
+#include "pronk/learner/learning.hpp"
+#include "pronk/learner/metered_plant.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 FilcConfig squareConfig() {
@@ -123,4 +123,4 @@ TEST(PhaseTable, NamesEveryPhaseAndTheTotal) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

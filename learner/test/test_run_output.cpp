@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "pronk/ilc/run_output.hpp"
+#include "pronk/learner/run_output.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 std::vector<std::string> lines(const std::string& path) {
@@ -168,4 +168,4 @@ TEST(RunSummary, SharedKeysComeFromTheOutcome) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

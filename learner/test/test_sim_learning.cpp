@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "pronk/ilc/learning.hpp"
-#include "pronk/ilc/sim_plant.hpp"
+#include "pronk/learner/learning.hpp"
+#include "pronk/learner/sim_plant.hpp"
 
-namespace pronk::ilc {
+namespace pronk::learner {
 namespace {
 
 sim::SimConfig simConfig() {
@@ -181,4 +181,4 @@ TEST(SimLearning, TouchdownSyncStartsTheStanceAtTheActualTouchdown) {
 }
 
 }  // namespace
-}  // namespace pronk::ilc
+}  // namespace pronk::learner

@@ -13,8 +13,8 @@
 #include "plan_overrides.hpp"
 #include "pronk/common/archive_yaml.hpp"
 #include "pronk/planner/planner.hpp"
-#include "pronk/runtime/convert.hpp"
-#include "pronk/runtime/ros_args.hpp"
+#include "pronk/services/convert.hpp"
+#include "pronk/services/ros_args.hpp"
 
 namespace pronk::planner::node {
 namespace {
@@ -39,21 +39,21 @@ bool validCaseName(const std::string& name) {
 }
 
 void loadParams(const std::string& file, NodeParams& p) {
-  cfg::readYaml(rt::loadNodeParameters(file, "planner"), p, "planner.ros__parameters");
+  cfg::readYaml(services::loadNodeParameters(file, "planner"), p, "planner.ros__parameters");
 }
 
-PlannerService::PlannerService(const NodeParams& p, rt::Node& node)
+PlannerService::PlannerService(const NodeParams& p, services::Node& node)
     : params_(p),
       node_(node),
       reference_pub_(
-          node.createPublisher<pronk_msgs::msg::Plan>(p.reference_topic, rt::Qos::Latched())),
+          node.createPublisher<pronk_msgs::msg::Plan>(p.reference_topic, services::Qos::Latched())),
       worker_(static_cast<std::size_t>(p.max_cache_entries)) {}
 
 void PlannerService::handle(const Request& req, Response& res) {
   std::lock_guard<std::mutex> lock(mu_);
   const auto t0 = std::chrono::steady_clock::now();
   res.ok(false);
-  if (rt::shutdownRequested()) {
+  if (services::shutdownRequested()) {
     res.status("shutdown");
     res.message("planner is shutting down");
     return;
@@ -196,8 +196,8 @@ void PlannerService::reply(const Plan& plan, Response& res, const std::string& m
   res.ok(true);
   res.status(plan.solver.status);
   res.message(message);
-  res.plan(rt::toMsg(plan));
-  res.plan().stamp(rt::now());
+  res.plan(services::toMsg(plan));
+  res.plan().stamp(services::now());
   reference_pub_->publish(res.plan());
 }
 

@@ -15,7 +15,7 @@
 #include "pronk/common/plan.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/planner/config.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "solver_worker.hpp"
 
 namespace pronk::planner::node {
@@ -67,7 +67,7 @@ struct CacheEntry {
 
 class PlannerService {
  public:
-  PlannerService(const NodeParams& p, rt::Node& node);
+  PlannerService(const NodeParams& p, services::Node& node);
 
   /// Handles one request (serialised by a mutex; also used for --preload from main).
   void handle(const Request& req, Response& res);
@@ -83,8 +83,8 @@ class PlannerService {
   static std::string describe(const std::string& c, const std::string& ov, double theta);
 
   NodeParams params_;
-  rt::Node& node_;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::Plan>> reference_pub_;
+  services::Node& node_;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::Plan>> reference_pub_;
   std::mutex mu_;
   SolverWorker worker_;
   std::vector<CacheEntry> cache_;

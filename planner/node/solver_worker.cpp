@@ -18,7 +18,7 @@
 
 #include "plan_overrides.hpp"
 #include "pronk/planner/planner.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 
 namespace pronk::planner::node {
 namespace {
@@ -216,7 +216,7 @@ ChildOutcome SolverWorker::solve(const PlannerConfig& cfg, std::uint64_t id, std
   std::string data;
   std::size_t need = std::string::npos, body = 0;
   for (;;) {
-    if (rt::shutdownRequested()) {
+    if (services::shutdownRequested()) {
       stop();
       out.status = "shutdown";
       out.message = "planner is shutting down";

@@ -42,7 +42,7 @@
 #include <vector>
 
 #include "pronk/common/cli.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 
 using namespace std::chrono_literals;
 using pronk_msgs::msg::JointState;
@@ -73,8 +73,8 @@ namespace {
 constexpr int kJointStateCdrBytes =
     500;  // 4 encapsulation + 496 (Time, seq, 4x12 f64, 12 u32, 12 f32)
 
-pronk::rt::NodeOptions options(bool shm, pronk::rt::Dispatch dispatch) {
-  pronk::rt::NodeOptions o;
+pronk::services::NodeOptions options(bool shm, pronk::services::Dispatch dispatch) {
+  pronk::services::NodeOptions o;
   o.context.localhost_only = true;
   o.context.shared_memory = shm;
   o.dispatch = dispatch;
@@ -85,9 +85,9 @@ pronk::rt::NodeOptions options(bool shm, pronk::rt::Dispatch dispatch) {
 // has not acknowledged once `depth` newer ones exist, so the history must outlast the longest
 // stall of a descheduled peer. 100 samples lost 75-138 of 5000 at load average 17 on the shared
 // 2-core VM (stalls up to 240 ms); Qos::Default() keeps only 10.
-pronk::rt::Qos benchQos(bool best_effort) {
-  pronk::rt::Qos q = pronk::rt::Qos::Default().keepLast(1000);
-  if (best_effort) q = pronk::rt::Qos::SensorData();
+pronk::services::Qos benchQos(bool best_effort) {
+  pronk::services::Qos q = pronk::services::Qos::Default().keepLast(1000);
+  if (best_effort) q = pronk::services::Qos::SensorData();
   return q;
 }
 
@@ -151,23 +151,23 @@ double loadAverage1() {
   return l;
 }
 
-int runPong(bool shm, bool best_effort, pronk::rt::Dispatch dispatch) {
-  pronk::rt::installSignalHandlers();
-  pronk::rt::Node node("bench_pong", options(shm, dispatch));
+int runPong(bool shm, bool best_effort, pronk::services::Dispatch dispatch) {
+  pronk::services::installSignalHandlers();
+  pronk::services::Node node("bench_pong", options(shm, dispatch));
   auto pub = node.createPublisher<JointState>("/bench/pong", benchQos(best_effort));
   JointState r;  // reused: no per-sample construction
   auto sub = node.createSubscriptionWithInfo<JointState>(
       "/bench/ping", benchQos(best_effort),
-      [&](const JointState& m, const pronk::rt::MessageInfo& info) {
-        const int64_t now = pronk::rt::nowNs();
-        const int64_t stamp = pronk::rt::toNs(m.stamp());
+      [&](const JointState& m, const pronk::services::MessageInfo& info) {
+        const int64_t now = pronk::services::nowNs();
+        const int64_t stamp = pronk::services::toNs(m.stamp());
         r = m;
         r.effort()[0] = static_cast<double>(info.source_timestamp_ns - stamp);
         r.effort()[1] = static_cast<double>(info.reception_timestamp_ns - info.source_timestamp_ns);
         r.effort()[2] = static_cast<double>(now - info.reception_timestamp_ns);
         pub->publish(r);
       });
-  pronk::rt::waitForShutdown();
+  pronk::services::waitForShutdown();
   return 0;
 }
 
@@ -209,21 +209,21 @@ double windowed(const std::vector<std::pair<long, double>>& samples, double p) {
   return median(per);
 }
 
-Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch dispatch,
+Row runPing(const char* self, bool shm, bool best_effort, pronk::services::Dispatch dispatch,
             double duration_s, double rate_hz) {
   Row row;
-  row.impl = dispatch == pronk::rt::Dispatch::kInline ? "pronk (inline)" : "pronk (executor)";
+  row.impl = dispatch == pronk::services::Dispatch::kInline ? "pronk (inline)" : "pronk (executor)";
   row.transport = shm ? "shm" : "udp 127.0.0.1";
   row.qos = best_effort ? "best_effort, keep_last(5)" : "reliable, keep_last(1000)";
   const pid_t pid = fork();
   if (pid == 0) {
     execl(self, self, "--pong", shm ? "shm" : "udp", best_effort ? "be" : "rel",
-          dispatch == pronk::rt::Dispatch::kInline ? "inline" : "executor",
+          dispatch == pronk::services::Dispatch::kInline ? "inline" : "executor",
           static_cast<char*>(nullptr));
     _exit(127);
   }
   {
-    pronk::rt::Node node("bench_ping", options(shm, dispatch));
+    pronk::services::Node node("bench_ping", options(shm, dispatch));
     auto pub = node.createPublisher<JointState>("/bench/ping", benchQos(best_effort));
     std::mutex m;
     std::vector<std::pair<long, double>> rtt_us;  // (window, value)
@@ -232,19 +232,19 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
     long warmup_echoes = 0;
     auto sub = node.createSubscriptionWithInfo<JointState>(
         "/bench/pong", benchQos(best_effort),
-        [&](const JointState& r, const pronk::rt::MessageInfo& info) {
-          const int64_t now = pronk::rt::nowNs();
+        [&](const JointState& r, const pronk::services::MessageInfo& info) {
+          const int64_t now = pronk::services::nowNs();
           std::lock_guard<std::mutex> lock(m);
           if (r.seq() == 0) ++warmup_echoes;
           if (r.seq() == 0 || r.seq() > seen.size() || seen[r.seq() - 1])
             return;  // warm-up / duplicate
           seen[r.seq() - 1] = 1;
-          const double rtt = 1e-3 * static_cast<double>(now - pronk::rt::toNs(r.stamp()));
+          const double rtt = 1e-3 * static_cast<double>(now - pronk::services::toNs(r.stamp()));
           rtt_us.emplace_back(static_cast<long>(static_cast<double>(r.seq() - 1) / rate_hz), rtt);
           for (int k = 0; k < 3; ++k) st[0][k].push_back(1e-3 * r.effort()[k]);
           const double one_way_ns = r.effort()[0] + r.effort()[1] + r.effort()[2];
           const int64_t pong_cb_ns =
-              pronk::rt::toNs(r.stamp()) + static_cast<int64_t>(std::llround(one_way_ns));
+              pronk::services::toNs(r.stamp()) + static_cast<int64_t>(std::llround(one_way_ns));
           one_way_us.push_back(1e-3 * one_way_ns);
           st[1][0].push_back(1e-3 * static_cast<double>(info.source_timestamp_ns - pong_cb_ns));
           st[1][1].push_back(
@@ -262,7 +262,7 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
     // that both directions are up.
     JointState js;
     for (int i = 0;; ++i) {
-      js.stamp(pronk::rt::now());
+      js.stamp(pronk::services::now());
       pub->publish(js);
       std::this_thread::sleep_for(1ms);
       std::lock_guard<std::mutex> lock(m);
@@ -290,10 +290,10 @@ Row runPing(const char* self, bool shm, bool best_effort, pronk::rt::Dispatch di
     for (long i = 1; i <= n; ++i) {
       js.seq(static_cast<uint64_t>(i));
       for (int j = 0; j < 12; ++j) js.position()[j] = 1e-3 * static_cast<double>(i + j);
-      const int64_t t0 = pronk::rt::nowNs();
-      js.stamp(pronk::rt::toTimeMsg(t0));
+      const int64_t t0 = pronk::services::nowNs();
+      js.stamp(pronk::services::toTimeMsg(t0));
       pub->publish(js);
-      publish_us.push_back(1e-3 * static_cast<double>(pronk::rt::nowNs() - t0));
+      publish_us.push_back(1e-3 * static_cast<double>(pronk::services::nowNs() - t0));
       ++row.sent;
       next += period;
       std::this_thread::sleep_until(next);
@@ -461,7 +461,7 @@ void printRows(const std::vector<Row>& rows) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  using pronk::rt::Dispatch;
+  using pronk::services::Dispatch;
   if (argc >= 5 && std::strcmp(argv[1], "--pong") == 0) {
     return runPong(std::strcmp(argv[2], "shm") == 0, std::strcmp(argv[3], "be") == 0,
                    std::strcmp(argv[4], "inline") == 0 ? Dispatch::kInline : Dispatch::kExecutor);

@@ -1,10 +1,10 @@
-#include "pronk/runtime/convert.hpp"
+#include "pronk/services/convert.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-namespace pronk::rt {
+namespace pronk::services {
 namespace {
 
 void finite(double v, const std::string& field) {
@@ -217,4 +217,4 @@ Plan fromMsg(const pronk_msgs::msg::Plan& m) {
   return p;
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

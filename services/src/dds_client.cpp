@@ -1,7 +1,7 @@
 // Fast DDS backend: the service client core (request writer, reply reader, pending calls).
 #include "dds_impl.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 namespace detail {
 
@@ -119,4 +119,4 @@ bool ClientCore::call(void* request, void* out, std::function<void(void*, void*)
 
 }  // namespace detail
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

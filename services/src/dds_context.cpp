@@ -1,7 +1,7 @@
 // Fast DDS backend: the process context (one DomainParticipant) and its discovery listener.
 #include "dds_impl.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 // ------------------------------------------------------------------ context
 
@@ -138,4 +138,4 @@ Context::~Context() {
   }
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

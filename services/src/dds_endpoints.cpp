@@ -1,7 +1,7 @@
 // Fast DDS backend: typed and serialized writers and readers.
 #include "dds_impl.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 namespace detail {
 
@@ -218,4 +218,4 @@ std::string resolveTopic(const Node& node, const std::string& name) { return nod
 
 }  // namespace detail
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -2,7 +2,7 @@
 // and the counting wrapper of the generated types (malformed payloads).
 #include "dds_impl.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 // ------------------------------------------------------------------ environment
 
@@ -143,4 +143,4 @@ uint64_t malformedSamples(const std::string& dds_type_name) {
   return it == malformedCounters().end() ? 0 : it->second->load();
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -1,7 +1,7 @@
 // Fast DDS backend: the generic (serialized CDR) type, subscription and publisher.
 #include "dds_impl.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 // ------------------------------------------------------------------ generic
 
@@ -99,4 +99,4 @@ bool GenericPublisher::waitForAcknowledgments(std::chrono::nanoseconds timeout) 
   return writer_->waitForAcknowledgments(timeout);
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -1,7 +1,7 @@
 // Fast DDS backend: the graph cache fed by the participant's discovery listener.
 #include "dds_impl.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 // ------------------------------------------------------------------ graph cache
 
@@ -77,4 +77,4 @@ bool GraphCache::waitForWriter(const std::string& dds_topic, std::chrono::millis
   return found != nullptr;
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -44,22 +44,22 @@
 
 #include "dds_internal.hpp"
 #include "pronk/msgs/type_registry.hpp"
-#include "pronk/runtime/discovery_info.hpp"
-#include "pronk/runtime/discovery_range.hpp"
-#include "pronk/runtime/generic.hpp"
-#include "pronk/runtime/graph.hpp"
-#include "pronk/runtime/malformed.hpp"
-#include "pronk/runtime/names.hpp"
-#include "pronk/runtime/node.hpp"
-#include "pronk/runtime/ros_args.hpp"
-#include "pronk/runtime/security.hpp"
+#include "pronk/services/discovery_info.hpp"
+#include "pronk/services/discovery_range.hpp"
+#include "pronk/services/generic.hpp"
+#include "pronk/services/graph.hpp"
+#include "pronk/services/malformed.hpp"
+#include "pronk/services/names.hpp"
+#include "pronk/services/node.hpp"
+#include "pronk/services/ros_args.hpp"
+#include "pronk/services/security.hpp"
 
 #include "dds_internal.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 namespace frtps = eprosima::fastrtps::rtps;
 
-namespace pronk::rt {
+namespace pronk::services {
 
 // ---- environment (dds_environment.cpp)
 /// Transports and discovery restricted to 127.0.0.1 (ROS_LOCALHOST_ONLY / LOCALHOST range).
@@ -299,4 +299,4 @@ struct NodeImpl {
 
 }  // namespace detail
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -18,7 +18,7 @@ class Topic;
 class TopicDataType;
 }  // namespace eprosima::fastdds::dds
 
-namespace pronk::rt::detail {
+namespace pronk::services::detail {
 
 struct TopicRegistry;
 /// Drops the registry of a participant that is being deleted.
@@ -68,4 +68,4 @@ class DiscoveryInfoWriter {
   uint64_t next_id_ = 1;
 };
 
-}  // namespace pronk::rt::detail
+}  // namespace pronk::services::detail

@@ -1,7 +1,7 @@
 // Fast DDS backend: the topic registry, a node's executor, writer / reader QoS and Node.
 #include "dds_impl.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 // ------------------------------------------------------------------ node impl
 
@@ -183,4 +183,4 @@ std::string Node::resolve(const std::string& name) const {
                    impl_->ns);
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

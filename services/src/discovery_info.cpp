@@ -1,6 +1,6 @@
 // ros_discovery_info (rmw_dds_common/msg/ParticipantEntitiesInfo): CDR by hand, because the Gid
 // size is a run-time setting (Humble 24 bytes, Jazzy 16), and the per-participant writer.
-#include "pronk/runtime/discovery_info.hpp"
+#include "pronk/services/discovery_info.hpp"
 
 #include <fastdds/rtps/common/Guid.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -17,12 +17,12 @@
 #include <stdexcept>
 
 #include "dds_internal.hpp"
-#include "pronk/runtime/generic.hpp"
+#include "pronk/services/generic.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 namespace frtps = eprosima::fastrtps::rtps;
 
-namespace pronk::rt {
+namespace pronk::services {
 
 std::size_t gidSizeForDistro(const std::string& distro) {
   if (distro == "humble") return kGidSizeHumble;
@@ -281,4 +281,4 @@ void DiscoveryInfoWriter::publishLocked() {
 }
 
 }  // namespace detail
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -1,10 +1,10 @@
-#include "pronk/runtime/lifecycle.hpp"
+#include "pronk/services/lifecycle.hpp"
 
 #include <stdexcept>
 
 #include "pronk/msgs/all.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 const char* toString(LifecycleState s) {
   switch (s) {
@@ -194,4 +194,4 @@ bool LifecycleNode::shutdown() {
   }
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

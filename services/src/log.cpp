@@ -1,4 +1,4 @@
-#include "pronk/runtime/log.hpp"
+#include "pronk/services/log.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -8,7 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 
-namespace pronk::rt {
+namespace pronk::services {
 namespace {
 std::atomic<int>& levelStore() {
   static std::atomic<int> level = [] {
@@ -77,4 +77,4 @@ void Logger::log(LogLevel level, const std::string& message) const {
   std::fflush(stderr);
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -1,9 +1,9 @@
-#include "pronk/runtime/names.hpp"
+#include "pronk/services/names.hpp"
 
 #include <cctype>
 #include <stdexcept>
 
-namespace pronk::rt {
+namespace pronk::services {
 namespace {
 constexpr std::size_t kMaxDdsTopicLength = 255;
 
@@ -97,4 +97,4 @@ std::string ddsToRosName(const std::string& t) {
   }
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

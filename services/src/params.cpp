@@ -1,11 +1,11 @@
-#include "pronk/runtime/params.hpp"
+#include "pronk/services/params.hpp"
 
 #include <cstdlib>
 
 #include "pronk/common/config.hpp"
-#include "pronk/runtime/ros_args.hpp"
+#include "pronk/services/ros_args.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 YAML::Node loadNodeParameters(const std::string& path, const std::string& node_name) {
   const YAML::Node root = StrictMap::LoadFile(path);
@@ -78,4 +78,4 @@ void rejectNodeParameters(const std::string& file, const std::string& node_name)
   }
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -1,9 +1,9 @@
-#include "pronk/runtime/plant_msgs.hpp"
+#include "pronk/services/plant_msgs.hpp"
 
-#include "pronk/runtime/convert.hpp"
-#include "pronk/runtime/time.hpp"
+#include "pronk/services/convert.hpp"
+#include "pronk/services/time.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 JointCommand fromMsg(const pronk_msgs::msg::JointCommand& m) {
   JointCommand c;
@@ -110,4 +110,4 @@ pronk_msgs::msg::KeyValue keyValue(const std::string& key, const std::string& va
   return kv;
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -1,8 +1,8 @@
-#include "pronk/runtime/plant_node.hpp"
+#include "pronk/services/plant_node.hpp"
 
 #include "pronk/msgs/all.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 void PlantNode::warnLimited(const std::string& key, const std::string& msg) {
   const auto now = std::chrono::steady_clock::now();
@@ -62,4 +62,4 @@ std::string PlantNode::estopEngagedBy() const {
   return by;
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -1,9 +1,9 @@
-#include "pronk/runtime/qos.hpp"
+#include "pronk/services/qos.hpp"
 
 #include <cstdio>
 #include <stdexcept>
 
-namespace pronk::rt {
+namespace pronk::services {
 
 namespace {
 Qos preset(Reliability r, Durability d, int32_t depth) {
@@ -67,4 +67,4 @@ bool qosCompatible(const Qos& offered, const Qos& requested) {
   return true;
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

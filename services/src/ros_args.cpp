@@ -1,4 +1,4 @@
-#include "pronk/runtime/ros_args.hpp"
+#include "pronk/services/ros_args.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -6,9 +6,9 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "pronk/runtime/names.hpp"
+#include "pronk/services/names.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 namespace {
 
 std::string bad(const std::string& arg, const std::string& why) {
@@ -213,4 +213,4 @@ std::string processDefaultNamespace() {
   return g_default_ns;
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -1,4 +1,4 @@
-#include "pronk/runtime/ros_topics.hpp"
+#include "pronk/services/ros_topics.hpp"
 
 #include <urdf_parser/urdf_parser.h>
 
@@ -10,9 +10,9 @@
 
 #include "pronk/common/data_dir.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/time.hpp"
+#include "pronk/services/time.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 // Relative to the data root, so an installed node finds the model next to itself.
 std::string defaultUrdfFile() { return pronk::dataPath("sim/models/ego.urdf"); }
@@ -155,4 +155,4 @@ void RosTopics::publishDiagnostics(const pronk_msgs::msg::Diagnostics& d) {
   impl_->diagnostics->publish(a);
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

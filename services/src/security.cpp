@@ -1,5 +1,5 @@
 // DDS-Security configuration from the ROS 2 environment and an SROS2 keystore (security.hpp).
-#include "pronk/runtime/security.hpp"
+#include "pronk/services/security.hpp"
 
 #include <openssl/bio.h>
 #include <openssl/err.h>
@@ -15,7 +15,7 @@
 
 #include "pronk/common/openssl.hpp"
 
-namespace pronk::rt {
+namespace pronk::services {
 
 namespace {
 
@@ -181,4 +181,4 @@ PropertyList securityPropertiesFor(const SecurityOptions& options, const std::st
   return securityProperties(root);
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

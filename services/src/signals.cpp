@@ -1,4 +1,4 @@
-#include "pronk/runtime/signals.hpp"
+#include "pronk/services/signals.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <mutex>
 #include <thread>
 
-namespace pronk::rt {
+namespace pronk::services {
 namespace {
 std::atomic<bool> g_shutdown{false};
 std::atomic<int> g_signals{0};
@@ -67,4 +67,4 @@ bool waitForShutdown(std::chrono::nanoseconds timeout) {
   return g_shutdown.load();
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

@@ -1,8 +1,8 @@
-#include "pronk/runtime/time.hpp"
+#include "pronk/services/time.hpp"
 
 #include <chrono>
 
-namespace pronk::rt {
+namespace pronk::services {
 
 int64_t nowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -23,4 +23,4 @@ builtin_interfaces::msg::Time toTimeMsg(int64_t ns) {
   return t;
 }
 
-}  // namespace pronk::rt
+}  // namespace pronk::services

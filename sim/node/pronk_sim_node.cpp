@@ -31,10 +31,10 @@
 #include "pronk/common/config.hpp"
 #include "pronk/common/data_dir.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/malformed.hpp"
-#include "pronk/runtime/params.hpp"
-#include "pronk/runtime/ros_args.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/malformed.hpp"
+#include "pronk/services/params.hpp"
+#include "pronk/services/ros_args.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/sim/episode.hpp"
 #include "sim_plant_node.hpp"
 
@@ -48,9 +48,9 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
   Simulator sim(cfg);
   std::mutex mu;
   // Short participant lease: a killed worker leaves the learner's graph within ~1 s.
-  rt::NodeOptions node_opt;
+  services::NodeOptions node_opt;
   node_opt.context.lease_duration = std::chrono::milliseconds(1000);
-  rt::Node node("sim_episode", node_opt);
+  services::Node node("sim_episode", node_opt);
   using Req = pronk_msgs::srv::Episode_Request;
   using Res = pronk_msgs::srv::Episode_Response;
   namespace C = pronk_msgs::srv::Episode_Response_Constants;
@@ -68,7 +68,7 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
     Simulator* plant = &sim;
     try {
       for (int k = 0; k < kNumSagittalStates; ++k) er.initial[k] = req.initial_state()[k];
-      er.feedforward = rt::fromMsg(req.feedforward());
+      er.feedforward = services::fromMsg(req.feedforward());
       for (int i = 0; i < kNumJoints; ++i) {
         er.kp[i] = req.kp()[i];
         er.kd[i] = req.kd()[i];
@@ -151,7 +151,7 @@ int runEpisodeServer(const SimConfig& cfg, const std::string& service) {
     res.wall_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   });
   node.logger().info("episode service ready on " + service);
-  rt::waitForShutdown();
+  services::waitForShutdown();
   return 0;
 }
 
@@ -169,7 +169,7 @@ int runRealtime(const SimConfig& cfg, const SimPlantOptions& o, const std::strin
       return 1;
     }
   }
-  while (!rt::waitForShutdown(std::chrono::milliseconds(20)) && !node.finished()) {
+  while (!services::waitForShutdown(std::chrono::milliseconds(20)) && !node.finished()) {
   }
   node.shutdown();
   return 0;
@@ -178,7 +178,7 @@ int runRealtime(const SimConfig& cfg, const SimPlantOptions& o, const std::strin
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (!pronk::rt::initCommandLine(argc, argv, "pronk-sim-node")) return 2;  // --ros-args
+  if (!pronk::services::initCommandLine(argc, argv, "pronk-sim-node")) return 2;  // --ros-args
   CLI::App app{"The full-order plant as a DDS process (docs/sim.md).", "pronk-sim-node"};
   app.require_subcommand(1);
   std::string config_file = pronk::dataPath("sim/config/default.yaml");
@@ -226,14 +226,14 @@ int main(int argc, char** argv) {
                   "print the resolved plant config (file + parameters + --set) and exit");
   }
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
-  rt::installSignalHandlers();
+  services::installSignalHandlers();
   try {
     // ROS parameters of the node (name sim, or sim_episode): the plant config's key paths,
     // applied before --set (docs/sim.md "Config").
-    const std::string node_name = rt::remappedNodeName(
-        rt::globalRosArgs(), app.got_subcommand(episode) ? "sim_episode" : "sim");
+    const std::string node_name = services::remappedNodeName(
+        services::globalRosArgs(), app.got_subcommand(episode) ? "sim_episode" : "sim");
     std::vector<std::string> all =
-        rt::nodeParameterAssignments(rt::paramsFileFromEnvironment(), node_name);
+        services::nodeParameterAssignments(services::paramsFileFromEnvironment(), node_name);
     all.insert(all.end(), sets.begin(), sets.end());
     const SimConfig cfg = loadSimConfig(config_file, all);
     if (print_config) {

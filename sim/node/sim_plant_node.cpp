@@ -5,11 +5,11 @@
 #include <stdexcept>
 
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/malformed.hpp"
-#include "pronk/runtime/plant_msgs.hpp"
-#include "pronk/runtime/ros_topics.hpp"
-#include "pronk/runtime/runtime.hpp"
-#include "pronk/runtime/topics.hpp"
+#include "pronk/services/malformed.hpp"
+#include "pronk/services/plant_msgs.hpp"
+#include "pronk/services/ros_topics.hpp"
+#include "pronk/services/runtime.hpp"
+#include "pronk/services/topics.hpp"
 
 namespace pronk::sim {
 
@@ -18,18 +18,18 @@ const SagittalState kStanding{0.0, 0.321, 0.0, 0.0, 0.0, 0.0};
 }  // namespace
 
 struct SimPlantNode::Topics {
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::JointState>> joint_states;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::BaseState>> base_state;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::Diagnostics>> diagnostics;
-  std::shared_ptr<rt::Publisher<rosgraph_msgs::msg::Clock>> clock;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::EStop>> estop;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::JointCommand>> joint_command;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::FeedforwardProfile>> feedforward;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::JointState>> joint_states;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::BaseState>> base_state;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::Diagnostics>> diagnostics;
+  std::shared_ptr<services::Publisher<rosgraph_msgs::msg::Clock>> clock;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::EStop>> estop;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::JointCommand>> joint_command;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::FeedforwardProfile>> feedforward;
 };
 
 SimPlantNode::SimPlantNode(const SimConfig& config, const SimPlantOptions& options,
                            const std::string& name)
-    : rt::PlantNode(name),
+    : services::PlantNode(name),
       config_(config),
       options_(options),
       sim_clock_(options.rtf != 1.0),
@@ -69,18 +69,18 @@ void SimPlantNode::rejectFeedforward(FeedforwardReject r, const std::string& wha
   warnFeedforwardRejected(r, what);
 }
 
-rt::CallbackReturn SimPlantNode::onConfigure() {
+services::CallbackReturn SimPlantNode::onConfigure() {
   try {
     sim_ = std::make_unique<Simulator>(config_);
     sim_->reset(kStanding);
-    rt::RosTopicsOptions ro;
+    services::RosTopicsOptions ro;
     ro.urdf_file = !options_.urdf_file.empty() ? options_.urdf_file : config_.model_file;
-    ros_ = std::make_unique<rt::RosTopics>(*this, ro);
+    ros_ = std::make_unique<services::RosTopics>(*this, ro);
   } catch (const std::exception& e) {
     logger().error(std::string("configure: ") + e.what());
     sim_.reset();
     ros_.reset();
-    return rt::CallbackReturn::kFailure;
+    return services::CallbackReturn::kFailure;
   }
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -96,26 +96,27 @@ rt::CallbackReturn SimPlantNode::onConfigure() {
   // Plant clock (docs/sim.md "DDS process"): T = simulated seconds since configure, monotonic
   // across the reset after a fall. Stamps: rtf 1 -> wall time of the state (epoch + T); any
   // other rtf -> T itself, also on /clock.
-  epoch_ns_ = sim_clock_ ? 0 : rt::nowNs();
+  epoch_ns_ = sim_clock_ ? 0 : services::nowNs();
   Topics& t = *topics_;
-  t.joint_states = createPublisher<pronk_msgs::msg::JointState>(rt::topic::kJointStates,
-                                                                rt::topic::sensorData());
-  t.base_state =
-      createPublisher<pronk_msgs::msg::BaseState>(rt::topic::kBaseState, rt::topic::sensorData());
-  t.diagnostics =
-      createPublisher<pronk_msgs::msg::Diagnostics>(rt::topic::kDiagnostics, rt::topic::commands());
+  t.joint_states = createPublisher<pronk_msgs::msg::JointState>(services::topic::kJointStates,
+                                                                services::topic::sensorData());
+  t.base_state = createPublisher<pronk_msgs::msg::BaseState>(services::topic::kBaseState,
+                                                             services::topic::sensorData());
+  t.diagnostics = createPublisher<pronk_msgs::msg::Diagnostics>(services::topic::kDiagnostics,
+                                                                services::topic::commands());
   if (sim_clock_)
-    t.clock = createPublisher<rosgraph_msgs::msg::Clock>(rt::topic::kClock, rt::topic::commands());
+    t.clock = createPublisher<rosgraph_msgs::msg::Clock>(services::topic::kClock,
+                                                         services::topic::commands());
   t.estop = createSubscriptionWithInfo<pronk_msgs::msg::EStop>(
-      rt::topic::kEstop, rt::topic::latched(),
-      [this](const pronk_msgs::msg::EStop& m, const rt::MessageInfo& info) {
+      services::topic::kEstop, services::topic::latched(),
+      [this](const pronk_msgs::msg::EStop& m, const services::MessageInfo& info) {
         onEstop(m, info.source_timestamp_ns);
       });
   t.joint_command = createSubscription<pronk_msgs::msg::JointCommand>(
-      rt::topic::kJointCommand, rt::topic::commands(),
+      services::topic::kJointCommand, services::topic::commands(),
       [this](const pronk_msgs::msg::JointCommand& m) { onJointCommand(m); });
   t.feedforward = createSubscription<pronk_msgs::msg::FeedforwardProfile>(
-      rt::topic::kFeedforward, rt::topic::latched(),
+      services::topic::kFeedforward, services::topic::latched(),
       [this](const pronk_msgs::msg::FeedforwardProfile& m) { onFeedforward(m); });
   stop_ = false;
   finished_ = false;
@@ -124,19 +125,19 @@ rt::CallbackReturn SimPlantNode::onConfigure() {
                 std::to_string(options_.rate_hz) + " Hz, stamps in " +
                 (sim_clock_ ? "simulated time (/clock)" : "wall time") + ", watchdog " +
                 std::to_string(options_.watchdog_s) + " s");
-  return rt::CallbackReturn::kSuccess;
+  return services::CallbackReturn::kSuccess;
 }
 
-rt::CallbackReturn SimPlantNode::onActivate() {
+services::CallbackReturn SimPlantNode::onActivate() {
   active_ = true;
   logger().info("active: executing fresh commands");
-  return rt::CallbackReturn::kSuccess;
+  return services::CallbackReturn::kSuccess;
 }
 
-rt::CallbackReturn SimPlantNode::onDeactivate() {
+services::CallbackReturn SimPlantNode::onDeactivate() {
   active_ = false;
   logger().info("inactive: commands no longer executed");
-  return rt::CallbackReturn::kSuccess;
+  return services::CallbackReturn::kSuccess;
 }
 
 void SimPlantNode::stopLoop() {
@@ -144,38 +145,38 @@ void SimPlantNode::stopLoop() {
   if (loop_thread_.joinable()) loop_thread_.join();
 }
 
-rt::CallbackReturn SimPlantNode::onCleanup() {
+services::CallbackReturn SimPlantNode::onCleanup() {
   stopLoop();
   *topics_ = Topics{};
   ros_.reset();
   sim_.reset();
-  return rt::CallbackReturn::kSuccess;
+  return services::CallbackReturn::kSuccess;
 }
 
-rt::CallbackReturn SimPlantNode::onShutdown() {
+services::CallbackReturn SimPlantNode::onShutdown() {
   active_ = false;
   stopLoop();
-  return rt::CallbackReturn::kSuccess;
+  return services::CallbackReturn::kSuccess;
 }
 
-rt::CallbackReturn SimPlantNode::onError() {
+services::CallbackReturn SimPlantNode::onError() {
   active_ = false;
   stopLoop();
   *topics_ = Topics{};
   sim_.reset();
-  return rt::CallbackReturn::kSuccess;
+  return services::CallbackReturn::kSuccess;
 }
 
 void SimPlantNode::onEstop(const pronk_msgs::msg::EStop& m, int64_t source_timestamp_ns) {
   std::lock_guard<std::mutex> lock(mu_);
   const EstopState s = recordEstop(m, " (damping until a command)");
   if (s.engaged && !s.was)
-    estop_src_ns_ = source_timestamp_ns > 0 ? source_timestamp_ns : rt::nowNs();
+    estop_src_ns_ = source_timestamp_ns > 0 ? source_timestamp_ns : services::nowNs();
   estop_ = s.engaged;
 }
 
 void SimPlantNode::onJointCommand(const pronk_msgs::msg::JointCommand& m) {
-  const pronk::JointCommand c = rt::fromMsg(m);
+  const pronk::JointCommand c = services::fromMsg(m);
   if (!isCommandMode(static_cast<std::uint8_t>(c.mode))) {
     {
       std::lock_guard<std::mutex> lock(mu_);
@@ -210,7 +211,7 @@ void SimPlantNode::onJointCommand(const pronk_msgs::msg::JointCommand& m) {
 
 void SimPlantNode::onFeedforward(const pronk_msgs::msg::FeedforwardProfile& m) {
   // Decoding and the O(size) check on the executor, not the loop.
-  rt::FeedforwardDecode d = rt::decodeFeedforward(m, ff_limits_);
+  services::FeedforwardDecode d = services::decodeFeedforward(m, ff_limits_);
   std::lock_guard<std::mutex> lock(mu_);
   if (!d.ok()) {
     rejectFeedforward(d.reason, d.detail);
@@ -327,7 +328,7 @@ void SimPlantNode::loop() {
       ff_active_ = false;
     }
     if (applied_estop_src != 0) {  // this step ran with the damping command
-      const std::int64_t lat = rt::nowNs() - applied_estop_src;
+      const std::int64_t lat = services::nowNs() - applied_estop_src;
       std::lock_guard<std::mutex> lock(mu_);
       estop_lat_last_ns_ = lat;
       estop_lat_max_ns_ = std::max(estop_lat_max_ns_, lat);
@@ -347,15 +348,15 @@ void SimPlantNode::loop() {
     j.tau_Nm = s.tau_motor;
     j.spring_torque_Nm = s.spring_torque_Nm;
     const std::int64_t stamp_ns = epoch_ns_ + static_cast<std::int64_t>(std::llround(T * 1e9));
-    rt::toMsg(j, stamp_ns, ++seq, &js);
+    services::toMsg(j, stamp_ns, ++seq, &js);
     topics_->joint_states->publish(js);
-    rt::toMsg(b, stamp_ns, &bs);
+    services::toMsg(b, stamp_ns, &bs);
     topics_->base_state->publish(bs);
     ros_->publishJointState(j, stamp_ns);
     ros_->publishBase(b, stamp_ns);
     if (topics_->clock) {
       rosgraph_msgs::msg::Clock ck;
-      ck.clock(rt::toTimeMsg(stamp_ns));
+      ck.clock(services::toTimeMsg(stamp_ns));
       topics_->clock->publish(ck);
     }
     const auto wall_now = std::chrono::steady_clock::now();
@@ -385,11 +386,11 @@ void SimPlantNode::loop() {
 void SimPlantNode::publishDiagnostics(double T, double wall_s) {
   namespace D = pronk_msgs::msg::Diagnostics_Constants;
   pronk_msgs::msg::Diagnostics d;
-  d.stamp(rt::now());
+  d.stamp(services::now());
   d.component_name("sim");
-  const std::uint64_t mal_cmd = rt::malformedSamples<pronk_msgs::msg::JointCommand>();
-  const std::uint64_t mal_ff = rt::malformedSamples<pronk_msgs::msg::FeedforwardProfile>();
-  const std::uint64_t mal_estop = rt::malformedSamples<pronk_msgs::msg::EStop>();
+  const std::uint64_t mal_cmd = services::malformedSamples<pronk_msgs::msg::JointCommand>();
+  const std::uint64_t mal_ff = services::malformedSamples<pronk_msgs::msg::FeedforwardProfile>();
+  const std::uint64_t mal_estop = services::malformedSamples<pronk_msgs::msg::EStop>();
   bool log_malformed = false;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -399,42 +400,46 @@ void SimPlantNode::publishDiagnostics(double T, double wall_s) {
     auto& v = d.values();
     std::uint64_t ff_rej = mal_ff;
     for (auto n : ff_rejected_) ff_rej += n;
-    v.push_back(rt::keyValue("seq", std::to_string(++diag_seq_)));
-    v.push_back(rt::keyValue("mode", m));
-    v.push_back(rt::keyValue("lifecycle", active_.load() ? "active" : "inactive"));
-    v.push_back(rt::keyValue("estop", estop_ ? "1" : "0"));
-    v.push_back(rt::keyValue("watchdog_trips", std::to_string(watchdog_trips_)));
-    v.push_back(rt::keyValue("commands_accepted", std::to_string(accepted_)));
+    v.push_back(services::keyValue("seq", std::to_string(++diag_seq_)));
+    v.push_back(services::keyValue("mode", m));
+    v.push_back(services::keyValue("lifecycle", active_.load() ? "active" : "inactive"));
+    v.push_back(services::keyValue("estop", estop_ ? "1" : "0"));
+    v.push_back(services::keyValue("watchdog_trips", std::to_string(watchdog_trips_)));
+    v.push_back(services::keyValue("commands_accepted", std::to_string(accepted_)));
+    v.push_back(services::keyValue("commands_rejected",
+                                   std::to_string(rejected_mode_ + rejected_nonfinite_)));
+    v.push_back(services::keyValue("commands_rejected.mode", std::to_string(rejected_mode_)));
     v.push_back(
-        rt::keyValue("commands_rejected", std::to_string(rejected_mode_ + rejected_nonfinite_)));
-    v.push_back(rt::keyValue("commands_rejected.mode", std::to_string(rejected_mode_)));
-    v.push_back(rt::keyValue("commands_rejected.non_finite", std::to_string(rejected_nonfinite_)));
-    v.push_back(rt::keyValue("feedforward_accepted", std::to_string(ff_started_)));
-    v.push_back(rt::keyValue("feedforward_rejected", std::to_string(ff_rej)));
+        services::keyValue("commands_rejected.non_finite", std::to_string(rejected_nonfinite_)));
+    v.push_back(services::keyValue("feedforward_accepted", std::to_string(ff_started_)));
+    v.push_back(services::keyValue("feedforward_rejected", std::to_string(ff_rej)));
     for (int r = 1; r < static_cast<int>(FeedforwardReject::kCount); ++r) {
       std::uint64_t n = ff_rejected_[static_cast<std::size_t>(r)];
       if (FeedforwardReject(r) == FeedforwardReject::kMalformed) n += mal_ff;
-      v.push_back(rt::keyValue(
+      v.push_back(services::keyValue(
           std::string("feedforward_rejected.") + feedforwardRejectName(FeedforwardReject(r)),
           std::to_string(n)));
     }
-    v.push_back(rt::keyValue("malformed.joint_command", std::to_string(mal_cmd)));
-    v.push_back(rt::keyValue("malformed.feedforward", std::to_string(mal_ff)));
-    v.push_back(rt::keyValue("malformed.estop", std::to_string(mal_estop)));
+    v.push_back(services::keyValue("malformed.joint_command", std::to_string(mal_cmd)));
+    v.push_back(services::keyValue("malformed.feedforward", std::to_string(mal_ff)));
+    v.push_back(services::keyValue("malformed.estop", std::to_string(mal_estop)));
     if (mal_cmd + mal_ff + mal_estop > logged_malformed_) {
       logged_malformed_ = mal_cmd + mal_ff + mal_estop;
       log_malformed = true;
     }
-    v.push_back(rt::keyValue("estop_events", std::to_string(estop_events_)));
-    v.push_back(rt::keyValue("estop_to_damping_us", std::to_string(estop_lat_last_ns_ / 1000)));
-    v.push_back(rt::keyValue("estop_to_damping_max_us", std::to_string(estop_lat_max_ns_ / 1000)));
-    v.push_back(rt::keyValue("steps", std::to_string(steps_)));
-    v.push_back(rt::keyValue("falls", std::to_string(falls_)));
-    v.push_back(rt::keyValue("clamped_commands", std::to_string(sim_->clampedCommandCount())));
-    v.push_back(rt::keyValue("sim_plant_time_s", std::to_string(T)));
+    v.push_back(services::keyValue("estop_events", std::to_string(estop_events_)));
+    v.push_back(
+        services::keyValue("estop_to_damping_us", std::to_string(estop_lat_last_ns_ / 1000)));
+    v.push_back(
+        services::keyValue("estop_to_damping_max_us", std::to_string(estop_lat_max_ns_ / 1000)));
+    v.push_back(services::keyValue("steps", std::to_string(steps_)));
+    v.push_back(services::keyValue("falls", std::to_string(falls_)));
+    v.push_back(
+        services::keyValue("clamped_commands", std::to_string(sim_->clampedCommandCount())));
+    v.push_back(services::keyValue("sim_plant_time_s", std::to_string(T)));
     if (options_.rtf > 0.0) {
-      v.push_back(
-          rt::keyValue("sim_plant_lag_ms", std::to_string((wall_s - T / options_.rtf) * 1e3)));
+      v.push_back(services::keyValue("sim_plant_lag_ms",
+                                     std::to_string((wall_s - T / options_.rtf) * 1e3)));
     }
   }
   if (log_malformed)

@@ -1,11 +1,11 @@
 // The real-time sim plant as a managed lifecycle node (pronk-sim-node realtime; docs/sim.md
 // "DDS process", docs/architecture.md "Plant contract"). Same topics and safety semantics as
 // pronk-hw-bridge, through the same plant contract (pronk/common/plant.hpp) and conversion
-// layer (pronk/runtime/plant_msgs.hpp):
+// layer (pronk/services/plant_msgs.hpp):
 //   sub /pronk/joint_command (Default), /pronk/feedforward (Latched), /pronk/estop (Latched)
 //   pub /pronk/joint_states, /pronk/base_state (SensorData), /pronk/diagnostics (Default, 10 Hz
 //       wall clock), /clock (rtf != 1); ROS 2's /joint_states, /tf, /tf_static,
-//       /robot_description, /diagnostics (pronk/runtime/ros_topics.hpp)
+//       /robot_description, /diagnostics (pronk/services/ros_topics.hpp)
 // Lifecycle (as the bridge's): configure = build the plant standing, create the topics, start
 // the stepping loop in standby (the config's PD; states published, commands received but not
 // executed); activate = execute fresh commands and feedforward; deactivate = damping (kd only)
@@ -25,7 +25,7 @@
 
 #include "pronk/common/feedforward.hpp"
 #include "pronk/common/plant.hpp"
-#include "pronk/runtime/plant_node.hpp"
+#include "pronk/services/plant_node.hpp"
 #include "pronk/sim/episode.hpp"
 
 namespace pronk_msgs::msg {
@@ -34,7 +34,7 @@ class FeedforwardProfile;
 class EStop;
 }  // namespace pronk_msgs::msg
 
-namespace pronk::rt {
+namespace pronk::services {
 class RosTopics;
 }
 
@@ -54,7 +54,7 @@ struct SimPlantOptions {
   std::string urdf_file;
 };
 
-class SimPlantNode : public rt::PlantNode {
+class SimPlantNode : public services::PlantNode {
  public:
   /// Throws pronk::ConfigError (config) or std::invalid_argument (options).
   SimPlantNode(const SimConfig& config, const SimPlantOptions& options,
@@ -67,12 +67,12 @@ class SimPlantNode : public rt::PlantNode {
   std::string mode() const;
 
  protected:
-  rt::CallbackReturn onConfigure() override;
-  rt::CallbackReturn onActivate() override;
-  rt::CallbackReturn onDeactivate() override;
-  rt::CallbackReturn onCleanup() override;
-  rt::CallbackReturn onShutdown() override;
-  rt::CallbackReturn onError() override;
+  services::CallbackReturn onConfigure() override;
+  services::CallbackReturn onActivate() override;
+  services::CallbackReturn onDeactivate() override;
+  services::CallbackReturn onCleanup() override;
+  services::CallbackReturn onShutdown() override;
+  services::CallbackReturn onError() override;
 
  private:
   void onJointCommand(const pronk_msgs::msg::JointCommand& m);
@@ -112,7 +112,7 @@ class SimPlantNode : public rt::PlantNode {
 
   struct Topics;
   std::unique_ptr<Topics> topics_;
-  std::unique_ptr<rt::RosTopics> ros_;  // ROS 2's standard topics
+  std::unique_ptr<services::RosTopics> ros_;  // ROS 2's standard topics
 };
 
 }  // namespace pronk::sim

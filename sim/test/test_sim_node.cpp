@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
 
 using namespace std::chrono_literals;
@@ -32,7 +32,7 @@ TEST(SimNode, EpisodeServiceAnswers) {
   const pid_t pid =
       spawnProcess({PRONK_SIM_NODE, "episode", "--service", "/pronk/sim/episode_test"});
   ASSERT_GT(pid, 0);
-  pronk::rt::Node node("sim_node_test_client");
+  pronk::services::Node node("sim_node_test_client");
   auto client = node.createClient<pronk::srv::Episode>("/pronk/sim/episode_test");
   ASSERT_TRUE(client->waitForService(20s));
   pronk_msgs::srv::Episode_Request req;
@@ -84,17 +84,18 @@ TEST(SimNode, EpisodeServiceAnswers) {
 }
 
 TEST(SimNode, RealtimeModePublishesStatesAndClock) {
-  pronk::rt::Node node("sim_node_test_listener");
+  pronk::services::Node node("sim_node_test_listener");
   std::atomic<int> n_js{0}, n_clock{0};
   std::atomic<bool> finite{true};
   auto js = node.createSubscription<pronk_msgs::msg::JointState>(
-      "/pronk/joint_states", pronk::rt::Qos::SensorData(),
+      "/pronk/joint_states", pronk::services::Qos::SensorData(),
       [&](const pronk_msgs::msg::JointState& m) {
         for (double v : m.position()) finite = finite && std::isfinite(v);
         ++n_js;
       });
   auto ck = node.createSubscription<rosgraph_msgs::msg::Clock>(
-      "/clock", pronk::rt::Qos::Default(), [&](const rosgraph_msgs::msg::Clock&) { ++n_clock; });
+      "/clock", pronk::services::Qos::Default(),
+      [&](const rosgraph_msgs::msg::Clock&) { ++n_clock; });
   const pid_t pid = spawnProcess(
       {PRONK_SIM_NODE, "realtime", "--rtf", "0", "--rate-hz", "500", "--duration", "600"});
   ASSERT_GT(pid, 0);

@@ -1,19 +1,19 @@
 # Foundation DDS tests: runtime unit tests, two-process integration, Cyclone DDS interop, CLI bad input.
 # Every test that opens a participant runs in its own network namespace (PRONK_NETNS_WRAPPER).
-if(NOT TARGET pronk::runtime)
-  pronk_test_dependency_missing("tests/dds: pronk::runtime missing (every DDS foundation test)")
+if(NOT TARGET pronk::services)
+  pronk_test_dependency_missing("tests/dds: pronk::services missing (every DDS foundation test)")
   return()
 endif()
 
 add_executable(test_runtime_unit test_runtime_unit.cpp)
-target_link_libraries(test_runtime_unit PRIVATE pronk::runtime GTest::gtest GTest::gtest_main pronk::warnings)
+target_link_libraries(test_runtime_unit PRIVATE pronk::services GTest::gtest GTest::gtest_main pronk::warnings)
 gtest_discover_tests(test_runtime_unit DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
 
 add_executable(dds_peer dds_peer.cpp)
-target_link_libraries(dds_peer PRIVATE pronk::runtime pronk::warnings)
+target_link_libraries(dds_peer PRIVATE pronk::services pronk::warnings)
 
 add_executable(test_dds_integration test_dds_integration.cpp)
-target_link_libraries(test_dds_integration PRIVATE pronk::runtime GTest::gtest pronk::warnings)
+target_link_libraries(test_dds_integration PRIVATE pronk::services GTest::gtest pronk::warnings)
 target_compile_definitions(test_dds_integration PRIVATE PRONK_DDS_PEER="$<TARGET_FILE:dds_peer>")
 add_dependencies(test_dds_integration dds_peer)
 # Typed endpoints and generic endpoints of the same type cannot share a process: two runs.
@@ -41,9 +41,9 @@ endforeach()
 
 # CLI: dispatcher, launch, topic (needs tools/cli).
 add_executable(dds_talker dds_talker.cpp)
-target_link_libraries(dds_talker PRIVATE pronk::runtime pronk::warnings)
+target_link_libraries(dds_talker PRIVATE pronk::services pronk::warnings)
 add_executable(dds_listen dds_listen.cpp)
-target_link_libraries(dds_listen PRIVATE pronk::runtime pronk::warnings)
+target_link_libraries(dds_listen PRIVATE pronk::services pronk::warnings)
 add_test(NAME dds_discovery_range
   COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/discovery_range.sh
           $<TARGET_FILE:dds_talker> $<TARGET_FILE:dds_listen>)
@@ -139,7 +139,7 @@ if(CycloneDDS_FOUND AND PRONK_IDLC AND PRONK_IDL_ROOT)
     target_link_libraries(cyclone_discovery_gid${g} PRIVATE CycloneDDS::ddsc)
   endforeach()
   add_executable(dds_graph_peer dds_graph_peer.cpp)
-  target_link_libraries(dds_graph_peer PRIVATE pronk::runtime pronk::warnings)
+  target_link_libraries(dds_graph_peer PRIVATE pronk::services pronk::warnings)
   add_test(NAME dds_discovery_info
     COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/discovery_info.sh
             $<TARGET_FILE:dds_graph_peer> $<TARGET_FILE:dds_talker>

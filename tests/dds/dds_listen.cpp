@@ -5,7 +5,7 @@
 #include <cstdlib>
 
 #include "pronk/common/cli.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Waits for one latched EStop on /pronk/estop (discovery-range probe).",
@@ -15,10 +15,10 @@ int main(int argc, char** argv) {
       ->check(pronk::cli::positiveUpTo(3600));
   if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   try {
-    pronk::rt::Node node("dds_listen");
+    pronk::services::Node node("dds_listen");
     std::printf("dds_listen: localhost_only %d\n", node.context().localhostOnly() ? 1 : 0);
-    auto sub = node.createSubscription<pronk_msgs::msg::EStop>("/pronk/estop",
-                                                               pronk::rt::Qos::Latched(), nullptr);
+    auto sub = node.createSubscription<pronk_msgs::msg::EStop>(
+        "/pronk/estop", pronk::services::Qos::Latched(), nullptr);
     pronk_msgs::msg::EStop e;
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::milliseconds(static_cast<int>(1e3 * timeout_s));

@@ -7,11 +7,11 @@
 #include <type_traits>
 #include <vector>
 
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 
 namespace {
-using pronk::rt::Node;
-using pronk::rt::Qos;
+using pronk::services::Node;
+using pronk::services::Qos;
 
 struct EchoBase {
   virtual ~EchoBase() = default;
@@ -25,13 +25,13 @@ struct Echo : EchoBase {
     sub = node.createSubscription<T>("/dds_test/in/" + suffix, Qos::Default(),
                                      [this](const T& m) { pub->publish(m); });
   }
-  std::shared_ptr<pronk::rt::Publisher<T>> pub;
-  std::shared_ptr<pronk::rt::Subscription<T>> sub;
+  std::shared_ptr<pronk::services::Publisher<T>> pub;
+  std::shared_ptr<pronk::services::Subscription<T>> sub;
 };
 }  // namespace
 
 int main() {
-  pronk::rt::installSignalHandlers();
+  pronk::services::installSignalHandlers();
   try {
     Node node("dds_peer");
     std::vector<std::unique_ptr<EchoBase>> echoes;
@@ -62,9 +62,9 @@ int main() {
           res.plan().t_s().assign(151, 0.01);
           res.plan().x().assign(151 * 6, 0.5);  // > 64 KB? no: 7 KB; exercises sequences > 100
         });
-    pronk::rt::LifecycleNode lc("dds_peer_lc");
+    pronk::services::LifecycleNode lc("dds_peer_lc");
     node.logger().info("ready");
-    pronk::rt::waitForShutdown();
+    pronk::services::waitForShutdown();
     node.logger().info("shutting down");
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "dds_peer: error: %s\n", e.what());

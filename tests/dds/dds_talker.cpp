@@ -5,13 +5,13 @@
 #include <cstdlib>
 
 #include "pronk/common/cli.hpp"
-#include "pronk/runtime/ros_args.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/ros_args.hpp"
+#include "pronk/services/runtime.hpp"
 
 int main(int argc, char** argv) {
-  pronk::rt::installSignalHandlers();
+  pronk::services::installSignalHandlers();
   try {
-    pronk::rt::init(argc, argv, "/");  // --ros-args; this test node stays in "/" by default
+    pronk::services::init(argc, argv, "/");  // --ros-args; this test node stays in "/" by default
   } catch (const std::invalid_argument& ex) {
     std::fprintf(stderr, "dds_talker: error: %s\n", ex.what());
     return 2;
@@ -21,18 +21,18 @@ int main(int argc, char** argv) {
   app.add_option("rate_hz", rate, "publication rate [Hz]")->check(pronk::cli::positiveUpTo(10000));
   if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   try {
-    pronk::rt::Node node("dds_talker");
-    auto pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
-                                                                 pronk::rt::Qos::SensorData());
-    auto estop =
-        node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", pronk::rt::Qos::Latched());
+    pronk::services::Node node("dds_talker");
+    auto pub = node.createPublisher<pronk_msgs::msg::JointState>(
+        "/pronk/joint_states", pronk::services::Qos::SensorData());
+    auto estop = node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop",
+                                                              pronk::services::Qos::Latched());
     pronk_msgs::msg::EStop e;
-    e.stamp(pronk::rt::now());
+    e.stamp(pronk::services::now());
     e.engaged(false);
     e.source("dds_talker");
     estop->publish(e);
-    auto ros_js = node.createPublisher<sensor_msgs::msg::JointState>("/joint_states",
-                                                                     pronk::rt::Qos::SensorData());
+    auto ros_js = node.createPublisher<sensor_msgs::msg::JointState>(
+        "/joint_states", pronk::services::Qos::SensorData());
     sensor_msgs::msg::JointState sj;
     for (const char* leg : {"FR", "FL", "RR", "RL"})
       for (const char* j : {"hip", "thigh", "calf"})
@@ -42,8 +42,8 @@ int main(int argc, char** argv) {
     pronk_msgs::msg::JointState js;
     const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate));
     auto next = std::chrono::steady_clock::now();
-    while (!pronk::rt::shutdownRequested()) {
-      js.stamp(pronk::rt::now());
+    while (!pronk::services::shutdownRequested()) {
+      js.stamp(pronk::services::now());
       js.seq(js.seq() + 1);
       for (int i = 0; i < 12; ++i)
         js.position()[i] = 0.01 * i + 1e-3 * static_cast<double>(js.seq() % 100);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every pronk executable honours --ros-args through pronk::rt::initCommandLine: a bad ROS
+# Every pronk executable honours --ros-args through pronk::services::initCommandLine: a bad ROS
 # argument exits 2 naming it (before any participant), and pronk-sim-node's node is /pronk/sim by
 # default with its topics unchanged (/pronk/joint_states), /pronk/plant2 with -r __node:=plant2,
 # as read from ros_discovery_info by the Cyclone reader.

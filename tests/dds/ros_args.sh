@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# --ros-args honoured through pronk::rt::init, checked from outside with the Cyclone DDS reader
+# --ros-args honoured through pronk::services::init, checked from outside with the Cyclone DDS reader
 # of ros_discovery_info: __ns, node-specific __node, global and node-specific remaps (topics and
 # services), --params-file; a bad ROS argument exits 2 naming it.
 # Usage: ros_args.sh GRAPH_PEER TALKER READER16 CYCLONE_CONFIG

@@ -12,11 +12,11 @@
 #include "peer_process.hpp"
 #include "pronk/msgs/cdr.hpp"
 #include "pronk/msgs/type_registry.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 
 using namespace std::chrono_literals;
-using pronk::rt::Node;
-using pronk::rt::Qos;
+using pronk::services::Node;
+using pronk::services::Qos;
 
 namespace {
 
@@ -70,8 +70,8 @@ struct Case : CaseBase {
   T sample;
   std::mutex mutex;
   std::optional<T> got;
-  std::shared_ptr<pronk::rt::Publisher<T>> pub;
-  std::shared_ptr<pronk::rt::Subscription<T>> sub;
+  std::shared_ptr<pronk::services::Publisher<T>> pub;
+  std::shared_ptr<pronk::services::Subscription<T>> sub;
 };
 
 }  // namespace
@@ -198,26 +198,26 @@ TEST(Lifecycle, RemoteTransitionsFollowTheStateMachine) {
 }
 
 namespace {
-class FlakyNode : public pronk::rt::LifecycleNode {
+class FlakyNode : public pronk::services::LifecycleNode {
  public:
   FlakyNode() : LifecycleNode("flaky") {}
   int configure_calls = 0;
   bool activate_throws = true;
 
  protected:
-  pronk::rt::CallbackReturn onConfigure() override {
-    return ++configure_calls == 1 ? pronk::rt::CallbackReturn::kFailure
-                                  : pronk::rt::CallbackReturn::kSuccess;
+  pronk::services::CallbackReturn onConfigure() override {
+    return ++configure_calls == 1 ? pronk::services::CallbackReturn::kFailure
+                                  : pronk::services::CallbackReturn::kSuccess;
   }
-  pronk::rt::CallbackReturn onActivate() override {
+  pronk::services::CallbackReturn onActivate() override {
     if (activate_throws) throw std::runtime_error("motor driver not responding");
-    return pronk::rt::CallbackReturn::kSuccess;
+    return pronk::services::CallbackReturn::kSuccess;
   }
 };
 }  // namespace
 
 TEST(Lifecycle, LocalFailureAndErrorPaths) {
-  using S = pronk::rt::LifecycleState;
+  using S = pronk::services::LifecycleState;
   FlakyNode n;
   EXPECT_EQ(n.state(), S::kUnconfigured);
   EXPECT_FALSE(n.activate());   // invalid from unconfigured, no callback
@@ -245,16 +245,16 @@ TEST(Generic, SerializedBytesRoundTripThroughTypedPeer) {
   ASSERT_GE(bytes.size(), 4u);
   EXPECT_EQ(bytes[0], 0x00);
   EXPECT_EQ(bytes[1], 0x01);  // CDR_LE encapsulation
-  pronk::rt::GenericPublisher pub(node, "/dds_test/in/pronk_msgs/msg/JointState", info->dds_name,
-                                  Qos::Default());
+  pronk::services::GenericPublisher pub(node, "/dds_test/in/pronk_msgs/msg/JointState",
+                                        info->dds_name, Qos::Default());
   std::mutex m;
-  std::optional<pronk::rt::SerializedMessage> got;
-  pronk::rt::GenericSubscription sub(node, "/dds_test/out/pronk_msgs/msg/JointState",
-                                     info->dds_name, Qos::Default(),
-                                     [&](const pronk::rt::SerializedMessage& s) {
-                                       std::lock_guard<std::mutex> lock(m);
-                                       got = s;
-                                     });
+  std::optional<pronk::services::SerializedMessage> got;
+  pronk::services::GenericSubscription sub(node, "/dds_test/out/pronk_msgs/msg/JointState",
+                                           info->dds_name, Qos::Default(),
+                                           [&](const pronk::services::SerializedMessage& s) {
+                                             std::lock_guard<std::mutex> lock(m);
+                                             got = s;
+                                           });
   ASSERT_TRUE(pub.waitForSubscriptions(1, 20s));
   ASSERT_TRUE(sub.waitForPublishers(1, 20s));
   const auto deadline = std::chrono::steady_clock::now() + 10s;
@@ -277,14 +277,14 @@ TEST(Generic, SerializedBytesRoundTripThroughTypedPeer) {
 
 TEST(Graph, DiscoversPeerTopicsWithRosNamesAndTypes) {
   Node node("dds_graph");
-  pronk::rt::EndpointInfo e;
+  pronk::services::EndpointInfo e;
   ASSERT_TRUE(
       node.context().graph().waitForWriter("rt/dds_test/out/pronk_msgs/msg/JointState", 20s, &e));
   EXPECT_EQ(e.ros_name, "/dds_test/out/pronk_msgs/msg/JointState");
   EXPECT_EQ(e.dds_type, "pronk_msgs::msg::dds_::JointState_");
   EXPECT_EQ(e.ros_type, "pronk_msgs/msg/JointState");
-  EXPECT_EQ(e.qos.reliability, pronk::rt::Reliability::kReliable);
-  EXPECT_EQ(e.qos.durability, pronk::rt::Durability::kVolatile);
+  EXPECT_EQ(e.qos.reliability, pronk::services::Reliability::kReliable);
+  EXPECT_EQ(e.qos.durability, pronk::services::Durability::kVolatile);
   // Endpoints are discovered one by one: poll until the service request reader shows up.
   bool saw_service = false;
   const auto deadline = std::chrono::steady_clock::now() + 20s;

@@ -12,15 +12,15 @@
 #include "pronk/msgs/all.hpp"
 #include "pronk/msgs/cdr.hpp"
 #include "pronk/msgs/type_registry.hpp"
-#include "pronk/runtime/context.hpp"
-#include "pronk/runtime/lifecycle.hpp"
-#include "pronk/runtime/log.hpp"
-#include "pronk/runtime/names.hpp"
-#include "pronk/runtime/params.hpp"
-#include "pronk/runtime/qos.hpp"
-#include "pronk/runtime/time.hpp"
+#include "pronk/services/context.hpp"
+#include "pronk/services/lifecycle.hpp"
+#include "pronk/services/log.hpp"
+#include "pronk/services/names.hpp"
+#include "pronk/services/params.hpp"
+#include "pronk/services/qos.hpp"
+#include "pronk/services/time.hpp"
 
-using namespace pronk::rt;
+using namespace pronk::services;
 
 TEST(Names, ResolveAndMangle) {
   EXPECT_EQ(resolveName("/pronk/joint_states"), "/pronk/joint_states");
@@ -300,7 +300,7 @@ TEST(Messages, DefinitionTextIncludesDependencies) {
   EXPECT_NE(t->definition.find(std::string(80, '=')), std::string::npos);
 }
 
-#include "pronk/runtime/convert.hpp"
+#include "pronk/services/convert.hpp"
 
 namespace {
 pronk::Plan smallPlan() {
@@ -399,7 +399,7 @@ TEST(Convert, FeedforwardRoundTripEvaluatesIdentically) {
   EXPECT_THROW(fromMsg(m), std::invalid_argument);
 }
 
-#include "pronk/runtime/discovery_info.hpp"
+#include "pronk/services/discovery_info.hpp"
 
 // ros_discovery_info CDR: the hand-written encoder matches the fastddsgen type of the vendored
 // (Jazzy, 16-byte Gid) rmw_dds_common message byte for byte, and the Humble layout differs.
@@ -469,8 +469,8 @@ TEST(DiscoveryInfo, EncodingMatchesGeneratedTypeAndGidSizeIsASetting) {
   EXPECT_EQ(gidToGuidString(info.gid), "01.00.00.00.00.00.00.00.00.00.00.00|0.0.0.c1");
 }
 
-#include "pronk/runtime/discovery_range.hpp"
-#include "pronk/runtime/ros_args.hpp"
+#include "pronk/services/discovery_range.hpp"
+#include "pronk/services/ros_args.hpp"
 
 // rcl's --ros-args syntax: sections, remap rules, special rules, errors naming the argument.
 TEST(RosArgs, ParsesSectionsAndKeepsProgramArguments) {

@@ -31,7 +31,7 @@
 
 #include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
 
 namespace {
@@ -83,15 +83,15 @@ int main(int argc, char** argv) {
   std::mutex mu;
   std::vector<pronk_msgs::msg::LearningStatus> statuses;
   std::vector<pronk_msgs::msg::FeedforwardProfile> profiles;
-  pronk::rt::Node node("e2e_observer");
+  pronk::services::Node node("e2e_observer");
   auto sub = node.createSubscription<pronk_msgs::msg::LearningStatus>(
-      "/pronk/learning_status", pronk::rt::Qos::Default(),
+      "/pronk/learning_status", pronk::services::Qos::Default(),
       [&](const pronk_msgs::msg::LearningStatus& m) {
         std::lock_guard<std::mutex> lock(mu);
         statuses.push_back(m);
       });
   auto ff_sub = node.createSubscription<pronk_msgs::msg::FeedforwardProfile>(
-      "/pronk/feedforward", pronk::rt::Qos::Latched(),
+      "/pronk/feedforward", pronk::services::Qos::Latched(),
       [&](const pronk_msgs::msg::FeedforwardProfile& m) {
         std::lock_guard<std::mutex> lock(mu);
         profiles.push_back(m);

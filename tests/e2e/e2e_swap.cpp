@@ -40,7 +40,7 @@
 
 #include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
 
 namespace {
@@ -287,19 +287,19 @@ int main(int argc, char** argv) {
       fs::create_directory_symlink(a.src + "/" + d, dir + "/" + d);
     fs::create_symlink(hdir + "/H.json", dir + "/out/continuous_h/H.json");
 
-    pronk::rt::Node node("e2e_swap_" + backend);
+    pronk::services::Node node("e2e_swap_" + backend);
     std::mutex mu;
     std::vector<pronk_msgs::msg::LearningStatus> statuses;
     std::set<std::uint64_t> profile_ids;
     int results = 0;
     auto st_sub = node.createSubscription<pronk_msgs::msg::LearningStatus>(
-        "/pronk/learning_status", pronk::rt::Qos::Default(),
+        "/pronk/learning_status", pronk::services::Qos::Default(),
         [&](const pronk_msgs::msg::LearningStatus& m) {
           std::lock_guard<std::mutex> lock(mu);
           statuses.push_back(m);
         });
     auto ff_sub = node.createSubscription<pronk_msgs::msg::FeedforwardProfile>(
-        "/pronk/feedforward", pronk::rt::Qos::Latched(),
+        "/pronk/feedforward", pronk::services::Qos::Latched(),
         [&](const pronk_msgs::msg::FeedforwardProfile& m) {
           std::lock_guard<std::mutex> lock(mu);
           profile_ids.insert(m.profile_id());
@@ -307,7 +307,7 @@ int main(int argc, char** argv) {
     long ff_accepted = -1;  // the bridge's diagnostics
     std::map<std::string, std::string> diag;
     auto diag_sub = node.createSubscription<pronk_msgs::msg::Diagnostics>(
-        "/pronk/diagnostics", pronk::rt::Qos::Default(),
+        "/pronk/diagnostics", pronk::services::Qos::Default(),
         [&](const pronk_msgs::msg::Diagnostics& m) {
           std::lock_guard<std::mutex> lock(mu);
           for (const auto& kv : m.values()) {
@@ -317,7 +317,7 @@ int main(int argc, char** argv) {
           }
         });
     auto sr_sub = node.createSubscription<pronk_msgs::msg::StrideResult>(
-        "/pronk/stride_result", pronk::rt::Qos::Default(),
+        "/pronk/stride_result", pronk::services::Qos::Default(),
         [&](const pronk_msgs::msg::StrideResult&) {
           std::lock_guard<std::mutex> lock(mu);
           ++results;

@@ -28,7 +28,7 @@
 
 #include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
 
 namespace {
@@ -73,21 +73,21 @@ int main(int argc, char** argv) {
        {bin + "/pronk-hw-bridge", "--config", src + "/hw_bridge/config/sim_4bus.yaml", "--backend",
         "sim", "--sim-config", sim_cfg, "--autostart", "activate"}}};
   for (const PlantCase& pc : plants) {
-    pronk::rt::Node node("e2e_time_origin");
+    pronk::services::Node node("e2e_time_origin");
     std::mutex mu;
     std::vector<Sample> js;
     auto js_sub = node.createSubscription<pronk_msgs::msg::JointState>(
-        "/pronk/joint_states", pronk::rt::Qos::SensorData(),
+        "/pronk/joint_states", pronk::services::Qos::SensorData(),
         [&](const pronk_msgs::msg::JointState& m) {
           // The bridge publishes states while DISABLED (before the e-stop wait and enabling).
           if (m.status()[2] & pronk_msgs::msg::JointState_Constants::STATUS_DISABLED) return;
           std::lock_guard<std::mutex> lock(mu);
-          js.push_back({pronk::rt::toNs(m.stamp()), m.effort()[2]});  // FR_calf
+          js.push_back({pronk::services::toNs(m.stamp()), m.effort()[2]});  // FR_calf
         });
     auto ff_pub = node.createPublisher<pronk_msgs::msg::FeedforwardProfile>(
-        "/pronk/feedforward", pronk::rt::Qos::Latched());
-    auto cmd_pub = node.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command",
-                                                                       pronk::rt::Qos::Default());
+        "/pronk/feedforward", pronk::services::Qos::Latched());
+    auto cmd_pub = node.createPublisher<pronk_msgs::msg::JointCommand>(
+        "/pronk/joint_command", pronk::services::Qos::Default());
     std::atomic<bool> stop_cmd{false};
     std::thread cmd([&] {  // hips held (Kp 60 / Kd 1), legs passive: sim/config/default.yaml
       pronk_msgs::msg::JointCommand c;
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
         c.kd()[j] = k == 0 ? 1.0 : 0.0;
       }
       while (!stop_cmd) {
-        c.stamp(pronk::rt::now());
+        c.stamp(pronk::services::now());
         cmd_pub->publish(c);
         std::this_thread::sleep_for(10ms);
       }
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
     check(first >= 0, pc.name + ": joint states stream");
     auto profile = [&](std::int64_t stamp_ns, std::uint64_t id) {
       pronk_msgs::msg::FeedforwardProfile m;
-      m.stamp(pronk::rt::toTimeMsg(stamp_ns));
+      m.stamp(pronk::services::toTimeMsg(stamp_ns));
       m.profile_id(id);
       m.time_origin(pronk_msgs::msg::FeedforwardProfile_Constants::TIME_ORIGIN_STAMP);
       m.variance_s2(1e-3);

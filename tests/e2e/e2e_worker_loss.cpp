@@ -29,7 +29,7 @@
 
 #include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
 
 namespace {
@@ -109,9 +109,9 @@ int main(int argc, char** argv) {
   };
 
   std::atomic<bool> identifying{false};
-  pronk::rt::Node node("e2e_worker_loss");
+  pronk::services::Node node("e2e_worker_loss");
   auto sub = node.createSubscription<pronk_msgs::msg::LearningStatus>(
-      "/pronk/learning_status", pronk::rt::Qos::Default(),
+      "/pronk/learning_status", pronk::services::Qos::Default(),
       [&](const pronk_msgs::msg::LearningStatus& m) {
         if (m.message().rfind("identifying H", 0) == 0) identifying = true;
       });

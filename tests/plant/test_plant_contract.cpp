@@ -2,8 +2,8 @@
 // once, drives both plant nodes at the same time, in this process, inside a private network
 // namespace:
 //   sim     pronk::sim::SimPlantNode (pronk-sim-node realtime), rtf 1, sim/config/default.yaml
-//   bridge  pronk::hw::HwBridgeNode --backend virtual: the bridge on the emulated drives
-//           (pronk::hw::emulatedMotors(calib)), hw_bridge/config/vcan_4bus.yaml
+//   bridge  pronk::hw_bridge::HwBridgeNode --backend virtual: the bridge on the emulated drives
+//           (pronk::hw_bridge::emulatedMotors(calib)), hw_bridge/config/vcan_4bus.yaml
 // and compares what they report on /pronk/diagnostics after each step: the same commands
 // rejected, the same profiles rejected by the same reason, started, or expired, the same plant
 // mode (running / damping / e-stop), the watchdog on both.
@@ -18,11 +18,11 @@
 #include <string>
 #include <thread>
 
-#include "pronk/hw_bridge/hw_bridge_node.hpp"
+#include "hw_bridge_node.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/plant_msgs.hpp"
-#include "pronk/runtime/runtime.hpp"
-#include "pronk/runtime/topics.hpp"
+#include "pronk/services/plant_msgs.hpp"
+#include "pronk/services/runtime.hpp"
+#include "pronk/services/topics.hpp"
 #include "pronk/testing/wait_for.hpp"
 #include "sim_plant_node.hpp"
 
@@ -56,14 +56,14 @@ using pronk::testing::waitFor;
 class Script {
  public:
   Script() : node_("plant_contract_script") {
-    cmd_pub_ = node_.createPublisher<pronk_msgs::msg::JointCommand>(rt::topic::kJointCommand,
-                                                                    rt::topic::commands());
-    ff_pub_ = node_.createPublisher<pronk_msgs::msg::FeedforwardProfile>(rt::topic::kFeedforward,
-                                                                         rt::topic::latched());
-    estop_pub_ =
-        node_.createPublisher<pronk_msgs::msg::EStop>(rt::topic::kEstop, rt::topic::latched());
+    cmd_pub_ = node_.createPublisher<pronk_msgs::msg::JointCommand>(services::topic::kJointCommand,
+                                                                    services::topic::commands());
+    ff_pub_ = node_.createPublisher<pronk_msgs::msg::FeedforwardProfile>(
+        services::topic::kFeedforward, services::topic::latched());
+    estop_pub_ = node_.createPublisher<pronk_msgs::msg::EStop>(services::topic::kEstop,
+                                                               services::topic::latched());
     diag_sub_ = node_.createSubscription<pronk_msgs::msg::Diagnostics>(
-        rt::topic::kDiagnostics, rt::topic::commands(),
+        services::topic::kDiagnostics, services::topic::commands(),
         [this](const pronk_msgs::msg::Diagnostics& m) {
           std::lock_guard<std::mutex> lk(mu_);
           auto& d = diag_[m.component_name()];
@@ -88,11 +88,11 @@ class Script {
           }
           c.q_rad[j] = k == kThigh ? kRestThighRad : k == kCalf ? kRestCalfRad : 0.0;
         }
-        pronk_msgs::msg::JointCommand m = rt::toMsg(c);
+        pronk_msgs::msg::JointCommand m = services::toMsg(c);
         std::uint64_t seq = 0;
         while (streaming_) {
           m.seq(++seq);
-          m.stamp(rt::now());
+          m.stamp(services::now());
           cmd_pub_->publish(m);
           std::this_thread::sleep_for(10ms);
         }
@@ -106,7 +106,7 @@ class Script {
   void feedforward(const pronk_msgs::msg::FeedforwardProfile& m) { ff_pub_->publish(m); }
   void estop(bool engaged) {
     pronk_msgs::msg::EStop e;
-    e.stamp(rt::now());
+    e.stamp(services::now());
     e.engaged(engaged);
     e.source("plant_contract_test");
     e.reason(engaged ? "script" : "");
@@ -145,11 +145,11 @@ class Script {
   }
 
  private:
-  rt::Node node_;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::JointCommand>> cmd_pub_;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::FeedforwardProfile>> ff_pub_;
-  std::shared_ptr<rt::Publisher<pronk_msgs::msg::EStop>> estop_pub_;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::Diagnostics>> diag_sub_;
+  services::Node node_;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::JointCommand>> cmd_pub_;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::FeedforwardProfile>> ff_pub_;
+  std::shared_ptr<services::Publisher<pronk_msgs::msg::EStop>> estop_pub_;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::Diagnostics>> diag_sub_;
   std::mutex mu_;
   std::map<std::string, std::map<std::string, std::string>> diag_;
   std::atomic<bool> streaming_{false};
@@ -160,7 +160,7 @@ class Script {
 pronk_msgs::msg::FeedforwardProfile profile(std::uint64_t id, std::uint8_t origin,
                                             std::int64_t stamp_ns) {
   pronk_msgs::msg::FeedforwardProfile m;
-  m.stamp(rt::toTimeMsg(stamp_ns));
+  m.stamp(services::toTimeMsg(stamp_ns));
   m.profile_id(id);
   m.time_origin(origin);
   m.t_touchdown_s(0.05);
@@ -179,10 +179,10 @@ TEST(PlantContract, SameScriptSameBehaviourOnSimAndBridge) {
   so.estop_wait_s = 10.0;
   sim::SimPlantNode sim_node(
       sim::loadSimConfig(std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml"), so);
-  hw::HwBridgeNodeOptions bo;
+  hw_bridge::HwBridgeNodeOptions bo;
   bo.calibration_file = bridgeCalibration();
   bo.backend = "virtual";
-  hw::HwBridgeNode bridge(bo);
+  hw_bridge::HwBridgeNode bridge(bo);
   ASSERT_TRUE(sim_node.configure());
   ASSERT_TRUE(bridge.configure());
   ASSERT_TRUE(sim_node.activate());
@@ -204,7 +204,7 @@ TEST(PlantContract, SameScriptSameBehaviourOnSimAndBridge) {
   // 2. Bad commands: an unknown mode and a NaN gain, rejected and counted by both.
   auto rej = script.counts("commands_rejected");
   JointCommand c;
-  pronk_msgs::msg::JointCommand bad = rt::toMsg(c);
+  pronk_msgs::msg::JointCommand bad = services::toMsg(c);
   bad.mode(99);
   script.command(bad);
   EXPECT_TRUE(script.bothAdvance("commands_rejected", rej, 1))
@@ -217,36 +217,36 @@ TEST(PlantContract, SameScriptSameBehaviourOnSimAndBridge) {
 
   // 3. Profiles: each rejected for the same reason by both, or started by both.
   auto shape = script.counts("feedforward_rejected.shape");
-  auto p = profile(1, FfC::TIME_ORIGIN_STAMP, rt::nowNs());
+  auto p = profile(1, FfC::TIME_ORIGIN_STAMP, services::nowNs());
   p.weights({0.05});  // means / weights lengths differ
   script.feedforward(p);
   EXPECT_TRUE(script.bothAdvance("feedforward_rejected.shape", shape, 1));
 
   auto origin = script.counts("feedforward_rejected.time_origin");
-  script.feedforward(profile(2, 7, rt::nowNs()));
+  script.feedforward(profile(2, 7, services::nowNs()));
   EXPECT_TRUE(script.bothAdvance("feedforward_rejected.time_origin", origin, 1));
 
   auto start = script.counts("feedforward_rejected.start_time");
-  script.feedforward(profile(3, FfC::TIME_ORIGIN_STAMP, rt::nowNs() + 5'000'000'000));
+  script.feedforward(profile(3, FfC::TIME_ORIGIN_STAMP, services::nowNs() + 5'000'000'000));
   EXPECT_TRUE(script.bothAdvance("feedforward_rejected.start_time", start, 1));
-  script.feedforward(profile(4, FfC::TIME_ORIGIN_EPISODE_START, rt::nowNs() - 5'000'000'000));
+  script.feedforward(profile(4, FfC::TIME_ORIGIN_EPISODE_START, services::nowNs() - 5'000'000'000));
   EXPECT_TRUE(script.bothAdvance("feedforward_rejected.start_time", start, 2))
       << "window already over";
 
   auto torque = script.counts("feedforward_rejected.torque");
-  p = profile(5, FfC::TIME_ORIGIN_STAMP, rt::nowNs());
+  p = profile(5, FfC::TIME_ORIGIN_STAMP, services::nowNs());
   p.weights({1e4, 1e4, 1e4, 1e4});  // far beyond either plant's torque bound
   script.feedforward(p);
   EXPECT_TRUE(script.bothAdvance("feedforward_rejected.torque", torque, 1));
 
   auto accepted = script.counts("feedforward_accepted");
-  script.feedforward(profile(6, FfC::TIME_ORIGIN_STAMP, rt::nowNs() - 20'000'000));
+  script.feedforward(profile(6, FfC::TIME_ORIGIN_STAMP, services::nowNs() - 20'000'000));
   EXPECT_TRUE(script.bothAdvance("feedforward_accepted", accepted, 1))
       << "a valid profile stamped 20 ms ago: started by both";
 
   // A touchdown never comes (standing robot / no estimator input): both expire it.
   auto expired = script.counts("feedforward_rejected.expired");
-  script.feedforward(profile(7, FfC::TIME_ORIGIN_NEXT_TOUCHDOWN, rt::nowNs()));
+  script.feedforward(profile(7, FfC::TIME_ORIGIN_NEXT_TOUCHDOWN, services::nowNs()));
   EXPECT_TRUE(script.bothAdvance("feedforward_rejected.expired", expired, 1));
   EXPECT_EQ(script.count("sim", "feedforward_accepted"), accepted.at("sim") + 1);
   EXPECT_EQ(script.count("hw_bridge", "feedforward_accepted"), accepted.at("hw_bridge") + 1);
@@ -293,7 +293,7 @@ TEST(PlantContract, SimLifecycleInactiveHoldsCommandsUntilActivated) {
   so.estop_wait_s = 10.0;
   sim::SimPlantNode sim_node(
       sim::loadSimConfig(std::string(PRONK_SOURCE_DIR) + "/sim/config/default.yaml"), so);
-  EXPECT_EQ(sim_node.state(), rt::LifecycleState::kUnconfigured);
+  EXPECT_EQ(sim_node.state(), services::LifecycleState::kUnconfigured);
   ASSERT_TRUE(sim_node.configure());
   ASSERT_TRUE(waitFor([&] { return script.value("sim", "lifecycle") == "inactive"; }, 20s));
   script.streamCommands(true);
@@ -306,7 +306,7 @@ TEST(PlantContract, SimLifecycleInactiveHoldsCommandsUntilActivated) {
       << "deactivated while running: damping, as the bridge's orderly disable";
   script.streamCommands(false);
   ASSERT_TRUE(sim_node.cleanup());
-  EXPECT_EQ(sim_node.state(), rt::LifecycleState::kUnconfigured);
+  EXPECT_EQ(sim_node.state(), services::LifecycleState::kUnconfigured);
 }
 
 }  // namespace

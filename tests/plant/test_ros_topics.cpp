@@ -1,4 +1,4 @@
-// ROS 2's standard robot topics from both plant nodes (pronk/runtime/ros_topics.hpp), read back
+// ROS 2's standard robot topics from both plant nodes (pronk/services/ros_topics.hpp), read back
 // with the vendored ROS types by an ordinary participant inside a private network namespace:
 // /joint_states (12 URDF joint names, the plant's values and stamps), /tf (odom -> trunk from the
 // base state), /tf_static and /robot_description latched (received by a late joiner),
@@ -14,11 +14,11 @@
 #include <string>
 #include <thread>
 
-#include "pronk/hw_bridge/hw_bridge_node.hpp"
+#include "hw_bridge_node.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/ros_topics.hpp"
-#include "pronk/runtime/runtime.hpp"
-#include "pronk/runtime/topics.hpp"
+#include "pronk/services/ros_topics.hpp"
+#include "pronk/services/runtime.hpp"
+#include "pronk/services/topics.hpp"
 #include "pronk/testing/wait_for.hpp"
 #include "sim_plant_node.hpp"
 
@@ -35,33 +35,34 @@ class Reader {
   Reader() : node_("ros_topics_reader") {
     // Best-effort readers (PlotJuggler / sensor-data profile) must match the reliable writers.
     js_ = node_.createSubscription<sensor_msgs::msg::JointState>(
-        rt::ros_topic::kJointStates, rt::Qos::SensorData(),
+        services::ros_topic::kJointStates, services::Qos::SensorData(),
         [this](const sensor_msgs::msg::JointState& m) {
           std::lock_guard<std::mutex> lk(mu_);
-          ros_js_[rt::toNs(m.header().stamp())] = m;
+          ros_js_[services::toNs(m.header().stamp())] = m;
           last_js_ = m;
         });
     pjs_ = node_.createSubscription<pronk_msgs::msg::JointState>(
-        rt::topic::kJointStates, rt::topic::sensorData(),
+        services::topic::kJointStates, services::topic::sensorData(),
         [this](const pronk_msgs::msg::JointState& m) {
           std::lock_guard<std::mutex> lk(mu_);
-          pronk_js_[rt::toNs(m.stamp())] = m;
+          pronk_js_[services::toNs(m.stamp())] = m;
         });
     tf_ = node_.createSubscription<tf2_msgs::msg::TFMessage>(
-        rt::ros_topic::kTf, rt::Qos::Default(), [this](const tf2_msgs::msg::TFMessage& m) {
+        services::ros_topic::kTf, services::Qos::Default(),
+        [this](const tf2_msgs::msg::TFMessage& m) {
           std::lock_guard<std::mutex> lk(mu_);
           if (m.transforms().empty()) return;
-          tf_by_stamp_[rt::toNs(m.transforms()[0].header().stamp())] = m.transforms()[0];
+          tf_by_stamp_[services::toNs(m.transforms()[0].header().stamp())] = m.transforms()[0];
           last_tf_ = m.transforms()[0];
         });
     bs_ = node_.createSubscription<pronk_msgs::msg::BaseState>(
-        rt::topic::kBaseState, rt::topic::sensorData(),
+        services::topic::kBaseState, services::topic::sensorData(),
         [this](const pronk_msgs::msg::BaseState& m) {
           std::lock_guard<std::mutex> lk(mu_);
-          base_[rt::toNs(m.stamp())] = m;
+          base_[services::toNs(m.stamp())] = m;
         });
     diag_ = node_.createSubscription<diagnostic_msgs::msg::DiagnosticArray>(
-        rt::ros_topic::kDiagnostics, rt::Qos::Default(),
+        services::ros_topic::kDiagnostics, services::Qos::Default(),
         [this](const diagnostic_msgs::msg::DiagnosticArray& m) {
           std::lock_guard<std::mutex> lk(mu_);
           for (const auto& s : m.status()) diag_status_[s.name()] = s;
@@ -78,27 +79,29 @@ class Reader {
   std::optional<geometry_msgs::msg::TransformStamped> last_tf_;
 
  private:
-  rt::Node node_;
-  std::shared_ptr<rt::Subscription<sensor_msgs::msg::JointState>> js_;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::JointState>> pjs_;
-  std::shared_ptr<rt::Subscription<tf2_msgs::msg::TFMessage>> tf_;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::BaseState>> bs_;
-  std::shared_ptr<rt::Subscription<diagnostic_msgs::msg::DiagnosticArray>> diag_;
+  services::Node node_;
+  std::shared_ptr<services::Subscription<sensor_msgs::msg::JointState>> js_;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::JointState>> pjs_;
+  std::shared_ptr<services::Subscription<tf2_msgs::msg::TFMessage>> tf_;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::BaseState>> bs_;
+  std::shared_ptr<services::Subscription<diagnostic_msgs::msg::DiagnosticArray>> diag_;
 };
 
 /// A participant that joins after the plant has published its latched topics.
 void expectLatchedDescription() {
-  rt::Node late("ros_topics_late_joiner");
+  services::Node late("ros_topics_late_joiner");
   std::mutex mu;
   std::string urdf;
   std::vector<geometry_msgs::msg::TransformStamped> statics;
-  auto d = late.createSubscription<std_msgs::msg::String>(
-      rt::ros_topic::kRobotDescription, rt::Qos::Latched(), [&](const std_msgs::msg::String& m) {
-        std::lock_guard<std::mutex> lk(mu);
-        urdf = m.data();
-      });
+  auto d = late.createSubscription<std_msgs::msg::String>(services::ros_topic::kRobotDescription,
+                                                          services::Qos::Latched(),
+                                                          [&](const std_msgs::msg::String& m) {
+                                                            std::lock_guard<std::mutex> lk(mu);
+                                                            urdf = m.data();
+                                                          });
   auto s = late.createSubscription<tf2_msgs::msg::TFMessage>(
-      rt::ros_topic::kTfStatic, rt::Qos::Latched(), [&](const tf2_msgs::msg::TFMessage& m) {
+      services::ros_topic::kTfStatic, services::Qos::Latched(),
+      [&](const tf2_msgs::msg::TFMessage& m) {
         std::lock_guard<std::mutex> lk(mu);
         statics = m.transforms();
       });
@@ -196,18 +199,19 @@ TEST(RosTopics, SimNodePublishesTheStandardTopics) {
 
 TEST(RosTopics, BridgePublishesTheStandardTopics) {
   Reader r;
-  rt::Node op("ros_topics_operator");
-  auto estop = op.createPublisher<pronk_msgs::msg::EStop>(rt::topic::kEstop, rt::topic::latched());
+  services::Node op("ros_topics_operator");
+  auto estop = op.createPublisher<pronk_msgs::msg::EStop>(services::topic::kEstop,
+                                                          services::topic::latched());
   pronk_msgs::msg::EStop e;
   e.source("ros_topics_test");
   e.engaged(false);
   estop->publish(e);
-  auto est = op.createPublisher<pronk_msgs::msg::BaseState>(rt::topic::kEstimatorBaseState,
-                                                            rt::topic::sensorData());
-  hw::HwBridgeNodeOptions bo;
+  auto est = op.createPublisher<pronk_msgs::msg::BaseState>(services::topic::kEstimatorBaseState,
+                                                            services::topic::sensorData());
+  hw_bridge::HwBridgeNodeOptions bo;
   bo.calibration_file = std::string(PRONK_SOURCE_DIR) + "/hw_bridge/config/vcan_4bus.yaml";
   bo.backend = "virtual";
-  hw::HwBridgeNode bridge(bo);
+  hw_bridge::HwBridgeNode bridge(bo);
   ASSERT_TRUE(bridge.configure());
   ASSERT_TRUE(bridge.activate());
   // An estimator's base state: the bridge republishes it and puts odom -> trunk on /tf.
@@ -216,7 +220,7 @@ TEST(RosTopics, BridgePublishesTheStandardTopics) {
   b.orientation({0.0, 0.0, std::sqrt(0.5), std::sqrt(0.5)});  // yawed 90 deg
   ASSERT_TRUE(waitFor(
       [&] {
-        b.stamp(rt::now());
+        b.stamp(services::now());
         est->publish(b);
         std::lock_guard<std::mutex> lk(r.mu_);
         return r.ros_js_.size() > 50 && r.last_tf_ && r.diag_status_.count("pronk/hw_bridge");

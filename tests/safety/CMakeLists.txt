@@ -19,14 +19,14 @@ if(NOT TARGET pronk_hw_bridge_node OR NOT TARGET pronk-hw-bridge)
 endif()
 
 add_executable(test_safety_bridge_node test_safety_bridge_node.cpp)
-target_link_libraries(test_safety_bridge_node PRIVATE pronk::test_support pronk_hw_bridge_node GTest::gtest GTest::gtest_main pronk::warnings)
+target_link_libraries(test_safety_bridge_node PRIVATE pronk::testing pronk_hw_bridge_node GTest::gtest GTest::gtest_main pronk::warnings)
 target_compile_definitions(test_safety_bridge_node PRIVATE PRONK_HW_CONFIG_DIR="${CMAKE_SOURCE_DIR}/hw_bridge/config")
 add_test(NAME safety_bridge_node COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_safety_bridge_node>)
 set_tests_properties(safety_bridge_node PROPERTIES TIMEOUT 180 LABELS "safety")
 
 if(TARGET pronk-sim-node AND TARGET pronk_hw_bridge_sim)
   add_executable(test_safety_replay test_safety_replay.cpp)
-  target_link_libraries(test_safety_replay PRIVATE pronk::runtime pronk::msgs pronk::test_support GTest::gtest GTest::gtest_main pronk::warnings)
+  target_link_libraries(test_safety_replay PRIVATE pronk::services pronk::msgs pronk::testing GTest::gtest GTest::gtest_main pronk::warnings)
   target_compile_definitions(test_safety_replay PRIVATE
     PRONK_HW_BRIDGE="$<TARGET_FILE:pronk-hw-bridge>" PRONK_SIM_NODE="$<TARGET_FILE:pronk-sim-node>"
     PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PRONK_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -14,9 +14,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "pronk/hw_bridge/hw_bridge_node.hpp"
+#include "hw_bridge_node.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/testing/wait_for.hpp"
 
 using namespace std::chrono_literals;
@@ -40,11 +40,11 @@ std::string relaxedConfig() {
 }  // namespace
 
 TEST(SafetyBridgeNode, LatchedEstopRefusesActivationAndNoFrameReachesAMotor) {
-  rt::Node operator_node("safety_operator");
-  auto estop_pub =
-      operator_node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", rt::Qos::Latched());
+  services::Node operator_node("safety_operator");
+  auto estop_pub = operator_node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop",
+                                                                         services::Qos::Latched());
   pronk_msgs::msg::EStop e;
-  e.stamp(rt::now());
+  e.stamp(services::now());
   e.engaged(true);
   e.source("operator");
   e.reason("test: engaged before the bridge starts");
@@ -52,7 +52,7 @@ TEST(SafetyBridgeNode, LatchedEstopRefusesActivationAndNoFrameReachesAMotor) {
 
   // A controller streaming hold commands at 200 Hz the whole time.
   auto cmd_pub = operator_node.createPublisher<pronk_msgs::msg::JointCommand>(
-      "/pronk/joint_command", rt::Qos::Default());
+      "/pronk/joint_command", services::Qos::Default());
   std::atomic<bool> stop{false};
   std::thread controller([&] {
     pronk_msgs::msg::JointCommand c;
@@ -66,24 +66,24 @@ TEST(SafetyBridgeNode, LatchedEstopRefusesActivationAndNoFrameReachesAMotor) {
     uint64_t seq = 0;
     while (!stop) {
       c.seq(++seq);
-      c.stamp(rt::now());
+      c.stamp(services::now());
       cmd_pub->publish(c);
       std::this_thread::sleep_for(5ms);
     }
   });
 
-  hw::HwBridgeNodeOptions o;
+  hw_bridge::HwBridgeNodeOptions o;
   o.calibration_file = relaxedConfig();
   o.backend = "virtual";
-  hw::HwBridgeNode node(o);
+  hw_bridge::HwBridgeNode node(o);
   ASSERT_TRUE(node.configure());
   ASSERT_NE(node.bridge(), nullptr);
   EXPECT_FALSE(node.activate());  // refused: the latched e-stop arrived within estop_wait_s
   // Give a wrongly started bridge every chance to show it: 0.5 s more of streamed commands.
   std::this_thread::sleep_for(500ms);
-  hw::Diagnostics d;
+  hw_bridge::Diagnostics d;
   node.bridge()->snapshot(nullptr, &d);
-  EXPECT_EQ(d.mode, hw::BridgeMode::kDisabled);
+  EXPECT_EQ(d.mode, hw_bridge::BridgeMode::kDisabled);
   EXPECT_EQ(d.motor_mode_requests, 0u);
   EXPECT_EQ(d.enabled_command_frames, 0u);
   EXPECT_TRUE(d.estop);
@@ -91,7 +91,7 @@ TEST(SafetyBridgeNode, LatchedEstopRefusesActivationAndNoFrameReachesAMotor) {
 
   // Released: the same node activates and the motors are enabled.
   e.engaged(false);
-  e.stamp(rt::now());
+  e.stamp(services::now());
   estop_pub->publish(e);
   ASSERT_TRUE(waitFor(
       [&] {
@@ -108,13 +108,13 @@ TEST(SafetyBridgeNode, LatchedEstopRefusesActivationAndNoFrameReachesAMotor) {
 }
 
 TEST(SafetyBridgeNode, AnyEngagedSourceHoldsTheEstop) {
-  rt::Node a("estop_a"), b("estop_b");
-  auto pa = a.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", rt::Qos::Latched());
-  auto pb = b.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", rt::Qos::Latched());
-  hw::HwBridgeNodeOptions o;
+  services::Node a("estop_a"), b("estop_b");
+  auto pa = a.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", services::Qos::Latched());
+  auto pb = b.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", services::Qos::Latched());
+  hw_bridge::HwBridgeNodeOptions o;
   o.calibration_file = relaxedConfig();
   o.backend = "virtual";
-  hw::HwBridgeNode node(o);
+  hw_bridge::HwBridgeNode node(o);
   ASSERT_TRUE(node.configure());
   ASSERT_TRUE(pa->waitForSubscriptions(1, 10s));
   ASSERT_TRUE(pb->waitForSubscriptions(1, 10s));
@@ -122,7 +122,7 @@ TEST(SafetyBridgeNode, AnyEngagedSourceHoldsTheEstop) {
   e.engaged(true);
   e.source("pendant");
   pa->publish(e);
-  hw::Diagnostics d;
+  hw_bridge::Diagnostics d;
   ASSERT_TRUE(waitFor(
       [&] {
         node.bridge()->snapshot(nullptr, &d);

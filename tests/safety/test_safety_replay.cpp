@@ -27,7 +27,7 @@
 
 #include "pronk/msgs/all.hpp"
 #include "pronk/msgs/cdr.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
 #include "pronk/testing/wait_for.hpp"
 
@@ -93,14 +93,18 @@ class Harness {
   explicit Harness(const Plant& p)
       : plant_(p),
         node_("safety_replay"),
-        cmd_(node_, "/pronk/joint_command", msgs::MsgTraits<CmdMsg>::kDdsName, rt::Qos::Default()),
-        ff_(node_, "/pronk/feedforward", msgs::MsgTraits<FfMsg>::kDdsName, rt::Qos::Latched()),
-        estop_(node_, "/pronk/estop", msgs::MsgTraits<EStopMsg>::kDdsName, rt::Qos::Latched()) {
+        cmd_(node_, "/pronk/joint_command", msgs::MsgTraits<CmdMsg>::kDdsName,
+             services::Qos::Default()),
+        ff_(node_, "/pronk/feedforward", msgs::MsgTraits<FfMsg>::kDdsName,
+            services::Qos::Latched()),
+        estop_(node_, "/pronk/estop", msgs::MsgTraits<EStopMsg>::kDdsName,
+               services::Qos::Latched()) {
     js_sub_ = node_.createSubscription<pronk_msgs::msg::JointState>(
-        "/pronk/joint_states", rt::Qos::SensorData(), [this](const pronk_msgs::msg::JointState& m) {
+        "/pronk/joint_states", services::Qos::SensorData(),
+        [this](const pronk_msgs::msg::JointState& m) {
           std::lock_guard<std::mutex> lk(mu_);
           ++js_count_;
-          latest_stamp_ns_ = rt::toNs(m.stamp());
+          latest_stamp_ns_ = services::toNs(m.stamp());
           for (int j = 0; j < kNumJoints; ++j) {
             if (j % kJointsPerLeg != kHip)
               max_effort_ = std::max(max_effort_, std::abs(m.effort()[j]));
@@ -110,7 +114,8 @@ class Harness {
           thigh_q_ = m.position()[jointIndex(kFR, kThigh)];
         });
     diag_sub_ = node_.createSubscription<pronk_msgs::msg::Diagnostics>(
-        "/pronk/diagnostics", rt::Qos::Default(), [this](const pronk_msgs::msg::Diagnostics& m) {
+        "/pronk/diagnostics", services::Qos::Default(),
+        [this](const pronk_msgs::msg::Diagnostics& m) {
           if (m.component_name() != plant_.component) return;
           std::lock_guard<std::mutex> lk(mu_);
           diag_.clear();
@@ -216,7 +221,7 @@ class Harness {
   }
   void publishEstop(bool engaged) {
     EStopMsg e;
-    e.stamp(rt::now());
+    e.stamp(services::now());
     e.engaged(engaged);
     e.source("safety_replay");
     e.reason("test");
@@ -245,7 +250,7 @@ class Harness {
       if (streaming_) {
         c.mode(cmd_mode_.load());
         c.seq(++seq);
-        c.stamp(rt::now());
+        c.stamp(services::now());
         cmd_.publish(msgs::toCdr(c));
       }
       std::this_thread::sleep_for(10ms);
@@ -253,10 +258,10 @@ class Harness {
   }
 
   Plant plant_;
-  rt::Node node_;
-  rt::GenericPublisher cmd_, ff_, estop_;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::JointState>> js_sub_;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::Diagnostics>> diag_sub_;
+  services::Node node_;
+  services::GenericPublisher cmd_, ff_, estop_;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::JointState>> js_sub_;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::Diagnostics>> diag_sub_;
   std::mutex mu_;
   std::map<std::string, std::string> diag_;
   std::set<std::string> modes_seen_;
@@ -272,7 +277,7 @@ class Harness {
 
 FfMsg nominalProfile(int64_t stamp_ns, double dt, const std::vector<double>& torques) {
   FfMsg m;
-  m.stamp(rt::toTimeMsg(stamp_ns));
+  m.stamp(services::toTimeMsg(stamp_ns));
   m.profile_id(1);
   m.time_origin(FfC::TIME_ORIGIN_STAMP);
   m.variance_s2(4e-4);

@@ -1,10 +1,10 @@
 # DDS-Security end to end (docs/security.md): keystore from config/security, enforcement,
 # tampered artifacts, strategies, Cyclone interop on unprotected states. Network namespace.
-if(NOT TARGET pronk::runtime OR NOT TARGET pronk_security)
+if(NOT TARGET pronk::services OR NOT TARGET pronk_security)
   return()
 endif()
 add_executable(security_probe security_probe.cpp)
-target_link_libraries(security_probe PRIVATE pronk::runtime pronk::test_support pronk::warnings)
+target_link_libraries(security_probe PRIVATE pronk::services pronk::testing pronk::warnings)
 
 set(sec_script ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh)
 set(sec_bin $<TARGET_FILE_DIR:security_probe>)
@@ -42,7 +42,7 @@ if(TARGET bench_dds_latency)
 endif()
 
 add_executable(test_security_unit test_security_unit.cpp)
-target_link_libraries(test_security_unit PRIVATE pronk::runtime GTest::gtest GTest::gtest_main pronk::warnings)
+target_link_libraries(test_security_unit PRIVATE pronk::services GTest::gtest GTest::gtest_main pronk::warnings)
 target_compile_definitions(test_security_unit PRIVATE PRONK_SECURITY_TOOL="$<TARGET_FILE:pronk_security>")
 add_dependencies(test_security_unit pronk_security)
 gtest_discover_tests(test_security_unit DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

@@ -28,11 +28,11 @@
 
 #include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/testing/wait_for.hpp"
 
 using namespace std::chrono_literals;
-namespace rt = pronk::rt;
+namespace services = pronk::services;
 namespace cli = pronk::cli;
 namespace TC = lifecycle_msgs::msg::Transition_Constants;
 
@@ -55,17 +55,19 @@ struct Observer {
   std::map<std::string, std::string> diag;
   std::array<double, 12> q{};
   uint64_t js = 0, diag_count = 0;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::JointState>> js_sub;
-  std::shared_ptr<rt::Subscription<pronk_msgs::msg::Diagnostics>> diag_sub;
-  explicit Observer(rt::Node& node) {
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::JointState>> js_sub;
+  std::shared_ptr<services::Subscription<pronk_msgs::msg::Diagnostics>> diag_sub;
+  explicit Observer(services::Node& node) {
     js_sub = node.createSubscription<pronk_msgs::msg::JointState>(
-        "/pronk/joint_states", rt::Qos::SensorData(), [this](const pronk_msgs::msg::JointState& m) {
+        "/pronk/joint_states", services::Qos::SensorData(),
+        [this](const pronk_msgs::msg::JointState& m) {
           std::lock_guard<std::mutex> lk(mu);
           for (size_t j = 0; j < 12; ++j) q[j] = m.position()[j];
           ++js;
         });
     diag_sub = node.createSubscription<pronk_msgs::msg::Diagnostics>(
-        "/pronk/diagnostics", rt::Qos::Default(), [this](const pronk_msgs::msg::Diagnostics& m) {
+        "/pronk/diagnostics", services::Qos::Default(),
+        [this](const pronk_msgs::msg::Diagnostics& m) {
           std::lock_guard<std::mutex> lk(mu);
           for (const auto& v : m.values()) diag[v.key()] = v.value();
           ++diag_count;
@@ -94,13 +96,13 @@ pronk_msgs::msg::JointCommand pdCommand(double thigh_q_rad) {
 }
 
 int learner(const std::string& ready_file, const std::string& go_file) {
-  rt::Node node("learner");
+  services::Node node("learner");
   Observer obs(node);
   auto change = node.createClient<pronk::srv::ChangeState>("/pronk/hw_bridge/change_state");
   auto get = node.createClient<pronk::srv::GetState>("/pronk/hw_bridge/get_state");
   auto episode = node.createClient<pronk::srv::Episode>("/pronk/sim/episode");
   auto cmd_pub = node.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command",
-                                                                     rt::Qos::Default());
+                                                                     services::Qos::Default());
   auto state = [&] {
     auto r = get->call(lifecycle_msgs::srv::GetState_Request{}, 10s);
     return r ? r->current_state().label() : std::string("(no reply)");
@@ -127,7 +129,7 @@ int learner(const std::string& ready_file, const std::string& go_file) {
   for (int i = 0; i < n; ++i) {
     auto cmd = pdCommand(thigh0 + 0.1);
     cmd.seq(uint64_t(i));
-    cmd.stamp(rt::now());
+    cmd.stamp(services::now());
     cmd_pub->publish(cmd);
     std::this_thread::sleep_for(5ms);
   }
@@ -185,13 +187,14 @@ int learner(const std::string& ready_file, const std::string& go_file) {
 }
 
 int intruder() {
-  rt::Node node("intruder");
+  services::Node node("intruder");
   Observer obs(node);
   auto cmd_pub = node.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command",
-                                                                     rt::Qos::Default());
+                                                                     services::Qos::Default());
   auto ff_pub = node.createPublisher<pronk_msgs::msg::FeedforwardProfile>("/pronk/feedforward",
-                                                                          rt::Qos::Latched());
-  auto estop_pub = node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", rt::Qos::Latched());
+                                                                          services::Qos::Latched());
+  auto estop_pub =
+      node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", services::Qos::Latched());
   auto change = node.createClient<pronk::srv::ChangeState>("/pronk/hw_bridge/change_state");
   auto episode = node.createClient<pronk::srv::Episode>("/pronk/sim/episode");
   // Fast DDS 2.9.1 ignores allow_unauthenticated_participants (honoured from 2.11 and 2.6.10):
@@ -202,10 +205,10 @@ int intruder() {
              " joint states)");
   expect(!cmd_pub->waitForSubscriptions(1, 1s), "no reader of /pronk/joint_command matched");
   std::ostringstream own;
-  own << rt::Context::global()->participant()->guid().guidPrefix;
+  own << services::Context::global()->participant()->guid().guidPrefix;
   int remote = 0;
   bool discovered = false;
-  for (const auto& e : rt::Context::global()->graph().endpoints()) {
+  for (const auto& e : services::Context::global()->graph().endpoints()) {
     if (e.guid.rfind(own.str(), 0) == 0) continue;  // this participant's own endpoints
     ++remote;
     const std::string& t = e.dds_topic;
@@ -221,7 +224,7 @@ int intruder() {
   for (int i = 0; i < 600; ++i) {
     auto cmd = pdCommand(1.2);
     cmd.seq(uint64_t(100000 + i));
-    cmd.stamp(rt::now());
+    cmd.stamp(services::now());
     cmd_pub->publish(cmd);
     std::this_thread::sleep_for(1ms);
   }
@@ -230,7 +233,7 @@ int intruder() {
   e.source("intruder");
   estop_pub->publish(e);
   pronk_msgs::msg::FeedforwardProfile ff;
-  ff.stamp(rt::now());
+  ff.stamp(services::now());
   ff.profile_id(666);
   ff.variance_s2(4e-4);
   ff.nominal_dt_s(0.01);
@@ -257,20 +260,20 @@ void expectRefused(const std::string& what, F create) {
 }
 
 int unpermitted() {
-  rt::Node node("monitor");
+  services::Node node("monitor");
   Observer obs(node);
   expect(waitFor([&] { return obs.js > 10; }, 15000ms),
          "joint states readable with the monitor identity");
   expectRefused("writer on /pronk/joint_command", [&] {
     return node.createPublisher<pronk_msgs::msg::JointCommand>("/pronk/joint_command",
-                                                               rt::Qos::Default());
+                                                               services::Qos::Default());
   });
   expectRefused("writer on /pronk/feedforward", [&] {
     return node.createPublisher<pronk_msgs::msg::FeedforwardProfile>("/pronk/feedforward",
-                                                                     rt::Qos::Latched());
+                                                                     services::Qos::Latched());
   });
   expectRefused("writer on /pronk/estop", [&] {
-    return node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", rt::Qos::Latched());
+    return node.createPublisher<pronk_msgs::msg::EStop>("/pronk/estop", services::Qos::Latched());
   });
   expectRefused("client of /pronk/hw_bridge/change_state", [&] {
     return node.createClient<pronk::srv::ChangeState>("/pronk/hw_bridge/change_state");
@@ -301,7 +304,7 @@ int main(int argc, char** argv) {
     if (*learner_cmd) return learner(ready, go);
     if (*intruder_cmd) return intruder();
     if (*unpermitted_cmd) return unpermitted();
-    if (*start_cmd) rt::Node node("start_probe");
+    if (*start_cmd) services::Node node("start_probe");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -1,4 +1,4 @@
-// pronk::rt security configuration (security.hpp): rcl's environment semantics, the enclave
+// pronk::services security configuration (security.hpp): rcl's environment semantics, the enclave
 // folder, the participant properties, and the artifact checks on keystores made by
 // pronk-security (PRONK_SECURITY_TOOL) in a temporary directory.
 #include <gtest/gtest.h>
@@ -12,10 +12,10 @@
 #include <map>
 #include <string>
 
-#include "pronk/runtime/security.hpp"
+#include "pronk/services/security.hpp"
 
 namespace fs = std::filesystem;
-using pronk::rt::SecurityOptions;
+using pronk::services::SecurityOptions;
 
 namespace {
 
@@ -67,37 +67,37 @@ TEST(SecurityOptions, FromEnvironmentIsCaseSensitiveLikeRcl) {
   setenv("ROS_SECURITY_STRATEGY", "Enforce", 1);
   setenv("ROS_SECURITY_KEYSTORE", "/ks", 1);
   setenv("ROS_SECURITY_ENCLAVE_OVERRIDE", "/pronk/x", 1);
-  SecurityOptions o = pronk::rt::securityOptionsFromEnvironment();
+  SecurityOptions o = pronk::services::securityOptionsFromEnvironment();
   EXPECT_TRUE(o.enable);
   EXPECT_TRUE(o.enforce);
   EXPECT_EQ(o.keystore, "/ks");
   EXPECT_EQ(o.enclave_override, "/pronk/x");
   setenv("ROS_SECURITY_ENABLE", "True", 1);
   setenv("ROS_SECURITY_STRATEGY", "enforce", 1);
-  o = pronk::rt::securityOptionsFromEnvironment();
+  o = pronk::services::securityOptionsFromEnvironment();
   EXPECT_FALSE(o.enable);
   EXPECT_FALSE(o.enforce);
   for (const char* v : {"ROS_SECURITY_ENABLE", "ROS_SECURITY_STRATEGY", "ROS_SECURITY_KEYSTORE",
                         "ROS_SECURITY_ENCLAVE_OVERRIDE"})
     unsetenv(v);
-  EXPECT_FALSE(pronk::rt::securityOptionsFromEnvironment().enable);
+  EXPECT_FALSE(pronk::services::securityOptionsFromEnvironment().enable);
 }
 
 TEST_F(Keystores, SecureRootUsesOverrideThenNodeEnclave) {
   SecurityOptions o;
   o.keystore = (root / "a").string();
-  EXPECT_EQ(pronk::rt::secureRoot(o, "/pronk/learner"), enclave("a", "pronk/learner"));
-  EXPECT_EQ(pronk::rt::secureRoot(o, "/pronk/nobody"), "");
+  EXPECT_EQ(pronk::services::secureRoot(o, "/pronk/learner"), enclave("a", "pronk/learner"));
+  EXPECT_EQ(pronk::services::secureRoot(o, "/pronk/nobody"), "");
   o.enclave_override = "/pronk/monitor";
-  EXPECT_EQ(pronk::rt::secureRoot(o, "/pronk/learner"), enclave("a", "pronk/monitor"));
+  EXPECT_EQ(pronk::services::secureRoot(o, "/pronk/learner"), enclave("a", "pronk/monitor"));
   o.keystore.clear();
-  EXPECT_EQ(pronk::rt::secureRoot(o, "/pronk/learner"), "");
+  EXPECT_EQ(pronk::services::secureRoot(o, "/pronk/learner"), "");
 }
 
 TEST_F(Keystores, PropertiesAreTheRmwFastrtpsOnes) {
   const std::string dir = enclave("a", "pronk/learner");
   std::map<std::string, std::string> p;
-  for (const auto& [k, v] : pronk::rt::securityProperties(dir)) p[k] = v;
+  for (const auto& [k, v] : pronk::services::securityProperties(dir)) p[k] = v;
   EXPECT_EQ(p.size(), 9u);
   EXPECT_EQ(p["dds.sec.auth.plugin"], "builtin.PKI-DH");
   EXPECT_EQ(p["dds.sec.access.plugin"], "builtin.Access-Permissions");
@@ -115,12 +115,12 @@ TEST_F(Keystores, PropertiesAreTheRmwFastrtpsOnes) {
 TEST_F(Keystores, StrategyDecidesWhatAMissingEnclaveDoes) {
   SecurityOptions o;
   o.keystore = (root / "a").string();
-  EXPECT_TRUE(pronk::rt::securityPropertiesFor(o, "/pronk/nobody").empty());  // disabled
+  EXPECT_TRUE(pronk::services::securityPropertiesFor(o, "/pronk/nobody").empty());  // disabled
   o.enable = true;
-  EXPECT_TRUE(pronk::rt::securityPropertiesFor(o, "/pronk/nobody").empty());  // Permissive
-  EXPECT_EQ(pronk::rt::securityPropertiesFor(o, "/pronk/learner").size(), 9u);
+  EXPECT_TRUE(pronk::services::securityPropertiesFor(o, "/pronk/nobody").empty());  // Permissive
+  EXPECT_EQ(pronk::services::securityPropertiesFor(o, "/pronk/learner").size(), 9u);
   o.enforce = true;
-  const std::string e = thrown([&] { pronk::rt::securityPropertiesFor(o, "/pronk/nobody"); });
+  const std::string e = thrown([&] { pronk::services::securityPropertiesFor(o, "/pronk/nobody"); });
   EXPECT_NE(e.find("SECURITY ERROR: unable to find a folder matching the name '/pronk/nobody'"),
             std::string::npos)
       << e;
@@ -143,13 +143,15 @@ TEST_F(Keystores, ForeignOrMismatchedArtifactsAreNamed) {
                 "governance.p7s: signature verification"},
        }) {
     const std::string dir = broken(c.name, c.file, c.from, c.enclave);
-    const std::string e = thrown([&] { pronk::rt::verifyEnclaveArtifacts(dir); });
+    const std::string e = thrown([&] { pronk::services::verifyEnclaveArtifacts(dir); });
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.name << ": " << e;
   }
   const std::string dir = broken("missing", "key.pem", "a", "pronk/learner");
   fs::remove(fs::path(dir) / "permissions.p7s");
-  EXPECT_NE(
-      thrown([&] { pronk::rt::verifyEnclaveArtifacts(dir); }).find("permissions.p7s: missing"),
-      std::string::npos);
-  EXPECT_EQ(thrown([&] { pronk::rt::verifyEnclaveArtifacts(enclave("a", "pronk/learner")); }), "");
+  EXPECT_NE(thrown([&] {
+              pronk::services::verifyEnclaveArtifacts(dir);
+            }).find("permissions.p7s: missing"),
+            std::string::npos);
+  EXPECT_EQ(thrown([&] { pronk::services::verifyEnclaveArtifacts(enclave("a", "pronk/learner")); }),
+            "");
 }

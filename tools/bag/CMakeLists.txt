@@ -10,19 +10,19 @@ add_library(pronk::bag ALIAS pronk_bag)
 target_include_directories(pronk_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pronk_bag PRIVATE SQLite::SQLite3 yaml-cpp pronk::warnings)
 
-add_executable(pronk-bag app/bag_main.cpp)
+add_executable(pronk-bag app/pronk_bag.cpp)
 target_link_libraries(pronk-bag PRIVATE pronk::bag pronk::common pronk::warnings)
 
-# DDS nodes: pronk::runtime's generic (serialized CDR) pub/sub and graph (services/).
-if(TARGET pronk::runtime)
+# DDS nodes: pronk::services's generic (serialized CDR) pub/sub and graph (services/).
+if(TARGET pronk::services)
   add_library(pronk_bag_runtime src/runtime_bridge.cpp)
   add_library(pronk::bag_runtime ALIAS pronk_bag_runtime)
   target_include_directories(pronk_bag_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(pronk_bag_runtime PUBLIC pronk::bag pronk::runtime PRIVATE pronk::warnings)
+  target_link_libraries(pronk_bag_runtime PUBLIC pronk::bag pronk::services PRIVATE pronk::warnings)
 
-  add_executable(pronk-record app/record_main.cpp)
+  add_executable(pronk-record app/pronk_record.cpp)
   target_link_libraries(pronk-record PRIVATE pronk::bag_runtime Threads::Threads pronk::warnings)
-  add_executable(pronk-replay app/replay_main.cpp)
+  add_executable(pronk-replay app/pronk_replay.cpp)
   target_link_libraries(pronk-replay PRIVATE pronk::bag_runtime Threads::Threads pronk::warnings)
 endif()
 
@@ -45,7 +45,7 @@ target_link_libraries(pronk_bag_bench PRIVATE pronk::bag pronk::common pronk::wa
 
 # Recorder throughput over DDS (not a test):
 # tests/netns_run.sh build/bin/pronk_record_bench build/bin/pronk-record [--duration S] [RATE...]
-if(TARGET pronk::runtime)
+if(TARGET pronk::services)
   add_executable(pronk_record_bench bench/record_bench.cpp)
   target_link_libraries(pronk_record_bench PRIVATE pronk::bag_runtime pronk::warnings)
 endif()

@@ -1,7 +1,7 @@
 # tools/dashboard: Python dashboard + pybind11 binding (pronk_py) of pronk's DDS
 # subscription API, for machines without ROS 2.
-if(NOT TARGET pronk::runtime OR NOT TARGET pronk::msgs)
-  pronk_test_dependency_missing("tools/dashboard: pronk_py needs pronk::runtime and pronk::msgs (pronk_dashboard_png)")
+if(NOT TARGET pronk::services OR NOT TARGET pronk::msgs)
+  pronk_test_dependency_missing("tools/dashboard: pronk_py needs pronk::services and pronk::msgs (pronk_dashboard_png)")
   return()
 endif()
 
@@ -13,8 +13,8 @@ if(NOT pybind11_FOUND)
   return()
 endif()
 
-pybind11_add_module(pronk_py pronk_py.cpp)
-target_link_libraries(pronk_py PRIVATE pronk::runtime pronk::msgs pronk::warnings)
+pybind11_add_module(pronk_py src/pronk_py.cpp)
+target_link_libraries(pronk_py PRIVATE pronk::services pronk::msgs pronk::warnings)
 set_target_properties(pronk_py PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_LIBRARY_OUTPUT_DIRECTORY})
 
 # build/bin/pronk-dashboard (so that `pronk dashboard ...` works through the dispatcher) finds the
@@ -26,7 +26,7 @@ file(GENERATE OUTPUT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/pronk-dashboard
   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
 add_executable(pronk_dashboard_test_publisher test/test_publisher.cpp)
-target_link_libraries(pronk_dashboard_test_publisher PRIVATE pronk::runtime pronk::msgs pronk::warnings)
+target_link_libraries(pronk_dashboard_test_publisher PRIVATE pronk::services pronk::msgs pronk::warnings)
 
 # The dashboard, through pronk_py, subscribes to live topics and renders PNG frames.
 add_test(NAME pronk_dashboard_png

@@ -1,6 +1,6 @@
 # tools/foxglove: `pronk foxglove`, a Foxglove WebSocket server (protocol v1) for every DDS topic,
 # on websocketpp + standalone asio (Debian libwebsocketpp-dev, libasio-dev). docs/tools.md.
-if(NOT TARGET pronk::runtime)
+if(NOT TARGET pronk::services)
   return()
 endif()
 find_package(websocketpp QUIET)
@@ -21,10 +21,10 @@ target_include_directories(pronk_foxglove PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
   PRIVATE ${PRONK_ASIO_INCLUDE} ${PRONK_WEBSOCKETPP_INCLUDE})
 target_compile_definitions(pronk_foxglove PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11_STL_)
 target_link_libraries(pronk_foxglove
-  PUBLIC pronk::runtime pronk::msgs
+  PUBLIC pronk::services pronk::msgs
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads pronk::warnings)
 
-add_executable(pronk-foxglove app/foxglove_main.cpp)
+add_executable(pronk-foxglove app/pronk_foxglove.cpp)
 target_link_libraries(pronk-foxglove PRIVATE pronk::foxglove pronk::warnings)
 
 # Forwarding latency / throughput for the 500 Hz joint-state stream (figures, not a test).

@@ -21,8 +21,8 @@
 
 #include "pronk/bag/reader.hpp"
 #include "pronk/common/cli.hpp"
-#include "pronk/runtime/generic.hpp"
-#include "pronk/runtime/node.hpp"
+#include "pronk/services/generic.hpp"
+#include "pronk/services/node.hpp"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -49,9 +49,9 @@ Result runOnce(const std::string& recorder, double rate_hz, double duration_s, i
     _exit(127);
   }
   {
-    pronk::rt::Node node("record_bench");
-    pronk::rt::GenericPublisher pub(node, "/bench/record", kType,
-                                    pronk::rt::Qos::Default().keepLast(1000));
+    pronk::services::Node node("record_bench");
+    pronk::services::GenericPublisher pub(node, "/bench/record", kType,
+                                          pronk::services::Qos::Default().keepLast(1000));
     if (!pub.waitForSubscriptions(1, std::chrono::seconds(20))) {
       std::fprintf(stderr, "record_bench: recorder did not subscribe\n");
     }

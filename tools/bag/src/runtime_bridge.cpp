@@ -10,7 +10,7 @@ namespace pronk::bag {
 namespace {
 
 RmwDuration toRmw(std::chrono::nanoseconds d) {
-  if (d == rt::kInfiniteDuration) return RmwDuration::infinite();
+  if (d == services::kInfiniteDuration) return RmwDuration::infinite();
   const auto s = std::chrono::duration_cast<std::chrono::seconds>(d);
   return {static_cast<int64_t>(s.count()), static_cast<int64_t>((d - s).count())};
 }
@@ -18,44 +18,44 @@ RmwDuration toRmw(std::chrono::nanoseconds d) {
 std::chrono::nanoseconds fromRmw(const RmwDuration& d) {
   // rmw's infinite, and anything too long for int64 nanoseconds, is no limit.
   if (d.isInfinite() || d.sec >= 9223372036 || d.sec < 0 || d.nsec < 0)
-    return rt::kInfiniteDuration;
+    return services::kInfiniteDuration;
   return std::chrono::seconds(d.sec) + std::chrono::nanoseconds(d.nsec);
 }
 
 }  // namespace
 
-QosProfile offeredProfile(const rt::Qos& q) {
+QosProfile offeredProfile(const services::Qos& q) {
   QosProfile p;
   p.history = QosProfile::kHistoryUnknown;
   p.depth = 0;
-  p.reliability = q.reliability == rt::Reliability::kBestEffort ? QosProfile::kBestEffort
-                                                                : QosProfile::kReliable;
-  p.durability = q.durability == rt::Durability::kTransientLocal ? QosProfile::kTransientLocal
-                                                                 : QosProfile::kVolatile;
+  p.reliability = q.reliability == services::Reliability::kBestEffort ? QosProfile::kBestEffort
+                                                                      : QosProfile::kReliable;
+  p.durability = q.durability == services::Durability::kTransientLocal ? QosProfile::kTransientLocal
+                                                                       : QosProfile::kVolatile;
   p.deadline = toRmw(q.deadline);
   p.lifespan = toRmw(q.lifespan);
-  p.liveliness = q.liveliness == rt::Liveliness::kManualByTopic ? QosProfile::kManualByTopic
-                                                                : QosProfile::kAutomatic;
+  p.liveliness = q.liveliness == services::Liveliness::kManualByTopic ? QosProfile::kManualByTopic
+                                                                      : QosProfile::kAutomatic;
   p.liveliness_lease_duration = toRmw(q.liveliness_lease_duration);
   return p;
 }
 
-rt::Qos toRuntimeQos(const QosProfile& p, int32_t depth) {
-  rt::Qos q;
-  q.history = rt::History::kKeepLast;
+services::Qos toRuntimeQos(const QosProfile& p, int32_t depth) {
+  services::Qos q;
+  q.history = services::History::kKeepLast;
   q.depth = depth;
-  q.reliability = p.reliability == QosProfile::kBestEffort ? rt::Reliability::kBestEffort
-                                                           : rt::Reliability::kReliable;
-  q.durability = p.durability == QosProfile::kTransientLocal ? rt::Durability::kTransientLocal
-                                                             : rt::Durability::kVolatile;
+  q.reliability = p.reliability == QosProfile::kBestEffort ? services::Reliability::kBestEffort
+                                                           : services::Reliability::kReliable;
+  q.durability = p.durability == QosProfile::kTransientLocal ? services::Durability::kTransientLocal
+                                                             : services::Durability::kVolatile;
   q.deadline = fromRmw(p.deadline);
   q.lifespan = fromRmw(p.lifespan);
-  q.liveliness = p.liveliness == QosProfile::kManualByTopic ? rt::Liveliness::kManualByTopic
-                                                            : rt::Liveliness::kAutomatic;
+  q.liveliness = p.liveliness == QosProfile::kManualByTopic ? services::Liveliness::kManualByTopic
+                                                            : services::Liveliness::kAutomatic;
   q.liveliness_lease_duration = fromRmw(p.liveliness_lease_duration);
   // A zero duration in a bag means "not set" to rmw (RMW_DURATION_UNSPECIFIED).
   for (auto* d : {&q.deadline, &q.lifespan, &q.liveliness_lease_duration}) {
-    if (d->count() <= 0) *d = rt::kInfiniteDuration;
+    if (d->count() <= 0) *d = services::kInfiniteDuration;
   }
   return q;
 }

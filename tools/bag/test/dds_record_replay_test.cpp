@@ -2,7 +2,7 @@
 // traffic from publishers with different QoS, pronk-replay republishes it, and
 // the replayed messages equal the recorded and the published ones byte for byte
 // and in order. A bag whose recorder was killed with SIGKILL opens and replays.
-// The test's own publishers and subscribers are pronk::runtime generic endpoints.
+// The test's own publishers and subscribers are pronk::services generic endpoints.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -18,13 +18,13 @@
 #include <thread>
 
 #include "pronk/bag/reader.hpp"
-#include "pronk/runtime/generic.hpp"
-#include "pronk/runtime/node.hpp"
+#include "pronk/services/generic.hpp"
+#include "pronk/services/node.hpp"
 #include "pronk/testing/child_process.hpp"
 
 namespace fs = std::filesystem;
 using namespace pronk::bag;
-namespace rt = pronk::rt;
+namespace services = pronk::services;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -74,30 +74,34 @@ bool waitFor(F cond, double timeout_s) {
   return cond();
 }
 
-const rt::Qos kReliable = rt::Qos::Default();
-const rt::Qos kBestEffort = rt::Qos::Default().bestEffort();
-const rt::Qos kLatched = rt::Qos::Latched();
+const services::Qos kReliable = services::Qos::Default();
+const services::Qos kBestEffort = services::Qos::Default().bestEffort();
+const services::Qos kLatched = services::Qos::Latched();
 
 // Generic (serialized) endpoints on the ROS topic `topic` of the test process's node.
-std::unique_ptr<rt::GenericPublisher> writer(const rt::Node& node, const std::string& topic,
-                                             const std::string& type, const rt::Qos& qos) {
-  return std::make_unique<rt::GenericPublisher>(node, topic, type, qos);
+std::unique_ptr<services::GenericPublisher> writer(const services::Node& node,
+                                                   const std::string& topic,
+                                                   const std::string& type,
+                                                   const services::Qos& qos) {
+  return std::make_unique<services::GenericPublisher>(node, topic, type, qos);
 }
 
-bool write(rt::GenericPublisher& w, const std::vector<uint8_t>& data) { return w.publish(data); }
+bool write(services::GenericPublisher& w, const std::vector<uint8_t>& data) {
+  return w.publish(data);
+}
 
 // Collects what arrives on a topic, with arrival times.
 struct Sink {
   std::mutex mutex;
   std::vector<std::vector<uint8_t>> data;
   std::vector<Clock::time_point> when;
-  std::unique_ptr<rt::GenericSubscription> reader;
-  void subscribe(const rt::Node& node, const std::string& topic, const std::string& type,
-                 const rt::Qos& qos) {
-    reader = std::make_unique<rt::GenericSubscription>(node, topic, type, qos, callback());
+  std::unique_ptr<services::GenericSubscription> reader;
+  void subscribe(const services::Node& node, const std::string& topic, const std::string& type,
+                 const services::Qos& qos) {
+    reader = std::make_unique<services::GenericSubscription>(node, topic, type, qos, callback());
   }
-  rt::GenericSubscription::Callback callback() {
-    return [this](const rt::SerializedMessage& m) {
+  services::GenericSubscription::Callback callback() {
+    return [this](const services::SerializedMessage& m) {
       std::lock_guard<std::mutex> lock(mutex);
       data.push_back(m.data);
       when.push_back(Clock::now());
@@ -148,8 +152,8 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   std::vector<std::vector<uint8_t>> sent_joint, sent_base;
   const auto plan_msg = payload(3, 0, 300);
   {
-    rt::Node pub("test_publisher");
-    auto joint = writer(pub, "/joint_states", kJointType, rt::Qos(kReliable).keepLast(1000));
+    services::Node pub("test_publisher");
+    auto joint = writer(pub, "/joint_states", kJointType, services::Qos(kReliable).keepLast(1000));
     auto base = writer(pub, "/base_state", kBaseType, kBestEffort);
     auto plan = writer(pub, "/plan", kPlanType, kLatched);
     ASSERT_TRUE(write(*plan, plan_msg));  // latched, before the recorder exists
@@ -200,10 +204,10 @@ TEST(BagDds, RecordReplayMessageByMessage) {
 
   // Replay at half speed into fresh subscribers.
   Sink joint_sink, base_sink, plan_sink;
-  rt::Node sub("test_subscriber");
-  joint_sink.subscribe(sub, "/joint_states", kJointType, rt::Qos(kReliable).keepLast(1000));
-  base_sink.subscribe(sub, "/base_state", kBaseType, rt::Qos(kBestEffort).keepLast(1000));
-  plan_sink.subscribe(sub, "/plan", kPlanType, rt::Qos(kLatched).keepLast(10));
+  services::Node sub("test_subscriber");
+  joint_sink.subscribe(sub, "/joint_states", kJointType, services::Qos(kReliable).keepLast(1000));
+  base_sink.subscribe(sub, "/base_state", kBaseType, services::Qos(kBestEffort).keepLast(1000));
+  plan_sink.subscribe(sub, "/plan", kPlanType, services::Qos(kLatched).keepLast(10));
   const pid_t play = spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--rate", "0.5",
                                    "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 60.0), 0);
@@ -240,7 +244,7 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   // Only the listed topics.
   Sink only_plan;
   // transient local: receives the latched sample even if it matches after the write
-  only_plan.subscribe(sub, "/plan", kPlanType, rt::Qos(kLatched).keepLast(10));
+  only_plan.subscribe(sub, "/plan", kPlanType, services::Qos(kLatched).keepLast(10));
   const size_t joints_before = joint_sink.size();
   const pid_t play2 = spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers",
                                     "--delay", "0.3", "--topics", "/plan"});
@@ -273,8 +277,8 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
   std::atomic<bool> stop{false};
   std::atomic<uint32_t> count{0};
   {
-    rt::Node pub("test_publisher");
-    auto joint = writer(pub, "/joint_states", kJointType, rt::Qos(kReliable).keepLast(1000));
+    services::Node pub("test_publisher");
+    auto joint = writer(pub, "/joint_states", kJointType, services::Qos(kReliable).keepLast(1000));
     const pid_t rec = spawnProcess({PRONK_RECORD_EXE, "-o", bag.string(), "/joint_states"});
     ASSERT_TRUE(waitFor([&] { return joint->matchedSubscriptions() > 0; }, 10.0));
     std::thread t([&] {
@@ -314,8 +318,8 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
   Reader reader(bag.string());
   const auto recorded = byTopic(reader.readAll())["/joint_states"];
   Sink sink;
-  rt::Node sub("test_subscriber");
-  sink.subscribe(sub, "/joint_states", kJointType, rt::Qos(kReliable).keepLast(1000));
+  services::Node sub("test_subscriber");
+  sink.subscribe(sub, "/joint_states", kJointType, services::Qos(kReliable).keepLast(1000));
   const pid_t play = spawnProcess(
       {PRONK_REPLAY_EXE, bag.string(), "--rate", "4", "--wait-for-subscribers", "--delay", "0.3"});
   ASSERT_EQ(waitExit(play, 20.0), 0);

@@ -1,4 +1,4 @@
-// QoS conversions between pronk::runtime and the rmw profiles of a bag (no DDS traffic).
+// QoS conversions between pronk::services and the rmw profiles of a bag (no DDS traffic).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -8,13 +8,13 @@
 
 using namespace std::chrono_literals;
 using pronk::bag::QosProfile;
-namespace rt = pronk::rt;
+namespace services = pronk::services;
 
 TEST(BagRuntimeBridge, OfferedProfileCarriesEveryPolicy) {
-  rt::Qos q = rt::Qos::SensorData();
+  services::Qos q = services::Qos::SensorData();
   q.deadline = 1500ms;
   q.lifespan = 20ms;
-  q.liveliness = rt::Liveliness::kManualByTopic;
+  q.liveliness = services::Liveliness::kManualByTopic;
   q.liveliness_lease_duration = 3s;
   const QosProfile p = pronk::bag::offeredProfile(q);
   EXPECT_EQ(p.history, QosProfile::kHistoryUnknown);  // as rmw reports discovered writers
@@ -28,7 +28,7 @@ TEST(BagRuntimeBridge, OfferedProfileCarriesEveryPolicy) {
   EXPECT_EQ(p.liveliness, QosProfile::kManualByTopic);
   EXPECT_EQ(p.liveliness_lease_duration.sec, 3);
   // Infinite stays rmw's infinite.
-  const QosProfile latched = pronk::bag::offeredProfile(rt::Qos::Latched());
+  const QosProfile latched = pronk::bag::offeredProfile(services::Qos::Latched());
   EXPECT_EQ(latched.durability, QosProfile::kTransientLocal);
   EXPECT_EQ(latched.reliability, QosProfile::kReliable);
   EXPECT_TRUE(latched.deadline.isInfinite());
@@ -36,27 +36,27 @@ TEST(BagRuntimeBridge, OfferedProfileCarriesEveryPolicy) {
 }
 
 TEST(BagRuntimeBridge, RoundTripAndUnspecifiedDurations) {
-  rt::Qos q = rt::Qos::Latched();
+  services::Qos q = services::Qos::Latched();
   q.deadline = 250ms;
-  const rt::Qos back = pronk::bag::toRuntimeQos(pronk::bag::offeredProfile(q), 1);
+  const services::Qos back = pronk::bag::toRuntimeQos(pronk::bag::offeredProfile(q), 1);
   EXPECT_EQ(back, q);
   EXPECT_NO_THROW(back.validate());
   // rmw's {0, 0} (RMW_DURATION_UNSPECIFIED) and negative values mean "not set".
   QosProfile p;
   p.deadline = {0, 0};
   p.lifespan = {-1, 0};
-  const rt::Qos r = pronk::bag::toRuntimeQos(p, 1000);
-  EXPECT_EQ(r.deadline, rt::kInfiniteDuration);
-  EXPECT_EQ(r.lifespan, rt::kInfiniteDuration);
+  const services::Qos r = pronk::bag::toRuntimeQos(p, 1000);
+  EXPECT_EQ(r.deadline, services::kInfiniteDuration);
+  EXPECT_EQ(r.lifespan, services::kInfiniteDuration);
   EXPECT_EQ(r.depth, 1000);
   EXPECT_NO_THROW(r.validate());
 }
 
 TEST(BagRuntimeBridge, RuntimeQosRejectsNonPositiveDurations) {
-  rt::Qos q = rt::Qos::Default();
+  services::Qos q = services::Qos::Default();
   q.deadline = 0ns;
   EXPECT_THROW(q.validate(), std::invalid_argument);
-  q.deadline = rt::kInfiniteDuration;
+  q.deadline = services::kInfiniteDuration;
   q.liveliness_lease_duration = -5ms;
   EXPECT_THROW(q.validate(), std::invalid_argument);
   q.liveliness_lease_duration = 2s;

@@ -1,4 +1,4 @@
-// pronk-record / pronk-replay against real pronk::runtime nodes with the generated
+// pronk-record / pronk-replay against real pronk::services nodes with the generated
 // pronk_msgs types (run inside its own network namespace): typed publishers are
 // recorded, the recorded CDR deserializes to the published values, and a typed
 // runtime subscription receives the replayed messages.
@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "pronk/bag/reader.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 #include "pronk/testing/child_process.hpp"
 
 namespace fs = std::filesystem;
@@ -56,11 +56,11 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
   fs::remove_all(bag);
   std::vector<uint64_t> recorded_seq;
   {
-    pronk::rt::Node node("interop_publisher");
+    pronk::services::Node node("interop_publisher");
     auto plan_pub =
-        node.createPublisher<pronk_msgs::msg::Plan>("/pronk/plan", pronk::rt::Qos::Latched());
-    auto js_pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
-                                                                    pronk::rt::Qos::SensorData());
+        node.createPublisher<pronk_msgs::msg::Plan>("/pronk/plan", pronk::services::Qos::Latched());
+    auto js_pub = node.createPublisher<pronk_msgs::msg::JointState>(
+        "/pronk/joint_states", pronk::services::Qos::SensorData());
     pronk_msgs::msg::Plan plan;
     plan.format("pronk.plan/1");
     plan.case_name("elastic");
@@ -73,7 +73,7 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
     std::this_thread::sleep_for(200ms);
     pronk_msgs::msg::JointState js;
     for (uint64_t i = 0; i < 150; ++i) {
-      js.stamp(pronk::rt::toTimeMsg(pronk::rt::nowNs()));
+      js.stamp(pronk::services::toTimeMsg(pronk::services::nowNs()));
       js.seq(i);
       js.position()[0] = 0.01 * static_cast<double>(i);
       js.spring_torque()[11] = -2.5;
@@ -124,15 +124,15 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
   std::mutex mutex;
   std::vector<uint64_t> replayed_seq;
   std::vector<std::string> replayed_plans;
-  pronk::rt::Node node("interop_subscriber");
+  pronk::services::Node node("interop_subscriber");
   auto js_sub = node.createSubscription<pronk_msgs::msg::JointState>(
-      "/pronk/joint_states", pronk::rt::Qos::SensorData(),
+      "/pronk/joint_states", pronk::services::Qos::SensorData(),
       [&](const pronk_msgs::msg::JointState& m) {
         std::lock_guard<std::mutex> lock(mutex);
         replayed_seq.push_back(m.seq());
       });
   auto plan_sub = node.createSubscription<pronk_msgs::msg::Plan>(
-      "/pronk/plan", pronk::rt::Qos::Latched(), [&](const pronk_msgs::msg::Plan& m) {
+      "/pronk/plan", pronk::services::Qos::Latched(), [&](const pronk_msgs::msg::Plan& m) {
         std::lock_guard<std::mutex> lock(mutex);
         replayed_plans.push_back(m.case_name());
       });
@@ -159,12 +159,12 @@ TEST(BagRuntimeInterop, DeadlineLifespanLivelinessRecordedAndReplayed) {
   const fs::path bag =
       fs::temp_directory_path() / ("pronk_bag_interop_qos_" + std::to_string(::getpid()));
   fs::remove_all(bag);
-  pronk::rt::Qos offered = pronk::rt::Qos::Default();
+  pronk::services::Qos offered = pronk::services::Qos::Default();
   offered.deadline = 500ms;
   offered.lifespan = 2500ms;
   offered.liveliness_lease_duration = 3s;
   {
-    pronk::rt::Node node("interop_qos_publisher");
+    pronk::services::Node node("interop_qos_publisher");
     auto pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/qos_probe", offered);
     const pid_t rec = spawnProcess({PRONK_RECORD_EXE, "-o", bag.string(), "/pronk/qos_probe"});
     ASSERT_TRUE(pub->waitForSubscriptions(1, 10s));
@@ -193,17 +193,17 @@ TEST(BagRuntimeInterop, DeadlineLifespanLivelinessRecordedAndReplayed) {
   EXPECT_EQ(reader.readAll().size(), 30u);  // reliable: all of them
 
   // The replayer's writer offers the recorded policies again.
-  pronk::rt::Node node("interop_qos_subscriber");
+  pronk::services::Node node("interop_qos_subscriber");
   auto sub = node.createSubscription<pronk_msgs::msg::JointState>(
-      "/pronk/qos_probe", pronk::rt::Qos::Default(), nullptr);
+      "/pronk/qos_probe", pronk::services::Qos::Default(), nullptr);
   const pid_t play = spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--delay", "1.0"});
-  pronk::rt::EndpointInfo writer;
+  pronk::services::EndpointInfo writer;
   const bool seen = node.context().graph().waitForWriter("rt/pronk/qos_probe", 10000ms, &writer);
   EXPECT_EQ(waitExit(play, 20.0), 0);
   ASSERT_TRUE(seen) << "the replayer's writer was not discovered";
   EXPECT_EQ(writer.qos.deadline, offered.deadline);
   EXPECT_EQ(writer.qos.lifespan, offered.lifespan);
   EXPECT_EQ(writer.qos.liveliness_lease_duration, offered.liveliness_lease_duration);
-  EXPECT_EQ(writer.qos.reliability, pronk::rt::Reliability::kReliable);
+  EXPECT_EQ(writer.qos.reliability, pronk::services::Reliability::kReliable);
   fs::remove_all(bag);
 }

@@ -1,6 +1,6 @@
 // launch_file: the ROS 2 YAML launch subset (args, substitutions, include, node -> --ros-args,
 // param files) and the old processes: schema, with strict errors naming the key.
-#include "launch_file.hpp"
+#include "pronk/cli/launch_file.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -12,8 +12,8 @@
 
 namespace {
 
-using pronk::launch::LaunchError;
-using pronk::launch::parseLaunchFile;
+using pronk::cli::launch::LaunchError;
+using pronk::cli::launch::parseLaunchFile;
 
 class LaunchFile : public ::testing::Test {
  protected:
@@ -30,8 +30,8 @@ class LaunchFile : public ::testing::Test {
     std::ofstream(p) << text;
     return p;
   }
-  pronk::launch::LaunchSpec parse(const std::string& rel,
-                                  const std::map<std::string, std::string>& args = {}) {
+  pronk::cli::launch::LaunchSpec parse(const std::string& rel,
+                                       const std::map<std::string, std::string>& args = {}) {
     return parseLaunchFile(dir_ + "/" + rel, args, dir_ + "/tmp", dir_ + "/bin");
   }
   std::string error(const std::string& rel, const std::map<std::string, std::string>& args = {}) {
@@ -133,14 +133,15 @@ TEST_F(LaunchFile, IncludePassesArgsAndScopesThem) {
 
 TEST_F(LaunchFile, EnvSubstitution) {
   setenv("PRONK_TEST_LAUNCH_ENV", "v1", 1);
-  EXPECT_EQ(pronk::launch::substitute("a$(env PRONK_TEST_LAUNCH_ENV)b", {}, "/d"), "av1b");
-  EXPECT_EQ(pronk::launch::substitute("$(env PRONK_TEST_UNSET_VAR dflt)", {}, "/d"), "dflt");
-  EXPECT_EQ(
-      pronk::launch::substitute("$(var $(env PRONK_TEST_LAUNCH_ENV))", {{"v1", "nested"}}, "/d"),
-      "nested");
-  EXPECT_THROW(pronk::launch::substitute("$(env PRONK_TEST_UNSET_VAR)", {}, "/d"), LaunchError);
-  EXPECT_THROW(pronk::launch::substitute("$(var", {}, "/d"), LaunchError);
-  EXPECT_THROW(pronk::launch::substitute("$(find-pkg-share other)", {}, "/d"), LaunchError);
+  EXPECT_EQ(pronk::cli::launch::substitute("a$(env PRONK_TEST_LAUNCH_ENV)b", {}, "/d"), "av1b");
+  EXPECT_EQ(pronk::cli::launch::substitute("$(env PRONK_TEST_UNSET_VAR dflt)", {}, "/d"), "dflt");
+  EXPECT_EQ(pronk::cli::launch::substitute("$(var $(env PRONK_TEST_LAUNCH_ENV))",
+                                           {{"v1", "nested"}}, "/d"),
+            "nested");
+  EXPECT_THROW(pronk::cli::launch::substitute("$(env PRONK_TEST_UNSET_VAR)", {}, "/d"),
+               LaunchError);
+  EXPECT_THROW(pronk::cli::launch::substitute("$(var", {}, "/d"), LaunchError);
+  EXPECT_THROW(pronk::cli::launch::substitute("$(find-pkg-share other)", {}, "/d"), LaunchError);
 }
 
 TEST_F(LaunchFile, StrictErrorsNameTheKey) {
@@ -184,9 +185,9 @@ TEST_F(LaunchFile, OldProcessesSchemaStillParses) {
 }
 
 TEST(SplitCommandLine, QuotesAndSubstitutionsStayTogether) {
-  EXPECT_EQ(pronk::launch::splitCommandLine("a 'b c' \"d\\\"e\" $(env X y z) f\\ g"),
+  EXPECT_EQ(pronk::cli::launch::splitCommandLine("a 'b c' \"d\\\"e\" $(env X y z) f\\ g"),
             (std::vector<std::string>{"a", "b c", "d\"e", "$(env X y z)", "f g"}));
-  EXPECT_THROW(pronk::launch::splitCommandLine("a 'b"), LaunchError);
+  EXPECT_THROW(pronk::cli::launch::splitCommandLine("a 'b"), LaunchError);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // msg_yaml: YAML -> CDR against the generated types (byte for byte), defaults, strict errors.
-#include "msg_yaml.hpp"
+#include "pronk/cli/msg_yaml.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>

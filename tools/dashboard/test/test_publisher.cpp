@@ -1,6 +1,6 @@
 // Test fixture for the dashboard test: publishes synthetic pronk_msgs traffic
 // (joint states, base state, stride results, learning status, a latched plan)
-// with the generated types and pronk::runtime's typed publishers, so the dashboard can be
+// with the generated types and pronk::services's typed publishers, so the dashboard can be
 // checked without the sim.
 #include <chrono>
 #include <cmath>
@@ -11,9 +11,9 @@
 
 #include "pronk/common/cli.hpp"
 #include "pronk/msgs/all.hpp"
-#include "pronk/runtime/node.hpp"
+#include "pronk/services/node.hpp"
 
-namespace rt = pronk::rt;
+namespace services = pronk::services;
 
 namespace {
 
@@ -32,16 +32,17 @@ int main(int argc, char** argv) {
   app.add_option("duration_s", duration_s, "how long to publish [s]")
       ->check(pronk::cli::positiveUpTo(86400));
   if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
-  rt::Node node("dashboard_test_publisher");
+  services::Node node("dashboard_test_publisher");
   auto w_joint = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
-                                                                   rt::Qos::SensorData());
-  auto w_base =
-      node.createPublisher<pronk_msgs::msg::BaseState>("/pronk/base_state", rt::Qos::SensorData());
+                                                                   services::Qos::SensorData());
+  auto w_base = node.createPublisher<pronk_msgs::msg::BaseState>("/pronk/base_state",
+                                                                 services::Qos::SensorData());
   auto w_stride = node.createPublisher<pronk_msgs::msg::StrideResult>("/pronk/stride_result",
-                                                                      rt::Qos::Default());
+                                                                      services::Qos::Default());
   auto w_status = node.createPublisher<pronk_msgs::msg::LearningStatus>("/pronk/learning_status",
-                                                                        rt::Qos::Default());
-  auto w_plan = node.createPublisher<pronk_msgs::msg::Plan>("/pronk/reference", rt::Qos::Latched());
+                                                                        services::Qos::Default());
+  auto w_plan =
+      node.createPublisher<pronk_msgs::msg::Plan>("/pronk/reference", services::Qos::Latched());
 
   // Reference: a hop of 0.4 m at 0.8 m/s with a 5 cm apex rise.
   const int n = 40;

@@ -39,33 +39,33 @@
 
 #include "pronk/common/cli.hpp"
 #include "pronk/foxglove/bridge.hpp"
-#include "pronk/runtime/runtime.hpp"
+#include "pronk/services/runtime.hpp"
 
 using namespace std::chrono_literals;
 
 namespace {
 
-pronk::rt::NodeOptions options(int domain) {
-  pronk::rt::NodeOptions o;
+pronk::services::NodeOptions options(int domain) {
+  pronk::services::NodeOptions o;
   o.context.localhost_only = true;
   o.context.domain_id = domain;
   return o;
 }
 
 [[noreturn]] void runPublisher(int domain, double rate_hz) {
-  pronk::rt::installSignalHandlers();
-  pronk::rt::Node node("bench_fox_pub", options(domain));
+  pronk::services::installSignalHandlers();
+  pronk::services::Node node("bench_fox_pub", options(domain));
   auto pub = node.createPublisher<pronk_msgs::msg::JointState>("/pronk/joint_states",
-                                                               pronk::rt::Qos::SensorData());
+                                                               pronk::services::Qos::SensorData());
   pronk_msgs::msg::JointState js;
   for (int i = 0; i < 12; ++i) js.position()[i] = 0.1 * i;
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / rate_hz));
   auto next = std::chrono::steady_clock::now();
   uint64_t seq = 0;
-  while (!pronk::rt::shutdownRequested()) {
+  while (!pronk::services::shutdownRequested()) {
     js.seq(++seq);
-    js.stamp(pronk::rt::now());
+    js.stamp(pronk::services::now());
     pub->publish(js);
     next += period;
     std::this_thread::sleep_until(next);
@@ -74,8 +74,8 @@ pronk::rt::NodeOptions options(int domain) {
 }
 
 [[noreturn]] void runBridge(int domain, int port_fd) {
-  pronk::rt::installSignalHandlers();
-  pronk::rt::Node node("bench_fox_bridge", options(domain));
+  pronk::services::installSignalHandlers();
+  pronk::services::Node node("bench_fox_bridge", options(domain));
   pronk::foxglove::BridgeOptions bo;
   bo.server.port = 0;
   bo.server.log = [](const std::string&) {};
@@ -83,7 +83,7 @@ pronk::rt::NodeOptions options(int domain) {
   const uint16_t port = bridge.server().port();
   if (write(port_fd, &port, sizeof port) != sizeof port) std::_Exit(3);
   close(port_fd);
-  while (!pronk::rt::waitForShutdown(20ms)) bridge.spinOnce();
+  while (!pronk::services::waitForShutdown(20ms)) bridge.spinOnce();
   std::_Exit(0);
 }
 
@@ -163,7 +163,7 @@ Row runRow(int nclients, uint16_t port, pid_t bridge_pid, double duration_s) {
         }
         return;
       }
-      const int64_t now = pronk::rt::nowNs();
+      const int64_t now = pronk::services::nowNs();
       const auto* b = reinterpret_cast<const uint8_t*>(p.data());
       // 0x01 | u32 sub id | u64 bridge timestamp | CDR: 4-byte header, Time{i32 sec, u32 nsec},
       // u64 seq (aligned to 8 after the header: offset 8 in the payload body)

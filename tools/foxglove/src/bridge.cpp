@@ -7,8 +7,8 @@
 
 #include "pronk/foxglove/schema.hpp"
 #include "pronk/msgs/type_registry.hpp"
-#include "pronk/runtime/names.hpp"
-#include "pronk/runtime/time.hpp"
+#include "pronk/services/names.hpp"
+#include "pronk/services/time.hpp"
 
 namespace pronk::foxglove {
 
@@ -16,11 +16,12 @@ namespace {
 
 // As the recorder (rosbag2's adaptive QoS): reliable only if every publisher is reliable,
 // transient local only if every publisher is transient local (then the latched sample arrives).
-rt::Qos adapt(const std::map<std::string, rt::Qos>& writers) {
-  rt::Qos q = rt::Qos().keepLast(100).reliable().transientLocal();
+services::Qos adapt(const std::map<std::string, services::Qos>& writers) {
+  services::Qos q = services::Qos().keepLast(100).reliable().transientLocal();
   for (const auto& [g, w] : writers) {
-    if (w.reliability == rt::Reliability::kBestEffort) q.bestEffort();
-    if (w.durability != rt::Durability::kTransientLocal) q.durability = rt::Durability::kVolatile;
+    if (w.reliability == services::Reliability::kBestEffort) q.bestEffort();
+    if (w.durability != services::Durability::kTransientLocal)
+      q.durability = services::Durability::kVolatile;
   }
   return q;
 }
@@ -44,7 +45,7 @@ bool readStamp(const std::vector<uint8_t>& cdr, uint64_t& ns) {
 
 }  // namespace
 
-Bridge::Bridge(const rt::Node& node, BridgeOptions options)
+Bridge::Bridge(const services::Node& node, BridgeOptions options)
     : node_(node), options_(std::move(options)) {
   try {
     topics_ = std::regex(options_.topics, std::regex::ECMAScript);
@@ -93,14 +94,14 @@ void Bridge::spinOnce() {
 }
 
 void Bridge::updateGraph() {
-  rt::GraphCache& graph = node_.context().graph();
+  services::GraphCache& graph = node_.context().graph();
   const uint64_t v = graph.version();
   if (v == graph_seen_) return;
   graph_seen_ = v;
-  std::map<std::pair<std::string, std::string>, std::map<std::string, rt::Qos>> current;
-  for (const rt::EndpointInfo& e : graph.endpoints()) {
-    if (!e.is_writer || rt::ddsTopicKind(e.dds_topic) != 't') continue;
-    const std::string ros_name = rt::ddsToRosName(e.dds_topic);
+  std::map<std::pair<std::string, std::string>, std::map<std::string, services::Qos>> current;
+  for (const services::EndpointInfo& e : graph.endpoints()) {
+    if (!e.is_writer || services::ddsTopicKind(e.dds_topic) != 't') continue;
+    const std::string ros_name = services::ddsToRosName(e.dds_topic);
     // With --sim-time /clock is always taken (it drives the Time frames), whatever --topics says.
     const bool clock = options_.sim_time && ros_name == "/clock";
     if (ros_name.empty() || (!clock && !std::regex_match(ros_name, topics_))) continue;
@@ -113,7 +114,7 @@ void Bridge::updateGraph() {
       Topic t;
       t.dds_topic = key.first;
       t.dds_type = key.second;
-      t.ros_name = rt::ddsToRosName(key.first);
+      t.ros_name = services::ddsToRosName(key.first);
       const Schema s = schemaFor(key.second);
       t.ros_type = s.name;
       Channel ch;
@@ -155,7 +156,7 @@ void Bridge::updateSubscriptions() {
       t.sub.reset();
       continue;
     }
-    const rt::Qos q = adapt(t.writers);
+    const services::Qos q = adapt(t.writers);
     if (t.sub && q.reliability == t.subscribed_qos.reliability &&
         q.durability == t.subscribed_qos.durability) {
       continue;
@@ -166,14 +167,15 @@ void Bridge::updateSubscriptions() {
     const uint32_t channel = t.channel;
     auto received = t.received;
     const bool sim_time = options_.sim_time;
-    t.sub = std::make_unique<rt::GenericSubscription>(
+    t.sub = std::make_unique<services::GenericSubscription>(
         node_, t.dds_topic, t.dds_type, q,
-        [this, server, channel, received, sim_time, is_clock](const rt::SerializedMessage& m) {
+        [this, server, channel, received, sim_time,
+         is_clock](const services::SerializedMessage& m) {
           ++*received;
           if (is_clock) onClock(m.data);
           uint64_t ts = m.info.reception_timestamp_ns > 0
                             ? static_cast<uint64_t>(m.info.reception_timestamp_ns)
-                            : static_cast<uint64_t>(rt::nowNs());
+                            : static_cast<uint64_t>(services::nowNs());
           // Sim time: the same clock as the Time frames (0 before the first /clock, as rclcpp).
           if (sim_time) ts = clock_ns_.load();
           server->publish(channel, ts, std::make_shared<const std::vector<uint8_t>>(m.data));
@@ -198,7 +200,7 @@ std::vector<TopicCounters> Bridge::counters() const {
 
 std::string Bridge::clientAdvertise(uint64_t client, const ClientChannel& c) {
   if (c.encoding != "cdr") return "encoding '" + c.encoding + "' not supported (only cdr)";
-  const std::string why = rt::validateFullName(c.topic);
+  const std::string why = services::validateFullName(c.topic);
   if (!why.empty()) return "topic '" + c.topic + "': " + why;
   std::string type = c.schema_name;
   // Foxglove may send "pkg/Name"; the registry knows "pkg/msg/Name".
@@ -211,20 +213,20 @@ std::string Bridge::clientAdvertise(uint64_t client, const ClientChannel& c) {
     return "schemaName '" + c.schema_name + "' is not a pronk message type";
   // Offer latched QoS when a subscriber of the topic asks for it (estop, feedforward), the
   // default (reliable, volatile) otherwise.
-  rt::Qos qos = rt::Qos::Default();
-  const std::string dds_topic = rt::topicToDds(c.topic);
-  for (const rt::EndpointInfo& e : node_.context().graph().endpoints()) {
+  services::Qos qos = services::Qos::Default();
+  const std::string dds_topic = services::topicToDds(c.topic);
+  for (const services::EndpointInfo& e : node_.context().graph().endpoints()) {
     if (e.is_writer || e.dds_topic != dds_topic) continue;
     if (e.dds_type != info->dds_name)
       return "topic " + c.topic + " has subscribers of type " + e.ros_type + ", not " +
              info->ros_name;
-    if (e.qos.durability == rt::Durability::kTransientLocal) qos = rt::Qos::Latched();
+    if (e.qos.durability == services::Durability::kTransientLocal) qos = services::Qos::Latched();
   }
   ClientPub p;
   p.topic = c.topic;
   p.type = info;
-  p.pub = std::make_unique<rt::GenericPublisher>(node_, dds_topic, info->dds_name, qos,
-                                                 /*raw_dds_topic=*/true);
+  p.pub = std::make_unique<services::GenericPublisher>(node_, dds_topic, info->dds_name, qos,
+                                                       /*raw_dds_topic=*/true);
   std::lock_guard<std::mutex> lock(pub_mu_);
   client_pubs_[{client, c.id}] = std::move(p);
   return "";

@@ -1,5 +1,5 @@
 // OpenSSL helpers shared by the DDS-Security checks (services/src/security.cpp) and the SROS2
-// keystore (tools/cli/security_keystore.cpp): owning pointers for the OpenSSL objects and the
+// keystore (tools/cli/src/security_keystore.cpp): owning pointers for the OpenSSL objects and the
 // last error as text. Header-only, so pronk::common itself does not link OpenSSL; include it
 // only from code that links OpenSSL::Crypto.
 #pragma once

@@ -1,8 +1,8 @@
 // The plant contract shared by both plants (pronk-sim-node realtime and pronk-hw-bridge) and
 // offered to the continuous learner: how a feedforward profile is scheduled against its time
 // origin, how touchdown / apex are detected, the joint command every plant accepts, and the
-// state samples every plant publishes. DDS-free: pronk::runtime converts these to messages
-// (pronk/runtime/plant_msgs.hpp), the nodes only wire them to topics.
+// state samples every plant publishes. DDS-free: pronk::services converts these to messages
+// (pronk/services/plant_msgs.hpp), the nodes only wire them to topics.
 #pragma once
 
 #include <array>
@@ -60,8 +60,8 @@ struct ProfileStart {
 /// starts. Stamp origins: at most max_start_delay_s ahead, window not over at receipt.
 /// Event origins: wait at most max_start_delay_s for the event, then expire.
 /// plant_holds_future_start: the plant executes a profile whose start lies ahead itself
-/// (hw::Bridge), so a stamp profile is released at once; otherwise (sim) it is released on the
-/// first sample at or after its start. A newer offer replaces a pending one.
+/// (hw_bridge::Bridge), so a stamp profile is released at once; otherwise (sim) it is released on
+/// the first sample at or after its start. A newer offer replaces a pending one.
 class ProfileScheduler {
  public:
   struct Options {

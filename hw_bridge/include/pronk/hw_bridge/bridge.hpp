@@ -27,7 +27,7 @@
 #include "pronk/hw_bridge/can_codec.hpp"
 #include "pronk/hw_bridge/transport.hpp"
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 /// One joint's actuator and its calibration. Joint <-> motor maps:
 ///   q = direction (p_motor - zero_offset_rad) / gear_ratio
@@ -259,4 +259,4 @@ class Bridge {
 /// Go1-like models, direction +1, no offsets; limits around the Go1 ranges.
 BridgeConfig defaultBridgeConfig(int num_buses = 4);
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

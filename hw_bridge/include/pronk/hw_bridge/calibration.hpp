@@ -13,7 +13,7 @@
 #include "pronk/common/archive.hpp"
 #include "pronk/hw_bridge/bridge.hpp"
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 struct HardwareSetup {
   BridgeConfig bridge;
@@ -119,4 +119,4 @@ HardwareSetup loadHardwareSetup(const std::string& filename,
 /// The resolved calibration as YAML (every key, the built-in actuator models included).
 std::string hardwareSetupYaml(const HardwareSetup& s);
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

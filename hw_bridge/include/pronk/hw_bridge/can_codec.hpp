@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace pronk::can {
+namespace pronk::hw_bridge::can {
 
 constexpr int kPositionBits = 16;
 constexpr int kVelocityBits = 12;
@@ -124,4 +124,4 @@ void zeroCommandFrame(const ActuatorModel& model, uint8_t out[8]);
 /// T-Motor error code names for diagnostics ("none", "over_temperature", ...).
 const char* errorCodeName(uint8_t code);
 
-}  // namespace pronk::can
+}  // namespace pronk::hw_bridge::can

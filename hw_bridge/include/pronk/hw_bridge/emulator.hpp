@@ -21,7 +21,7 @@
 #include "pronk/hw_bridge/transport.hpp"
 #include "pronk/hw_bridge/virtual_bus.hpp"
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 struct BridgeConfig;
 
@@ -122,4 +122,4 @@ class ActuatorEmulator {
 /// gear). Internal dynamics; the sim-backed plant sets external_dynamics itself.
 std::vector<EmulatedMotorParams> emulatedMotors(const BridgeConfig& calib);
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

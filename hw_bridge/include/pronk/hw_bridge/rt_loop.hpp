@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 int64_t monotonicNs();
 int64_t threadCpuNs();
@@ -45,4 +45,4 @@ const std::atomic<bool>& installStopSignals();
 /// Percentile (0..100) of a copy of v (sorted); 0 when empty.
 int64_t percentile(std::vector<int64_t> v, double pct);
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

@@ -15,7 +15,7 @@
 #include "pronk/hw_bridge/emulator.hpp"
 #include "pronk/sim/episode.hpp"
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 /// Emulated drives for `calib`, in joint order, external dynamics, at the plant's rest posture.
 std::vector<EmulatedMotorParams> plantMotors(const BridgeConfig& calib);
@@ -42,4 +42,4 @@ class SimPlantLink {
   uint64_t steps_ = 0;
 };
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

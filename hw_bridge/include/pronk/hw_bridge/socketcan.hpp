@@ -11,7 +11,7 @@
 
 #include "pronk/hw_bridge/transport.hpp"
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 class SocketCanTransport final : public CanTransport {
  public:
@@ -52,4 +52,4 @@ class SocketCanTransport final : public CanTransport {
   BusCounters counters_[kMaxBuses];
 };
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 constexpr int kMaxBuses = 4;
 
@@ -85,4 +85,4 @@ inline void accountErrorFrame(const CanFrame& f, BusCounters* c) {
   if ((cls & kErrCrtl) && (f.data[1] & kErrCrtlRxOverflow)) ++c->rx_overflow;
 }
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

@@ -17,7 +17,7 @@
 
 #include "pronk/hw_bridge/transport.hpp"
 
-namespace pronk::hw {
+namespace pronk::hw_bridge {
 
 /// Fixed-capacity FIFO (allocates once at construction).
 template <typename T>
@@ -126,4 +126,4 @@ class VirtualCanEndpoint final : public CanTransport {
   BusCounters counters_[kMaxBuses];
 };
 
-}  // namespace pronk::hw
+}  // namespace pronk::hw_bridge

@@ -1,6 +1,6 @@
 // Test support: start helper executables as child processes (DDS peers, nodes
 // under test) and collect PASS/FAIL checks in driver executables. Header-only;
-// tests link `pronk::test_support`.
+// tests link `pronk::testing`.
 #pragma once
 
 #include <signal.h>

@@ -18,9 +18,9 @@
 #include <utility>
 
 #include "pronk/foxglove/server.hpp"
-#include "pronk/runtime/generic.hpp"
-#include "pronk/runtime/graph.hpp"
-#include "pronk/runtime/node.hpp"
+#include "pronk/services/generic.hpp"
+#include "pronk/services/graph.hpp"
+#include "pronk/services/node.hpp"
 
 namespace pronk::foxglove {
 
@@ -42,7 +42,7 @@ class Bridge {
  public:
   /// Starts the WebSocket server. Throws std::invalid_argument on a bad --topics regex (naming
   /// it) and whatever Server throws.
-  Bridge(const rt::Node& node, BridgeOptions options);
+  Bridge(const services::Node& node, BridgeOptions options);
   ~Bridge();
 
   /// Reconciles channels with the DDS graph and DDS subscriptions with client subscriptions.
@@ -58,15 +58,15 @@ class Bridge {
   struct Topic {
     std::string ros_name, dds_topic, dds_type, ros_type;
     uint32_t channel = 0;
-    std::map<std::string, rt::Qos> writers;  // by remote guid
-    rt::Qos subscribed_qos;
+    std::map<std::string, services::Qos> writers;  // by remote guid
+    services::Qos subscribed_qos;
     std::shared_ptr<std::atomic<uint64_t>> received = std::make_shared<std::atomic<uint64_t>>(0);
-    std::unique_ptr<rt::GenericSubscription> sub;
+    std::unique_ptr<services::GenericSubscription> sub;
   };
   struct ClientPub {
     std::string topic;
     const void* type = nullptr;  // msgs::TypeInfo*
-    std::unique_ptr<rt::GenericPublisher> pub;
+    std::unique_ptr<services::GenericPublisher> pub;
   };
 
   void updateGraph();
@@ -76,7 +76,7 @@ class Bridge {
   std::string clientMessage(uint64_t client, uint32_t channel, const uint8_t* data,
                             std::size_t size);
 
-  const rt::Node& node_;
+  const services::Node& node_;
   BridgeOptions options_;
   std::regex topics_;
   uint64_t graph_seen_ = ~uint64_t{0};

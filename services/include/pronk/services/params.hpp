@@ -1,0 +1,36 @@
+// Node parameters from a ROS-style YAML file:
+//   sim:                 # node name (or "/**" for every node)
+//     ros__parameters:
+//       rate_hz: 1000.0
+// Read the returned node with pronk::StrictMap (common/config.hpp) and call finish().
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+namespace pronk::services {
+
+/// Returns the `ros__parameters` mapping for `node_name` (merged over "/**" if both exist).
+/// Throws pronk::ConfigError naming the file and key on: unreadable/invalid YAML, a non-mapping
+/// top level, a node section with keys other than `ros__parameters`. Sections of other nodes are
+/// ignored. Returns an empty map when the file has no section for this node.
+YAML::Node loadNodeParameters(const std::string& path, const std::string& node_name);
+
+/// The parameters of `node_name` as config key assignments "a.b.c=value" (ROS parameter name =
+/// the config's key path with dots; nested mappings are joined with dots, lists are values),
+/// from `file`'s section (skipped when `file` is empty) followed by the `-p name:=value` ROS
+/// arguments of the process. Apply them with pronk::cfg::applyOverrides: every name and value
+/// is then checked by the config's field list.
+std::vector<std::string> nodeParameterAssignments(const std::string& file,
+                                                  const std::string& node_name);
+
+/// PRONK_PARAMS_FILE (set by `--ros-args --params-file F` and by `pronk launch`), or "".
+std::string paramsFileFromEnvironment();
+
+/// For programs without parameters: throws pronk::ConfigError when `file` has parameters for
+/// `node_name` (or "/**") or a `-p` ROS argument was given, so that nothing given is ignored.
+void rejectNodeParameters(const std::string& file, const std::string& node_name);
+
+}  // namespace pronk::services
