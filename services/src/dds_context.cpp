@@ -7,29 +7,28 @@ namespace pronk::services {
 
 struct Context::Listener : public fdds::DomainParticipantListener {
   explicit Listener(GraphCache* g) : graph(g) {}
+  // WriterProxyData / ReaderProxyData: the same fields for both kinds of endpoint.
+  template <class ProxyData>
+  static EndpointInfo endpointFrom(const ProxyData& d, bool is_writer) {
+    EndpointInfo e;
+    e.dds_topic = d.topicName().to_string();
+    e.ros_name = ddsToRosName(e.dds_topic);
+    e.dds_type = d.typeName().to_string();
+    e.ros_type = msgs::ddsToRosTypeName(e.dds_type);
+    e.is_writer = is_writer;
+    e.qos = qosFrom(d.m_qos);
+    e.guid = guidToString(d.guid());
+    return e;
+  }
   void on_publisher_discovery(fdds::DomainParticipant*,
                               frtps::WriterDiscoveryInfo&& info) override {
-    EndpointInfo e;
-    e.dds_topic = info.info.topicName().to_string();
-    e.ros_name = ddsToRosName(e.dds_topic);
-    e.dds_type = info.info.typeName().to_string();
-    e.ros_type = msgs::ddsToRosTypeName(e.dds_type);
-    e.is_writer = true;
-    e.qos = qosFrom(info.info.m_qos);
-    e.guid = guidToString(info.info.guid());
-    graph->update(e, info.status != frtps::WriterDiscoveryInfo::REMOVED_WRITER);
+    graph->update(endpointFrom(info.info, true),
+                  info.status != frtps::WriterDiscoveryInfo::REMOVED_WRITER);
   }
   void on_subscriber_discovery(fdds::DomainParticipant*,
                                frtps::ReaderDiscoveryInfo&& info) override {
-    EndpointInfo e;
-    e.dds_topic = info.info.topicName().to_string();
-    e.ros_name = ddsToRosName(e.dds_topic);
-    e.dds_type = info.info.typeName().to_string();
-    e.ros_type = msgs::ddsToRosTypeName(e.dds_type);
-    e.is_writer = false;
-    e.qos = qosFrom(info.info.m_qos);
-    e.guid = guidToString(info.info.guid());
-    graph->update(e, info.status != frtps::ReaderDiscoveryInfo::REMOVED_READER);
+    graph->update(endpointFrom(info.info, false),
+                  info.status != frtps::ReaderDiscoveryInfo::REMOVED_READER);
   }
   void on_participant_discovery(fdds::DomainParticipant*,
                                 frtps::ParticipantDiscoveryInfo&& info) override {

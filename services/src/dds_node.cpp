@@ -85,6 +85,25 @@ void logCallbackError(const std::shared_ptr<NodeImpl>& node, const std::string& 
 
 }  // namespace detail
 
+// The policies both writers and readers take from `q` (reliability, durability, history, as in
+// rmw), and the transport choices (memory policy, data sharing off) where `e`, loaded from the
+// XML profile, still has Fast DDS's built-in value (the fields read are not written before).
+template <class EntityQos>
+void applyEndpointPolicies(const Qos& q, const EntityQos& builtin, EntityQos& e) {
+  e.reliability().kind = q.reliability == Reliability::kReliable
+                             ? fdds::RELIABLE_RELIABILITY_QOS
+                             : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  e.durability().kind = q.durability == Durability::kTransientLocal
+                            ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                            : fdds::VOLATILE_DURABILITY_QOS;
+  e.history().kind =
+      q.history == History::kKeepAll ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
+  e.history().depth = q.history == History::kKeepAll ? 1 : q.depth;
+  if (e.endpoint().history_memory_policy == builtin.endpoint().history_memory_policy)
+    e.endpoint().history_memory_policy = frtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (e.data_sharing() == builtin.data_sharing()) e.data_sharing().off();
+}
+
 // Writer and reader QoS start from the XML default profile (FASTRTPS_DEFAULT_PROFILES_FILE, via
 // the publisher's / subscriber's defaults). Reliability, durability and history always come from
 // `q` (as in rmw); pronk's own transport-level choices (publish mode, data sharing, memory policy,
@@ -93,20 +112,9 @@ fdds::DataWriterQos writerQos(const Qos& q, const fdds::DataWriterQos& xml) {
   q.validate();
   const fdds::DataWriterQos& builtin = fdds::DATAWRITER_QOS_DEFAULT;
   fdds::DataWriterQos w = xml;
-  w.reliability().kind = q.reliability == Reliability::kReliable
-                             ? fdds::RELIABLE_RELIABILITY_QOS
-                             : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  w.durability().kind = q.durability == Durability::kTransientLocal
-                            ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                            : fdds::VOLATILE_DURABILITY_QOS;
-  w.history().kind =
-      q.history == History::kKeepAll ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
-  w.history().depth = q.history == History::kKeepAll ? 1 : q.depth;
-  if (xml.endpoint().history_memory_policy == builtin.endpoint().history_memory_policy)
-    w.endpoint().history_memory_policy = frtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  applyEndpointPolicies(q, builtin, w);
   if (xml.publish_mode().kind == builtin.publish_mode().kind)
     w.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-  if (xml.data_sharing() == builtin.data_sharing()) w.data_sharing().off();
   if (xml.reliable_writer_qos().times.heartbeatPeriod ==
       builtin.reliable_writer_qos().times.heartbeatPeriod)
     w.reliable_writer_qos().times.heartbeatPeriod = {0, 100000000};  // 100 ms
@@ -117,18 +125,7 @@ fdds::DataReaderQos readerQos(const Qos& q, const fdds::DataReaderQos& xml) {
   q.validate();
   const fdds::DataReaderQos& builtin = fdds::DATAREADER_QOS_DEFAULT;
   fdds::DataReaderQos r = xml;
-  r.reliability().kind = q.reliability == Reliability::kReliable
-                             ? fdds::RELIABLE_RELIABILITY_QOS
-                             : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  r.durability().kind = q.durability == Durability::kTransientLocal
-                            ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                            : fdds::VOLATILE_DURABILITY_QOS;
-  r.history().kind =
-      q.history == History::kKeepAll ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
-  r.history().depth = q.history == History::kKeepAll ? 1 : q.depth;
-  if (xml.endpoint().history_memory_policy == builtin.endpoint().history_memory_policy)
-    r.endpoint().history_memory_policy = frtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  if (xml.data_sharing() == builtin.data_sharing()) r.data_sharing().off();
+  applyEndpointPolicies(q, builtin, r);
   applyOptionalPolicies(q, r);
   return r;
 }
