@@ -1,5 +1,6 @@
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
@@ -441,6 +442,25 @@ void writeTextFile(const std::string& file, const std::string& text) {
   f << text;
   f.close();
   if (!f) throw std::runtime_error("cannot write " + file);
+}
+
+void writeStdout(const std::string& text) {
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  std::fflush(stdout);
+}
+
+std::string commentLines(const std::string& comment) {
+  std::string text;
+  std::string line;
+  for (char ch : comment + "\n") {
+    if (ch == '\n') {
+      text += "# " + line + "\n";
+      line.clear();
+    } else {
+      line += ch;
+    }
+  }
+  return text;
 }
 
 std::string provenance(const std::string& source, const std::vector<std::string>& sets) {

@@ -111,4 +111,11 @@ CLI::Option* addSetOption(CLI::App& app, std::vector<std::string>& sets, const s
       ->type_name("KEY.PATH=VALUE");
 }
 
+CLI::Option* addPrintConfigFlag(CLI::App& app, bool& flag, const std::string& what,
+                                const std::string& sources) {
+  return app.add_flag(
+      "--print-config", flag,
+      "print the resolved " + what + " (" + sources + ") as YAML that loads again, and exit");
+}
+
 }  // namespace pronk::cli

@@ -161,6 +161,24 @@ TEST(Archive, WriterRoundTripsExactly) {
       << text;
 }
 
+// What --print-config prints and writeResolved writes: every provenance line is a comment, so
+// the text (overrides included) loads again as the same config.
+TEST(Archive, ResolvedTextIsCommentedYamlThatLoadsAgain) {
+  Toy t;
+  applyOverrides(t, {"solver.max_iter=500", "mode=b"});
+  const std::string comment = provenance("toy.yaml", {"solver.max_iter=500", "mode=b"});
+  const std::string text = resolvedText(t, comment);
+  EXPECT_EQ(text.rfind("# Resolved config", 0), 0u) << text;
+  EXPECT_NE(text.find("\n#   --set solver.max_iter=500\n#   --set mode=b\n"), std::string::npos)
+      << text;
+  Toy back;
+  back.models.clear();
+  readYaml(parseYamlText(text, "resolved"), back);
+  EXPECT_EQ(back.solver.max_iter, 500);
+  EXPECT_EQ(back.mode, Mode::kB);
+  EXPECT_EQ(toYamlText(back), toYamlText(t));
+}
+
 TEST(Archive, ScaledNumbersRoundTripForManyValues) {
   for (int i = 0; i < 2000; ++i) {
     const double stored = (1.0 + i * 0.0221) * kDeg;

@@ -49,8 +49,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   cli::addSetOption(app, sets, "the calibration (e.g. buses.bus0=vcan1)");
   bool print_config = false;
-  app.add_flag("--print-config", print_config,
-               "print the resolved calibration (file + parameters + --set) and exit");
+  cli::addPrintConfigFlag(app, print_config, "calibration");
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
   try {  // bad calibration = bad input: exit 2 before touching DDS or the buses
     // ROS parameters of the node (name hw_bridge): the calibration's key paths, before --set.
@@ -62,9 +61,8 @@ int main(int argc, char** argv) {
     const pronk::hw_bridge::HardwareSetup setup =
         pronk::hw_bridge::loadHardwareSetup(o.calibration_file, o.calibration_overrides);
     if (print_config) {
-      std::printf("# %s\n%s\n",
-                  pronk::cfg::provenance(o.calibration_file, o.calibration_overrides).c_str(),
-                  pronk::hw_bridge::hardwareSetupYaml(setup).c_str());
+      pronk::cfg::printResolved(
+          setup, pronk::cfg::provenance(o.calibration_file, o.calibration_overrides));
       return 0;
     }
   } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 //
 //   pronk-planner [--params FILE] [--config-dir DIR] [--default-case NAME]
 //                 [--timeout-s S] [--preload CASE[,CASE...]] [--service NAME] [--reference TOPIC]
+//                 [--print-config]
 //
 // Serves pronk_msgs/srv/PlanRequest on /pronk/plan and latches the latest converged plan on
 // /pronk/reference. Solves run in one forked worker process that is kept between requests
@@ -13,7 +14,8 @@
 // Parameters (ROS-style file, node name "planner"; PRONK_PARAMS_FILE when --params is absent):
 //   planner: {ros__parameters: {config_dir: DIR, default_case: elastic, solve_timeout_s: 120.0,
 //             max_cache_entries: 64, preload: "elastic,stiff"}}
-// Command-line options override the file. Exit codes: 0 clean shutdown (SIGINT/SIGTERM),
+// Command-line options override the file; --print-config prints the result as a parameters file
+// (checked like a start, nothing served) and exits. Exit codes: 0 clean shutdown (SIGINT/SIGTERM),
 // 1 runtime failure, 2 bad arguments or parameters.
 // The service (cache, warm starts, request checks): planner_service.hpp; the worker process:
 // solver_worker.hpp; override keys: plan_overrides.hpp.
@@ -23,6 +25,7 @@
 #include <cstdlib>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "plan_overrides.hpp"
@@ -90,18 +93,30 @@ int main(int argc, char** argv) {
   app.add_option("--preload", preload, "CASE[,CASE...] solved at start");
   app.add_option("--service", service, "service name (default /pronk/plan)");
   app.add_option("--reference", reference, "latched plan topic (default /pronk/reference)");
+  bool print_config = false;
+  cli::addPrintConfigFlag(app, print_config, "parameters", "--params file + -p + flags");
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
   try {
     NodeParams p;
     if (!params_file.empty()) loadParams(params_file, p);
     // -p name:=value ROS arguments: the same names as the file's, through the same field list.
-    pronk::cfg::applyOverrides(p, services::nodeParameterAssignments("", "planner"));
-    if (config_dir) p.config_dir = *config_dir;
-    if (default_case) p.default_case = *default_case;
-    if (timeout_s) p.solve_timeout_s = *timeout_s;
-    if (preload) p.preload = *preload;
-    if (service) p.service = *service;
-    if (reference) p.reference_topic = *reference;
+    const std::vector<std::string> assignments = services::nodeParameterAssignments("", "planner");
+    pronk::cfg::applyOverrides(p, assignments);
+    std::string comment = pronk::cfg::provenance(params_file, assignments);
+    auto flag = [&comment](const char* name, const auto& given, auto& param) {
+      if (!given) return;
+      param = *given;
+      if constexpr (std::is_same_v<std::decay_t<decltype(param)>, double>)
+        comment += std::string("\n  ") + name + " " + pronk::cfg::exactNumber(param);
+      else
+        comment += std::string("\n  ") + name + " " + param;
+    };
+    flag("--config-dir", config_dir, p.config_dir);
+    flag("--default-case", default_case, p.default_case);
+    flag("--timeout-s", timeout_s, p.solve_timeout_s);
+    flag("--preload", preload, p.preload);
+    flag("--service", service, p.service);
+    flag("--reference", reference, p.reference_topic);
     if (!readableCase(p, p.default_case))
       return cli::report(
           app, "default_case: no readable " + p.config_dir + "/" + p.default_case + ".yaml");
@@ -109,6 +124,10 @@ int main(int argc, char** argv) {
       if (!readableCase(p, c))
         return cli::report(
             app, "preload: unknown case '" + c + "' (no " + p.config_dir + "/" + c + ".yaml)");
+    }
+    if (print_config) {  // a parameters file of node planner (--params reads it back)
+      pronk::cfg::printResolved(services::ParametersFile<NodeParams>{"planner", p}, comment);
+      return 0;
     }
     return run(p);
   } catch (const pronk::ConfigError& e) {  // the parameters file

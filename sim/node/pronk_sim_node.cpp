@@ -222,8 +222,7 @@ int main(int argc, char** argv) {
   for (auto* sub : {episode, realtime}) {
     sub->add_option("--config", config_file, "plant FILE.yaml")->capture_default_str();
     cli::addSetOption(*sub, sets, "the plant config (e.g. contact.friction_mu=0.5)");
-    sub->add_flag("--print-config", print_config,
-                  "print the resolved plant config (file + parameters + --set) and exit");
+    cli::addPrintConfigFlag(*sub, print_config, "plant config");
   }
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
   services::installSignalHandlers();
@@ -237,8 +236,7 @@ int main(int argc, char** argv) {
     all.insert(all.end(), sets.begin(), sets.end());
     const SimConfig cfg = loadSimConfig(config_file, all);
     if (print_config) {
-      std::printf("# %s\n%s\n", pronk::cfg::provenance(config_file, all).c_str(),
-                  simConfigYaml(cfg).c_str());
+      pronk::cfg::printResolved(cfg, pronk::cfg::provenance(config_file, all));
       return 0;
     }
     if (app.got_subcommand(episode)) return runEpisodeServer(cfg, service);

@@ -22,3 +22,14 @@ if(TARGET pronk-plan AND TARGET pronk-sim AND TARGET pronk-sim-node AND TARGET p
 else()
   pronk_test_dependency_missing("tests/cli: an executable with a config is missing (config_overrides)")
 endif()
+
+# A node's parameters and options (node_params_test.sh): --print-config loads again, every key
+# or argument a node cannot use is refused naming it.
+if(TARGET pronk-planner AND TARGET pronk-sim-node AND TARGET pronk-hw-bridge AND TARGET pronk_topic)
+  add_test(NAME node_params
+    COMMAND ${PRONK_NETNS_WRAPPER} ${CMAKE_CURRENT_SOURCE_DIR}/node_params_test.sh
+            $<TARGET_FILE_DIR:pronk-planner> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(node_params PROPERTIES TIMEOUT 300)
+else()
+  pronk_test_dependency_missing("tests/cli: a node is missing (node_params)")
+endif()

@@ -310,22 +310,34 @@ void applyOverrides(T& obj, const std::vector<std::string>& sets, const std::str
 
 /// Writes `text` to `file` (std::runtime_error naming it on failure).
 void writeTextFile(const std::string& file, const std::string& text);
+/// Writes `text` to stdout and flushes it.
+void writeStdout(const std::string& text);
 
-/// Writes `obj`'s resolved config to `file` after a comment header (each line of `comment`
-/// prefixed with "# "). Throws std::runtime_error when the file cannot be written.
+/// "resolved from F with --set a=1 --set b=2" for the header of a resolved file.
+std::string provenance(const std::string& source, const std::vector<std::string>& sets);
+
+/// `comment` as YAML comment lines: "# " before each of its lines.
+std::string commentLines(const std::string& comment);
+
+/// `obj`'s resolved config after the comment header `comment`: valid YAML that the same strict
+/// loader reads back. What writeResolved writes and printResolved prints (--print-config).
+template <class T>
+std::string resolvedText(const T& obj, const std::string& comment) {
+  return commentLines(comment) + toYamlText(obj) + "\n";
+}
+
+/// Writes resolvedText(obj, comment) to `file`. Throws std::runtime_error when the file cannot
+/// be written.
 template <class T>
 void writeResolved(const std::string& file, const T& obj, const std::string& comment) {
-  std::string text;
-  std::string line;
-  for (char ch : comment + "\n") {
-    if (ch == '\n') {
-      text += "# " + line + "\n";
-      line.clear();
-    } else {
-      line += ch;
-    }
-  }
-  writeTextFile(file, text + toYamlText(obj) + "\n");
+  writeTextFile(file, resolvedText(obj, comment));
+}
+
+/// `--print-config` of a node (pronk::cli::addPrintConfigFlag): resolvedText(obj, comment) on
+/// stdout, e.g. with comment = provenance(file, sets).
+template <class T>
+void printResolved(const T& obj, const std::string& comment) {
+  writeStdout(resolvedText(obj, comment));
 }
 
 /// Splits `--set` assignments by the first key: those starting with `prefix` (e.g. "sim.") go to
@@ -339,8 +351,5 @@ inline void splitSets(const std::vector<std::string>& sets, const std::string& p
       without.push_back(s);
   }
 }
-
-/// "resolved from F with --set a=1 --set b=2" for the header of a resolved file.
-std::string provenance(const std::string& source, const std::vector<std::string>& sets);
 
 }  // namespace pronk::cfg

@@ -33,6 +33,11 @@ CLI::Validator intRange(long lo, long hi);
 CLI::Option* addSetOption(CLI::App& app, std::vector<std::string>& sets,
                           const std::string& what = "the config");
 
+/// The `--print-config` flag of a node: print the resolved `what` (read from `sources`) and exit
+/// 0 before any DDS work (print it with pronk::cfg::printResolved, archive_yaml.hpp).
+CLI::Option* addPrintConfigFlag(CLI::App& app, bool& flag, const std::string& what,
+                                const std::string& sources = "file + parameters + --set");
+
 /// Parses argv into `app`. Returns the exit status to return from main() right away (0 after
 /// --help, kUsageExit after a bad command line, with the message on stderr), or nullopt to go on.
 std::optional<int> parse(CLI::App& app, int argc, char** argv);

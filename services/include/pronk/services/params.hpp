@@ -26,6 +26,21 @@ YAML::Node loadNodeParameters(const std::string& path, const std::string& node_n
 std::vector<std::string> nodeParameterAssignments(const std::string& file,
                                                   const std::string& node_name);
 
+/// A config with a field list as the parameters file of one node,
+///   NODE: {ros__parameters: {<obj's keys>}}
+/// e.g. cfg::printResolved(ParametersFile<NodeParams>{"planner", p}, comment) prints what
+/// loadNodeParameters reads back (a node's --print-config).
+template <class T>
+struct ParametersFile {
+  std::string node_name;
+  T params;
+  template <class A>
+  void serialize(A& a) {
+    a.group(node_name.c_str(),
+            [&](auto& n) { n.group("ros__parameters", [&](auto& r) { params.serialize(r); }); });
+  }
+};
+
 /// PRONK_PARAMS_FILE (set by `--ros-args --params-file F` and by `pronk launch`), or "".
 std::string paramsFileFromEnvironment();
 

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# A node's parameters and options (docs/runtime.md "Parameters"): --print-config of every plant /
+# planner node prints YAML that loads again (its provenance lines are comments), and nothing
+# given to a node is ignored: a key it does not know is exit 2 naming the key. Runs inside a
+# network namespace; every node here stops at --print-config or at a refused argument, so nothing
+# waits for discovery.
+# Usage: node_params_test.sh BIN_DIR SRC_DIR
+set -u
+BIN=$1
+SRC=$2
+export PRONK_DATA_DIR="$SRC"
+unset PRONK_PARAMS_FILE
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail=0
+run() {  # run EXIT PATTERN PROGRAM ARGS...: exit code EXIT, PATTERN in stdout+stderr
+  local code=$1 pat=$2 prog=$3; shift 3
+  "$BIN/$prog" "$@" >"$T/o" 2>"$T/e" </dev/null
+  local rc=$?
+  if [ "$rc" != "$code" ] || ! cat "$T/o" "$T/e" | grep -q -- "$pat"; then
+    echo "FAIL: $prog $* -> rc=$rc (want $code, output with '$pat'):"; cat "$T/o" "$T/e" | head -20
+    fail=1
+  else
+    echo "ok: $prog $* -> $rc"
+  fi
+}
+same() {  # same A B: equal apart from comment lines
+  if ! diff <(grep -v '^#' "$1") <(grep -v '^#' "$2"); then echo "FAIL: $1 and $2 differ"; fail=1; else echo "ok: $1 = $2"; fi
+}
+CAL="$SRC/hw_bridge/config/vcan_4bus.yaml"
+
+# --- pronk-planner --print-config: a parameters file of node planner (file + -p + flags)
+run 0 "max_cache_entries: 64" pronk-planner --print-config
+run 0 "max_cache_entries: 8" pronk-planner --print-config --timeout-s 30 --preload stiff --ros-args -p max_cache_entries:=8
+cp "$T/o" "$T/planner.yaml"
+grep -q "solve_timeout_s: 30" "$T/planner.yaml" && grep -q "preload: stiff" "$T/planner.yaml" \
+  || { echo "FAIL: flags missing from the planner's resolved parameters"; cat "$T/planner.yaml"; fail=1; }
+grep -q "^#   --timeout-s 30" "$T/planner.yaml" || { echo "FAIL: the flag is not in the header"; fail=1; }
+run 0 "planner:" pronk-planner --params "$T/planner.yaml" --print-config  # loads again, unchanged
+same "$T/planner.yaml" "$T/o"
+PRONK_PARAMS_FILE="$T/planner.yaml" run 0 "preload: stiff" pronk-planner --print-config
+run 2 "unknown key max_cach " pronk-planner --print-config --ros-args -p max_cach:=8
+printf 'planner:\n  ros__parameters:\n    solve_timeout_s: 0\n' >"$T/bad_planner.yaml"
+run 2 "planner.ros__parameters.solve_timeout_s: expected a number in" pronk-planner --params "$T/bad_planner.yaml" --print-config
+run 2 "default_case: no readable" pronk-planner --print-config --default-case nosuchcase
+
+# --- the plant nodes' --print-config with overrides: the output is a config that loads again
+run 0 "friction_mu: 0.55" pronk-sim-node realtime --print-config --set contact.friction_mu=0.55 --set terrain.type=rough
+cp "$T/o" "$T/sim.yaml"
+run 0 "friction_mu: 0.55" pronk-sim-node realtime --config "$T/sim.yaml" --print-config
+same "$T/sim.yaml" "$T/o"
+run 0 "bus0: vcan8" pronk-hw-bridge --config "$CAL" --print-config --set buses.bus0=vcan8 --set safety.max_temperature_C=70
+cp "$T/o" "$T/hw.yaml"
+run 0 "bus0: vcan8" pronk-hw-bridge --config "$T/hw.yaml" --print-config
+same "$T/hw.yaml" "$T/o"
+
+exit $fail
