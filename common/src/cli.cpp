@@ -1,5 +1,6 @@
 #include "pronk/common/cli.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +23,52 @@ std::optional<double> finiteNumber(const std::string& v) {
   const double x = std::strtod(v.c_str(), &end);
   if (*end != '\0' || !std::isfinite(x)) return std::nullopt;
   return x;
+}
+
+// The innermost subcommand that argv selected (`app` itself when none).
+const CLI::App* selected(const CLI::App& app) {
+  const CLI::App* at = &app;
+  for (;;) {
+    const auto subs = at->get_subcommands();
+    if (subs.empty()) return at;
+    at = subs.front();
+  }
+}
+
+// Whether `app` or one of its parents takes the flag `name` ("--rate", "-r").
+bool takes(const CLI::App* app, const std::string& name) {
+  for (; app != nullptr; app = app->get_parent())
+    if (app->get_option_no_throw(name) != nullptr) return true;
+  return false;
+}
+
+// For CLI11's "The following arguments were not expected": the first flag of argv that the
+// selected (sub)command does not take, named with the subcommands that do take it, e.g.
+// "--rate: not a flag of `pronk topic echo` (a flag of: pub)". "" when no flag is to blame.
+std::string misplacedFlag(const CLI::App& app, int argc, char** argv) {
+  const CLI::App* at = selected(app);
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() < 2 || arg[0] != '-' || std::isdigit(static_cast<unsigned char>(arg[1])) ||
+        arg[1] == '.')
+      continue;  // a value or a negative number
+    const std::string name = arg.substr(0, arg.find('='));
+    if (takes(at, name)) continue;
+    std::string path = at->get_name();
+    for (const CLI::App* p = at->get_parent(); p != nullptr; p = p->get_parent())
+      path = p->get_name() + " " + path;
+    std::string owners;
+    if (at->get_parent() != nullptr) {
+      for (const CLI::App* sib : at->get_parent()->get_subcommands({})) {
+        if (sib != at && sib->get_option_no_throw(name) != nullptr)
+          owners += (owners.empty() ? "" : ", ") + sib->get_name();
+      }
+    }
+    return name + ": not a flag of `" + path + "`" +
+           (owners.empty() ? std::string(" (see --help)") : " (a flag of: " + owners + ")");
+  }
+  return {};
 }
 
 }  // namespace
@@ -95,6 +142,10 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv) {
       std::string names;
       for (const CLI::App* s : subs) names += (names.empty() ? "" : ", ") + s->get_name();
       return report(app, "unknown subcommand '" + std::string(argv[1]) + "' (" + names + ")");
+    }
+    if (dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr) {
+      const std::string flag = misplacedFlag(app, argc, argv);
+      if (!flag.empty()) return report(app, flag);
     }
     return report(app, e.what());
   }

@@ -104,4 +104,37 @@ TEST(Cli, UnknownSubcommandIsNamedWithTheChoices) {
   EXPECT_NE(err.find("--wait: expected a finite number > 0, got '0'"), std::string::npos) << err;
 }
 
+// A flag the chosen subcommand does not take is named, with the subcommands that take it, instead
+// of CLI11's "The following arguments were not expected: 5 --rate" (reversed, unattributed).
+TEST(Cli, FlagOfAnotherSubcommandIsNamedWithItsOwners) {
+  auto expectError = [](std::vector<std::string> args, const std::string& needle) {
+    CLI::App app{"tool with subcommands", "tool"};
+    app.require_subcommand(1);
+    double wait_s = 1.0, rate_hz = 1.0, timeout_s = 1.0;
+    std::string name;
+    auto* list = app.add_subcommand("list", "");
+    list->add_option("--wait", wait_s);
+    auto* echo = app.add_subcommand("echo", "");
+    auto* pub = app.add_subcommand("pub", "");
+    pub->add_option("-r,--rate", rate_hz);
+    for (auto* sub : {echo, pub}) {
+      sub->add_option("NAME", name);
+      sub->add_option("--timeout", timeout_s);
+    }
+    args.insert(args.begin(), "tool");
+    Argv v(args);
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(pronk::cli::parse(app, v.argc(), v.argv()), pronk::cli::kUsageExit);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_NE(err.find("tool: error: " + needle), std::string::npos) << err;
+  };
+  expectError({"echo", "/x", "--rate", "5"}, "--rate: not a flag of `tool echo` (a flag of: pub)");
+  expectError({"echo", "/x", "-r", "5"}, "-r: not a flag of `tool echo` (a flag of: pub)");
+  expectError({"list", "--timeout=1"},
+              "--timeout: not a flag of `tool list` (a flag of: echo, pub)");
+  expectError({"pub", "/x", "--bogus"}, "--bogus: not a flag of `tool pub` (see --help)");
+  // A stray value (no flag to blame) keeps CLI11's message.
+  expectError({"echo", "/x", "extra"}, "The following argument was not expected: extra");
+}
+
 }  // namespace

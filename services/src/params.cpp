@@ -1,5 +1,6 @@
 #include "pronk/services/params.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 
 #include "pronk/common/config.hpp"
@@ -75,6 +76,16 @@ void rejectNodeParameters(const std::string& file, const std::string& node_name)
   if (p.size() > 0) {
     throw ConfigError(file + ": node " + node_name + " has no parameters, but the file sets " +
                       p.begin()->first.as<std::string>() + " for it");
+  }
+}
+
+bool acceptsNoParameters(const std::string& program, const std::string& node_name) {
+  try {
+    rejectNodeParameters(paramsFileFromEnvironment(), remappedNodeName(globalRosArgs(), node_name));
+    return true;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program.c_str(), e.what());
+    return false;
   }
 }
 

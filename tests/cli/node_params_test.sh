@@ -17,7 +17,7 @@ run() {  # run EXIT PATTERN PROGRAM ARGS...: exit code EXIT, PATTERN in stdout+s
   local code=$1 pat=$2 prog=$3; shift 3
   "$BIN/$prog" "$@" >"$T/o" 2>"$T/e" </dev/null
   local rc=$?
-  if [ "$rc" != "$code" ] || ! cat "$T/o" "$T/e" | grep -q -- "$pat"; then
+  if [ "$rc" != "$code" ] || { [ -n "$pat" ] && ! cat "$T/o" "$T/e" | grep -q -- "$pat"; }; then
     echo "FAIL: $prog $* -> rc=$rc (want $code, output with '$pat'):"; cat "$T/o" "$T/e" | head -20
     fail=1
   else
@@ -53,5 +53,19 @@ run 0 "bus0: vcan8" pronk-hw-bridge --config "$CAL" --print-config --set buses.b
 cp "$T/o" "$T/hw.yaml"
 run 0 "bus0: vcan8" pronk-hw-bridge --config "$T/hw.yaml" --print-config
 same "$T/hw.yaml" "$T/o"
+
+# --- pronk topic has no parameters (node pronk_topic_<pid>): -p and a "/**" section are refused,
+# a section of another node is not its business; a flag of another subcommand is named with it
+printf '/**:\n  ros__parameters: {use_sim_time: false}\n' >"$T/all.params.yaml"
+printf 'sim:\n  ros__parameters: {rate_hz: 500}\n' >"$T/sim.params.yaml"
+run 2 "pronk topic: error: .*-p x: node pronk_topic_[0-9]* has no parameters" pronk-topic list --wait 0.1 --ros-args -p x:=1
+run 2 "pronk topic: error: .*node pronk_topic_[0-9]* has no parameters, but the file sets use_sim_time" pronk-topic list --wait 0.1 --ros-args --params-file "$T/all.params.yaml"
+PRONK_PARAMS_FILE="$T/all.params.yaml" run 2 "has no parameters, but the file sets use_sim_time" pronk-topic echo /pronk/x --timeout 0.1
+printf 'mytopic:\n  ros__parameters: {x: 1}\n' >"$T/mytopic.params.yaml"
+run 2 "node mytopic has no parameters" pronk-topic list --wait 0.1 --ros-args -r __node:=mytopic --params-file "$T/mytopic.params.yaml"
+run 0 "" pronk-topic list --wait 0.1 --ros-args --params-file "$T/sim.params.yaml"
+run 2 "pronk topic: error: --rate: not a flag of \`pronk topic echo\` (a flag of: pub)" pronk-topic echo /pronk/x --rate 5
+run 2 "pronk topic: error: --timeout: not a flag of \`pronk topic list\` (a flag of: echo, hz, pub)" pronk-topic list --timeout 1
+run 2 "pronk record: error: --once: not a flag of \`pronk record\` (see --help)" pronk-record --once
 
 exit $fail

@@ -66,14 +66,8 @@ pronk::services::Qos adapt(const std::map<std::string, pronk::services::Qos>& wr
 
 int main(int argc, char** argv) {
   if (!pronk::services::initCommandLine(argc, argv, "pronk-record")) return 2;  // --ros-args
-  try {  // no ROS parameters: a parameters file or -p for this node is refused, not ignored
-    pronk::services::rejectNodeParameters(
-        pronk::services::paramsFileFromEnvironment(),
-        pronk::services::remappedNodeName(pronk::services::globalRosArgs(), "pronk_record"));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pronk record: error: %s\n", e.what());
-    return 2;
-  }
+  // No ROS parameters: a parameters file or -p for this node is refused, not ignored.
+  if (!pronk::services::acceptsNoParameters("pronk record", "pronk_record")) return 2;
   namespace cli = pronk::cli;
   CLI::App app{
       "Records every ROS 2 topic found by discovery, or only the TOPICs listed. "

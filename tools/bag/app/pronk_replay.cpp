@@ -44,14 +44,8 @@ void sleepUntil(std::chrono::steady_clock::time_point t) {
 
 int main(int argc, char** argv) {
   if (!pronk::services::initCommandLine(argc, argv, "pronk-replay")) return 2;  // --ros-args
-  try {  // no ROS parameters: a parameters file or -p for this node is refused, not ignored
-    pronk::services::rejectNodeParameters(
-        pronk::services::paramsFileFromEnvironment(),
-        pronk::services::remappedNodeName(pronk::services::globalRosArgs(), "pronk_replay"));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pronk replay: error: %s\n", e.what());
-    return 2;
-  }
+  // No ROS parameters: a parameters file or -p for this node is refused, not ignored.
+  if (!pronk::services::acceptsNoParameters("pronk replay", "pronk_replay")) return 2;
   namespace cli = pronk::cli;
   CLI::App app{"Publishes the messages of a bag at their recorded pace.", "pronk replay"};
   std::string path;

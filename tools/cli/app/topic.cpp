@@ -15,6 +15,7 @@
 #include "pronk/cli/msg_yaml.hpp"
 #include "pronk/common/cli.hpp"
 #include "pronk/msgs/type_registry.hpp"
+#include "pronk/services/params.hpp"
 #include "pronk/services/ros_args.hpp"
 #include "pronk/services/runtime.hpp"
 
@@ -214,6 +215,10 @@ int cmdPub(pronk::services::Node& node, const Args& a) {
 
 int main(int argc, char** argv) {
   if (!pronk::services::initCommandLine(argc, argv, "pronk-topic")) return 2;  // --ros-args
+  // No ROS parameters (the node is named per process): a -p, or a parameters file section that
+  // applies to it ("/**", or its __node:= name), is refused instead of ignored.
+  const std::string node_name = "pronk_topic_" + std::to_string(getpid());
+  if (!pronk::services::acceptsNoParameters("pronk topic", node_name)) return 2;
   namespace cli = pronk::cli;
   CLI::App app{
       "Topics of the DDS graph, like `ros2 topic`. A topic without publisher after "
@@ -274,7 +279,7 @@ int main(int argc, char** argv) {
   try {
     if (a.cmd != "list") pronk::services::resolveName(a.name);  // name errors before any DDS work
     if (a.cmd == "pub") pronk::cli::yamlToCdr(pronk::cli::findTypeOrThrow(a.type), a.yaml);
-    pronk::services::Node node("pronk_topic_" + std::to_string(getpid()));
+    pronk::services::Node node(node_name);
     if (a.cmd == "list") return cmdList(node, a);
     if (a.cmd == "echo") return cmdEcho(node, a);
     if (a.cmd == "pub") return cmdPub(node, a);

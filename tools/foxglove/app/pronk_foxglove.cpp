@@ -31,14 +31,8 @@ void printStats(pronk::foxglove::Bridge& b) {
 
 int main(int argc, char** argv) {
   if (!pronk::services::initCommandLine(argc, argv, "pronk-foxglove")) return 2;  // --ros-args
-  try {  // no ROS parameters: a parameters file or -p for this node is refused, not ignored
-    pronk::services::rejectNodeParameters(
-        pronk::services::paramsFileFromEnvironment(),
-        pronk::services::remappedNodeName(pronk::services::globalRosArgs(), "pronk_foxglove"));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pronk foxglove: error: %s\n", e.what());
-    return 2;
-  }
+  // No ROS parameters: a parameters file or -p for this node is refused, not ignored.
+  if (!pronk::services::acceptsNoParameters("pronk foxglove", "pronk_foxglove")) return 2;
   namespace cli = pronk::cli;
   CLI::App app{
       "Foxglove WebSocket server (foxglove.websocket.v1) for every topic DDS discovery "

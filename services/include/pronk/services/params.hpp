@@ -48,4 +48,9 @@ std::string paramsFileFromEnvironment();
 /// `node_name` (or "/**") or a `-p` ROS argument was given, so that nothing given is ignored.
 void rejectNodeParameters(const std::string& file, const std::string& node_name);
 
+/// rejectNodeParameters(paramsFileFromEnvironment(), `node_name` after a __node:= remap) for the
+/// main() of a program without parameters, right after initCommandLine: prints
+/// "<program>: error: <reason>" and returns false (the caller exits 2) when one was given.
+bool acceptsNoParameters(const std::string& program, const std::string& node_name);
+
 }  // namespace pronk::services
