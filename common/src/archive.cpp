@@ -332,7 +332,15 @@ std::string emit(const YAML::Node& tree) {
   return out.c_str();
 }
 
-YAML::Node loadYamlFile(const std::string& filename) { return StrictMap::LoadFile(filename); }
+YAML::Node loadYamlFile(const std::string& filename) {
+  try {
+    return YAML::LoadFile(filename);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(filename + ": cannot open file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(filename + ": invalid YAML: " + e.what());
+  }
+}
 
 YAML::Node parseYamlText(const std::string& text, const std::string& origin) {
   try {

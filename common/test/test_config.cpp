@@ -1,83 +1,81 @@
+// The one strict reader (cfg::YamlReader) where the retired StrictMap had its bugs: a nested
+// section read, then a sibling read, must leave both (and the source tree) intact; a file that
+// cannot be read is named.
 #include <gtest/gtest.h>
 
+#include "pronk/common/archive_yaml.hpp"
 #include "pronk/common/config.hpp"
 
-namespace pronk {
+namespace pronk::cfg {
 namespace {
 
-TEST(StrictMap, ReadsValuesAndDefaults) {
-  YAML::Node n = YAML::Load("a_m: 1.5\nsub: {k: 3}\nflag: true\n");
-  StrictMap m(n, "root");
-  double b = 7.0;
-  EXPECT_DOUBLE_EQ(m.requiredDouble("a_m"), 1.5);
-  m.optionalDouble("b_m", b);
-  EXPECT_DOUBLE_EQ(b, 7.0);
-  EXPECT_TRUE(m.requiredBool("flag"));
-  StrictMap sub = m.child("sub");
-  EXPECT_EQ(sub.requiredInt("k"), 3);
-  sub.finish();
-  m.finish();
-}
-
-TEST(StrictMap, UnknownKeyNamed) {
-  YAML::Node n = YAML::Load("a: 1\nzzz: 2\n");
-  StrictMap m(n, "planner");
-  m.requiredDouble("a");
-  try {
-    m.finish();
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("planner.zzz"), std::string::npos);
+struct A {
+  int x = 0, y = 0;
+  template <class Ar>
+  void serialize(Ar& a) {
+    a.field("x", x, required());
+    a.field("y", y, required());
   }
-}
-
-TEST(StrictMap, MissingKeyNamed) {
-  YAML::Node n = YAML::Load("a: 1\n");
-  StrictMap m(n, "sim");
-  try {
-    m.requiredDouble("b");
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("sim.b: missing"), std::string::npos);
+};
+struct B {
+  int z = 0;
+  template <class Ar>
+  void serialize(Ar& a) {
+    a.field("z", z, required());
   }
-}
+};
+struct Root {
+  A a;
+  B b;
+  int c = 0;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar.section("a", a);
+    ar.section("b", b);
+    ar.field("c", c, required());
+  }
+};
 
-TEST(StrictMap, RangeAndTypeErrors) {
-  YAML::Node n = YAML::Load("h: 5\nname: x\nlist: [1, 2]\nnan: .nan\n");
-  StrictMap m(n, "");
-  EXPECT_THROW(m.requiredDouble("h", {0.0, 1.0}), ConfigError);
-  EXPECT_THROW(m.requiredDouble("name"), ConfigError);
-  std::array<double, 3> a{};
-  EXPECT_THROW(m.optionalArray("list", a), ConfigError);
-  EXPECT_THROW(m.requiredDouble("nan"), ConfigError);
-  EXPECT_THROW(m.requiredEnum("name", {"a", "b"}), ConfigError);
-}
-
-TEST(StrictMap, BadFileNamed) {
-  EXPECT_THROW(StrictMap::LoadFile("/nonexistent/file.yaml"), ConfigError);
-}
-
-}  // namespace
-}  // namespace pronk
-
-namespace pronk {
-namespace {
-
-TEST(StrictMap, NestedSectionsSurviveSiblingReads) {
-  YAML::Node n = YAML::Load("a: {x: 1, y: 2}\nb: {z: 3}\nc: 4\n");
-  StrictMap root(n, "");
-  StrictMap a = root.child("a");
-  EXPECT_EQ(a.requiredInt("x"), 1);
-  StrictMap b = root.child("b");
-  EXPECT_EQ(root.requiredInt("c"), 4);
-  EXPECT_EQ(a.requiredInt("y"), 2);
-  EXPECT_EQ(b.requiredInt("z"), 3);
-  a.finish();
-  b.finish();
-  root.finish();
+TEST(ConfigReader, NestedSectionsSurviveSiblingReads) {
+  const YAML::Node n = YAML::Load("a: {x: 1, y: 2}\nb: {z: 3}\nc: 4\n");
+  Root r;
+  readYaml(n, r);
+  EXPECT_EQ(r.a.x, 1);
+  EXPECT_EQ(r.a.y, 2);
+  EXPECT_EQ(r.b.z, 3);
+  EXPECT_EQ(r.c, 4);
+  // Reading wrote nothing into the source tree (yaml-cpp's non-const lookups insert and rebind).
   EXPECT_TRUE(n["a"].IsMap());
   EXPECT_EQ(n["a"]["x"].as<int>(), 1);
+  EXPECT_EQ(n.size(), 3u);
+  EXPECT_EQ(n["a"].size(), 2u);
+  EXPECT_EQ(emit(n), emit(YAML::Load("a: {x: 1, y: 2}\nb: {z: 3}\nc: 4\n")));
+}
+
+TEST(ConfigReader, ErrorsNameTheKeyPathAndFile) {
+  Root r;
+  try {
+    readYaml(YAML::Load("a: {x: 1, y: 2, w: 0}\nb: {z: 3}\nc: 4\n"), r, "node");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("node.a.w: unknown key"), std::string::npos) << e.what();
+  }
+  try {
+    readYaml(YAML::Load("a: {x: 1, y: 2}\nb: {}\nc: 4\n"), r, "node");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("node.b.z: missing required key"), std::string::npos)
+        << e.what();
+  }
+  try {
+    loadYamlFile("/nonexistent/file.yaml");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/file.yaml: cannot open file"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
-}  // namespace pronk
+}  // namespace pronk::cfg

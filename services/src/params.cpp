@@ -3,13 +3,14 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "pronk/common/archive_yaml.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/services/ros_args.hpp"
 
 namespace pronk::services {
 
 YAML::Node loadNodeParameters(const std::string& path, const std::string& node_name) {
-  const YAML::Node root = StrictMap::LoadFile(path);
+  const YAML::Node root = cfg::loadYamlFile(path);
   YAML::Node result(YAML::NodeType::Map);
   if (root.IsNull()) return result;
   if (!root.IsMap()) throw ConfigError(path + ": top level must be a mapping of node names");

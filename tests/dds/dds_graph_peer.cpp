@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "pronk/common/archive_yaml.hpp"
 #include "pronk/common/cli.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/services/params.hpp"
@@ -14,14 +15,21 @@
 #include "pronk/services/runtime.hpp"
 
 namespace {
+struct PeerParams {
+  double rate_hz = 0.0;
+  template <class A>
+  void serialize(A& a) {
+    a.field("rate_hz", rate_hz, pronk::cfg::required());
+  }
+};
+
 void printParams(const pronk::services::Node& n) {
   const char* f = std::getenv("PRONK_PARAMS_FILE");
   if (f == nullptr) return;
-  pronk::StrictMap m(pronk::services::loadNodeParameters(f, n.name()),
-                     n.name() + ".ros__parameters");
-  const double rate_hz = m.requiredDouble("rate_hz");
-  m.finish();
-  std::printf("dds_graph_peer: %s rate_hz %.1f\n", n.fullyQualifiedName().c_str(), rate_hz);
+  PeerParams p;
+  pronk::cfg::readYaml(pronk::services::loadNodeParameters(f, n.name()), p,
+                       n.name() + ".ros__parameters");
+  std::printf("dds_graph_peer: %s rate_hz %.1f\n", n.fullyQualifiedName().c_str(), p.rate_hz);
 }
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "pronk/common/archive_yaml.hpp"
 #include "pronk/common/config.hpp"
 #include "pronk/msgs/all.hpp"
 #include "pronk/msgs/cdr.hpp"
@@ -102,23 +103,45 @@ std::string writeTemp(const std::string& text) {
 }
 }  // namespace
 
+namespace {
+// Node parameters read like any config: through a field list and the strict reader.
+struct SimParams {
+  double rate_hz = 0.0;
+  bool use_sim_time = true;
+  template <class A>
+  void serialize(A& a) {
+    a.field("rate_hz", rate_hz, pronk::cfg::positive().required());
+    a.field("use_sim_time", use_sim_time);
+  }
+};
+struct LearnerParams {
+  int iterations = 0;
+  template <class A>
+  void serialize(A& a) {
+    a.field("iterations", iterations, pronk::cfg::required());
+  }
+};
+}  // namespace
+
 TEST(Params, StrictNodeParameters) {
   const std::string path = writeTemp(
       "/**:\n  ros__parameters:\n    rate_hz: 500.0\n    use_sim_time: false\n"
       "sim:\n  ros__parameters:\n    rate_hz: 1000.0\n"
       "learner:\n  ros__parameters:\n    iterations: 3\n");
-  YAML::Node p = loadNodeParameters(path, "sim");
-  pronk::StrictMap m(p, "sim");
-  EXPECT_DOUBLE_EQ(m.requiredDouble("rate_hz", pronk::Range::Positive()), 1000.0);
-  bool sim_time = true;
-  m.optionalBool("use_sim_time", sim_time);
-  EXPECT_FALSE(sim_time);
-  m.finish();
+  SimParams sim;
+  pronk::cfg::readYaml(loadNodeParameters(path, "sim"), sim, "sim");
+  EXPECT_DOUBLE_EQ(sim.rate_hz, 1000.0);
+  EXPECT_FALSE(sim.use_sim_time);
 
-  YAML::Node q = loadNodeParameters(path, "learner");
-  pronk::StrictMap lm(q, "learner");
-  EXPECT_EQ(lm.requiredInt("iterations"), 3);
-  EXPECT_THROW(lm.finish(), pronk::ConfigError);  // rate_hz, use_sim_time from /** unread
+  LearnerParams learner;
+  try {  // rate_hz, use_sim_time from /** are not the learner's
+    pronk::cfg::readYaml(loadNodeParameters(path, "learner"), learner, "learner");
+    ADD_FAILURE();
+  } catch (const pronk::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("learner.rate_hz, learner.use_sim_time: unknown key"),
+              std::string::npos)
+        << e.what();
+  }
   std::remove(path.c_str());
 
   const std::string bad = writeTemp("sim:\n  ros_parameters:\n    x: 1\n");

@@ -2,7 +2,8 @@
 //   sim:                 # node name (or "/**" for every node)
 //     ros__parameters:
 //       rate_hz: 1000.0
-// Read the returned node with pronk::StrictMap (common/config.hpp) and call finish().
+// Read the returned node strictly through a field list: cfg::readYaml
+// (pronk/common/archive_yaml.hpp).
 #pragma once
 
 #include <yaml-cpp/yaml.h>
