@@ -332,6 +332,12 @@ std::string emit(const YAML::Node& tree) {
   return out.c_str();
 }
 
+std::string emitFlow(const YAML::Node& tree) {
+  YAML::Emitter out;
+  out << YAML::Flow << tree;
+  return out.c_str();
+}
+
 YAML::Node loadYamlFile(const std::string& filename) {
   try {
     return YAML::LoadFile(filename);

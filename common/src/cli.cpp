@@ -162,6 +162,8 @@ CLI::Option* addSetOption(CLI::App& app, std::vector<std::string>& sets, const s
       ->type_name("KEY.PATH=VALUE");
 }
 
+void reparse(CLI::App& app, int argc, char** argv) { app.parse(argc, argv); }
+
 CLI::Option* addPrintConfigFlag(CLI::App& app, bool& flag, const std::string& what,
                                 const std::string& sources) {
   return app.add_flag(

@@ -137,4 +137,43 @@ TEST(Cli, FlagOfAnotherSubcommandIsNamedWithItsOwners) {
   expectError({"echo", "/x", "extra"}, "The following argument was not expected: extra");
 }
 
+struct NodeOptions {
+  double rate_hz = 500.0;
+  int fifo_priority = 0;
+  template <class A>
+  void serialize(A& a) {
+    a.field("rate_hz", rate_hz, pronk::cfg::in(100, 5000));
+    a.field("fifo_priority", fifo_priority, pronk::cfg::in(0, 99));
+  }
+};
+
+// A flag bound to an options field takes the field's range; parsing again after the options were
+// set from a parameters file lets the flags given win and keeps repeatable flags as given.
+TEST(Cli, FlagsTakeFieldRangesAndWinWhenParsedAgain) {
+  NodeOptions o;
+  std::vector<std::string> sets;
+  CLI::App app{"node", "node"};
+  app.add_option("--rate-hz", o.rate_hz)->check(pronk::cli::fieldRange(o, "rate_hz"));
+  app.add_option("--fifo", o.fifo_priority)->check(pronk::cli::fieldRange(o, "fifo_priority"));
+  pronk::cli::addSetOption(app, sets);
+  Argv good({"node", "--fifo", "20", "--set", "a=1", "--set", "b=2"});
+  ASSERT_EQ(pronk::cli::parse(app, good.argc(), good.argv()), std::nullopt);
+  o.rate_hz = 1000.0;  // from a parameters file
+  o.fifo_priority = 5;
+  pronk::cli::reparse(app, good.argc(), good.argv());
+  EXPECT_EQ(o.rate_hz, 1000.0);    // no flag: the file's value stays
+  EXPECT_EQ(o.fifo_priority, 20);  // the flag wins
+  EXPECT_EQ(sets, (std::vector<std::string>{"a=1", "b=2"}));
+  for (const auto& [args, needle] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"node", "--rate-hz", "50"}, "--rate-hz: expected a number in [100, 5000], got '50'"},
+           {{"node", "--fifo", "1.5"}, "--fifo: expected an integer in [0, 99], got '1.5'"}}) {
+    Argv bad(args);
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(pronk::cli::parse(app, bad.argc(), bad.argv()), pronk::cli::kUsageExit);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_NE(err.find(needle), std::string::npos) << err;
+  }
+  EXPECT_THROW(pronk::cli::fieldRange(o, "rate"), std::logic_error);
+}
+
 }  // namespace

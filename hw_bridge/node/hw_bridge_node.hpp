@@ -64,6 +64,22 @@ struct HwBridgeNodeOptions {
   int cpu = -1;           ///< pin the loop thread, -1 = no
   /// URDF on /robot_description and for /tf_static; empty = sim/models/ego.urdf (the E-Go).
   std::string urdf_file;
+
+  /// The options a parameters file of node `hw_bridge` may set (flat ROS names next to the
+  /// calibration's key paths); the flags (--fifo, ...) take their ranges from here and win over
+  /// the file (docs/hw_bridge.md).
+  template <class A>
+  void serialize(A& a) {
+    a.choice("backend", backend,
+             {{"socketcan", "socketcan"}, {"virtual", "virtual"}, {"sim", "sim"}});
+    a.field("sim_config", sim_config);
+    a.field("base_state_input", base_state_input);
+    a.field("joint_state_decimation", joint_state_decimation, cfg::in(1, 1000));
+    a.field("diagnostics_rate_Hz", diagnostics_rate_Hz, cfg::in(0.1, 100));
+    a.field("fifo_priority", fifo_priority, cfg::in(0, 99));
+    a.field("cpu", cpu, cfg::in(-1, 1023));
+    a.field("urdf_file", urdf_file);
+  }
 };
 
 class HwBridgeNode : public services::PlantNode {

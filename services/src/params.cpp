@@ -62,6 +62,20 @@ std::vector<std::string> nodeParameterAssignments(const std::string& file,
   return out;
 }
 
+namespace detail {
+
+std::set<std::string> topKeys(const std::vector<cfg::Leaf>& leaves) {
+  std::set<std::string> out;
+  for (const cfg::Leaf& l : leaves) out.insert(l.path.substr(0, l.path.find_first_of(".[")));
+  return out;
+}
+
+std::string topKey(const std::string& assignment) {
+  return assignment.substr(0, assignment.find_first_of(".[="));
+}
+
+}  // namespace detail
+
 std::string paramsFileFromEnvironment() {
   const char* f = std::getenv("PRONK_PARAMS_FILE");
   return f == nullptr ? std::string() : std::string(f);

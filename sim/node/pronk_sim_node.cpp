@@ -195,28 +195,36 @@ int main(int argc, char** argv) {
       "steps the robot in (scaled) real time, or as fast as possible with --rtf 0; publishes "
       "the plant's states, accepts commands and feedforward profiles; e-stop, watchdog and "
       "diagnostics as the bridge (docs/sim.md \"Safety\")");
-  realtime->add_option("--rtf", o.rtf, "real-time factor, 0 = as fast as possible")
-      ->check(cli::inRange(0, 1000))
+  // Each flag also a parameter of node sim (SimPlantOptions::serialize: key and range).
+  realtime->add_option("--rtf", o.rtf, "real-time factor, 0 = as fast as possible (rtf)")
+      ->check(cli::fieldRange(o, "rtf"))
       ->capture_default_str();
-  realtime->add_option("--rate-hz", o.rate_hz, "state publishing rate [Hz]")
-      ->check(cli::inRange(100, 5000))
+  realtime->add_option("--rate-hz", o.rate_hz, "state publishing rate [Hz] (rate_hz)")
+      ->check(cli::fieldRange(o, "rate_hz"))
       ->capture_default_str();
-  realtime->add_option("--duration", o.duration_s, "simulated time, 0 = until a signal [s]")
-      ->check(cli::inRange(0, 1e9))
+  realtime
+      ->add_option("--duration", o.duration_s,
+                   "simulated time, 0 = until a signal [s] (duration_s)")
+      ->check(cli::fieldRange(o, "duration_s"))
       ->capture_default_str();
-  realtime->add_option("--watchdog-s", o.watchdog_s, "command age -> damping (plant time) [s]")
-      ->check(cli::inRange(1e-3, 1))
+  realtime
+      ->add_option("--watchdog-s", o.watchdog_s,
+                   "command age -> damping (plant time) [s] (watchdog_s)")
+      ->check(cli::fieldRange(o, "watchdog_s"))
       ->capture_default_str();
-  realtime->add_option("--damping-kd", o.damping_kd, "damping gain [N m s/rad]")
-      ->check(cli::inRange(0, 10))
+  realtime->add_option("--damping-kd", o.damping_kd, "damping gain [N m s/rad] (damping_kd)")
+      ->check(cli::fieldRange(o, "damping_kd"))
       ->capture_default_str();
-  realtime->add_option("--estop-wait-s", o.estop_wait_s, "wait for a latched e-stop at start [s]")
-      ->check(cli::inRange(0, 10))
+  realtime
+      ->add_option("--estop-wait-s", o.estop_wait_s,
+                   "wait for a latched e-stop at start [s] (estop_wait_s)")
+      ->check(cli::fieldRange(o, "estop_wait_s"))
       ->capture_default_str();
   realtime->add_option("--autostart", autostart, "lifecycle transitions at start")
       ->check(CLI::IsMember({"none", "configure", "activate"}))
       ->capture_default_str();
-  realtime->add_option("--urdf", o.urdf_file, "robot description (default: the E-Go URDF)");
+  realtime->add_option("--urdf", o.urdf_file,
+                       "robot description (default: the E-Go URDF) (urdf_file)");
   std::vector<std::string> sets;
   bool print_config = false;
   for (auto* sub : {episode, realtime}) {
@@ -233,10 +241,17 @@ int main(int argc, char** argv) {
         services::globalRosArgs(), app.got_subcommand(episode) ? "sim_episode" : "sim");
     std::vector<std::string> all =
         services::nodeParameterAssignments(services::paramsFileFromEnvironment(), node_name);
+    if (app.got_subcommand(realtime)) {  // the node's options from the file, then the flags
+      all = services::applyNodeOptions(o, SimConfig{}, all);
+      cli::reparse(app, argc, argv);
+    }
     all.insert(all.end(), sets.begin(), sets.end());
     const SimConfig cfg = loadSimConfig(config_file, all);
     if (print_config) {
-      pronk::cfg::printResolved(cfg, pronk::cfg::provenance(config_file, all));
+      std::string comment = pronk::cfg::provenance(config_file, all);
+      if (app.got_subcommand(realtime))
+        comment += "\nnode options (parameters, then flags): " + pronk::cfg::flowText(o);
+      pronk::cfg::printResolved(cfg, comment);
       return 0;
     }
     if (app.got_subcommand(episode)) return runEpisodeServer(cfg, service);

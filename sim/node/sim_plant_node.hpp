@@ -23,6 +23,7 @@
 #include <string>
 #include <thread>
 
+#include "pronk/common/archive.hpp"
 #include "pronk/common/feedforward.hpp"
 #include "pronk/common/plant.hpp"
 #include "pronk/services/plant_node.hpp"
@@ -52,6 +53,20 @@ struct SimPlantOptions {
   /// URDF on /robot_description and for /tf_static; empty = the config's model_file (the robot
   /// simulated), else sim/models/ego.urdf.
   std::string urdf_file;
+
+  /// The options a parameters file of node `sim` may set (flat ROS names next to the plant
+  /// config's key paths); the realtime flags (--rate-hz, ...) take their ranges from here and
+  /// win over the file (docs/sim.md "Config").
+  template <class A>
+  void serialize(A& a) {
+    a.field("rtf", rtf, cfg::in(0, 1000));
+    a.field("rate_hz", rate_hz, cfg::in(100, 5000));
+    a.field("duration_s", duration_s, cfg::in(0, 1e9));
+    a.field("watchdog_s", watchdog_s, cfg::in(1e-3, 1));
+    a.field("damping_kd", damping_kd, cfg::in(0, 10));
+    a.field("estop_wait_s", estop_wait_s, cfg::in(0, 10));
+    a.field("urdf_file", urdf_file);
+  }
 };
 
 class SimPlantNode : public services::PlantNode {

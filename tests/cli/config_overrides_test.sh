@@ -74,8 +74,8 @@ has "$T/o" "type: rough"
 run 0 "friction_mu: 0.7" pronk-sim-node realtime --print-config --ros-args --params-file "$T/sim.params.yaml" -p contact.friction_mu:=0.7
 run 0 "friction_mu: 0.65" pronk-sim-node realtime --print-config --set contact.friction_mu=0.65 --ros-args --params-file "$T/sim.params.yaml"
 run 0 "friction_mu: 0.8" pronk-sim-node episode --print-config --ros-args --params-file "$T/sim.params.yaml"  # node sim_episode: no section
-printf 'sim:\n  ros__parameters:\n    rate_hz: 500\n' >"$T/bad.params.yaml"
-run 2 "unknown key rate_hz" pronk-sim-node realtime --ros-args --params-file "$T/bad.params.yaml"
+printf 'sim:\n  ros__parameters:\n    rate_hzz: 500\n' >"$T/bad.params.yaml"
+run 2 "unknown key rate_hzz" pronk-sim-node realtime --ros-args --params-file "$T/bad.params.yaml"
 run 2 "contact.friction_mu: expected a number in \[0, 5\], got 9" pronk-sim-node realtime --ros-args -p contact.friction_mu:=9
 
 # --- pronk-hw-bridge: ROS parameters (node hw_bridge) = the calibration's key paths

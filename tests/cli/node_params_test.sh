@@ -54,6 +54,22 @@ cp "$T/o" "$T/hw.yaml"
 run 0 "bus0: vcan8" pronk-hw-bridge --config "$T/hw.yaml" --print-config
 same "$T/hw.yaml" "$T/o"
 
+# --- node options as parameters (flat names beside the config's key paths); the flags win
+printf 'sim:\n  ros__parameters:\n    rate_hz: 1000\n    watchdog_s: 0.2\n    contact.friction_mu: 0.55\n' >"$T/simopt.params.yaml"
+run 0 "node options (parameters, then flags): {rtf: 1, rate_hz: 1000, duration_s: 0, watchdog_s: 0.2," pronk-sim-node realtime --print-config --ros-args --params-file "$T/simopt.params.yaml"
+grep -q "friction_mu: 0.55" "$T/o" || { echo "FAIL: the config key beside the options was lost"; fail=1; }
+run 0 "rate_hz: 2000, duration_s: 0, watchdog_s: 0.2," pronk-sim-node realtime --print-config --rate-hz 2000 --ros-args --params-file "$T/simopt.params.yaml"
+run 2 "pronk-sim-node: error: config error: rate_hz: expected a number in \[100, 5000\], got 50" pronk-sim-node realtime --print-config --ros-args -p rate_hz:=50
+run 2 "pronk-sim-node: error: --rate-hz: expected a number in \[100, 5000\], got '50'" pronk-sim-node realtime --rate-hz 50
+run 2 "unknown key rate_hz" pronk-sim-node episode --print-config --ros-args -r __node:=sim_episode -p rate_hz:=1000  # episode mode: no such option
+printf 'hw_bridge:\n  ros__parameters:\n    fifo_priority: 20\n    backend: virtual\n    buses: {bus0: vcan7}\n' >"$T/hwopt.params.yaml"
+run 0 "backend: virtual, .*fifo_priority: 20, cpu: -1" pronk-hw-bridge --config "$CAL" --print-config --ros-args --params-file "$T/hwopt.params.yaml"
+grep -q "bus0: vcan7" "$T/o" || { echo "FAIL: the calibration key beside the options was lost"; fail=1; }
+run 0 "backend: socketcan, .*fifo_priority: 30, cpu: 1" pronk-hw-bridge --config "$CAL" --print-config --backend socketcan --fifo 30 --cpu 1 --ros-args --params-file "$T/hwopt.params.yaml"
+run 2 "pronk-hw-bridge: error: config error: fifo_priority: expected an integer in \[0, 99\], got 100" pronk-hw-bridge --config "$CAL" --print-config --ros-args -p fifo_priority:=100
+run 2 "backend: expected one of {socketcan, virtual, sim}, got 'can'" pronk-hw-bridge --config "$CAL" --print-config --ros-args -p backend:=can
+run 2 "unknown key fifo " pronk-hw-bridge --config "$CAL" --print-config --ros-args -p fifo:=10
+
 # --- pronk topic has no parameters (node pronk_topic_<pid>): -p and a "/**" section are refused,
 # a section of another node is not its business; a flag of another subcommand is named with it
 printf '/**:\n  ros__parameters: {use_sim_time: false}\n' >"$T/all.params.yaml"

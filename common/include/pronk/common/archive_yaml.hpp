@@ -288,6 +288,15 @@ std::string toYamlText(const T& obj) {
   return emit(toYaml(obj));
 }
 
+/// YAML text of a tree on one line (flow style).
+std::string emitFlow(const YAML::Node& tree);
+
+/// `obj`'s resolved config on one line, e.g. "{rtf: 1, rate_hz: 500}" for a comment.
+template <class T>
+std::string flowText(const T& obj) {
+  return emitFlow(toYaml(obj));
+}
+
 /// Loads a YAML file / text; ConfigError naming the file (or `origin`) on errors.
 YAML::Node loadYamlFile(const std::string& filename);
 YAML::Node parseYamlText(const std::string& text, const std::string& origin);

@@ -11,8 +11,11 @@
 #include <CLI/CLI.hpp>
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "pronk/common/archive.hpp"
 
 namespace pronk::cli {
 
@@ -41,6 +44,23 @@ CLI::Option* addPrintConfigFlag(CLI::App& app, bool& flag, const std::string& wh
 /// Parses argv into `app`. Returns the exit status to return from main() right away (0 after
 /// --help, kUsageExit after a bad command line, with the message on stderr), or nullopt to go on.
 std::optional<int> parse(CLI::App& app, int argc, char** argv);
+
+/// Parses argv into `app` once more, after parse() returned nullopt and values were set from
+/// elsewhere (a node's parameters file): the flags given then win over those values.
+void reparse(CLI::App& app, int argc, char** argv);
+
+/// The check of a flag bound to field `key` of `obj`'s field list: that field's range (an
+/// integer range for integer fields), so the flag and the parameters file share one range.
+template <class T>
+CLI::Validator fieldRange(T obj, const std::string& key) {
+  for (const pronk::cfg::Leaf& l : pronk::cfg::keyList(obj)) {
+    if (l.path != key) continue;
+    if (l.kind == pronk::cfg::Leaf::Kind::kInteger)
+      return intRange(static_cast<long>(l.spec.range.lo), static_cast<long>(l.spec.range.hi));
+    return inRange(l.spec.range.lo, l.spec.range.hi);
+  }
+  throw std::logic_error("fieldRange: no field '" + key + "'");
+}
 
 /// For checks CLI11 cannot express (flags that exclude each other, a value checked against a
 /// file): throw this from after parse() and catch it with report().

@@ -8,8 +8,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "pronk/common/archive_yaml.hpp"
 
 namespace pronk::services {
 
@@ -41,6 +45,34 @@ struct ParametersFile {
             [&](auto& n) { n.group("ros__parameters", [&](auto& r) { params.serialize(r); }); });
   }
 };
+
+namespace detail {
+/// The first key of every leaf of a field list ("contact" of "contact.friction_mu").
+std::set<std::string> topKeys(const std::vector<cfg::Leaf>& leaves);
+/// The first key of an assignment "a.b[i]=value".
+std::string topKey(const std::string& assignment);
+}  // namespace detail
+
+/// A node's runtime options (its flags: rate, priority, ...) as parameters beside its config:
+/// the assignments (nodeParameterAssignments) whose first key is a key of `options`' field list
+/// are applied to `options` strictly (range and type; pronk::ConfigError naming the key); the
+/// others are returned for the config. The option keys must not be keys of `config` too
+/// (std::logic_error). Flags win over parameters: parse the command line again afterwards
+/// (pronk::cli::reparse).
+template <class Options, class Config>
+std::vector<std::string> applyNodeOptions(Options& options, const Config& config,
+                                          const std::vector<std::string>& assignments) {
+  const std::set<std::string> option_keys = detail::topKeys(cfg::keyList(options));
+  for (const std::string& k : detail::topKeys(cfg::keyList(config))) {
+    if (option_keys.count(k))
+      throw std::logic_error("node option '" + k + "' is also a key of the node's config");
+  }
+  std::vector<std::string> mine, rest;
+  for (const std::string& a : assignments)
+    (option_keys.count(detail::topKey(a)) ? mine : rest).push_back(a);
+  cfg::applyOverrides(options, mine);
+  return rest;
+}
 
 /// PRONK_PARAMS_FILE (set by `--ros-args --params-file F` and by `pronk launch`), or "".
 std::string paramsFileFromEnvironment();
