@@ -159,10 +159,7 @@ std::vector<SweepRow> searchBest(const PlannerConfig& base, const std::vector<do
                                  const std::string& dir, int jobs) {
   std::vector<double> rad;
   for (double th : thetas) rad.push_back(th * M_PI / 180.0);
-  pronk::planner::SweepOptions options;
-  options.seed_every = base.sweep.seed_every;
-  options.workers = base.sweep.workers;
-  options.lookahead = base.sweep.lookahead;
+  pronk::planner::SweepOptions options = pronk::planner::sweepOptions(base.sweep, rad);
   options.fork = jobs > 1;
   options.processes = jobs;
   options.progress = true;

@@ -8,11 +8,15 @@
 //          distinct solve once) in this process, or with --fork in 2 processes as pronk-plan
 //          --jobs 2 (same plans). "critical" CPU = per phase the busiest process's CPU, summed:
 //          the wall time on idle cores. --seed-every/--workers/--step-max-iter/--no-share try
-//          other strategies; --csv writes the per-angle result for compare_sweeps.py.
+//          other strategies; --csv writes the per-angle result for compare_sweeps.py; --trace
+//          appends every solve; --all-chains runs every chain from every cold seed instead (the
+//          table planner/scripts/plan_chains.py chooses the "chains" search from).
 // Usage: bench_planner [CONFIG_DIR] [all|solves|sweep] [sweep flags] ("solves" = cold + warm
 // only; flags and errors as every pronk executable, pronk/common/cli.hpp; --help lists them).
 // CPU time (CLOCK_PROCESS_CPUTIME_ID) is the figure to compare on a loaded machine.
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -46,6 +50,58 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
 }
 
+// Every chain of the sweep's rule: from a cold solve at each angle, continuation steps up to
+// the last angle and down to the first (stopping at a failed step), each solve a --trace line.
+// Every path searchSweep can take is one of these, so the file replays any seed choice offline.
+// Two forked processes (seeds alternately).
+int allChains(const PlannerConfig& cfg, const std::vector<double>& rad, const std::string& trace) {
+  const int n = static_cast<int>(rad.size());
+  auto config = [&](int i) {
+    PlannerConfig c = cfg;
+    c.model.theta_virt_rad = rad[i];
+    return c;
+  };
+  auto line = [&](const std::string& key, int i, const SolveResult& r) {
+    std::FILE* f = std::fopen(trace.c_str(), "a");
+    if (f == nullptr) return;
+    std::fprintf(f, "%s,%.6g,%d,%.9g,%.9g,%d\n", key.c_str(), rad[i] * 180.0 / M_PI,
+                 r.success ? 1 : 0, r.plan.cot, r.plan.avg_speed_mps, r.plan.solver.iterations);
+    std::fclose(f);
+  };
+  std::vector<pid_t> pids;
+  for (int p = 0; p < 2; ++p) {
+    const pid_t pid = ::fork();
+    if (pid < 0) return 1;
+    if (pid > 0) {
+      pids.push_back(pid);
+      continue;
+    }
+    for (int s = p; s < n; s += 2) {
+      const SolveResult c = solvePlan(config(s));
+      line("c" + std::to_string(s), s, c);
+      for (const int dir : {+1, -1}) {
+        if (!c.success) break;
+        SolveResult prev = c;
+        std::string key = "c" + std::to_string(s);
+        for (int j = s + dir; j >= 0 && j < n; j += dir) {
+          SolveResult r = solvePlan(config(j), prev);
+          key += ">" + std::to_string(j);
+          line(key, j, r);
+          if (!r.success) break;
+          prev = std::move(r);
+        }
+      }
+    }
+    _exit(0);
+  }
+  int rc = 0;
+  for (pid_t pid : pids) {
+    int st = 0;
+    if (waitpid(pid, &st, 0) != pid || !WIFEXITED(st) || WEXITSTATUS(st) != 0) rc = 1;
+  }
+  return rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -76,6 +132,12 @@ int main(int argc, char** argv) {
   app.add_flag("--no-share", apart, "sweep: every seed group solves on its own (no SolveCache)");
   app.add_option("--csv", csv,
                  "sweep: write theta_deg,avg_speed_mps,cot,status,iterations,wall_s,path");
+  std::string trace;
+  bool all_chains = false;
+  app.add_flag("--all-chains", all_chains,
+               "sweep: instead of the search, every chain from every cold solve (to --trace)");
+  app.add_option("--trace", trace,
+                 "sweep: append every solve run (path,theta_deg,ok,cot,speed,iterations)");
   if (auto rc = pronk::cli::parse(app, argc, argv)) return *rc;
   if (seed_every.size() != workers.size()) {
     return pronk::cli::report(app, "--seed-every and --workers need the same number of entries");
@@ -155,17 +217,20 @@ int main(int argc, char** argv) {
   const PlannerConfig cfg = loadPlannerConfig(dir + "/elastic.yaml");
   std::vector<double> rad;
   for (int d = 5; d <= 30; ++d) rad.push_back(d * M_PI / 180.0);
-  SweepOptions options;
-  options.seed_every = cfg.sweep.seed_every;
-  options.workers = cfg.sweep.workers;
-  options.lookahead = cfg.sweep.lookahead;
+  if (all_chains) {
+    if (trace.empty()) return pronk::cli::report(app, "--all-chains needs --trace FILE");
+    return allChains(cfg, rad, trace);
+  }
+  SweepOptions options = sweepOptions(cfg.sweep, rad);
   if (!seed_every.empty()) {
+    options.chains.clear();
     options.seed_every = seed_every;
     options.workers = workers;
   }
   if (step_max_iter >= 0) options.step_max_iter = step_max_iter;
   options.fork = fork;
   options.share_solves = !apart;
+  options.trace = trace;
   const auto t0 = std::chrono::steady_clock::now();
   const SweepOutcome out = searchSweep(cfg, rad, options);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

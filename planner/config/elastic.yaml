@@ -43,9 +43,19 @@ solver:
   hessian: exact
   mu_strategy: adaptive
   h_init_s: 0.0025
-# The theta sweep's search (pronk-plan --sweep, default strategy): cold seeds at every
-# 2nd angle over 2 workers, at every angle over 2 more, at every 5th in one; the lowest CoT per
-# angle of all five (docs/planner.md, "Issue 12, third pass"). Not read by single solves.
+# The theta sweep's search (pronk-plan --sweep, default strategy; docs/planner.md, "Issue 12,
+# fifth pass"): nine cold seeds, from each a continuation chain up to up_to_deg and down to
+# down_to_deg, the lowest CoT per angle; seed_group 0 and 1 run in the two processes of
+# --jobs 2 (~1000 Ipopt iterations each). The chains are the cheapest cover of the all-chains
+# table (bench_planner sweep --all-chains, planner/scripts/plan_chains.py) that keeps every
+# angle within 0.9 % of the lowest CoT found. `search: every` runs the third pass's wider
+# search instead (cold seeds at every 2nd angle over 2 groups, at every angle over 2 more, at
+# every 5th in one; ~8300 iterations). Not read by single solves.
 sweep:
+  search: chains
+  seeds_deg:   [6, 8, 10, 13, 5, 7, 11, 17, 30]
+  up_to_deg:   [6, 20, 15, 18, 7, 10, 11, 17, 30]
+  down_to_deg: [5, 8, 8, 13, 5, 7, 9, 16, 21]
+  seed_group:  [0, 0, 0, 0, 1, 1, 1, 1, 1]
   seed_every: [2, 1, 5]
   workers: [2, 2, 1]

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "pronk/common/archive_yaml.hpp"
 
@@ -34,6 +36,25 @@ void PlannerConfig::validate() const {
   }
   if (sweep.seed_every.size() != sweep.workers.size()) {
     throw ConfigError("sweep.workers: must have as many entries as sweep.seed_every");
+  }
+  for (const auto& [key, size] :
+       {std::pair<const char*, std::size_t>{"up_to_deg", sweep.up_to_deg.size()},
+        {"down_to_deg", sweep.down_to_deg.size()},
+        {"seed_group", sweep.seed_group.size()}}) {
+    if (size != sweep.seeds_deg.size()) {
+      throw ConfigError(std::string("sweep.") + key +
+                        ": must have as many entries as sweep.seeds_deg");
+    }
+  }
+  for (std::size_t i = 0; i < sweep.seeds_deg.size(); ++i) {
+    if (sweep.up_to_deg[i] < sweep.seeds_deg[i]) {
+      throw ConfigError("sweep.up_to_deg[" + std::to_string(i) + "]: must be >= sweep.seeds_deg[" +
+                        std::to_string(i) + "]");
+    }
+    if (sweep.down_to_deg[i] > sweep.seeds_deg[i]) {
+      throw ConfigError("sweep.down_to_deg[" + std::to_string(i) +
+                        "]: must be <= sweep.seeds_deg[" + std::to_string(i) + "]");
+    }
   }
   if (solver.h_init_s < bounds.h_s.lo || solver.h_init_s > bounds.h_s.hi) {
     throw ConfigError("solver.h_init_s: must lie inside bounds.h_s");

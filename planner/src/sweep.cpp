@@ -114,6 +114,16 @@ struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
 
+// SweepOptions::trace: one line per solve run, appended (O_APPEND: whole lines from any process).
+void traceSolve(const std::string& file, const std::string& key, double theta_rad,
+                const SolveResult& r) {
+  if (file.empty()) return;
+  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(file.c_str(), "a"));
+  if (!f) throw std::runtime_error("searchSweep: cannot append to " + file);
+  std::fprintf(f.get(), "%s,%.6g,%d,%.9g,%.9g,%d\n", key.c_str(), theta_rad * 180.0 / M_PI,
+               r.success ? 1 : 0, r.plan.cot, r.plan.avg_speed_mps, r.plan.solver.iterations);
+}
+
 // The solves of a sweep, shared by its searches. A cold solve at an angle and a continuation
 // step from a given plan to an angle are deterministic (same inputs, same bits), so the
 // searches of different seed groups that ask for the same one share it, whichever process ran
@@ -187,6 +197,8 @@ class Search {
          const SweepOptions& options, SolveCache* cache = nullptr)
       : cache_(cache),
         lookahead_(options.lookahead),
+        margin_(options.chains.empty() ? 1e-3 : 0.0),
+        trace_(options.trace),
         step_max_iter_(options.step_max_iter),
         base_(base),
         theta_(theta),
@@ -221,6 +233,32 @@ class Search {
       work.push_back({s + 1, +1, lookahead_ - 1, loser, key});
     }
     propagate(work);
+  }
+
+  // A cold solve at s, then continuation steps up to angle up_to and down to down_to, each
+  // from the chain's previous plan whether or not that became the best at its angle (a chain
+  // follows its branch through stretches where another one is lower); a failed step ends
+  // that side.
+  void chain(int s, int up_to, int down_to) {
+    const std::string key = coldKey(s);
+    bool fresh = false;
+    const SolveResult start = solve(key, s, fresh, [&] { return solvePlan(config(s)); });
+    offer(s, SolveResult(start), true, 0, key, fresh);
+    if (!start.success) return;
+    for (const int dir : {+1, -1}) {
+      const int end = dir > 0 ? up_to : down_to;
+      SolveResult from = start;
+      std::string from_key = key;
+      for (int j = s + dir; dir * (end - j) >= 0; j += dir) {
+        const std::string k = from_key + ">" + std::to_string(j);
+        SolveResult r = solve(k, j, fresh, [&] { return step(j, from); });
+        const bool ok = r.success;
+        offer(j, SolveResult(r), false, dir, k, fresh);
+        if (!ok) break;
+        from = std::move(r);
+        from_key = k;
+      }
+    }
   }
 
   static std::string coldKey(int i) { return "c" + std::to_string(i); }
@@ -339,8 +377,14 @@ class Search {
     }
     fresh = true;
     SolveResult r = run();
+    traceSolve(trace_, key, theta_[target], r);
     if (cache_ != nullptr) cache_->put(key, r);
     return r;
+  }
+
+  SolveResult step(int j, const SolveResult& from) const {
+    return step_max_iter_ > 0 ? solveStep(config(j), from, step_max_iter_)
+                              : solvePlan(config(j), from);
   }
 
   void propagate(std::vector<Step>& work) {
@@ -357,10 +401,7 @@ class Search {
       }
       const std::string key = st.from_key + ">" + std::to_string(st.j);
       bool fresh = false;
-      SolveResult r = solve(key, st.j, fresh, [&] {
-        return step_max_iter_ > 0 ? solveStep(config(st.j), *st.from, step_max_iter_)
-                                  : solvePlan(config(st.j), *st.from);
-      });
+      SolveResult r = solve(key, st.j, fresh, [&] { return step(st.j, *st.from); });
       std::shared_ptr<const SolveResult> loser;
       if (st.slack > 0 && r.success) loser = std::make_shared<const SolveResult>(r);
       if (offer(st.j, std::move(r), false, st.dir, key, fresh)) {
@@ -372,12 +413,12 @@ class Search {
   }
 
   // Accept r at i if it converged and is lower than the best there by a relative margin:
-  // continuing a chain for a 0.01 % gain costs iterations and does not change Fig. 4.
+  // continuing a chain for a 0.01 % gain costs iterations and does not change Fig. 4 (fixed
+  // chains go on anyway, so there the lowest wins).
   // A solve shared from the cache (fresh false) counts no iterations: it ran once.
   bool offer(int i, SolveResult&& r, bool cold, int from_dir, const std::string& key, bool fresh) {
-    constexpr double kImproveMargin = 1e-3;
     const bool better =
-        r.success && (!have_[i] || r.plan.cot < best_[i].plan.cot * (1.0 - kImproveMargin));
+        r.success && (!have_[i] || r.plan.cot < best_[i].plan.cot * (1.0 - margin_));
     const int it = fresh ? r.plan.solver.iterations : 0;
     asked_[i] = 1;
     its_[i] += it;
@@ -417,6 +458,8 @@ class Search {
 
   SolveCache* cache_;
   int lookahead_;
+  double margin_;  // relative gain a continuation step needs to become the best (offer)
+  std::string trace_;
   int step_max_iter_;
   const PlannerConfig& base_;
   const std::vector<double>& theta_;
@@ -475,15 +518,58 @@ void forkEach(int count, Work work, Collect collect) {
 
 }  // namespace
 
+SweepOptions sweepOptions(const SweepConfig& sweep, const std::vector<double>& theta_rad) {
+  SweepOptions o;
+  o.seed_every = sweep.seed_every;
+  o.workers = sweep.workers;
+  o.lookahead = sweep.lookahead;
+  if (sweep.search != "chains" || theta_rad.empty()) return o;
+  const std::size_t m = sweep.seeds_deg.size();
+  if (sweep.up_to_deg.size() != m || sweep.down_to_deg.size() != m ||
+      sweep.seed_group.size() != m) {
+    throw std::invalid_argument("sweepOptions: the chain lists must have equal length");
+  }
+  auto nearest = [&](double deg) {
+    const double th = deg * M_PI / 180.0;
+    int best = 0;
+    for (int i = 1; i < static_cast<int>(theta_rad.size()); ++i) {
+      if (std::abs(theta_rad[i] - th) < std::abs(theta_rad[best] - th)) best = i;
+    }
+    return best;
+  };
+  for (std::size_t k = 0; k < m; ++k) {
+    const SweepOptions::Chain c{nearest(sweep.seeds_deg[k]), nearest(sweep.up_to_deg[k]),
+                                nearest(sweep.down_to_deg[k])};
+    const std::size_t g = static_cast<std::size_t>(sweep.seed_group[k]);
+    if (o.chains.size() <= g) o.chains.resize(g + 1);
+    o.chains[g].push_back(c);
+  }
+  // Group numbers need not be contiguous.
+  o.chains.erase(
+      std::remove_if(o.chains.begin(), o.chains.end(),
+                     [](const std::vector<SweepOptions::Chain>& g) { return g.empty(); }),
+      o.chains.end());
+  return o;
+}
+
 SweepOutcome searchSweep(const PlannerConfig& base, const std::vector<double>& theta_rad,
                          const SweepOptions& options) {
   const int n = static_cast<int>(theta_rad.size());
   if (n == 0) return {};
-  if (options.seed_every.size() != options.workers.size() || options.seed_every.empty()) {
+  const bool chained = !options.chains.empty();
+  if (!chained &&
+      (options.seed_every.size() != options.workers.size() || options.seed_every.empty())) {
     throw std::invalid_argument("searchSweep: seed_every and workers must have equal length");
   }
+  for (const auto& g : options.chains) {
+    for (const SweepOptions::Chain& c : g) {
+      if (c.down_to < 0 || c.down_to > c.seed || c.seed > c.up_to || c.up_to >= n) {
+        throw std::invalid_argument("searchSweep: a chain needs 0 <= down_to <= seed <= up_to < n");
+      }
+    }
+  }
   std::vector<std::vector<int>> groups;
-  for (std::size_t k = 0; k < options.seed_every.size(); ++k) {
+  for (std::size_t k = 0; !chained && k < options.seed_every.size(); ++k) {
     if (options.seed_every[k] < 1 || options.workers[k] < 1) {
       throw std::invalid_argument("searchSweep: seed_every and workers must be >= 1");
     }
@@ -517,6 +603,7 @@ SweepOutcome searchSweep(const PlannerConfig& base, const std::vector<double>& t
     const double c0 = cpuSeconds();
     for (std::size_t k = p; k < cold.size(); k += procs) {
       const SolveResult r = solvePlan(config(cold[k]));
+      traceSolve(options.trace, Search::coldKey(cold[k]), theta_rad[cold[k]], r);
       if (options.progress) {
         std::printf("sweep cold seed theta_deg=%g %s iterations=%d\n",
                     theta_rad[cold[k]] * 180.0 / M_PI, r.plan.solver.status.c_str(),
@@ -534,7 +621,9 @@ SweepOutcome searchSweep(const PlannerConfig& base, const std::vector<double>& t
     return cpu;
   };
   double cold_cpu = 0.0, cold_critical = 0.0;
-  if (options.share_solves) {
+  // Chain groups are made for one process each: they cold-solve their own seeds (no phase
+  // barrier; a seed two groups list is still solved once, through the cache).
+  if (options.share_solves && !chained) {
     if (procs == 1) {
       cold_cpu = cold_critical = runCold(0, nullptr);
     } else {
@@ -555,28 +644,32 @@ SweepOutcome searchSweep(const PlannerConfig& base, const std::vector<double>& t
   }
 
   // The seed groups, dealt over the processes; the groups of one process share its solves.
-  auto runGroup = [&](const std::vector<int>& g) {
+  auto runGroup = [&](int k) {
     auto s = std::make_unique<Search>(base, theta_rad, options.progress, options,
                                       options.share_solves ? &cache : nullptr);
     const double c0 = cpuSeconds();
-    for (int seed : g) s->seed(seed);
-    s->coldWhereMissing();
+    if (chained) {
+      for (const SweepOptions::Chain& c : options.chains[k]) s->chain(c.seed, c.up_to, c.down_to);
+    } else {
+      for (int seed : groups[k]) s->seed(seed);
+      s->coldWhereMissing();
+    }
     s->counts().worker_cpu_s = cpuSeconds() - c0;
     return s;
   };
-  const int ng = static_cast<int>(groups.size());
+  const int ng = static_cast<int>(chained ? options.chains.size() : groups.size());
   std::vector<std::unique_ptr<Search>> done(ng);
   double group_critical = 0.0;
   if (procs == 1) {
     for (int k = 0; k < ng; ++k) {
-      done[k] = runGroup(groups[k]);
+      done[k] = runGroup(k);
       group_critical += done[k]->counts().worker_cpu_s;
     }
   } else {
     forkEach(
         std::min(procs, ng),
         [&](int p, std::FILE* f) {
-          for (int k = p; k < ng; k += procs) runGroup(groups[k])->write(f);
+          for (int k = p; k < ng; k += procs) runGroup(k)->write(f);
         },
         [&](int p, std::FILE* f) {
           double cpu = 0.0;
@@ -591,6 +684,14 @@ SweepOutcome searchSweep(const PlannerConfig& base, const std::vector<double>& t
   for (auto& s : done) all.merge(std::move(*s));
   all.counts().worker_cpu_s += cold_cpu;
   all.counts().critical_cpu_s = cold_critical + group_critical;
+  if (chained) {
+    // Angles no chain reaches (a grid the chains were not made for): a cold solve each, here.
+    const double c0 = cpuSeconds();
+    all.coldWhereMissing();
+    const double cpu = cpuSeconds() - c0;
+    all.counts().worker_cpu_s += cpu;
+    all.counts().critical_cpu_s += cpu;
+  }
   return std::move(all).outcome();
 }
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # pronk-plan --sweep with the default strategy (elastic.yaml's sweep search: cold seeds and
-# continuation in five worker processes) on a short range of the thesis-bounds elastic case:
-# every point converges, sweep.csv and one plan file per angle are written, the 13 deg plan
-# carries its exact theta_virt, and no worker directory is left behind.
+# continuation chains in two worker processes, every seed and chain end on its nearest angle of
+# this grid) on a short range of the thesis-bounds elastic case: every point converges,
+# sweep.csv and one plan file per angle are written, the 13 deg plan carries its exact
+# theta_virt, and no worker directory is left behind.
 # usage: test_cli_sweep.sh PRONK_PLAN CONFIG_DIR
 set -u
 PLAN=$1

@@ -131,6 +131,32 @@ TEST(PlannerConfigLoad, RejectsUnknownMissingAndOutOfRangeKeys) {
   expectError(stiff + "\nsweep:\n  seed_every: [2, 1]\n", "sweep.workers");
   expectError(stiff + "\nsweep:\n  lookahead: -1\n", "sweep.lookahead");
   expectError(stiff + "\nsweep:\n  seeds: 3\n", "sweep.seeds");
+  const std::string chains =
+      stiff +
+      "\nsweep:\n  search: chains\n  seeds_deg: [7, 22]\n  up_to_deg: [9, 30]\n"
+      "  down_to_deg: [5, 22]\n  seed_group: [0, 1]\n";
+  const PlannerConfig listed = parsePlannerConfig(chains);
+  EXPECT_EQ(listed.sweep.search, "chains");
+  EXPECT_EQ(listed.sweep.seeds_deg, (std::vector<double>{7.0, 22.0}));
+  EXPECT_EQ(listed.sweep.up_to_deg, (std::vector<double>{9.0, 30.0}));
+  EXPECT_EQ(listed.sweep.down_to_deg, (std::vector<double>{5.0, 22.0}));
+  EXPECT_EQ(listed.sweep.seed_group, (std::vector<int>{0, 1}));
+  expectError(stiff + "\nsweep:\n  search: some\n", "sweep.search");
+  std::string bad = chains;
+  bad.replace(bad.find("[7, 22]"), 7, "[7, 60]");
+  expectError(bad, "sweep.seeds_deg");
+  bad = chains;
+  bad.replace(bad.find("[0, 1]"), 6, "[0]");
+  expectError(bad, "sweep.seed_group");
+  bad = chains;
+  bad.replace(bad.find("[0, 1]"), 6, "[0, -1]");
+  expectError(bad, "sweep.seed_group");
+  bad = chains;
+  bad.replace(bad.find("[9, 30]"), 7, "[6, 30]");
+  expectError(bad, "sweep.up_to_deg[0]");
+  bad = chains;
+  bad.replace(bad.find("[5, 22]"), 7, "[5, 23]");
+  expectError(bad, "sweep.down_to_deg[1]");
 }
 
 }  // namespace

@@ -60,5 +60,53 @@ TEST(SearchSweep, SharedSolvesGiveTheSamePlansWithFewerIterations) {
   EXPECT_EQ(forked.counts.cold_solves, 3);
 }
 
+// sweep.search "chains": every angle at the nearest angle of the sweep's grid, in list order
+// per group; groups numbered with gaps close up.
+TEST(SearchSweep, ChainAnglesSitOnTheNearestGridAngle) {
+  using Chain = SweepOptions::Chain;
+  SweepConfig c;
+  c.search = "chains";
+  c.seeds_deg = {7.0, 10.4, 22.0, 26.6};
+  c.up_to_deg = {9.0, 15.0, 22.0, 30.0};
+  c.down_to_deg = {5.0, 8.0, 20.0, 26.6};
+  c.seed_group = {0, 0, 3, 3};
+  std::vector<double> full;
+  for (int d = 5; d <= 30; ++d) full.push_back(d * M_PI / 180.0);
+  SweepOptions o = sweepOptions(c, full);
+  EXPECT_EQ(o.chains, (std::vector<std::vector<Chain>>{{{2, 4, 0}, {5, 10, 3}},
+                                                       {{17, 17, 15}, {22, 25, 22}}}));
+  // A short grid: every angle on its nearest end.
+  const std::vector<double> shortGrid{12 * M_PI / 180.0, 13 * M_PI / 180.0, 14 * M_PI / 180.0};
+  o = sweepOptions(c, shortGrid);
+  EXPECT_EQ(o.chains,
+            (std::vector<std::vector<Chain>>{{{0, 0, 0}, {0, 2, 0}}, {{2, 2, 2}, {2, 2, 2}}}));
+  c.search = "every";
+  EXPECT_TRUE(sweepOptions(c, full).chains.empty());
+}
+
+// Chain groups run one per process and cold-solve their own seeds: the same plans as in one
+// process, every angle converged; an angle no chain reaches gets its own cold solve.
+TEST(SearchSweep, ChainGroupsInTwoProcessesGiveTheSamePlans) {
+  const PlannerConfig cfg =
+      loadPlannerConfig(std::string(PRONK_PLANNER_CONFIG_DIR) + "/elastic.yaml");
+  std::vector<double> rad;
+  for (int d = 12; d <= 15; ++d) rad.push_back(d * M_PI / 180.0);
+  SweepOptions o;
+  // 12 -> 13 in one process, 14 alone in the other, 15 deg reached by none.
+  o.chains = {{{0, 1, 0}}, {{2, 2, 2}}};
+  o.fork = false;
+  const SweepOutcome one = searchSweep(cfg, rad, o);
+  o.fork = true;
+  o.processes = 2;
+  const SweepOutcome two = searchSweep(cfg, rad, o);
+  expectSamePlans(one, two, "chains, two processes");
+  EXPECT_EQ(one.counts.cold_solves, 3);
+  EXPECT_EQ(two.counts.cold_solves, 3);
+  EXPECT_EQ(one.counts.kept_steps + one.counts.dropped_steps, 1);
+  EXPECT_EQ(one.counts.iterations(), two.counts.iterations());
+  EXPECT_EQ(one.points[1].path, "c0>1");
+  EXPECT_EQ(one.points[3].path, "c3");
+}
+
 }  // namespace
 }  // namespace pronk::planner

@@ -75,6 +75,11 @@ struct SolverConfig {
   }
 };
 
+/// The one allowed range of the virtual touchdown leg angle theta_virt [deg], used by the YAML
+/// key model.theta_virt_deg, pronk-plan --theta-virt / --sweep and the planner node's request.
+inline constexpr double kThetaVirtMinDeg = 1.0;
+inline constexpr double kThetaVirtMaxDeg = 45.0;
+
 /// The theta sweep's search (`pronk-plan --sweep`, default strategy; docs/planner.md "Sweep").
 struct SweepConfig {
   // Search k: cold seeds at every seed_every[k]-th angle (and the last), dealt alternately over
@@ -84,19 +89,29 @@ struct SweepConfig {
   std::vector<int> seed_every{2};
   std::vector<int> workers{2};
   int lookahead = 0;  // steps a continuation goes on from a result that did not beat the best
+  // search "every": the seed_every/workers groups above. "chains": cold seeds at seeds_deg
+  // (each at the nearest angle of the sweep's grid), from seed i one continuation chain up to
+  // up_to_deg[i] and one down to down_to_deg[i] (every step kept if it is the lowest there),
+  // seed i in group seed_group[i], group k in process k mod --jobs (docs/planner.md, "Issue
+  // 12, fifth pass": elastic.yaml's chains are the cheapest cover of the all-chains table).
+  std::string search = "every";
+  std::vector<double> seeds_deg{13.0};
+  std::vector<double> up_to_deg{13.0};
+  std::vector<double> down_to_deg{13.0};
+  std::vector<int> seed_group{0};
 
   template <class A>
   void serialize(A& a) {
     a.field("seed_every", seed_every, cfg::in(1, 1000));
     a.field("workers", workers, cfg::in(1, 1000));
     a.field("lookahead", lookahead, cfg::in(0, 100));
+    a.choice("search", search, {{"every", "every"}, {"chains", "chains"}});
+    a.field("seeds_deg", seeds_deg, cfg::in(kThetaVirtMinDeg, kThetaVirtMaxDeg));
+    a.field("up_to_deg", up_to_deg, cfg::in(kThetaVirtMinDeg, kThetaVirtMaxDeg));
+    a.field("down_to_deg", down_to_deg, cfg::in(kThetaVirtMinDeg, kThetaVirtMaxDeg));
+    a.field("seed_group", seed_group, cfg::in(0, 1000));
   }
 };
-
-/// The one allowed range of the virtual touchdown leg angle theta_virt [deg], used by the YAML
-/// key model.theta_virt_deg, pronk-plan --theta-virt / --sweep and the planner node's request.
-inline constexpr double kThetaVirtMinDeg = 1.0;
-inline constexpr double kThetaVirtMaxDeg = 45.0;
 
 struct PlannerConfig {
   std::string case_name = "elastic";

@@ -18,6 +18,16 @@ struct SweepOptions {
   // workers[k] workers (SweepConfig); each worker searches on its own.
   std::vector<int> seed_every{2};
   std::vector<int> workers{2};
+  // Non-empty: instead of the two lists above, these groups of chains (SweepConfig search
+  // "chains"), group k in process k mod processes: per chain a cold solve at `seed`, then
+  // steps up to `up_to` and down to `down_to` (angle indices), each from the chain's last plan.
+  struct Chain {
+    int seed = 0, up_to = 0, down_to = 0;
+    bool operator==(const Chain& o) const {
+      return seed == o.seed && up_to == o.up_to && down_to == o.down_to;
+    }
+  };
+  std::vector<std::vector<Chain>> chains;
   bool fork = true;  // run the workers in forked processes at once (else one after the other)
   // Forked processes: the cold seeds (each angle once) are dealt over them, then the seed
   // groups (a process's groups share its solves, SolveCache in sweep.cpp).
@@ -31,6 +41,9 @@ struct SweepOptions {
   int step_max_iter = 0;
   bool progress =
       false;  // print "sweep [k/n ...] theta_deg=... status" when an angle is first solved
+  // Non-empty: append one line per solve actually run (path key, angle, status, CoT, speed,
+  // iterations) to this file, from every process; to study strategies offline.
+  std::string trace;
 };
 
 /// Where the search's iterations went.
@@ -58,6 +71,10 @@ struct SweepOutcome {
   std::vector<SweepPoint> points;  // one per theta
   SweepCounts counts;
 };
+
+/// The search of a config's `sweep` section on the grid theta_rad (ascending): seed lists,
+/// lookahead; "chains" with each angle at the nearest grid angle.
+SweepOptions sweepOptions(const SweepConfig& sweep, const std::vector<double>& theta_rad);
 
 /// Lowest-CoT plan per angle of `theta_rad` (ascending). Deterministic: the same inputs give
 /// the same plans with or without `fork` (bench_planner runs the workers in process).
