@@ -71,7 +71,7 @@ done
 for p in "${pids[@]}"; do wait "$p" || echo "  a plan failed (see $OUT/logs)"; done
 sed 's/^/  /' "$OUT"/logs/plan_*.log
 
-step "theta_virt sweep 5:30:1 (Fig. 4, thesis bounds; seeds + continuation, see docs/planner.md)"
+step "theta_virt sweep 5:30:1 (Fig. 4, thesis bounds; cold seeds + continuation chains, see docs/planner.md)"
 run_logged "$OUT/logs/sweep.log" '^sweep' \
   pronk plan --sweep 5:30:1 --config "$ROOT/planner/config/elastic.yaml" --out "$OUT/sweep" \
   --jobs 2 || echo "  sweep failed (see $OUT/logs/sweep.log)"
