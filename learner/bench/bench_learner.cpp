@@ -5,7 +5,7 @@
 //
 //   bench_learner [--plan FILE] [--config FILE] [--sim-config FILE] [--iterations 150]
 //                 [--workers 2] [--h-scaling 1,2,4] [--dds 1,2,4] [--in-flight 1,2]
-//                 [--repeat N] [--bin DIR] [--out DIR]
+//                 [--repeat N] [--h-repeat N] [--bin DIR] [--out DIR]
 //
 // Defaults: planner/examples/elastic_plan.json, the learner config pronk-learn picks for the plan
 // (episodic.yaml, or episodic_stiff.yaml for a rigid-leg plan) and the plant it names.
@@ -15,7 +15,13 @@
 // --in-flight 1,2 runs every --dds set once per depth (pronk-learner --in-flight: requests
 // outstanding per worker); --repeat N repeats the in-process run, the in-process H scaling and
 // every DDS run N times, interleaved, and prints one scaling table per repetition, so ratios come
-// from runs made at the same time.
+// from runs made at the same time, then the median and quartiles over the repetitions; --repeat 0
+// skips the whole DDS runs.
+// --h-repeat N (with --dds 1,2,4): the H identification batch alone, N rounds, over DDS with the
+// same worker processes kept alive (the learner side is a DdsEpisodicPlant in this process, as
+// in pronk-learner) and in process with as many threads, interleaved; median and quartiles of
+// the walls and of the per-round speed-ups, where the DDS batch's time goes, and a check that H
+// is identical for every worker count (bench_h_scaling.hpp).
 // CPU times: in process = this process (all threads); DDS = the learner process and the sum of
 // the workers' CPU during the run (/proc/PID/stat). The machine may be shared: compare CPU times
 // and ratios, not absolute walls.
@@ -24,12 +30,14 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -41,6 +49,9 @@
 #include "pronk/learner/metered_plant.hpp"
 #include "pronk/learner/sim_plant.hpp"
 #include "pronk/testing/child_process.hpp"
+#ifdef PRONK_BENCH_DDS
+#include "bench_h_scaling.hpp"
+#endif
 
 namespace {
 
@@ -56,7 +67,8 @@ double since(Clock::time_point t0) {
   std::fprintf(stderr,
                "bench_learner: %s\nusage: bench_learner [--plan FILE] [--config FILE] "
                "[--sim-config FILE] [--iterations N] [--workers N] [--h-scaling 1,2,4] "
-               "[--dds 1,2,4] [--in-flight 1,2] [--repeat N] [--bin DIR] [--out DIR]\n",
+               "[--dds 1,2,4] [--in-flight 1,2] [--repeat N] [--h-repeat N] [--bin DIR] "
+               "[--out DIR]\n",
                why.c_str());
   std::exit(2);
 }
@@ -219,7 +231,7 @@ int main(int argc, char** argv) {
   std::string config_file, sim_cfg_file, out_dir = "/tmp/bench_learner", bin;
   int iterations = 150, workers = 2;
   std::vector<int> h_scaling, dds, in_flight{2};
-  int repeat = 1;
+  int repeat = 1, h_repeat = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
     auto val = [&]() -> std::string {
@@ -242,8 +254,11 @@ int main(int argc, char** argv) {
       dds = intList(f, val());
     else if (f == "--in-flight")
       in_flight = intList(f, val());
-    else if (f == "--repeat")
-      repeat = intList(f, val()).front();
+    else if (f == "--repeat") {
+      const std::string v = val();
+      repeat = v == "0" ? 0 : intList(f, v).front();
+    } else if (f == "--h-repeat")
+      h_repeat = intList(f, val()).front();
     else if (f == "--bin")
       bin = val();
     else if (f == "--out")
@@ -315,8 +330,26 @@ int main(int argc, char** argv) {
           throw std::runtime_error(sim_cfg_file + ": no outputs.point line to set");
         std::ofstream(worker_cfg) << text;
       }
-      std::printf("\nover DDS (pronk-learner + N pronk-sim-node episode workers, %s):\n",
-                  worker_cfg.c_str());
+      if (h_repeat > 0) {
+#ifdef PRONK_BENCH_DDS
+        bench::HScalingOptions ho;
+        ho.workers = dds;
+        ho.repeat = h_repeat;
+        ho.in_flight = in_flight;
+        ho.bin = bin;
+        ho.out_dir = out_dir;
+        ho.worker_sim_config = worker_cfg;
+        if (!bench::runHScaling(problem, sim_cfg, ho)) return 1;
+#else
+        usage("--h-repeat: built without pronk::services");
+#endif
+      }
+      if (repeat > 0)
+        std::printf("\nover DDS (pronk-learner + N pronk-sim-node episode workers, %s):\n",
+                    worker_cfg.c_str());
+      // Per (in flight, workers): the repetitions' ratios, summarised after the last one.
+      std::map<std::pair<int, int>, std::vector<double>> vs_inproc, h_speedup, reid_speedup;
+      std::vector<double> ip_h_speedup;
       for (int rep = 0; rep < repeat; ++rep) {
         // An in-process run and H scaling next to each repetition: ratios at the same load.
         const InProcess ipr = rep == 0 ? ip : runInProcess(problem, sim_cfg, workers, iterations);
@@ -355,6 +388,7 @@ int main(int argc, char** argv) {
             "\nrepetition %d: in process %.3f s wall; H identification in process 1 / 2 threads "
             "%.3f / %.3f s (%.2fx)\n",
             rep + 1, ipr.wall_s, h1, h2, h2 > 0 ? h1 / h2 : 0.0);
+        ip_h_speedup.push_back(h2 > 0 ? h1 / h2 : NAN);
         std::printf("%9s %8s %9s %9s %10s %10s %11s %10s %12s %9s %12s %10s\n", "in_flight",
                     "workers", "H_wall_s", "H_speedup", "reid_wall_s", "reid_speedup", "run_wall_s",
                     "vs_inproc", "call-worker_ms", "batch_use", "worker_cpu_s", "max_dMAE");
@@ -393,6 +427,31 @@ int main(int argc, char** argv) {
               reid > 0 ? reid_first / reid : 0.0, run_wall,
               ipr.wall_s > 0 ? run_wall / ipr.wall_s : 0.0, overhead_ms, use, r.worker_cpu_s,
               r.max_mae_diff);
+          const std::pair<int, int> key{r.in_flight, r.workers};
+          vs_inproc[key].push_back(ipr.wall_s > 0 ? run_wall / ipr.wall_s : NAN);
+          h_speedup[key].push_back(h > 0 ? h_first / h : NAN);
+          reid_speedup[key].push_back(reid > 0 ? reid_first / reid : NAN);
+        }
+      }
+      if (repeat > 1) {
+        auto q = [](std::vector<double> v, double p) {
+          std::sort(v.begin(), v.end());
+          const double pos = p * static_cast<double>(v.size() - 1);
+          const auto lo = static_cast<std::size_t>(pos);
+          const std::size_t hi = std::min(lo + 1, v.size() - 1);
+          return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+        };
+        std::printf(
+            "\nover the %d repetitions, median [quartiles]: in-process H identification 2 / 1 "
+            "threads %.2f [%.2f, %.2f]\n%9s %8s %20s %20s %20s\n",
+            repeat, q(ip_h_speedup, 0.5), q(ip_h_speedup, 0.25), q(ip_h_speedup, 0.75), "in_flight",
+            "workers", "run / in-process", "H speed-up", "reid speed-up");
+        for (const auto& [key, v] : vs_inproc) {
+          const auto& hs = h_speedup[key];
+          const auto& rs = reid_speedup[key];
+          std::printf("%9d %8d %6.2f [%5.2f, %5.2f] %6.2f [%5.2f, %5.2f] %6.2f [%5.2f, %5.2f]\n",
+                      key.first, key.second, q(v, 0.5), q(v, 0.25), q(v, 0.75), q(hs, 0.5),
+                      q(hs, 0.25), q(hs, 0.75), q(rs, 0.5), q(rs, 0.25), q(rs, 0.75));
         }
       }
     }

@@ -67,7 +67,25 @@ DdsEpisodicPlant::~DdsEpisodicPlant() {
 }
 
 PlantResult DdsEpisodicPlant::run(const EpisodeSpec& spec) {
-  PlantResult r = std::move(dispatch({spec}).front());
+  // A single episode (an iteration) is called from this thread on the first live worker: no
+  // pool wake-ups on its round trip. Only when that worker is lost mid-call does the episode go
+  // through the pool, which waits for a live worker.
+  std::optional<PlantResult> direct;
+  {
+    std::lock_guard<std::mutex> one_batch(dispatch_mu_);
+    for (std::size_t w = 0; w < clients_.size() && !direct; ++w) {
+      if (!live_[w]) continue;
+      bool lost = false;
+      double handler_s = -1.0;
+      PlantResult r = callOn(w, spec, &lost, &handler_s);
+      if (lost) {
+        ++redispatched_;
+        break;
+      }
+      direct = std::move(r);
+    }
+  }
+  PlantResult r = direct ? std::move(*direct) : std::move(dispatch({spec}).front());
   std::lock_guard<std::mutex> lock(last_mu_);
   last_profile_ = spec.profile;
   last_result_ = r;
@@ -149,6 +167,7 @@ struct DdsEpisodicPlant::Batch {
   // Per worker: first request sent, last reply taken, handler time summed.
   std::vector<Clock::time_point> first_send, last_reply;
   std::vector<double> busy;
+  std::vector<int> answered;
   bool finished() const { return done == specs->size() || give_up; }
 };
 
@@ -164,8 +183,7 @@ void DdsEpisodicPlant::caller(std::size_t slot) {
     if (rank >= b.per_worker) continue;
     ++b.inside;
     work(b, w, lock);
-    --b.inside;
-    qcv_.notify_all();
+    if (--b.inside == 0 && b.finished()) done_cv_.notify_one();
   }
 }
 
@@ -203,15 +221,17 @@ void DdsEpisodicPlant::work(Batch& b, std::size_t w, std::unique_lock<std::mutex
       b.first_send[w] = std::min(b.first_send[w], t_send);
       b.last_reply[w] = std::max(b.last_reply[w], t_reply);
       b.busy[w] += handler_s;
+      ++b.answered[w];
     }
     if (lost) {
       b.queue.push_back(i);  // re-dispatch to a live worker
       ++redispatched_;
+      qcv_.notify_all();  // callers waiting for an episode
     } else {
       b.out[i] = std::move(r);
       ++b.done;
+      if (b.finished()) qcv_.notify_all();  // callers waiting with nothing left: leave now
     }
-    qcv_.notify_all();
   }
 }
 
@@ -231,17 +251,32 @@ std::vector<PlantResult> DdsEpisodicPlant::dispatch(const std::vector<EpisodeSpe
   b.first_send.assign(n, Clock::time_point::max());
   b.last_reply.assign(n, Clock::time_point::min());
   b.busy.assign(n, 0.0);
+  b.answered.assign(n, 0);
+  const auto t_start = Clock::now();
   {
     // The pool's callers (started once: no thread creation per episode) take the batch.
     std::unique_lock<std::mutex> lock(qmu_);
     batch_ = &b;
     ++generation_;
     qcv_.notify_all();
-    qcv_.wait(lock, [&] { return b.finished() && b.inside == 0; });
+    done_cv_.wait(lock, [&] { return b.finished() && b.inside == 0; });
     batch_ = nullptr;  // a caller that wakes late finds no batch
   }
   if (specs.size() > 1) {
+    const auto sec = [&](Clock::time_point t) {
+      return std::chrono::duration<double>(t - t_start).count();
+    };
     std::lock_guard<std::mutex> lock(timing_mu_);
+    last_batch_.wall_s = sec(Clock::now());
+    last_batch_.first_send_s.assign(n, 0.0);
+    last_batch_.last_reply_s.assign(n, 0.0);
+    last_batch_.busy_s = b.busy;
+    last_batch_.episodes = b.answered;
+    for (std::size_t w = 0; w < n; ++w) {
+      if (b.answered[w] == 0) continue;
+      last_batch_.first_send_s[w] = sec(b.first_send[w]);
+      last_batch_.last_reply_s[w] = sec(b.last_reply[w]);
+    }
     for (std::size_t w = 0; w < n; ++w) {
       if (b.busy[w] <= 0.0) continue;
       batch_busy_s_ += b.busy[w];

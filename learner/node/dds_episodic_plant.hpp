@@ -25,9 +25,10 @@ namespace pronk::learner {
 /// episode, outputs exactly at the requested times, the detected touchdown comes back in the
 /// reply.
 ///
-/// Each worker gets up to `in_flight` requests at a time (one caller thread each): while it
-/// simulates one, the next already waits at its service, so it does not idle for a reply's round
-/// trip. Workers are watched through the runtime's graph discovery (a worker leaves the graph
+/// In a batch (runBatch: an identification) each worker gets up to `in_flight` requests at a time
+/// (one caller thread each): while it simulates one, the next already waits at its service, so
+/// it does not idle for a reply's round trip. A single episode (run: an iteration) is called
+/// from the caller's own thread on the first live worker, without the pool. Workers are watched through the runtime's graph discovery (a worker leaves the graph
 /// when its participant lease expires: `pronk-sim-node episode` announces 1 s). A lost worker's
 /// calls are abandoned at once and their episodes re-dispatched to a live worker; a worker that
 /// reappears rejoins. Episodes are deterministic, so the result does not depend on which worker
@@ -81,6 +82,19 @@ class DdsEpisodicPlant final : public learner::EpisodicPlant {
     std::lock_guard<std::mutex> lock(timing_mu_);
     return {batch_busy_s_, batch_span_s_};
   }
+  /// The last batch (runBatch with more than one episode), per worker: first request sent and
+  /// last reply taken (s since the batch started), handler time summed, episodes answered; and
+  /// the batch's wall (start .. results back). Where a batch's time goes (bench_learner
+  /// --h-repeat): start = the wake-up of the worker's first caller, wall - end = the tail.
+  struct BatchTiming {
+    double wall_s = 0.0;
+    std::vector<double> first_send_s, last_reply_s, busy_s;
+    std::vector<int> episodes;
+  };
+  BatchTiming lastBatchTiming() const {
+    std::lock_guard<std::mutex> lock(timing_mu_);
+    return last_batch_;
+  }
   std::vector<WorkerEvent> events() const {
     std::lock_guard<std::mutex> lock(state_mu_);
     return events_;
@@ -129,14 +143,16 @@ class DdsEpisodicPlant final : public learner::EpisodicPlant {
   learner::PlantResult last_result_;
   mutable std::mutex timing_mu_;
   double call_s_ = 0.0, worker_s_ = 0.0, batch_busy_s_ = 0.0, batch_span_s_ = 0.0;
+  BatchTiming last_batch_;
   mutable std::mutex state_mu_;
   std::condition_variable state_cv_;
   std::vector<WorkerEvent> events_;
   bool stop_ = false;
   std::thread monitor_;
-  std::mutex dispatch_mu_;  // one batch at a time
-  std::mutex qmu_;          // the current batch and the pool's state
-  std::condition_variable qcv_;
+  std::mutex dispatch_mu_;           // one batch at a time
+  std::mutex qmu_;                   // the current batch and the pool's state
+  std::condition_variable qcv_;      // callers: a new batch, an episode re-queued, batch finished
+  std::condition_variable done_cv_;  // the dispatcher: the last caller left a finished batch
   Batch* batch_ = nullptr;
   std::uint64_t generation_ = 0;
   bool pool_stop_ = false;
