@@ -348,7 +348,8 @@ int main(int argc, char** argv) {
         std::printf("\nover DDS (pronk-learner + N pronk-sim-node episode workers, %s):\n",
                     worker_cfg.c_str());
       // Per (in flight, workers): the repetitions' ratios, summarised after the last one.
-      std::map<std::pair<int, int>, std::vector<double>> vs_inproc, h_speedup, reid_speedup;
+      std::map<std::pair<int, int>, std::vector<double>> vs_inproc, h_speedup, reid_speedup,
+          cpu_vs_inproc;
       std::vector<double> ip_h_speedup;
       for (int rep = 0; rep < repeat; ++rep) {
         // An in-process run and H scaling next to each repetition: ratios at the same load.
@@ -429,6 +430,11 @@ int main(int argc, char** argv) {
               r.max_mae_diff);
           const std::pair<int, int> key{r.in_flight, r.workers};
           vs_inproc[key].push_back(ipr.wall_s > 0 ? run_wall / ipr.wall_s : NAN);
+          // CPU of the whole DDS run (workers + learner) against the in-process run's: the
+          // load-independent part of the comparison.
+          cpu_vs_inproc[key].push_back(
+              ipr.cpu_s > 0 ? (r.worker_cpu_s + r.summary.value("total_cpu_s", 0.0)) / ipr.cpu_s
+                            : NAN);
           h_speedup[key].push_back(h > 0 ? h_first / h : NAN);
           reid_speedup[key].push_back(reid > 0 ? reid_first / reid : NAN);
         }
@@ -443,15 +449,20 @@ int main(int argc, char** argv) {
         };
         std::printf(
             "\nover the %d repetitions, median [quartiles]: in-process H identification 2 / 1 "
-            "threads %.2f [%.2f, %.2f]\n%9s %8s %20s %20s %20s\n",
+            "threads %.2f [%.2f, %.2f]\n%9s %8s %20s %20s %20s %20s\n",
             repeat, q(ip_h_speedup, 0.5), q(ip_h_speedup, 0.25), q(ip_h_speedup, 0.75), "in_flight",
-            "workers", "run / in-process", "H speed-up", "reid speed-up");
+            "workers", "run / in-process", "H speed-up", "reid speed-up", "CPU / in-process");
         for (const auto& [key, v] : vs_inproc) {
           const auto& hs = h_speedup[key];
           const auto& rs = reid_speedup[key];
-          std::printf("%9d %8d %6.2f [%5.2f, %5.2f] %6.2f [%5.2f, %5.2f] %6.2f [%5.2f, %5.2f]\n",
-                      key.first, key.second, q(v, 0.5), q(v, 0.25), q(v, 0.75), q(hs, 0.5),
-                      q(hs, 0.25), q(hs, 0.75), q(rs, 0.5), q(rs, 0.25), q(rs, 0.75));
+          const auto& cs = cpu_vs_inproc[key];
+          std::printf(
+              "%9d %8d %6.2f [%5.2f, %5.2f] %6.2f [%5.2f, %5.2f] %6.2f [%5.2f, %5.2f] %6.2f "
+              "[%5.2f, "
+              "%5.2f]\n",
+              key.first, key.second, q(v, 0.5), q(v, 0.25), q(v, 0.75), q(hs, 0.5), q(hs, 0.25),
+              q(hs, 0.75), q(rs, 0.5), q(rs, 0.25), q(rs, 0.75), q(cs, 0.5), q(cs, 0.25),
+              q(cs, 0.75));
         }
       }
     }
