@@ -222,20 +222,29 @@ bool runHScaling(const FilcProblem& problem, const sim::SimConfig& sim_cfg,
             "episodes); CPU per episode (learner process, all workers, in process: summed over "
             "the rounds); start = latest first request sent after the batch began; tail = batch "
             "end after the last reply; gap = learner call time - handler time per call (with "
-            "more than one in flight it includes the wait behind the worker's other request)\n");
-        std::printf("%2s %3s %8s %8s %8s %8s %6s %6s %8s %12s %12s %10s\n", "d", "n", "wall",
+            "more than one in flight it includes the wait behind the worker's other request); "
+            "bound = the speed-up over 1 worker that the CPU allows: 19 c_w / max(ceil(19 / n) "
+            "c_w, 19 (c_w + c_l) / cores), c_w / c_l the workers' / learner's CPU per episode "
+            "(the learner overlaps on a free core with 1 worker)\n");
+        std::printf("%2s %3s %8s %8s %8s %8s %6s %6s %8s %12s %12s %10s %6s\n", "d", "n", "wall",
                     "handler", "busiest", "episodes", "start", "tail", "gap/call", "learner_cpu",
-                    "workers_cpu", "ip_cpu");
+                    "workers_cpu", "ip_cpu", "bound");
+        const double cores = std::max(1u, std::thread::hardware_concurrency());
         // CPU per episode (ms), summed over the rounds: the learner process, all workers, and
         // the in-process plant with as many threads.
         const double per_ep = 1e3 / (static_cast<double>(opt.repeat) * episodes);
         for (std::size_t i = 0; i < m; ++i) {
-          std::printf("%2d %3d %8.2f %8.3f %8.2f %8.0f %6.3f %6.3f %8.3f %12.3f %12.3f %10.3f\n",
-                      case_depth[i], case_n[i], 1e3 * quantile(s[i].dds_wall, 0.5),
-                      quantile(s[i].handler_per_episode, 0.5), 1e3 * quantile(s[i].max_busy, 0.5),
-                      quantile(s[i].most_episodes, 0.5), 1e3 * quantile(s[i].start, 0.5),
-                      1e3 * quantile(s[i].tail, 0.5), quantile(s[i].gap_per_call, 0.5),
-                      per_ep * s[i].learner_cpu, per_ep * s[i].workers_cpu, per_ep * s[i].ip_cpu);
+          const double cw = per_ep * s[i].workers_cpu, cl = per_ep * s[i].learner_cpu;
+          const double per_worker = std::ceil(static_cast<double>(episodes) / case_n[i]);
+          const double bound =
+              episodes * cw / std::max(per_worker * cw, episodes * (cw + cl) / cores);
+          std::printf(
+              "%2d %3d %8.2f %8.3f %8.2f %8.0f %6.3f %6.3f %8.3f %12.3f %12.3f %10.3f %6.2f\n",
+              case_depth[i], case_n[i], 1e3 * quantile(s[i].dds_wall, 0.5),
+              quantile(s[i].handler_per_episode, 0.5), 1e3 * quantile(s[i].max_busy, 0.5),
+              quantile(s[i].most_episodes, 0.5), 1e3 * quantile(s[i].start, 0.5),
+              1e3 * quantile(s[i].tail, 0.5), quantile(s[i].gap_per_call, 0.5), cl, cw,
+              per_ep * s[i].ip_cpu, bound);
         }
         std::printf(
             "H identical for every worker count (DDS) and thread count (in process): %s; max "
