@@ -40,6 +40,24 @@ double cpuOf(pid_t pid) {
          static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
+/// Context switches (voluntary + involuntary) of all threads of this process: the learner
+/// side's thread wake-ups, independent of the load.
+double contextSwitches() {
+  double sum = 0.0;
+  std::error_code ec;
+  for (const auto& t : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    std::ifstream f(t.path() / "status");
+    for (std::string line; std::getline(f, line);) {
+      const auto colon = line.find(':');
+      if (colon == std::string::npos) continue;
+      const std::string key = line.substr(0, colon);
+      if (key == "voluntary_ctxt_switches" || key == "nonvoluntary_ctxt_switches")
+        sum += std::stod(line.substr(colon + 1));
+    }
+  }
+  return sum;
+}
+
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -70,7 +88,7 @@ struct Samples {
   std::vector<double> max_busy, start, tail, gap_per_call, handler_per_episode;
   std::vector<double> most_episodes;
   // CPU summed over the rounds (the workers' is read in clock ticks: only the sum is precise).
-  double learner_cpu = 0.0, workers_cpu = 0.0, ip_cpu = 0.0;
+  double learner_cpu = 0.0, workers_cpu = 0.0, ip_cpu = 0.0, learner_cs = 0.0;
 };
 
 }  // namespace
@@ -144,7 +162,7 @@ bool runHScaling(const FilcProblem& problem, const sim::SimConfig& sim_cfg,
           const std::size_t i = (j + static_cast<std::size_t>(round + 1)) % m;  // rotate order
           double wc0 = 0.0;
           for (pid_t p : pids) wc0 += cpuOf(p);
-          const double lc0 = processCpuSeconds();
+          const double lc0 = processCpuSeconds(), cs0 = contextSwitches();
           auto t0 = Clock::now();
           const auto [call0, work0] = dds[i]->callAndWorkerSeconds();
           const long calls0 = dds[i]->calls();
@@ -158,7 +176,7 @@ bool runHScaling(const FilcProblem& problem, const sim::SimConfig& sim_cfg,
             break;
           }
           dds_w[i] = since(t0);
-          const double lc1 = processCpuSeconds();
+          const double lc1 = processCpuSeconds(), cs1 = contextSwitches();
           double wc1 = 0.0;
           for (pid_t p : pids) wc1 += cpuOf(p);
           const auto [call1, work1] = dds[i]->callAndWorkerSeconds();
@@ -169,6 +187,7 @@ bool runHScaling(const FilcProblem& problem, const sim::SimConfig& sim_cfg,
           ip_w[i] = since(t0);
           if (round < 0) continue;
           s[i].learner_cpu += lc1 - lc0;
+          s[i].learner_cs += cs1 - cs0;
           s[i].workers_cpu += wc1 - wc0;
           s[i].ip_cpu += processCpuSeconds() - ic0;
           if (h_first_dds.H.size() == 0) {
@@ -225,10 +244,11 @@ bool runHScaling(const FilcProblem& problem, const sim::SimConfig& sim_cfg,
             "more than one in flight it includes the wait behind the worker's other request); "
             "bound = the speed-up over 1 worker that the CPU allows: 19 c_w / max(ceil(19 / n) "
             "c_w, 19 (c_w + c_l) / cores), c_w / c_l the workers' / learner's CPU per episode "
-            "(the learner overlaps on a free core with 1 worker)\n");
-        std::printf("%2s %3s %8s %8s %8s %8s %6s %6s %8s %12s %12s %10s %6s\n", "d", "n", "wall",
-                    "handler", "busiest", "episodes", "start", "tail", "gap/call", "learner_cpu",
-                    "workers_cpu", "ip_cpu", "bound");
+            "(the learner overlaps on a free core with 1 worker); learner_cs = the learner "
+            "process's context switches per episode\n");
+        std::printf("%2s %3s %8s %8s %8s %8s %6s %6s %8s %12s %12s %10s %6s %11s\n", "d", "n",
+                    "wall", "handler", "busiest", "episodes", "start", "tail", "gap/call",
+                    "learner_cpu", "workers_cpu", "ip_cpu", "bound", "learner_cs");
         const double cores = std::max(1u, std::thread::hardware_concurrency());
         // CPU per episode (ms), summed over the rounds: the learner process, all workers, and
         // the in-process plant with as many threads.
@@ -239,12 +259,13 @@ bool runHScaling(const FilcProblem& problem, const sim::SimConfig& sim_cfg,
           const double bound =
               episodes * cw / std::max(per_worker * cw, episodes * (cw + cl) / cores);
           std::printf(
-              "%2d %3d %8.2f %8.3f %8.2f %8.0f %6.3f %6.3f %8.3f %12.3f %12.3f %10.3f %6.2f\n",
+              "%2d %3d %8.2f %8.3f %8.2f %8.0f %6.3f %6.3f %8.3f %12.3f %12.3f %10.3f %6.2f "
+              "%11.2f\n",
               case_depth[i], case_n[i], 1e3 * quantile(s[i].dds_wall, 0.5),
               quantile(s[i].handler_per_episode, 0.5), 1e3 * quantile(s[i].max_busy, 0.5),
               quantile(s[i].most_episodes, 0.5), 1e3 * quantile(s[i].start, 0.5),
               1e3 * quantile(s[i].tail, 0.5), quantile(s[i].gap_per_call, 0.5), cl, cw,
-              per_ep * s[i].ip_cpu, bound);
+              per_ep * s[i].ip_cpu, bound, 1e-3 * per_ep * s[i].learner_cs);
         }
         std::printf(
             "H identical for every worker count (DDS) and thread count (in process): %s; max "
