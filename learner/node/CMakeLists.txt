@@ -36,3 +36,17 @@ if(TARGET pronk::learner_sim AND TARGET GTest::gtest_main)
            COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_dds_continuous_plant>)
   set_tests_properties(test_dds_continuous_plant PROPERTIES TIMEOUT 60)
 endif()
+
+# DdsEpisodicPlant on two real episode workers: batch = single runs, a single run survives a
+# killed worker (DDS: own network namespace).
+if(TARGET pronk::learner_sim AND TARGET GTest::gtest_main AND TARGET pronk-sim-node)
+  add_executable(test_dds_episodic_plant ../test/test_dds_episodic_plant.cpp dds_episodic_plant.cpp)
+  target_link_libraries(test_dds_episodic_plant PRIVATE pronk::learner_sim pronk::services pronk::testing
+                                                        GTest::gtest GTest::gtest_main pronk::warnings)
+  target_compile_definitions(test_dds_episodic_plant PRIVATE PRONK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                             PRONK_SIM_NODE="$<TARGET_FILE:pronk-sim-node>")
+  add_dependencies(test_dds_episodic_plant pronk-sim-node)
+  add_test(NAME test_dds_episodic_plant
+           COMMAND ${PRONK_NETNS_WRAPPER} $<TARGET_FILE:test_dds_episodic_plant>)
+  set_tests_properties(test_dds_episodic_plant PROPERTIES TIMEOUT 300)
+endif()
