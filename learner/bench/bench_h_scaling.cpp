@@ -79,7 +79,7 @@ Quartiles quartiles(const std::vector<double>& v) {
   return {quantile(v, 0.25), quantile(v, 0.5), quantile(v, 0.75)};
 }
 
-/// Per worker count: what one round measured.
+/// Per case (in-flight depth, worker count): what the rounds measured.
 struct Samples {
   std::vector<double> dds_wall, ip_wall, dds_speedup, ip_speedup;
   // DDS batch breakdown (medians over rounds are printed): the busiest worker's handler time,
@@ -124,10 +124,9 @@ bool runHScaling(const FilcProblem& problem, const sim::SimConfig& sim_cfg,
       }
     }
     if (ok) {
-      // One plant (caller pool, graph monitor) per worker count over the first n workers, and
-      // one in-process plant per thread count, all kept for the whole measurement.
-      // Cases: every --in-flight depth x worker count; case i's in-process run has as many
-      // threads as it has workers.
+      // Cases: every --in-flight depth x worker count. Per case one DDS plant (caller pool,
+      // graph monitor) over the first n workers and one in-process plant with n threads, all
+      // kept for the whole measurement.
       std::vector<std::unique_ptr<DdsEpisodicPlant>> dds;
       std::vector<std::unique_ptr<EpisodicPlant>> ip;
       std::vector<int> case_n, case_depth;

@@ -25,11 +25,12 @@ namespace pronk::learner {
 /// episode, outputs exactly at the requested times, the detected touchdown comes back in the
 /// reply.
 ///
-/// In a batch (runBatch: an identification) each worker gets up to `in_flight` requests at a time
-/// (one caller thread each): while it simulates one, the next already waits at its service, so
-/// it does not idle for a reply's round trip. A single episode (run: an iteration) is called
-/// from the caller's own thread on the first live worker, without the pool. Workers are watched through the runtime's graph discovery (a worker leaves the graph
-/// when its participant lease expires: `pronk-sim-node episode` announces 1 s). A lost worker's
+/// In a batch (runBatch: an identification) each worker gets up to `in_flight` requests at a
+/// time (one caller thread each): while it simulates one, the next already waits at its service,
+/// so it does not idle for a reply's round trip. A single episode (run: an iteration) is called
+/// from the caller's own thread on the first live worker, without the pool. Workers are watched
+/// through the runtime's graph discovery (a worker leaves the graph when its participant lease
+/// expires: `pronk-sim-node episode` announces 1 s). A lost worker's
 /// calls are abandoned at once and their episodes re-dispatched to a live worker; a worker that
 /// reappears rejoins. Episodes are deterministic, so the result does not depend on which worker
 /// ran which episode.
