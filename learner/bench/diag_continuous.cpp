@@ -5,8 +5,8 @@
 //   diag_continuous --plan plan.json [--config learner.yaml] [--sim-config FILE]
 //                   [--iterations 110] [--runs flat,1,2,3,4,5] [--threads 2]
 //                   [--torque-scale 1] [--set key=value ...] [--verbose] [--series]
-// Keys of --set: q, s, s2, bound, w (six comma-separated values), nominal (0/1),
-// limit (none|clip|project), a (excitation amplitude).
+// Keys of --set: q, s, s2, bound, w (six comma-separated values), nominal (0/1), posture
+// (none|flight|descent), limit (none|clip|project), a (excitation amplitude).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -53,6 +53,10 @@ void applySet(FilcConfig& cfg, const std::string& kv) {
     cfg.weight_leak = std::stod(v);
   else if (k == "sync")
     cfg.sync_touchdown = v == "1";
+  else if (k == "posture")
+    cfg.flight_posture = v == "flight"    ? FilcConfig::FlightPosture::kFlight
+                         : v == "descent" ? FilcConfig::FlightPosture::kDescent
+                                          : FilcConfig::FlightPosture::kNone;
   else if (k == "nominal")
     cfg.add_nominal = v == "1";
   else if (k == "limit")

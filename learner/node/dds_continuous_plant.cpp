@@ -46,24 +46,33 @@ void DdsContinuousPlant::stopCommands() {
   if (cmd_thread_.joinable()) cmd_thread_.join();
 }
 
-void DdsContinuousPlant::commandLoop() {
-  pronk_msgs::msg::JointCommand c;
+void DdsContinuousPlant::publishCommand() {
+  pronk_msgs::msg::JointCommand& c = cmd_;
   c.mode(pronk_msgs::msg::JointCommand_Constants::MODE_PD);
   for (int j = 0; j < kNumJoints; ++j) {
-    c.q_ref()[j] = opt_.hold_q_ref[j];
+    const auto leg = static_cast<std::size_t>(j / kJointsPerLeg);
+    const bool flight =
+        flight_q_ && !cmd_contact_[leg] && !(flight_until_touchdown_ && landed_[leg]);
+    c.q_ref()[j] = flight ? (*flight_q_)[j] : opt_.hold_q_ref[j];
     c.qd_ref()[j] = 0.0;
     c.kp()[j] = opt_.hold_kp[j];
     c.kd()[j] = opt_.hold_kd[j];
     c.tau_ff()[j] = 0.0;
   }
+  c.stamp(services::now());
+  c.seq(++cmd_seq_);
+  cmd_pub_->publish(c);
+}
+
+void DdsContinuousPlant::commandLoop() {
   const auto period = std::chrono::duration_cast<WallClock::duration>(
       std::chrono::duration<double>(1.0 / opt_.command_rate_hz));
   auto next = WallClock::now();
-  std::uint64_t seq = 0;
   while (!cmd_stop_.load()) {
-    c.stamp(services::now());
-    c.seq(++seq);
-    cmd_pub_->publish(c);
+    {
+      std::lock_guard<std::mutex> lock(cmd_mu_);
+      publishCommand();
+    }
     next += period;
     if (next < WallClock::now()) next = WallClock::now();  // overloaded: no burst
     std::this_thread::sleep_until(next);
@@ -90,6 +99,14 @@ void DdsContinuousPlant::onBase(const pronk_msgs::msg::BaseState& m) {
   for (double v : s.x)
     if (!std::isfinite(v)) return;  // boundary check: a non-finite sample is never used
   if (!std::isfinite(s.roll) || !std::isfinite(s.trunk_z)) return;
+  if (opt_.command_rate_hz > 0.0) {  // flight posture: switch the reference at the event
+    std::lock_guard<std::mutex> lock(cmd_mu_);
+    if (s.contact != cmd_contact_) {
+      cmd_contact_ = s.contact;
+      for (std::size_t leg = 0; leg < 4; ++leg) landed_[leg] = landed_[leg] || s.contact[leg];
+      if (flight_q_) publishCommand();
+    }
+  }
   {
     std::lock_guard<std::mutex> lock(mu_);
     s.t = toPlant(m.stamp());
@@ -201,6 +218,20 @@ learner::StrideResult DdsContinuousPlant::runStride(const learner::StrideSpec& s
   info_.profile_id = ++profile_id_;
   info_.t_start_s = t0;
   info_.weights = spec.profile.weights;
+  if (spec.flight_q_rad && opt_.command_rate_hz <= 0.0)
+    throw std::invalid_argument("flight posture: needs the hold command (command_rate_hz > 0)");
+  {
+    std::lock_guard<std::mutex> lock(cmd_mu_);
+    if (spec.flight_q_rad) {
+      flight_q_ = flightPdReference(*spec.flight_q_rad, opt_.hold_kp, opt_.spring_k,
+                                    opt_.spring_rest, opt_.hold_q_ref);
+    } else {
+      flight_q_.reset();
+    }
+    flight_until_touchdown_ = spec.flight_until_touchdown;
+    landed_ = cmd_contact_;  // a leg on the ground at the stride start has landed
+    if (flight_q_ && opt_.command_rate_hz > 0.0) publishCommand();  // from the stride start on
+  }
 
   // The profile applies from the stride start (the apex just detected, in the plant's clock),
   // although it arrives a little later: the plants honour a stamp in the past (t = now - stamp).

@@ -42,6 +42,8 @@ struct DdsContinuousOptions {
   /// Hold command (MODE_PD) sent at this wall rate; 0 = none.
   double command_rate_hz = 100.0;
   std::array<double, kNumJoints> hold_kp{}, hold_kd{}, hold_q_ref{};
+  /// The plant's parallel springs (the flight posture's PD reference holds against them).
+  std::array<double, kNumJoints> spring_k{}, spring_rest{};
   double mass_kg = 12.013;
   double gravity_mps2 = 9.81;
   /// Fall limits (the sim's fall config) and the jump that reveals a plant reset after a fall.
@@ -116,6 +118,8 @@ class DdsContinuousPlant final : public learner::ContinuousPlant {
   static bool isReset(const BaseSample& a, const BaseSample& b);
   std::string fallReason(const BaseSample& s) const;
   void commandLoop();
+  /// Publishes the hold command (cmd_mu_ held): a leg off the ground gets the flight posture.
+  void publishCommand();
 
   services::Node& node_;
   DdsContinuousOptions opt_;
@@ -133,6 +137,15 @@ class DdsContinuousPlant final : public learner::ContinuousPlant {
 
   std::thread cmd_thread_;
   std::atomic<bool> cmd_stop_{false};
+  // Hold command, guarded by cmd_mu_. With a flight posture (StrideSpec::flight_q_rad) a leg
+  // whose foot is off the ground tracks it; the command is re-sent at every contact change.
+  std::mutex cmd_mu_;
+  pronk_msgs::msg::JointCommand cmd_;
+  std::uint64_t cmd_seq_ = 0;
+  std::optional<std::array<double, kNumJoints>> flight_q_;
+  std::array<bool, 4> cmd_contact_{true, true, true, true};
+  bool flight_until_touchdown_ = false;  // StrideSpec::flight_until_touchdown
+  std::array<bool, 4> landed_{};         // legs that touched down since the stride start
 
   bool started_ = false;
   double next_t0_ = 0.0;

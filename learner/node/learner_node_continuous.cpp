@@ -84,6 +84,8 @@ int LearnerNode::runContinuousMode(const Plan& plan, const FilcConfig& cfg,
   po.hold_kp = sim_cfg.kp_default;
   po.hold_kd = sim_cfg.kd_default;
   po.hold_q_ref = sim_cfg.joints.spring_rest_rad;
+  po.spring_k = sim_cfg.joints.spring_k_Nm_per_rad;
+  po.spring_rest = sim_cfg.joints.spring_rest_rad;
   po.gravity_mps2 = sim_cfg.gravity_mps2;
   po.fall_min_trunk_height_m = sim_cfg.fall.min_trunk_height_m;
   po.fall_max_abs_pitch_rad = sim_cfg.fall.max_abs_pitch_rad;

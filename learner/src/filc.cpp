@@ -117,6 +117,11 @@ FilcProblem::FilcProblem(const Plan& plan, const FilcConfig& config)
     if (k > N) xs[0] += dx;
     ref_x_[static_cast<std::size_t>(k)] = xs;
   }
+  if (config_.flight_posture != FilcConfig::FlightPosture::kNone) {
+    const auto& td = plan_.joint_angles.at(static_cast<std::size_t>(plan_.n_td));
+    if (!td) bad("flight_posture", "the plan has no joint angles at its touchdown node");
+    flight_q_ = *td;
+  }
   nodes_ = config_.instance_nodes;
   for (int n : nodes_) {
     if (n > total)
@@ -239,6 +244,8 @@ LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant
     s.profile = problem.profile(alpha);
     s.output_times_s = problem.outputTimes();
     s.duration_s = problem.duration();
+    s.flight_q_rad = problem.flightPosture();
+    s.flight_until_touchdown = problem.flightPostureUntilTouchdown();
     return s;
   };
   const Eigen::VectorXd zero = alpha0;

@@ -22,6 +22,8 @@ EpisodeSpec episodeFor(const FilcProblem& p, const FeedforwardProfile& profile, 
   spec.output_times_s = p.outputTimes();
   spec.duration_s = p.duration();
   spec.record_trajectory = record;
+  spec.flight_q_rad = p.flightPosture();
+  spec.flight_until_touchdown = p.flightPostureUntilTouchdown();
   return spec;
 }
 
@@ -217,6 +219,8 @@ ContinuousOutcome runContinuous(const FilcProblem& problem, const LiftedModel& m
     spec.record_trajectory = options.record_trajectory;
     spec.sync_touchdown = problem.config().sync_touchdown;
     spec.planned_touchdown_s = problem.plan().touchdownTime();
+    spec.flight_q_rad = problem.flightPosture();
+    spec.flight_until_touchdown = problem.flightPostureUntilTouchdown();
     StrideResult r = plant.runStride(spec);
     IterationRecord rec;
     if (limiter) {

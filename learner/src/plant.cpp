@@ -9,6 +9,22 @@
 
 namespace pronk::learner {
 
+std::array<double, kNumJoints> flightPdReference(const SagittalInput& q_rad,
+                                                 const std::array<double, kNumJoints>& kp,
+                                                 const std::array<double, kNumJoints>& spring_k,
+                                                 const std::array<double, kNumJoints>& spring_rest,
+                                                 const std::array<double, kNumJoints>& hold_q_ref) {
+  std::array<double, kNumJoints> out = hold_q_ref;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int s = sagittalInputForJoint(j);
+    const auto u = static_cast<std::size_t>(j);
+    if (s < 0 || !(kp[u] > 0.0)) continue;
+    const double q = q_rad[static_cast<std::size_t>(s)];
+    out[u] = q + spring_k[u] / kp[u] * (q - spring_rest[u]);
+  }
+  return out;
+}
+
 std::vector<PlantResult> EpisodicPlant::runBatch(const std::vector<EpisodeSpec>& specs) {
   std::vector<PlantResult> out;
   out.reserve(specs.size());

@@ -25,6 +25,16 @@ sim::EpisodeRequest baseRequest(const sim::SimConfig& cfg) {
   return req;
 }
 
+// Flight posture: a leg off the ground tracks the sagittal angles (hips keep q_ref).
+void setFlightPosture(sim::EpisodeRequest& req, const std::optional<SagittalInput>& q,
+                      bool until_touchdown, const sim::SimConfig& cfg) {
+  req.use_flight_q_ref = q.has_value();
+  req.flight_until_touchdown = until_touchdown;
+  if (!q) return;
+  req.flight_q_ref = flightPdReference(*q, req.kp, cfg.joints.spring_k_Nm_per_rad,
+                                       cfg.joints.spring_rest_rad, req.q_ref);
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- episodic
@@ -40,6 +50,7 @@ PlantResult SimEpisodicPlant::run(const EpisodeSpec& spec) {
   req.output_times_s = spec.output_times_s;
   req.sample_rate_hz = spec.record_trajectory ? 500.0 : 0.0;
   req.stop_on_fall = spec.stop_on_fall;
+  setFlightPosture(req, spec.flight_q_rad, spec.flight_until_touchdown, sim_->config());
   const sim::EpisodeResult r = sim_->run(req);
   rhs_evals_ += r.rhs_evals;
   PlantResult out;
@@ -137,6 +148,8 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
   }
   double elapsed = 0.0;
   bool first = true;
+  // flight_until_touchdown: legs that touched down in an earlier segment of this stride.
+  std::array<bool, kNumLegs> landed{};
   auto request = [&]() {
     sim::EpisodeRequest req = baseRequest(sim_->config());
     if (full_.empty()) {
@@ -144,6 +157,8 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
     } else {
       req.continue_from = full_;
     }
+    setFlightPosture(req, spec.flight_q_rad, spec.flight_until_touchdown, sim_->config());
+    for (int leg = 0; leg < kNumLegs; ++leg) req.flight_legs[leg] = !landed[leg];
     return req;
   };
   // One segment [elapsed, elapsed + dur] with `profile` (time origin = segment start).
@@ -179,6 +194,9 @@ StrideResult SimContinuousPlant::runStride(const StrideSpec& spec) {
       have[idx[k]] = true;
     }
     elapsed += r.t_end_s;
+    if (spec.flight_until_touchdown)
+      for (const auto& ev : r.foot_events)
+        if (ev[2] > 0.0) landed[static_cast<std::size_t>(ev[1])] = true;
     out.final_state = r.final_state;
     full_ = r.final_full_state;
     if (r.status != sim::Status::kOk) {

@@ -10,6 +10,7 @@
 // fall; resetTo throws; a stride whose apex comes before min_end_s ends at min_end_s.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -61,6 +62,20 @@ class FakePlant {
           stamps_.push_back(double(pronk::services::toNs(m.stamp())) * 1e-9 - kT0);
           origins_.push_back(m.time_origin());
         });
+    cmd_ = node.createSubscription<pronk_msgs::msg::JointCommand>(
+        "/pronk/joint_command", pronk::services::Qos::Default(),
+        [this](const pronk_msgs::msg::JointCommand& m) {
+          std::lock_guard<std::mutex> lock(mu_);
+          commands_.push_back({m.q_ref(), contact_now_.load()});
+        });
+  }
+  struct Received {
+    std::array<double, 12> q_ref;
+    bool contact;  // the fake robot's feet when the command arrived
+  };
+  std::vector<Received> commands() {
+    std::lock_guard<std::mutex> lock(mu_);
+    return commands_;
   }
   void start(double jump_at) {
     thread_ = std::thread([this, jump_at] {
@@ -68,6 +83,7 @@ class FakePlant {
         const double t = i * kDt;
         State s = at(t);
         if (t >= jump_at) s.x -= 1.0;  // the plant put the robot back at the start
+        contact_now_ = s.contact;
         pronk_msgs::msg::BaseState b;
         b.stamp(pronk::services::toTimeMsg(std::llround((kT0 + t) * 1e9)));
         b.position({s.x, 0.0, s.z});
@@ -103,6 +119,9 @@ class FakePlant {
   std::shared_ptr<pronk::services::Publisher<pronk_msgs::msg::BaseState>> bs_;
   std::shared_ptr<pronk::services::Publisher<pronk_msgs::msg::JointState>> js_;
   std::shared_ptr<pronk::services::Subscription<pronk_msgs::msg::FeedforwardProfile>> ff_;
+  std::shared_ptr<pronk::services::Subscription<pronk_msgs::msg::JointCommand>> cmd_;
+  std::atomic<bool> contact_now_{true};
+  std::vector<Received> commands_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::mutex mu_;
@@ -211,6 +230,56 @@ TEST(DdsContinuousPlant, AStrideWhoseApexComesBeforeMinEndEndsAtMinEnd) {
   EXPECT_NEAR(info.t_end_s + offset, apex(1) + 0.03, kDt + 1e-9);  // not apex 2 (+0.30 s)
   EXPECT_NEAR(r1.duration_s, late.min_end_s, kDt + 1e-9);
   EXPECT_LT(r1.final_state[4], 0.0);  // falling
+}
+
+// Flight posture (StrideSpec::flight_q_rad): the hold command gives a leg whose foot is off the
+// ground the flight angles and a leg on the ground the hold posture, hips always the hold
+// reference; without the option every command is the hold posture.
+TEST(DdsContinuousPlant, FlightPostureIsCommandedWhileTheFeetAreOffTheGround) {
+  pronk::services::Node plant_node("fake_plant");
+  pronk::services::Node learner_node("learner_test");
+  FakePlant fake(plant_node);
+  DdsContinuousOptions o;
+  o.settle_s = 0.5;
+  o.command_rate_hz = 50.0;
+  o.stand_timeout_s = 20.0;
+  o.hold_kp.fill(60.0);  // no springs: the PD reference is the posture itself
+  for (int leg = 0; leg < 4; ++leg) {
+    o.hold_q_ref[3 * leg] = 0.0;
+    o.hold_q_ref[3 * leg + 1] = 0.785;
+    o.hold_q_ref[3 * leg + 2] = -1.571;
+  }
+  DdsContinuousPlant plant(learner_node, o);
+  std::this_thread::sleep_for(300ms);  // discovery before the first sample
+  fake.start(/*jump_at=*/1e9);
+  plant.resetStanding();
+  ASSERT_TRUE(plant.runStride(spec()).ok);  // standstill -> apex 0, no flight posture
+  const std::size_t n_before = fake.commands().size();
+  pronk::learner::StrideSpec fp = spec();
+  fp.flight_q_rad = pronk::SagittalInput{0.60, -1.60, 0.55, -1.50};  // hind, front
+  for (int j = 0; j < 3; ++j) ASSERT_TRUE(plant.runStride(fp).ok);
+  plant.stopCommands();
+  const auto cmds = fake.commands();
+  ASSERT_GT(n_before, 0u);
+  int flight = 0, hold_in_contact = 0;
+  for (std::size_t k = 0; k < cmds.size(); ++k) {
+    const auto& q = cmds[k].q_ref;
+    const bool legs_in_flight = std::abs(q[1] - 0.55) < 1e-12;  // FR thigh = front thigh
+    for (int leg = 0; leg < 4; ++leg) {
+      const bool front = leg < 2;
+      EXPECT_EQ(q[3 * leg], 0.0) << "hip, command " << k;
+      const double th = legs_in_flight ? (front ? 0.55 : 0.60) : 0.785;
+      const double ca = legs_in_flight ? (front ? -1.50 : -1.60) : -1.571;
+      EXPECT_NEAR(q[3 * leg + 1], th, 1e-12) << "leg " << leg << ", command " << k;
+      EXPECT_NEAR(q[3 * leg + 2], ca, 1e-12) << "leg " << leg << ", command " << k;
+    }
+    if (k < n_before) EXPECT_FALSE(legs_in_flight) << "command " << k << " before the option";
+    if (legs_in_flight) ++flight;
+    if (!legs_in_flight && cmds[k].contact) ++hold_in_contact;
+  }
+  // Three hops with 0.2 s of flight each (fake clock, ~2x real time): several commands each.
+  EXPECT_GE(flight, 3);
+  EXPECT_GE(hold_in_contact, 3);
 }
 
 }  // namespace

@@ -185,5 +185,62 @@ TEST(ExtensionConfig, KeysAreOptionalAndStrict) {
   }
 }
 
+// Flight posture (FilcConfig::flight_posture): the PD reference holds a leg at the posture against
+// its parallel spring (thigh Kp 60, spring 16 N m/rad: q_ref beyond q, away from the rest), hips
+// keep the hold reference; the problem gives the plan's touchdown joint angles.
+TEST(FlightPosture, PdReferenceHoldsTheLegAgainstItsSpring) {
+  std::array<double, kNumJoints> kp{}, k{}, rest{}, hold{};
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    for (int j = 0; j < kJointsPerLeg; ++j) kp[jointIndex(leg, j)] = 60.0;
+    k[jointIndex(leg, kThigh)] = 16.0;
+    k[jointIndex(leg, kCalf)] = 6.0;
+    rest[jointIndex(leg, kThigh)] = kRestThighRad;
+    rest[jointIndex(leg, kCalf)] = kRestCalfRad;
+    hold[jointIndex(leg, kHip)] = 0.01;
+  }
+  hold[jointIndex(kFR, kThigh)] = kRestThighRad;
+  const SagittalInput q{0.60, -1.60, 0.55, -1.50};  // hind thigh, hind calf, front thigh, calf
+  const auto ref = flightPdReference(q, kp, k, rest, hold);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const int s = sagittalInputForJoint(j);
+    if (s < 0) {
+      EXPECT_EQ(ref[j], hold[j]) << "hip " << j;
+      continue;
+    }
+    // Equilibrium: kp (q_ref - q) + k (rest - q) = 0 at the posture.
+    EXPECT_NEAR(kp[j] * (ref[j] - q[s]) + k[j] * (rest[j] - q[s]), 0.0, 1e-12) << "joint " << j;
+  }
+  const int fr_thigh = jointIndex(kFR, kThigh);
+  EXPECT_LT(ref[fr_thigh], 0.55);  // beyond the posture, away from the rest 0.785
+  EXPECT_NEAR(ref[fr_thigh], 0.55 + 16.0 / 60.0 * (0.55 - kRestThighRad), 1e-12);
+  kp.fill(0.0);  // no PD: nothing to hold with, the hold reference stays
+  EXPECT_EQ(flightPdReference(q, kp, k, rest, hold), hold);
+}
+
+TEST(FlightPosture, ProblemGivesThePlansTouchdownAngles) {
+  const Plan plan = readPlanFile(PRONK_LEARNER_SOURCE_DIR "/../planner/examples/elastic_plan.json");
+  FilcConfig c = loadFilcConfig(PRONK_LEARNER_SOURCE_DIR "/config/continuous.yaml");
+  EXPECT_EQ(c.flight_posture, FilcConfig::FlightPosture::kNone);  // off by default
+  EXPECT_FALSE(FilcProblem(plan, c).flightPosture().has_value());
+  c = loadFilcConfig(PRONK_LEARNER_SOURCE_DIR "/config/continuous.yaml",
+                     {"filc.flight_posture=descent"});
+  const FilcProblem p(plan, c);
+  ASSERT_TRUE(p.flightPosture().has_value());
+  EXPECT_TRUE(p.flightPostureUntilTouchdown());
+  const SagittalInput td = *plan.joint_angles.at(static_cast<std::size_t>(plan.n_td));
+  for (int i = 0; i < kNumSagittalInputs; ++i) EXPECT_EQ((*p.flightPosture())[i], td[i]);
+  EXPECT_LT(td[0], kRestThighRad - 0.1);  // the plan lands with the hind foot forward
+  c.flight_posture = FilcConfig::FlightPosture::kFlight;
+  EXPECT_FALSE(FilcProblem(plan, c).flightPostureUntilTouchdown());
+  Plan bare = plan;
+  bare.joint_angles.assign(bare.joint_angles.size(), std::nullopt);
+  try {
+    FilcProblem bad(bare, c);
+    FAIL() << "a plan without joint angles was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("flight_posture"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace pronk::learner

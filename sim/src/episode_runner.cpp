@@ -27,6 +27,7 @@ std::string validateRequest(const EpisodeRequest& r, int n_states) {
   if (!finite(r.kd)) return "kd: not finite";
   if (!finite(r.q_ref)) return "q_ref: not finite";
   if (!finite(r.qd_ref)) return "qd_ref: not finite";
+  if (!finite(r.flight_q_ref)) return "flight_q_ref: not finite";
   for (int i = 0; i < kNumJoints; ++i) {
     if (r.kp[i] < 0.0 || r.kp[i] > 1e4) return "kp[" + std::to_string(i) + "]: must be in [0, 1e4]";
     if (r.kd[i] < 0.0 || r.kd[i] > 1e3) return "kd[" + std::to_string(i) + "]: must be in [0, 1e3]";
@@ -73,10 +74,19 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
   c.kd = req.kd;
   c.q_ref = req.q_ref;
   c.qd_ref = req.qd_ref;
+  c.use_flight_q_ref = req.use_flight_q_ref;
+  c.q_ref_flight = req.flight_q_ref;
+  c.flight_legs = req.flight_legs;
   c.feedforward = &req.feedforward;
   c.ff_time_origin_s = 0.0;
   const double rate = model.cfg().control.rate_hz;
   openSession(0.0);
+  // The flight reference switches at the contact events (below), from the contacts at t = 0.
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    c.airborne[leg] = !in_contact[leg];
+    if (in_contact[leg] && req.flight_until_touchdown) c.flight_legs[leg] = false;  // landed
+  }
+  if (c.use_flight_q_ref && fixed) stepper.refresh();
   if (fixed) {
     stepper.setBreakpoints(feedforwardBreakpoints(req.feedforward, 0.0, req.duration_s));
     const IntegratorConfig& ic = model.cfg().integrator;
@@ -142,18 +152,23 @@ EpisodeResult Simulator::Impl::run(const EpisodeRequest& req) {
     if (flag == CV_ROOT_RETURN) {
       int found[kNumLegs] = {0, 0, 0, 0};
       rootInfo(found);
+      bool switched = false;
       for (int leg = 0; leg < kNumLegs; ++leg) {
         if (found[leg] == 0) continue;
         const bool touch = found[leg] < 0;
         if (touch == in_contact[leg]) continue;
         in_contact[leg] = touch;
+        c.airborne[leg] = !touch;
+        if (touch && req.flight_until_touchdown) c.flight_legs[leg] = false;
+        switched = true;
         res.foot_events.push_back({t, static_cast<double>(leg), touch ? 1.0 : -1.0});
         const int before = n_contact;
         n_contact += touch ? 1 : -1;
         if (before == 0 && n_contact > 0) res.touchdown_times_s.push_back(t);
         if (before > 0 && n_contact == 0) res.takeoff_times_s.push_back(t);
       }
-      continue;  // same tout again
+      if (switched && c.use_flight_q_ref && fixed) stepper.refresh();  // PD reference changed
+      continue;                                                        // same tout again
     }
     // Reached tout (CV_SUCCESS or CV_TSTOP_RETURN).
     if (t >= tout) t = tout;

@@ -285,8 +285,12 @@ void Model::motorTorques(double t, const JointArray& q, const JointArray& qd, Jo
   if (tau_ff) *tau_ff = ff;
   for (int i = 0; i < kNumJoints; ++i) {
     const double lim = cfg_.joints.torque_limit_Nm[i % kJointsPerLeg];
-    const double raw = controls_.kp[i] * (controls_.q_ref[i] - q[i]) +
-                       controls_.kd[i] * (controls_.qd_ref[i] - qd[i]) + ff[i];
+    const int leg = i / kJointsPerLeg;
+    const bool flight =
+        controls_.use_flight_q_ref && controls_.flight_legs[leg] && controls_.airborne[leg];
+    const double q_ref = flight ? controls_.q_ref_flight[i] : controls_.q_ref[i];
+    const double raw =
+        controls_.kp[i] * (q_ref - q[i]) + controls_.kd[i] * (controls_.qd_ref[i] - qd[i]) + ff[i];
     const double c = std::clamp(raw, -lim, lim);
     if (c != raw) clamped = true;
     tau[i] = c;

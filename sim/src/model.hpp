@@ -22,7 +22,12 @@ struct Controls {
   double ff_time_origin_s = 0.0;                          ///< ff evaluated at t - origin
   bool zoh = false;                                       ///< use tau_hold instead of the PD law
   JointArray tau_hold{};
-  JointArray ff_hold{};  ///< feedforward part of tau_hold (energy audit split)
+  /// Flight posture: a leg flagged airborne tracks q_ref_flight (EpisodeRequest::flight_q_ref).
+  bool use_flight_q_ref = false;
+  JointArray q_ref_flight{};
+  std::array<bool, kNumLegs> airborne{};
+  std::array<bool, kNumLegs> flight_legs{};  ///< legs that may use q_ref_flight
+  JointArray ff_hold{};                      ///< feedforward part of tau_hold (energy audit split)
 };
 
 /// Quantities computed in the last force evaluation (power, torques, contact).

@@ -40,6 +40,59 @@ TEST(SimApi, InvalidRequestsNameTheField) {
   EXPECT_NE(sim.run(r).reason.find("feedforward.weights"), std::string::npos);
 }
 
+// Flight posture (EpisodeRequest::flight_q_ref): a leg off the ground tracks flight_q_ref, a leg
+// on the ground q_ref. Dropped from 0.45 m on ego_real (Kp 60, thigh spring 16 N m/rad): in the
+// fall the thighs settle where PD and spring balance, (60 x 0.55 + 16 x 0.785) / 76 rad (foot
+// forward of the rest 0.785); after touchdown the rest-posture PD acts again. A wrong sign, a
+// switch that never happens or one that stays on in stance fails.
+TEST(SimApi, FlightReferenceActsOnLegsOffTheGroundOnly) {
+  Simulator sim(loadSimConfig(PRONK_SIM_SOURCE_DIR "/config/ego_real.yaml"));
+  auto drop = [&](bool flight) {
+    EpisodeRequest r;
+    r.initial = {0.0, 0.45, 0.0, 0.0, 0.0, 0.0};
+    r.kp = sim.config().kp_default;
+    r.kd = sim.config().kd_default;
+    r.use_flight_q_ref = flight;
+    r.flight_q_ref = r.q_ref;
+    for (int leg = 0; leg < kNumLegs; ++leg) r.flight_q_ref[jointIndex(leg, kThigh)] = 0.55;
+    r.duration_s = 1.5;
+    r.sample_rate_hz = 500.0;
+    return sim.run(r);
+  };
+  const EpisodeResult off = drop(false), on = drop(true);
+  ASSERT_EQ(off.status, Status::kOk) << off.reason;
+  ASSERT_EQ(on.status, Status::kOk) << on.reason;
+  ASSERT_FALSE(on.touchdown_times_s.empty());
+  const double t_td = on.touchdown_times_s.front();
+  ASSERT_GT(t_td, 0.1);
+  auto at = [](const EpisodeResult& r, double t) {
+    for (const auto& s : r.trajectory)
+      if (s.t_s >= t) return s;
+    return r.trajectory.back();
+  };
+  const TrajectorySample a_on = at(on, t_td - 0.01), a_off = at(off, t_td - 0.01);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    const int th = jointIndex(leg, kThigh);
+    const double kp = sim.config().kp_default[th], k = sim.config().joints.spring_k_Nm_per_rad[th];
+    const double rest = sim.config().joints.spring_rest_rad[th];
+    EXPECT_NEAR(a_on.q[th], (kp * 0.55 + k * rest) / (kp + k), 0.01) << "leg " << leg;
+    EXPECT_NEAR(a_off.q[th], kRestThighRad, 0.03) << "leg " << leg << " in flight, option off";
+    for (bool c : a_on.contact) EXPECT_FALSE(c);
+    // Standing at the end: every foot on the ground, the rest-posture PD again.
+    const TrajectorySample& e_on = on.trajectory.back();
+    const TrajectorySample& e_off = off.trajectory.back();
+    EXPECT_TRUE(e_on.contact[leg]);
+    // The feet landed further forward, so the stance differs a little from the option-off
+    // run (measured 0.78 vs 0.73 rad), but it is the rest-posture PD's, not the flight angle's.
+    EXPECT_NEAR(e_on.q[th], e_off.q[th], 0.1) << "leg " << leg << " standing";
+    EXPECT_GT(e_on.q[th], 0.7) << "leg " << leg << " standing";
+  }
+  EpisodeRequest bad;
+  bad.duration_s = 0.1;
+  bad.flight_q_ref[4] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(sim.run(bad).reason.find("flight_q_ref"), std::string::npos);
+}
+
 TEST(SimApi, StreamingRejectsNanAndClampsOutOfRange) {
   Simulator sim(defaultConfig());
   sim.reset({0.0, 0.321, 0.0, 0.0, 0.0, 0.0});

@@ -26,6 +26,7 @@ struct FilcFile {
           using SC = FilcConfig::StepControl;
           using FL = FilcConfig::FeedforwardLimit;
           using IC = FilcConfig::InputCost;
+          using FP = FilcConfig::FlightPosture;
           const cfg::Spec req = cfg::required();
           m.field("instance_nodes", c.instance_nodes, cfg::in(1.0, 100000.0).required());
           m.field("variance_s2", c.variance_s2, cfg::in(1e-8, 10.0).required());
@@ -49,6 +50,8 @@ struct FilcFile {
                    {{"com", "com"}, {"trunk_origin", "trunk_origin"}});
           m.field("reidentify_every", c.reidentify_every, cfg::in(0.0, 1e6));
           m.field("sync_touchdown", c.sync_touchdown);
+          m.choice("flight_posture", c.flight_posture,
+                   {{"none", FP::kNone}, {"flight", FP::kFlight}, {"descent", FP::kDescent}});
           m.field("weight_leak", c.weight_leak, cfg::in(0.0, 0.999));
           m.choice("feedforward_limit", c.feedforward_limit,
                    {{"none", FL::kNone}, {"project", FL::kProject}, {"clip", FL::kClip}});

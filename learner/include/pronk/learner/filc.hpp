@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,14 @@ struct FilcConfig {
   double weight_leak = 0.0;
   /// Continuous extension: touchdown-synchronised stance (StrideSpec::sync_touchdown).
   bool sync_touchdown = false;
+  /// Extension (issue #21): flight posture. A leg whose foot is off the ground tracks the plan's
+  /// touchdown joint angles with the plant's PD instead of the spring rest posture (the 2D plan's
+  /// massless legs land at those angles); in stance the PD tracks the rest posture as before.
+  /// kFlight: from every take-off to the touchdown; kDescent: from the stride start (the apex)
+  /// to each leg's touchdown only (the leg swings after the apex, not while the feet are still
+  /// near the ground). Config key `flight_posture: none | flight | descent` (absent = none).
+  enum class FlightPosture { kNone, kFlight, kDescent };
+  FlightPosture flight_posture = FlightPosture::kNone;
   /// Plant configuration this tuning belongs to (a sim YAML, relative paths are relative
   /// to the source tree); "" = the tool's default (sim/config/default.yaml). Used by
   /// pronk-learn when no --sim-config is given.
@@ -109,6 +118,12 @@ class FilcProblem {
   FilcProblem(const Plan& plan, const FilcConfig& config);
 
   const Plan& plan() const { return plan_; }
+  /// The flight posture (the plan's touchdown joint angles, [hind_thigh, hind_calf,
+  /// front_thigh, front_calf] rad) when config().flight_posture is not kNone, else empty.
+  const std::optional<SagittalInput>& flightPosture() const { return flight_q_; }
+  bool flightPostureUntilTouchdown() const {
+    return config_.flight_posture == FilcConfig::FlightPosture::kDescent;
+  }
   const FilcConfig& config() const { return config_; }
   int numInstances() const { return static_cast<int>(nodes_.size()); }
   int numOutputs() const { return kNumOutputs * numInstances(); }
@@ -136,6 +151,7 @@ class FilcProblem {
  private:
   Plan plan_;
   FilcConfig config_;
+  std::optional<SagittalInput> flight_q_;
   std::vector<int> nodes_;
   std::vector<double> times_;
   std::vector<double> ref_t_;

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,6 +37,16 @@ struct PlantResult {
   std::vector<std::pair<std::string, double>> energy_audit;
 };
 
+/// PD reference per joint that holds a leg off the ground at the flight posture `q_rad`
+/// ([hind_thigh, hind_calf, front_thigh, front_calf]) against its parallel spring: the
+/// equilibrium of kp (q_ref - q) + k (rest - q) = 0 is q, so q_ref = q + k / kp (q - rest).
+/// Hips (and joints with kp = 0) keep `hold_q_ref`.
+std::array<double, kNumJoints> flightPdReference(const SagittalInput& q_rad,
+                                                 const std::array<double, kNumJoints>& kp,
+                                                 const std::array<double, kNumJoints>& spring_k,
+                                                 const std::array<double, kNumJoints>& spring_rest,
+                                                 const std::array<double, kNumJoints>& hold_q_ref);
+
 /// One reset-based episode: start at x0, apply `profile` for `duration_s`.
 struct EpisodeSpec {
   SagittalState x0{};
@@ -46,6 +57,11 @@ struct EpisodeSpec {
   /// false: keep simulating after a fall (flagged in status, outputs complete),
   /// used for the open-loop baseline.
   bool stop_on_fall = true;
+  /// Flight posture (FilcConfig::flight_posture): PD reference of a leg off the ground,
+  /// [hind_thigh, hind_calf, front_thigh, front_calf] rad; empty = the rest posture always.
+  std::optional<SagittalInput> flight_q_rad;
+  /// With flight_q_rad: the posture from the episode start to each leg's first touchdown only.
+  bool flight_until_touchdown = false;
 };
 
 /// A plant that resets before every episode (thesis Sec. VII-B).
@@ -99,6 +115,8 @@ struct StrideSpec {
   /// (The hardware/real-time analogue is TIME_ORIGIN_NEXT_TOUCHDOWN.)
   bool sync_touchdown = false;
   double planned_touchdown_s = 0.0;  ///< touchdown time of the profile (relative to stride start)
+  std::optional<SagittalInput> flight_q_rad;  ///< flight posture, as EpisodeSpec::flight_q_rad
+  bool flight_until_touchdown = false;        ///< from the stride start to each leg's touchdown
 };
 
 /// Result of one stride: outputs are absolute sagittal states; the learner

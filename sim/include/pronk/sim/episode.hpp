@@ -281,6 +281,14 @@ struct EpisodeRequest {
                    kRestThighRad, kRestCalfRad,  kRestHipRad,   kRestThighRad,
                    kRestCalfRad,  kRestHipRad,   kRestThighRad, kRestCalfRad};
   JointArray qd_ref{};
+  /// Flight posture (issue #21): when true, a leg of `flight_legs` whose foot is off the ground
+  /// (contact events) tracks flight_q_ref instead of q_ref; from its touchdown on it tracks q_ref
+  /// again. flight_until_touchdown: a leg's first touchdown in the episode ends its flight
+  /// reference for the rest of the episode (the posture only for the descent to touchdown).
+  bool use_flight_q_ref = false;
+  JointArray flight_q_ref{};
+  std::array<bool, kNumLegs> flight_legs{true, true, true, true};
+  bool flight_until_touchdown = false;
   double duration_s = 0.0;
   std::vector<double> output_times_s;  ///< ascending, in [0, duration_s]
   double sample_rate_hz = 500.0;       ///< trajectory samples; 0 = none
