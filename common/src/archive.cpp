@@ -246,9 +246,7 @@ YamlReader::YamlReader(const YAML::Node& node, std::string path)
     fail(path_.empty() ? std::string("document") : path_, "expected a mapping, got " + got(node));
 }
 
-std::string YamlReader::keyPath(const std::string& key) const {
-  return path_.empty() ? key : path_ + "." + key;
-}
+std::string YamlReader::keyPath(const std::string& key) const { return joinKey(path_, key); }
 
 std::vector<std::string> YamlReader::keys() const {
   std::vector<std::string> out;

@@ -240,6 +240,33 @@ TEST(Archive, KeyListNamesEveryLeaf) {
   EXPECT_EQ(paths, expected);
 }
 
+// Sections and named maps are visited the same way by every archive (ArchiveBase): the range
+// checker reaches into both and names the item's key path.
+TEST(Archive, RangeCheckerReachesSectionsAndNamedMaps) {
+  Toy t;
+  EXPECT_NO_THROW(checkRanges(t));
+  t.models.push_back({"y", -1.0});
+  try {
+    checkRanges(t);
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("models.y.t_max_Nm"), std::string::npos) << e.what();
+  }
+  t.models.pop_back();
+  t.solver.max_iter = 0;
+  try {
+    checkRanges(t);
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("solver.max_iter"), std::string::npos) << e.what();
+  }
+  t.solver.max_iter = 10;
+  t.models.push_back({"y", 4.0});
+  const std::string text = toYamlText(t);  // the writer: one mapping per item, by name
+  EXPECT_NE(text.find("models:\n  x:\n    t_max_Nm: 2\n  y:\n    t_max_Nm: 4"), std::string::npos)
+      << text;
+}
+
 TEST(Archive, RangesAreDescribedAsTheyAreChecked) {
   EXPECT_EQ(describeRange({1, 45}), "[1, 45]");
   EXPECT_EQ(describeRange(Range::Positive()), "> 0");

@@ -43,6 +43,7 @@
 
 #include "pronk/common/cli.hpp"
 #include "pronk/services/runtime.hpp"
+#include "pronk/testing/udp_counters.hpp"
 
 using namespace std::chrono_literals;
 using pronk_msgs::msg::JointState;
@@ -114,19 +115,7 @@ long contextSwitches(pid_t pid) {
 
 // UDP datagrams sent in this network namespace (/proc/net/snmp Udp OutDatagrams): in the private
 // namespace of tests/netns_run.sh that is exactly the benchmark's own traffic.
-long udpOutDatagrams() {
-  std::ifstream f("/proc/net/snmp");
-  std::string header, values;
-  while (std::getline(f, header)) {
-    if (header.rfind("Udp:", 0) != 0 || !std::getline(f, values)) continue;
-    std::istringstream h(header), v(values);
-    std::string name, value;
-    while (h >> name && v >> value) {
-      if (name == "OutDatagrams") return std::stol(value);
-    }
-  }
-  return -1;
-}
+long udpOutDatagrams() { return pronk::testing::udpCounter("OutDatagrams"); }
 
 // CPU time [ns] of every thread of process `pid` (/proc/PID/task/*/schedstat, first field).
 long long cpuTimeNs(pid_t pid) {

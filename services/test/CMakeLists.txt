@@ -1,6 +1,6 @@
 # Runtime tests that need a private network namespace and their own process per case.
 add_executable(test_runtime_xml_profile test_runtime_xml_profile.cpp)
-target_link_libraries(test_runtime_xml_profile PRIVATE pronk::services GTest::gtest pronk::warnings)
+target_link_libraries(test_runtime_xml_profile PRIVATE pronk::services pronk::testing GTest::gtest pronk::warnings)
 # The XML case must not inherit a profile from the caller's environment.
 add_test(NAME dds_runtime_xml_profile_udp_only
   COMMAND ${PRONK_NETNS_WRAPPER} env -u FASTRTPS_DEFAULT_PROFILES_FILE

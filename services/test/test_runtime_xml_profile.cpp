@@ -25,6 +25,7 @@
 #include <string>
 
 #include "pronk/services/runtime.hpp"
+#include "pronk/testing/udp_counters.hpp"
 
 using namespace std::chrono_literals;
 using pronk_msgs::msg::JointState;
@@ -54,19 +55,7 @@ const char* kUdpOnlyXml = R"(<?xml version="1.0" encoding="UTF-8"?>
 </dds>
 )";
 
-long udpInDatagrams() {
-  std::ifstream f("/proc/net/snmp");
-  std::string header, values;
-  while (std::getline(f, header)) {
-    if (header.rfind("Udp:", 0) != 0 || !std::getline(f, values)) continue;
-    std::istringstream h(header), v(values);
-    std::string name, value;
-    while (h >> name && v >> value) {
-      if (name == "InDatagrams") return std::stol(value);
-    }
-  }
-  return -1;
-}
+long udpInDatagrams() { return pronk::testing::udpCounter("InDatagrams"); }
 
 pronk::services::Qos qos() { return pronk::services::Qos::Default().keepLast(kSamples); }
 

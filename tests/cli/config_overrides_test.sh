@@ -12,20 +12,7 @@ SRC=$2
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fail=0
-run() {  # run EXIT PATTERN PROGRAM ARGS...: exit code EXIT, PATTERN in stdout+stderr
-  local code=$1 pat=$2 prog=$3; shift 3
-  "$BIN/$prog" "$@" >"$T/o" 2>"$T/e" </dev/null
-  local rc=$?
-  if [ "$rc" != "$code" ] || ! cat "$T/o" "$T/e" | grep -q -- "$pat"; then
-    echo "FAIL: $prog $* -> rc=$rc (want $code, output with '$pat'):"; cat "$T/o" "$T/e" | head -20
-    fail=1
-  else
-    echo "ok: $prog $* -> $rc"
-  fi
-}
-has() {  # has FILE PATTERN
-  if ! grep -q -- "$2" "$1"; then echo "FAIL: $1 lacks '$2'"; head -40 "$1"; fail=1; else echo "ok: $1 has '$2'"; fi
-}
+. "$(dirname "$0")/expect.sh"  # run, has, same
 
 CFG="$SRC/planner/config"
 SIMCFG="$SRC/sim/config/default.yaml"
@@ -41,9 +28,7 @@ run 0 "" pronk-plan --config "$CFG/stiff.yaml" --out "$T/p.json" --set solver.pr
 has "$T/p.resolved.yaml" "tau_max_Nm: \[47.5, 71.1, 47.4, 71.1\]"
 has "$T/p.resolved.yaml" "--set bounds.tau_max_Nm\[0\]=47.5"
 run 0 "" pronk-plan --config "$T/p.resolved.yaml" --out "$T/q.json"  # the resolved case loads
-if ! diff <(grep -v '^#' "$T/p.resolved.yaml") <(grep -v '^#' "$T/q.resolved.yaml"); then
-  echo "FAIL: re-resolving the resolved case changed it"; fail=1
-fi
+same "$T/p.resolved.yaml" "$T/q.resolved.yaml"  # re-resolving the resolved case keeps it
 
 # --- pronk-sim: --set; DIR/config.resolved.yaml
 run 2 "pronk-sim: error: config error: contact.friction_mu: expected a number in \[0, 5\], got -1" pronk-sim --stand --duration 0.05 --out "$T/s" --set contact.friction_mu=-1
@@ -52,9 +37,7 @@ run 0 "" pronk-sim --stand --duration 0.05 --no-plot --out "$T/s" --set contact.
 has "$T/s/config.resolved.yaml" "friction_mu: 0.6"
 has "$T/s/config.resolved.yaml" "type: rough"
 run 0 "" pronk-sim --config "$T/s/config.resolved.yaml" --stand --duration 0.05 --no-plot --out "$T/s2"
-if ! diff <(grep -v '^#' "$T/s/config.resolved.yaml") <(grep -v '^#' "$T/s2/config.resolved.yaml"); then
-  echo "FAIL: re-resolving the resolved sim config changed it"; fail=1
-fi
+same "$T/s/config.resolved.yaml" "$T/s2/config.resolved.yaml"
 
 # --- pronk-learn: --set filc.* / sim.*; config.resolved.yaml + sim_config.resolved.yaml
 run 2 "filc.variance_s2: expected a number in \[1e-08, 10\], got 0" pronk-learn --plan "$PLAN" --out "$T/l" --iterations 1 --set filc.variance_s2=0

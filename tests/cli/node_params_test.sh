@@ -13,20 +13,7 @@ unset PRONK_PARAMS_FILE
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fail=0
-run() {  # run EXIT PATTERN PROGRAM ARGS...: exit code EXIT, PATTERN in stdout+stderr
-  local code=$1 pat=$2 prog=$3; shift 3
-  "$BIN/$prog" "$@" >"$T/o" 2>"$T/e" </dev/null
-  local rc=$?
-  if [ "$rc" != "$code" ] || { [ -n "$pat" ] && ! cat "$T/o" "$T/e" | grep -q -- "$pat"; }; then
-    echo "FAIL: $prog $* -> rc=$rc (want $code, output with '$pat'):"; cat "$T/o" "$T/e" | head -20
-    fail=1
-  else
-    echo "ok: $prog $* -> $rc"
-  fi
-}
-same() {  # same A B: equal apart from comment lines
-  if ! diff <(grep -v '^#' "$1") <(grep -v '^#' "$2"); then echo "FAIL: $1 and $2 differ"; fail=1; else echo "ok: $1 = $2"; fi
-}
+. "$(dirname "$0")/expect.sh"  # run, has, same
 CAL="$SRC/hw_bridge/config/vcan_4bus.yaml"
 
 # --- pronk-planner --print-config: a parameters file of node planner (file + -p + flags)

@@ -49,20 +49,9 @@ std::vector<uint8_t> payload(uint32_t tag, uint32_t i, size_t n) {
   return v;
 }
 
+using namespace std::chrono_literals;
 using pronk::testing::spawnProcess;
-
-int waitExit(pid_t pid, double timeout_s) {
-  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-  int status = 0;
-  while (Clock::now() < end) {
-    if (waitpid(pid, &status, WNOHANG) == pid)
-      return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  return -1000;
-}
+using pronk::testing::waitExit;  // exit code, 128 + signal, -1 after the timeout (killed)
 
 template <class F>
 bool waitFor(F cond, double timeout_s) {
@@ -179,7 +168,7 @@ TEST(BagDds, RecordReplayMessageByMessage) {
     joint->waitForAcknowledgments(std::chrono::seconds(2));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     kill(rec, SIGINT);
-    ASSERT_EQ(waitExit(rec, 10.0), 0) << "recorder did not exit cleanly on SIGINT";
+    ASSERT_EQ(waitExit(rec, 10s), 0) << "recorder did not exit cleanly on SIGINT";
   }
 
   Reader reader(bag.string());
@@ -210,7 +199,7 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   plan_sink.subscribe(sub, "/plan", kPlanType, services::Qos(kLatched).keepLast(10));
   const pid_t play = spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--rate", "0.5",
                                    "--wait-for-subscribers", "--delay", "0.3"});
-  ASSERT_EQ(waitExit(play, 60.0), 0);
+  ASSERT_EQ(waitExit(play, 60s), 0);
   waitFor([&] { return joint_sink.size() >= rec["/joint_states"].size(); }, 30.0);
   {
     std::lock_guard<std::mutex> lock(joint_sink.mutex);
@@ -248,7 +237,7 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   const size_t joints_before = joint_sink.size();
   const pid_t play2 = spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers",
                                     "--delay", "0.3", "--topics", "/plan"});
-  ASSERT_EQ(waitExit(play2, 20.0), 0);
+  ASSERT_EQ(waitExit(play2, 20s), 0);
   EXPECT_TRUE(waitFor([&] { return only_plan.size() == 1; }, 2.0));
   EXPECT_EQ(joint_sink.size(), joints_before);
 
@@ -259,7 +248,7 @@ TEST(BagDds, RecordReplayMessageByMessage) {
   EXPECT_TRUE(waitFor([&] { return joint_sink.size() >= joints_before + 2 * per_pass + 10; }, 8.0))
       << joint_sink.size() - joints_before << " messages, one pass has " << per_pass;
   kill(play3, SIGINT);
-  EXPECT_EQ(waitExit(play3, 10.0), 0);
+  EXPECT_EQ(waitExit(play3, 10s), 0);
   // A complete pass, byte for byte and in order, must follow the first (possibly
   // partial, while discovery completes) one.
   std::lock_guard<std::mutex> lock(joint_sink.mutex);
@@ -302,7 +291,7 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
       }
     }
     kill(rec, SIGKILL);
-    EXPECT_EQ(waitExit(rec, 5.0), -SIGKILL);
+    EXPECT_EQ(waitExit(rec, 5s), 128 + SIGKILL);
     stop = true;
     t.join();
     ASSERT_GE(committed_seen, 300u) << "the recorder committed too little in 60 s";
@@ -322,18 +311,18 @@ TEST(BagDds, CrashedRecordingOpensAndReplays) {
   sink.subscribe(sub, "/joint_states", kJointType, services::Qos(kReliable).keepLast(1000));
   const pid_t play = spawnProcess(
       {PRONK_REPLAY_EXE, bag.string(), "--rate", "4", "--wait-for-subscribers", "--delay", "0.3"});
-  ASSERT_EQ(waitExit(play, 20.0), 0);
+  ASSERT_EQ(waitExit(play, 20s), 0);
   waitFor([&] { return sink.size() >= recorded.size(); }, 3.0);
   std::lock_guard<std::mutex> lock(sink.mutex);
   EXPECT_EQ(diff(sink.data, recorded), "");
 }
 
 TEST(BagDds, BadArgumentsExitWithCode2) {
-  EXPECT_EQ(waitExit(spawnProcess({PRONK_RECORD_EXE, "--bogus"}), 5.0), 2);
-  EXPECT_EQ(waitExit(spawnProcess({PRONK_RECORD_EXE, "--duration", "-1"}), 5.0), 2);
-  EXPECT_EQ(waitExit(spawnProcess({PRONK_REPLAY_EXE}), 5.0), 2);
-  EXPECT_EQ(waitExit(spawnProcess({PRONK_REPLAY_EXE, "/nonexistent/bag"}), 5.0), 2);
-  EXPECT_EQ(waitExit(spawnProcess({PRONK_REPLAY_EXE, "x", "--rate", "0"}), 5.0), 2);
+  EXPECT_EQ(waitExit(spawnProcess({PRONK_RECORD_EXE, "--bogus"}), 5s), 2);
+  EXPECT_EQ(waitExit(spawnProcess({PRONK_RECORD_EXE, "--duration", "-1"}), 5s), 2);
+  EXPECT_EQ(waitExit(spawnProcess({PRONK_REPLAY_EXE}), 5s), 2);
+  EXPECT_EQ(waitExit(spawnProcess({PRONK_REPLAY_EXE, "/nonexistent/bag"}), 5s), 2);
+  EXPECT_EQ(waitExit(spawnProcess({PRONK_REPLAY_EXE, "x", "--rate", "0"}), 5s), 2);
 }
 
 int main(int argc, char** argv) {

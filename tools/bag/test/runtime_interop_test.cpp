@@ -25,19 +25,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 using pronk::testing::spawnProcess;
-
-int waitExit(pid_t pid, double timeout_s) {
-  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-  int status = 0;
-  while (Clock::now() < end) {
-    if (waitpid(pid, &status, WNOHANG) == pid)
-      return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-    std::this_thread::sleep_for(20ms);
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  return -1000;
-}
+using pronk::testing::waitExit;  // exit code, 128 + signal, -1 after the timeout (killed)
 
 template <class PubSub, class Msg>
 bool deserialize(const std::vector<uint8_t>& cdr, Msg* out) {
@@ -82,7 +70,7 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
     }
     std::this_thread::sleep_for(300ms);
     kill(rec, SIGINT);
-    ASSERT_EQ(waitExit(rec, 10.0), 0);
+    ASSERT_EQ(waitExit(rec, 10s), 0);
   }
 
   pronk::bag::Reader reader(bag.string());
@@ -138,7 +126,7 @@ TEST(BagRuntimeInterop, RecordTypedNodesAndReplayIntoTypedSubscription) {
       });
   const pid_t play =
       spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--wait-for-subscribers", "--delay", "0.3"});
-  ASSERT_EQ(waitExit(play, 20.0), 0);
+  ASSERT_EQ(waitExit(play, 20s), 0);
   std::this_thread::sleep_for(300ms);
   std::lock_guard<std::mutex> lock(mutex);
   EXPECT_EQ(replayed_plans, std::vector<std::string>{"elastic"});
@@ -176,7 +164,7 @@ TEST(BagRuntimeInterop, DeadlineLifespanLivelinessRecordedAndReplayed) {
     }
     std::this_thread::sleep_for(300ms);
     kill(rec, SIGINT);
-    ASSERT_EQ(waitExit(rec, 10.0), 0);
+    ASSERT_EQ(waitExit(rec, 10s), 0);
   }
   pronk::bag::Reader reader(bag.string());
   const auto* topic = reader.topic("/pronk/qos_probe");
@@ -199,7 +187,7 @@ TEST(BagRuntimeInterop, DeadlineLifespanLivelinessRecordedAndReplayed) {
   const pid_t play = spawnProcess({PRONK_REPLAY_EXE, bag.string(), "--delay", "1.0"});
   pronk::services::EndpointInfo writer;
   const bool seen = node.context().graph().waitForWriter("rt/pronk/qos_probe", 10000ms, &writer);
-  EXPECT_EQ(waitExit(play, 20.0), 0);
+  EXPECT_EQ(waitExit(play, 20s), 0);
   ASSERT_TRUE(seen) << "the replayer's writer was not discovered";
   EXPECT_EQ(writer.qos.deadline, offered.deadline);
   EXPECT_EQ(writer.qos.lifespan, offered.lifespan);

@@ -74,6 +74,39 @@ using Choices = std::initializer_list<std::pair<const char*, E>>;
 /// "[1, 100000]", "> 0", ">= 0", "(0, 5]": the range as messages show it.
 std::string describeRange(const Range& r);
 
+/// What every archive does the same way, written once (CRTP base of the archives): a section is
+/// a group visited by the nested struct's field list; a named map is a group holding one group
+/// per item, keyed by its name. The strict reader reads named maps by the file's keys instead and
+/// hides namedMap with its own.
+template <class Derived>
+class ArchiveBase {
+ public:
+  template <class T>
+  void section(const char* key, T& obj, const Spec& s = {}) {
+    self().group(
+        key, [&](auto& sub) { obj.serialize(sub); }, s);
+  }
+  template <class T, class F>
+  void namedMap(const char* key, std::vector<T>& items, std::string T::*name, F&& visit,
+                const Spec& s = {}) {
+    self().group(
+        key,
+        [&](auto& sub) {
+          for (T& item : items) sub.group((item.*name).c_str(), [&](auto& g) { visit(g, item); });
+        },
+        s);
+  }
+
+ protected:
+  /// "path.key", or "key" at the root.
+  static std::string joinKey(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+ private:
+  Derived& self() { return static_cast<Derived&>(*this); }
+};
+
 /// One leaf of a field list.
 struct Leaf {
   enum class Kind { kNumber, kInteger, kBool, kString, kChoice };
@@ -84,7 +117,7 @@ struct Leaf {
 };
 
 /// Archive that records every leaf key of a field list (no values are read or written).
-class KeyList {
+class KeyList : public ArchiveBase<KeyList> {
  public:
   static constexpr bool kReading = false;
   explicit KeyList(std::string path = "") : path_(std::move(path)) {}
@@ -112,25 +145,10 @@ class KeyList {
     visit(sub);
     leaves_.insert(leaves_.end(), sub.leaves_.begin(), sub.leaves_.end());
   }
-  template <class T>
-  void section(const char* key, T& obj, const Spec& s = {}) {
-    group(
-        key, [&](auto& sub) { obj.serialize(sub); }, s);
-  }
-  template <class T, class F>
-  void namedMap(const char* key, std::vector<T>& items, std::string T::*name, F&& visit,
-                const Spec& = {}) {
-    KeyList sub(keyPath(key));
-    for (T& item : items) sub.group((item.*name).c_str(), [&](auto& s) { visit(s, item); });
-    leaves_.insert(leaves_.end(), sub.leaves_.begin(), sub.leaves_.end());
-  }
-
   const std::vector<Leaf>& leaves() const { return leaves_; }
 
  private:
-  std::string keyPath(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
+  std::string keyPath(const std::string& key) const { return joinKey(path_, key); }
   template <class T>
   static Leaf::Kind kindOf() {
     if constexpr (std::is_same_v<T, bool>) return Leaf::Kind::kBool;

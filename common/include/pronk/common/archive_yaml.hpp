@@ -50,7 +50,7 @@ void checkInteger(const std::string& path, long long v, const Spec& s);
 /// Shortest text of `stored / scale` that reads back (times scale) to exactly `stored`.
 std::string exactNumber(double stored, double scale = 1.0);
 
-class YamlReader {
+class YamlReader : public ArchiveBase<YamlReader> {
  public:
   static constexpr bool kReading = true;
   /// `node` must be a mapping (null = empty); `path` prefixes every key in messages.
@@ -85,11 +85,6 @@ class YamlReader {
     YamlReader sub(*n, keyPath(key));
     visit(sub);
     sub.finish();
-  }
-  template <class T>
-  void section(const char* key, T& obj, const Spec& s = {}) {
-    group(
-        key, [&](auto& sub) { obj.serialize(sub); }, s);
   }
   /// A mapping name -> item: each entry replaces the item of that name (or is appended), read
   /// from a default-constructed T whose `name` member is the key.
@@ -141,7 +136,7 @@ class YamlReader {
   std::set<std::string> consumed_;
 };
 
-class YamlWriter {
+class YamlWriter : public ArchiveBase<YamlWriter> {
  public:
   static constexpr bool kReading = false;
   /// Writes into the mapping `node` (shares it).
@@ -171,19 +166,6 @@ class YamlWriter {
     visit(w);
     node_[key] = sub;
   }
-  template <class T>
-  void section(const char* key, T& obj, const Spec& s = {}) {
-    group(
-        key, [&](auto& sub) { obj.serialize(sub); }, s);
-  }
-  template <class T, class F>
-  void namedMap(const char* key, std::vector<T>& items, std::string T::*name, F&& visit,
-                const Spec& = {}) {
-    YAML::Node sub(YAML::NodeType::Map);
-    YamlWriter w(sub);
-    for (T& item : items) w.group((item.*name).c_str(), [&](auto& g) { visit(g, item); });
-    node_[key] = sub;
-  }
 
  private:
   template <class T>
@@ -202,7 +184,7 @@ class YamlWriter {
 
 /// Archive that checks the values of a config built in code against the field list's ranges
 /// (the one allowed range per quantity; the reader applies the same check to files).
-class RangeChecker {
+class RangeChecker : public ArchiveBase<RangeChecker> {
  public:
   static constexpr bool kReading = false;
   explicit RangeChecker(std::string path = "") : path_(std::move(path)) {}
@@ -237,22 +219,9 @@ class RangeChecker {
     RangeChecker sub(keyPath(key));
     visit(sub);
   }
-  template <class T>
-  void section(const char* key, T& obj, const Spec& s = {}) {
-    group(
-        key, [&](auto& sub) { obj.serialize(sub); }, s);
-  }
-  template <class T, class F>
-  void namedMap(const char* key, std::vector<T>& items, std::string T::*name, F&& visit,
-                const Spec& = {}) {
-    RangeChecker sub(keyPath(key));
-    for (T& item : items) sub.group((item.*name).c_str(), [&](auto& g) { visit(g, item); });
-  }
 
  private:
-  std::string keyPath(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
+  std::string keyPath(const std::string& key) const { return joinKey(path_, key); }
   std::string path_;
 };
 
