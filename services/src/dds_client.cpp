@@ -15,10 +15,12 @@ struct ClientCore::Impl {
   std::unique_ptr<WriterBase> writer;
   std::unique_ptr<ReaderBase> reader;
   std::mutex mutex;
-  std::condition_variable cv;
+  // One condition per call: a reply wakes only its own caller, not every caller waiting on this
+  // client (the episodic learner keeps several calls outstanding per worker).
   struct Pending {
     void* response = nullptr;
     bool done = false;
+    std::condition_variable cv;
   };
   std::map<int64_t, Pending*> pending;
   std::mutex send_mutex;
@@ -40,7 +42,7 @@ struct ClientCore::Impl {
       }
       it->second->response = res;
       it->second->done = true;
-      cv.notify_all();
+      it->second->cv.notify_one();
     }
   }
 };
@@ -100,10 +102,10 @@ bool ClientCore::call(void* request, void* out, std::function<void(void*, void*)
     send_lock.unlock();
     bool ok = false;
     if (!abort) {
-      ok = impl_->cv.wait_until(lock, deadline, [&] { return p.done; });
+      ok = p.cv.wait_until(lock, deadline, [&] { return p.done; });
     } else {  // poll `abort` every 20 ms while waiting
       while (!(ok = p.done) && std::chrono::steady_clock::now() < deadline && !abort()) {
-        impl_->cv.wait_until(
+        p.cv.wait_until(
             lock,
             std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(20)),
             [&] { return p.done; });
