@@ -103,7 +103,8 @@ void DdsContinuousPlant::onBase(const pronk_msgs::msg::BaseState& m) {
     std::lock_guard<std::mutex> lock(cmd_mu_);
     if (s.contact != cmd_contact_) {
       cmd_contact_ = s.contact;
-      for (std::size_t leg = 0; leg < 4; ++leg) landed_[leg] = landed_[leg] || s.contact[leg];
+      for (std::size_t leg = 0; leg < landed_.size(); ++leg)
+        landed_[leg] = landed_[leg] || s.contact[leg];
       if (flight_q_) publishCommand();
     }
   }

@@ -100,7 +100,7 @@ class DdsContinuousPlant final : public learner::ContinuousPlant {
   struct BaseSample {
     double t = 0.0;
     SagittalState x{};
-    std::array<bool, 4> contact{};
+    std::array<bool, kNumLegs> contact{};
     double roll = 0.0;
     double trunk_z = 0.0;  ///< trunk origin height (BaseState.position), for the fall check
   };
@@ -143,9 +143,9 @@ class DdsContinuousPlant final : public learner::ContinuousPlant {
   pronk_msgs::msg::JointCommand cmd_;
   std::uint64_t cmd_seq_ = 0;
   std::optional<std::array<double, kNumJoints>> flight_q_;
-  std::array<bool, 4> cmd_contact_{true, true, true, true};
+  std::array<bool, kNumLegs> cmd_contact_{true, true, true, true};
   bool flight_until_touchdown_ = false;  // StrideSpec::flight_until_touchdown
-  std::array<bool, 4> landed_{};         // legs that touched down since the stride start
+  std::array<bool, kNumLegs> landed_{};  // legs that touched down since the stride start
 
   bool started_ = false;
   double next_t0_ = 0.0;

@@ -226,6 +226,19 @@ void LiftedModel::checkCompatible(const FilcProblem& p) const {
     bad("H.instance_nodes", "differ from the config's instance nodes");
 }
 
+EpisodeSpec FilcProblem::episodeSpec(const FeedforwardProfile& profile,
+                                     bool record_trajectory) const {
+  EpisodeSpec spec;
+  spec.x0 = initialState();
+  spec.profile = profile;
+  spec.output_times_s = outputTimes();
+  spec.duration_s = duration();
+  spec.record_trajectory = record_trajectory;
+  spec.flight_q_rad = flight_q_;
+  spec.flight_until_touchdown = flightPostureUntilTouchdown();
+  return spec;
+}
+
 LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant) {
   return identifyLiftedModel(problem, plant, Eigen::VectorXd::Zero(problem.numColumns()));
 }
@@ -239,14 +252,7 @@ LiftedModel identifyLiftedModel(const FilcProblem& problem, EpisodicPlant& plant
   const bool central = problem.config().central_differences;
   std::vector<EpisodeSpec> specs;
   auto spec = [&](const Eigen::VectorXd& alpha) {
-    EpisodeSpec s;
-    s.x0 = problem.initialState();
-    s.profile = problem.profile(alpha);
-    s.output_times_s = problem.outputTimes();
-    s.duration_s = problem.duration();
-    s.flight_q_rad = problem.flightPosture();
-    s.flight_until_touchdown = problem.flightPostureUntilTouchdown();
-    return s;
+    return problem.episodeSpec(problem.profile(alpha));
   };
   const Eigen::VectorXd zero = alpha0;
   specs.push_back(spec(zero));

@@ -15,22 +15,10 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-EpisodeSpec episodeFor(const FilcProblem& p, const FeedforwardProfile& profile, bool record) {
-  EpisodeSpec spec;
-  spec.x0 = p.initialState();
-  spec.profile = profile;
-  spec.output_times_s = p.outputTimes();
-  spec.duration_s = p.duration();
-  spec.record_trajectory = record;
-  spec.flight_q_rad = p.flightPosture();
-  spec.flight_until_touchdown = p.flightPostureUntilTouchdown();
-  return spec;
-}
-
 }  // namespace
 
 PlantResult runOpenLoop(const FilcProblem& problem, EpisodicPlant& plant, bool record_trajectory) {
-  EpisodeSpec spec = episodeFor(problem, problem.openLoopProfile(), record_trajectory);
+  EpisodeSpec spec = problem.episodeSpec(problem.openLoopProfile(), record_trajectory);
   spec.stop_on_fall = false;
   return plant.run(spec);
 }
@@ -108,7 +96,7 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
       r = *current.d_run;
       ++out.reused_episodes;
     } else {
-      r = plant.run(episodeFor(problem, problem.profile(alpha), record));
+      r = plant.run(problem.episodeSpec(problem.profile(alpha), record));
     }
     current.d_run.reset();
     if (keep) out.recorded.emplace_back(j, r);
@@ -159,7 +147,7 @@ EpisodicOutcome runEpisodic(const FilcProblem& problem, const LiftedModel& model
     out.final_weights = upd.bestWeights();
     phase("final run");
     out.final_run = plant.run(
-        episodeFor(problem, problem.profile(out.final_weights), options.record_final_trajectory));
+        problem.episodeSpec(problem.profile(out.final_weights), options.record_final_trajectory));
   }
   out.wall_s = wall_offset_s + since(t0);
   return out;

@@ -125,6 +125,9 @@ class FilcProblem {
     return config_.flight_posture == FilcConfig::FlightPosture::kDescent;
   }
   const FilcConfig& config() const { return config_; }
+  /// The reset-based episode of this problem with `profile`: initial state, output times,
+  /// duration and flight posture (the one place an episode of the problem is described).
+  EpisodeSpec episodeSpec(const FeedforwardProfile& profile, bool record_trajectory = false) const;
   int numInstances() const { return static_cast<int>(nodes_.size()); }
   int numOutputs() const { return kNumOutputs * numInstances(); }
   int numColumns() const { return numOutputs(); }
