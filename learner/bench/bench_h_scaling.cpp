@@ -1,4 +1,5 @@
 #include "bench_h_scaling.hpp"
+#include "bench_stats.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -60,16 +61,6 @@ double contextSwitches() {
 
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-/// Linear-interpolated quantile q in [0, 1] of v (v copied and sorted).
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 struct Quartiles {

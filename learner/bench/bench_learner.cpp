@@ -49,6 +49,8 @@
 #include "pronk/learner/metered_plant.hpp"
 #include "pronk/learner/sim_plant.hpp"
 #include "pronk/testing/child_process.hpp"
+
+#include "bench_stats.hpp"
 #ifdef PRONK_BENCH_DDS
 #include "bench_h_scaling.hpp"
 #endif
@@ -440,13 +442,7 @@ int main(int argc, char** argv) {
         }
       }
       if (repeat > 1) {
-        auto q = [](std::vector<double> v, double p) {
-          std::sort(v.begin(), v.end());
-          const double pos = p * static_cast<double>(v.size() - 1);
-          const auto lo = static_cast<std::size_t>(pos);
-          const std::size_t hi = std::min(lo + 1, v.size() - 1);
-          return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-        };
+        const auto q = pronk::learner::bench::quantile;
         std::printf(
             "\nover the %d repetitions, median [quartiles]: in-process H identification 2 / 1 "
             "threads %.2f [%.2f, %.2f]\n%9s %8s %20s %20s %20s %20s\n",
