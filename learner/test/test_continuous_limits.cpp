@@ -64,8 +64,11 @@ TEST(FeedforwardLimiter, ProjectsOntoTheLimitsAndLeavesFeasibleWeightsAlone) {
   const SagittalLimits pkb = densePeak(p, beyond);
   EXPECT_GT(std::max(pkb[1] - lim[1], pkb[2] - lim[2]), 0.0);
   // Columns of untouched inputs stay as they were.
-  for (int c = 0; c < p.numColumns(); ++c)
-    if (c % 4 == 0 || c % 4 == 3) EXPECT_EQ(a(c), before(c)) << c;
+  for (int c = 0; c < p.numColumns(); ++c) {
+    if (c % 4 == 0 || c % 4 == 3) {
+      EXPECT_EQ(a(c), before(c)) << c;
+    }
+  }
 }
 
 TEST(FeedforwardLimiter, NominalAtTheLimitAllowsOnlyReductions) {

@@ -273,7 +273,9 @@ TEST(DdsContinuousPlant, FlightPostureIsCommandedWhileTheFeetAreOffTheGround) {
       EXPECT_NEAR(q[3 * leg + 1], th, 1e-12) << "leg " << leg << ", command " << k;
       EXPECT_NEAR(q[3 * leg + 2], ca, 1e-12) << "leg " << leg << ", command " << k;
     }
-    if (k < n_before) EXPECT_FALSE(legs_in_flight) << "command " << k << " before the option";
+    if (k < n_before) {
+      EXPECT_FALSE(legs_in_flight) << "command " << k << " before the option";
+    }
     if (legs_in_flight) ++flight;
     if (!legs_in_flight && cmds[k].contact) ++hold_in_contact;
   }
